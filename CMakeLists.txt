@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.25)
+project(demon VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_C_FLAGS_RELEASE "-O2 -DNDEBUG")
+
+option(DEMON_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(DEMON_NATIVE "Optimise for this machine's processor (-march=native)" OFF)
+
+add_compile_options(-Wall -Wextra)
+if(DEMON_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(DEMON_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+find_package(Lua 5.4 REQUIRED)
+find_package(GSL REQUIRED)
+set(CURSES_NEED_WIDE TRUE)
+set(CURSES_NEED_NCURSES TRUE)
+find_package(Curses REQUIRED)
+
+# The engine: pure C physics, a library of its own so tests can link it alone.
+file(GLOB ENGINE_SOURCES CONFIGURE_DEPENDS src/engine/*.c)
+add_library(demon_engine STATIC ${ENGINE_SOURCES})
+target_include_directories(demon_engine PUBLIC src/engine)
+target_link_libraries(demon_engine PUBLIC GSL::gsl m)
+target_compile_definitions(demon_engine PRIVATE _POSIX_C_SOURCE=200809L)
+
+# The Lua-side library (lua/*.lua), embedded in the binary as C strings.
+file(GLOB LUA_LIBRARY CONFIGURE_DEPENDS lua/*.lua)
+set(EMBEDDED_C ${CMAKE_BINARY_DIR}/embedded_lua.c)
+add_custom_command(
+  OUTPUT ${EMBEDDED_C}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${EMBEDDED_C} "-DFILES=${LUA_LIBRARY}"
+          -P ${CMAKE_SOURCE_DIR}/cmake/embed.cmake
+  DEPENDS ${LUA_LIBRARY} ${CMAKE_SOURCE_DIR}/cmake/embed.cmake
+  COMMENT "Embedding the Lua library")
+
+file(GLOB BINDING_SOURCES CONFIGURE_DEPENDS src/lua/*.c)
+file(GLOB TUI_SOURCES CONFIGURE_DEPENDS src/tui/*.c)
+add_executable(demon src/main.c src/bench.c ${BINDING_SOURCES} ${TUI_SOURCES} ${EMBEDDED_C})
+target_include_directories(demon PRIVATE src src/lua src/tui ${LUA_INCLUDE_DIR} ${CURSES_INCLUDE_DIRS})
+target_link_libraries(demon PRIVATE demon_engine ${LUA_LIBRARIES} ${CURSES_LIBRARIES})
+target_compile_definitions(demon PRIVATE _POSIX_C_SOURCE=200809L _XOPEN_SOURCE_EXTENDED
+                           DEMON_VERSION="${PROJECT_VERSION}")
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,10 @@
+/*
+** bench.h — `demon bench`: the engine's speed, measured.
+*/
+#ifndef DEMON_BENCH_H
+#define DEMON_BENCH_H
+
+/* argv[0] is "bench"; returns the process exit status. */
+int demon_bench(int argc, char **argv);
+
+#endif

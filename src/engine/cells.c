@@ -1,0 +1,140 @@
+/*
+** cells.c — the cell grid that finds a particle's possible partners.
+**
+** The box is cut into nx x ny cells no smaller than the largest diameter,
+** so a disk can only touch disks in its own cell and the eight around it.
+** Each cell holds a doubly linked list threaded through the particles
+** (no allocation while running).  A particle leaving its cell is an event
+** of its own: the "cell crossing".
+**
+** The cell size decides the speed of dilute gases.  Small cells mean few
+** candidates per prediction but many crossings; large cells the reverse.
+** The cost of one free flight is about
+**     (2 * 9 c) * test  +  2 (4/pi) (lambda / l) * (3 c * test + crossing)
+** for c = n l^2 particles per cell and a mean free path lambda, which is
+** smallest near c ~ 1.5 in 2D whatever the density; below that the
+** diameter sets the floor.  cell_choose picks l that way (measured with
+** `demon bench`, see docs/model.md).
+*/
+#include <stdlib.h>
+#include "sim.h"
+
+/* Target number of particles per cell at the automatic size. */
+#define CELL_OCCUPANCY 1.5
+/* Never more cells than this many per particle (a nearly empty box). */
+#define CELL_MAX_PER_PARTICLE 4
+
+static int cells_along(double length, double size, int periodic) {
+  long k = (long)floor(length / size);
+  if (periodic && k < 3) k = 3;   /* minimum image needs three cells */
+  if (k < 1) k = 1;
+  if (k > 1 << 15) k = 1 << 15;
+  return (int)k;
+}
+
+/* Choose the grid from the density and the diameters (or the user's
+   request), never smaller than the largest diameter. */
+void cell_choose(dm_sim *s) {
+  cellgrid *g = &s->cells;
+  double area = s->width * s->height;
+  long n = s->n > 0 ? s->n : 1;
+  double size = s->cell_size_request;
+  if (size <= 0) size = sqrt(CELL_OCCUPANCY * area / (double)n);
+  double floor_size = s->max_diameter * (1 + 1e-9);
+  if (size < floor_size) size = floor_size;
+  /* Bound the number of cells for a nearly empty box. */
+  double min_size = sqrt(area / (double)(CELL_MAX_PER_PARTICLE * n + 64));
+  if (size < min_size) size = min_size;
+  g->periodic_x = s->walls[DM_LEFT].kind == DM_WALL_PERIODIC;
+  g->periodic_y = s->walls[DM_BOTTOM].kind == DM_WALL_PERIODIC;
+  g->nx = cells_along(s->width, size, g->periodic_x);
+  g->ny = cells_along(s->height, size, g->periodic_y);
+  g->wx = s->width / g->nx;
+  g->wy = s->height / g->ny;
+}
+
+int cell_alloc(dm_sim *s) {
+  cellgrid *g = &s->cells;
+  free(g->head);
+  g->head = malloc((size_t)g->nx * (size_t)g->ny * sizeof *g->head);
+  return g->head ? 0 : -1;
+}
+
+void cell_free(cellgrid *g) {
+  free(g->head);
+  free(g->next);
+  free(g->prev);
+  g->head = g->next = g->prev = NULL;
+}
+
+static int clamp_index(double q, double w, int n) {
+  double k = floor(q / w);
+  return k < 0 ? 0 : k >= n ? n - 1 : (int)k;
+}
+
+/* The cell holding (x, y).  Positions are kept inside the box (periodic
+   ones are wrapped at each crossing), so clamping only absorbs round-off
+   at the far edges. */
+int cell_of(const cellgrid *g, double x, double y) {
+  return clamp_index(y, g->wy, g->ny) * g->nx + clamp_index(x, g->wx, g->nx);
+}
+
+void cell_insert(dm_sim *s, int32_t i, int cell) {
+  cellgrid *g = &s->cells;
+  int32_t h = g->head[cell];
+  g->next[i] = h;
+  g->prev[i] = -1;
+  if (h >= 0) g->prev[h] = i;
+  g->head[cell] = i;
+  s->p[i].cell = cell;
+}
+
+void cell_unlink(dm_sim *s, int32_t i) {
+  cellgrid *g = &s->cells;
+  int32_t nx = g->next[i], pv = g->prev[i];
+  if (pv >= 0) g->next[pv] = nx;
+  else g->head[s->p[i].cell] = nx;
+  if (nx >= 0) g->prev[nx] = pv;
+}
+
+/* File every particle anew (after a change of grid or of particles). */
+void cell_rebuild(dm_sim *s) {
+  cellgrid *g = &s->cells;
+  long ncell = (long)g->nx * g->ny;
+  for (long c = 0; c < ncell; c++) g->head[c] = -1;
+  for (long i = 0; i < s->n; i++)
+    cell_insert(s, (int32_t)i, cell_of(g, s->b[i].x, s->b[i].y));
+}
+
+/* One axis of cell_exit_time: when does coordinate q, moving at v, leave
+   cell index k of width w out of nk?  The far side of the last cell is
+   `length` exactly, so periodic wrapping meets it without round-off. */
+static double exit_along(double q, double v, int k, int nk, double w,
+                         double length, int periodic) {
+  if (v > 0) {
+    if (k == nk - 1 && !periodic) return NEVER;
+    double edge = k == nk - 1 ? length : (k + 1) * w;
+    double dt = (edge - q) / v;
+    return dt > 0 ? dt : 0;
+  }
+  if (v < 0) {
+    if (k == 0 && !periodic) return NEVER;
+    double dt = (k * w - q) / v;
+    return dt > 0 ? dt : 0;
+  }
+  return NEVER;
+}
+
+/* The time at which a body leaves `cell`, and which way (*dir). */
+double cell_exit_time(const dm_sim *s, const body *b, int cell, int *dir) {
+  const cellgrid *g = &s->cells;
+  int cx = cell % g->nx, cy = cell / g->nx;
+  double tx = exit_along(b->x, b->vx, cx, g->nx, g->wx, s->width, g->periodic_x);
+  double ty = exit_along(b->y, b->vy, cy, g->ny, g->wy, s->height, g->periodic_y);
+  if (tx <= ty) {
+    *dir = b->vx > 0 ? CROSS_XP : CROSS_XM;
+    return b->t + tx;
+  }
+  *dir = b->vy > 0 ? CROSS_YP : CROSS_YM;
+  return b->t + ty;
+}

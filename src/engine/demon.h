@@ -1,0 +1,208 @@
+/*
+** demon.h — the public face of the demon engine.
+**
+** Exact event-driven molecular dynamics of inelastic hard disks in a
+** rectangular box with vibrating, elastic or periodic sides and vertical
+** separating walls.  This header is everything the Lua binding, the
+** terminal view and the benchmark may use; the engine's internals live in
+** sim.h.
+**
+** The engine is pure C11: it never prints, never exits, never touches a
+** terminal.  Every function that can fail returns a dm_status and, where
+** a message helps, writes one into the simulation's error buffer
+** (dm_error) or into a caller's buffer.
+**
+** Units: the user's.  Lengths in the units of the diameters, masses in
+** the units of the masses, time such that velocities are lengths per time.
+** Granular temperature T = <m v^2>/d with d = 2.
+*/
+#ifndef DEMON_H
+#define DEMON_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <signal.h>
+
+#define DM_VERSION "0.1.0"
+#define DM_NAME_MAX 32        /* longest species name, with its NUL */
+#define DM_ERR_MAX 256        /* longest error message, with its NUL */
+#define DM_PI 3.14159265358979323846
+
+typedef enum {
+  DM_OK = 0,
+  DM_EINVAL,        /* a parameter is out of its range */
+  DM_ENOMEM,        /* out of memory */
+  DM_EPLACE,        /* particles could not be placed without overlap */
+  DM_EBLOCKED,      /* a wall or separator would cut through particles */
+  DM_EINTERRUPTED,  /* the run stopped because *interrupt was set */
+  DM_ECOLLAPSE,     /* inelastic collapse: events pile up, time stands */
+  DM_EIO,           /* reading or writing a file failed */
+  DM_EFORMAT        /* a file is not a valid demon state */
+} dm_status;
+
+/* The four sides of the box, in this order everywhere. */
+enum { DM_LEFT = 0, DM_RIGHT = 1, DM_BOTTOM = 2, DM_TOP = 3, DM_NSIDES = 4 };
+
+typedef enum {
+  DM_WALL_ELASTIC = 0,  /* specular reflection */
+  DM_WALL_PERIODIC,     /* wraps to the opposite side (both must be so) */
+  DM_WALL_SAWTOOTH      /* vibrating at zero amplitude with speed v0:
+                           bottom v_y' = 2 v0 - v_y, top v_y' = -2 v0 - v_y */
+} dm_wall_kind;
+
+typedef struct {
+  dm_wall_kind kind;
+  double v0;            /* saw-tooth speed (>= 0); ignored otherwise */
+} dm_wall;
+
+/* A vertical wall of zero thickness at x, spanning [y_from, y_to]
+   (absolute units).  Both faces reflect; each end that is not on the
+   floor or the ceiling is a fixed point disks bounce off. */
+typedef struct {
+  double x, y_from, y_to;
+} dm_separator;
+
+typedef struct {
+  char name[DM_NAME_MAX];
+  double mass;          /* > 0 */
+  double diameter;      /* > 0 */
+  long count;           /* >= 0 particles at the start */
+} dm_species;
+
+typedef struct {
+  int nspecies;
+  const dm_species *species;
+  double width, height;           /* the box, S x L */
+  const double *restitution;      /* nspecies x nspecies, symmetric, in [0,1] */
+  dm_wall walls[DM_NSIDES];
+  int nseparators;
+  const dm_separator *separators;
+  double temperature;             /* initial granular temperature (>= 0) */
+  unsigned long seed;
+  double cell_size;               /* 0: chosen from the density */
+} dm_config;
+
+/* Kinds of wall events, counted separately. */
+enum {
+  DM_HIT_LEFT = 0, DM_HIT_RIGHT, DM_HIT_BOTTOM, DM_HIT_TOP,
+  DM_HIT_FACE,          /* a separator's face */
+  DM_HIT_TIP,           /* a separator's free end */
+  DM_NHITS
+};
+
+/* Running totals since the simulation was made.  Tensors are indexed
+   [a][b] with 0 = x, 1 = y. */
+typedef struct {
+  double time;                    /* simulated time */
+  uint64_t events;                /* every event, stale ones included */
+  uint64_t collisions;            /* disk-disk collisions */
+  uint64_t cell_crossings;
+  uint64_t stale;                 /* events found out of date */
+  uint64_t hits[DM_NHITS];        /* wall events by kind */
+  double energy_in;               /* injected by vibrating walls */
+  double energy_lost;             /* dissipated in collisions */
+  double wall_impulse[DM_NSIDES][2]; /* momentum given to each side */
+  double virial[2][2];            /* sum over collisions of r_ij (x) dp_j,
+                                     r_ij = r_j - r_i, dp_j = m_j dv_j */
+  double kinetic_integral[2][2];  /* exact time integral of sum m v (x) v */
+} dm_totals;
+
+/* When a run stops.  Zero or infinity means "no limit" for that field;
+   the run stops at the first limit reached. */
+typedef struct {
+  uint64_t collisions;            /* stop once totals.collisions >= this */
+  uint64_t events;                /* stop once totals.events >= this */
+  double time;                    /* advance exactly to this time */
+  volatile sig_atomic_t *interrupt; /* checked every few thousand events */
+} dm_limits;
+
+typedef struct dm_sim dm_sim;
+
+/* ** Life cycle ********************************************************* */
+
+/* Make a simulation from a configuration: places the particles without
+   overlap and draws Maxwellian velocities.  On failure returns NULL and
+   writes why into err (errlen bytes). */
+dm_sim *dm_new(const dm_config *cfg, char *err, size_t errlen);
+void dm_free(dm_sim *s);
+const char *dm_error(const dm_sim *s);   /* the last error message */
+
+/* ** Running ************************************************************ */
+
+dm_status dm_run(dm_sim *s, const dm_limits *lim);
+
+/* Inelastic collapse detection: a run fails with DM_ECOLLAPSE when a
+   window of `events` events advances the time by less than
+   `min_fraction` of the time a disk at the rms speed takes to cross its
+   diameter (the clock has stalled), and, when the run waits for a number
+   of collisions, fails with DM_EINVAL when a window sees none.  events = 0
+   turns the guard off.  Default: 10 N + 10^6 events, fraction 1e-6. */
+void dm_set_collapse_guard(dm_sim *s, uint64_t events, double min_fraction);
+
+/* ** Reading the state (none of these changes the trajectory) ************ */
+
+long dm_count(const dm_sim *s);
+void dm_box(const dm_sim *s, double *width, double *height);
+const dm_totals *dm_totals_get(const dm_sim *s);
+double dm_time(const dm_sim *s);
+int dm_nspecies(const dm_sim *s);
+const dm_species *dm_species_get(const dm_sim *s, int k); /* count = now */
+int dm_species_find(const dm_sim *s, const char *name);   /* -1 if none */
+double dm_restitution(const dm_sim *s, int a, int b);
+dm_wall dm_wall_get(const dm_sim *s, int side);
+int dm_nseparators(const dm_sim *s);
+dm_separator dm_separator_get(const dm_sim *s, int k);
+double dm_tc(const dm_sim *s);
+double dm_cell_size(const dm_sim *s);
+
+/* Compartments are the strips between neighbouring separators (sorted by
+   x), or a separator and a side.  Separators at the same x (a wall with a
+   window) make one boundary; with periodic sides the strips form a ring,
+   so there are as many compartments as boundaries (at least one). */
+int dm_ncompartments(const dm_sim *s);
+int dm_compartment_of(const dm_sim *s, double x);
+/* counts[c * nspecies + k]: particles of species k in compartment c. */
+void dm_counts(const dm_sim *s, long *counts);
+
+/* Particle i at the current time. */
+void dm_particle(const dm_sim *s, long i, double *x, double *y,
+                 double *vx, double *vy, int *species);
+
+double dm_kinetic_energy(const dm_sim *s);
+void dm_momentum(const dm_sim *s, double *px, double *py);
+/* Temperature of the particles of `species` (-1: all) in `compartment`
+   (-1: all): T = (Tx + Ty)/2 with Tx = <m vx^2>, Ty = <m vy^2>.
+   Returns the number of particles averaged over (0 gives T = 0). */
+long dm_temperature(const dm_sim *s, int species, int compartment,
+                    double *T, double *Tx, double *Ty);
+long dm_overlaps(const dm_sim *s);   /* overlapping pairs, and disks
+                                        cutting a wall */
+
+/* ** Changing the system between runs ************************************
+** Each of these brings every particle to the current time, applies the
+** change and predicts all events anew.  On failure nothing changes. */
+
+/* Add count particles of species k in compartment c (-1: anywhere),
+   placed at random without overlap, with Maxwellian velocities at
+   temperature T (T < 0: the current temperature of that species, or 1). */
+dm_status dm_add(dm_sim *s, int species, long count, int compartment,
+                 double T);
+/* Remove up to count (< 0: all) particles of species k (-1: any) from
+   compartment c (-1: any), chosen at random.  *removed gets how many. */
+dm_status dm_remove(dm_sim *s, int species, int compartment, long count,
+                    long *removed);
+dm_status dm_set_restitution(dm_sim *s, const double *matrix);
+dm_status dm_set_walls(dm_sim *s, const dm_wall walls[DM_NSIDES]);
+dm_status dm_set_separators(dm_sim *s, int n, const dm_separator *seps);
+/* The TC model (Luding & McNamara): a collision is elastic when either
+   partner collided less than tc ago.  tc = 0 turns it off. */
+dm_status dm_set_tc(dm_sim *s, double tc);
+/* Multiply every velocity by factor (> 0). */
+dm_status dm_scale_velocities(dm_sim *s, double factor);
+
+/* ** Helpers ************************************************************ */
+
+const char *dm_status_string(dm_status st);
+size_t dm_bytes_per_particle(const dm_sim *s);
+
+#endif

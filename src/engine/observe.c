@@ -1,0 +1,103 @@
+/*
+** observe.c — what can be measured of the current state.
+**
+** Every function here only reads: positions are extrapolated to the
+** current time on the fly, never written back, so that looking at a run
+** cannot change it (a run observed every step and one observed never are
+** the same run, bit for bit).
+*/
+#include <string.h>
+#include "sim.h"
+
+static inline double x_now(const dm_sim *s, const body *b) { return b->x + b->vx * (s->now - b->t); }
+static inline double y_now(const dm_sim *s, const body *b) { return b->y + b->vy * (s->now - b->t); }
+
+void dm_particle(const dm_sim *s, long i, double *x, double *y, double *vx, double *vy,
+                 int *species) {
+  const body *b = &s->b[i];
+  *x = x_now(s, b);
+  *y = y_now(s, b);
+  *vx = b->vx;
+  *vy = b->vy;
+  *species = b->species;
+}
+
+void dm_counts(const dm_sim *s, long *counts) {
+  int nc = dm_ncompartments(s), ns = s->nspecies;
+  memset(counts, 0, (size_t)nc * ns * sizeof *counts);
+  for (long i = 0; i < s->n; i++) {
+    const body *b = &s->b[i];
+    counts[geo_compartment(s, x_now(s, b)) * ns + b->species]++;
+  }
+}
+
+double dm_kinetic_energy(const dm_sim *s) {
+  double e = 0;
+  for (long i = 0; i < s->n; i++) {
+    const body *b = &s->b[i];
+    e += body_mass(s, i) * (b->vx * b->vx + b->vy * b->vy);
+  }
+  return 0.5 * e;
+}
+
+void dm_momentum(const dm_sim *s, double *px, double *py) {
+  *px = *py = 0;
+  for (long i = 0; i < s->n; i++) {
+    *px += body_mass(s, i) * s->b[i].vx;
+    *py += body_mass(s, i) * s->b[i].vy;
+  }
+}
+
+long dm_temperature(const dm_sim *s, int species, int compartment, double *T, double *Tx,
+                    double *Ty) {
+  double sx = 0, sy = 0;
+  long n = 0;
+  for (long i = 0; i < s->n; i++) {
+    const body *b = &s->b[i];
+    if (species >= 0 && b->species != species) continue;
+    if (compartment >= 0 && geo_compartment(s, x_now(s, b)) != compartment) continue;
+    double m = body_mass(s, i);
+    sx += m * b->vx * b->vx;
+    sy += m * b->vy * b->vy;
+    n++;
+  }
+  *Tx = n ? sx / (double)n : 0;
+  *Ty = n ? sy / (double)n : 0;
+  *T = 0.5 * (*Tx + *Ty);
+  return n;
+}
+
+/* Overlaps deeper than this fraction of the contact distance count: a
+   pair at contact is a hair apart or a hair inside by round-off. */
+#define OVERLAP_TOLERANCE 1e-9
+
+static long overlaps_in_cell(const dm_sim *s, long i, double xi, double yi, int cell) {
+  long n = 0;
+  const body *bi = &s->b[i];
+  for (int32_t j = s->cells.head[cell]; j >= 0; j = s->cells.next[j]) {
+    if (j <= i) continue;
+    const body *bj = &s->b[j];
+    double rx = x_now(s, bj) - xi, ry = y_now(s, bj) - yi;
+    geo_min_image(s, &rx, &ry);
+    double d = sqrt(s->contact2[bi->species * s->nspecies + bj->species]);
+    if (d - sqrt(rx * rx + ry * ry) > OVERLAP_TOLERANCE * d) n++;
+  }
+  return n;
+}
+
+long dm_overlaps(const dm_sim *s) {
+  const cellgrid *g = &s->cells;
+  long n = 0;
+  for (long i = 0; i < s->n; i++) {
+    const body *b = &s->b[i];
+    double x = x_now(s, b), y = y_now(s, b), r = s->half_diameter[b->species];
+    if (geo_wall_overlap(s, x, y, r) > OVERLAP_TOLERANCE * r) n++;
+    int cx = s->p[i].cell % g->nx, cy = s->p[i].cell / g->nx;
+    for (int dy = -1; dy <= 1; dy++)
+      for (int dx = -1; dx <= 1; dx++) {
+        int c = cell_neighbour(g, cx, cy, dx, dy);
+        if (c >= 0) n += overlaps_in_cell(s, i, x, y, c);
+      }
+  }
+  return n;
+}

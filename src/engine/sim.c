@@ -1,0 +1,392 @@
+/*
+** sim.c — making, changing and freeing a simulation.
+**
+** Every change between runs follows the same pattern: bring the particles
+** to the current time, check the change against the state, apply it, and
+** predict every event anew.  A change that fails leaves the simulation as
+** it was.
+*/
+#include <gsl/gsl_randist.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "sim.h"
+
+dm_status sim_fail(dm_sim *s, dm_status st, const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(s->err, sizeof s->err, fmt, ap);
+  va_end(ap);
+  return st;
+}
+
+const char *dm_error(const dm_sim *s) { return s->err; }
+
+const char *dm_status_string(dm_status st) {
+  switch (st) {
+  case DM_OK: return "ok";
+  case DM_EINVAL: return "invalid parameter";
+  case DM_ENOMEM: return "out of memory";
+  case DM_EPLACE: return "cannot place the particles";
+  case DM_EBLOCKED: return "particles are in the way";
+  case DM_EINTERRUPTED: return "interrupted";
+  case DM_ECOLLAPSE: return "inelastic collapse";
+  case DM_EIO: return "input/output error";
+  case DM_EFORMAT: return "not a valid demon state";
+  }
+  return "unknown status";
+}
+
+/* ** Species and restitution ********************************************* */
+
+static dm_status check_restitution(dm_sim *s, int ns, const double *a) {
+  for (int i = 0; i < ns; i++)
+    for (int j = 0; j < ns; j++) {
+      double v = a[i * ns + j];
+      if (!(v >= 0 && v <= 1))
+        return sim_fail(s, DM_EINVAL, "restitution[%d][%d] = %g: expected a number in [0, 1]",
+                        i + 1, j + 1, v);
+      if (v != a[j * ns + i])
+        return sim_fail(s, DM_EINVAL, "restitution must be symmetric: [%d][%d] = %g but "
+                        "[%d][%d] = %g", i + 1, j + 1, v, j + 1, i + 1, a[j * ns + i]);
+    }
+  return DM_OK;
+}
+
+static dm_status check_species(dm_sim *s, const dm_config *cfg) {
+  if (cfg->nspecies < 1 || !cfg->species)
+    return sim_fail(s, DM_EINVAL, "species: expected at least one species");
+  long total = 0;
+  for (int k = 0; k < cfg->nspecies; k++) {
+    const dm_species *sp = &cfg->species[k];
+    if (!sp->name[0] || memchr(sp->name, 0, DM_NAME_MAX) == NULL)
+      return sim_fail(s, DM_EINVAL, "species[%d].name: expected a name of 1 to %d bytes",
+                      k + 1, DM_NAME_MAX - 1);
+    for (int o = 0; o < k; o++)
+      if (!strcmp(sp->name, cfg->species[o].name))
+        return sim_fail(s, DM_EINVAL, "species[%d].name: '%s' is used twice", k + 1, sp->name);
+    if (!(sp->mass > 0 && isfinite(sp->mass)))
+      return sim_fail(s, DM_EINVAL, "species[%d].mass: expected a number > 0, got %g", k + 1,
+                      sp->mass);
+    if (!(sp->diameter > 0 && isfinite(sp->diameter)))
+      return sim_fail(s, DM_EINVAL, "species[%d].diameter: expected a number > 0, got %g",
+                      k + 1, sp->diameter);
+    if (sp->count < 0 || sp->count > INT32_MAX / 2)
+      return sim_fail(s, DM_EINVAL, "species[%d].count: expected 0 to %d, got %ld", k + 1,
+                      INT32_MAX / 2, sp->count);
+    total += sp->count;
+  }
+  if (total > INT32_MAX / 2)
+    return sim_fail(s, DM_EINVAL, "species: %ld particles in all is too many", total);
+  return DM_OK;
+}
+
+static dm_status install_species(dm_sim *s, const dm_config *cfg) {
+  int ns = cfg->nspecies;
+  s->nspecies = ns;
+  s->species = calloc((size_t)ns, sizeof *s->species);
+  s->alpha = calloc((size_t)ns * ns, sizeof *s->alpha);
+  s->contact2 = calloc((size_t)ns * ns, sizeof *s->contact2);
+  s->half_diameter = calloc((size_t)ns, sizeof *s->half_diameter);
+  if (!s->species || !s->alpha || !s->contact2 || !s->half_diameter)
+    return sim_fail(s, DM_ENOMEM, "out of memory");
+  memcpy(s->species, cfg->species, (size_t)ns * sizeof *s->species);
+  memcpy(s->alpha, cfg->restitution, (size_t)ns * ns * sizeof *s->alpha);
+  s->max_diameter = 0;
+  for (int k = 0; k < ns; k++) {
+    s->half_diameter[k] = 0.5 * s->species[k].diameter;
+    s->max_diameter = fmax(s->max_diameter, s->species[k].diameter);
+    s->species[k].count = 0;              /* counted as placed */
+  }
+  for (int i = 0; i < ns; i++)
+    for (int j = 0; j < ns; j++) {
+      double d = s->half_diameter[i] + s->half_diameter[j];
+      s->contact2[i * ns + j] = d * d;
+    }
+  return DM_OK;
+}
+
+/* ** Shared steps ******************************************************** */
+
+static void reset_particle(dm_sim *s, long i) {
+  s->b[i].ncoll = 0;
+  s->b[i].cell_flag = 0;
+  s->b[i].t = s->now;
+  s->t_last[i] = -NEVER;
+}
+
+/* After any change of particles or geometry: a fresh grid, every event
+   predicted anew, and the rebase period and collapse guard sized to N. */
+static dm_status refresh(dm_sim *s) {
+  cell_choose(s);
+  if (cell_alloc(s)) return sim_fail(s, DM_ENOMEM, "out of memory");
+  cell_rebuild(s);
+  kin_recompute(s);
+  s->rebase_every = 32 * (uint64_t)s->n + 1024;
+  ev_predict_all(s);
+  return DM_OK;
+}
+
+/* Particles live in memory in the order of their cells, so that
+   neighbours are neighbours in memory too (a large system runs several
+   times faster so). */
+static int by_cell(const void *a, const void *b) {
+  const long *p = a, *q = b;
+  return p[0] < q[0] ? -1 : p[0] > q[0] ? 1 : (p[1] > q[1]) - (p[1] < q[1]);
+}
+
+static dm_status sort_by_cell(dm_sim *s) {
+  long n = s->n;
+  long *key = malloc((size_t)n * 2 * sizeof *key);
+  body *copy = malloc((size_t)n * sizeof *copy);
+  if (!key || !copy) {
+    free(key);
+    free(copy);
+    return sim_fail(s, DM_ENOMEM, "out of memory");
+  }
+  for (long i = 0; i < n; i++) {
+    key[2 * i] = cell_of(&s->cells, s->b[i].x, s->b[i].y);
+    key[2 * i + 1] = i;
+  }
+  qsort(key, (size_t)n, 2 * sizeof *key, by_cell);
+  memcpy(copy, s->b, (size_t)n * sizeof *copy);
+  for (long i = 0; i < n; i++) s->b[i] = copy[key[2 * i + 1]];
+  free(key);
+  free(copy);
+  return DM_OK;
+}
+
+/* ** Life cycle *********************************************************** */
+
+static dm_status build(dm_sim *s, const dm_config *cfg) {
+  dm_status st;
+  if ((st = check_species(s, cfg)) || (st = check_restitution(s, cfg->nspecies, cfg->restitution)))
+    return st;
+  if (!(cfg->width > 0 && cfg->height > 0 && isfinite(cfg->width) && isfinite(cfg->height)))
+    return sim_fail(s, DM_EINVAL, "the box must have a finite width and height > 0");
+  if (!(cfg->temperature >= 0 && isfinite(cfg->temperature)))
+    return sim_fail(s, DM_EINVAL, "temperature: expected a finite number >= 0");
+  if (!(cfg->cell_size >= 0 && isfinite(cfg->cell_size)))
+    return sim_fail(s, DM_EINVAL, "cell_size: expected a finite number >= 0");
+  if ((st = install_species(s, cfg))) return st;
+  s->width = cfg->width;
+  s->height = cfg->height;
+  s->cell_size_request = cfg->cell_size;
+  if ((st = geo_check_walls(s, cfg->walls))) return st;
+  memcpy(s->walls, cfg->walls, sizeof s->walls);
+  s->cells.periodic_x = s->walls[DM_LEFT].kind == DM_WALL_PERIODIC;
+  s->cells.periodic_y = s->walls[DM_BOTTOM].kind == DM_WALL_PERIODIC;
+  if (cfg->nseparators < 0 || (cfg->nseparators > 0 && !cfg->separators))
+    return sim_fail(s, DM_EINVAL, "separators: bad list");
+  if ((st = geo_set_separators(s, cfg->nseparators, cfg->separators))) return st;
+  if (!(s->rng = gsl_rng_alloc(gsl_rng_mt19937))) return sim_fail(s, DM_ENOMEM, "out of memory");
+  gsl_rng_set(s->rng, cfg->seed);
+
+  long n = 0;
+  for (int k = 0; k < cfg->nspecies; k++) n += cfg->species[k].count;
+  if (cal_init(&s->cal, 16) || body_reserve(s, n > 0 ? n : 1))
+    return sim_fail(s, DM_ENOMEM, "out of memory");
+  for (int k = 0; k < cfg->nspecies; k++)
+    for (long c = 0; c < cfg->species[k].count; c++) {
+      memset(&s->b[s->n], 0, sizeof s->b[s->n]);
+      s->b[s->n].species = (uint16_t)k;
+      s->n++;
+    }
+  cell_choose(s);
+  if (cell_alloc(s)) return sim_fail(s, DM_ENOMEM, "out of memory");
+  cell_rebuild(s);                           /* empty: nothing is placed */
+  for (long c = 0, nc = (long)s->cells.nx * s->cells.ny; c < nc; c++) s->cells.head[c] = -1;
+  if ((st = init_place(s, 0, n, -1))) return st;
+  init_velocities(s, 0, n, cfg->temperature, 1);
+  if ((st = sort_by_cell(s))) return st;
+  for (long i = 0; i < n; i++) {
+    reset_particle(s, i);
+    s->species[s->b[i].species].count++;
+  }
+  dm_set_collapse_guard(s, 10 * (uint64_t)n + 1000000, 1e-6);
+  return refresh(s);
+}
+
+dm_sim *dm_new(const dm_config *cfg, char *err, size_t errlen) {
+  dm_sim *s = calloc(1, sizeof *s);
+  if (!s) {
+    if (errlen) snprintf(err, errlen, "out of memory");
+    return NULL;
+  }
+  dm_status st = build(s, cfg);
+  if (st != DM_OK) {
+    if (errlen) snprintf(err, errlen, "%s", s->err);
+    dm_free(s);
+    return NULL;
+  }
+  return s;
+}
+
+void dm_free(dm_sim *s) {
+  if (!s) return;
+  free(s->species);
+  free(s->alpha);
+  free(s->contact2);
+  free(s->half_diameter);
+  free(s->b);
+  free(s->p);
+  free(s->t_last);
+  free(s->sep);
+  cal_free(&s->cal);
+  cell_free(&s->cells);
+  if (s->rng) gsl_rng_free(s->rng);
+  free(s);
+}
+
+/* ** Changes between runs ************************************************ */
+
+dm_status dm_add(dm_sim *s, int species, long count, int compartment, double T) {
+  if (species < 0 || species >= s->nspecies)
+    return sim_fail(s, DM_EINVAL, "add: no species number %d", species + 1);
+  if (compartment < -1 || compartment >= dm_ncompartments(s))
+    return sim_fail(s, DM_EINVAL, "add: no compartment %d (there are %d)", compartment + 1,
+                    dm_ncompartments(s));
+  if (count < 0 || count > INT32_MAX / 2 - s->n)
+    return sim_fail(s, DM_EINVAL, "add: count must be between 0 and %ld", INT32_MAX / 2 - s->n);
+  if (!isfinite(T)) return sim_fail(s, DM_EINVAL, "add: temperature must be finite");
+  if (count == 0) return DM_OK;
+  if (body_reserve(s, s->n + count)) return sim_fail(s, DM_ENOMEM, "out of memory");
+  if (T < 0) {
+    double Tx, Ty;
+    if (!dm_temperature(s, species, -1, &T, &Tx, &Ty) || T <= 0)
+      if (!dm_temperature(s, -1, -1, &T, &Tx, &Ty) || T <= 0) T = 1;
+  }
+  ev_sync_all(s);
+  long first = s->n;
+  for (long i = first; i < first + count; i++) {
+    memset(&s->b[i], 0, sizeof s->b[i]);
+    s->b[i].species = (uint16_t)species;
+  }
+  dm_status st = init_place(s, first, count, compartment);
+  if (st != DM_OK) {
+    ev_predict_all(s);                       /* as it was */
+    return st;
+  }
+  s->n += count;
+  init_velocities(s, first, count, T, 0);
+  for (long i = first; i < s->n; i++) reset_particle(s, i);
+  s->species[species].count += count;
+  return refresh(s);
+}
+
+dm_status dm_remove(dm_sim *s, int species, int compartment, long count, long *removed) {
+  *removed = 0;
+  if (species < -1 || species >= s->nspecies)
+    return sim_fail(s, DM_EINVAL, "remove: no species number %d", species + 1);
+  if (compartment < -1 || compartment >= dm_ncompartments(s))
+    return sim_fail(s, DM_EINVAL, "remove: no compartment %d (there are %d)", compartment + 1,
+                    dm_ncompartments(s));
+  ev_sync_all(s);
+  long *match = malloc((size_t)(s->n > 0 ? s->n : 1) * sizeof *match);
+  if (!match) return sim_fail(s, DM_ENOMEM, "out of memory");
+  long nm = 0;
+  for (long i = 0; i < s->n; i++)
+    if ((species < 0 || s->b[i].species == species) &&
+        (compartment < 0 || geo_compartment(s, s->b[i].x) == compartment))
+      match[nm++] = i;
+  long take = count < 0 || count > nm ? nm : count;
+  /* Choose `take` of the matches at random: a partial Fisher-Yates. */
+  for (long k = 0; k < take; k++) {
+    long pick = k + (long)gsl_rng_uniform_int(s->rng, (unsigned long)(nm - k));
+    long t = match[k];
+    match[k] = match[pick];
+    match[pick] = t;
+  }
+  for (long k = 0; k < take; k++) s->b[match[k]].cell_flag = 1;
+  free(match);
+  long w = 0;
+  for (long i = 0; i < s->n; i++) {
+    if (s->b[i].cell_flag) {
+      s->species[s->b[i].species].count--;
+      continue;
+    }
+    s->b[w] = s->b[i];
+    s->t_last[w] = s->t_last[i];
+    w++;
+  }
+  s->n = w;
+  *removed = take;
+  return refresh(s);
+}
+
+dm_status dm_set_restitution(dm_sim *s, const double *matrix) {
+  dm_status st = check_restitution(s, s->nspecies, matrix);
+  if (st != DM_OK) return st;
+  memcpy(s->alpha, matrix, (size_t)s->nspecies * s->nspecies * sizeof *s->alpha);
+  return DM_OK;
+}
+
+dm_status dm_set_walls(dm_sim *s, const dm_wall walls[DM_NSIDES]) {
+  ev_sync_all(s);
+  dm_status st = geo_check_walls(s, walls);
+  if (st != DM_OK) return st;
+  memcpy(s->walls, walls, sizeof s->walls);
+  return refresh(s);
+}
+
+dm_status dm_set_separators(dm_sim *s, int n, const dm_separator *seps) {
+  if (n < 0 || (n > 0 && !seps)) return sim_fail(s, DM_EINVAL, "separators: bad list");
+  ev_sync_all(s);
+  dm_status st = geo_set_separators(s, n, seps);
+  if (st != DM_OK) return st;
+  return refresh(s);
+}
+
+dm_status dm_set_tc(dm_sim *s, double tc) {
+  if (!(tc >= 0 && isfinite(tc)))
+    return sim_fail(s, DM_EINVAL, "tc: expected a finite number >= 0, got %g", tc);
+  s->tc = tc;
+  return DM_OK;
+}
+
+dm_status dm_scale_velocities(dm_sim *s, double factor) {
+  if (!(factor > 0 && isfinite(factor)))
+    return sim_fail(s, DM_EINVAL, "scale: expected a finite factor > 0, got %g", factor);
+  ev_sync_all(s);
+  for (long i = 0; i < s->n; i++) {
+    s->b[i].vx *= factor;
+    s->b[i].vy *= factor;
+    s->b[i].ncoll++;
+  }
+  return refresh(s);
+}
+
+/* ** Plain accessors ***************************************************** */
+
+long dm_count(const dm_sim *s) { return s->n; }
+void dm_box(const dm_sim *s, double *w, double *h) { *w = s->width; *h = s->height; }
+const dm_totals *dm_totals_get(const dm_sim *s) { return &s->tot; }
+double dm_time(const dm_sim *s) { return s->base + s->now; }
+int dm_nspecies(const dm_sim *s) { return s->nspecies; }
+const dm_species *dm_species_get(const dm_sim *s, int k) { return &s->species[k]; }
+double dm_restitution(const dm_sim *s, int a, int b) { return s->alpha[a * s->nspecies + b]; }
+dm_wall dm_wall_get(const dm_sim *s, int side) { return s->walls[side]; }
+int dm_nseparators(const dm_sim *s) { return s->nsep; }
+double dm_tc(const dm_sim *s) { return s->tc; }
+double dm_cell_size(const dm_sim *s) { return fmax(s->cells.wx, s->cells.wy); }
+
+dm_separator dm_separator_get(const dm_sim *s, int k) {
+  dm_separator d = {s->sep[k].x, s->sep[k].y_from, s->sep[k].y_to};
+  return d;
+}
+
+int dm_species_find(const dm_sim *s, const char *name) {
+  for (int k = 0; k < s->nspecies; k++)
+    if (!strcmp(s->species[k].name, name)) return k;
+  return -1;
+}
+
+/* Memory held per particle: its records, its calendar entry and its share
+   of the cell grid. */
+size_t dm_bytes_per_particle(const dm_sim *s) {
+  size_t per = sizeof(body) + sizeof(plan) + sizeof(double) /* t_last */ +
+               2 * sizeof(int32_t) /* cell links */ + sizeof(cal_entry) + sizeof(int32_t);
+  size_t grid = (size_t)s->cells.nx * s->cells.ny * sizeof(int32_t);
+  return s->n ? per * (size_t)s->cap / (size_t)s->n + grid / (size_t)s->n : per;
+}

@@ -1,0 +1,211 @@
+/*
+** sim.h — the engine's internals, shared by the files of src/engine/.
+**
+** How the engine works, in one paragraph.  Every particle carries its own
+** clock: its position is stored at the time it was last touched, and it
+** is moved only when it takes part in an event ("lazy positions").  Every
+** particle also keeps its own next events — the soonest collision with a
+** neighbour, the soonest wall, and the next crossing of a cell boundary —
+** and the calendar orders the particles by the soonest of the three.  A
+** predicted collision remembers its partner's velocity-change counter; if
+** the partner's counter has moved on when the event comes up, the
+** prediction is stale and is simply redone ("lazy invalidation").  Nothing
+** is allocated while running.
+**
+** Prefixes: dm_ public (demon.h), and one per file for internals:
+**   body_/species_ particles.c   geo_ geometry.c   cal_ calendar.c
+**   cell_ cells.c   coll_ collide.c   ev_ events.c   init_ init.c
+*/
+#ifndef DEMON_SIM_H
+#define DEMON_SIM_H
+
+#include <gsl/gsl_rng.h>
+#include <math.h>
+#include <stdint.h>
+#include "demon.h"
+
+#define NEVER INFINITY
+
+/* ** Particles ********************************************************** */
+
+/* What the hot loops read: 48 bytes, so a neighbour test touches one
+   cache line. */
+typedef struct {
+  double x, y;          /* position at the particle's clock t */
+  double vx, vy;        /* velocity, constant between events */
+  double t;             /* the particle's clock (local time, see dm_sim) */
+  uint32_t ncoll;       /* velocity changes so far: stale-event detector */
+  uint16_t species;
+  uint16_t cell_flag;   /* unused padding, kept zero */
+} body;
+
+/* What a particle expects next.  The calendar key is the soonest of the
+   three times. */
+enum { WALL_NONE = -1 };
+enum { CROSS_XM = 0, CROSS_XP, CROSS_YM, CROSS_YP }; /* direction of a crossing */
+typedef struct {
+  double t_coll;        /* soonest predicted collision, or NEVER */
+  double t_wall;        /* soonest wall, separator face or tip */
+  double t_cross;       /* next crossing of its cell's boundary */
+  int32_t partner;      /* the collision partner */
+  uint32_t partner_ncoll; /* the partner's counter when predicted */
+  int16_t wall;         /* which wall (see geometry.c), or WALL_NONE */
+  int16_t cross;        /* which way it leaves its cell */
+  int32_t cell;         /* the cell it is filed in */
+} plan;
+
+/* ** The event calendar (calendar.c): an indexed binary heap ************* */
+
+typedef struct {
+  double key;
+  int32_t id;
+} cal_entry;
+
+typedef struct {
+  cal_entry *heap;      /* heap[0] is the soonest */
+  int32_t *pos;         /* pos[id]: where id sits in heap, or -1 */
+  long n, cap;
+} calendar;
+
+/* ** The cell grid (cells.c) ******************************************** */
+
+typedef struct {
+  int nx, ny;           /* cells per side */
+  double wx, wy;        /* cell size */
+  int periodic_x, periodic_y;
+  int32_t *head;        /* first particle of each cell, -1 if empty */
+  int32_t *next, *prev; /* doubly linked lists through the particles */
+} cellgrid;
+
+/* ** Geometry (geometry.c) ********************************************** */
+
+/* Walls are numbered: 0..3 the sides; then 4 + 2k and 5 + 2k the left and
+   right faces of separator k; then 4 + 2 nsep + 2k and 5 + 2 nsep + 2k the
+   bottom and top tips of separator k. */
+typedef struct {
+  double x, y_from, y_to;
+  int tip_from, tip_to;     /* is that end free (not on floor/ceiling)? */
+  uint64_t hits_face[2], hits_tip[2];
+  double impulse[2];        /* momentum given to the separator */
+} separator;
+
+/* ** The simulation ***************************************************** */
+
+struct dm_sim {
+  /* species */
+  int nspecies;
+  dm_species *species;      /* count is kept current */
+  double *alpha;            /* restitution, nspecies^2 */
+  double *contact2;         /* squared contact distance, nspecies^2 */
+  double *half_diameter;    /* nspecies */
+  double max_diameter;
+
+  /* particles */
+  long n, cap;
+  body *b;
+  plan *p;
+  double *t_last;           /* local time of each particle's last collision (TC) */
+
+  /* geometry */
+  double width, height;
+  dm_wall walls[DM_NSIDES];
+  int nsep;
+  separator *sep;           /* sorted by x */
+
+  /* machinery */
+  calendar cal;
+  cellgrid cells;
+  double cell_size_request; /* 0 = automatic */
+  gsl_rng *rng;
+
+  /* Time is kept as base + now, and `now` is brought back near zero every
+     so often (ev_rebase) so that positions keep full precision. */
+  double base, now;
+  uint64_t rebase_every, events_since_rebase;
+
+  double tc;                /* TC model duration, 0 = off */
+  double kin[2][2];         /* current sum of m v (x) v, updated at each change */
+  dm_totals tot;
+  uint64_t guard_events;    /* collapse guard: events per window */
+  double guard_time;        /* minimum time a window must advance */
+  uint64_t guard_count;
+  double guard_start;
+
+  char err[DM_ERR_MAX];
+};
+
+/* errors (sim.c) */
+dm_status sim_fail(dm_sim *s, dm_status st, const char *fmt, ...)
+#if defined(__GNUC__)
+  __attribute__((format(printf, 3, 4)))
+#endif
+  ;
+
+/* particles.c */
+dm_status body_reserve(dm_sim *s, long n);
+void body_move_to(body *b, double t);
+double body_mass(const dm_sim *s, long i);
+void kin_add(dm_sim *s, long i, double sign);
+void kin_recompute(dm_sim *s);
+
+/* calendar.c */
+int cal_init(calendar *c, long cap);
+void cal_free(calendar *c);
+int cal_reserve(calendar *c, long cap);
+void cal_clear(calendar *c);
+void cal_set(calendar *c, int32_t id, double key);
+void cal_remove(calendar *c, int32_t id);
+static inline int32_t cal_top(const calendar *c) { return c->n ? c->heap[0].id : -1; }
+static inline double cal_top_key(const calendar *c) { return c->n ? c->heap[0].key : NEVER; }
+
+/* cells.c */
+void cell_choose(dm_sim *s);
+int cell_alloc(dm_sim *s);
+void cell_free(cellgrid *g);
+int cell_of(const cellgrid *g, double x, double y);
+void cell_insert(dm_sim *s, int32_t i, int cell);
+void cell_unlink(dm_sim *s, int32_t i);
+void cell_rebuild(dm_sim *s);
+double cell_exit_time(const dm_sim *s, const body *b, int cell, int *dir);
+/* Neighbour cell (cx + dx, cy + dy), or -1 outside a non-periodic box. */
+static inline int cell_neighbour(const cellgrid *g, int cx, int cy, int dx, int dy) {
+  cx += dx;
+  cy += dy;
+  if (cx < 0 || cx >= g->nx) {
+    if (!g->periodic_x) return -1;
+    cx = cx < 0 ? cx + g->nx : cx - g->nx;
+  }
+  if (cy < 0 || cy >= g->ny) {
+    if (!g->periodic_y) return -1;
+    cy = cy < 0 ? cy + g->ny : cy - g->ny;
+  }
+  return cy * g->nx + cx;
+}
+
+
+/* geometry.c */
+int geo_nwalls(const dm_sim *s);
+double geo_wall_time(const dm_sim *s, const body *b, int *wall);
+void geo_wall_hit(dm_sim *s, int32_t i, int wall);
+int geo_compartment(const dm_sim *s, double x);
+int geo_blocks_contact(const dm_sim *s, double xa, double ya, double xb, double yb);
+double geo_wall_overlap(const dm_sim *s, double x, double y, double r);
+dm_status geo_set_separators(dm_sim *s, int n, const dm_separator *seps);
+dm_status geo_check_walls(dm_sim *s, const dm_wall w[DM_NSIDES]);
+void geo_min_image(const dm_sim *s, double *dx, double *dy);
+
+/* collide.c */
+double coll_pair_time(const dm_sim *s, const body *a, const body *b, double bound);
+void coll_pair(dm_sim *s, int32_t i, int32_t j);
+
+/* events.c */
+void ev_predict(dm_sim *s, int32_t i);
+void ev_predict_all(dm_sim *s);
+void ev_sync_all(dm_sim *s);
+void ev_schedule(dm_sim *s, int32_t i);
+
+/* init.c */
+dm_status init_place(dm_sim *s, long first, long count, int compartment);
+void init_velocities(dm_sim *s, long first, long count, double T, int zero_momentum);
+
+#endif

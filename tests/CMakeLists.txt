@@ -1,0 +1,24 @@
+# Every test is found by its place, so adding a file adds a test:
+#   tests/engine/*.c  C programs linked against the engine alone (exit 0 = pass)
+#   tests/lua/*.lua   scripts run by the demon command (an error = fail)
+#   tests/cli/*.sh    shell scripts given the demon binary as $1
+file(GLOB ENGINE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/engine/*.c)
+foreach(src IN LISTS ENGINE_TESTS)
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(test_${name} ${src})
+  target_include_directories(test_${name} PRIVATE ${CMAKE_SOURCE_DIR}/src/engine ${CMAKE_CURRENT_SOURCE_DIR}/engine)
+  target_link_libraries(test_${name} PRIVATE demon_engine)
+  add_test(NAME engine.${name} COMMAND test_${name})
+endforeach()
+
+file(GLOB LUA_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lua/*.lua)
+foreach(src IN LISTS LUA_TESTS)
+  get_filename_component(name ${src} NAME_WE)
+  add_test(NAME lua.${name} COMMAND demon ${src} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endforeach()
+
+file(GLOB CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+foreach(src IN LISTS CLI_TESTS)
+  get_filename_component(name ${src} NAME_WE)
+  add_test(NAME cli.${name} COMMAND bash ${src} $<TARGET_FILE:demon> WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endforeach()
