@@ -1,107 +1,248 @@
 /*
 ** calendar.c — the event calendar: which particle has the soonest event.
 **
-** One entry per particle, keyed by the time of its soonest event, in an
-** indexed binary min-heap: pos[id] says where particle id sits, so its
-** key can be changed in place in O(log N) without any search.  The keys
-** sit in the heap array itself so that sifting reads contiguous memory.
-** Ties are broken by particle index, which makes the order of
-** simultaneous events — and so the whole run — deterministic.
+** One entry per particle, keyed by the time of its soonest event.  The
+** calendar is a bucket queue in the manner of Paul (J. Comput. Phys. 221,
+** 615 (2007)): time is cut into buckets of width w, and
+**   - the entries of the current bucket sit in a small binary heap,
+**   - the entries of the next nb - 1 buckets sit, unsorted, in doubly
+**     linked lists, one per bucket (bucket k of the future in list k % nb),
+**   - entries further ahead (and entries that never happen) sit in an
+**     overflow list, sorted out once per turn of the nb buckets.
+** Filing, moving and removing an entry is O(1) outside the current bucket
+** and O(log m) inside it, m its few entries; finding the soonest entry
+** is O(1) amortised.  With w about twice the mean time between events a
+** bucket holds one or two entries, and the heap stays tiny.
+**
+** w is chosen again at each cal_rebuild from the spread of the keys.
+** Ties are broken by particle index, so the order of simultaneous
+** events — and the whole run — is deterministic.
 */
 #include <stdlib.h>
 #include "sim.h"
 
-static inline int before(const cal_entry *a, const cal_entry *b) {
-  return a->key < b->key || (a->key == b->key && a->id < b->id);
+enum { IN_HEAP = -1, UNFILED = -3 };   /* where[]; >= 0: a bucket list */
+
+static inline int before(const calendar *c, int32_t a, int32_t b) {
+  return c->key[a] < c->key[b] || (c->key[a] == c->key[b] && a < b);
 }
 
+/* ** The heap of the current bucket ************************************* */
+
+static void heap_up(calendar *c, long k) {
+  int32_t e = c->heap[k];
+  while (k > 0) {
+    long parent = (k - 1) / 2;
+    if (!before(c, e, c->heap[parent])) break;
+    c->heap[k] = c->heap[parent];
+    c->hpos[c->heap[k]] = (int32_t)k;
+    k = parent;
+  }
+  c->heap[k] = e;
+  c->hpos[e] = (int32_t)k;
+}
+
+static void heap_down(calendar *c, long k) {
+  int32_t e = c->heap[k];
+  long n = c->nheap;
+  for (;;) {
+    long child = 2 * k + 1;
+    if (child >= n) break;
+    if (child + 1 < n && before(c, c->heap[child + 1], c->heap[child])) child++;
+    if (!before(c, c->heap[child], e)) break;
+    c->heap[k] = c->heap[child];
+    c->hpos[c->heap[k]] = (int32_t)k;
+    k = child;
+  }
+  c->heap[k] = e;
+  c->hpos[e] = (int32_t)k;
+}
+
+static void heap_push(calendar *c, int32_t id) {
+  c->where[id] = IN_HEAP;
+  c->heap[c->nheap] = id;
+  heap_up(c, c->nheap++);
+}
+
+static void heap_remove(calendar *c, int32_t id) {
+  long k = c->hpos[id];
+  int32_t last = c->heap[--c->nheap];
+  if (k == c->nheap) return;
+  c->heap[k] = last;
+  c->hpos[last] = (int32_t)k;
+  heap_up(c, k);
+  heap_down(c, c->hpos[last]);
+}
+
+/* ** Bucket lists ******************************************************* */
+
+static void list_push(calendar *c, int32_t list, int32_t id) {
+  int32_t h = c->head[list];
+  c->next[id] = h;
+  c->prev[id] = -1;
+  if (h >= 0) c->prev[h] = id;
+  c->head[list] = id;
+  c->where[id] = list;
+}
+
+static void list_remove(calendar *c, int32_t id) {
+  int32_t nx = c->next[id], pv = c->prev[id];
+  if (pv >= 0) c->next[pv] = nx;
+  else c->head[c->where[id]] = nx;
+  if (nx >= 0) c->prev[nx] = pv;
+}
+
+/* The bucket of time t, counted from zero.  Times beyond the range of a
+   64-bit count, and NEVER, are far future. */
+static inline int64_t bucket_of(const calendar *c, double t) {
+  double k = t * c->inv_width;
+  return k < 4e18 ? (int64_t)k : INT64_MAX;
+}
+
+static void file(calendar *c, int32_t id) {
+  c->count++;
+  int64_t k = bucket_of(c, c->key[id]);
+  if (k <= c->current) heap_push(c, id);
+  else if (k < c->current + c->nbucket) list_push(c, (int32_t)(k & (c->nbucket - 1)), id);
+  else list_push(c, (int32_t)c->nbucket, id);      /* the overflow list */
+}
+
+static void unfile(calendar *c, int32_t id) {
+  if (c->where[id] == IN_HEAP) heap_remove(c, id);
+  else list_remove(c, id);
+  c->where[id] = UNFILED;
+  c->count--;
+}
+
+/* ** Life cycle ********************************************************* */
+
 int cal_init(calendar *c, long cap) {
-  c->heap = NULL;
-  c->pos = NULL;
-  c->n = c->cap = 0;
+  *c = (calendar){0};
   return cal_reserve(c, cap);
 }
 
 void cal_free(calendar *c) {
+  free(c->key);
   free(c->heap);
-  free(c->pos);
-  c->heap = NULL;
-  c->pos = NULL;
-  c->n = c->cap = 0;
+  free(c->hpos);
+  free(c->where);
+  free(c->next);
+  free(c->prev);
+  free(c->head);
+  *c = (calendar){0};
 }
+
+#define GROW(p, n)                                              \
+  do {                                                          \
+    void *grown = realloc((p), (size_t)(n) * sizeof *(p));      \
+    if (!grown) return -1;                                      \
+    (p) = grown;                                                \
+  } while (0)
 
 int cal_reserve(calendar *c, long cap) {
   if (cap <= c->cap) return 0;
-  cal_entry *h = realloc(c->heap, (size_t)cap * sizeof *h);
-  if (!h) return -1;
-  c->heap = h;
-  int32_t *p = realloc(c->pos, (size_t)cap * sizeof *p);
-  if (!p) return -1;
-  c->pos = p;
-  for (long i = c->cap; i < cap; i++) p[i] = -1;
+  GROW(c->key, cap);
+  GROW(c->heap, cap);
+  GROW(c->hpos, cap);
+  GROW(c->where, cap);
+  GROW(c->next, cap);
+  GROW(c->prev, cap);
+  for (long i = c->cap; i < cap; i++) c->where[i] = UNFILED;
   c->cap = cap;
   return 0;
 }
 
-void cal_clear(calendar *c) {
-  for (long k = 0; k < c->n; k++) c->pos[c->heap[k].id] = -1;
-  c->n = 0;
-}
-
-static void sift_up(calendar *c, long k) {
-  cal_entry e = c->heap[k];
-  while (k > 0) {
-    long parent = (k - 1) / 2;
-    if (!before(&e, &c->heap[parent])) break;
-    c->heap[k] = c->heap[parent];
-    c->pos[c->heap[k].id] = (int32_t)k;
-    k = parent;
+/* Empty the calendar and size its buckets for n particles whose events
+   are spread over `horizon` (the mean time to each particle's next
+   event): about two entries per bucket, and a turn of the buckets that
+   covers a few horizons. */
+int cal_rebuild(calendar *c, long n, double horizon) {
+  long nb = 16;
+  while (nb < n) nb *= 2;
+  if (nb != c->nbucket) {
+    int32_t *h = realloc(c->head, (size_t)(nb + 1) * sizeof *h);
+    if (!h) return -1;
+    c->head = h;
+    c->nbucket = nb;
   }
-  c->heap[k] = e;
-  c->pos[e.id] = (int32_t)k;
+  for (long k = 0; k <= nb; k++) c->head[k] = -1;
+  for (long i = 0; i < c->cap; i++) c->where[i] = UNFILED;
+  c->nheap = 0;
+  c->count = 0;
+  double width = horizon > 0 && isfinite(horizon) ? 2 * horizon / (double)(n > 0 ? n : 1) : 1;
+  c->inv_width = 1 / width;
+  c->current = 0;
+  return 0;
 }
 
-static void sift_down(calendar *c, long k) {
-  cal_entry e = c->heap[k];
-  long n = c->n;
-  for (;;) {
-    long child = 2 * k + 1;
-    if (child >= n) break;
-    if (child + 1 < n && before(&c->heap[child + 1], &c->heap[child])) child++;
-    if (!before(&c->heap[child], &e)) break;
-    c->heap[k] = c->heap[child];
-    c->pos[c->heap[k].id] = (int32_t)k;
-    k = child;
-  }
-  c->heap[k] = e;
-  c->pos[e.id] = (int32_t)k;
-}
-
-/* Give particle id the key `key`, inserting it if it is not filed yet. */
+/* Give particle id the key `key`, filing it if it is not filed yet. */
 void cal_set(calendar *c, int32_t id, double key) {
-  long k = c->pos[id];
-  if (k < 0) {
-    k = c->n++;
-    c->heap[k].id = id;
-    c->heap[k].key = key;
-    sift_up(c, k);
-    return;
+  if (c->where[id] != UNFILED) {
+    if (c->where[id] == IN_HEAP && bucket_of(c, key) <= c->current) {
+      double old = c->key[id];               /* stays in the heap: re-sift */
+      c->key[id] = key;
+      if (key < old) heap_up(c, c->hpos[id]);
+      else heap_down(c, c->hpos[id]);
+      return;
+    }
+    unfile(c, id);
   }
-  double old = c->heap[k].key;
-  c->heap[k].key = key;
-  if (key < old) sift_up(c, k);
-  else sift_down(c, k);
+  c->key[id] = key;
+  file(c, id);
 }
 
 void cal_remove(calendar *c, int32_t id) {
-  long k = c->pos[id];
-  if (k < 0) return;
-  c->pos[id] = -1;
-  c->n--;
-  if (k == c->n) return;
-  int32_t moved = c->heap[c->n].id;    /* the last entry fills the hole */
-  c->heap[k] = c->heap[c->n];
-  c->pos[moved] = (int32_t)k;
-  sift_up(c, k);
-  sift_down(c, c->pos[moved]);
+  if (c->where[id] != UNFILED) unfile(c, id);
+}
+
+/* Sort the overflow list out: what now falls within a turn goes to its
+   bucket.  If nothing at all is in the buckets, jump the current bucket
+   to the soonest overflow entry first. */
+static void spill_overflow(calendar *c, int jump) {
+  int32_t id = c->head[c->nbucket];
+  if (jump) {
+    double soonest = NEVER;
+    for (int32_t j = id; j >= 0; j = c->next[j])
+      if (c->key[j] < soonest) soonest = c->key[j];
+    if (!isfinite(soonest)) return;          /* nothing will ever happen */
+    c->current = bucket_of(c, soonest);
+  }
+  c->head[c->nbucket] = -1;
+  while (id >= 0) {
+    int32_t nx = c->next[id];
+    c->count--;                              /* file() counts it again */
+    file(c, id);
+    id = nx;
+  }
+}
+
+static void load_list(calendar *c, int32_t list) {
+  int32_t id = c->head[list];
+  c->head[list] = -1;
+  while (id >= 0) {
+    int32_t nx = c->next[id];
+    heap_push(c, id);
+    id = nx;
+  }
+}
+
+/* Make the heap hold the soonest entries: move on bucket by bucket, and
+   after a whole turn of empty buckets, jump to the soonest overflow. */
+static void advance(calendar *c) {
+  long empty = 0;
+  while (c->nheap == 0 && c->count > 0) {
+    if (empty++ >= c->nbucket) {
+      spill_overflow(c, 1);
+      if (c->nheap == 0) load_list(c, (int32_t)c->nbucket);   /* only NEVER is left */
+      return;
+    }
+    c->current++;
+    if ((c->current & (c->nbucket - 1)) == 0) spill_overflow(c, 0);
+    load_list(c, (int32_t)(c->current & (c->nbucket - 1)));
+  }
+}
+
+int32_t cal_top(calendar *c) {
+  if (c->nheap == 0) advance(c);
+  return c->nheap ? c->heap[0] : -1;
 }

@@ -152,6 +152,10 @@ double dm_restitution(const dm_sim *s, int a, int b);
 dm_wall dm_wall_get(const dm_sim *s, int side);
 int dm_nseparators(const dm_sim *s);
 dm_separator dm_separator_get(const dm_sim *s, int k);
+/* Separator k's counters since it was installed: hits on its left and
+   right faces, on its bottom and top tips, and the momentum given to it. */
+void dm_separator_stats(const dm_sim *s, int k, uint64_t faces[2], uint64_t tips[2],
+                        double impulse[2]);
 double dm_tc(const dm_sim *s);
 double dm_cell_size(const dm_sim *s);
 

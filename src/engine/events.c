@@ -9,8 +9,71 @@
 **                                    are searched, and the collision
 **                                    already predicted is kept
 ** The calendar holds each particle once, keyed by its soonest event.
+**
+** When.  With r = r_b - r_a and v = v_b - v_a at a common time, the disks
+** touch when |r + v t| = d, d the sum of the radii:
+**     v.v t^2 + 2 (r.v) t + (r.r - d^2) = 0.
+** Only approaching pairs (r.v < 0) can meet; the sooner root is taken in
+** the form c / (-b + sqrt(b^2 - v.v c)), which loses no digits when the
+** disks are close.  A pair found touching or overlapping by round-off
+** while approaching collides at once, so overlaps never grow.
+**
 */
 #include "sim.h"
+
+/* Is the contact of a and b, dt after a's clock, through a separator? */
+static int blocked(const dm_sim *s, const body *a, const body *b, double sx, double sy,
+                   double dt) {
+  double xa = a->x + a->vx * dt, ya = a->y + a->vy * dt;
+  double tb = a->t + dt - b->t;
+  return geo_blocks_contact(s, xa, ya, b->x + sx + b->vx * tb, b->y + sy + b->vy * tb);
+}
+
+/* Look for a sooner collision of i with the particles of one cell, whose
+   periodic image is shifted by (sx, sy).  This loop is where the engine
+   spends most of its time, so i's state is held in locals and the plan is
+   written once at the end.  i itself needs no test: with r = 0 it is
+   "separating" (r.v = 0). */
+DM_INLINE void scan_cell(dm_sim *s, int32_t i, int cell, double sx, double sy) {
+  const body *restrict b = s->b;
+  const int32_t *restrict next = s->cells.next;
+  const double *restrict contact2 = s->contact2 + b[i].species * s->nspecies;
+  const double ax = b[i].x - sx, ay = b[i].y - sy, avx = b[i].vx, avy = b[i].vy, t0 = b[i].t;
+  plan *pi = &s->p[i];
+  double bound = (pi->t_coll < pi->t_wall ? pi->t_coll : pi->t_wall) - t0;
+  int32_t best = -1;
+  for (int32_t j = s->cells.head[cell]; j >= 0; j = next[j]) {
+    const body *q = &b[j];
+    double dtq = t0 - q->t;
+    double rx = q->x + q->vx * dtq - ax, ry = q->y + q->vy * dtq - ay;
+    double vx = q->vx - avx, vy = q->vy - avy;
+    double rv = rx * vx + ry * vy;
+    if (rv >= 0) continue;                       /* separating */
+    double c = rx * rx + ry * ry - contact2[q->species];
+    double dt;
+    if (c <= 0) {
+      dt = 0;                                    /* touching, approaching */
+    } else {
+      double v2 = vx * vx + vy * vy;
+      /* Cheap rejection before the square root: if at the bound (before
+         the closest approach, bound v2 < -rv) the gap is still open, they
+         meet later. */
+      if (bound * v2 < -rv && (v2 * bound + 2 * rv) * bound + c > 0) continue;
+      double disc = rv * rv - v2 * c;
+      if (disc < 0) continue;                    /* they miss */
+      dt = c / (-rv + sqrt(disc));
+    }
+    if (dt < bound && !(s->nsep > 0 && blocked(s, &b[i], q, sx, sy, dt))) {
+      bound = dt;
+      best = j;
+    }
+  }
+  if (best >= 0) {
+    pi->t_coll = t0 + bound;
+    pi->partner = best;
+    pi->partner_ncoll = b[best].ncoll;
+  }
+}
 
 static inline double plan_key(const plan *p) {
   double t = p->t_coll < p->t_wall ? p->t_coll : p->t_wall;
@@ -19,25 +82,8 @@ static inline double plan_key(const plan *p) {
 
 void ev_schedule(dm_sim *s, int32_t i) { cal_set(&s->cal, i, plan_key(&s->p[i])); }
 
-/* Look for a sooner collision of i with the particles of one cell. */
-static void scan_cell(dm_sim *s, int32_t i, int cell) {
-  body *bi = &s->b[i];
-  plan *pi = &s->p[i];
-  double bound = pi->t_coll < pi->t_wall ? pi->t_coll : pi->t_wall;
-  for (int32_t j = s->cells.head[cell]; j >= 0; j = s->cells.next[j]) {
-    if (j == i) continue;
-    double t = coll_pair_time(s, bi, &s->b[j], bound);
-    if (t < bound) {
-      bound = t;
-      pi->t_coll = t;
-      pi->partner = j;
-      pi->partner_ncoll = s->b[j].ncoll;
-    }
-  }
-}
-
 /* Everything particle i (standing at the current time) will do next. */
-void ev_predict(dm_sim *s, int32_t i) {
+static void predict_plan(dm_sim *s, int32_t i) {
   body *bi = &s->b[i];
   plan *pi = &s->p[i];
   int wall, dir;
@@ -51,15 +97,36 @@ void ev_predict(dm_sim *s, int32_t i) {
   int cx = pi->cell % g->nx, cy = pi->cell / g->nx;
   for (int dy = -1; dy <= 1; dy++)
     for (int dx = -1; dx <= 1; dx++) {
-      int c = cell_neighbour(g, cx, cy, dx, dy);
-      if (c >= 0) scan_cell(s, i, c);
+      double sx, sy;
+      int c = cell_neighbour_shift(g, cx, cy, dx, dy, &sx, &sy);
+      if (c >= 0) scan_cell(s, i, c, sx, sy);
     }
+}
+
+void ev_predict(dm_sim *s, int32_t i) {
+  predict_plan(s, i);
   ev_schedule(s, i);
 }
 
+/* File every particle's plan in a calendar sized for the spread of the
+   events ahead. */
+static void schedule_all(dm_sim *s) {
+  double sum = 0;
+  long finite = 0;
+  for (long i = 0; i < s->n; i++) {
+    double k = plan_key(&s->p[i]);
+    if (isfinite(k)) {
+      sum += k - s->now;
+      finite++;
+    }
+  }
+  cal_rebuild(&s->cal, s->n, finite ? sum / (double)finite : 0);
+  for (long i = 0; i < s->n; i++) ev_schedule(s, (int32_t)i);
+}
+
 void ev_predict_all(dm_sim *s) {
-  cal_clear(&s->cal);
-  for (long i = 0; i < s->n; i++) ev_predict(s, (int32_t)i);
+  for (long i = 0; i < s->n; i++) predict_plan(s, (int32_t)i);
+  schedule_all(s);
 }
 
 /* Bring every particle to the current time (between runs, and at a
@@ -91,8 +158,10 @@ static void do_crossing(dm_sim *s, int32_t i) {
   s->tot.cell_crossings++;
   /* The newly adjacent row or column: one step further the way it went. */
   for (int k = -1; k <= 1; k++) {
-    int c = ddx ? cell_neighbour(g, cx, cy, ddx, k) : cell_neighbour(g, cx, cy, k, ddy);
-    if (c >= 0) scan_cell(s, i, c);
+    double sx, sy;
+    int c = ddx ? cell_neighbour_shift(g, cx, cy, ddx, k, &sx, &sy)
+                : cell_neighbour_shift(g, cx, cy, k, ddy, &sx, &sy);
+    if (c >= 0) scan_cell(s, i, c, sx, sy);
   }
   int dir;
   p->t_cross = cell_exit_time(s, b, p->cell, &dir);
@@ -139,27 +208,25 @@ static inline void advance_to(dm_sim *s, double t) {
 static void rebase(dm_sim *s) {
   double shift = s->now;
   ev_sync_all(s);
-  cal_clear(&s->cal);
   for (long i = 0; i < s->n; i++) {
     s->b[i].t = 0;
     s->p[i].t_coll -= shift;
     s->p[i].t_wall -= shift;
     s->p[i].t_cross -= shift;
     s->t_last[i] -= shift;
-    ev_schedule(s, (int32_t)i);
   }
   s->base += shift;
   s->now = 0;
+  schedule_all(s);
   s->tot.time = s->base;
   kin_recompute(s);
   s->events_since_rebase = 0;
 }
 
-/* One event: the soonest of the calendar. */
-static void do_next_event(dm_sim *s) {
-  int32_t i = cal_top(&s->cal);
+/* One event: particle i's, the soonest of the calendar, at local time t. */
+static void do_event(dm_sim *s, int32_t i, double t) {
   const plan *p = &s->p[i];
-  advance_to(s, cal_top_key(&s->cal));
+  advance_to(s, t);
   s->tot.events++;
   if (p->t_cross <= p->t_coll && p->t_cross <= p->t_wall) do_crossing(s, i);
   else if (p->t_wall <= p->t_coll) do_wall(s, i);
@@ -212,14 +279,15 @@ dm_status dm_run(dm_sim *s, const dm_limits *lim) {
   for (;;) {
     if (lim->collisions && s->tot.collisions >= lim->collisions) return DM_OK;
     if (lim->events && s->tot.events >= lim->events) return DM_OK;
-    double next = s->base + cal_top_key(&s->cal);
-    if (next > t_end) {                      /* t_end is finite here */
+    int32_t i = cal_top(&s->cal);
+    double t = i >= 0 ? s->cal.key[i] : NEVER;
+    if (s->base + t > t_end) {               /* t_end is finite here */
       advance_to(s, t_end - s->base);
       return DM_OK;
     }
-    if (!isfinite(next))
+    if (!isfinite(t))
       return sim_fail(s, DM_EINVAL, "no event will ever happen: every particle is at rest");
-    do_next_event(s);
+    do_event(s, i, t);
     if (++s->events_since_rebase >= s->rebase_every) rebase(s);
     if ((s->tot.events & 4095) == 0 && lim->interrupt && *lim->interrupt)
       return sim_fail(s, DM_EINTERRUPTED, "interrupted");

@@ -376,6 +376,16 @@ dm_separator dm_separator_get(const dm_sim *s, int k) {
   return d;
 }
 
+void dm_separator_stats(const dm_sim *s, int k, uint64_t faces[2], uint64_t tips[2],
+                        double impulse[2]) {
+  const separator *sp = &s->sep[k];
+  for (int a = 0; a < 2; a++) {
+    faces[a] = sp->hits_face[a];
+    tips[a] = sp->hits_tip[a];
+    impulse[a] = sp->impulse[a];
+  }
+}
+
 int dm_species_find(const dm_sim *s, const char *name) {
   for (int k = 0; k < s->nspecies; k++)
     if (!strcmp(s->species[k].name, name)) return k;
@@ -386,7 +396,8 @@ int dm_species_find(const dm_sim *s, const char *name) {
    of the cell grid. */
 size_t dm_bytes_per_particle(const dm_sim *s) {
   size_t per = sizeof(body) + sizeof(plan) + sizeof(double) /* t_last */ +
-               2 * sizeof(int32_t) /* cell links */ + sizeof(cal_entry) + sizeof(int32_t);
-  size_t grid = (size_t)s->cells.nx * s->cells.ny * sizeof(int32_t);
+               2 * sizeof(int32_t) /* cell links */ +
+               sizeof(double) + 5 * sizeof(int32_t) /* calendar entry */;
+  size_t grid = ((size_t)s->cells.nx * s->cells.ny + (size_t)s->cal.nbucket) * sizeof(int32_t);
   return s->n ? per * (size_t)s->cap / (size_t)s->n + grid / (size_t)s->n : per;
 }

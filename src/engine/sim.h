@@ -26,6 +26,13 @@
 
 #define NEVER INFINITY
 
+/* For the few hot helpers the compiler must not leave out of line. */
+#if defined(__GNUC__)
+#define DM_INLINE static inline __attribute__((always_inline))
+#else
+#define DM_INLINE static inline
+#endif
+
 /* ** Particles ********************************************************** */
 
 /* What the hot loops read: 48 bytes, so a neighbour test touches one
@@ -54,17 +61,18 @@ typedef struct {
   int32_t cell;         /* the cell it is filed in */
 } plan;
 
-/* ** The event calendar (calendar.c): an indexed binary heap ************* */
+/* ** The event calendar (calendar.c): a bucket queue ******************** */
 
 typedef struct {
-  double key;
-  int32_t id;
-} cal_entry;
-
-typedef struct {
-  cal_entry *heap;      /* heap[0] is the soonest */
-  int32_t *pos;         /* pos[id]: where id sits in heap, or -1 */
-  long n, cap;
+  double *key;          /* key[id]: the time of id's soonest event */
+  int32_t *heap;        /* the current bucket's entries, a binary heap */
+  int32_t *hpos;        /* hpos[id]: where id sits in heap */
+  int32_t *where;       /* where[id]: a bucket list, the heap, or unfiled */
+  int32_t *next, *prev; /* the bucket lists, threaded through the entries */
+  int32_t *head;        /* nbucket lists, then the overflow list */
+  long nheap, count, cap, nbucket;
+  int64_t current;      /* the bucket of the heap, counted from time 0 */
+  double inv_width;     /* 1 / bucket width */
 } calendar;
 
 /* ** The cell grid (cells.c) ******************************************** */
@@ -152,11 +160,10 @@ void kin_recompute(dm_sim *s);
 int cal_init(calendar *c, long cap);
 void cal_free(calendar *c);
 int cal_reserve(calendar *c, long cap);
-void cal_clear(calendar *c);
+int cal_rebuild(calendar *c, long n, double horizon);
 void cal_set(calendar *c, int32_t id, double key);
 void cal_remove(calendar *c, int32_t id);
-static inline int32_t cal_top(const calendar *c) { return c->n ? c->heap[0].id : -1; }
-static inline double cal_top_key(const calendar *c) { return c->n ? c->heap[0].key : NEVER; }
+int32_t cal_top(calendar *c);
 
 /* cells.c */
 void cell_choose(dm_sim *s);
@@ -167,19 +174,31 @@ void cell_insert(dm_sim *s, int32_t i, int cell);
 void cell_unlink(dm_sim *s, int32_t i);
 void cell_rebuild(dm_sim *s);
 double cell_exit_time(const dm_sim *s, const body *b, int cell, int *dir);
-/* Neighbour cell (cx + dx, cy + dy), or -1 outside a non-periodic box. */
-static inline int cell_neighbour(const cellgrid *g, int cx, int cy, int dx, int dy) {
+/* Neighbour cell (cx + dx, cy + dy), or -1 outside a non-periodic box.
+   Across a periodic side, *sx and *sy get the shift that brings that
+   cell's particles next to cell (cx, cy): the minimum image without a
+   test per pair. */
+static inline int cell_neighbour_shift(const cellgrid *g, int cx, int cy, int dx, int dy,
+                                       double *sx, double *sy) {
   cx += dx;
   cy += dy;
+  *sx = *sy = 0;
   if (cx < 0 || cx >= g->nx) {
     if (!g->periodic_x) return -1;
+    *sx = cx < 0 ? -g->wx * g->nx : g->wx * g->nx;
     cx = cx < 0 ? cx + g->nx : cx - g->nx;
   }
   if (cy < 0 || cy >= g->ny) {
     if (!g->periodic_y) return -1;
+    *sy = cy < 0 ? -g->wy * g->ny : g->wy * g->ny;
     cy = cy < 0 ? cy + g->ny : cy - g->ny;
   }
   return cy * g->nx + cx;
+}
+
+static inline int cell_neighbour(const cellgrid *g, int cx, int cy, int dx, int dy) {
+  double sx, sy;
+  return cell_neighbour_shift(g, cx, cy, dx, dy, &sx, &sy);
 }
 
 
@@ -195,7 +214,6 @@ dm_status geo_check_walls(dm_sim *s, const dm_wall w[DM_NSIDES]);
 void geo_min_image(const dm_sim *s, double *dx, double *dy);
 
 /* collide.c */
-double coll_pair_time(const dm_sim *s, const body *a, const body *b, double bound);
 void coll_pair(dm_sim *s, int32_t i, int32_t j);
 
 /* events.c */
