@@ -24,7 +24,7 @@
 enum { IN_HEAP = -1, UNFILED = -3 };   /* where[]; >= 0: a bucket list */
 
 static inline int before(const calendar *c, int32_t a, int32_t b) {
-  return c->key[a] < c->key[b] || (c->key[a] == c->key[b] && a < b);
+  return c->node[a].key < c->node[b].key || (c->node[a].key == c->node[b].key && a < b);
 }
 
 /* ** The heap of the current bucket ************************************* */
@@ -35,11 +35,11 @@ static void heap_up(calendar *c, long k) {
     long parent = (k - 1) / 2;
     if (!before(c, e, c->heap[parent])) break;
     c->heap[k] = c->heap[parent];
-    c->hpos[c->heap[k]] = (int32_t)k;
+    c->node[c->heap[k]].hpos = (int32_t)k;
     k = parent;
   }
   c->heap[k] = e;
-  c->hpos[e] = (int32_t)k;
+  c->node[e].hpos = (int32_t)k;
 }
 
 static void heap_down(calendar *c, long k) {
@@ -51,45 +51,45 @@ static void heap_down(calendar *c, long k) {
     if (child + 1 < n && before(c, c->heap[child + 1], c->heap[child])) child++;
     if (!before(c, c->heap[child], e)) break;
     c->heap[k] = c->heap[child];
-    c->hpos[c->heap[k]] = (int32_t)k;
+    c->node[c->heap[k]].hpos = (int32_t)k;
     k = child;
   }
   c->heap[k] = e;
-  c->hpos[e] = (int32_t)k;
+  c->node[e].hpos = (int32_t)k;
 }
 
 static void heap_push(calendar *c, int32_t id) {
-  c->where[id] = IN_HEAP;
+  c->node[id].where = IN_HEAP;
   c->heap[c->nheap] = id;
   heap_up(c, c->nheap++);
 }
 
 static void heap_remove(calendar *c, int32_t id) {
-  long k = c->hpos[id];
+  long k = c->node[id].hpos;
   int32_t last = c->heap[--c->nheap];
   if (k == c->nheap) return;
   c->heap[k] = last;
-  c->hpos[last] = (int32_t)k;
+  c->node[last].hpos = (int32_t)k;
   heap_up(c, k);
-  heap_down(c, c->hpos[last]);
+  heap_down(c, c->node[last].hpos);
 }
 
 /* ** Bucket lists ******************************************************* */
 
 static void list_push(calendar *c, int32_t list, int32_t id) {
   int32_t h = c->head[list];
-  c->next[id] = h;
-  c->prev[id] = -1;
-  if (h >= 0) c->prev[h] = id;
+  c->node[id].next = h;
+  c->node[id].prev = -1;
+  if (h >= 0) c->node[h].prev = id;
   c->head[list] = id;
-  c->where[id] = list;
+  c->node[id].where = list;
 }
 
 static void list_remove(calendar *c, int32_t id) {
-  int32_t nx = c->next[id], pv = c->prev[id];
-  if (pv >= 0) c->next[pv] = nx;
-  else c->head[c->where[id]] = nx;
-  if (nx >= 0) c->prev[nx] = pv;
+  int32_t nx = c->node[id].next, pv = c->node[id].prev;
+  if (pv >= 0) c->node[pv].next = nx;
+  else c->head[c->node[id].where] = nx;
+  if (nx >= 0) c->node[nx].prev = pv;
 }
 
 /* The bucket of time t, counted from zero.  Times beyond the range of a
@@ -101,16 +101,16 @@ static inline int64_t bucket_of(const calendar *c, double t) {
 
 static void file(calendar *c, int32_t id) {
   c->count++;
-  int64_t k = bucket_of(c, c->key[id]);
+  int64_t k = bucket_of(c, c->node[id].key);
   if (k <= c->current) heap_push(c, id);
   else if (k < c->current + c->nbucket) list_push(c, (int32_t)(k & (c->nbucket - 1)), id);
   else list_push(c, (int32_t)c->nbucket, id);      /* the overflow list */
 }
 
 static void unfile(calendar *c, int32_t id) {
-  if (c->where[id] == IN_HEAP) heap_remove(c, id);
+  if (c->node[id].where == IN_HEAP) heap_remove(c, id);
   else list_remove(c, id);
-  c->where[id] = UNFILED;
+  c->node[id].where = UNFILED;
   c->count--;
 }
 
@@ -122,12 +122,8 @@ int cal_init(calendar *c, long cap) {
 }
 
 void cal_free(calendar *c) {
-  free(c->key);
+  free(c->node);
   free(c->heap);
-  free(c->hpos);
-  free(c->where);
-  free(c->next);
-  free(c->prev);
   free(c->head);
   *c = (calendar){0};
 }
@@ -141,13 +137,9 @@ void cal_free(calendar *c) {
 
 int cal_reserve(calendar *c, long cap) {
   if (cap <= c->cap) return 0;
-  GROW(c->key, cap);
+  GROW(c->node, cap);
   GROW(c->heap, cap);
-  GROW(c->hpos, cap);
-  GROW(c->where, cap);
-  GROW(c->next, cap);
-  GROW(c->prev, cap);
-  for (long i = c->cap; i < cap; i++) c->where[i] = UNFILED;
+  for (long i = c->cap; i < cap; i++) c->node[i].where = UNFILED;
   c->cap = cap;
   return 0;
 }
@@ -166,7 +158,7 @@ int cal_rebuild(calendar *c, long n, double horizon) {
     c->nbucket = nb;
   }
   for (long k = 0; k <= nb; k++) c->head[k] = -1;
-  for (long i = 0; i < c->cap; i++) c->where[i] = UNFILED;
+  for (long i = 0; i < c->cap; i++) c->node[i].where = UNFILED;
   c->nheap = 0;
   c->count = 0;
   double width = horizon > 0 && isfinite(horizon) ? 2 * horizon / (double)(n > 0 ? n : 1) : 1;
@@ -177,22 +169,22 @@ int cal_rebuild(calendar *c, long n, double horizon) {
 
 /* Give particle id the key `key`, filing it if it is not filed yet. */
 void cal_set(calendar *c, int32_t id, double key) {
-  if (c->where[id] != UNFILED) {
-    if (c->where[id] == IN_HEAP && bucket_of(c, key) <= c->current) {
-      double old = c->key[id];               /* stays in the heap: re-sift */
-      c->key[id] = key;
-      if (key < old) heap_up(c, c->hpos[id]);
-      else heap_down(c, c->hpos[id]);
+  if (c->node[id].where != UNFILED) {
+    if (c->node[id].where == IN_HEAP && bucket_of(c, key) <= c->current) {
+      double old = c->node[id].key;               /* stays in the heap: re-sift */
+      c->node[id].key = key;
+      if (key < old) heap_up(c, c->node[id].hpos);
+      else heap_down(c, c->node[id].hpos);
       return;
     }
     unfile(c, id);
   }
-  c->key[id] = key;
+  c->node[id].key = key;
   file(c, id);
 }
 
 void cal_remove(calendar *c, int32_t id) {
-  if (c->where[id] != UNFILED) unfile(c, id);
+  if (c->node[id].where != UNFILED) unfile(c, id);
 }
 
 /* Sort the overflow list out: what now falls within a turn goes to its
@@ -202,14 +194,14 @@ static void spill_overflow(calendar *c, int jump) {
   int32_t id = c->head[c->nbucket];
   if (jump) {
     double soonest = NEVER;
-    for (int32_t j = id; j >= 0; j = c->next[j])
-      if (c->key[j] < soonest) soonest = c->key[j];
+    for (int32_t j = id; j >= 0; j = c->node[j].next)
+      if (c->node[j].key < soonest) soonest = c->node[j].key;
     if (!isfinite(soonest)) return;          /* nothing will ever happen */
     c->current = bucket_of(c, soonest);
   }
   c->head[c->nbucket] = -1;
   while (id >= 0) {
-    int32_t nx = c->next[id];
+    int32_t nx = c->node[id].next;
     c->count--;                              /* file() counts it again */
     file(c, id);
     id = nx;
@@ -220,7 +212,7 @@ static void load_list(calendar *c, int32_t list) {
   int32_t id = c->head[list];
   c->head[list] = -1;
   while (id >= 0) {
-    int32_t nx = c->next[id];
+    int32_t nx = c->node[id].next;
     heap_push(c, id);
     id = nx;
   }

@@ -62,9 +62,7 @@ int cell_alloc(dm_sim *s) {
 
 void cell_free(cellgrid *g) {
   free(g->head);
-  free(g->next);
-  free(g->prev);
-  g->head = g->next = g->prev = NULL;
+  g->head = NULL;
 }
 
 static int clamp_index(double q, double w, int n) {
@@ -82,19 +80,18 @@ int cell_of(const cellgrid *g, double x, double y) {
 void cell_insert(dm_sim *s, int32_t i, int cell) {
   cellgrid *g = &s->cells;
   int32_t h = g->head[cell];
-  g->next[i] = h;
-  g->prev[i] = -1;
-  if (h >= 0) g->prev[h] = i;
+  s->b[i].cell_next = h;
+  s->b[i].cell_prev = -1;
+  if (h >= 0) s->b[h].cell_prev = i;
   g->head[cell] = i;
   s->p[i].cell = cell;
 }
 
 void cell_unlink(dm_sim *s, int32_t i) {
-  cellgrid *g = &s->cells;
-  int32_t nx = g->next[i], pv = g->prev[i];
-  if (pv >= 0) g->next[pv] = nx;
-  else g->head[s->p[i].cell] = nx;
-  if (nx >= 0) g->prev[nx] = pv;
+  int32_t nx = s->b[i].cell_next, pv = s->b[i].cell_prev;
+  if (pv >= 0) s->b[pv].cell_next = nx;
+  else s->cells.head[s->p[i].cell] = nx;
+  if (nx >= 0) s->b[nx].cell_prev = pv;
 }
 
 /* File every particle anew (after a change of grid or of particles). */

@@ -20,7 +20,7 @@ void coll_pair(dm_sim *s, int32_t i, int32_t j) {
   double nx = rx / dist, ny = ry / dist;
   double gn = (a->vx - b->vx) * nx + (a->vy - b->vy) * ny;   /* > 0: approaching */
   double alpha = s->alpha[a->species * s->nspecies + b->species];
-  if (s->tc > 0 && (s->now - s->t_last[i] < s->tc || s->now - s->t_last[j] < s->tc))
+  if (s->tc > 0 && (s->now - a->t_last < s->tc || s->now - b->t_last < s->tc))
     alpha = 1;                                  /* TC model: no dissipation */
   double mi = s->species[a->species].mass, mj = s->species[b->species].mass;
   double mu = mi * mj / (mi + mj);
@@ -42,6 +42,6 @@ void coll_pair(dm_sim *s, int32_t i, int32_t j) {
   s->tot.virial[1][1] += ry * J * ny;
   a->ncoll++;
   b->ncoll++;
-  s->t_last[i] = s->t_last[j] = s->now;
+  a->t_last = b->t_last = s->now;
   s->tot.collisions++;
 }

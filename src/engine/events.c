@@ -36,13 +36,12 @@ static int blocked(const dm_sim *s, const body *a, const body *b, double sx, dou
    "separating" (r.v = 0). */
 DM_INLINE void scan_cell(dm_sim *s, int32_t i, int cell, double sx, double sy) {
   const body *restrict b = s->b;
-  const int32_t *restrict next = s->cells.next;
   const double *restrict contact2 = s->contact2 + b[i].species * s->nspecies;
   const double ax = b[i].x - sx, ay = b[i].y - sy, avx = b[i].vx, avy = b[i].vy, t0 = b[i].t;
   plan *pi = &s->p[i];
   double bound = (pi->t_coll < pi->t_wall ? pi->t_coll : pi->t_wall) - t0;
   int32_t best = -1;
-  for (int32_t j = s->cells.head[cell]; j >= 0; j = next[j]) {
+  for (int32_t j = s->cells.head[cell]; j >= 0; j = b[j].cell_next) {
     const body *q = &b[j];
     double dtq = t0 - q->t;
     double rx = q->x + q->vx * dtq - ax, ry = q->y + q->vy * dtq - ay;
@@ -213,7 +212,7 @@ static void rebase(dm_sim *s) {
     s->p[i].t_coll -= shift;
     s->p[i].t_wall -= shift;
     s->p[i].t_cross -= shift;
-    s->t_last[i] -= shift;
+    s->b[i].t_last -= shift;
   }
   s->base += shift;
   s->now = 0;
@@ -280,7 +279,7 @@ dm_status dm_run(dm_sim *s, const dm_limits *lim) {
     if (lim->collisions && s->tot.collisions >= lim->collisions) return DM_OK;
     if (lim->events && s->tot.events >= lim->events) return DM_OK;
     int32_t i = cal_top(&s->cal);
-    double t = i >= 0 ? s->cal.key[i] : NEVER;
+    double t = i >= 0 ? s->cal.node[i].key : NEVER;
     if (s->base + t > t_end) {               /* t_end is finite here */
       advance_to(s, t_end - s->base);
       return DM_OK;

@@ -48,7 +48,7 @@ static int spot_is_free(const dm_sim *s, int k, double x, double y) {
     for (int dx = -1; dx <= 1; dx++) {
       int nc = cell_neighbour(g, cx, cy, dx, dy);
       if (nc < 0) continue;
-      for (int32_t j = g->head[nc]; j >= 0; j = g->next[j]) {
+      for (int32_t j = g->head[nc]; j >= 0; j = s->b[j].cell_next) {
         double rx = s->b[j].x - x, ry = s->b[j].y - y;
         geo_min_image(s, &rx, &ry);
         if (rx * rx + ry * ry < s->contact2[k * s->nspecies + s->b[j].species]) return 0;

@@ -74,7 +74,7 @@ long dm_temperature(const dm_sim *s, int species, int compartment, double *T, do
 static long overlaps_in_cell(const dm_sim *s, long i, double xi, double yi, int cell) {
   long n = 0;
   const body *bi = &s->b[i];
-  for (int32_t j = s->cells.head[cell]; j >= 0; j = s->cells.next[j]) {
+  for (int32_t j = s->cells.head[cell]; j >= 0; j = s->b[j].cell_next) {
     if (j <= i) continue;
     const body *bj = &s->b[j];
     double rx = x_now(s, bj) - xi, ry = y_now(s, bj) - yi;

@@ -12,21 +12,15 @@ dm_status body_reserve(dm_sim *s, long n) {
   if (n <= s->cap) return DM_OK;
   long cap = s->cap ? s->cap : 16;
   while (cap < n) cap *= 2;
-  body *b = realloc(s->b, (size_t)cap * sizeof *b);
-  if (!b) return DM_ENOMEM;
-  s->b = b;
+  /* bodies on cache-line boundaries: one line per particle */
+  void *mem = NULL;
+  if (posix_memalign(&mem, 64, (size_t)cap * sizeof(body))) return DM_ENOMEM;
+  if (s->n) memcpy(mem, s->b, (size_t)s->n * sizeof(body));
+  free(s->b);
+  s->b = mem;
   plan *p = realloc(s->p, (size_t)cap * sizeof *p);
   if (!p) return DM_ENOMEM;
   s->p = p;
-  double *tl = realloc(s->t_last, (size_t)cap * sizeof *tl);
-  if (!tl) return DM_ENOMEM;
-  s->t_last = tl;
-  int32_t *next = realloc(s->cells.next, (size_t)cap * sizeof *next);
-  if (!next) return DM_ENOMEM;
-  s->cells.next = next;
-  int32_t *prev = realloc(s->cells.prev, (size_t)cap * sizeof *prev);
-  if (!prev) return DM_ENOMEM;
-  s->cells.prev = prev;
   if (cal_reserve(&s->cal, cap)) return DM_ENOMEM;
   s->cap = cap;
   return DM_OK;

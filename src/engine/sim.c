@@ -111,9 +111,9 @@ static dm_status install_species(dm_sim *s, const dm_config *cfg) {
 
 static void reset_particle(dm_sim *s, long i) {
   s->b[i].ncoll = 0;
-  s->b[i].cell_flag = 0;
+  s->b[i].mark = 0;
   s->b[i].t = s->now;
-  s->t_last[i] = -NEVER;
+  s->b[i].t_last = -NEVER;
 }
 
 /* After any change of particles or geometry: a fresh grid, every event
@@ -231,7 +231,6 @@ void dm_free(dm_sim *s) {
   free(s->half_diameter);
   free(s->b);
   free(s->p);
-  free(s->t_last);
   free(s->sep);
   cal_free(&s->cal);
   cell_free(&s->cells);
@@ -298,17 +297,15 @@ dm_status dm_remove(dm_sim *s, int species, int compartment, long count, long *r
     match[k] = match[pick];
     match[pick] = t;
   }
-  for (long k = 0; k < take; k++) s->b[match[k]].cell_flag = 1;
+  for (long k = 0; k < take; k++) s->b[match[k]].mark = 1;
   free(match);
   long w = 0;
   for (long i = 0; i < s->n; i++) {
-    if (s->b[i].cell_flag) {
+    if (s->b[i].mark) {
       s->species[s->b[i].species].count--;
       continue;
     }
-    s->b[w] = s->b[i];
-    s->t_last[w] = s->t_last[i];
-    w++;
+    s->b[w++] = s->b[i];
   }
   s->n = w;
   *removed = take;
@@ -395,9 +392,7 @@ int dm_species_find(const dm_sim *s, const char *name) {
 /* Memory held per particle: its records, its calendar entry and its share
    of the cell grid. */
 size_t dm_bytes_per_particle(const dm_sim *s) {
-  size_t per = sizeof(body) + sizeof(plan) + sizeof(double) /* t_last */ +
-               2 * sizeof(int32_t) /* cell links */ +
-               sizeof(double) + 5 * sizeof(int32_t) /* calendar entry */;
+  size_t per = sizeof(body) + sizeof(plan) + sizeof(cal_node) + sizeof(int32_t) /* heap */;
   size_t grid = ((size_t)s->cells.nx * s->cells.ny + (size_t)s->cal.nbucket) * sizeof(int32_t);
   return s->n ? per * (size_t)s->cap / (size_t)s->n + grid / (size_t)s->n : per;
 }

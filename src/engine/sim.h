@@ -35,15 +35,16 @@
 
 /* ** Particles ********************************************************** */
 
-/* What the hot loops read: 48 bytes, so a neighbour test touches one
-   cache line. */
+/* What the hot loops read, one cache line (64 bytes) per particle. */
 typedef struct {
   double x, y;          /* position at the particle's clock t */
   double vx, vy;        /* velocity, constant between events */
   double t;             /* the particle's clock (local time, see dm_sim) */
+  double t_last;        /* local time of its last collision (TC model) */
   uint32_t ncoll;       /* velocity changes so far: stale-event detector */
   uint16_t species;
-  uint16_t cell_flag;   /* unused padding, kept zero */
+  uint16_t mark;        /* scratch flag for dm_remove, kept zero */
+  int32_t cell_next, cell_prev; /* its cell's list, threaded through */
 } body;
 
 /* What a particle expects next.  The calendar key is the soonest of the
@@ -64,11 +65,15 @@ typedef struct {
 /* ** The event calendar (calendar.c): a bucket queue ******************** */
 
 typedef struct {
-  double *key;          /* key[id]: the time of id's soonest event */
+  double key;           /* the time of the particle's soonest event */
+  int32_t next, prev;   /* its bucket list */
+  int32_t where;        /* a bucket list (>= 0), the heap, or unfiled */
+  int32_t hpos;         /* where it sits in the heap */
+} cal_node;
+
+typedef struct {
+  cal_node *node;       /* one per particle */
   int32_t *heap;        /* the current bucket's entries, a binary heap */
-  int32_t *hpos;        /* hpos[id]: where id sits in heap */
-  int32_t *where;       /* where[id]: a bucket list, the heap, or unfiled */
-  int32_t *next, *prev; /* the bucket lists, threaded through the entries */
   int32_t *head;        /* nbucket lists, then the overflow list */
   long nheap, count, cap, nbucket;
   int64_t current;      /* the bucket of the heap, counted from time 0 */
@@ -82,7 +87,6 @@ typedef struct {
   double wx, wy;        /* cell size */
   int periodic_x, periodic_y;
   int32_t *head;        /* first particle of each cell, -1 if empty */
-  int32_t *next, *prev; /* doubly linked lists through the particles */
 } cellgrid;
 
 /* ** Geometry (geometry.c) ********************************************** */
@@ -112,7 +116,6 @@ struct dm_sim {
   long n, cap;
   body *b;
   plan *p;
-  double *t_last;           /* local time of each particle's last collision (TC) */
 
   /* geometry */
   double width, height;
