@@ -33,6 +33,8 @@ add_library(demon_engine STATIC ${ENGINE_SOURCES})
 target_include_directories(demon_engine PUBLIC src/engine)
 target_link_libraries(demon_engine PUBLIC GSL::gsl m)
 target_compile_definitions(demon_engine PRIVATE _POSIX_C_SOURCE=200809L)
+# The engine never reads errno, so sqrt can be the bare instruction.
+target_compile_options(demon_engine PRIVATE -fno-math-errno)
 
 # The Lua-side library (lua/*.lua), embedded in the binary as C strings.
 file(GLOB LUA_LIBRARY CONFIGURE_DEPENDS lua/*.lua)

@@ -1,0 +1,50 @@
+-- The flagship: the "Maxwell demon" of Barrat & Trizac (2003) for a granular
+-- mixture.  Equal numbers of heavy and light inelastic disks (same diameter)
+-- are shaken by two saw-tooth walls in a square box split by a wall at
+-- x = S/2 that runs from y0 = 0.4 L up to the ceiling.  Above a threshold in N
+-- the symmetry breaks: one compartment becomes dense, cold and rich in heavy
+-- grains, and the system flips between the two asymmetric states at random.
+--
+--   demon scenarios/maxwell_demon.lua [N] [mass_ratio] [collisions_per_particle] [seed]
+--
+-- Defaults: N = 1000, mass ratio 3, 4000 collisions per particle (a few
+-- seconds), seed 1.  Prints, every 100 collisions per particle, the population
+-- of each compartment and the asymmetries eps = (N - 2 N_left) / (2N).
+
+local N      = tonumber(arg[1]) or 1000
+local ratio  = tonumber(arg[2]) or 3
+local length = tonumber(arg[3]) or 4000
+local seed   = tonumber(arg[4]) or 1
+
+local sim = demon.new{
+  species = {
+    { name = "heavy", mass = ratio, diameter = 1, count = N // 2 },
+    { name = "light", mass = 1,     diameter = 1, count = N - N // 2 },
+  },
+  packing = 0.015, aspect = 1,          -- the paper's mean packing fraction, L = S
+  restitution = 0.9,                    -- alpha_ij = 0.9 for every pair
+  walls = { bottom = { sawtooth = 1 }, top = { sawtooth = 1 } },  -- sides elastic
+  separators = { { x = 0.5, from = 0.4, to = 1.0 } },              -- y0 = 0.4 L
+  seed = seed,
+}
+
+local width, height = sim:box()
+print(string.format("# Maxwell demon: N = %d (%d heavy of mass %g, %d light), box %.1f x %.1f, alpha = 0.9, seed %d",
+  N, N // 2, ratio, N - N // 2, width, height, seed))
+print("# coll/part      time  left: heavy light  right: heavy light      eps  eps_heavy  eps_light")
+
+local function report(s)
+  local c = s:counts()
+  local eps, by = s:asymmetry()
+  print(string.format("%11.0f %9.1f   %5d %5d        %5d %5d   %+7.3f    %+7.3f    %+7.3f",
+    s:per_particle(), s:time(), c[1].heavy, c[1].light, c[2].heavy, c[2].light,
+    eps, by.heavy, by.light))
+end
+
+report(sim)
+local t0 = os.clock()
+local stats = sim:run{ per_particle = length, every = 100, call = report }
+local seconds = os.clock() - t0
+print(string.format("# %d collisions in %.2f s (%.3g per second); energy in %.6g, dissipated %.6g",
+  stats.collisions, seconds, stats.collisions / seconds, stats.energy_in, stats.energy_lost))
+return sim
