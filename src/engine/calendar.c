@@ -83,6 +83,7 @@ static void list_push(calendar *c, int32_t list, int32_t id) {
   if (h >= 0) c->node[h].prev = id;
   c->head[list] = id;
   c->node[id].where = list;
+  if (list < c->nbucket) c->nlisted++;
 }
 
 static void list_remove(calendar *c, int32_t id) {
@@ -90,6 +91,7 @@ static void list_remove(calendar *c, int32_t id) {
   if (pv >= 0) c->node[pv].next = nx;
   else c->head[c->node[id].where] = nx;
   if (nx >= 0) c->node[nx].prev = pv;
+  if (c->node[id].where < c->nbucket) c->nlisted--;
 }
 
 /* The bucket of time t, counted from zero.  Times beyond the range of a
@@ -161,6 +163,7 @@ int cal_rebuild(calendar *c, long n, double horizon) {
   for (long i = 0; i < c->cap; i++) c->node[i].where = UNFILED;
   c->nheap = 0;
   c->count = 0;
+  c->nlisted = 0;
   double width = horizon > 0 && isfinite(horizon) ? 2 * horizon / (double)(n > 0 ? n : 1) : 1;
   c->inv_width = 1 / width;
   c->current = 0;
@@ -213,20 +216,21 @@ static void load_list(calendar *c, int32_t list) {
   c->head[list] = -1;
   while (id >= 0) {
     int32_t nx = c->node[id].next;
+    if (list < c->nbucket) c->nlisted--;
     heap_push(c, id);
     id = nx;
   }
 }
 
-/* Make the heap hold the soonest entries: move on bucket by bucket, and
-   after a whole turn of empty buckets, jump to the soonest overflow. */
+/* Make the heap hold the soonest entries: move on bucket by bucket while
+   the buckets hold anything (it is then less than a turn away), else jump
+   straight to the soonest entry of the overflow. */
 static void advance(calendar *c) {
-  long empty = 0;
   while (c->nheap == 0 && c->count > 0) {
-    if (empty++ >= c->nbucket) {
+    if (c->nlisted == 0) {
       spill_overflow(c, 1);
-      if (c->nheap == 0) load_list(c, (int32_t)c->nbucket);   /* only NEVER is left */
-      return;
+      if (c->nheap == 0 && c->nlisted == 0) load_list(c, (int32_t)c->nbucket); /* only NEVER */
+      continue;
     }
     c->current++;
     if ((c->current & (c->nbucket - 1)) == 0) spill_overflow(c, 0);

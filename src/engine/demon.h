@@ -204,6 +204,15 @@ dm_status dm_set_tc(dm_sim *s, double tc);
 /* Multiply every velocity by factor (> 0). */
 dm_status dm_scale_velocities(dm_sim *s, double factor);
 
+/* ** Checkpoints ********************************************************
+** The complete state, so that a loaded simulation continues bit for bit
+** as if it had never stopped (docs/reliability.md).  dm_save writes a
+** temporary file beside `path`, flushes it to disk and renames it over
+** `path`.  dm_load refuses — with a message naming the file and what is
+** wrong — an empty, truncated, corrupt, foreign or future-version file. */
+dm_status dm_save(const dm_sim *s, const char *path, char *err, size_t errlen);
+dm_sim *dm_load(const char *path, char *err, size_t errlen);
+
 /* ** Helpers ************************************************************ */
 
 const char *dm_status_string(dm_status st);

@@ -108,8 +108,8 @@ void ev_predict(dm_sim *s, int32_t i) {
 }
 
 /* File every particle's plan in a calendar sized for the spread of the
-   events ahead. */
-static void schedule_all(dm_sim *s) {
+   events ahead.  Fails (-1) only if the calendar must grow and cannot. */
+int ev_schedule_all(dm_sim *s) {
   double sum = 0;
   long finite = 0;
   for (long i = 0; i < s->n; i++) {
@@ -119,13 +119,14 @@ static void schedule_all(dm_sim *s) {
       finite++;
     }
   }
-  cal_rebuild(&s->cal, s->n, finite ? sum / (double)finite : 0);
+  if (cal_rebuild(&s->cal, s->n, finite ? sum / (double)finite : 0)) return -1;
   for (long i = 0; i < s->n; i++) ev_schedule(s, (int32_t)i);
+  return 0;
 }
 
-void ev_predict_all(dm_sim *s) {
+int ev_predict_all(dm_sim *s) {
   for (long i = 0; i < s->n; i++) predict_plan(s, (int32_t)i);
-  schedule_all(s);
+  return ev_schedule_all(s);
 }
 
 /* Bring every particle to the current time (between runs, and at a
@@ -216,7 +217,7 @@ static void rebase(dm_sim *s) {
   }
   s->base += shift;
   s->now = 0;
-  schedule_all(s);
+  ev_schedule_all(s);                        /* same n: the buckets do not grow */
   s->tot.time = s->base;
   kin_recompute(s);
   s->events_since_rebase = 0;

@@ -267,8 +267,9 @@ dm_status geo_set_separators(dm_sim *s, int n, const dm_separator *seps) {
   qsort(sep, (size_t)n, sizeof *sep, by_x);
   for (int k = 1; k < n; k++)
     if (sep[k].x == sep[k - 1].x && sep[k].y_from <= sep[k - 1].y_to) {
+      double x = sep[k].x;
       free(sep);
-      return sim_fail(s, DM_EINVAL, "two separators at x = %g overlap", sep[k].x);
+      return sim_fail(s, DM_EINVAL, "two separators at x = %g overlap", x);
     }
   /* Would the new walls cut a disk?  Test with the new set in place. */
   separator *old = s->sep;

@@ -124,7 +124,7 @@ static dm_status refresh(dm_sim *s) {
   cell_rebuild(s);
   kin_recompute(s);
   s->rebase_every = 32 * (uint64_t)s->n + 1024;
-  ev_predict_all(s);
+  if (ev_predict_all(s)) return sim_fail(s, DM_ENOMEM, "out of memory");
   return DM_OK;
 }
 
@@ -263,10 +263,7 @@ dm_status dm_add(dm_sim *s, int species, long count, int compartment, double T) 
     s->b[i].species = (uint16_t)species;
   }
   dm_status st = init_place(s, first, count, compartment);
-  if (st != DM_OK) {
-    ev_predict_all(s);                       /* as it was */
-    return st;
-  }
+  if (st != DM_OK) return st;               /* the plans still hold */
   s->n += count;
   init_velocities(s, first, count, T, 0);
   for (long i = first; i < s->n; i++) reset_particle(s, i);

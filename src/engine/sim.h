@@ -76,6 +76,7 @@ typedef struct {
   int32_t *heap;        /* the current bucket's entries, a binary heap */
   int32_t *head;        /* nbucket lists, then the overflow list */
   long nheap, count, cap, nbucket;
+  long nlisted;         /* entries in the bucket lists (not the overflow) */
   int64_t current;      /* the bucket of the heap, counted from time 0 */
   double inv_width;     /* 1 / bucket width */
 } calendar;
@@ -221,7 +222,8 @@ void coll_pair(dm_sim *s, int32_t i, int32_t j);
 
 /* events.c */
 void ev_predict(dm_sim *s, int32_t i);
-void ev_predict_all(dm_sim *s);
+int ev_predict_all(dm_sim *s);
+int ev_schedule_all(dm_sim *s);
 void ev_sync_all(dm_sim *s);
 void ev_schedule(dm_sim *s, int32_t i);
 
