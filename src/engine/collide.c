@@ -40,6 +40,7 @@ void coll_pair(dm_sim *s, int32_t i, int32_t j) {
   s->tot.virial[0][1] += rx * J * ny;
   s->tot.virial[1][0] += ry * J * nx;
   s->tot.virial[1][1] += ry * J * ny;
+  if (s->fields) fields_collision(s->fields, a->x, a->y, rx, ry, J * nx, J * ny);
   a->ncoll++;
   b->ncoll++;
   a->t_last = b->t_last = s->now;

@@ -204,6 +204,34 @@ dm_status dm_set_tc(dm_sim *s, double tc);
 /* Multiply every velocity by factor (> 0). */
 dm_status dm_scale_velocities(dm_sim *s, double factor);
 
+/* ** Coarse-grained fields (fields.c) *************************************
+** An accumulator of time averages on an nx x ny grid of equal bins over
+** the box.  Snapshots give densities, temperatures and the kinetic
+** pressure; while attached to a simulation, every collision adds its
+** momentum transfer along the line of centres to the bins it crosses
+** (the collisional pressure).  Mirrored samples and collisions are
+** reflected x -> S - x.  An accumulator is not part of a checkpoint. */
+typedef struct dm_fields dm_fields;
+typedef struct {
+  double number;          /* mean number of particles in the bin */
+  double packing;         /* mean packing fraction of the bin */
+  double T, Tx, Ty;       /* <m v^2>/2, <m vx^2>, <m vy^2> over its particles */
+  double kinetic[2][2];   /* sum m v v / bin area, averaged over snapshots */
+  double collisional[2][2]; /* collisional transfer / (time attached x area);
+                             all species only (zero for one species) */
+} dm_field_bin;
+
+dm_fields *dm_fields_new(const dm_sim *s, int nx, int ny);   /* NULL: bad size */
+void dm_fields_free(dm_fields *f);
+void dm_fields_sample(dm_fields *f, const dm_sim *s, int mirror);
+void dm_fields_attach(dm_sim *s, dm_fields *f);   /* NULL detaches; one at a time */
+void dm_fields_set_mirror(dm_fields *f, int mirror);
+void dm_fields_reset(dm_fields *f);
+void dm_fields_size(const dm_fields *f, int *nx, int *ny, long *samples);
+/* Bin (ix, iy), 0-based from the bottom-left, for species k (-1: all).
+   s is the simulation it is attached to (for the time), or NULL. */
+void dm_fields_bin(const dm_fields *f, const dm_sim *s, int ix, int iy, int k, dm_field_bin *out);
+
 /* ** Checkpoints ********************************************************
 ** The complete state, so that a loaded simulation continues bit for bit
 ** as if it had never stopped (docs/reliability.md).  dm_save writes a

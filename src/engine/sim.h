@@ -143,6 +143,8 @@ struct dm_sim {
   uint64_t guard_count;
   double guard_start;
 
+  dm_fields *fields;        /* collisions feed it when attached (fields.c) */
+
   char err[DM_ERR_MAX];
 };
 
@@ -219,6 +221,10 @@ void geo_min_image(const dm_sim *s, double *dx, double *dy);
 
 /* collide.c */
 void coll_pair(dm_sim *s, int32_t i, int32_t j);
+
+/* fields.c */
+void fields_collision(dm_fields *f, double xi, double yi, double rx, double ry, double jx,
+                      double jy);
 
 /* events.c */
 void ev_predict(dm_sim *s, int32_t i);
