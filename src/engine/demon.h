@@ -98,6 +98,7 @@ typedef struct {
   uint64_t collisions;            /* disk-disk collisions */
   uint64_t cell_crossings;
   uint64_t stale;                 /* events found out of date */
+  uint64_t gate_crossings;        /* passages from one compartment to another */
   uint64_t hits[DM_NHITS];        /* wall events by kind */
   double energy_in;               /* injected by vibrating walls */
   double energy_lost;             /* dissipated in collisions */
@@ -165,8 +166,21 @@ double dm_cell_size(const dm_sim *s);
    so there are as many compartments as boundaries (at least one). */
 int dm_ncompartments(const dm_sim *s);
 int dm_compartment_of(const dm_sim *s, double x);
-/* counts[c * nspecies + k]: particles of species k in compartment c. */
+/* counts[c * nspecies + k]: particles of species k in compartment c.
+   Kept exact at every instant: a particle changes compartment only through
+   an opening, and that passage is an event (a "gate", gates.c). */
 void dm_counts(const dm_sim *s, long *counts);
+
+/* The flux function, tallied only when enabled (it costs memory of order
+   compartments x species x N): for compartment c, time_at[n] is the time it has held
+   exactly n particles and out[n] the number of particles of species k
+   (-1: all) that left it while it held n, for n = 0 .. dm_flux_nmax(s),
+   since the last change of particles or geometry or dm_flux_reset.
+   F_c(n) = out[n] / time_at[n] is the rate of departures at population n. */
+dm_status dm_flux_enable(dm_sim *s, int on);   /* starts the tallies afresh */
+long dm_flux_nmax(const dm_sim *s);              /* -1 when not enabled */
+void dm_flux_get(const dm_sim *s, int c, int k, double *time_at, double *out);
+void dm_flux_reset(dm_sim *s);
 
 /* Particle i at the current time. */
 void dm_particle(const dm_sim *s, long i, double *x, double *y,

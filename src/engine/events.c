@@ -81,15 +81,31 @@ static inline double plan_key(const plan *p) {
 
 void ev_schedule(dm_sim *s, int32_t i) { cal_set(&s->cal, i, plan_key(&s->p[i])); }
 
+/* The next single-particle event that changes no velocity: leaving the
+   cell, or going through a gate into the next compartment. */
+static void next_crossing(dm_sim *s, int32_t i) {
+  const body *b = &s->b[i];
+  plan *p = &s->p[i];
+  int dir, to;
+  p->t_cross = cell_exit_time(s, b, p->cell, &dir);
+  p->cross = (int8_t)dir;
+  if (s->ngates) {
+    double tg = gate_time(s, b, p->comp, &to);
+    if (tg < p->t_cross) {
+      p->t_cross = tg;
+      p->cross = CROSS_GATE;
+    }
+  }
+}
+
 /* Everything particle i (standing at the current time) will do next. */
 static void predict_plan(dm_sim *s, int32_t i) {
   body *bi = &s->b[i];
   plan *pi = &s->p[i];
-  int wall, dir;
+  int wall;
   pi->t_wall = geo_wall_time(s, bi, &wall);
   pi->wall = (int16_t)wall;
-  pi->t_cross = cell_exit_time(s, bi, pi->cell, &dir);
-  pi->cross = (int16_t)dir;
+  next_crossing(s, i);
   pi->t_coll = NEVER;
   pi->partner = -1;
   const cellgrid *g = &s->cells;
@@ -155,6 +171,16 @@ static void do_crossing(dm_sim *s, int32_t i) {
   }
   cell_unlink(s, i);
   cell_insert(s, i, cy * g->nx + cx);
+  /* Round a periodic side, the separators are met anew: their images were
+     reckoned from where it stood. */
+  if (s->nsep > 0 && ddx != 0 && (cx == 0 || cx == g->nx - 1) && g->periodic_x) {
+    int wall;
+    double tw = geo_wall_time(s, b, &wall);
+    if (tw < p->t_wall) {
+      p->t_wall = tw;
+      p->wall = (int16_t)wall;
+    }
+  }
   s->tot.cell_crossings++;
   /* The newly adjacent row or column: one step further the way it went. */
   for (int k = -1; k <= 1; k++) {
@@ -163,9 +189,14 @@ static void do_crossing(dm_sim *s, int32_t i) {
                 : cell_neighbour_shift(g, cx, cy, k, ddy, &sx, &sy);
     if (c >= 0) scan_cell(s, i, c, sx, sy);
   }
-  int dir;
-  p->t_cross = cell_exit_time(s, b, p->cell, &dir);
-  p->cross = (int16_t)dir;
+  next_crossing(s, i);
+  ev_schedule(s, i);
+}
+
+static void do_gate(dm_sim *s, int32_t i) {
+  body_move_to(&s->b[i], s->now);
+  gate_cross(s, i);
+  next_crossing(s, i);
   ev_schedule(s, i);
 }
 
@@ -228,7 +259,8 @@ static void do_event(dm_sim *s, int32_t i, double t) {
   const plan *p = &s->p[i];
   advance_to(s, t);
   s->tot.events++;
-  if (p->t_cross <= p->t_coll && p->t_cross <= p->t_wall) do_crossing(s, i);
+  if (p->t_cross <= p->t_coll && p->t_cross <= p->t_wall)
+    p->cross == CROSS_GATE ? do_gate(s, i) : do_crossing(s, i);
   else if (p->t_wall <= p->t_coll) do_wall(s, i);
   else do_collision(s, i);
 }

@@ -67,18 +67,38 @@ static void sides_time(const dm_sim *s, const body *b, double r, double *best, i
 }
 
 /* A face is reached when the centre meets the plane x = xs -+ r while
-   level with the separator.  A centre already past that plane and level
-   with it has been pushed there by round-off: it hits at once. */
-static void face_time(const separator *sp, int k, const body *b, double r,
+   level with the separator.  A centre already between that plane and the
+   line, level with it, has been pushed there by round-off: it hits at
+   once.  With periodic sides a disk beyond the separator meets it again
+   after going round, one box width further. */
+static void face_time(const dm_sim *s, const separator *sp, int k, const body *b, double r,
                       double *best, int *wall) {
-  int left = b->x < sp->x;
-  if (left ? b->vx <= 0 : b->vx >= 0) return;        /* moving away */
-  double plane = left ? sp->x - r : sp->x + r;
-  double dt = (plane - b->x) / b->vx;
-  if (dt < 0) dt = 0;
+  if (b->vx == 0) return;
+  int right = b->vx > 0, periodic = s->cells.periodic_x;
+  double d = right ? (sp->x - r) - b->x : b->x - (sp->x + r);   /* to the plane ahead */
+  int beyond = right ? b->x > sp->x : b->x < sp->x;
+  if (beyond) {
+    if (!periodic) return;                   /* moving away */
+    d += s->width;
+  }
+  if (d < 0) {                               /* between the plane and the line */
+    if (b->y >= sp->y_from && b->y <= sp->y_to) d = 0;
+    else if (periodic) d += s->width;
+    else return;
+  }
+  double dt = d / fabs(b->vx);
   double y = b->y + b->vy * dt;
-  if (y >= sp->y_from && y <= sp->y_to)
-    keep_sooner(dt, face_id(k, !left), best, wall);
+  if (y >= sp->y_from && y <= sp->y_to) keep_sooner(dt, face_id(k, !right), best, wall);
+}
+
+/* A tip, and with periodic sides its images one box width either side. */
+static void tip_time(const dm_sim *s, const body *b, double x, double y, double r, int id,
+                     double *best, int *wall) {
+  keep_sooner(point_time(b, x, y, r), id, best, wall);
+  if (s->cells.periodic_x) {
+    keep_sooner(point_time(b, x - s->width, y, r), id, best, wall);
+    keep_sooner(point_time(b, x + s->width, y, r), id, best, wall);
+  }
 }
 
 /* The soonest wall event of a body, as an absolute (local) time. */
@@ -89,9 +109,9 @@ double geo_wall_time(const dm_sim *s, const body *b, int *wall) {
   sides_time(s, b, r, &best, wall);
   for (int k = 0; k < s->nsep; k++) {
     const separator *sp = &s->sep[k];
-    face_time(sp, k, b, r, &best, wall);
-    if (sp->tip_from) keep_sooner(point_time(b, sp->x, sp->y_from, r), tip_id(s, k, 0), &best, wall);
-    if (sp->tip_to) keep_sooner(point_time(b, sp->x, sp->y_to, r), tip_id(s, k, 1), &best, wall);
+    face_time(s, sp, k, b, r, &best, wall);
+    if (sp->tip_from) tip_time(s, b, sp->x, sp->y_from, r, tip_id(s, k, 0), &best, wall);
+    if (sp->tip_to) tip_time(s, b, sp->x, sp->y_to, r, tip_id(s, k, 1), &best, wall);
   }
   return b->t + best;
 }
@@ -113,6 +133,7 @@ static void hit_side(dm_sim *s, int side, double *v, double m) {
 
 static void hit_tip(dm_sim *s, body *b, separator *sp, int top, double m) {
   double nx = b->x - sp->x, ny = b->y - (top ? sp->y_to : sp->y_from);
+  geo_min_image(s, &nx, &ny);
   double d = sqrt(nx * nx + ny * ny);
   if (d > 0) {
     nx /= d;
@@ -202,7 +223,12 @@ void geo_min_image(const dm_sim *s, double *dx, double *dy) {
 int geo_blocks_contact(const dm_sim *s, double xa, double ya, double xb, double yb) {
   for (int k = 0; k < s->nsep; k++) {
     const separator *sp = &s->sep[k];
-    double da = xa - sp->x, db = xb - sp->x;
+    double xs = sp->x;                       /* its image nearest a */
+    if (s->cells.periodic_x) {
+      if (xs - xa > 0.5 * s->width) xs -= s->width;
+      else if (xa - xs > 0.5 * s->width) xs += s->width;
+    }
+    double da = xa - xs, db = xb - xs;
     if (da * db >= 0) continue;              /* same side */
     double y = ya + (yb - ya) * (da / (da - db));
     if (y >= sp->y_from && y <= sp->y_to) return 1;
@@ -225,7 +251,8 @@ double geo_wall_overlap(const dm_sim *s, double x, double y, double r) {
   for (int k = 0; k < s->nsep; k++) {
     const separator *sp = &s->sep[k];
     double dy = y < sp->y_from ? sp->y_from - y : y > sp->y_to ? y - sp->y_to : 0;
-    double dx = x - sp->x;
+    double dx = x - sp->x, no_dy = 0;
+    geo_min_image(s, &dx, &no_dy);
     double d = sqrt(dx * dx + dy * dy);
     worst = fmax(worst, r - d);
   }

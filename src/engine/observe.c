@@ -22,15 +22,6 @@ void dm_particle(const dm_sim *s, long i, double *x, double *y, double *vx, doub
   *species = b->species;
 }
 
-void dm_counts(const dm_sim *s, long *counts) {
-  int nc = dm_ncompartments(s), ns = s->nspecies;
-  memset(counts, 0, (size_t)nc * ns * sizeof *counts);
-  for (long i = 0; i < s->n; i++) {
-    const body *b = &s->b[i];
-    counts[geo_compartment(s, x_now(s, b)) * ns + b->species]++;
-  }
-}
-
 double dm_kinetic_energy(const dm_sim *s) {
   double e = 0;
   for (long i = 0; i < s->n; i++) {
@@ -55,7 +46,7 @@ long dm_temperature(const dm_sim *s, int species, int compartment, double *T, do
   for (long i = 0; i < s->n; i++) {
     const body *b = &s->b[i];
     if (species >= 0 && b->species != species) continue;
-    if (compartment >= 0 && geo_compartment(s, x_now(s, b)) != compartment) continue;
+    if (compartment >= 0 && s->p[i].comp != compartment) continue;
     double m = body_mass(s, i);
     sx += m * b->vx * b->vx;
     sy += m * b->vy * b->vy;

@@ -10,7 +10,7 @@
    between runs, never in the event loop. */
 dm_status body_reserve(dm_sim *s, long n) {
   if (n <= s->cap) return DM_OK;
-  long cap = s->cap ? s->cap : 16;
+  long cap = s->cap ? s->cap : n;             /* exact at first, then doubling */
   while (cap < n) cap *= 2;
   /* bodies on cache-line boundaries: one line per particle */
   void *mem = NULL;

@@ -122,6 +122,7 @@ static dm_status refresh(dm_sim *s) {
   cell_choose(s);
   if (cell_alloc(s)) return sim_fail(s, DM_ENOMEM, "out of memory");
   cell_rebuild(s);
+  if (gates_rebuild(s, 0)) return sim_fail(s, DM_ENOMEM, "out of memory");
   kin_recompute(s);
   s->rebase_every = 32 * (uint64_t)s->n + 1024;
   if (ev_predict_all(s)) return sim_fail(s, DM_ENOMEM, "out of memory");
@@ -234,6 +235,7 @@ void dm_free(dm_sim *s) {
   free(s->sep);
   cal_free(&s->cal);
   cell_free(&s->cells);
+  gates_free(s);
   if (s->rng) gsl_rng_free(s->rng);
   free(s);
 }
@@ -284,7 +286,7 @@ dm_status dm_remove(dm_sim *s, int species, int compartment, long count, long *r
   long nm = 0;
   for (long i = 0; i < s->n; i++)
     if ((species < 0 || s->b[i].species == species) &&
-        (compartment < 0 || geo_compartment(s, s->b[i].x) == compartment))
+        (compartment < 0 || s->p[i].comp == compartment))
       match[nm++] = i;
   long take = count < 0 || count > nm ? nm : count;
   /* Choose `take` of the matches at random: a partial Fisher-Yates. */
@@ -391,5 +393,8 @@ int dm_species_find(const dm_sim *s, const char *name) {
 size_t dm_bytes_per_particle(const dm_sim *s) {
   size_t per = sizeof(body) + sizeof(plan) + sizeof(cal_node) + sizeof(int32_t) /* heap */;
   size_t grid = ((size_t)s->cells.nx * s->cells.ny + (size_t)s->cal.nbucket) * sizeof(int32_t);
+  if (s->flux_on)                            /* the flux tallies */
+    grid += (size_t)dm_ncompartments(s) * (1 + (size_t)s->nspecies) * (size_t)(s->flux_nmax + 1) *
+            sizeof(double);
   return s->n ? per * (size_t)s->cap / (size_t)s->n + grid / (size_t)s->n : per;
 }

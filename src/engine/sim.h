@@ -50,16 +50,19 @@ typedef struct {
 /* What a particle expects next.  The calendar key is the soonest of the
    three times. */
 enum { WALL_NONE = -1 };
-enum { CROSS_XM = 0, CROSS_XP, CROSS_YM, CROSS_YP }; /* direction of a crossing */
+/* Which way it leaves its cell, or through a gate (an opening, gates.c). */
+enum { CROSS_XM = 0, CROSS_XP, CROSS_YM, CROSS_YP, CROSS_GATE };
 typedef struct {
   double t_coll;        /* soonest predicted collision, or NEVER */
   double t_wall;        /* soonest wall, separator face or tip */
-  double t_cross;       /* next crossing of its cell's boundary */
+  double t_cross;       /* next crossing: of its cell's boundary, or a gate */
   int32_t partner;      /* the collision partner */
   uint32_t partner_ncoll; /* the partner's counter when predicted */
-  int16_t wall;         /* which wall (see geometry.c), or WALL_NONE */
-  int16_t cross;        /* which way it leaves its cell */
   int32_t cell;         /* the cell it is filed in */
+  int16_t wall;         /* which wall (see geometry.c), or WALL_NONE */
+  int8_t cross;         /* CROSS_* */
+  int8_t spare;
+  int16_t comp;         /* the compartment it is in */
 } plan;
 
 /* ** The event calendar (calendar.c): a bucket queue ******************** */
@@ -145,6 +148,17 @@ struct dm_sim {
 
   dm_fields *fields;        /* collisions feed it when attached (fields.c) */
 
+  /* compartments (gates.c) */
+  int ngates;
+  double *gate_x;           /* the distinct separator positions */
+  long *comp_count;         /* [c * nspecies + k] */
+  long *comp_total;         /* [c] */
+  double *comp_since;       /* when comp_total[c] last changed */
+  int flux_on;              /* tally the flux function? */
+  long flux_nmax;           /* populations 0 .. flux_nmax are tallied */
+  double *flux_time;        /* [c][n] */
+  double *flux_out;         /* [c][k][n] */
+
   char err[DM_ERR_MAX];
 };
 
@@ -225,6 +239,12 @@ void coll_pair(dm_sim *s, int32_t i, int32_t j);
 /* fields.c */
 void fields_collision(dm_fields *f, double xi, double yi, double rx, double ry, double jx,
                       double jy);
+
+/* gates.c */
+double gate_time(const dm_sim *s, const body *b, int comp, int *to);
+void gate_cross(dm_sim *s, int32_t i);
+int gates_rebuild(dm_sim *s, int keep_comps);
+void gates_free(dm_sim *s);
 
 /* events.c */
 void ev_predict(dm_sim *s, int32_t i);

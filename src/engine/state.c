@@ -114,6 +114,13 @@ static void put_state(writer *w, const dm_sim *s) {
   PUT(w, s->tot);
   PUT(w, s->guard_events);
   PUT(w, s->guard_time);
+  int nc = dm_ncompartments(s);
+  PUT(w, s->flux_on);
+  put(w, s->comp_since, (size_t)nc * sizeof *s->comp_since);
+  if (s->flux_on) {
+    put(w, s->flux_time, (size_t)nc * (s->flux_nmax + 1) * sizeof *s->flux_time);
+    put(w, s->flux_out, (size_t)nc * s->nspecies * (s->flux_nmax + 1) * sizeof *s->flux_out);
+  }
   uint64_t rng_size = gsl_rng_size(s->rng);
   PUT(w, rng_size);
   put(w, gsl_rng_state(s->rng), rng_size);
@@ -265,7 +272,7 @@ static const char *check_state(const dm_sim *s) {
         b->cell_prev < -1 || b->cell_prev >= s->n)
       return "a particle is invalid";
     if (p->cell < 0 || p->cell >= ncell || p->partner < -1 || p->partner >= s->n ||
-        p->wall < WALL_NONE || p->wall >= geo_nwalls(s) || p->cross < 0 || p->cross > CROSS_YP)
+        p->wall < WALL_NONE || p->wall >= geo_nwalls(s) || p->cross < 0 || p->cross > CROSS_GATE)
       return "a particle's plan is invalid";
     if (p->partner < 0 && isfinite(p->t_coll)) return "a particle's plan is invalid";
     if (p->wall == WALL_NONE && isfinite(p->t_wall)) return "a particle's plan is invalid";
@@ -319,6 +326,19 @@ static const char *get_state(reader *r, dm_sim *s) {
   GET(r, s->tot);
   GET(r, s->guard_events);
   GET(r, s->guard_time);
+  /* compartments: rebuilt from the positions, then each particle's own
+     compartment from its plan, and the flux tallies from the file */
+  if (!GET(r, s->flux_on) || (s->flux_on != 0 && s->flux_on != 1)) return "bad flux tallies";
+  int bad = gates_rebuild(s, 1);
+  if (bad) return bad == -1 ? "out of memory" : "a particle's compartment is invalid";
+  int nc = dm_ncompartments(s);
+  get(r, s->comp_since, (size_t)nc * sizeof *s->comp_since);
+  if (s->flux_on) {
+    long m = s->flux_nmax + 1;
+    if ((size_t)nc * (1 + s->nspecies) * m * sizeof(double) > r->len - r->pos) return "truncated";
+    get(r, s->flux_time, (size_t)nc * m * sizeof *s->flux_time);
+    get(r, s->flux_out, (size_t)nc * s->nspecies * m * sizeof *s->flux_out);
+  }
   uint64_t rng_size;
   GET(r, rng_size);
   if (r->failed) return "truncated";
