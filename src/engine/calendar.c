@@ -224,12 +224,13 @@ static void load_list(calendar *c, int32_t list) {
 
 /* Make the heap hold the soonest entries: move on bucket by bucket while
    the buckets hold anything (it is then less than a turn away), else jump
-   straight to the soonest entry of the overflow. */
+   straight to the soonest entry of the overflow.  Entries that never
+   happen stay in the overflow: the heap holds only the current bucket. */
 static void advance(calendar *c) {
   while (c->nheap == 0 && c->count > 0) {
     if (c->nlisted == 0) {
       spill_overflow(c, 1);
-      if (c->nheap == 0 && c->nlisted == 0) load_list(c, (int32_t)c->nbucket); /* only NEVER */
+      if (c->nheap == 0 && c->nlisted == 0) return;   /* only NEVER is left */
       continue;
     }
     c->current++;
@@ -238,7 +239,14 @@ static void advance(calendar *c) {
   }
 }
 
+/* The entry with the soonest (key, id); -1 only if the calendar is empty.
+   When nothing will ever happen, the never-entry of lowest id (a scan of
+   the overflow, which only happens when a run is about to stop). */
 int32_t cal_top(calendar *c) {
   if (c->nheap == 0) advance(c);
-  return c->nheap ? c->heap[0] : -1;
+  if (c->nheap) return c->heap[0];
+  int32_t best = -1;
+  for (int32_t id = c->head[c->nbucket]; id >= 0; id = c->node[id].next)
+    if (best < 0 || id < best) best = id;
+  return best;
 }
