@@ -122,16 +122,30 @@ static double exit_along(double q, double v, int k, int nk, double w,
   return NEVER;
 }
 
+/* Under gravity: up through the top of row cy if the flight gets there,
+   else down through its bottom.  (The floor and the ceiling are never
+   periodic under gravity.) */
+static double exit_vertical_gravity(const body *b, int cy, int ny, double wy, double height,
+                                    double g, int *up) {
+  double top = cy == ny - 1 ? height : (cy + 1) * wy;
+  double t = cy == ny - 1 ? NEVER : flight_up_to(b->y, b->vy, g, top);
+  *up = isfinite(t);
+  if (*up) return t;
+  return cy == 0 ? NEVER : flight_down_to(b->y, b->vy, g, cy * wy);
+}
+
 /* The time at which a body leaves `cell`, and which way (*dir). */
 double cell_exit_time(const dm_sim *s, const body *b, int cell, int *dir) {
   const cellgrid *g = &s->cells;
-  int cx = cell % g->nx, cy = cell / g->nx;
+  int cx = cell % g->nx, cy = cell / g->nx, up = b->vy > 0;
   double tx = exit_along(b->x, b->vx, cx, g->nx, g->wx, s->width, g->periodic_x);
-  double ty = exit_along(b->y, b->vy, cy, g->ny, g->wy, s->height, g->periodic_y);
+  double ty = s->gravity == 0
+                  ? exit_along(b->y, b->vy, cy, g->ny, g->wy, s->height, g->periodic_y)
+                  : exit_vertical_gravity(b, cy, g->ny, g->wy, s->height, s->gravity, &up);
   if (tx <= ty) {
     *dir = b->vx > 0 ? CROSS_XP : CROSS_XM;
     return b->t + tx;
   }
-  *dir = b->vy > 0 ? CROSS_YP : CROSS_YM;
+  *dir = up ? CROSS_YP : CROSS_YM;
   return b->t + ty;
 }

@@ -80,6 +80,7 @@ typedef struct {
   double temperature;             /* initial granular temperature (>= 0) */
   unsigned long seed;
   double cell_size;               /* 0: chosen from the density */
+  double gravity;                 /* g >= 0, pulling along -y (0: none) */
 } dm_config;
 
 /* Kinds of wall events, counted separately. */
@@ -187,6 +188,7 @@ void dm_particle(const dm_sim *s, long i, double *x, double *y,
                  double *vx, double *vy, int *species);
 
 double dm_kinetic_energy(const dm_sim *s);
+double dm_potential_energy(const dm_sim *s);   /* sum m g y (0 without gravity) */
 void dm_momentum(const dm_sim *s, double *px, double *py);
 /* Temperature of the particles of `species` (-1: all) in `compartment`
    (-1: all): T = (Tx + Ty)/2 with Tx = <m vx^2>, Ty = <m vy^2>.
@@ -215,6 +217,10 @@ dm_status dm_set_separators(dm_sim *s, int n, const dm_separator *seps);
 /* The TC model (Luding & McNamara): a collision is elastic when either
    partner collided less than tc ago.  tc = 0 turns it off. */
 dm_status dm_set_tc(dm_sim *s, double tc);
+/* Gravity g >= 0 along -y; needs a floor and a ceiling that are not
+   periodic. */
+dm_status dm_set_gravity(dm_sim *s, double g);
+double dm_gravity(const dm_sim *s);
 /* Multiply every velocity by factor (> 0). */
 dm_status dm_scale_velocities(dm_sim *s, double factor);
 

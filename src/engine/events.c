@@ -24,9 +24,9 @@
 /* Is the contact of a and b, dt after a's clock, through a separator? */
 static int blocked(const dm_sim *s, const body *a, const body *b, double sx, double sy,
                    double dt) {
-  double xa = a->x + a->vx * dt, ya = a->y + a->vy * dt;
-  double tb = a->t + dt - b->t;
-  return geo_blocks_contact(s, xa, ya, b->x + sx + b->vx * tb, b->y + sy + b->vy * tb);
+  double g = s->gravity, tb = a->t + dt - b->t;
+  return geo_blocks_contact(s, a->x + a->vx * dt, fly_y(a, dt, g), b->x + sx + b->vx * tb,
+                            fly_y(b, tb, g) + sy);
 }
 
 /* Look for a sooner collision of i with the particles of one cell, whose
@@ -34,7 +34,7 @@ static int blocked(const dm_sim *s, const body *a, const body *b, double sx, dou
    spends most of its time, so i's state is held in locals and the plan is
    written once at the end.  i itself needs no test: with r = 0 it is
    "separating" (r.v = 0). */
-DM_INLINE void scan_cell(dm_sim *s, int32_t i, int cell, double sx, double sy) {
+DM_INLINE void scan_cell_g(dm_sim *s, int32_t i, int cell, double sx, double sy, double g) {
   const body *restrict b = s->b;
   const double *restrict contact2 = s->contact2 + b[i].species * s->nspecies;
   const double ax = b[i].x - sx, ay = b[i].y - sy, avx = b[i].vx, avy = b[i].vy, t0 = b[i].t;
@@ -44,8 +44,10 @@ DM_INLINE void scan_cell(dm_sim *s, int32_t i, int cell, double sx, double sy) {
   for (int32_t j = s->cells.head[cell]; j >= 0; j = b[j].cell_next) {
     const body *q = &b[j];
     double dtq = t0 - q->t;
-    double rx = q->x + q->vx * dtq - ax, ry = q->y + q->vy * dtq - ay;
-    double vx = q->vx - avx, vy = q->vy - avy;
+    /* q at i's clock; under gravity both fall alike, so the relative
+       motion from there on is a straight line */
+    double rx = q->x + q->vx * dtq - ax, ry = q->y + (q->vy - 0.5 * g * dtq) * dtq - ay;
+    double vx = q->vx - avx, vy = q->vy - g * dtq - avy;
     double rv = rx * vx + ry * vy;
     if (rv >= 0) continue;                       /* separating */
     double c = rx * rx + ry * ry - contact2[q->species];
@@ -72,6 +74,12 @@ DM_INLINE void scan_cell(dm_sim *s, int32_t i, int cell, double sx, double sy) {
     pi->partner = best;
     pi->partner_ncoll = b[best].ncoll;
   }
+}
+
+/* The same, with the terms of gravity folded away when there is none. */
+DM_INLINE void scan_cell(dm_sim *s, int32_t i, int cell, double sx, double sy) {
+  if (s->gravity == 0) scan_cell_g(s, i, cell, sx, sy, 0.0);
+  else scan_cell_g(s, i, cell, sx, sy, s->gravity);
 }
 
 static inline double plan_key(const plan *p) {
@@ -149,7 +157,7 @@ int ev_predict_all(dm_sim *s) {
    rebase).  Does not change the trajectories, only where they are
    written down. */
 void ev_sync_all(dm_sim *s) {
-  for (long i = 0; i < s->n; i++) body_move_to(&s->b[i], s->now);
+  for (long i = 0; i < s->n; i++) body_move_to(&s->b[i], s->now, s->gravity);
 }
 
 /* ** Carrying out events ************************************************ */
@@ -160,7 +168,7 @@ static void do_crossing(dm_sim *s, int32_t i) {
   body *b = &s->b[i];
   plan *p = &s->p[i];
   const cellgrid *g = &s->cells;
-  body_move_to(b, s->now);
+  body_move_to(b, s->now, s->gravity);
   int cx = p->cell % g->nx, cy = p->cell / g->nx;
   int ddx = 0, ddy = 0;
   switch (p->cross) {
@@ -194,14 +202,14 @@ static void do_crossing(dm_sim *s, int32_t i) {
 }
 
 static void do_gate(dm_sim *s, int32_t i) {
-  body_move_to(&s->b[i], s->now);
+  body_move_to(&s->b[i], s->now, s->gravity);
   gate_cross(s, i);
   next_crossing(s, i);
   ev_schedule(s, i);
 }
 
 static void do_wall(dm_sim *s, int32_t i) {
-  body_move_to(&s->b[i], s->now);
+  body_move_to(&s->b[i], s->now, s->gravity);
   geo_wall_hit(s, i, s->p[i].wall);
   ev_predict(s, i);
 }
@@ -209,26 +217,41 @@ static void do_wall(dm_sim *s, int32_t i) {
 static void do_collision(dm_sim *s, int32_t i) {
   plan *p = &s->p[i];
   int32_t j = p->partner;
-  body_move_to(&s->b[i], s->now);
+  body_move_to(&s->b[i], s->now, s->gravity);
   if (s->b[j].ncoll != p->partner_ncoll) {     /* the partner has moved on */
     s->tot.stale++;
     ev_predict(s, i);
     return;
   }
-  body_move_to(&s->b[j], s->now);
+  body_move_to(&s->b[j], s->now, s->gravity);
   coll_pair(s, i, j);
   ev_predict(s, i);
   ev_predict(s, j);
 }
 
 /* Advance the clock to local time t, integrating the kinetic tensor
-   exactly: it is constant between events. */
+   exactly.  Without gravity it is constant between events.  Under gravity
+   K_xy(t) = K_xy - g P_x t and K_yy(t) = K_yy - 2 g P_y t + g^2 M t^2,
+   with P the total momentum and M the total mass, so the integral is
+   still exact, and K and P are carried forward with the clock. */
 static inline void advance_to(dm_sim *s, double t) {
-  double dt = t - s->now;
-  s->tot.kinetic_integral[0][0] += s->kin[0][0] * dt;
-  s->tot.kinetic_integral[0][1] += s->kin[0][1] * dt;
-  s->tot.kinetic_integral[1][1] += s->kin[1][1] * dt;
-  s->tot.kinetic_integral[1][0] = s->tot.kinetic_integral[0][1];
+  double dt = t - s->now, g = s->gravity;
+  double (*I)[2] = s->tot.kinetic_integral;
+  if (g == 0) {
+    I[0][0] += s->kin[0][0] * dt;
+    I[0][1] += s->kin[0][1] * dt;
+    I[1][1] += s->kin[1][1] * dt;
+  } else {
+    double px = s->mom[0], py = s->mom[1], m = s->mass;
+    I[0][0] += s->kin[0][0] * dt;
+    I[0][1] += (s->kin[0][1] - 0.5 * g * px * dt) * dt;
+    I[1][1] += (s->kin[1][1] - g * py * dt + g * g * m * dt * dt / 3) * dt;
+    s->kin[0][1] -= g * px * dt;
+    s->kin[1][0] = s->kin[0][1];
+    s->kin[1][1] += (-2 * g * py + g * g * m * dt) * dt;
+    s->mom[1] -= g * m * dt;
+  }
+  I[1][0] = I[0][1];
   s->now = t;
   s->tot.time = s->base + t;
 }

@@ -63,7 +63,7 @@ double gate_time(const dm_sim *s, const body *b, int comp, int *to) {
   if (ring(s) && dist < -0.5 * s->width) dist += s->width;   /* round the ring */
   double dt = dist / fabs(b->vx);
   if (dt < 0) dt = 0;
-  if (!open_at(s, xb, b->y + b->vy * dt)) return NEVER;      /* a face comes first */
+  if (!open_at(s, xb, fly_y(b, dt, s->gravity))) return NEVER; /* a face comes first */
   return b->t + dt;
 }
 

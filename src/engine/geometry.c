@@ -61,8 +61,14 @@ static void sides_time(const dm_sim *s, const body *b, double r, double *best, i
     else if (b->vx > 0) keep_sooner(to_plane(b->x, s->width - r, b->vx), DM_RIGHT, best, wall);
   }
   if (s->walls[DM_BOTTOM].kind != DM_WALL_PERIODIC) {
-    if (b->vy < 0) keep_sooner(to_plane(b->y, r, b->vy), DM_BOTTOM, best, wall);
-    else if (b->vy > 0) keep_sooner(to_plane(b->y, s->height - r, b->vy), DM_TOP, best, wall);
+    if (s->gravity == 0) {
+      if (b->vy < 0) keep_sooner(to_plane(b->y, r, b->vy), DM_BOTTOM, best, wall);
+      else if (b->vy > 0) keep_sooner(to_plane(b->y, s->height - r, b->vy), DM_TOP, best, wall);
+    } else {                                 /* the ceiling if it gets there, else the floor */
+      double up = flight_up_to(b->y, b->vy, s->gravity, s->height - r);
+      if (isfinite(up)) keep_sooner(up, DM_TOP, best, wall);
+      else keep_sooner(flight_down_to(b->y, b->vy, s->gravity, r), DM_BOTTOM, best, wall);
+    }
   }
 }
 
@@ -87,17 +93,62 @@ static void face_time(const dm_sim *s, const separator *sp, int k, const body *b
     else return;
   }
   double dt = d / fabs(b->vx);
-  double y = b->y + b->vy * dt;
+  double y = fly_y(b, dt, s->gravity);
   if (y >= sp->y_from && y <= sp->y_to) keep_sooner(dt, face_id(k, !right), best, wall);
+}
+
+/* Under gravity a disk meets a fixed point when the quartic
+     |(rx + vx t, ry + vy t - g t^2/2)|^2 - r^2 = 0
+   has its first root going in.  GSL's polynomial solver finds the roots
+   (the workspace is the simulation's, allocated once); each real one is
+   polished by Newton's method on the quartic itself. */
+static double point_time_gravity(const dm_sim *s, const body *b, double px, double py, double r,
+                                 double bound) {
+  double g = s->gravity, rx = b->x - px, ry = b->y - py;
+  double c[5] = {rx * rx + ry * ry - r * r, 2 * (rx * b->vx + ry * b->vy),
+                 b->vx * b->vx + b->vy * b->vy - g * ry, -g * b->vy, 0.25 * g * g};
+  if (c[0] <= 0 && c[1] < 0) return 0;        /* touching, going in: now */
+  /* Cheap rejection: the box swept by the flight until `bound` misses the
+     point by more than r. */
+  if (isfinite(bound)) {
+    double x1 = b->x + b->vx * bound, y1 = fly_y(b, bound, g);
+    double ymax = b->y, ymin = fmin(b->y, y1);
+    ymax = fmax(ymax, y1);
+    double tapex = b->vy / g;
+    if (tapex > 0 && tapex < bound) ymax = fmax(ymax, fly_y(b, tapex, g));
+    if (px < fmin(b->x, x1) - r || px > fmax(b->x, x1) + r || py < ymin - r || py > ymax + r)
+      return NEVER;
+  }
+  double z[8];
+  if (gsl_poly_complex_solve(c, 5, s->quartic, z) != 0) return NEVER;
+  double best = NEVER, scale = fabs(c[1]) + fabs(c[2]) + fabs(c[3]) + fabs(c[4]) + 1e-300;
+  for (int k = 0; k < 4; k++) {
+    double t = z[2 * k];
+    if (fabs(z[2 * k + 1]) > 1e-6 * (1 + fabs(t))) continue;   /* not real */
+    for (int it = 0; it < 3; it++) {                            /* polish */
+      double f = (((c[4] * t + c[3]) * t + c[2]) * t + c[1]) * t + c[0];
+      double df = ((4 * c[4] * t + 3 * c[3]) * t + 2 * c[2]) * t + c[1];
+      if (df == 0) break;
+      t -= f / df;
+    }
+    double df = ((4 * c[4] * t + 3 * c[3]) * t + 2 * c[2]) * t + c[1];
+    if (t >= -1e-12 * scale && df < 0 && t < best) best = t > 0 ? t : 0;
+  }
+  return best;
+}
+
+static double tip_point_time(const dm_sim *s, const body *b, double px, double py, double r,
+                             double bound) {
+  return s->gravity == 0 ? point_time(b, px, py, r) : point_time_gravity(s, b, px, py, r, bound);
 }
 
 /* A tip, and with periodic sides its images one box width either side. */
 static void tip_time(const dm_sim *s, const body *b, double x, double y, double r, int id,
                      double *best, int *wall) {
-  keep_sooner(point_time(b, x, y, r), id, best, wall);
+  keep_sooner(tip_point_time(s, b, x, y, r, *best), id, best, wall);
   if (s->cells.periodic_x) {
-    keep_sooner(point_time(b, x - s->width, y, r), id, best, wall);
-    keep_sooner(point_time(b, x + s->width, y, r), id, best, wall);
+    keep_sooner(tip_point_time(s, b, x - s->width, y, r, *best), id, best, wall);
+    keep_sooner(tip_point_time(s, b, x + s->width, y, r, *best), id, best, wall);
   }
 }
 
@@ -291,7 +342,7 @@ dm_status geo_set_separators(dm_sim *s, int n, const dm_separator *seps) {
     sep[k].tip_from = d->y_from > 0;
     sep[k].tip_to = d->y_to < s->height;
   }
-  qsort(sep, (size_t)n, sizeof *sep, by_x);
+  if (n > 1) qsort(sep, (size_t)n, sizeof *sep, by_x);
   for (int k = 1; k < n; k++)
     if (sep[k].x == sep[k - 1].x && sep[k].y_from <= sep[k - 1].y_to) {
       double x = sep[k].x;

@@ -10,7 +10,12 @@
 #include "sim.h"
 
 static inline double x_now(const dm_sim *s, const body *b) { return b->x + b->vx * (s->now - b->t); }
-static inline double y_now(const dm_sim *s, const body *b) { return b->y + b->vy * (s->now - b->t); }
+static inline double y_now(const dm_sim *s, const body *b) {
+  return fly_y(b, s->now - b->t, s->gravity);
+}
+static inline double vy_now(const dm_sim *s, const body *b) {
+  return fly_vy(b, s->now - b->t, s->gravity);
+}
 
 void dm_particle(const dm_sim *s, long i, double *x, double *y, double *vx, double *vy,
                  int *species) {
@@ -18,7 +23,7 @@ void dm_particle(const dm_sim *s, long i, double *x, double *y, double *vx, doub
   *x = x_now(s, b);
   *y = y_now(s, b);
   *vx = b->vx;
-  *vy = b->vy;
+  *vy = vy_now(s, b);
   *species = b->species;
 }
 
@@ -26,16 +31,24 @@ double dm_kinetic_energy(const dm_sim *s) {
   double e = 0;
   for (long i = 0; i < s->n; i++) {
     const body *b = &s->b[i];
-    e += body_mass(s, i) * (b->vx * b->vx + b->vy * b->vy);
+    double vy = vy_now(s, b);
+    e += body_mass(s, i) * (b->vx * b->vx + vy * vy);
   }
   return 0.5 * e;
+}
+
+double dm_potential_energy(const dm_sim *s) {
+  if (s->gravity == 0) return 0;
+  double e = 0;
+  for (long i = 0; i < s->n; i++) e += body_mass(s, i) * y_now(s, &s->b[i]);
+  return s->gravity * e;
 }
 
 void dm_momentum(const dm_sim *s, double *px, double *py) {
   *px = *py = 0;
   for (long i = 0; i < s->n; i++) {
     *px += body_mass(s, i) * s->b[i].vx;
-    *py += body_mass(s, i) * s->b[i].vy;
+    *py += body_mass(s, i) * vy_now(s, &s->b[i]);
   }
 }
 
@@ -47,9 +60,9 @@ long dm_temperature(const dm_sim *s, int species, int compartment, double *T, do
     const body *b = &s->b[i];
     if (species >= 0 && b->species != species) continue;
     if (compartment >= 0 && s->p[i].comp != compartment) continue;
-    double m = body_mass(s, i);
+    double m = body_mass(s, i), vy = vy_now(s, b);
     sx += m * b->vx * b->vx;
-    sy += m * b->vy * b->vy;
+    sy += m * vy * vy;
     n++;
   }
   *Tx = n ? sx / (double)n : 0;

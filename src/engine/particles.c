@@ -26,22 +26,50 @@ dm_status body_reserve(dm_sim *s, long n) {
   return DM_OK;
 }
 
-/* Free flight: bring a particle's position forward to time t.  This is
-   the only place positions move, so a field (gravity) would go here and
-   in the flight-time functions of geometry.c and cells.c. */
-void body_move_to(body *b, double t) {
+/* Free flight: bring a particle forward to time t, along a straight line,
+   or a parabola under gravity.  This is the only place positions move.
+   With g = 0 it is exactly x += v dt. */
+void body_move_to(body *b, double t, double g) {
   double dt = t - b->t;
   b->x += b->vx * dt;
-  b->y += b->vy * dt;
+  b->y += (b->vy - 0.5 * g * dt) * dt;
+  b->vy -= g * dt;
   b->t = t;
+}
+
+/* How long until a body at height y, rising at vy, falls through height
+   Y <= y (or is already below it, moving down: now)?  With g > 0 this
+   always happens; with g = 0 only if it moves down. */
+double flight_down_to(double y, double vy, double g, double Y) {
+  double h = y - Y;
+  if (h <= 0 && vy <= 0) return 0;
+  if (g == 0) return vy < 0 ? h / -vy : NEVER;
+  double disc = vy * vy + 2 * g * h;
+  if (disc <= 0) return 0;                   /* sunk by round-off: now */
+  double root = sqrt(disc);
+  if (vy > 0) return (vy + root) / g;        /* up, over the top, down */
+  return h > 0 ? 2 * h / (root - vy) : 0;
+}
+
+/* How long until a body at height y, rising at vy, reaches height Y >= y
+   on its way up, or NEVER if its flight tops out below Y. */
+double flight_up_to(double y, double vy, double g, double Y) {
+  double d = Y - y;
+  if (d <= 0 && vy >= 0) return 0;
+  if (vy <= 0) return NEVER;
+  if (g == 0) return d / vy;
+  double disc = vy * vy - 2 * g * d;
+  if (disc < 0) return NEVER;
+  return 2 * d / (vy + sqrt(disc));
 }
 
 double body_mass(const dm_sim *s, long i) {
   return s->species[s->b[i].species].mass;
 }
 
-/* The sum of m v (x) v over the particles is kept current, so that its
-   exact time integral is a product at each event.  kin_add(s, i, -1)
+/* The sum of m v (x) v over the particles (and of m v) is kept current,
+   so that its exact time integral is a product at each event (a
+   polynomial under gravity, events.c).  kin_add(s, i, -1)
    before a particle's velocity changes, kin_add(s, i, +1) after. */
 void kin_add(dm_sim *s, long i, double sign) {
   const body *b = &s->b[i];
@@ -50,11 +78,18 @@ void kin_add(dm_sim *s, long i, double sign) {
   s->kin[0][1] += m * b->vx * b->vy;
   s->kin[1][1] += m * b->vy * b->vy;
   s->kin[1][0] = s->kin[0][1];
+  s->mom[0] += m * b->vx;
+  s->mom[1] += m * b->vy;
 }
 
 /* Recompute the kinetic tensor from scratch, removing the round-off that
    incremental updates collect over a long run. */
 void kin_recompute(dm_sim *s) {
   memset(s->kin, 0, sizeof s->kin);
-  for (long i = 0; i < s->n; i++) kin_add(s, i, 1);
+  memset(s->mom, 0, sizeof s->mom);
+  s->mass = 0;
+  for (long i = 0; i < s->n; i++) {
+    kin_add(s, i, 1);
+    s->mass += body_mass(s, i);
+  }
 }

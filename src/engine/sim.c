@@ -139,6 +139,7 @@ static int by_cell(const void *a, const void *b) {
 
 static dm_status sort_by_cell(dm_sim *s) {
   long n = s->n;
+  if (n < 2) return DM_OK;
   long *key = malloc((size_t)n * 2 * sizeof *key);
   body *copy = malloc((size_t)n * sizeof *copy);
   if (!key || !copy) {
@@ -170,6 +171,13 @@ static dm_status build(dm_sim *s, const dm_config *cfg) {
     return sim_fail(s, DM_EINVAL, "temperature: expected a finite number >= 0");
   if (!(cfg->cell_size >= 0 && isfinite(cfg->cell_size)))
     return sim_fail(s, DM_EINVAL, "cell_size: expected a finite number >= 0");
+  if (!(cfg->gravity >= 0 && isfinite(cfg->gravity)))
+    return sim_fail(s, DM_EINVAL, "gravity: expected a finite number >= 0, got %g", cfg->gravity);
+  if (cfg->gravity > 0 && cfg->walls[DM_BOTTOM].kind == DM_WALL_PERIODIC)
+    return sim_fail(s, DM_EINVAL, "gravity needs a floor: bottom and top cannot be periodic");
+  s->gravity = cfg->gravity;
+  if (!(s->quartic = gsl_poly_complex_workspace_alloc(5)))
+    return sim_fail(s, DM_ENOMEM, "out of memory");
   if ((st = install_species(s, cfg))) return st;
   s->width = cfg->width;
   s->height = cfg->height;
@@ -237,6 +245,7 @@ void dm_free(dm_sim *s) {
   cell_free(&s->cells);
   gates_free(s);
   if (s->rng) gsl_rng_free(s->rng);
+  if (s->quartic) gsl_poly_complex_workspace_free(s->quartic);
   free(s);
 }
 
@@ -322,6 +331,8 @@ dm_status dm_set_walls(dm_sim *s, const dm_wall walls[DM_NSIDES]) {
   ev_sync_all(s);
   dm_status st = geo_check_walls(s, walls);
   if (st != DM_OK) return st;
+  if (s->gravity > 0 && walls[DM_BOTTOM].kind == DM_WALL_PERIODIC)
+    return sim_fail(s, DM_EINVAL, "gravity needs a floor: bottom and top cannot be periodic");
   memcpy(s->walls, walls, sizeof s->walls);
   return refresh(s);
 }
@@ -340,6 +351,18 @@ dm_status dm_set_tc(dm_sim *s, double tc) {
   s->tc = tc;
   return DM_OK;
 }
+
+dm_status dm_set_gravity(dm_sim *s, double g) {
+  if (!(g >= 0 && isfinite(g)))
+    return sim_fail(s, DM_EINVAL, "gravity: expected a finite number >= 0, got %g", g);
+  if (g > 0 && s->walls[DM_BOTTOM].kind == DM_WALL_PERIODIC)
+    return sim_fail(s, DM_EINVAL, "gravity needs a floor: bottom and top cannot be periodic");
+  ev_sync_all(s);
+  s->gravity = g;
+  return refresh(s);
+}
+
+double dm_gravity(const dm_sim *s) { return s->gravity; }
 
 dm_status dm_scale_velocities(dm_sim *s, double factor) {
   if (!(factor > 0 && isfinite(factor)))

@@ -19,6 +19,7 @@
 #ifndef DEMON_SIM_H
 #define DEMON_SIM_H
 
+#include <gsl/gsl_poly.h>
 #include <gsl/gsl_rng.h>
 #include <math.h>
 #include <stdint.h>
@@ -139,7 +140,11 @@ struct dm_sim {
   uint64_t rebase_every, events_since_rebase;
 
   double tc;                /* TC model duration, 0 = off */
+  double gravity;           /* g >= 0, along -y */
   double kin[2][2];         /* current sum of m v (x) v, updated at each change */
+  double mom[2];            /* current sum of m v */
+  double mass;              /* sum of m */
+  gsl_poly_complex_workspace *quartic; /* for tips under gravity */
   dm_totals tot;
   uint64_t guard_events;    /* collapse guard: events per window */
   double guard_time;        /* minimum time a window must advance */
@@ -162,6 +167,20 @@ struct dm_sim {
   char err[DM_ERR_MAX];
 };
 
+/* ** Free flight under gravity g >= 0 along -y (particles.c) ************
+** Heights along a parabola y(t) = y + vy t - g t^2 / 2.  Every root is
+** taken in the form that loses no digits, and "already there" (round-off)
+** means "now". */
+
+/* Position and vertical velocity of a body dt after its clock. */
+static inline double fly_y(const body *b, double dt, double g) {
+  return b->y + (b->vy - 0.5 * g * dt) * dt;
+}
+static inline double fly_vy(const body *b, double dt, double g) { return b->vy - g * dt; }
+
+double flight_down_to(double y, double vy, double g, double Y);
+double flight_up_to(double y, double vy, double g, double Y);
+
 /* errors (sim.c) */
 dm_status sim_fail(dm_sim *s, dm_status st, const char *fmt, ...)
 #if defined(__GNUC__)
@@ -171,7 +190,7 @@ dm_status sim_fail(dm_sim *s, dm_status st, const char *fmt, ...)
 
 /* particles.c */
 dm_status body_reserve(dm_sim *s, long n);
-void body_move_to(body *b, double t);
+void body_move_to(body *b, double t, double g);
 double body_mass(const dm_sim *s, long i);
 void kin_add(dm_sim *s, long i, double sign);
 void kin_recompute(dm_sim *s);

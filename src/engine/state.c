@@ -110,7 +110,10 @@ static void put_state(writer *w, const dm_sim *s) {
   PUT(w, s->rebase_every);
   PUT(w, s->events_since_rebase);
   PUT(w, s->tc);
+  PUT(w, s->gravity);
   put(w, s->kin, sizeof s->kin);
+  put(w, s->mom, sizeof s->mom);
+  PUT(w, s->mass);
   PUT(w, s->tot);
   PUT(w, s->guard_events);
   PUT(w, s->guard_time);
@@ -322,7 +325,11 @@ static const char *get_state(reader *r, dm_sim *s) {
   GET(r, s->rebase_every);
   GET(r, s->events_since_rebase);
   GET(r, s->tc);
+  GET(r, s->gravity);
+  if (!(s->gravity >= 0 && isfinite(s->gravity))) return "bad gravity";
   get(r, s->kin, sizeof s->kin);
+  get(r, s->mom, sizeof s->mom);
+  GET(r, s->mass);
   GET(r, s->tot);
   GET(r, s->guard_events);
   GET(r, s->guard_time);
@@ -343,6 +350,7 @@ static const char *get_state(reader *r, dm_sim *s) {
   GET(r, rng_size);
   if (r->failed) return "truncated";
   if (!(s->rng = gsl_rng_alloc(gsl_rng_mt19937))) return "out of memory";
+  if (!(s->quartic = gsl_poly_complex_workspace_alloc(5))) return "out of memory";
   if (rng_size != gsl_rng_size(s->rng)) return "bad random generator state";
   get(r, gsl_rng_state(s->rng), rng_size);
   if (r->failed) return "truncated";

@@ -65,4 +65,68 @@ static inline dm_status check_run_collisions(dm_sim *s, uint64_t more) {
   lim.collisions = dm_totals_get(s)->collisions + more;
   return dm_run(s, &lim);
 }
+
+/* ** Statistics helpers (appended for the physics tests) ****************** */
+#include <math.h>
+#include <stdlib.h>
+
+/* The standard error of the mean of x[0..n-1], correlated samples, by
+   blocking (Flyvbjerg & Petersen, J. Chem. Phys. 91, 461 (1989)): average
+   neighbours pairwise again and again; the naive error of the block means
+   grows until the blocks are longer than the correlation time and then
+   stays flat.  Returns the largest estimate over the levels that keep at
+   least min_blocks blocks (>= 8 is sensible): conservative, at the price
+   of the noise of the estimate at the coarsest level, about
+   1/sqrt(2 (min_blocks - 1)) relative.  x is left unchanged. */
+static inline double check_blocked_se(const double *x, long n, long min_blocks) {
+  if (n < 2) return INFINITY;
+  double *b = malloc((size_t)n * sizeof *b);
+  if (!b) return INFINITY;
+  memcpy(b, x, (size_t)n * sizeof *b);
+  double best = 0;
+  for (long m = n; m >= min_blocks && m >= 2; m /= 2) {
+    double mean = 0, var = 0;
+    for (long i = 0; i < m; i++) mean += b[i];
+    mean /= (double)m;
+    for (long i = 0; i < m; i++) var += (b[i] - mean) * (b[i] - mean);
+    var /= (double)(m - 1);
+    double se = sqrt(var / (double)m);
+    if (se > best) best = se;
+    for (long i = 0; i < m / 2; i++) b[i] = 0.5 * (b[2 * i] + b[2 * i + 1]);
+  }
+  free(b);
+  return best;
+}
+
+static inline double check_mean(const double *x, long n) {
+  double m = 0;
+  for (long i = 0; i < n; i++) m += x[i];
+  return n ? m / (double)n : 0;
+}
+
+/* The paper's box (Barrat & Trizac 2003): an equimolar binary mixture of
+   n disks of diameter 1, masses mass_ratio and 1 ("heavy", "light"), all
+   restitutions alpha, packing 0.015 in a square box, saw-tooth floor and
+   ceiling with v0 = 1, elastic sides, and a separator at x = S/2 from
+   0.4 L up to the ceiling. */
+static inline void check_setup_paper(check_setup *u, long n, double mass_ratio, double alpha,
+                                     unsigned long seed) {
+  check_setup_gas(u, n, 0.015, 0);
+  u->c.nspecies = 2;
+  u->sp[0].mass = mass_ratio;
+  u->sp[0].count = n / 2;
+  snprintf(u->sp[0].name, DM_NAME_MAX, "heavy");
+  snprintf(u->sp[1].name, DM_NAME_MAX, "light");
+  u->sp[1].mass = 1;
+  u->sp[1].diameter = 1;
+  u->sp[1].count = n - n / 2;
+  for (int k = 0; k < 4; k++) u->alpha[k] = alpha;
+  u->c.walls[DM_BOTTOM].kind = u->c.walls[DM_TOP].kind = DM_WALL_SAWTOOTH;
+  u->c.walls[DM_BOTTOM].v0 = u->c.walls[DM_TOP].v0 = 1;
+  u->sep[0].x = 0.5 * u->c.width;
+  u->sep[0].y_from = 0.4 * u->c.height;
+  u->sep[0].y_to = u->c.height;
+  u->c.nseparators = 1;
+  u->c.seed = seed;
+}
 #endif

@@ -1,0 +1,295 @@
+/*
+** config.c — demon.new: from a Lua table to a dm_config and a new sim.
+**
+** Also the parts of a configuration that sim:set changes later
+** (restitution, walls, separators), so that both read them the same way.
+** Everything is checked here, before the engine sees it; the engine's own
+** checks (placement, geometry against the particles) come after.
+*/
+#include <limits.h>
+#include <math.h>
+#include <string.h>
+#include "internal.h"
+
+static const double pi = 3.14159265358979323846;
+
+const char *const dl_side_names[DM_NSIDES] = {"left", "right", "bottom", "top"};
+
+/* A scratch array that the garbage collector frees, even on error. */
+static void *scratch(lua_State *L, size_t n, size_t size) {
+  return lua_newuserdatauv(L, n ? n * size : 1, 0);
+}
+
+/* ** Species ************************************************************ */
+
+static const char *const species_keys[] = {"name", "mass", "diameter", "count", NULL};
+
+/* The name of species i (a table at t), checked against those before it. */
+static void read_name(lua_State *L, int t, const dl_place *p, dm_species *sp, int i) {
+  dl_place q = dl_key(p, "name");
+  size_t len = 0;
+  if (dl_field(L, t, "name") != LUA_TSTRING) dl_expected(L, &q, -1, "a name (a string)");
+  const char *name = lua_tolstring(L, -1, &len);
+  if (len == 0 || len >= DM_NAME_MAX || strlen(name) != len)
+    dl_error(L, &q, "expected a name of 1 to %d bytes without zeros, got '%s'",
+             DM_NAME_MAX - 1, name);
+  if (strcmp(name, "total") == 0)
+    dl_error(L, &q, "'total' is reserved (sim:counts() uses it for the sum)");
+  for (int k = 0; k < i; k++)
+    if (strcmp(sp[k].name, name) == 0)
+      dl_error(L, &q, "'%s' is already the name of species[%d]", name, k + 1);
+  memcpy(sp[i].name, name, len + 1);
+  lua_pop(L, 1);
+}
+
+static void read_one_species(lua_State *L, int t, const dl_place *p, dm_species *sp, int i) {
+  dl_checktable(L, t, p, "a species table like { name = 'a', mass = 1, diameter = 1, count = 100 }");
+  dl_checkkeys(L, t, p, species_keys);
+  read_name(L, t, p, sp, i);
+  sp[i].mass = dl_optnumber(L, t, "mass", p, DL_POSITIVE, 1);
+  sp[i].diameter = dl_optnumber(L, t, "diameter", p, DL_POSITIVE, 1);
+  sp[i].count = (long)dl_optinteger(L, t, "count", p, 0, LONG_MAX, 0);
+}
+
+/* The list cfg.species; pushes its array. */
+static dm_species *read_species(lua_State *L, int cfg, const dl_place *p, int *n) {
+  dl_place q = dl_key(p, "species");
+  if (dl_field(L, cfg, "species") == LUA_TNIL)
+    dl_error(L, p, "species is missing (a list like { { name = 'a', count = 100 } })");
+  int list = lua_gettop(L);
+  lua_Integer len = dl_checklist(L, list, &q, "a list of species tables");
+  if (len == 0) dl_error(L, &q, "expected at least one species, got an empty list");
+  if (len > 65535) dl_error(L, &q, "expected at most 65535 species, got %I", len);
+  dm_species *sp = scratch(L, (size_t)len, sizeof *sp);
+  for (int i = 0; i < len; i++) {
+    dl_place item = dl_item(&q, i + 1);
+    lua_rawgeti(L, list, i + 1);
+    read_one_species(L, lua_gettop(L), &item, sp, i);
+    lua_pop(L, 1);
+  }
+  lua_remove(L, list);
+  *n = (int)len;
+  return sp;
+}
+
+/* ** The box ************************************************************ */
+
+static int has(lua_State *L, int t, const char *key) {
+  int present = dl_field(L, t, key) != LUA_TNIL;
+  lua_pop(L, 1);
+  return present;
+}
+
+/* The box from the mean packing fraction eta = sum N pi d^2/4 / (S L)
+   and the aspect ratio L/S, or from width and height given directly. */
+static void read_box(lua_State *L, int cfg, const dl_place *p, const dm_species *sp,
+                     int nspecies, double *width, double *height) {
+  int packing = has(L, cfg, "packing"), aspect = has(L, cfg, "aspect");
+  int w = has(L, cfg, "width"), h = has(L, cfg, "height");
+  if (packing && (w || h))
+    dl_error(L, p, "give either packing (and aspect) or width and height, not both");
+  if (packing) {
+    double eta = dl_optnumber(L, cfg, "packing", p, ((dl_range){0, 0.9, 1, 1}), 0);
+    double ratio = dl_optnumber(L, cfg, "aspect", p, DL_POSITIVE, 1);
+    double disks = 0;
+    long n = 0;
+    for (int k = 0; k < nspecies; k++) {
+      disks += sp[k].count * pi * sp[k].diameter * sp[k].diameter / 4;
+      n += sp[k].count;
+    }
+    if (n == 0)
+      dl_error(L, p, "packing: there are no particles (every count is 0), so the box "
+                     "cannot follow from the packing fraction; give width and height");
+    *width = sqrt(disks / eta / ratio);
+    *height = ratio * *width;
+    if (!isfinite(*width) || !isfinite(*height) || *width <= 0 || *height <= 0)
+      dl_error(L, p, "packing and aspect give an impossible box (%f x %f)", *width, *height);
+    return;
+  }
+  if (aspect) dl_error(L, p, "aspect goes with packing (with width and height, the box is given)");
+  if (!w && !h) dl_error(L, p, "the box is missing: give packing (and aspect), or width and height");
+  if (!w || !h) dl_error(L, p, "width and height go together (got only %s)", w ? "width" : "height");
+  *width = dl_optnumber(L, cfg, "width", p, DL_POSITIVE, 0);
+  *height = dl_optnumber(L, cfg, "height", p, DL_POSITIVE, 0);
+}
+
+/* ** Restitution ******************************************************** */
+
+static void read_row(lua_State *L, int row, const dl_place *p, int n, double *out) {
+  lua_Integer len = dl_checklist(L, row, p, "a row of the restitution matrix (a list of numbers)");
+  if (len != n) dl_error(L, p, "expected %d numbers (one per species), got %I", n, len);
+  for (int b = 0; b < n; b++) {
+    dl_place q = dl_item(p, b + 1);
+    lua_rawgeti(L, row, b + 1);
+    out[b] = dl_number(L, -1, &q, DL_UNIT);
+    lua_pop(L, 1);
+  }
+}
+
+void dl_restitution(lua_State *L, int idx, const dl_place *p, int n, double *matrix) {
+  idx = lua_absindex(L, idx);
+  if (lua_type(L, idx) == LUA_TNUMBER) {
+    double a = dl_number(L, idx, p, DL_UNIT);
+    for (int i = 0; i < n * n; i++) matrix[i] = a;
+    return;
+  }
+  if (lua_type(L, idx) != LUA_TTABLE) {
+    const char *what = lua_pushfstring(L, "a number in [0, 1] or a symmetric %dx%d matrix", n, n);
+    dl_expected(L, p, idx, what);
+  }
+  lua_Integer rows = dl_checklist(L, idx, p, "a symmetric matrix (a list of rows)");
+  if (rows != n) dl_error(L, p, "expected %d rows (one per species), got %I", n, rows);
+  for (int a = 0; a < n; a++) {
+    dl_place q = dl_item(p, a + 1);
+    lua_rawgeti(L, idx, a + 1);
+    read_row(L, lua_gettop(L), &q, n, matrix + a * n);
+    lua_pop(L, 1);
+  }
+  for (int a = 0; a < n; a++)
+    for (int b = a + 1; b < n; b++)
+      if (matrix[a * n + b] != matrix[b * n + a])
+        dl_error(L, p, "expected a symmetric matrix, but [%d][%d] = %f and [%d][%d] = %f",
+                 a + 1, b + 1, matrix[a * n + b], b + 1, a + 1, matrix[b * n + a]);
+}
+
+/* ** Walls ************************************************************** */
+
+static const char *const side_keys[] = {"left", "right", "bottom", "top", NULL};
+static const char *const sawtooth_keys[] = {"sawtooth", NULL};
+
+static dm_wall read_side(lua_State *L, int idx, const dl_place *p) {
+  static const char *const what = "\"elastic\", \"periodic\" or { sawtooth = v0 }";
+  dm_wall w = {DM_WALL_ELASTIC, 0};
+  if (lua_type(L, idx) == LUA_TSTRING) {
+    const char *kind = lua_tostring(L, idx);
+    if (strcmp(kind, "elastic") == 0) return w;
+    if (strcmp(kind, "periodic") == 0) {
+      w.kind = DM_WALL_PERIODIC;
+      return w;
+    }
+  } else if (lua_type(L, idx) == LUA_TTABLE) {
+    dl_checkkeys(L, idx, p, sawtooth_keys);
+    dl_place q = dl_key(p, "sawtooth");
+    dl_field(L, idx, "sawtooth");
+    w.kind = DM_WALL_SAWTOOTH;
+    w.v0 = dl_number(L, -1, &q, DL_NONNEG);
+    lua_pop(L, 1);
+    return w;
+  }
+  dl_expected(L, p, idx, what);
+  return w;
+}
+
+void dl_walls(lua_State *L, int idx, const dl_place *p, dm_wall walls[DM_NSIDES]) {
+  idx = lua_absindex(L, idx);
+  dl_checktable(L, idx, p, "a table like { bottom = { sawtooth = 1 }, top = \"elastic\" }");
+  dl_checkkeys(L, idx, p, side_keys);
+  for (int side = 0; side < DM_NSIDES; side++) {
+    if (dl_field(L, idx, dl_side_names[side]) != LUA_TNIL) {
+      dl_place q = dl_key(p, dl_side_names[side]);
+      walls[side] = read_side(L, -1, &q);
+    }
+    lua_pop(L, 1);
+  }
+  for (int side = 0; side < DM_NSIDES; side += 2) {
+    int a = walls[side].kind == DM_WALL_PERIODIC, b = walls[side + 1].kind == DM_WALL_PERIODIC;
+    if (a != b)
+      dl_error(L, p, "%s is periodic, so %s must be too", dl_side_names[a ? side : side + 1],
+               dl_side_names[a ? side + 1 : side]);
+  }
+}
+
+/* ** Separators ********************************************************* */
+
+static const char *const separator_keys[] = {"x", "from", "to", NULL};
+
+/* A separator in fractions of the box, made absolute. */
+static dm_separator read_separator(lua_State *L, int t, const dl_place *p, double width,
+                                   double height) {
+  dl_checktable(L, t, p, "a separator table like { x = 0.5, from = 0, to = 1 }");
+  dl_checkkeys(L, t, p, separator_keys);
+  if (dl_field(L, t, "x") == LUA_TNIL) dl_error(L, p, "x is missing (a fraction of the width)");
+  lua_pop(L, 1);
+  double x = dl_optnumber(L, t, "x", p, ((dl_range){0, 1, 1, 1}), 0);
+  double from = dl_optnumber(L, t, "from", p, ((dl_range){0, 1, 0, 1}), 0);
+  double to = dl_optnumber(L, t, "to", p, ((dl_range){0, 1, 1, 0}), 1);
+  if (!(from < to)) dl_error(L, p, "from (%f) must be below to (%f)", from, to);
+  dm_separator sep = {x * width, from * height, to * height};
+  return sep;
+}
+
+dm_separator *dl_separators(lua_State *L, int idx, const dl_place *p, double width,
+                            double height, int *n) {
+  idx = lua_absindex(L, idx);
+  lua_Integer len = dl_checklist(L, idx, p, "a list of separators like { { x = 0.5 } }");
+  if (len > 100000) dl_error(L, p, "expected at most 100000 separators, got %I", len);
+  dm_separator *seps = scratch(L, (size_t)len, sizeof *seps);
+  for (int k = 0; k < len; k++) {
+    dl_place q = dl_item(p, k + 1);
+    lua_rawgeti(L, idx, k + 1);
+    seps[k] = read_separator(L, lua_gettop(L), &q, width, height);
+    lua_pop(L, 1);
+  }
+  *n = (int)len;
+  return seps;
+}
+
+/* ** demon.new ********************************************************** */
+
+static const char *const new_keys[] = {
+  "species", "packing", "aspect", "width", "height", "restitution", "walls",
+  "separators", "temperature", "seed", "tc", "cell_size", NULL};
+
+/* Everything but the species and the box, read into cfg. */
+static void read_rest(lua_State *L, int t, const dl_place *p, dm_config *cfg, double *matrix) {
+  int n = cfg->nspecies;
+  if (dl_field(L, t, "restitution") != LUA_TNIL) {
+    dl_place q = dl_key(p, "restitution");
+    dl_restitution(L, -1, &q, n, matrix);
+  } else {
+    for (int i = 0; i < n * n; i++) matrix[i] = 1;
+  }
+  lua_pop(L, 1);
+  cfg->restitution = matrix;
+  for (int side = 0; side < DM_NSIDES; side++) cfg->walls[side] = (dm_wall){DM_WALL_ELASTIC, 0};
+  if (dl_field(L, t, "walls") != LUA_TNIL) {
+    dl_place q = dl_key(p, "walls");
+    dl_walls(L, -1, &q, cfg->walls);
+  }
+  lua_pop(L, 1);
+  cfg->temperature = dl_optnumber(L, t, "temperature", p, DL_NONNEG, 1);
+  cfg->seed = (unsigned long)dl_optinteger(L, t, "seed", p, 0, LUA_MAXINTEGER, 1);
+  cfg->cell_size = dl_optnumber(L, t, "cell_size", p, DL_POSITIVE, 0);
+}
+
+int dl_new(lua_State *L) {
+  dl_place p = dl_place_of("demon.new");
+  dm_config cfg;
+  memset(&cfg, 0, sizeof cfg);
+  dl_checktable(L, 1, &p, "a configuration table like { species = { ... }, packing = 0.1 }");
+  lua_settop(L, 1);
+  dl_checkkeys(L, 1, &p, new_keys);
+  cfg.species = read_species(L, 1, &p, &cfg.nspecies);
+  read_box(L, 1, &p, cfg.species, cfg.nspecies, &cfg.width, &cfg.height);
+  double *matrix = scratch(L, (size_t)cfg.nspecies * (size_t)cfg.nspecies, sizeof *matrix);
+  read_rest(L, 1, &p, &cfg, matrix);
+  if (dl_field(L, 1, "separators") != LUA_TNIL) {
+    dl_place q = dl_key(&p, "separators");
+    cfg.separators = dl_separators(L, -1, &q, cfg.width, cfg.height, &cfg.nseparators);
+  }
+  double tc = dl_optnumber(L, 1, "tc", &p, DL_NONNEG, 0);
+
+  dl_box *box = dl_newbox(L);
+  char err[DM_ERR_MAX] = "";
+  box->sim = dm_new(&cfg, err, sizeof err);
+  if (box->sim == NULL) return dl_error(L, &p, "%s", err[0] ? err : "the engine refused");
+  dl_account(L, box->sim);
+  if (tc > 0) {
+    dm_status st = dm_set_tc(box->sim, tc);
+    if (st != DM_OK) {
+      dl_place q = dl_key(&p, "tc");
+      return dl_engine_error(L, &q, dm_error(box->sim), st);
+    }
+  }
+  return 1;
+}

@@ -1,0 +1,166 @@
+/*
+** internal.h — what the files of the Lua binding share among themselves.
+**
+** Files:  check.c  argument checking and error messages
+**         config.c demon.new, and the parts of a configuration that
+**                  sim:set can change too (restitution, walls, separators)
+**         sim.c    the demon.sim userdata: metatable, life cycle, tostring
+**         query.c  the methods that read a sim
+**         change.c sim:add, sim:remove, sim:set
+**         run.c    sim:run
+**         checkpoint.c  sim:save, demon.load
+**         demon.c  the module table and demon_openlibs
+**         embedded.c  the Lua modules of lua/, built into the binary
+**         interrupt.c SIGINT, the flag and the hook
+**
+** Argument checking is done here and only here: the engine trusts its
+** caller to have said what was wrong in the words of the Lua API.
+*/
+#ifndef DEMON_LUA_INTERNAL_H
+#define DEMON_LUA_INTERNAL_H
+
+#include <math.h>
+#include <stdint.h>
+#include <lua.h>
+#include <lauxlib.h>
+#include "demon.h"
+#include "binding.h"
+
+#ifndef DEMON_VERSION
+#define DEMON_VERSION DM_VERSION
+#endif
+
+/* ** Places and messages (check.c) ************************************** */
+
+#define DL_PATHMAX 96
+
+/* Where a value came from, so that a message can name it:
+   "demon.new: species[2].mass: expected a number > 0, got string". */
+typedef struct {
+  const char *fn;            /* the Lua function: "demon.new", "sim:run" */
+  char path[DL_PATHMAX];     /* inside its argument; "" for the argument */
+} dl_place;
+
+dl_place dl_place_of(const char *fn);
+dl_place dl_key(const dl_place *p, const char *key);      /* path.key */
+dl_place dl_item(const dl_place *p, lua_Integer i);       /* path[i] */
+
+/* Raise "fn: path: message".  Return int so that callers can write
+   `return dl_error(...)`, as with luaL_error. */
+int dl_error(lua_State *L, const dl_place *p, const char *fmt, ...);
+/* Raise "fn: path: expected WHAT, got DESCRIPTION-OF-VALUE-AT-idx". */
+int dl_expected(lua_State *L, const dl_place *p, int idx, const char *what);
+
+/* ** Tables ************************************************************* */
+
+void dl_checktable(lua_State *L, int idx, const dl_place *p, const char *what);
+/* Every key of the table at idx must be one of keys (NULL-terminated). */
+void dl_checkkeys(lua_State *L, int idx, const dl_place *p, const char *const keys[]);
+/* The table at idx must be a list (keys 1..n only); returns n. */
+lua_Integer dl_checklist(lua_State *L, int idx, const dl_place *p, const char *what);
+/* Push t[key] (t at idx) and return its type. */
+int dl_field(lua_State *L, int idx, const char *key);
+
+/* ** Numbers ************************************************************ */
+
+/* An interval; hi = HUGE_VAL means no upper bound.  Numbers are always
+   required to be finite. */
+typedef struct {
+  double lo, hi;
+  int lo_open, hi_open;
+} dl_range;
+
+#define DL_POSITIVE   ((dl_range){0, HUGE_VAL, 1, 1})
+#define DL_NONNEG     ((dl_range){0, HUGE_VAL, 0, 1})
+#define DL_UNIT       ((dl_range){0, 1, 0, 0})
+
+double dl_number(lua_State *L, int idx, const dl_place *p, dl_range r);
+lua_Integer dl_integer(lua_State *L, int idx, const dl_place *p,
+                       lua_Integer lo, lua_Integer hi);
+/* t[key] checked as above, or def when absent (nil). */
+double dl_optnumber(lua_State *L, int t, const char *key, const dl_place *p,
+                    dl_range r, double def);
+lua_Integer dl_optinteger(lua_State *L, int t, const char *key, const dl_place *p,
+                          lua_Integer lo, lua_Integer hi, lua_Integer def);
+
+/* ** Names of things in a sim ******************************************* */
+
+/* The species named by the string at idx (0-based). */
+int dl_species(lua_State *L, int idx, const dl_place *p, const dm_sim *s);
+/* The compartment numbered (from 1) by the integer at idx; 0-based. */
+int dl_compartment(lua_State *L, int idx, const dl_place *p, const dm_sim *s);
+/* t[key] as a species or compartment, or -1 (engine: "all") if absent. */
+int dl_optspecies(lua_State *L, int t, const char *key, const dl_place *p, const dm_sim *s);
+int dl_optcompartment(lua_State *L, int t, const char *key, const dl_place *p,
+                      const dm_sim *s);
+
+/* ** The sim userdata (sim.c) ******************************************* */
+
+typedef struct {
+  dm_sim *sim;               /* NULL once closed */
+} dl_box;
+
+dl_box *dl_newbox(lua_State *L);          /* push a closed box */
+dm_sim *check_sim(lua_State *L, int i);   /* an open sim, or raise */
+void dl_createmeta(lua_State *L);         /* the metatable, made once */
+/* Tell the collector about the engine's memory behind a new sim. */
+void dl_account(lua_State *L, const dm_sim *s);
+/* Raise the engine's message msg (or, if empty, st's name), prefixed by
+   p unless msg names p's key already. */
+int dl_engine_error(lua_State *L, const dl_place *p, const char *msg, dm_status st);
+
+/* ** Configuration (config.c) ******************************************* */
+
+int dl_new(lua_State *L);
+/* Each reads the value at idx into its out parameter(s). */
+void dl_restitution(lua_State *L, int idx, const dl_place *p, int nspecies, double *matrix);
+/* walls holds the sides not given (defaults, or the current walls). */
+void dl_walls(lua_State *L, int idx, const dl_place *p, dm_wall walls[DM_NSIDES]);
+/* Pushes a userdata holding the array (so that an error frees it). */
+dm_separator *dl_separators(lua_State *L, int idx, const dl_place *p,
+                            double width, double height, int *n);
+extern const char *const dl_side_names[DM_NSIDES];
+
+/* ** Methods ************************************************************ */
+
+/* query.c */
+int dl_count(lua_State *L);
+int dl_box_size(lua_State *L);
+int dl_time(lua_State *L);
+int dl_collisions(lua_State *L);
+int dl_per_particle(lua_State *L);
+int dl_events(lua_State *L);
+int dl_counts(lua_State *L);
+int dl_asymmetry(lua_State *L);
+int dl_energy(lua_State *L);
+int dl_momentum(lua_State *L);
+int dl_temperature(lua_State *L);
+int dl_overlaps(lua_State *L);
+int dl_particles(lua_State *L);
+int dl_totals(lua_State *L);
+int dl_species_list(lua_State *L);
+int dl_walls_get(lua_State *L);
+int dl_separators_get(lua_State *L);
+int dl_restitution_get(lua_State *L);
+int dl_tc(lua_State *L);
+int dl_compartment_of(lua_State *L);
+double dl_per_particle_of(uint64_t collisions, long n);
+void dl_pushtensor(lua_State *L, const double t[2][2]);
+
+/* change.c */
+int dl_add(lua_State *L);
+int dl_remove(lua_State *L);
+int dl_set(lua_State *L);
+
+/* run.c */
+int dl_run(lua_State *L);
+
+/* checkpoint.c */
+int dl_save(lua_State *L);
+int dl_load(lua_State *L);
+
+/* embedded.c */
+void dl_preload_embedded(lua_State *L);
+void dl_run_prelude(lua_State *L, int module, int methods);
+
+#endif

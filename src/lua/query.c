@@ -1,0 +1,342 @@
+/*
+** query.c — the methods that read a sim; none of them changes it.
+**
+** Results come back in the words of the Lua API: species by name,
+** compartments numbered from 1, separators in fractions of the box, and
+** arrays built in one go.
+*/
+#include <string.h>
+#include "internal.h"
+
+double dl_per_particle_of(uint64_t collisions, long n) {
+  return n > 0 ? 2.0 * (double)collisions / (double)n : 0;
+}
+
+/* ** Totals ************************************************************* */
+
+int dl_count(lua_State *L) {
+  lua_pushinteger(L, dm_count(check_sim(L, 1)));
+  return 1;
+}
+
+int dl_box_size(lua_State *L) {
+  double w, h;
+  dm_box(check_sim(L, 1), &w, &h);
+  lua_pushnumber(L, w);
+  lua_pushnumber(L, h);
+  return 2;
+}
+
+int dl_time(lua_State *L) {
+  lua_pushnumber(L, dm_time(check_sim(L, 1)));
+  return 1;
+}
+
+int dl_collisions(lua_State *L) {
+  lua_pushinteger(L, (lua_Integer)dm_totals_get(check_sim(L, 1))->collisions);
+  return 1;
+}
+
+int dl_per_particle(lua_State *L) {
+  dm_sim *s = check_sim(L, 1);
+  lua_pushnumber(L, dl_per_particle_of(dm_totals_get(s)->collisions, dm_count(s)));
+  return 1;
+}
+
+int dl_events(lua_State *L) {
+  lua_pushinteger(L, (lua_Integer)dm_totals_get(check_sim(L, 1))->events);
+  return 1;
+}
+
+static void set_number(lua_State *L, const char *key, double x) {
+  lua_pushnumber(L, x);
+  lua_setfield(L, -2, key);
+}
+
+static void set_integer(lua_State *L, const char *key, uint64_t n) {
+  lua_pushinteger(L, (lua_Integer)n);
+  lua_setfield(L, -2, key);
+}
+
+/* { xx =, xy =, yx =, yy = } */
+void dl_pushtensor(lua_State *L, const double t[2][2]) {
+  lua_createtable(L, 0, 4);
+  set_number(L, "xx", t[0][0]);
+  set_number(L, "xy", t[0][1]);
+  set_number(L, "yx", t[1][0]);
+  set_number(L, "yy", t[1][1]);
+}
+
+/* Per separator, in the engine's order (by x):
+   { faces = { left =, right = }, tips = { bottom =, top = }, impulse = { x =, y = } } */
+static void push_separator_stats(lua_State *L, const dm_sim *s) {
+  int n = dm_nseparators(s);
+  lua_createtable(L, n, 0);
+  for (int k = 0; k < n; k++) {
+    uint64_t faces[2], tips[2];
+    double impulse[2];
+    dm_separator_stats(s, k, faces, tips, impulse);
+    lua_createtable(L, 0, 3);
+    lua_createtable(L, 0, 2);
+    set_integer(L, "left", faces[0]);
+    set_integer(L, "right", faces[1]);
+    lua_setfield(L, -2, "faces");
+    lua_createtable(L, 0, 2);
+    set_integer(L, "bottom", tips[0]);
+    set_integer(L, "top", tips[1]);
+    lua_setfield(L, -2, "tips");
+    lua_createtable(L, 0, 2);
+    set_number(L, "x", impulse[0]);
+    set_number(L, "y", impulse[1]);
+    lua_setfield(L, -2, "impulse");
+    lua_rawseti(L, -2, k + 1);
+  }
+}
+
+int dl_totals(lua_State *L) {
+  static const char *const hit_names[DM_NHITS] = {"left", "right", "bottom", "top", "face", "tip"};
+  dm_sim *s = check_sim(L, 1);
+  const dm_totals *t = dm_totals_get(s);
+  lua_createtable(L, 0, 13);
+  set_number(L, "time", t->time);
+  set_integer(L, "events", t->events);
+  set_integer(L, "collisions", t->collisions);
+  set_integer(L, "cell_crossings", t->cell_crossings);
+  set_integer(L, "stale", t->stale);
+  lua_createtable(L, 0, DM_NHITS);
+  for (int k = 0; k < DM_NHITS; k++) set_integer(L, hit_names[k], t->hits[k]);
+  lua_setfield(L, -2, "hits");
+  set_number(L, "energy_in", t->energy_in);
+  set_number(L, "energy_lost", t->energy_lost);
+  lua_createtable(L, 0, DM_NSIDES);
+  for (int side = 0; side < DM_NSIDES; side++) {
+    lua_createtable(L, 0, 2);
+    set_number(L, "x", t->wall_impulse[side][0]);
+    set_number(L, "y", t->wall_impulse[side][1]);
+    lua_setfield(L, -2, dl_side_names[side]);
+  }
+  lua_setfield(L, -2, "wall_impulse");
+  dl_pushtensor(L, t->virial);
+  lua_setfield(L, -2, "virial");
+  dl_pushtensor(L, t->kinetic_integral);
+  lua_setfield(L, -2, "kinetic_integral");
+  push_separator_stats(L, s);
+  lua_setfield(L, -2, "separators");
+  return 1;
+}
+
+/* ** Where the particles are ******************************************** */
+
+int dl_counts(lua_State *L) {
+  dm_sim *s = check_sim(L, 1);
+  int nc = dm_ncompartments(s), ns = dm_nspecies(s);
+  long *counts = lua_newuserdatauv(L, (size_t)nc * (size_t)ns * sizeof *counts, 0);
+  dm_counts(s, counts);
+  lua_createtable(L, nc, 0);
+  for (int c = 0; c < nc; c++) {
+    long total = 0;
+    lua_createtable(L, 0, ns + 1);
+    for (int k = 0; k < ns; k++) {
+      total += counts[c * ns + k];
+      lua_pushinteger(L, counts[c * ns + k]);
+      lua_setfield(L, -2, dm_species_get(s, k)->name);
+    }
+    lua_pushinteger(L, total);
+    lua_setfield(L, -2, "total");
+    lua_rawseti(L, -2, c + 1);
+  }
+  return 1;
+}
+
+static double asym(long n, long left) {
+  return n > 0 ? (double)(n - 2 * left) / (2.0 * (double)n) : 0;
+}
+
+/* eps = (N - 2 N_left) / (2 N): 0 when even, +1/2 when all are right. */
+int dl_asymmetry(lua_State *L) {
+  dm_sim *s = check_sim(L, 1);
+  int nc = dm_ncompartments(s), ns = dm_nspecies(s);
+  if (nc != 2)
+    return luaL_error(L, "sim:asymmetry: needs exactly 2 compartments (one separator, or one "
+                         "wall with windows), but there %s %d", nc == 1 ? "is" : "are", nc);
+  long *counts = lua_newuserdatauv(L, 2 * (size_t)ns * sizeof *counts, 0);
+  dm_counts(s, counts);
+  long n = 0, left = 0;
+  lua_createtable(L, 0, ns);
+  for (int k = 0; k < ns; k++) {
+    long nk = counts[k] + counts[ns + k];
+    n += nk;
+    left += counts[k];
+    lua_pushnumber(L, asym(nk, counts[k]));
+    lua_setfield(L, -2, dm_species_get(s, k)->name);
+  }
+  lua_pushnumber(L, asym(n, left));
+  lua_insert(L, -2);
+  return 2;
+}
+
+int dl_compartment_of(lua_State *L) {
+  dm_sim *s = check_sim(L, 1);
+  dl_place fn = dl_place_of("sim:compartment_of"), p = dl_key(&fn, "x");
+  double x = dl_number(L, 2, &p, DL_UNIT), w, h;
+  dm_box(s, &w, &h);
+  lua_pushinteger(L, dm_compartment_of(s, x * w) + 1);
+  return 1;
+}
+
+/* ** Energies and temperatures ****************************************** */
+
+int dl_energy(lua_State *L) {
+  lua_pushnumber(L, dm_kinetic_energy(check_sim(L, 1)));
+  return 1;
+}
+
+int dl_momentum(lua_State *L) {
+  double px, py;
+  dm_momentum(check_sim(L, 1), &px, &py);
+  lua_pushnumber(L, px);
+  lua_pushnumber(L, py);
+  return 2;
+}
+
+int dl_temperature(lua_State *L) {
+  static const char *const keys[] = {"species", "compartment", NULL};
+  dm_sim *s = check_sim(L, 1);
+  dl_place p = dl_place_of("sim:temperature");
+  int species = -1, compartment = -1;
+  if (!lua_isnoneornil(L, 2)) {
+    dl_checktable(L, 2, &p, "a table like { species = 'a', compartment = 1 }, or nothing");
+    dl_checkkeys(L, 2, &p, keys);
+    species = dl_optspecies(L, 2, "species", &p, s);
+    compartment = dl_optcompartment(L, 2, "compartment", &p, s);
+  }
+  double T, Tx, Ty;
+  long n = dm_temperature(s, species, compartment, &T, &Tx, &Ty);
+  lua_pushnumber(L, T);
+  lua_pushnumber(L, Tx);
+  lua_pushnumber(L, Ty);
+  lua_pushinteger(L, n);
+  return 4;
+}
+
+int dl_overlaps(lua_State *L) {
+  lua_pushinteger(L, dm_overlaps(check_sim(L, 1)));
+  return 1;
+}
+
+/* ** Particles ********************************************************** */
+
+/* { x =, y =, vx =, vy =, species = names, compartment = numbers }, each
+   an array of N: the five arrays are filled in one pass. */
+int dl_particles(lua_State *L) {
+  static const char *const fields[] = {"x", "y", "vx", "vy", "species", "compartment"};
+  dm_sim *s = check_sim(L, 1);
+  long n = dm_count(s);
+  if (n > 0x7fffffff) return luaL_error(L, "sim:particles: too many particles for Lua tables");
+  int ns = dm_nspecies(s);
+  lua_createtable(L, ns, 0);              /* the species names, pushed once */
+  int names = lua_gettop(L);
+  for (int k = 0; k < ns; k++) {
+    lua_pushstring(L, dm_species_get(s, k)->name);
+    lua_rawseti(L, names, k + 1);
+  }
+  int first = lua_gettop(L) + 1;
+  for (int f = 0; f < 6; f++) lua_createtable(L, (int)n, 0);
+  for (long i = 0; i < n; i++) {
+    double x, y, vx, vy;
+    int k;
+    dm_particle(s, i, &x, &y, &vx, &vy, &k);
+    lua_pushnumber(L, x);
+    lua_rawseti(L, first, i + 1);
+    lua_pushnumber(L, y);
+    lua_rawseti(L, first + 1, i + 1);
+    lua_pushnumber(L, vx);
+    lua_rawseti(L, first + 2, i + 1);
+    lua_pushnumber(L, vy);
+    lua_rawseti(L, first + 3, i + 1);
+    lua_rawgeti(L, names, k + 1);
+    lua_rawseti(L, first + 4, i + 1);
+    lua_pushinteger(L, dm_compartment_of(s, x) + 1);
+    lua_rawseti(L, first + 5, i + 1);
+  }
+  lua_createtable(L, 0, 6);
+  for (int f = 5; f >= 0; f--) {
+    lua_insert(L, -2);
+    lua_setfield(L, -2, fields[f]);
+  }
+  return 1;
+}
+
+/* ** The configuration ************************************************** */
+
+int dl_species_list(lua_State *L) {
+  dm_sim *s = check_sim(L, 1);
+  int ns = dm_nspecies(s);
+  lua_createtable(L, ns, 0);
+  for (int k = 0; k < ns; k++) {
+    const dm_species *sp = dm_species_get(s, k);
+    lua_createtable(L, 0, 4);
+    lua_pushstring(L, sp->name);
+    lua_setfield(L, -2, "name");
+    set_number(L, "mass", sp->mass);
+    set_number(L, "diameter", sp->diameter);
+    lua_pushinteger(L, sp->count);
+    lua_setfield(L, -2, "count");
+    lua_rawseti(L, -2, k + 1);
+  }
+  return 1;
+}
+
+/* In the form demon.new takes, so that walls = sim:walls() round-trips. */
+int dl_walls_get(lua_State *L) {
+  dm_sim *s = check_sim(L, 1);
+  lua_createtable(L, 0, DM_NSIDES);
+  for (int side = 0; side < DM_NSIDES; side++) {
+    dm_wall w = dm_wall_get(s, side);
+    if (w.kind == DM_WALL_SAWTOOTH) {
+      lua_createtable(L, 0, 1);
+      set_number(L, "sawtooth", w.v0);
+    } else {
+      lua_pushstring(L, w.kind == DM_WALL_PERIODIC ? "periodic" : "elastic");
+    }
+    lua_setfield(L, -2, dl_side_names[side]);
+  }
+  return 1;
+}
+
+int dl_separators_get(lua_State *L) {
+  dm_sim *s = check_sim(L, 1);
+  double w, h;
+  dm_box(s, &w, &h);
+  int n = dm_nseparators(s);
+  lua_createtable(L, n, 0);
+  for (int k = 0; k < n; k++) {
+    dm_separator sep = dm_separator_get(s, k);
+    lua_createtable(L, 0, 3);
+    set_number(L, "x", sep.x / w);
+    set_number(L, "from", sep.y_from / h);
+    set_number(L, "to", sep.y_to / h);
+    lua_rawseti(L, -2, k + 1);
+  }
+  return 1;
+}
+
+int dl_restitution_get(lua_State *L) {
+  dm_sim *s = check_sim(L, 1);
+  int n = dm_nspecies(s);
+  lua_createtable(L, n, 0);
+  for (int a = 0; a < n; a++) {
+    lua_createtable(L, n, 0);
+    for (int b = 0; b < n; b++) {
+      lua_pushnumber(L, dm_restitution(s, a, b));
+      lua_rawseti(L, -2, b + 1);
+    }
+    lua_rawseti(L, -2, a + 1);
+  }
+  return 1;
+}
+
+int dl_tc(lua_State *L) {
+  lua_pushnumber(L, dm_tc(check_sim(L, 1)));
+  return 1;
+}

@@ -1,0 +1,224 @@
+/*
+** main.c — the demon command.
+**
+**   demon SCRIPT.lua [ARGS...]   run a script with the demon module
+**   demon -e CODE ...            run a chunk given on the command line
+**   demon COMMAND [ARGS...]      run a subcommand (bench, ...)
+**
+** Scripts run as under the lua interpreter: the same global `arg`, the
+** arguments as `...`, errors reported with a traceback.  Exit status:
+** 0 success, 1 an error in the Lua code (or in opening it), 2 a bad
+** command line.
+*/
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <lua.h>
+#include <lauxlib.h>
+#include <lualib.h>
+#include "binding.h"
+#include "bench.h"
+
+#ifndef DEMON_VERSION
+#define DEMON_VERSION DM_VERSION
+#endif
+
+#define EXIT_USAGE 2
+
+static const char *progname = "demon";
+
+/* ** Subcommands ******************************************************** */
+
+/* `demon NAME ARGS...` calls run(argc, argv) with argv[0] = NAME; its
+   return value is the exit status.  Adding a command is adding a line. */
+static const struct command {
+  const char *name;
+  int (*run)(int argc, char **argv);
+  const char *help;
+} commands[] = {
+  {"bench", demon_bench, "measure the engine's speed (demon bench --help)"},
+  {NULL, NULL, NULL}
+};
+
+static const struct command *find_command(const char *name) {
+  for (const struct command *c = commands; c->name; c++)
+    if (strcmp(c->name, name) == 0) return c;
+  return NULL;
+}
+
+static void usage(FILE *f) {
+  fprintf(f,
+          "usage: %s SCRIPT.lua [ARGS...]        run a Lua script (\"-\": standard input)\n"
+          "       %s -e CODE [SCRIPT [ARGS...]]  run CODE, then the script if one is given\n"
+          "       %s COMMAND [ARGS...]           run a command (below)\n"
+          "       %s --help | --version\n"
+          "commands:\n",
+          progname, progname, progname, progname);
+  for (const struct command *c = commands; c->name; c++)
+    fprintf(f, "  %-10s %s\n", c->name, c->help);
+  fprintf(f, "Scripts see the module as the global `demon` (or require \"demon\");\n"
+             "see docs/lua-api.md.\n");
+}
+
+/* ** Messages *********************************************************** */
+
+static void message(const char *msg) {
+  fprintf(stderr, "%s: %s\n", progname, msg);
+  fflush(stderr);
+}
+
+/* Print the error on top of the stack, if status says there is one. */
+static int report(lua_State *L, int status) {
+  if (status != LUA_OK) {
+    const char *msg = lua_tostring(L, -1);
+    message(msg ? msg : "(error object is not a string)");
+    lua_pop(L, 1);
+  }
+  return status;
+}
+
+/* The message handler of every chunk: add a traceback to the message. */
+static int msghandler(lua_State *L) {
+  const char *msg = lua_tostring(L, 1);
+  if (msg == NULL) {
+    if (luaL_callmeta(L, 1, "__tostring") && lua_type(L, -1) == LUA_TSTRING) return 1;
+    msg = lua_pushfstring(L, "(error object is a %s value)", luaL_typename(L, 1));
+  }
+  luaL_traceback(L, L, msg, 1);
+  return 1;
+}
+
+/* Call the function below its narg arguments, catching Ctrl-C meanwhile. */
+static int docall(lua_State *L, int narg) {
+  int base = lua_gettop(L) - narg;
+  lua_pushcfunction(L, msghandler);
+  lua_insert(L, base);
+  demon_sigint_catch(L);
+  int status = lua_pcall(L, narg, 0, base);
+  demon_sigint_release();
+  lua_remove(L, base);
+  return status;
+}
+
+/* ** The command line *************************************************** */
+
+typedef struct {
+  int script;              /* index of the script in argv, 0 if none */
+  int has_code;            /* some -e */
+} options;
+
+/* Check the options before the script; exit on --help, --version or a
+   mistake. */
+static options collect(int argc, char **argv) {
+  options o = {0, 0};
+  for (int i = 1; i < argc; i++) {
+    const char *a = argv[i];
+    if (a[0] != '-' || strcmp(a, "-") == 0) {
+      o.script = i;
+      return o;
+    }
+    if (strcmp(a, "--") == 0) {
+      o.script = i + 1 < argc ? i + 1 : 0;
+      return o;
+    }
+    if (strcmp(a, "-e") == 0) {
+      if (++i >= argc) {
+        message("'-e' needs an argument (the Lua code to run)");
+        exit(EXIT_USAGE);
+      }
+      o.has_code = 1;
+    } else if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+      usage(stdout);
+      exit(EXIT_SUCCESS);
+    } else if (strcmp(a, "--version") == 0 || strcmp(a, "-v") == 0) {
+      printf("demon %s (%s)\n", DEMON_VERSION, LUA_RELEASE);
+      exit(EXIT_SUCCESS);
+    } else {
+      fprintf(stderr, "%s: unknown option '%s'\n", progname, a);
+      usage(stderr);
+      exit(EXIT_USAGE);
+    }
+  }
+  return o;
+}
+
+/* The global `arg`, as lua sets it: the script at 0, its arguments at
+   1, 2, ..., the command and its options at negative indices (with no
+   script, the command is at 0). */
+static void create_arg(lua_State *L, char **argv, int argc, int script) {
+  lua_createtable(L, argc - script - 1 > 0 ? argc - script - 1 : 0, script + 1);
+  for (int i = 0; i < argc; i++) {
+    lua_pushstring(L, argv[i]);
+    lua_rawseti(L, -2, i - script);
+  }
+  lua_setglobal(L, "arg");
+}
+
+static int run_code(lua_State *L, const char *code) {
+  int status = luaL_loadbuffer(L, code, strlen(code), "=(command line)");
+  if (status == LUA_OK) status = docall(L, 0);
+  return report(L, status);
+}
+
+/* The script argv[0] with the arguments argv[1..] as `...`. */
+static int run_script(lua_State *L, char **argv) {
+  const char *fname = argv[0];
+  if (strcmp(fname, "-") == 0 && strcmp(argv[-1], "--") != 0) fname = NULL;  /* stdin */
+  int status = luaL_loadfile(L, fname);
+  if (status == LUA_OK) {
+    int n = 0;
+    while (argv[n + 1]) n++;
+    luaL_checkstack(L, n, "too many arguments to the script");
+    for (int i = 1; i <= n; i++) lua_pushstring(L, argv[i]);
+    status = docall(L, n);
+  }
+  return report(L, status);
+}
+
+/* Everything that touches Lua, in protected mode: the -e chunks in order,
+   then the script.  Leaves true on success. */
+static int pmain(lua_State *L) {
+  int argc = (int)lua_tointeger(L, 1);
+  char **argv = lua_touserdata(L, 2);
+  const options *o = lua_touserdata(L, 3);
+  luaL_checkversion(L);
+  demon_openlibs(L);
+  create_arg(L, argv, argc, o->script);
+  lua_gc(L, LUA_GCRESTART);
+  lua_gc(L, LUA_GCGEN, 0, 0);
+  int last = o->script ? o->script : argc;
+  for (int i = 1; i < last; i++)
+    if (strcmp(argv[i], "-e") == 0 && run_code(L, argv[++i]) != LUA_OK) return 0;
+  if (o->script && run_script(L, argv + o->script) != LUA_OK) return 0;
+  lua_pushboolean(L, 1);
+  return 1;
+}
+
+int main(int argc, char **argv) {
+  if (argc < 2) {
+    usage(stderr);
+    return EXIT_USAGE;
+  }
+  const struct command *c = find_command(argv[1]);
+  if (c) return c->run(argc - 1, argv + 1);
+  options o = collect(argc, argv);
+  if (!o.script && !o.has_code) {
+    usage(stderr);
+    return EXIT_USAGE;
+  }
+  lua_State *L = luaL_newstate();
+  if (L == NULL) {
+    message("cannot create a Lua state: not enough memory");
+    return EXIT_FAILURE;
+  }
+  lua_gc(L, LUA_GCSTOP);       /* no collection while the libraries load */
+  lua_pushcfunction(L, pmain);
+  lua_pushinteger(L, argc);
+  lua_pushlightuserdata(L, argv);
+  lua_pushlightuserdata(L, &o);
+  int status = lua_pcall(L, 3, 1, 0);
+  int ok = lua_toboolean(L, -1);
+  report(L, status);
+  lua_close(L);
+  return status == LUA_OK && ok ? EXIT_SUCCESS : EXIT_FAILURE;
+}

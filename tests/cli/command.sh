@@ -1,0 +1,85 @@
+# command.sh — the demon command: options, the arg table and `...` as lua
+# sets them, standard input, exit statuses, subcommands and Ctrl-C.
+# Usage: bash command.sh path/to/demon
+demon=${1:?usage: bash command.sh path/to/demon}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+passed=0 failed=0
+
+# expect NAME STATUS STDOUT-PATTERN ARGS...: exit status and stdout.
+expect() {
+  local name=$1 want=$2 pattern=$3
+  shift 3
+  timeout 20 "$demon" "$@" >"$tmp/out" 2>"$tmp/err" </dev/null
+  local got=$?
+  if [ "$got" -eq "$want" ] && { [ -z "$pattern" ] || grep -qE -- "$pattern" "$tmp/out"; }; then
+    passed=$((passed + 1))
+  else
+    failed=$((failed + 1))
+    echo "FAIL: $name: exit status $got (expected $want)"
+    echo "  stdout:"; sed 's/^/    /' "$tmp/out"
+    echo "  stderr:"; sed 's/^/    /' "$tmp/err"
+    echo "  (expected stdout to match: $pattern)"
+  fi
+}
+
+expect "--version" 0 "^demon [0-9]+\.[0-9]+\.[0-9]+ \(Lua 5\.4" --version
+expect "--help" 0 "^usage: demon SCRIPT\.lua" --help
+expect "--help lists bench" 0 "^  bench " --help
+expect "-e" 0 "^42$" -e 'print(6 * 7)'
+expect "several -e run in order" 0 "^12$" -e 'x = 1' -e 'x = x .. 2' -e 'print(x)'
+expect "the global demon is the module" 0 "^true$" -e 'print(demon == require "demon")'
+expect "demon.version" 0 "^0\.1\.0$" -e 'print(demon.version)'
+expect "os.exit status" 3 "" -e 'os.exit(3)'
+expect "an unknown module" 1 "" -e 'require "demon.nonexistent"'
+
+cat >"$tmp/args.lua" <<'EOF'
+local n = select("#", ...)
+print(n, table.concat({ ... }, "|"), arg[0]:match("args%.lua$") ~= nil, arg[1], arg[2], #arg)
+print("negative", arg[-1], arg[-2], arg[-3])
+EOF
+expect "arg and ..." 0 "^2	a\|b c	true	a	b c	2$" "$tmp/args.lua" a "b c"
+expect "arg[-1] is the command" 0 "^negative	.*demon	nil	nil$" "$tmp/args.lua"
+expect "options go to negative indices" 0 "^negative	print\(1\)	-e	.*demon$" -e 'print(1)' "$tmp/args.lua"
+expect "-- ends the options" 0 "^1	-x	true	-x" -- "$tmp/args.lua" -x
+expect "-e without a script: the command at 0" 0 "^true	-e$" -e 'print(arg[0] == arg[0]:match(".*demon$"), arg[1])'
+
+printf 'print("stdin", ...)\n' >"$tmp/stdin.lua"
+timeout 20 "$demon" - x y <"$tmp/stdin.lua" >"$tmp/out" 2>"$tmp/err"
+if [ $? -eq 0 ] && grep -q "^stdin	x	y$" "$tmp/out"; then passed=$((passed + 1))
+else failed=$((failed + 1)); echo "FAIL: script on standard input"; cat "$tmp/out" "$tmp/err"; fi
+
+expect "a script that succeeds" 0 "^done$" -e 'local s = demon.new { species = { { name = "a", count = 10 } }, packing = 0.05 }
+  s:run { per_particle = 2 }; print("done")'
+expect "bench is a subcommand" 0 "usage: demon bench" bench --help
+
+# Ctrl-C: once in the engine, once in Lua code.  Each must stop the
+# script with "interrupted" and exit status 1, quickly.
+interrupt() {
+  local name=$1 code=$2
+  "$demon" -e "$code" >"$tmp/out" 2>"$tmp/err" &
+  local pid=$!
+  sleep 1
+  kill -INT "$pid"
+  local waited=0
+  while kill -0 "$pid" 2>/dev/null && [ $waited -lt 50 ]; do sleep 0.1; waited=$((waited + 1)); done
+  if kill -0 "$pid" 2>/dev/null; then
+    kill -KILL "$pid"
+    failed=$((failed + 1)); echo "FAIL: $name: still running 5 s after Ctrl-C"
+    return
+  fi
+  wait "$pid"
+  local got=$?
+  if [ "$got" -eq 1 ] && grep -q "interrupted" "$tmp/err"; then passed=$((passed + 1))
+  else failed=$((failed + 1)); echo "FAIL: $name: exit status $got"; cat "$tmp/err"; fi
+}
+interrupt "Ctrl-C in the engine" \
+  'local s = demon.new { species = { { name = "a", count = 500 } }, packing = 0.2 }
+   s:run { per_particle = 1e9 }'
+interrupt "Ctrl-C in Lua" 'while true do end'
+interrupt "Ctrl-C in a call between chunks" \
+  'local s = demon.new { species = { { name = "a", count = 50 } }, packing = 0.2 }
+   s:run { per_particle = 1e9, every = 1, call = function() for i = 1, 1e6 do end end }'
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
