@@ -21,8 +21,8 @@
 ** (B_3, B_4 exact): Z = 1 + sum_k b_k (2 eta)^(k-1), b_k = B_k/B_2^(k-1).
 ** The tail beyond B_10 is estimated as a geometric series with the ratio
 ** of the last two terms and added; its size is taken as the model error
-** (1e-4 in Z at eta = 0.3, 1e-6 at 0.2, 1e-12 at 0.05).  Henderson's chi is printed for
-** comparison (it is 0.03 % high in Z at 0.3).
+** (1e-4 in Z at eta = 0.3, 1e-6 at 0.2, 1e-12 at 0.05).  Henderson's chi
+** is printed for comparison (it is 0.03 % high in Z at 0.3).
 **
 ** Finite size.  A microcanonical N = 2000 system with fixed momentum is
 ** off the thermodynamic limit by O(1/N): the fixed momentum raises the
@@ -32,7 +32,8 @@
 ** correlation (Lebowitz-Percus) add corrections of the same order.
 ** Allowed: 2/N relative for Z and omega, 1/N for omega/(Z - 1).
 **
-** Tolerances.  20 blocks of 100 000 collisions (100 collisions per particle,
+** Tolerances.  After 50 collisions per particle from the random initial
+** placement, 20 blocks of 100 000 collisions (100 collisions per particle,
 ** far longer than any correlation time of these observables at these
 ** densities); the standard error of each quantity is the scatter of its
 ** block values / sqrt(20), and the test allows 4 standard errors plus the
