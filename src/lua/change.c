@@ -68,10 +68,12 @@ typedef struct {
   int nseparators;
   dm_separator *separators;
   double tc;
+  double gravity;
 } settings;
 
-enum { SET_SEPARATORS, SET_WALLS, SET_RESTITUTION, SET_TC };
-static const char *const set_keys[] = {"separators", "walls", "restitution", "tc", NULL};
+enum { SET_SEPARATORS, SET_WALLS, SET_RESTITUTION, SET_TC, SET_GRAVITY, NSET };
+static const char *const set_keys[] = {"separators", "walls", "restitution", "tc", "gravity",
+                                       NULL};
 
 /* The current configuration; arrays are scratch userdata on the stack. */
 static void current(lua_State *L, const dm_sim *s, settings *now) {
@@ -84,16 +86,17 @@ static void current(lua_State *L, const dm_sim *s, settings *now) {
   now->separators = lua_newuserdatauv(L, (size_t)now->nseparators * sizeof(dm_separator) + 1, 0);
   for (int k = 0; k < now->nseparators; k++) now->separators[k] = dm_separator_get(s, k);
   now->tc = dm_tc(s);
+  now->gravity = dm_gravity(s);
 }
 
 /* Read the keys of the table at t over a copy of the current settings;
    given[] says which were there. */
 static void read_settings(lua_State *L, int t, const dl_place *p, const dm_sim *s,
-                          settings *want, int given[4]) {
+                          settings *want, int given[NSET]) {
   int ns = dm_nspecies(s);
   double w, h;
   dm_box(s, &w, &h);
-  for (int i = 0; i < 4; i++) {
+  for (int i = 0; i < NSET; i++) {
     given[i] = dl_field(L, t, set_keys[i]) != LUA_TNIL;
     int v = lua_gettop(L);
     dl_place q = dl_key(p, set_keys[i]);
@@ -106,6 +109,8 @@ static void read_settings(lua_State *L, int t, const dl_place *p, const dm_sim *
       dl_restitution(L, v, &q, ns, want->restitution);
     } else if (given[i] && i == SET_TC)
       want->tc = dl_number(L, v, &q, DL_NONNEG);
+    else if (given[i] && i == SET_GRAVITY)
+      want->gravity = dl_number(L, v, &q, DL_NONNEG);
     lua_remove(L, v);         /* keep the scratch arrays, drop the value */
   }
 }
@@ -115,6 +120,7 @@ static dm_status apply(dm_sim *s, int what, const settings *c) {
   case SET_SEPARATORS: return dm_set_separators(s, c->nseparators, c->separators);
   case SET_WALLS: return dm_set_walls(s, c->walls);
   case SET_RESTITUTION: return dm_set_restitution(s, c->restitution);
+  case SET_GRAVITY: return dm_set_gravity(s, c->gravity);
   default: return dm_set_tc(s, c->tc);
   }
 }
@@ -126,18 +132,19 @@ int dl_set(lua_State *L) {
   lua_settop(L, 2);
   dl_checkkeys(L, 2, &p, set_keys);
   settings old, want;
-  int given[4];
+  int given[NSET];
   current(L, s, &old);
   want = old;
   read_settings(L, 2, &p, s, &want, given);
-  /* Separators need a bottom and top that are not periodic, and periodic
-     ones need no separators: change first whichever makes room. */
-  int order[4] = {SET_WALLS, SET_SEPARATORS, SET_RESTITUTION, SET_TC};
+  /* Separators and gravity need a bottom and top that are not periodic,
+     and periodic ones need neither: change first whichever makes room. */
+  int order[NSET] = {SET_WALLS, SET_SEPARATORS, SET_GRAVITY, SET_RESTITUTION, SET_TC};
   if (want.walls[DM_BOTTOM].kind == DM_WALL_PERIODIC) {
     order[0] = SET_SEPARATORS;
-    order[1] = SET_WALLS;
+    order[1] = SET_GRAVITY;
+    order[2] = SET_WALLS;
   }
-  for (int i = 0; i < 4; i++) {
+  for (int i = 0; i < NSET; i++) {
     int what = order[i];
     if (!given[what]) continue;
     dm_status st = apply(s, what, &want);

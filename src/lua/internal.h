@@ -143,6 +143,8 @@ int dl_walls_get(lua_State *L);
 int dl_separators_get(lua_State *L);
 int dl_restitution_get(lua_State *L);
 int dl_tc(lua_State *L);
+int dl_gravity(lua_State *L);
+int dl_potential_energy(lua_State *L);
 int dl_compartment_of(lua_State *L);
 double dl_per_particle_of(uint64_t collisions, long n);
 void dl_pushtensor(lua_State *L, const double t[2][2]);

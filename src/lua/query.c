@@ -340,3 +340,13 @@ int dl_tc(lua_State *L) {
   lua_pushnumber(L, dm_tc(check_sim(L, 1)));
   return 1;
 }
+
+int dl_gravity(lua_State *L) {
+  lua_pushnumber(L, dm_gravity(check_sim(L, 1)));
+  return 1;
+}
+
+int dl_potential_energy(lua_State *L) {
+  lua_pushnumber(L, dm_potential_energy(check_sim(L, 1)));
+  return 1;
+}

@@ -125,6 +125,8 @@ static const luaL_Reg methods[] = {
   {"separators", dl_separators_get},
   {"restitution", dl_restitution_get},
   {"tc", dl_tc},
+  {"gravity", dl_gravity},
+  {"potential_energy", dl_potential_energy},
   {"compartment_of", dl_compartment_of},
   {"add", dl_add},
   {"remove", dl_remove},
