@@ -245,6 +245,7 @@ dm_fields *dm_fields_new(const dm_sim *s, int nx, int ny);   /* NULL: bad size *
 void dm_fields_free(dm_fields *f);
 void dm_fields_sample(dm_fields *f, const dm_sim *s, int mirror);
 void dm_fields_attach(dm_sim *s, dm_fields *f);   /* NULL detaches; one at a time */
+dm_fields *dm_fields_attached(const dm_sim *s);
 void dm_fields_set_mirror(dm_fields *f, int mirror);
 void dm_fields_reset(dm_fields *f);
 void dm_fields_size(const dm_fields *f, int *nx, int *ny, long *samples);

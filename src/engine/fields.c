@@ -154,6 +154,8 @@ void dm_fields_attach(dm_sim *s, dm_fields *f) {
   if (f) f->attached_since = dm_time(s);
 }
 
+dm_fields *dm_fields_attached(const dm_sim *s) { return s->fields; }
+
 void dm_fields_set_mirror(dm_fields *f, int mirror) { f->mirror = mirror != 0; }
 
 void dm_fields_reset(dm_fields *f) {

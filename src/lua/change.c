@@ -69,11 +69,12 @@ typedef struct {
   dm_separator *separators;
   double tc;
   double gravity;
+  int flux;
 } settings;
 
-enum { SET_SEPARATORS, SET_WALLS, SET_RESTITUTION, SET_TC, SET_GRAVITY, NSET };
+enum { SET_SEPARATORS, SET_WALLS, SET_RESTITUTION, SET_TC, SET_GRAVITY, SET_FLUX, NSET };
 static const char *const set_keys[] = {"separators", "walls", "restitution", "tc", "gravity",
-                                       NULL};
+                                       "flux", NULL};
 
 /* The current configuration; arrays are scratch userdata on the stack. */
 static void current(lua_State *L, const dm_sim *s, settings *now) {
@@ -87,6 +88,7 @@ static void current(lua_State *L, const dm_sim *s, settings *now) {
   for (int k = 0; k < now->nseparators; k++) now->separators[k] = dm_separator_get(s, k);
   now->tc = dm_tc(s);
   now->gravity = dm_gravity(s);
+  now->flux = dm_flux_nmax(s) >= 0;
 }
 
 /* Read the keys of the table at t over a copy of the current settings;
@@ -111,6 +113,10 @@ static void read_settings(lua_State *L, int t, const dl_place *p, const dm_sim *
       want->tc = dl_number(L, v, &q, DL_NONNEG);
     else if (given[i] && i == SET_GRAVITY)
       want->gravity = dl_number(L, v, &q, DL_NONNEG);
+    else if (given[i] && i == SET_FLUX) {
+      if (!lua_isboolean(L, v)) dl_expected(L, &q, v, "true or false");
+      want->flux = lua_toboolean(L, v);
+    }
     lua_remove(L, v);         /* keep the scratch arrays, drop the value */
   }
 }
@@ -121,6 +127,7 @@ static dm_status apply(dm_sim *s, int what, const settings *c) {
   case SET_WALLS: return dm_set_walls(s, c->walls);
   case SET_RESTITUTION: return dm_set_restitution(s, c->restitution);
   case SET_GRAVITY: return dm_set_gravity(s, c->gravity);
+  case SET_FLUX: return dm_flux_enable(s, c->flux);
   default: return dm_set_tc(s, c->tc);
   }
 }
@@ -138,7 +145,7 @@ int dl_set(lua_State *L) {
   read_settings(L, 2, &p, s, &want, given);
   /* Separators and gravity need a bottom and top that are not periodic,
      and periodic ones need neither: change first whichever makes room. */
-  int order[NSET] = {SET_WALLS, SET_SEPARATORS, SET_GRAVITY, SET_RESTITUTION, SET_TC};
+  int order[NSET] = {SET_WALLS, SET_SEPARATORS, SET_GRAVITY, SET_RESTITUTION, SET_TC, SET_FLUX};
   if (want.walls[DM_BOTTOM].kind == DM_WALL_PERIODIC) {
     order[0] = SET_SEPARATORS;
     order[1] = SET_GRAVITY;

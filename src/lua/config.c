@@ -238,7 +238,7 @@ dm_separator *dl_separators(lua_State *L, int idx, const dl_place *p, double wid
 
 static const char *const new_keys[] = {
   "species", "packing", "aspect", "width", "height", "restitution", "walls",
-  "separators", "temperature", "seed", "tc", "cell_size", "gravity", NULL};
+  "separators", "temperature", "seed", "tc", "cell_size", "gravity", "flux", NULL};
 
 /* Everything but the species and the box, read into cfg. */
 static void read_rest(lua_State *L, int t, const dl_place *p, dm_config *cfg, double *matrix) {
@@ -285,6 +285,13 @@ int dl_new(lua_State *L) {
   box->sim = dm_new(&cfg, err, sizeof err);
   if (box->sim == NULL) return dl_error(L, &p, "%s", err[0] ? err : "the engine refused");
   dl_account(L, box->sim);
+  if (dl_field(L, 1, "flux") != LUA_TNIL) {
+    dl_place q = dl_key(&p, "flux");
+    if (!lua_isboolean(L, -1)) return dl_expected(L, &q, -1, "true or false");
+    if (lua_toboolean(L, -1) && dm_flux_enable(box->sim, 1) != DM_OK)
+      return dl_engine_error(L, &q, dm_error(box->sim), DM_ENOMEM);
+  }
+  lua_pop(L, 1);
   if (tc > 0) {
     dm_status st = dm_set_tc(box->sim, tc);
     if (st != DM_OK) {

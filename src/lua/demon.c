@@ -14,6 +14,7 @@ static const luaL_Reg functions[] = {
 
 int luaopen_demon(lua_State *L) {
   dl_createmeta(L);
+  dl_fields_createmeta(L);
   luaL_newlib(L, functions);
   lua_pushliteral(L, DEMON_VERSION);
   lua_setfield(L, -2, "version");

@@ -12,6 +12,7 @@
 **         demon.c  the module table and demon_openlibs
 **         embedded.c  the Lua modules of lua/, built into the binary
 **         interrupt.c SIGINT, the flag and the hook
+**         fields.c coarse-grained fields (demon.fields) and the flux function
 **
 ** Argument checking is done here and only here: the engine trusts its
 ** caller to have said what was wrong in the words of the Lua API.
@@ -143,6 +144,11 @@ int dl_walls_get(lua_State *L);
 int dl_separators_get(lua_State *L);
 int dl_restitution_get(lua_State *L);
 int dl_tc(lua_State *L);
+/* fields.c */
+int dl_fields_new(lua_State *L);
+void dl_fields_createmeta(lua_State *L);
+int dl_flux(lua_State *L);
+int dl_flux_reset(lua_State *L);
 int dl_gravity(lua_State *L);
 int dl_potential_energy(lua_State *L);
 int dl_compartment_of(lua_State *L);

@@ -75,6 +75,7 @@ int dl_engine_error(lua_State *L, const dl_place *p, const char *msg, dm_status 
 static int sim_close(lua_State *L) {
   dl_box *box = check_box(L, 1);
   if (box->sim) {
+    dm_fields_attach(box->sim, NULL);   /* the fields live on, detached */
     dm_free(box->sim);
     box->sim = NULL;
   }
@@ -127,6 +128,9 @@ static const luaL_Reg methods[] = {
   {"tc", dl_tc},
   {"gravity", dl_gravity},
   {"potential_energy", dl_potential_energy},
+  {"fields", dl_fields_new},
+  {"flux", dl_flux},
+  {"flux_reset", dl_flux_reset},
   {"compartment_of", dl_compartment_of},
   {"add", dl_add},
   {"remove", dl_remove},

@@ -1,0 +1,237 @@
+/*
+** tui.h — what the files of the terminal view share among themselves.
+**
+** Files:  watch.c    the command line, the frame loop, the keys
+**         term.c     the terminal: curses on and off, signals, capturing
+**                    stray output, UTF-8 and colour detection
+**         script.c   the Lua state: running the script, print into the
+**                    pane, the scenario's own keys (as coroutines)
+**         advance.c  advancing the simulation in bounded slices
+**         actions.c  the built-in keys that change the simulation
+**         series.c   ε over time, its histogram, the --record file
+**         canvas.c   a grid of dots drawn as braille or ASCII cells
+**         draw.c     the screen: box, panels, charts, bars, help
+**         msglog.c   the message pane
+**
+** The view reads and changes the engine through demon.h only, on the
+** dm_sim the script returned (found with demon_tosim); the Lua state
+** stays alive for the scenario's keys.
+*/
+#ifndef DEMON_TUI_H
+#define DEMON_TUI_H
+
+#include <stdint.h>
+#include <stdio.h>
+#include <lua.h>
+#include "demon.h"
+
+#define WT_MAXSPECIES 8        /* species with a colour and ε of their own */
+#define WT_MAXSEP 16           /* separators the view can move */
+#define WT_MAXKEYS 32          /* keys a scenario may add */
+#define WT_FRAME 0.1           /* seconds per frame */
+
+/* ** The message pane (msglog.c) **************************************** */
+
+#define MSG_LINES 64
+#define MSG_LEN 160
+
+enum { MSG_OUTPUT, MSG_INFO, MSG_ERROR };
+
+typedef struct {
+  char text[MSG_LEN];
+  int kind;
+} msg_line;
+
+typedef struct {
+  msg_line line[MSG_LINES];    /* a ring: the newest at (head - 1) */
+  int head, count;
+  char partial[MSG_LEN];       /* output not yet ended by a newline */
+  size_t plen;
+  msg_line latest;             /* the last info or error: the status message */
+  long serial;                 /* bumped on every change, for redraws */
+} msg_log;
+
+/* Add a message (split at newlines); info and error become the latest. */
+void msg_add(msg_log *g, int kind, const char *fmt, ...);
+/* Stream output (a script's print, captured stdout): whole lines go in,
+   the rest waits for its newline. */
+void msg_output(msg_log *g, const char *s, size_t n);
+void msg_flush(msg_log *g);    /* a pending partial line goes in */
+/* The k-th newest line (0: the newest), or NULL. */
+const msg_line *msg_get(const msg_log *g, int k);
+
+/* ** ε over time (series.c) ********************************************* */
+
+#define SER_CAP 2048
+
+typedef struct {
+  double time, cpp;            /* simulated time, collisions per particle */
+  long n;
+  float eps[WT_MAXSPECIES + 1];   /* [0] all, [1 + k] species k */
+  unsigned char mark;          /* something changed just before it */
+} ser_point;
+
+typedef struct {
+  ser_point p[SER_CAP];
+  int head, count;
+  int pending_mark;
+} ser_ring;
+
+typedef struct {
+  long *bins;                  /* bins[n_left]: samples with n_left on the left */
+  long n;                      /* N when the bins were made: n + 1 bins */
+  long samples;
+} ser_hist;
+
+void ser_push(ser_ring *r, const ser_point *p);
+const ser_point *ser_get(const ser_ring *r, int k);  /* 0: the newest */
+void ser_mark(ser_ring *r);
+void ser_clear(ser_ring *r);
+/* Add a sample of n_left out of n (a new n starts afresh). */
+void ser_hist_add(ser_hist *h, long n_left, long n);
+void ser_hist_reset(ser_hist *h);
+void ser_hist_free(ser_hist *h);
+
+/* ** Dots (canvas.c) **************************************************** */
+
+typedef struct {
+  int w, h;                    /* character cells */
+  int sx, sy;                  /* dots per cell: 2 x 4 (braille) or 1 x 1 */
+  int ncolours;
+  unsigned char *mask;         /* per cell: braille bits, or 1 */
+  unsigned short *count;       /* per cell and colour: dots */
+  size_t cap;
+  int ncolours_cap;
+} cv_canvas;
+
+int cv_resize(cv_canvas *c, int w, int h, int braille, int ncolours);
+void cv_free(cv_canvas *c);
+void cv_clear(cv_canvas *c);
+void cv_dot(cv_canvas *c, int x, int y, int colour);
+void cv_line(cv_canvas *c, int x0, int y0, int x1, int y1, int colour);
+unsigned cv_mask(const cv_canvas *c, int cx, int cy);
+int cv_colour(const cv_canvas *c, int cx, int cy);
+
+/* ** The state of the view ********************************************** */
+
+typedef struct {
+  int ch;
+  char help[64];
+  char label[16];              /* for the key bar */
+} wt_key;
+
+typedef struct {
+  int utf8, colour, colours256;
+} wt_caps;
+
+typedef struct wt_state {
+  /* the command line */
+  const char *script;
+  int nargs;
+  char **args;
+  long frames_max;             /* 0: run until q */
+  const char *record_path;
+  int force_ascii, force_mono, speed_arg;
+  /* the terminal */
+  wt_caps caps;
+  /* the script (script.c) */
+  lua_State *L;
+  int value_ref, sim_ref, keys_ref;   /* registry references */
+  dm_sim *sim;                 /* NULL while there is none (an error) */
+  char title[96];
+  unsigned long seed;
+  int seed_known, loading, restarts;
+  char error[4096];            /* why there is no sim */
+  wt_key keys[WT_MAXKEYS];
+  int nkeys;
+  lua_State *task;             /* a scenario key still running (a coroutine) */
+  int task_ref, task_key;
+  uint64_t task_wake;          /* resume once collisions reach this */
+  /* controls */
+  int paused, speed, help_open;
+  double y0;                   /* the opening's height, a fraction of L */
+  int closed;                  /* the separators reach the floor */
+  int pending;                 /* separators wait for the way to clear */
+  dm_separator target[WT_MAXSEP];
+  int ntarget;
+  int snapshots;
+  /* measurement (advance.c, series.c) */
+  ser_ring ring;
+  ser_hist hist;
+  uint64_t next_sample;        /* collisions at the next histogram sample */
+  double event_rate;           /* events per second of computing, measured */
+  double coll_rate;            /* collisions per second of wall time, smoothed */
+  FILE *record;
+  long frame, wall_phase;
+  /* the pane */
+  msg_log log;
+  int quit, status;
+} wt_state;
+
+/* ** script.c *********************************************************** */
+
+/* Run the script in a new Lua state (closing the old one); with
+   override, every demon.new gets `seed` instead of its own.  On success
+   w->sim is set; on failure it is NULL and w->error says why. */
+int scr_load(wt_state *w, int override, unsigned long seed);
+void scr_close(wt_state *w);
+/* A key of the scenario: 1 if ch is one (and it ran or started). */
+int scr_key(wt_state *w, int ch);
+/* Resume the running scenario key if its wait is over. */
+void scr_tick(wt_state *w);
+void scr_cancel_task(wt_state *w, const char *why);
+/* Whether the script's sim is still there (a key may close it). */
+int scr_check_sim(wt_state *w);
+
+/* ** advance.c ********************************************************** */
+
+extern const double adv_speeds[];       /* collisions per particle per second */
+extern const int adv_nspeeds;           /* the last one is "as fast as it goes" */
+#define ADV_MAX (adv_nspeeds - 1)
+
+/* Advance one frame's worth at the speed setting, computing for at most
+   `budget` seconds; histogram samples on the way.  Returns 0, or -1 after
+   an engine error (the view pauses and says why). */
+int adv_frame(wt_state *w, double budget);
+/* Try again the separators waiting for the way to clear. */
+void adv_pending(wt_state *w);
+/* ε of the current state into p (0 when there are not two compartments). */
+int adv_point(const wt_state *w, ser_point *p);
+/* After a change of the system: histogram afresh, a mark on the chart. */
+void adv_changed(wt_state *w);
+/* Read back the opening from the sim (after the script changed it). */
+void adv_sync_geometry(wt_state *w);
+
+/* ** actions.c ********************************************************** */
+
+void act_grains(wt_state *w, int more);
+void act_alpha(wt_state *w, double step);
+void act_opening(wt_state *w);
+void act_y0(wt_state *w, double step);
+void act_speed(wt_state *w, int step);
+void act_snapshot(wt_state *w);
+
+/* series.c: the --record file (w->record_path). */
+int ser_record_open(wt_state *w);
+void ser_record_header(wt_state *w);
+void ser_record_row(wt_state *w, const ser_point *p);
+
+/* ** draw.c ************************************************************* */
+
+void dr_init(const wt_caps *caps);
+void dr_screen(wt_state *w);        /* the whole screen, then refresh */
+void dr_loading(wt_state *w);       /* while the script runs */
+
+/* ** term.c ************************************************************* */
+
+/* Curses on, output captured, signals caught; 0 or -1 with err set. */
+int term_open(wt_caps *caps, int force_ascii, int force_mono, char *err, size_t errlen);
+void term_close(void);              /* idempotent; also at exit */
+int term_signal(void);              /* the signal that asked us to stop, or 0 */
+void term_lua(lua_State *L);        /* where Ctrl-C raises "interrupted" */
+void term_clear_interrupt(void);
+/* Bytes written to stdout or stderr since the last call (non-blocking). */
+size_t term_drain(char *buf, size_t n);
+double term_now(void);              /* seconds, monotonic */
+
+#endif
