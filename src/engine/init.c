@@ -143,21 +143,25 @@ static dm_status lattice(dm_sim *s, long first, long count, int compartment) {
   return DM_OK;
 }
 
+/* The species of rank `rank` by decreasing diameter (ties: list order). */
+static int nth_largest(const dm_sim *s, int rank) {
+  for (int q = 0; q < s->nspecies; q++) {
+    int above = 0;
+    for (int o = 0; o < s->nspecies; o++)
+      above += s->half_diameter[o] > s->half_diameter[q] ||
+               (s->half_diameter[o] == s->half_diameter[q] && o < q);
+    if (above == rank) return q;
+  }
+  return 0;
+}
+
 /* Random sequential placement of particles first .. first+count-1,
    largest disks first so that the small ones fill the gaps.  Returns how
    many were placed; on a shortfall, unfiles them again. */
 static long random_fill(dm_sim *s, long first, long count, int compartment, int *stuck) {
   long placed = 0;
   for (int pass = 0; pass < s->nspecies; pass++) {
-    int k = 0;                               /* the pass-th largest species */
-    for (int q = 0, rank; q < s->nspecies; q++) {
-      rank = 0;
-      for (int o = 0; o < s->nspecies; o++)
-        if (s->half_diameter[o] > s->half_diameter[q] ||
-            (s->half_diameter[o] == s->half_diameter[q] && o < q))
-          rank++;
-      if (rank == pass) k = q;
-    }
+    int k = nth_largest(s, pass);
     for (long i = first; i < first + count; i++) {
       if (s->b[i].species != k) continue;
       double x, y;
