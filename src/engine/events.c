@@ -97,7 +97,7 @@ static void next_crossing(dm_sim *s, int32_t i) {
   int dir, to;
   p->t_cross = cell_exit_time(s, b, p->cell, &dir);
   p->cross = (int8_t)dir;
-  if (s->ngates) {
+  if (s->ngates && s->gate_col[p->cell % s->cells.nx]) {
     double tg = gate_time(s, b, p->comp, &to);
     if (tg < p->t_cross) {
       p->t_cross = tg;
@@ -328,6 +328,7 @@ dm_status dm_run(dm_sim *s, const dm_limits *lim) {
   double t_end = lim->time > 0 ? lim->time : NEVER;
   if (!lim->collisions && !lim->events && !isfinite(t_end))
     return sim_fail(s, DM_EINVAL, "a run needs a limit: collisions, events or time");
+  if (t_end < s->base + s->now) return DM_OK;   /* that time is past: nothing to do */
   uint64_t coll_at_window = s->tot.collisions;
   s->guard_count = 0;
   s->guard_start = s->tot.time;
@@ -341,7 +342,8 @@ dm_status dm_run(dm_sim *s, const dm_limits *lim) {
       return DM_OK;
     }
     if (!isfinite(t))
-      return sim_fail(s, DM_EINVAL, "no event will ever happen: every particle is at rest");
+      return sim_fail(s, DM_EINVAL, s->n ? "no event will ever happen: every particle is at rest"
+                                         : "no event will ever happen: there are no particles");
     do_event(s, i, t);
     if (++s->events_since_rebase >= s->rebase_every) rebase(s);
     if ((s->tot.events & 4095) == 0 && lim->interrupt && *lim->interrupt)

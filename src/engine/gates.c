@@ -47,7 +47,7 @@ double gate_time(const dm_sim *s, const body *b, int comp, int *to) {
   *to = comp;
   int nb = s->ngates;
   if (nb == 0 || b->vx == 0) return NEVER;
-  int nc = dm_ncompartments(s), right = b->vx > 0;
+  int nc = s->ncomp, right = b->vx > 0;
   int bi;                                    /* the boundary it heads for */
   if (right) {
     if (!ring(s) && comp == nc - 1) return NEVER;
@@ -107,6 +107,8 @@ int gates_rebuild(dm_sim *s, int keep_comps) {
   free(s->comp_since);
   free(s->flux_time);
   free(s->flux_out);
+  free(s->gate_col);
+  s->gate_col = calloc((size_t)s->cells.nx, 1);
   s->gate_x = malloc((size_t)(s->nsep + 1) * sizeof *s->gate_x);
   s->comp_count = calloc((size_t)nc * ns, sizeof *s->comp_count);
   s->comp_total = calloc((size_t)nc, sizeof *s->comp_total);
@@ -117,10 +119,19 @@ int gates_rebuild(dm_sim *s, int keep_comps) {
     s->flux_time = calloc((size_t)nc * (s->flux_nmax + 1), sizeof *s->flux_time);
     s->flux_out = calloc((size_t)nc * ns * (s->flux_nmax + 1), sizeof *s->flux_out);
   }
-  if (!s->gate_x || !s->comp_count || !s->comp_total || !s->comp_since ||
+  if (!s->gate_col || !s->gate_x || !s->comp_count || !s->comp_total || !s->comp_since ||
       (s->flux_on && (!s->flux_time || !s->flux_out)))
     return -1;
   s->ngates = bounds(s, s->gate_x);
+  s->ncomp = nc;
+  /* A gate can only be crossed from a column the boundary runs through
+     (or touches: a boundary on a cell edge marks both columns). */
+  for (int k = 0; k < s->ngates; k++)
+    for (int side = -1; side <= 1; side += 2) {
+      double x = s->gate_x[k] + side * 1e-9 * s->width;
+      int c = (int)floor(x / s->cells.wx);
+      if (c >= 0 && c < s->cells.nx) s->gate_col[c] = 1;
+    }
   for (int c = 0; c < nc; c++) s->comp_since[c] = dm_time(s);
   if (!keep_comps)
     for (long i = 0; i < s->n; i++) s->p[i].comp = (int16_t)geo_compartment(s, s->b[i].x);
@@ -134,6 +145,7 @@ int gates_rebuild(dm_sim *s, int keep_comps) {
 }
 
 void gates_free(dm_sim *s) {
+  free(s->gate_col);
   free(s->gate_x);
   free(s->comp_count);
   free(s->comp_total);

@@ -137,7 +137,7 @@ static double point_time_gravity(const dm_sim *s, const body *b, double px, doub
   return best;
 }
 
-static double tip_point_time(const dm_sim *s, const body *b, double px, double py, double r,
+static inline double tip_point_time(const dm_sim *s, const body *b, double px, double py, double r,
                              double bound) {
   return s->gravity == 0 ? point_time(b, px, py, r) : point_time_gravity(s, b, px, py, r, bound);
 }

@@ -23,6 +23,11 @@ static void region_x(const dm_sim *s, int compartment, double *x0, double *x1) {
   *x0 = 0;
   *x1 = s->width;
   if (compartment < 0 || s->nsep == 0) return;
+  if (compartment == 0 && s->cells.periodic_x) {   /* the ring: the strip across the seam */
+    *x0 = s->sep[s->nsep - 1].x - s->width;
+    *x1 = s->sep[0].x;
+    return;
+  }
   int c = 0;
   double lo = 0;
   for (int k = 0; k <= s->nsep; k++) {
@@ -69,6 +74,7 @@ static int random_spot(dm_sim *s, int k, int compartment, double *x, double *y) 
   region_x(s, compartment, &x0, &x1);
   for (int t = 0; t < PLACE_TRIES; t++) {
     *x = x0 + (x1 - x0) * gsl_rng_uniform(s->rng);
+    if (*x < 0) *x += s->width;                     /* across the seam of a ring */
     *y = s->height * gsl_rng_uniform(s->rng);
     if (geo_compartment(s, *x) == compartment || compartment < 0)
       if (spot_is_free(s, k, *x, *y)) return 1;

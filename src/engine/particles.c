@@ -2,6 +2,7 @@
 ** particles.c — particles and species: storage, free flight, and the
 ** running kinetic tensor.
 */
+#define _POSIX_C_SOURCE 200809L  /* posix_memalign */
 #include <stdlib.h>
 #include <string.h>
 #include "sim.h"
@@ -24,17 +25,6 @@ dm_status body_reserve(dm_sim *s, long n) {
   if (cal_reserve(&s->cal, cap)) return DM_ENOMEM;
   s->cap = cap;
   return DM_OK;
-}
-
-/* Free flight: bring a particle forward to time t, along a straight line,
-   or a parabola under gravity.  This is the only place positions move.
-   With g = 0 it is exactly x += v dt. */
-void body_move_to(body *b, double t, double g) {
-  double dt = t - b->t;
-  b->x += b->vx * dt;
-  b->y += (b->vy - 0.5 * g * dt) * dt;
-  b->vy -= g * dt;
-  b->t = t;
 }
 
 /* How long until a body at height y, rising at vy, falls through height
@@ -65,21 +55,6 @@ double flight_up_to(double y, double vy, double g, double Y) {
 
 double body_mass(const dm_sim *s, long i) {
   return s->species[s->b[i].species].mass;
-}
-
-/* The sum of m v (x) v over the particles (and of m v) is kept current,
-   so that its exact time integral is a product at each event (a
-   polynomial under gravity, events.c).  kin_add(s, i, -1)
-   before a particle's velocity changes, kin_add(s, i, +1) after. */
-void kin_add(dm_sim *s, long i, double sign) {
-  const body *b = &s->b[i];
-  double m = sign * body_mass(s, i);
-  s->kin[0][0] += m * b->vx * b->vx;
-  s->kin[0][1] += m * b->vx * b->vy;
-  s->kin[1][1] += m * b->vy * b->vy;
-  s->kin[1][0] = s->kin[0][1];
-  s->mom[0] += m * b->vx;
-  s->mom[1] += m * b->vy;
 }
 
 /* Recompute the kinetic tensor from scratch, removing the round-off that

@@ -155,7 +155,9 @@ struct dm_sim {
 
   /* compartments (gates.c) */
   int ngates;
+  int ncomp;                /* compartments (dm_ncompartments, kept here) */
   double *gate_x;           /* the distinct separator positions */
+  unsigned char *gate_col;  /* per cell column: does a boundary run through it? */
   long *comp_count;         /* [c * nspecies + k] */
   long *comp_total;         /* [c] */
   double *comp_since;       /* when comp_total[c] last changed */
@@ -190,10 +192,34 @@ dm_status sim_fail(dm_sim *s, dm_status st, const char *fmt, ...)
 
 /* particles.c */
 dm_status body_reserve(dm_sim *s, long n);
-void body_move_to(body *b, double t, double g);
 double body_mass(const dm_sim *s, long i);
-void kin_add(dm_sim *s, long i, double sign);
 void kin_recompute(dm_sim *s);
+
+/* Free flight: bring a particle forward to time t, along a straight line,
+   or a parabola under gravity.  This is the only place positions move.
+   With g = 0 it is exactly x += v dt. */
+static inline void body_move_to(body *b, double t, double g) {
+  double dt = t - b->t;
+  b->x += b->vx * dt;
+  b->y += (b->vy - 0.5 * g * dt) * dt;
+  b->vy -= g * dt;
+  b->t = t;
+}
+
+/* The sums of m v (x) v and of m v over the particles are kept current,
+   so that the exact time integral of the first is a product at each event
+   (a polynomial under gravity, events.c).  kin_add(s, i, -1) before a
+   particle's velocity changes, kin_add(s, i, +1) after. */
+static inline void kin_add(dm_sim *s, long i, double sign) {
+  const body *b = &s->b[i];
+  double m = sign * s->species[b->species].mass;
+  s->kin[0][0] += m * b->vx * b->vx;
+  s->kin[0][1] += m * b->vx * b->vy;
+  s->kin[1][1] += m * b->vy * b->vy;
+  s->kin[1][0] = s->kin[0][1];
+  s->mom[0] += m * b->vx;
+  s->mom[1] += m * b->vy;
+}
 
 /* calendar.c */
 int cal_init(calendar *c, long cap);

@@ -18,6 +18,7 @@
 ** file in the same folder, flushes it to disk and renames it over the old
 ** one, so a crash while saving never destroys the previous checkpoint.
 */
+#define _POSIX_C_SOURCE 200809L  /* mkstemp, fdopen, fsync */
 #include <errno.h>
 #include <gsl/gsl_rng.h>
 #include <stdio.h>
