@@ -7,22 +7,29 @@
 ** (no allocation while running).  A particle leaving its cell is an event
 ** of its own: the "cell crossing".
 **
-** The cell size decides the speed of dilute gases.  Small cells mean few
-** candidates per prediction but many crossings; large cells the reverse.
-** The cost of one free flight is about
-**     (2 * 9 c) * test  +  2 (4/pi) (lambda / l) * (3 c * test + crossing)
-** for c = n l^2 particles per cell and a mean free path lambda, which is
-** smallest near c ~ 1.5 in 2D whatever the density; below that the
-** diameter sets the floor.  cell_choose picks l that way (measured with
-** `demon bench`, see docs/model.md).
+** The cell size decides the speed.  Small cells mean few candidates per
+** prediction but many crossings; large cells the reverse.  With n the
+** number density, c = n l^2 particles per cell and lambda the mean free
+** path, the cost of a collision in units of one pair test is about
+**     C(l) = 2.2 * 9 (c + k)  +  X(l) (3 (c + k) + E),   X = 2.55 lambda / l
+** (2.2 full predictions of nine cells per collision, X crossings of three
+** new cells each; k = 0.7 the cost of visiting a cell, E = 12 the rest of
+** an event, both measured with callgrind; X from the free flights of the two
+** partners, 2 (4/pi) lambda / l, checked against the engine's counts).
+** cell_choose takes the l that minimises C, never below the largest
+** diameter: about 1.4 particles per cell in the dilute gas of the paper
+** (l ~ 9 sigma), one diameter at packing 0.3 — the optima `demon bench`
+** measures.
 */
 #include <stdlib.h>
 #include "sim.h"
 
-/* Target number of particles per cell at the automatic size. */
-#define CELL_OCCUPANCY 1.5
-/* Never more cells than this many per particle (a nearly empty box). */
-#define CELL_MAX_PER_PARTICLE 4
+/* The cost model above. */
+#define COST_CELL 0.7
+#define COST_EVENT 12.0
+/* Never more cells than this many per particle: it bounds the memory of
+   the grid (6 bytes a particle) at a small cost in speed at high packing. */
+#define CELL_MAX_PER_PARTICLE 1.5
 
 static int cells_along(double length, double size, int periodic) {
   long k = (long)floor(length / size);
@@ -32,18 +39,43 @@ static int cells_along(double length, double size, int periodic) {
   return (int)k;
 }
 
+/* The cell size of least cost C(l) for the present density (above). */
+static double best_size(const dm_sim *s, double floor_size) {
+  double area = s->width * s->height, n = (double)(s->n > 0 ? s->n : 1) / area;
+  double sigma = 0, eta = 0;                 /* mean diameter, packing */
+  for (long i = 0; i < s->n; i++) {
+    double d = s->species[s->b[i].species].diameter;
+    sigma += d;
+    eta += DM_PI * d * d / 4;
+  }
+  sigma = s->n ? sigma / (double)s->n : s->max_diameter;
+  eta /= area;
+  if (eta > 0.6) eta = 0.6;
+  double chi = (1 - 7 * eta / 16) / ((1 - eta) * (1 - eta));   /* Henderson */
+  double lambda = 1 / (2 * sqrt(2.0) * n * sigma * chi);
+  double best = floor_size, cost_best = HUGE_VAL;
+  for (double l = floor_size; l < 64 * floor_size + 4 * lambda; l *= 1.02) {
+    double c = n * l * l;
+    double cost = 2.2 * 9 * (c + COST_CELL) + 2.55 * lambda / l * (3 * (c + COST_CELL) + COST_EVENT);
+    if (cost < cost_best) {
+      cost_best = cost;
+      best = l;
+    }
+  }
+  return best;
+}
+
 /* Choose the grid from the density and the diameters (or the user's
    request), never smaller than the largest diameter. */
 void cell_choose(dm_sim *s) {
   cellgrid *g = &s->cells;
   double area = s->width * s->height;
   long n = s->n > 0 ? s->n : 1;
-  double size = s->cell_size_request;
-  if (size <= 0) size = sqrt(CELL_OCCUPANCY * area / (double)n);
   double floor_size = s->max_diameter * (1 + 1e-9);
+  double size = s->cell_size_request > 0 ? s->cell_size_request : best_size(s, floor_size);
   if (size < floor_size) size = floor_size;
   /* Bound the number of cells for a nearly empty box. */
-  double min_size = sqrt(area / (double)(CELL_MAX_PER_PARTICLE * n + 64));
+  double min_size = sqrt(area / (CELL_MAX_PER_PARTICLE * (double)n + 64));
   if (size < min_size) size = min_size;
   g->periodic_x = s->walls[DM_LEFT].kind == DM_WALL_PERIODIC;
   g->periodic_y = s->walls[DM_BOTTOM].kind == DM_WALL_PERIODIC;

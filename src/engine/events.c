@@ -29,18 +29,39 @@ static int blocked(const dm_sim *s, const body *a, const body *b, double sx, dou
                             fly_y(b, tb, g) + sy);
 }
 
-/* Look for a sooner collision of i with the particles of one cell, whose
-   periodic image is shifted by (sx, sy).  This loop is where the engine
-   spends most of its time, so i's state is held in locals and the plan is
-   written once at the end.  i itself needs no test: with r = 0 it is
-   "separating" (r.v = 0). */
-DM_INLINE void scan_cell_g(dm_sim *s, int32_t i, int cell, double sx, double sy, double g) {
+/* A search for i's soonest collision over a few cells: i's state is held
+   here once for all the cells, and the plan is written once at the end. */
+typedef struct {
+  const double *contact2;   /* contact distances squared, from i's species */
+  double ax, ay, avx, avy;  /* i's position and velocity at its clock */
+  double t0, bound;         /* i's clock; the soonest event found, from t0 */
+  int32_t best;             /* the partner found, or -1 */
+} probe;
+
+/* Up to nine neighbour cells and their periodic shifts. */
+typedef struct {
+  int n, cell[9];
+  double sx[9], sy[9];
+} cell_set;
+
+static inline void cells_add(cell_set *c, const cellgrid *g, int cx, int cy, int dx, int dy) {
+  double sx, sy;
+  int k = cell_neighbour_shift(g, cx, cy, dx, dy, &sx, &sy);
+  if (k < 0) return;
+  c->cell[c->n] = k;
+  c->sx[c->n] = sx;
+  c->sy[c->n] = sy;
+  c->n++;
+}
+
+/* The particles of one cell, whose periodic image is shifted by (sx, sy).
+   This loop is where the engine spends most of its time.  i itself needs
+   no test: with r = 0 it is "separating" (r.v = 0). */
+DM_INLINE void probe_cell(const dm_sim *s, int32_t i, probe *pr, int cell, double sx, double sy,
+                          double g) {
   const body *restrict b = s->b;
-  const double *restrict contact2 = s->contact2 + b[i].species * s->nspecies;
-  const double ax = b[i].x - sx, ay = b[i].y - sy, avx = b[i].vx, avy = b[i].vy, t0 = b[i].t;
-  plan *pi = &s->p[i];
-  double bound = (pi->t_coll < pi->t_wall ? pi->t_coll : pi->t_wall) - t0;
-  int32_t best = -1;
+  const double ax = pr->ax - sx, ay = pr->ay - sy, avx = pr->avx, avy = pr->avy, t0 = pr->t0;
+  double bound = pr->bound;
   for (int32_t j = s->cells.head[cell]; j >= 0; j = b[j].cell_next) {
     const body *q = &b[j];
     double dtq = t0 - q->t;
@@ -50,7 +71,7 @@ DM_INLINE void scan_cell_g(dm_sim *s, int32_t i, int cell, double sx, double sy,
     double vx = q->vx - avx, vy = q->vy - g * dtq - avy;
     double rv = rx * vx + ry * vy;
     if (rv >= 0) continue;                       /* separating */
-    double c = rx * rx + ry * ry - contact2[q->species];
+    double c = rx * rx + ry * ry - pr->contact2[q->species];
     double dt;
     if (c <= 0) {
       dt = 0;                                    /* touching, approaching */
@@ -66,20 +87,29 @@ DM_INLINE void scan_cell_g(dm_sim *s, int32_t i, int cell, double sx, double sy,
     }
     if (dt < bound && !(s->nsep > 0 && blocked(s, &b[i], q, sx, sy, dt))) {
       bound = dt;
-      best = j;
+      pr->best = j;
     }
   }
-  if (best >= 0) {
-    pi->t_coll = t0 + bound;
-    pi->partner = best;
-    pi->partner_ncoll = b[best].ncoll;
-  }
+  pr->bound = bound;
 }
 
-/* The same, with the terms of gravity folded away when there is none. */
-DM_INLINE void scan_cell(dm_sim *s, int32_t i, int cell, double sx, double sy) {
-  if (s->gravity == 0) scan_cell_g(s, i, cell, sx, sy, 0.0);
-  else scan_cell_g(s, i, cell, sx, sy, s->gravity);
+/* Look for a sooner collision of i with the particles of a set of cells
+   (i stands at its clock), keeping the one it already has if sooner. */
+static void scan_cells(dm_sim *s, int32_t i, const cell_set *cs) {
+  const body *bi = &s->b[i];
+  plan *pi = &s->p[i];
+  probe pr = {s->contact2 + bi->species * s->nspecies, bi->x, bi->y, bi->vx, bi->vy, bi->t,
+              (pi->t_coll < pi->t_wall ? pi->t_coll : pi->t_wall) - bi->t, -1};
+  if (s->gravity == 0)                 /* the terms of gravity folded away */
+    for (int k = 0; k < cs->n; k++) probe_cell(s, i, &pr, cs->cell[k], cs->sx[k], cs->sy[k], 0.0);
+  else
+    for (int k = 0; k < cs->n; k++)
+      probe_cell(s, i, &pr, cs->cell[k], cs->sx[k], cs->sy[k], s->gravity);
+  if (pr.best >= 0) {
+    pi->t_coll = pr.t0 + pr.bound;
+    pi->partner = pr.best;
+    pi->partner_ncoll = s->b[pr.best].ncoll;
+  }
 }
 
 static inline double plan_key(const plan *p) {
@@ -118,12 +148,11 @@ static void predict_plan(dm_sim *s, int32_t i) {
   pi->partner = -1;
   const cellgrid *g = &s->cells;
   int cx = pi->cell % g->nx, cy = pi->cell / g->nx;
+  cell_set cs;
+  cs.n = 0;
   for (int dy = -1; dy <= 1; dy++)
-    for (int dx = -1; dx <= 1; dx++) {
-      double sx, sy;
-      int c = cell_neighbour_shift(g, cx, cy, dx, dy, &sx, &sy);
-      if (c >= 0) scan_cell(s, i, c, sx, sy);
-    }
+    for (int dx = -1; dx <= 1; dx++) cells_add(&cs, g, cx, cy, dx, dy);
+  scan_cells(s, i, &cs);
 }
 
 void ev_predict(dm_sim *s, int32_t i) {
@@ -191,12 +220,13 @@ static void do_crossing(dm_sim *s, int32_t i) {
   }
   s->tot.cell_crossings++;
   /* The newly adjacent row or column: one step further the way it went. */
+  cell_set cs;
+  cs.n = 0;
   for (int k = -1; k <= 1; k++) {
-    double sx, sy;
-    int c = ddx ? cell_neighbour_shift(g, cx, cy, ddx, k, &sx, &sy)
-                : cell_neighbour_shift(g, cx, cy, k, ddy, &sx, &sy);
-    if (c >= 0) scan_cell(s, i, c, sx, sy);
+    if (ddx) cells_add(&cs, g, cx, cy, ddx, k);
+    else cells_add(&cs, g, cx, cy, k, ddy);
   }
+  scan_cells(s, i, &cs);
   next_crossing(s, i);
   ev_schedule(s, i);
 }
