@@ -44,7 +44,8 @@ add_custom_command(
   COMMAND ${CMAKE_COMMAND} -DOUT=${EMBEDDED_C} "-DFILES=${LUA_LIBRARY}"
           -P ${CMAKE_SOURCE_DIR}/cmake/embed.cmake
   DEPENDS ${LUA_LIBRARY} ${CMAKE_SOURCE_DIR}/cmake/embed.cmake
-  COMMENT "Embedding the Lua library")
+  COMMENT "Embedding the Lua library"
+  VERBATIM)
 
 file(GLOB BINDING_SOURCES CONFIGURE_DEPENDS src/lua/*.c)
 file(GLOB TUI_SOURCES CONFIGURE_DEPENDS src/tui/*.c)

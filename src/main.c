@@ -3,13 +3,15 @@
 **
 **   demon SCRIPT.lua [ARGS...]   run a script with the demon module
 **   demon -e CODE ...            run a chunk given on the command line
+**   demon --safe SCRIPT ...      run a script someone shared, sandboxed
 **   demon COMMAND [ARGS...]      run a subcommand (bench, ...)
 **
 ** Scripts run as under the lua interpreter: the same global `arg`, the
 ** arguments as `...`, errors reported with a traceback.  Exit status:
 ** 0 success, 1 an error in the Lua code (or in opening it), 2 a bad
-** command line.
+** command line, 128 + N when signal N (SIGINT, SIGTERM) stopped it.
 */
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -18,6 +20,7 @@
 #include <lualib.h>
 #include "binding.h"
 #include "bench.h"
+#include "watch.h"
 
 #ifndef DEMON_VERSION
 #define DEMON_VERSION DM_VERSION
@@ -31,12 +34,16 @@ static const char *progname = "demon";
 
 /* `demon NAME ARGS...` calls run(argc, argv) with argv[0] = NAME; its
    return value is the exit status.  Adding a command is adding a line. */
+static int lua_command(int argc, char **argv);   /* commands written in Lua */
 static const struct command {
   const char *name;
   int (*run)(int argc, char **argv);
   const char *help;
 } commands[] = {
   {"bench", demon_bench, "measure the engine's speed (demon bench --help)"},
+  {"watch", demon_watch, "the live terminal view of a scenario (demon watch --help)"},
+  {"sweep", lua_command, "run a script over a grid of parameters and seeds (demon sweep --help)"},
+  {"merge", lua_command, "gather the results of a sweep into one table (demon merge DIR)"},
   {NULL, NULL, NULL}
 };
 
@@ -50,10 +57,12 @@ static void usage(FILE *f) {
   fprintf(f,
           "usage: %s SCRIPT.lua [ARGS...]        run a Lua script (\"-\": standard input)\n"
           "       %s -e CODE [SCRIPT [ARGS...]]  run CODE, then the script if one is given\n"
+          "       %s --safe [-e CODE] SCRIPT ...  the same without io, os, debug, binary\n"
+          "                                      chunks, C modules or file access (a shared script)\n"
           "       %s COMMAND [ARGS...]           run a command (below)\n"
           "       %s --help | --version\n"
           "commands:\n",
-          progname, progname, progname, progname);
+          progname, progname, progname, progname, progname);
   for (const struct command *c = commands; c->name; c++)
     fprintf(f, "  %-10s %s\n", c->name, c->help);
   fprintf(f, "Scripts see the module as the global `demon` (or require \"demon\");\n"
@@ -105,12 +114,13 @@ static int docall(lua_State *L, int narg) {
 typedef struct {
   int script;              /* index of the script in argv, 0 if none */
   int has_code;            /* some -e */
+  int safe;                /* --safe: the sandbox */
 } options;
 
 /* Check the options before the script; exit on --help, --version or a
    mistake. */
 static options collect(int argc, char **argv) {
-  options o = {0, 0};
+  options o = {0, 0, 0};
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
     if (a[0] != '-' || strcmp(a, "-") == 0) {
@@ -127,6 +137,8 @@ static options collect(int argc, char **argv) {
         exit(EXIT_USAGE);
       }
       o.has_code = 1;
+    } else if (strcmp(a, "--safe") == 0) {
+      o.safe = 1;
     } else if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
       usage(stdout);
       exit(EXIT_SUCCESS);
@@ -155,16 +167,17 @@ static void create_arg(lua_State *L, char **argv, int argc, int script) {
 }
 
 static int run_code(lua_State *L, const char *code) {
-  int status = luaL_loadbuffer(L, code, strlen(code), "=(command line)");
+  int status = luaL_loadbufferx(L, code, strlen(code), "=(command line)", "t");
   if (status == LUA_OK) status = docall(L, 0);
   return report(L, status);
 }
 
-/* The script argv[0] with the arguments argv[1..] as `...`. */
-static int run_script(lua_State *L, char **argv) {
+/* The script argv[0] with the arguments argv[1..] as `...`.  A sandboxed
+   script must be text: a binary chunk can crash the Lua VM. */
+static int run_script(lua_State *L, char **argv, int safe) {
   const char *fname = argv[0];
   if (strcmp(fname, "-") == 0 && strcmp(argv[-1], "--") != 0) fname = NULL;  /* stdin */
-  int status = luaL_loadfile(L, fname);
+  int status = luaL_loadfilex(L, fname, safe ? "t" : NULL);
   if (status == LUA_OK) {
     int n = 0;
     while (argv[n + 1]) n++;
@@ -183,15 +196,58 @@ static int pmain(lua_State *L) {
   const options *o = lua_touserdata(L, 3);
   luaL_checkversion(L);
   demon_openlibs(L);
+  if (o->safe) demon_sandbox(L);
   create_arg(L, argv, argc, o->script);
   lua_gc(L, LUA_GCRESTART);
   lua_gc(L, LUA_GCGEN, 0, 0);
   int last = o->script ? o->script : argc;
   for (int i = 1; i < last; i++)
     if (strcmp(argv[i], "-e") == 0 && run_code(L, argv[++i]) != LUA_OK) return 0;
-  if (o->script && run_script(L, argv + o->script) != LUA_OK) return 0;
+  if (o->script && run_script(L, argv + o->script, o->safe) != LUA_OK) return 0;
   lua_pushboolean(L, 1);
   return 1;
+}
+
+/* ** Commands written in Lua ******************************************** */
+
+/* require("demon.NAME").main(NAME, ARGS...) for `demon NAME ARGS...`
+   (lua/sweep.lua serves sweep and merge); its result is the exit status. */
+static int pcommand(lua_State *L) {
+  int argc = (int)lua_tointeger(L, 1);
+  char **argv = lua_touserdata(L, 2);
+  luaL_checkversion(L);
+  demon_openlibs(L);
+  lua_gc(L, LUA_GCRESTART);
+  lua_getglobal(L, "require");
+  lua_pushliteral(L, "demon.sweep");
+  lua_call(L, 1, 1);
+  lua_getfield(L, -1, "main");
+  for (int i = 0; i < argc; i++) lua_pushstring(L, argv[i]);
+  int base = lua_gettop(L) - argc;
+  lua_pushcfunction(L, msghandler);
+  lua_insert(L, base);
+  demon_sigint_catch(L);
+  int status = lua_pcall(L, argc, 1, base);
+  demon_sigint_release();
+  if (status != LUA_OK) return lua_error(L);
+  return 1;
+}
+
+static int lua_command(int argc, char **argv) {
+  lua_State *L = luaL_newstate();
+  if (L == NULL) {
+    message("cannot create a Lua state: not enough memory");
+    return EXIT_FAILURE;
+  }
+  lua_gc(L, LUA_GCSTOP);
+  lua_pushcfunction(L, pcommand);
+  lua_pushinteger(L, argc);
+  lua_pushlightuserdata(L, argv);
+  int status = report(L, lua_pcall(L, 2, 1, 0));
+  int code = status == LUA_OK && lua_isinteger(L, -1) ? (int)lua_tointeger(L, -1) : EXIT_FAILURE;
+  lua_close(L);
+  if (status != LUA_OK && demon_last_signal) return 128 + demon_last_signal;
+  return code;
 }
 
 int main(int argc, char **argv) {
@@ -219,6 +275,9 @@ int main(int argc, char **argv) {
   int status = lua_pcall(L, 3, 1, 0);
   int ok = lua_toboolean(L, -1);
   report(L, status);
-  lua_close(L);
-  return status == LUA_OK && ok ? EXIT_SUCCESS : EXIT_FAILURE;
+  lua_close(L);                /* closes, and so flushes, every file the script left open */
+  if (status == LUA_OK && ok) return EXIT_SUCCESS;
+  /* A script that a signal stopped ends as the shell expects of one
+     killed by it (130 for Ctrl-C, 143 for SIGTERM). */
+  return demon_last_signal ? 128 + demon_last_signal : EXIT_FAILURE;
 }

@@ -6,12 +6,26 @@
 ** libraries, makes `require "demon"` and the embedded modules of lua/
 ** available, and sets the global `demon`.
 **
-** Interrupts.  One Ctrl-C must stop whatever runs, Lua or engine.  While
-** demon_sigint_catch is in force, SIGINT sets demon_interrupted (which
-** every dm_run of the binding watches through dm_limits.interrupt) and a
-** Lua hook that raises "interrupted" at the next Lua instruction.  The
-** handler is reset on delivery, so a second Ctrl-C kills the process if
-** the first one could not be heard.
+** Interrupts.  One Ctrl-C (or SIGTERM) must stop whatever runs, Lua or
+** engine.  While demon_sigint_catch is in force, SIGINT and SIGTERM set
+** demon_interrupted to the signal's number (every dm_run of the binding
+** watches it through dm_limits.interrupt) and a Lua hook that raises
+** "interrupted" at the next Lua instruction.  The handler is reset on
+** delivery, so a second signal kills the process if the first one could
+** not be heard.  A sim:run that writes checkpoints saves one before it
+** raises (docs/reliability.md).
+**
+** The watchdog.  For a program that must stay responsive while a script's
+** callback runs (the terminal view): demon_watchdog_arm installs a count
+** hook that every `instructions` Lua instructions calls poll (if not NULL)
+** and checks a deadline `seconds` after arming (if > 0).  When poll
+** returns a message, or the deadline has passed, the hook disarms the
+** watchdog and raises a Lua error with that message ("stopped by the
+** watchdog: ..." for the deadline) in the running Lua code, which unwinds
+** to the nearest pcall.  Only Lua code is watched: the engine inside
+** sim:run is stopped by setting demon_interrupted instead (which a poll
+** function may do too).  The hook lives in the thread L and in coroutines
+** created after arming.  Signals and the watchdog share the one hook.
 */
 #ifndef DEMON_BINDING_H
 #define DEMON_BINDING_H
@@ -22,8 +36,11 @@
 
 #define DEMON_SIM "demon.sim"     /* the metatable (and type name) of a sim */
 
-/* Set by SIGINT; cleared by whoever raises the "interrupted" error. */
+/* Set to the signal's number by SIGINT or SIGTERM; cleared by whoever
+   raises the "interrupted" error.  demon_last_signal is never cleared: a
+   script that fails after a signal exits with 128 + that number. */
 extern volatile sig_atomic_t demon_interrupted;
+extern volatile sig_atomic_t demon_last_signal;
 
 int luaopen_demon(lua_State *L);
 /* Raises a Lua error on failure (it runs lua/prelude.lua): call it in
@@ -35,9 +52,30 @@ void demon_openlibs(lua_State *L);
    by a script. */
 dm_sim *demon_tosim(lua_State *L, int i);
 
+/* Catch SIGINT and SIGTERM (despite the name) into L; put back the
+   default actions. */
 void demon_sigint_catch(lua_State *L);
 void demon_sigint_release(void);
 /* Raise the "interrupted" error in L, clearing the flag and the hook. */
 int demon_interrupt_error(lua_State *L);
+/* While on, a signal sets only the flag, and whoever turned it on must
+   look at demon_interrupted and raise.  Returns the previous setting. */
+int demon_defer_interrupts(int on);
+const char *demon_signal_name(int sig);     /* "SIGTERM" */
+
+/* The watchdog (above).  poll returns NULL to let the code go on, or the
+   message of the error that stops it. */
+typedef const char *(*demon_watchdog_poll)(lua_State *L, void *ud);
+void demon_watchdog_arm(lua_State *L, int instructions, double seconds,
+                        demon_watchdog_poll poll, void *ud);
+void demon_watchdog_disarm(lua_State *L);
+
+/* The sandbox of `demon --safe` (safe.c): call after demon_openlibs.
+   Removes io, os (but os.clock and os.time), debug, dofile, loadfile,
+   binary chunks and C modules, and makes every demon function that reads
+   or writes a file refuse. */
+void demon_sandbox(lua_State *L);
+/* Is L sandboxed?  For binding code that touches files. */
+int demon_sandboxed(lua_State *L);
 
 #endif

@@ -73,8 +73,10 @@ typedef struct {
 } settings;
 
 enum { SET_SEPARATORS, SET_WALLS, SET_RESTITUTION, SET_TC, SET_GRAVITY, SET_FLUX, NSET };
+/* collapse_guard comes after the NSET keys: it cannot fail, so it is set
+   last, once the others are in. */
 static const char *const set_keys[] = {"separators", "walls", "restitution", "tc", "gravity",
-                                       "flux", NULL};
+                                       "flux", "collapse_guard", NULL};
 
 /* The current configuration; arrays are scratch userdata on the stack. */
 static void current(lua_State *L, const dm_sim *s, settings *now) {
@@ -132,6 +134,28 @@ static dm_status apply(dm_sim *s, int what, const settings *c) {
   }
 }
 
+/* collapse_guard = false | true | { events = n, fraction = f }: the
+   engine's inelastic-collapse guard, off, the default, or tuned.  Returns
+   whether it was given. */
+static int read_guard(lua_State *L, int t, const dl_place *p, const dm_sim *s, uint64_t *events,
+                      double *fraction) {
+  dl_place q = dl_key(p, "collapse_guard");
+  int type = dl_field(L, t, "collapse_guard");
+  int v = lua_gettop(L);
+  *events = 10 * (uint64_t)dm_count(s) + 1000000;     /* the engine's default */
+  *fraction = 1e-6;
+  if (type == LUA_TBOOLEAN && !lua_toboolean(L, v)) *events = 0;
+  else if (type == LUA_TTABLE) {
+    static const char *const keys[] = {"events", "fraction", NULL};
+    dl_checkkeys(L, v, &q, keys);
+    *events = (uint64_t)dl_optinteger(L, v, "events", &q, 1, LUA_MAXINTEGER, (lua_Integer)*events);
+    *fraction = dl_optnumber(L, v, "fraction", &q, DL_POSITIVE, *fraction);
+  } else if (type != LUA_TNIL && type != LUA_TBOOLEAN)
+    dl_expected(L, &q, v, "false, true or a table like { events = 1e6, fraction = 1e-6 }");
+  lua_pop(L, 1);
+  return type != LUA_TNIL;
+}
+
 int dl_set(lua_State *L) {
   dm_sim *s = check_sim(L, 1);
   dl_place p = dl_place_of("sim:set");
@@ -143,6 +167,9 @@ int dl_set(lua_State *L) {
   current(L, s, &old);
   want = old;
   read_settings(L, 2, &p, s, &want, given);
+  uint64_t guard_events;
+  double guard_fraction;
+  int guard = read_guard(L, 2, &p, s, &guard_events, &guard_fraction);
   /* Separators and gravity need a bottom and top that are not periodic,
      and periodic ones need neither: change first whichever makes room. */
   int order[NSET] = {SET_WALLS, SET_SEPARATORS, SET_GRAVITY, SET_RESTITUTION, SET_TC, SET_FLUX};
@@ -164,5 +191,6 @@ int dl_set(lua_State *L) {
       return dl_engine_error(L, &q, msg, st);
     }
   }
+  if (guard) dm_set_collapse_guard(s, guard_events, guard_fraction);
   return 0;
 }

@@ -1,41 +1,242 @@
 /*
 ** checkpoint.c — sim:save(path) and demon.load(path): the complete state
 ** in a file, so that a loaded sim continues bit for bit as if it had
-** never stopped (the engine's dm_save / dm_load).
+** never stopped (the engine's dm_save / dm_load); and the run record that
+** lets sim:run{ checkpoint = ..., resume = true } pick a run up where it
+** stopped.
+**
+** The run record.  The engine's checkpoint holds the state, not the run
+** that was making it: where it started, how far it goes, which callbacks
+** and saves are still due.  sim:run keeps that in a small text file
+** beside the checkpoint, PATH.run, and identifies states by a fingerprint
+** (a hash of the totals and of every particle's position, velocity and
+** species, bit for bit).  The record is written before each checkpoint
+** and names both the checkpoint it is about to write and the one before,
+** so that a crash between the two renames still leaves a pair that
+** matches: the record's "previous" one.
 */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include "internal.h"
 
-static const char *check_path(lua_State *L, int idx, const char *fn) {
-  dl_place p = dl_place_of(fn);
+void dl_refuse_in_sandbox(lua_State *L, const char *fn) {
+  if (demon_sandboxed(L))
+    luaL_error(L, "%s: not allowed under demon --safe (a shared script may not read or write "
+                  "files)", fn);
+}
+
+const char *dl_check_path(lua_State *L, int idx, const dl_place *p) {
   size_t len;
-  if (lua_type(L, idx) != LUA_TSTRING) dl_expected(L, &p, idx, "a file name (a string)");
+  if (lua_type(L, idx) != LUA_TSTRING) dl_expected(L, p, idx, "a file name (a string)");
   const char *path = lua_tolstring(L, idx, &len);
-  if (len == 0 || strlen(path) != len) dl_error(L, &p, "expected a file name, got an empty or odd string");
+  if (len == 0 || strlen(path) != len)
+    dl_error(L, p, "expected a file name, got an empty string or one with a zero byte");
   return path;
 }
 
 int dl_save(lua_State *L) {
   dm_sim *s = check_sim(L, 1);
-  const char *path = check_path(L, 2, "sim:save");
+  dl_refuse_in_sandbox(L, "sim:save");
+  dl_place p = dl_place_of("sim:save");
+  const char *path = dl_check_path(L, 2, &p);
   char err[DM_ERR_MAX] = "";
   dm_status st = dm_save(s, path, err, sizeof err);
-  if (st != DM_OK) {
-    dl_place p = dl_place_of("sim:save");
-    return dl_engine_error(L, &p, err, st);
-  }
+  if (st != DM_OK) return dl_engine_error(L, &p, err, st);
   return 0;
 }
 
 int dl_load(lua_State *L) {
-  const char *path = check_path(L, 1, "demon.load");
+  dl_refuse_in_sandbox(L, "demon.load");
+  dl_place p = dl_place_of("demon.load");
+  const char *path = dl_check_path(L, 1, &p);
   dl_box *box = dl_newbox(L);
   char err[DM_ERR_MAX] = "";
   box->sim = dm_load(path, err, sizeof err);
-  if (box->sim == NULL) {
-    dl_place p = dl_place_of("demon.load");
-    return dl_engine_error(L, &p, err, DM_EIO);
-  }
+  if (box->sim == NULL) return dl_engine_error(L, &p, err, DM_EFORMAT);
   dl_account(L, box->sim);
   return 1;
+}
+
+/* ** Fingerprints ********************************************************/
+
+static uint64_t fnv(uint64_t h, const void *data, size_t n) {
+  const unsigned char *p = data;
+  for (size_t i = 0; i < n; i++) {
+    h ^= p[i];
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+/* Two states with the same fingerprint are the same state, bit for bit,
+   as far as anything a script can see (and so, being made by the same
+   deterministic engine from the same history, in the rest too). */
+uint64_t dl_fingerprint(const dm_sim *s) {
+  uint64_t h = 1469598103934665603ull;
+  long n = dm_count(s);
+  const dm_totals *t = dm_totals_get(s);
+  h = fnv(h, &n, sizeof n);
+  h = fnv(h, t, sizeof *t);
+  for (long i = 0; i < n; i++) {
+    double v[4];
+    int k;
+    dm_particle(s, i, &v[0], &v[1], &v[2], &v[3], &k);
+    h = fnv(h, v, sizeof v);
+    h = fnv(h, &k, sizeof k);
+  }
+  return h;
+}
+
+/* ** Writing a small file safely ******************************************/
+
+/* Write text to a temporary file beside path, flush it to disk and rename
+   it over path: path holds either the old text or the new, never half. */
+int dl_atomic_write(const char *path, const char *text, size_t len, char *err, size_t errlen) {
+  size_t plen = strlen(path);
+  char *tmp = malloc(plen + 16);
+  if (!tmp) {
+    snprintf(err, errlen, "%s: out of memory", path);
+    return -1;
+  }
+  snprintf(tmp, plen + 16, "%s.tmp.XXXXXX", path);
+  int fd = mkstemp(tmp);
+  if (fd < 0) {
+    snprintf(err, errlen, "cannot write %s: %s", path, strerror(errno));
+    free(tmp);
+    return -1;
+  }
+  FILE *f = fdopen(fd, "wb");
+  int ok = f && fwrite(text, 1, len, f) == len && fflush(f) == 0 && fsync(fd) == 0;
+  int why = errno;
+  if (f) ok = fclose(f) == 0 && ok;
+  else close(fd);
+  if (ok && rename(tmp, path) != 0) ok = 0, why = errno;
+  if (!ok) {
+    unlink(tmp);
+    snprintf(err, errlen, "cannot write %s: %s", path, strerror(why));
+  }
+  free(tmp);
+  return ok ? 0 : -1;
+}
+
+/* ** The run record *******************************************************/
+
+#define RECORD_MAGIC "demon run record 1"
+
+static void put_mark(luaL_Buffer *b, const char *name, const dl_mark *m) {
+  char line[128];
+  if (m->valid)
+    snprintf(line, sizeof line, "%s %016llx %lld %lld\n", name, (unsigned long long)m->fp,
+             (long long)m->next_call, (long long)m->next_save);
+  else
+    snprintf(line, sizeof line, "%s none\n", name);
+  luaL_addstring(b, line);
+}
+
+int dl_record_write(lua_State *L, const char *path, const dl_record *r, char *err, size_t errlen) {
+  luaL_Buffer b;
+  char line[160];
+  luaL_buffinit(L, &b);
+  luaL_addstring(&b, RECORD_MAGIC "\n");
+  snprintf(line, sizeof line, "unit %s\nstart %a\namount %a\nevery %a\ncheckpoint_every %a\n",
+           r->unit, r->start, r->amount, r->every, r->save_every);
+  luaL_addstring(&b, line);
+  snprintf(line, sizeof line, "origin %016llx\n", (unsigned long long)r->origin);
+  luaL_addstring(&b, line);
+  put_mark(&b, "previous", &r->previous);
+  put_mark(&b, "current", &r->current);
+  luaL_pushresult(&b);
+  size_t len;
+  const char *text = lua_tolstring(L, -1, &len);
+  int rc = dl_atomic_write(path, text, len, err, errlen);
+  lua_pop(L, 1);
+  return rc;
+}
+
+static int get_mark(const char *value, dl_mark *m) {
+  unsigned long long fp;
+  long long call, save;
+  char tail;
+  m->valid = 0;
+  if (strcmp(value, "none") == 0) return 0;
+  if (sscanf(value, "%16llx %lld %lld %c", &fp, &call, &save, &tail) != 3 || call < 1 || save < 1)
+    return -1;
+  m->fp = fp;
+  m->next_call = call;
+  m->next_save = save;
+  m->valid = 1;
+  return 0;
+}
+
+static int get_number(const char *value, double *x) {
+  char *end;
+  *x = strtod(value, &end);
+  return end != value && *end == '\0' ? 0 : -1;
+}
+
+/* One "key value" line into r; -1 if it is not one of the record's. */
+static int get_line(char *line, dl_record *r, unsigned *seen) {
+  static const char *const keys[] = {"unit", "start", "amount", "every", "checkpoint_every",
+                                     "origin", "previous", "current", NULL};
+  char *value = strchr(line, ' ');
+  if (!value) return -1;
+  *value++ = '\0';
+  int k = 0;
+  while (keys[k] && strcmp(keys[k], line) != 0) k++;
+  if (!keys[k] || (*seen & (1u << k))) return -1;
+  *seen |= 1u << k;
+  unsigned long long fp;
+  char tail;
+  switch (k) {
+  case 0:
+    if (strlen(value) >= sizeof r->unit) return -1;
+    strcpy(r->unit, value);
+    return 0;
+  case 1: return get_number(value, &r->start);
+  case 2: return get_number(value, &r->amount);
+  case 3: return get_number(value, &r->every);
+  case 4: return get_number(value, &r->save_every);
+  case 5:
+    if (sscanf(value, "%16llx%c", &fp, &tail) != 1) return -1;
+    r->origin = fp;
+    return 0;
+  case 6: return get_mark(value, &r->previous);
+  default: return get_mark(value, &r->current);
+  }
+}
+
+int dl_record_read(const char *path, dl_record *r, char *err, size_t errlen) {
+  FILE *f = fopen(path, "r");
+  if (!f) {
+    if (errno == ENOENT) return 1;
+    snprintf(err, errlen, "cannot open %s: %s", path, strerror(errno));
+    return -1;
+  }
+  char line[256];
+  unsigned seen = 0;
+  int lineno = 0, bad = 0;
+  memset(r, 0, sizeof *r);
+  while (!bad && fgets(line, sizeof line, f)) {
+    lineno++;
+    size_t n = strlen(line);
+    if (n == 0 || line[n - 1] != '\n') bad = 1;
+    else line[n - 1] = '\0';
+    if (!bad) bad = lineno == 1 ? strcmp(line, RECORD_MAGIC) != 0 : get_line(line, r, &seen) != 0;
+  }
+  int failed = ferror(f);
+  fclose(f);
+  if (failed) snprintf(err, errlen, "cannot read %s (is it a folder?)", path);
+  else if (lineno == 0) snprintf(err, errlen, "%s: the run record is empty", path);
+  else if (bad) snprintf(err, errlen, "%s:%d: not a line of a demon run record", path, lineno);
+  else if (seen != 0xffu) snprintf(err, errlen, "%s: the run record is incomplete", path);
+  return failed || bad || lineno == 0 || seen != 0xffu ? -1 : 0;
+}
+
+int dl_file_exists(const char *path) {
+  struct stat st;
+  return stat(path, &st) == 0;
 }

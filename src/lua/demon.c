@@ -2,9 +2,19 @@
 ** demon.c — the `demon` module (demon.new, demon.load, demon.version),
 ** and the one call that gives a Lua state everything (demon_openlibs).
 */
+#include <unistd.h>
 #include <lauxlib.h>
 #include <lualib.h>
 #include "internal.h"
+
+/* The absolute path of the running program (Linux: /proc/self/exe), so
+   that scripts can start more of it (demon sweep); nil where unknown. */
+static void push_executable(lua_State *L) {
+  char path[4096];
+  ssize_t n = readlink("/proc/self/exe", path, sizeof path - 1);
+  if (n > 0) lua_pushlstring(L, path, (size_t)n);
+  else lua_pushnil(L);
+}
 
 static const luaL_Reg functions[] = {
   {"new", dl_new},
@@ -18,6 +28,8 @@ int luaopen_demon(lua_State *L) {
   luaL_newlib(L, functions);
   lua_pushliteral(L, DEMON_VERSION);
   lua_setfield(L, -2, "version");
+  push_executable(L);
+  lua_setfield(L, -2, "executable");
   luaL_getmetatable(L, DEMON_SIM);
   lua_getfield(L, -1, "__index");
   dl_run_prelude(L, -3, -1);
@@ -31,6 +43,8 @@ void demon_openlibs(lua_State *L) {
   luaL_getsubtable(L, LUA_REGISTRYINDEX, LUA_PRELOAD_TABLE);
   lua_pushcfunction(L, luaopen_demon);
   lua_setfield(L, -2, "demon");
+  lua_pushcfunction(L, dl_open_stats);
+  lua_setfield(L, -2, "demon.stats");
   lua_pop(L, 1);
   dl_preload_embedded(L);
   lua_getglobal(L, "require");

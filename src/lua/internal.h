@@ -8,11 +8,13 @@
 **         query.c  the methods that read a sim
 **         change.c sim:add, sim:remove, sim:set
 **         run.c    sim:run
-**         checkpoint.c  sim:save, demon.load
+**         checkpoint.c  sim:save, demon.load, sim:run's run record
+**         safe.c   the sandbox of demon --safe
 **         demon.c  the module table and demon_openlibs
 **         embedded.c  the Lua modules of lua/, built into the binary
-**         interrupt.c SIGINT, the flag and the hook
+**         interrupt.c SIGINT and SIGTERM, the flag, the hook, the watchdog
 **         fields.c coarse-grained fields (demon.fields) and the flux function
+**         stats.c  demon.stats: GSL histograms, means, kernel densities
 **
 ** Argument checking is done here and only here: the engine trusts its
 ** caller to have said what was wrong in the words of the Lua API.
@@ -166,6 +168,36 @@ int dl_run(lua_State *L);
 /* checkpoint.c */
 int dl_save(lua_State *L);
 int dl_load(lua_State *L);
+/* Raise "fn: not allowed under demon --safe ..." in a sandboxed state. */
+void dl_refuse_in_sandbox(lua_State *L, const char *fn);
+/* The file name at idx: a non-empty string without zero bytes. */
+const char *dl_check_path(lua_State *L, int idx, const dl_place *p);
+int dl_file_exists(const char *path);
+/* Text to path through a temporary file, flushed, fsync'ed and renamed;
+   0, or -1 with the reason in err. */
+int dl_atomic_write(const char *path, const char *text, size_t len, char *err, size_t errlen);
+uint64_t dl_fingerprint(const dm_sim *s);
+
+/* The run record of sim:run's checkpoints (checkpoint.c explains it).
+   A mark is a checkpoint: its state's fingerprint and the 1-based
+   indices of the next callback and the next save of its run. */
+typedef struct {
+  int valid;
+  uint64_t fp;
+  long long next_call, next_save;
+} dl_mark;
+typedef struct {
+  char unit[16];                    /* "per_particle", "collisions", "time" */
+  double start, amount, every, save_every;  /* collisions (or time) */
+  uint64_t origin;                  /* the state the run started from */
+  dl_mark previous, current;
+} dl_record;
+/* 0 read, 1 no such file, -1 unreadable or malformed (err says why). */
+int dl_record_read(const char *path, dl_record *r, char *err, size_t errlen);
+int dl_record_write(lua_State *L, const char *path, const dl_record *r, char *err, size_t errlen);
+
+/* stats.c: the module demon.stats (preloaded by demon_openlibs) */
+int dl_open_stats(lua_State *L);
 
 /* embedded.c */
 void dl_preload_embedded(lua_State *L);

@@ -168,10 +168,10 @@ static void detect(wt_caps *caps, int force_ascii, int force_mono) {
   caps->utf8 = !force_ascii && strcmp(nl_langinfo(CODESET), "UTF-8") == 0;
   const char *nc = getenv("NO_COLOR");
   caps->colour = !force_mono && has_colors() && !(nc && nc[0]);
-  caps->colours256 = 0;
+  caps->colours256 = caps->default_bg = 0;
   if (caps->colour) {
     start_color();
-    use_default_colors();
+    caps->default_bg = use_default_colors() == OK;
     caps->colours256 = COLORS >= 256;
   }
 }

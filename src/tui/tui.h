@@ -121,7 +121,9 @@ typedef struct {
 } wt_key;
 
 typedef struct {
-  int utf8, colour, colours256;
+  int utf8;                    /* braille, blocks and box lines */
+  int colour, colours256;      /* colour pairs, and 256 of them */
+  int default_bg;              /* the terminal's own background (-1) works */
 } wt_caps;
 
 typedef struct wt_state {
@@ -201,6 +203,9 @@ int adv_point(const wt_state *w, ser_point *p);
 void adv_changed(wt_state *w);
 /* Read back the opening from the sim (after the script changed it). */
 void adv_sync_geometry(wt_state *w);
+/* A hash of what the keys can change (counts, restitution, walls,
+   separators): equal before and after, nothing changed. */
+uint64_t adv_fingerprint(const dm_sim *s);
 
 /* ** actions.c ********************************************************** */
 

@@ -54,7 +54,7 @@ expect "a script that succeeds" 0 "^done$" -e 'local s = demon.new { species = {
 expect "bench is a subcommand" 0 "usage: demon bench" bench --help
 
 # Ctrl-C: once in the engine, once in Lua code.  Each must stop the
-# script with "interrupted" and exit status 1, quickly.
+# script with "interrupted" and exit status 130 (128 + SIGINT), quickly.
 interrupt() {
   local name=$1 code=$2
   "$demon" -e "$code" >"$tmp/out" 2>"$tmp/err" &
@@ -70,7 +70,7 @@ interrupt() {
   fi
   wait "$pid"
   local got=$?
-  if [ "$got" -eq 1 ] && grep -q "interrupted" "$tmp/err"; then passed=$((passed + 1))
+  if [ "$got" -eq 130 ] && grep -q "interrupted" "$tmp/err"; then passed=$((passed + 1))
   else failed=$((failed + 1)); echo "FAIL: $name: exit status $got"; cat "$tmp/err"; fi
 }
 interrupt "Ctrl-C in the engine" \

@@ -1,0 +1,196 @@
+-- columns.lua — data files as whitespace columns under a `#` header.
+--
+--   local columns = require "demon.columns"
+--   columns.write("out/series.dat", {
+--     title  = "time series of the asymmetry",
+--     params = { { "N", 1000 }, { "ratio", 3 }, { "seed", 1 } },
+--     names  = { "per_particle", "time", "eps" },
+--     rows   = { { 0, 0, 0.01 }, { 1, 0.7, 0.02 } },
+--   })
+--   local w = columns.open(path, header) ; w:row{ ... } ; w:close()
+--   local t = columns.read(path)   --> t.params.N, t.names, t.rows, t.columns.eps
+--
+-- The header (LAMMPS `fix ave/time` style): a title line, one line
+-- `# key = value` per parameter (demon's version always among them), and
+-- last the column names `# a b c`.  gnuplot and numpy.loadtxt read the
+-- files as they are.  Files are written to PATH.part and renamed over PATH
+-- when complete (whole files through demon.output.atomic_write), so a file
+-- that exists is whole.
+
+local output = require "demon.output"
+
+local M = {}
+
+-- Parameters as an ordered list of { key, value } pairs; a plain table is
+-- taken in sorted key order.
+local function ordered(params)
+  if params == nil then return {} end
+  if params[1] ~= nil or next(params) == nil then return params end
+  local keys = {}
+  for k in pairs(params) do keys[#keys + 1] = k end
+  table.sort(keys)
+  local list = {}
+  for _, k in ipairs(keys) do list[#list + 1] = { k, params[k] } end
+  return list
+end
+
+local function value_text(v)
+  if type(v) == "number" then
+    if math.type(v) == "integer" then return string.format("%d", v) end
+    local short = string.format("%.15g", v)      -- 0.015, not 0.014999999999999999
+    if tonumber(short) == v then return short end
+    return string.format("%.17g", v)
+  end
+  if type(v) == "table" then
+    local parts = {}
+    for i, x in ipairs(v) do parts[i] = value_text(x) end
+    return table.concat(parts, ",")
+  end
+  return tostring(v)
+end
+
+function M.header(h)
+  local lines = {}
+  for line in (h.title or "demon data"):gmatch("[^\n]+") do lines[#lines + 1] = "# " .. line end
+  local seen = {}
+  for _, kv in ipairs(ordered(h.params)) do
+    lines[#lines + 1] = string.format("# %s = %s", kv[1], value_text(kv[2]))
+    seen[kv[1]] = true
+  end
+  if not seen.demon then lines[#lines + 1] = "# demon = " .. (demon and demon.version or "?") end
+  lines[#lines + 1] = "# " .. table.concat(h.names, " ")
+  return table.concat(lines, "\n") .. "\n"
+end
+
+local function format_row(row, formats, n)
+  local parts = {}
+  for i = 1, n do
+    local v = row[i]
+    if v == nil then error("columns: row with " .. #row .. " values for " .. n .. " columns", 3) end
+    if type(v) == "number" then
+      local f = formats and formats[i]
+      if f then parts[i] = string.format(f, v)
+      elseif math.type(v) == "integer" then parts[i] = string.format("%d", v)
+      elseif v ~= v then parts[i] = "nan"
+      else parts[i] = string.format("%.10g", v) end
+    else
+      parts[i] = tostring(v)
+    end
+  end
+  return table.concat(parts, " ")
+end
+
+local writer = {}
+writer.__index = writer
+
+-- Open PATH for writing (into PATH.part); header = { title, params, names,
+-- formats }.  formats[i] is an optional string.format pattern for column i.
+function M.open(path, header)
+  assert(type(header) == "table" and type(header.names) == "table", "columns.open: header.names required")
+  local part = path .. ".part"
+  local f, err = io.open(part, "w")
+  if not f then error("columns.open: " .. err, 2) end
+  f:write(M.header(header))
+  return setmetatable({ f = f, path = path, part = part, n = #header.names,
+                        formats = header.formats, rows = 0 }, writer)
+end
+
+function writer:row(values)
+  self.f:write(format_row(values, self.formats, self.n), "\n")
+  self.rows = self.rows + 1
+end
+
+-- A blank line (gnuplot: a break between curves of one block).
+function writer:blank() self.f:write("\n") end
+
+function writer:flush() self.f:flush() end
+
+-- Finish the file: flush, close and rename PATH.part over PATH.
+function writer:close()
+  if not self.f then return end
+  self.f:close()
+  self.f = nil
+  local ok, err = os.rename(self.part, self.path)
+  if not ok then error("columns: cannot rename " .. self.part .. ": " .. tostring(err), 2) end
+end
+
+-- Give up: remove PATH.part.
+function writer:abandon()
+  if self.f then self.f:close(); self.f = nil end
+  os.remove(self.part)
+end
+
+writer.__close = function(self, e) if e then self:abandon() else self:close() end end
+
+-- Write a whole file: header fields as in open, plus rows (a list of
+-- lists) or columns (a list of equally long lists, one per name).  The
+-- text goes to disk at once through demon.output.atomic_write.
+function M.write(path, t)
+  local parts = { (M.header(t):gsub("\n$", "")) }
+  local n = #t.names
+  if t.rows then
+    for _, r in ipairs(t.rows) do parts[#parts + 1] = format_row(r, t.formats, n) end
+  elseif t.columns then
+    local row = {}
+    for i = 1, #t.columns[1] do
+      for j = 1, n do row[j] = t.columns[j][i] end
+      parts[#parts + 1] = format_row(row, t.formats, n)
+    end
+  end
+  output.atomic_write(path, table.concat(parts, "\n") .. "\n")
+  return path
+end
+
+local function parse_value(s)
+  local n = tonumber(s)
+  if n ~= nil then return n end
+  if s:find(",") then
+    local list, ok = {}, true
+    for item in s:gmatch("[^,]+") do
+      local x = tonumber(item)
+      if x == nil then ok = false break end
+      list[#list + 1] = x
+    end
+    if ok then return list end
+  end
+  return s
+end
+
+-- Read a file written as above (or any whitespace table with `#`
+-- comments).  Returns { title, params = { key = value }, order = { keys },
+-- names = { ... }, rows = { {...}, ... }, columns = { name = {...} } }.
+-- Values read as numbers where they are numbers; "nan" is NaN.
+function M.read(path)
+  local f, err = io.open(path, "r")
+  if not f then error("columns.read: " .. err, 2) end
+  local t = { params = {}, order = {}, names = {}, rows = {}, columns = {} }
+  local comments = {}
+  for line in f:lines() do
+    if line:match("^%s*#") then
+      local body = line:gsub("^%s*#%s?", "")
+      local k, v = body:match("^([%w_%.%-]+) = (.*)$")
+      if k then
+        if t.params[k] == nil then t.order[#t.order + 1] = k end
+        t.params[k] = parse_value(v)
+      else
+        comments[#comments + 1] = body
+      end
+    elseif line:match("%S") then
+      local row = {}
+      for w in line:gmatch("%S+") do row[#row + 1] = tonumber(w) or (w == "nan" and 0 / 0) or w end
+      t.rows[#t.rows + 1] = row
+    end
+  end
+  f:close()
+  t.title = comments[1]
+  local last = comments[#comments]
+  if last then for name in last:gmatch("%S+") do t.names[#t.names + 1] = name end end
+  for j, name in ipairs(t.names) do
+    local col = {}
+    for i, r in ipairs(t.rows) do col[i] = r[j] end
+    t.columns[name] = col
+  end
+  return t
+end
+
+return M

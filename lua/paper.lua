@@ -1,0 +1,333 @@
+-- paper.lua — what the scripts of scenarios/paper/ share: the system of
+-- Barrat & Trizac (2003), the command line of a figure script, folders,
+-- and gnuplot.
+--
+--   local paper = require "demon.paper"
+--   local opt = paper.options(arg, { N = 1000, ratio = 3 })   -- [quick|smoke] [OUTDIR] [key=value ...]
+--   local sim = paper.system{ N = 1000, ratio = 3, seed = 1 }
+--   paper.gnuplot(opt.out, "fig3.gp", script_text)             -- writes it, renders PNG if it can
+
+local columns = require "demon.columns"
+
+local M = {}
+
+-- The paper's set-up (section II): an equimolar mixture of heavy (species
+-- 1) and light disks of equal diameter, mean packing 0.015, a square box
+-- (L = S), alpha_ij = 0.9, saw-tooth walls at the bottom and the top with
+-- v0 = 1, elastic sides, and a separator at x = S/2 from y0 = 0.4 L to the
+-- ceiling.
+M.defaults = { packing = 0.015, aspect = 1, alpha = 0.9, y0 = 0.4, v0 = 1, heavy_fraction = 0.5 }
+
+local function get(p, k) if p[k] ~= nil then return p[k] end return M.defaults[k] end
+
+-- Numbers of heavy and light grains for N and the heavy fraction x1.
+function M.split(N, x1)
+  local n1 = math.floor(N * (x1 or 0.5) + 0.5)
+  return n1, N - n1
+end
+
+-- A new sim of the paper's system.  p: N, ratio (m1/m2, m2 = 1), seed, and
+-- optionally packing, aspect, alpha, y0, v0, heavy_fraction (or counts =
+-- { heavy =, light = }), flux (the flux tallies), temperature.
+function M.system(p)
+  local n1, n2
+  if p.counts then n1, n2 = p.counts.heavy, p.counts.light
+  else n1, n2 = M.split(p.N, get(p, "heavy_fraction")) end
+  local v0 = get(p, "v0")
+  return demon.new {
+    species = {
+      { name = "heavy", mass = p.ratio or 3, diameter = 1, count = n1 },
+      { name = "light", mass = 1, diameter = 1, count = n2 },
+    },
+    packing = get(p, "packing"), aspect = get(p, "aspect"),
+    restitution = get(p, "alpha"),
+    walls = { bottom = { sawtooth = v0 }, top = { sawtooth = v0 } },
+    separators = { { x = 0.5, from = get(p, "y0"), to = 1.0 } },
+    seed = p.seed or 1, flux = p.flux or false,
+    temperature = p.temperature or v0 * v0,
+  }
+end
+
+-- The parameters of a system, in order, for a file header.
+function M.params(p, extra)
+  local n1, n2
+  if p.counts then n1, n2 = p.counts.heavy, p.counts.light
+  else n1, n2 = M.split(p.N, get(p, "heavy_fraction")) end
+  local list = {
+    { "N", n1 + n2 }, { "N_heavy", n1 }, { "N_light", n2 }, { "mass_ratio", p.ratio or 3 },
+    { "packing", get(p, "packing") }, { "aspect", get(p, "aspect") }, { "alpha", get(p, "alpha") },
+    { "y0", get(p, "y0") }, { "v0", get(p, "v0") }, { "seed", p.seed or 1 },
+  }
+  for _, kv in ipairs(extra or {}) do list[#list + 1] = kv end
+  return list
+end
+
+-- The parameters every run of a figure shares (the set-up without N, the
+-- mass ratio and the seed), then extra.
+function M.common_params(extra)
+  local list = {}
+  for _, k in ipairs { "packing", "aspect", "alpha", "y0", "v0", "heavy_fraction" } do
+    list[#list + 1] = { k, M.defaults[k] }
+  end
+  for _, kv in ipairs(extra or {}) do list[#list + 1] = kv end
+  return list
+end
+
+-- ** The command line of a figure script **********************************
+
+-- Parse `[quick|smoke|full] [OUTDIR] [key=value ...]` (any order; a word
+-- with no '=' that is not a mode is the folder).  Returns a table: mode,
+-- out (default out/NAME, NAME the script's name), and every key=value,
+-- values as numbers when they are numbers.  defaults[mode] (a table) and
+-- defaults (plain keys) fill what is not given.
+function M.options(arg, defaults)
+  defaults = defaults or {}
+  local script = (arg and arg[0]) or "figure"
+  local name = script:match("([^/]+)%.lua$") or "figure"
+  local o = { mode = "full", name = name, script = script, given = {} }
+  for i = 1, (arg and #arg or 0) do
+    local a = arg[i]
+    local k, v = a:match("^([%w_]+)=(.*)$")
+    if k then
+      o[k] = tonumber(v) or v
+      o.given[k] = true
+    elseif a == "quick" or a == "smoke" or a == "full" then
+      o.mode = a
+    else
+      o.out = a
+    end
+  end
+  local function fill(t)
+    for k, v in pairs(t or {}) do if o[k] == nil and type(v) ~= "table" then o[k] = v end end
+  end
+  fill(defaults[o.mode])
+  fill(defaults)
+  o.out = o.out or ("out/" .. name)
+  M.mkdir(o.out)
+  return o
+end
+
+-- The folder of the running script (for sibling scripts).
+function M.here(arg)
+  local s = (arg and arg[0]) or ""
+  return s:match("^(.*)/[^/]*$") or "."
+end
+
+local function quote(s) return "'" .. tostring(s):gsub("'", "'\\''") .. "'" end
+M.quote = quote
+
+function M.mkdir(path)
+  local ok = os.execute("mkdir -p " .. quote(path))
+  if not ok then error("cannot make the folder " .. path, 2) end
+end
+
+function M.have_gnuplot()
+  if M._gnuplot == nil then
+    M._gnuplot = os.execute("command -v gnuplot >/dev/null 2>&1") == true
+  end
+  return M._gnuplot
+end
+
+-- Write the gnuplot script NAME into dir and, when gnuplot is installed,
+-- run it there (the script names its data files relative to dir and
+-- writes its PNG there).  Returns true if it rendered.
+function M.gnuplot(dir, name, text)
+  local path = dir .. "/" .. name
+  local f = assert(io.open(path, "w"))
+  f:write(text)
+  f:close()
+  if not M.have_gnuplot() or os.getenv("DEMON_NO_GNUPLOT") then return false end
+  local ok = os.execute("cd " .. quote(dir) .. " && gnuplot " .. quote(name) .. " 2>gnuplot.log")
+  if not ok then io.stderr:write("gnuplot failed on " .. path .. " (see " .. dir .. "/gnuplot.log)\n") end
+  return ok == true
+end
+
+-- The standard beginning of every figure's gnuplot script.
+function M.gnuplot_head(png, width, height)
+  return string.format([[
+set terminal pngcairo size %d,%d font "Sans,10" enhanced
+set output '%s'
+set encoding utf8
+]], width or 900, height or 600, png)
+end
+
+-- Print a one-line note on standard output and return it.
+function M.note(fmt, ...)
+  local s = string.format(fmt, ...)
+  print(s)
+  io.stdout:flush()
+  return s
+end
+
+-- Seconds since an arbitrary origin (wall clock when date is there).
+function M.clock()
+  local p = io.popen("date +%s.%N 2>/dev/null")
+  local t = p and tonumber(p:read("*l") or "")
+  if p then p:close() end
+  return t or os.time()
+end
+
+
+-- ** Runs of scenarios/paper/point.lua ***************************************
+
+local analysis = require "demon.analysis"
+
+-- The folder of point.lua next to the figure scripts.
+function M.point_script(arg) return M.here(arg) .. "/point.lua" end
+
+-- The sweep settings of a figure mode (what point.lua runs).
+M.run_length = {
+  full  = { cpp = 20000, warm = 1000 },
+  quick = { cpp = 2000, warm = 300 },
+  smoke = { cpp = 100, warm = 20 },
+}
+
+-- Run point.lua over N x ratio x seeds into dir (skipping what exists),
+-- on `jobs` processes.  opt: the figure's options (mode, jobs).
+function M.sweep_points(opt, dir, Ns, ratios, seeds, arg)
+  if opt.run == 0 then return end               -- run=0: use what is in dir, run nothing
+  local sweep = require "demon.sweep"
+  local len = M.run_length[opt.mode]
+  local set = { { "cpp", tostring(opt.cpp or len.cpp) }, { "warm", tostring(opt.warm or len.warm) } }
+  local list = {}
+  for s = 1, seeds do list[s] = s end
+  local failed = sweep.run { script = M.point_script(arg), grid = { { "N", Ns }, { "ratio", ratios } },
+                             seeds = list, set = set, out = dir, jobs = opt.jobs,
+                             quiet = opt.quiet == 1 }
+  if failed > 0 then error(failed .. " runs failed; see " .. dir .. "/logs", 0) end
+end
+
+-- Read every point.lua result in dir, grouped by (N, ratio):
+-- { { N =, ratio =, runs = { columns tables } }, ... } sorted by ratio, N.
+-- filter(values) may drop runs (values: N, ratio, seed).
+function M.point_runs(dir, filter)
+  local sweep = require "demon.sweep"
+  local groups, list = {}, {}
+  for _, r in ipairs(sweep.results(dir)) do
+    local v = r.values
+    if v.N and v.ratio and (not filter or filter(v)) then
+      local key = v.N .. "/" .. v.ratio
+      local g = groups[key]
+      if not g then
+        g = { N = v.N, ratio = v.ratio, runs = {} }
+        groups[key] = g
+        list[#list + 1] = g
+      end
+      g.runs[#g.runs + 1] = columns.read(r.path)
+    end
+  end
+  table.sort(list, function(a, b)
+    if a.ratio ~= b.ratio then return a.ratio < b.ratio end
+    return a.N < b.N
+  end)
+  return list
+end
+
+-- The lattice distributions of one run: total, heavy, light (samples).
+function M.run_distributions(t)
+  local N, n1, n2 = t.params.N, t.params.N_heavy, t.params.N_light
+  local c = t.columns
+  local function cut(col, M)
+    local w = {}
+    for n = 0, M do w[n + 1] = col[n + 1] or 0 end
+    return w
+  end
+  return { total = analysis.lattice(cut(c.samples, N), N),
+           heavy = analysis.lattice(cut(c.samples_heavy, n1), n1),
+           light = analysis.lattice(cut(c.samples_light, n2), n2) }
+end
+
+local function mean_err(list)
+  local n, s, s2 = #list, 0, 0
+  for _, v in ipairs(list) do s, s2 = s + v, s2 + v * v end
+  if n == 0 then return 0 / 0, 0 / 0 end
+  local m = s / n
+  if n < 2 then return m, 0 / 0 end
+  return m, math.sqrt(math.max(s2 - n * m * m, 0) / (n - 1) / n)
+end
+M.mean_err = mean_err
+
+-- The order parameters of a group of runs (one point N, ratio, several
+-- seeds).  For each of total, heavy, light: abs_mean = mean over runs of
+-- |<eps>| of each run (and its standard error), mean_abs likewise, and
+-- star = eps* of the distribution pooled over the runs, with a jackknife
+-- error (leave one run out) when there are several; dip and the pooled
+-- distribution (pool) too.  opts are passed to analysis.most_probable.
+function M.point_summary(g, opts)
+  local per = {}
+  for i, t in ipairs(g.runs) do per[i] = M.run_distributions(t) end
+  local out = { N = g.N, ratio = g.ratio, runs = #g.runs }
+  for _, which in ipairs { "total", "heavy", "light" } do
+    local am, ma, ds = {}, {}, {}
+    for i, d in ipairs(per) do
+      local _, mean, mabs = analysis.moments(d[which])
+      am[i], ma[i], ds[i] = math.abs(mean), mabs, d[which]
+    end
+    local r = {}
+    r.abs_mean, r.abs_mean_err = mean_err(am)
+    r.mean_abs, r.mean_abs_err = mean_err(ma)
+    local pool = analysis.pool(ds)
+    pool.N = ds[1].N
+    local star, info = analysis.most_probable(pool, opts)
+    r.star, r.dip, r.bandwidth, r.pool = star, info.dip, info.bandwidth, pool
+    local _, pmean, pabs, psd = analysis.moments(pool)
+    r.pooled_abs_mean, r.pooled_mean_abs, r.sd = math.abs(pmean), pabs, psd
+    if #ds > 1 then
+      local jk, n = {}, #ds
+      for k = 1, n do
+        local rest = {}
+        for i = 1, n do if i ~= k then rest[#rest + 1] = ds[i] end end
+        local p = analysis.pool(rest)
+        p.N = pool.N
+        jk[k] = analysis.most_probable(p, opts)
+      end
+      local m = 0
+      for _, v in ipairs(jk) do m = m + v / n end
+      local v2 = 0
+      for _, v in ipairs(jk) do v2 = v2 + (v - m) ^ 2 end
+      r.star_err = math.sqrt((n - 1) / n * v2)
+    else
+      r.star_err = 0 / 0
+    end
+    out[which] = r
+  end
+  return out
+end
+
+-- The wall-clock duration of a figure, for its closing line.
+function M.finish(opt, t0, files)
+  local dt = M.clock() - t0
+  M.note("# %s (%s): %.0f s; files in %s: %s", opt.name, opt.mode, dt, opt.out, table.concat(files, " "))
+end
+
+-- ** Field runs (Figs. 6-8) ****************************************************
+
+-- Run the paper's system and average coarse-grained fields over it.
+-- p: N, ratio, seed, warm (collisions per particle before averaging),
+-- length (while averaging, a snapshot every `every`), nx, ny.  The dense
+-- compartment is kept on the left only when the system is asymmetric:
+-- eps* is estimated on the second half of the warm-up (sampled every
+-- collision per particle); if it is > 0 the fields are aligned with
+-- hysteresis h = eps*/2, else they are averaged as they come (aligning a
+-- symmetric system by the sign of eps would make a spurious asymmetry of
+-- order <|eps|>).  Returns the sim, the accumulator (demon.measure), its
+-- grids, and { star, h, aligned, flips }.
+function M.field_run(p)
+  local measure = require "demon.measure"
+  local sim = M.system(p)
+  local warm = p.warm or 2000
+  sim:run { per_particle = warm / 2 }
+  local rec = measure.series(sim)
+  sim:run { per_particle = warm / 2, every = 1, call = function() rec:sample() end }
+  local star = analysis.most_probable(rec:distribution())
+  local info = { star = star, aligned = star > 0, h = star / 2 }
+  local acc = measure.fields(sim, { nx = p.nx or 20, ny = p.ny or 20, align = info.aligned, h = info.h })
+  sim:run { per_particle = p.length or 10000, every = p.every or 1, call = function() acc:sample() end }
+  info.flips = acc.flips
+  return sim, acc, acc:grids(), info
+end
+
+M.write = columns.write
+M.read = columns.read
+
+return M

@@ -1,0 +1,108 @@
+-- fig2.lua — Fig. 2 of Barrat & Trizac (2003): the asymmetry |<eps>|,
+-- |<eps_1>| (heavy), |<eps_2>| (light) for a given simulation time,
+-- (a) against N for three mass ratios, (b) against the mass ratio at
+-- N = 1000; alpha_ij = 0.9, y0 = 0.4 L, packing 0.015, L = S.
+--
+--   demon scenarios/paper/fig2.lua [quick|smoke] [OUTDIR] [runs=DIR] [jobs=K] [seeds=S]
+--
+-- Every point is an independent run of point.lua (warm-up, then cpp
+-- collisions per particle sampled every one), run by demon sweep on all
+-- cores; the runs land in runs=DIR (default OUTDIR/runs) and are reused by
+-- fig3, fig4 and flux when given the same folder.
+--   full : N = 200..1600 step 200 and 700, 900, m1/m2 = 2, 3, 5, 4 seeds, 2e4 coll./particle;
+--          (b) N = 1000, m1/m2 = 1, 1.5, 2, 2.5, 3, 4, 5.  About 70 min of one
+--          core here (35 min on both), 1.0e9 collisions.
+--   quick: N = 200..1200 step 200, 1 seed, 2000 coll./particle, (b) at N = 1000:
+--          about 40 s of one core.
+--   smoke: a few seconds (for the tests).
+-- Writes fig2a.dat, fig2b.dat, fig2.gp and, with gnuplot, fig2.png.
+
+local paper = require "demon.paper"
+local columns = require "demon.columns"
+local t0 = paper.clock()
+local opt = paper.options(arg, {
+  full = { seeds = 4 }, quick = { seeds = 1 }, smoke = { seeds = 1 },
+})
+local runs = opt.runs or (opt.out .. "/runs")
+local sets = {
+  full  = { Ns = { 200, 400, 600, 700, 800, 900, 1000, 1200, 1400, 1600 }, ratios = { 2, 3, 5 },
+            Nb = 1000, ratios_b = { 1, 1.5, 2, 2.5, 3, 4, 5 } },
+  quick = { Ns = { 200, 400, 600, 800, 1000, 1200 }, ratios = { 2, 3, 5 },
+            Nb = 1000, ratios_b = { 1, 2, 3, 4, 5 } },
+  smoke = { Ns = { 40, 80 }, ratios = { 2, 5 }, Nb = 80, ratios_b = { 1, 2, 5 } },
+}
+local S = sets[opt.mode]
+paper.sweep_points(opt, runs, S.Ns, S.ratios, opt.seeds, arg)
+paper.sweep_points(opt, runs, { S.Nb }, S.ratios_b, opt.seeds, arg)
+
+local len = paper.run_length[opt.mode]
+local cpp = opt.cpp or len.cpp
+local function wanted(list, v) for _, x in ipairs(list) do if x == v then return true end end end
+local groups = paper.point_runs(runs, function(v) return v.seed <= opt.seeds end)
+
+local names = { "N", "ratio", "runs",
+  "abs_mean", "abs_mean_err", "abs_mean_heavy", "abs_mean_heavy_err", "abs_mean_light", "abs_mean_light_err",
+  "mean_abs", "mean_abs_heavy", "mean_abs_light", "star", "star_heavy", "star_light" }
+local function row(s)
+  return { s.N, s.ratio, s.runs,
+    s.total.abs_mean, s.total.abs_mean_err, s.heavy.abs_mean, s.heavy.abs_mean_err,
+    s.light.abs_mean, s.light.abs_mean_err,
+    s.total.mean_abs, s.heavy.mean_abs, s.light.mean_abs, s.total.star, s.heavy.star, s.light.star }
+end
+local params = paper.common_params { { "cpp", cpp }, { "warm", opt.warm or len.warm },
+                                     { "seeds", opt.seeds }, { "mode", opt.mode }, { "runs", runs } }
+
+local a, b = {}, {}
+local by_ratio = {}
+for _, g in ipairs(groups) do
+  local s = paper.point_summary(g)
+  if wanted(S.ratios, g.ratio) and wanted(S.Ns, g.N) then
+    a[#a + 1] = row(s)
+    by_ratio[g.ratio] = true
+  end
+  if g.N == S.Nb and wanted(S.ratios_b, g.ratio) then b[#b + 1] = row(s) end
+end
+-- (a) in blocks by mass ratio (gnuplot: index 0, 1, 2)
+local wa = columns.open(opt.out .. "/fig2a.dat", {
+  title = "Fig. 2a: asymmetry for a given simulation time vs N (blocks: one per mass ratio)\n" ..
+          "abs_mean = mean over runs of |<eps>| of each run (+- standard error); mean_abs = <|eps|>; star = eps*",
+  params = params, names = names })
+local last
+for _, r in ipairs(a) do
+  if last and r[2] ~= last then wa:blank(); wa:blank() end
+  wa:row(r)
+  last = r[2]
+end
+wa:close()
+paper.write(opt.out .. "/fig2b.dat", {
+  title = "Fig. 2b: asymmetry for a given simulation time vs mass ratio, N = " .. S.Nb,
+  params = params, names = names, rows = b })
+
+-- print the table
+print(string.format("# Fig. 2 (%s): |<eps>| after %d collisions per particle, mean of %d run(s)", opt.mode, cpp, opt.seeds))
+print("#     N  m1/m2   |<eps>|  |<eps_1>|  |<eps_2>|")
+for _, r in ipairs(a) do print(string.format("%7d %6g %9.4f %10.4f %10.4f", r[1], r[2], r[4], r[6], r[8])) end
+for _, r in ipairs(b) do print(string.format("%7d %6g %9.4f %10.4f %10.4f   (b)", r[1], r[2], r[4], r[6], r[8])) end
+
+local ratios = {}
+for _, q in ipairs(S.ratios) do if by_ratio[q] then ratios[#ratios + 1] = q end end
+local plot_a = {}
+local colours = { "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e" }
+for i, q in ipairs(ratios) do
+  local c = colours[(i - 1) % #colours + 1]
+  plot_a[#plot_a + 1] = string.format(
+    "'fig2a.dat' index %d u 1:6:7 w yerrorlines lc rgb '%s' pt 7 t 'heavy, m_1/m_2=%g', " ..
+    "'' index %d u 1:8:9 w yerrorlines lc rgb '%s' pt 6 dt 2 t 'light', " ..
+    "'' index %d u 1:4 w lp lc rgb '%s' pt 2 dt 3 t 'all'", i - 1, c, q, i - 1, c, i - 1, c)
+end
+paper.gnuplot(opt.out, "fig2.gp", paper.gnuplot_head("fig2.png", 1200, 500) .. string.format([[
+set multiplot layout 1,2 title "Fig. 2 (demon, %s): |<ε>| after %d collisions per particle, α = 0.9, y_0 = 0.4 L"
+set xlabel "N"; set ylabel "|<ε_i>|"; set key top left font ",8"; set yrange [0:*]
+set title "(a) against N"
+plot %s
+set title "(b) against the mass ratio, N = %d"
+set xlabel "m_1/m_2"
+plot 'fig2b.dat' u 2:6:7 w yerrorlines pt 7 t '|<ε_1>| heavy', '' u 2:8:9 w yerrorlines pt 6 t '|<ε_2>| light', '' u 2:4:5 w yerrorlines pt 2 t '|<ε>| all'
+unset multiplot
+]], opt.mode, cpp, table.concat(plot_a, ", \\\n     "), S.Nb))
+paper.finish(opt, t0, { "fig2a.dat", "fig2b.dat", "fig2.gp", "fig2.png" })

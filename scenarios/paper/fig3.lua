@@ -1,0 +1,149 @@
+-- fig3.lua — Fig. 3 of Barrat & Trizac (2003), m1/m2 = 3:
+-- (a) the number of light grains in the left compartment against time (in
+--     collisions per particle) for several N, from the symmetric start;
+-- (b) the probability distribution of eps, pooled over the run and over
+--     seeds, for several N (with the kernel estimate behind eps*);
+-- and, beyond the figure, (c) the flips between the two asymmetric states
+-- found in the series of (a) (hysteresis at +-h, h = eps*/2) and the
+-- distribution of the residence times between them.
+--
+--   demon scenarios/paper/fig3.lua [quick|smoke] [OUTDIR] [runs=DIR] [jobs=K] [seeds=S]
+--
+--   full : (a) N = 400, 600, 700, 800, 1000, 3e4 collisions per particle each
+--          (about 2 min of one core); (b) point.lua runs N = 200..1600 step 200 and 700, 900,
+--          4 seeds, 2e4 coll./particle (the runs of fig2: 0 s if they exist,
+--          else about 25 min of one core).
+--   quick: (a) N = 400, 800, 1000, 3000 coll./particle; (b) N = 200..1200, 1 seed,
+--          2000 coll./particle: about 25 s of one core.
+--   smoke: a few seconds.
+-- Writes fig3a_N=*.dat (the series), fig3b.dat (pdfs), fig3c.dat (survival of
+-- the residence times), fig3_flips.dat (a table per N), fig3.gp, fig3.png.
+
+local paper = require "demon.paper"
+local measure = require "demon.measure"
+local analysis = require "demon.analysis"
+local columns = require "demon.columns"
+local t0 = paper.clock()
+local opt = paper.options(arg, { full = { seeds = 4 }, quick = { seeds = 1 }, smoke = { seeds = 1 } })
+local runs = opt.runs or (opt.out .. "/runs")
+local ratio = opt.ratio or 3
+local sets = {
+  full  = { series = { 400, 600, 700, 800, 1000 }, length = 30000, every = 2,
+            Ns = { 200, 400, 600, 700, 800, 900, 1000, 1200, 1400, 1600 } },
+  quick = { series = { 400, 800, 1000 }, length = 3000, every = 2, Ns = { 200, 400, 600, 800, 1000, 1200 } },
+  smoke = { series = { 40, 80 }, length = 100, every = 1, Ns = { 40, 80 } },
+}
+local S = sets[opt.mode]
+local length = opt.length or S.length
+
+-- (b) first: the pooled pdfs give eps* for the flip thresholds of (a)
+paper.sweep_points(opt, runs, S.Ns, { ratio }, opt.seeds, arg)
+local groups = paper.point_runs(runs, function(v) return v.ratio == ratio and v.seed <= opt.seeds end)
+local star_of = {}
+local pdf = columns.open(opt.out .. "/fig3b.dat", {
+  title = "Fig. 3b: pdf of eps pooled over the runs and seeds, m1/m2 = " .. ratio ..
+          " (one block per N)\npdf_sym = (p(eps) + p(-eps))/2; kde = the kernel estimate of the symmetrised pdf used for eps*",
+  params = paper.common_params { { "mass_ratio", ratio }, { "seeds", opt.seeds }, { "runs", runs } },
+  names = { "N", "eps", "pdf", "pdf_sym", "kde_eps", "kde" } })
+local Nb = {}
+for _, g in ipairs(groups) do
+  local s = paper.point_summary(g)
+  local d = s.total.pool
+  star_of[g.N] = s.total.star
+  local x, p = analysis.pdf(d)
+  local at = {}
+  local function key(v) return string.format("%.9f", v + 0.0) end      -- -0 and 0 alike
+  for i, v in ipairs(x) do at[key(v)] = p[i] end
+  local _, info = analysis.most_probable(d)
+  -- every lattice value, with the kernel estimate interpolated on its grid
+  for n = 0, g.N do
+    local e = analysis.eps(n, g.N)
+    local pe = at[key(e)] or 0
+    local pm = at[key(-e)] or 0
+    local ae = math.abs(e)
+    local j = math.min(#info.grid - 1, math.floor(ae / (info.grid[2] - info.grid[1])) + 1)
+    local u = (ae - info.grid[j]) / (info.grid[j + 1] - info.grid[j])
+    local kde = info.density[j] * (1 - u) + info.density[j + 1] * u
+    pdf:row { g.N, e, pe, (pe + pm) / 2, e, kde }
+  end
+  pdf:blank(); pdf:blank()
+  Nb[#Nb + 1] = g.N
+end
+pdf:close()
+
+-- (a): the series, and their flips
+local flips = {}
+local surv = columns.open(opt.out .. "/fig3c.dat", {
+  title = "Fig. 3c (beyond the paper): residence times between flips, m1/m2 = " .. ratio ..
+          " (one block per N)\nS = fraction of residences >= tau (tau in collisions per particle)",
+  params = paper.common_params { { "mass_ratio", ratio }, { "length", length } },
+  names = { "N", "tau", "S" } })
+local series_files = {}
+for _, N in ipairs(S.series) do
+  local sys = { N = N, ratio = ratio, seed = opt.seed or 1 }
+  local sim = paper.system(sys)
+  local file = string.format("fig3a_N=%d.dat", N)
+  series_files[#series_files + 1] = file
+  local rec = measure.series(sim, { path = opt.out .. "/" .. file,
+    title = string.format("Fig. 3a: populations of the left compartment against time, N = %d, m1/m2 = %g", N, ratio),
+    params = paper.params(sys, { { "every", S.every }, { "length", length } }) })
+  rec:sample()
+  sim:run { per_particle = length, every = S.every, call = function() rec:sample() end }
+  rec:close()
+  -- flips of eps with thresholds at half the most probable value
+  local star = star_of[N] or analysis.most_probable(rec:distribution())
+  local r = { flips = {}, residences = {}, mean = math.huge, h = 0 }
+  if star > 0 then r = analysis.flips(rec.cpp, rec.eps, { h = star / 2 }) end
+  flips[#flips + 1] = { N, star, r.h, #r.flips, #r.residences, r.mean, length }
+  local tau, Sv = analysis.survival(r.residences)
+  for i = 1, #tau do surv:row { N, tau[i], Sv[i] } end
+  surv:row { N, 0 / 0, 0 / 0 }
+  surv:blank(); surv:blank()
+  sim:close()
+end
+surv:close()
+paper.write(opt.out .. "/fig3_flips.dat", {
+  title = "flips between the asymmetric states in the series of Fig. 3a (hysteresis +-h, h = eps*/2)\n" ..
+          "mean_residence = length / flips (collisions per particle; inf: no flip)",
+  params = paper.common_params { { "mass_ratio", ratio }, { "length", length } },
+  names = { "N", "eps_star", "h", "flips", "residences", "mean_residence", "length" }, rows = flips })
+print(string.format("# Fig. 3 (%s): m1/m2 = %g; flips in %g collisions per particle", opt.mode, ratio, length))
+print("#    N    eps*      h  flips  mean residence (coll./particle)")
+for _, f in ipairs(flips) do
+  print(string.format("%6d %7.4f %6.4f %6d  %s", f[1], f[2], f[3], f[4],
+                      f[6] == math.huge and "-" or string.format("%.0f", f[6])))
+end
+
+local pa, pb, pc = {}, {}, {}
+for i, file in ipairs(series_files) do
+  local N = S.series[i]
+  pa[#pa + 1] = string.format("'%s' u 1:($5 - %g) w l lw 1 t 'N = %d'", file, (N - math.floor(N / 2 + 0.5)) / 2, N)
+end
+for i, f in ipairs(flips) do
+  if f[5] > 0 then
+    pc[#pc + 1] = string.format("'fig3c.dat' index %d u 2:3 w lp pt 7 ps 0.6 t 'N = %d (mean %.0f)'", i - 1, f[1], f[6])
+  end
+end
+if #pc == 0 then pc[1] = "[0:1] 0.5 w l lc rgb 'white' t 'no flips in these runs'" end
+for i, N in ipairs(Nb) do
+  pb[#pb + 1] = string.format("'fig3b.dat' index %d u 2:4 w l lw 1.5 t 'N = %d'", i - 1, N)
+end
+paper.gnuplot(opt.out, "fig3.gp", paper.gnuplot_head("fig3.png", 1500, 480) .. string.format([[
+set multiplot layout 1,3 title "Fig. 3 (demon, %s): m_1/m_2 = %g, α = 0.9"
+set title "(a) light grains on the left, minus N_2/2"
+set xlabel "collisions per particle"; set ylabel "N_2^{left} - N_2/2"; set key top right font ",8"
+set arrow 1 from graph 0, first 0 to graph 1, first 0 nohead dt 2
+plot %s
+unset arrow 1
+set title "(b) pdf of ε (symmetrised, pooled over seeds)"
+set xlabel "ε"; set ylabel "p(ε)"; set xrange [-0.5:0.5]
+plot %s
+set title "(c) residence times between flips"
+set xrange [*:*]; set xlabel "τ (collisions per particle)"; set ylabel "fraction of residences ≥ τ"; set logscale y
+plot %s
+unset multiplot
+]], opt.mode, ratio, table.concat(pa, ", \\\n     "), table.concat(pb, ", \\\n     "),
+    table.concat(pc, ", \\\n     ")))
+local files = { "fig3b.dat", "fig3c.dat", "fig3_flips.dat", "fig3.gp", "fig3.png" }
+for _, f in ipairs(series_files) do files[#files + 1] = f end
+paper.finish(opt, t0, files)

@@ -1,0 +1,100 @@
+-- point.lua — one run of the Maxwell demon: the unit of work of every sweep
+-- behind Figs. 2, 3b and 4 and of the flux function.
+--
+--   demon scenarios/paper/point.lua N=1000 ratio=3 seed=1 [cpp=20000] [warm=1000]
+--         [every=1] [alpha=0.9] [y0=0.4] [packing=0.015] [aspect=1]
+--         [heavy_fraction=0.5] [out=FILE]
+--   demon sweep scenarios/paper/point.lua --grid N=200:2000:200 --grid ratio=2,3,5 --seeds 8
+--
+-- Runs `warm` collisions per particle to leave the symmetric start, then
+-- `cpp` more, sampling the populations of the left compartment every
+-- `every` collisions per particle, with the engine's exact flux tallies on.
+-- Writes (to `out`, default out/point/N=..._ratio=..._seed=....dat) one row
+-- per population n = 0..N of the left compartment:
+--   n, eps = (N - 2n)/(2N),
+--   time            time the left compartment held exactly n grains (exact),
+--   samples         samples with N_left = n,
+--   samples_heavy   samples with N_heavy_left = n (n <= N_heavy),
+--   samples_light   samples with N_light_left = n,
+--   out_left, out_left_heavy, out_left_light     grains that left the left
+--                   compartment while it held n (all, heavy, light),
+--   out_right, out_right_heavy, out_right_light  grains that left the right
+--                   compartment while the left held n.
+-- Rates through the opening as functions of N_left: left -> right is
+-- out_left/time, right -> left is out_right/time.  The header holds every
+-- parameter and the run's summary (<eps>, <|eps|>, per species, its speed).
+-- Cost: N/2 x (warm + cpp) collisions at about 4e5 per second: N = 1000 at
+-- the defaults takes about 25 s.
+
+local paper = require "demon.paper"
+local columns = require "demon.columns"
+local analysis = require "demon.analysis"
+
+local P = {}
+for k, v in pairs(demon.params or {}) do P[k] = v end
+for i = 1, #arg do
+  local k, v = arg[i]:match("^([%w_]+)=(.*)$")
+  if not k then error("point.lua: arguments are key=value, got '" .. arg[i] .. "'") end
+  P[k] = tonumber(v) or v
+end
+local N = assert(tonumber(P.N), "point.lua: N=... required")
+local ratio = tonumber(P.ratio) or 3
+local seed = tonumber(P.seed) or 1
+local cpp = tonumber(P.cpp) or 20000
+local warm = tonumber(P.warm) or 1000
+local every = tonumber(P.every) or 1
+local sys = { N = N, ratio = ratio, seed = seed, alpha = P.alpha, y0 = P.y0, packing = P.packing,
+              aspect = P.aspect, heavy_fraction = P.heavy_fraction, flux = true }
+local out = P.out or string.format("out/point/N=%d_ratio=%s_seed=%d.dat", N, tostring(ratio), seed)
+if not P.out then paper.mkdir("out/point") end
+
+local sim = paper.system(sys)
+local n1, n2 = paper.split(N, P.heavy_fraction)
+local t0 = os.clock()
+sim:run { per_particle = warm }
+sim:flux_reset()
+
+local samples, sh, sl = {}, {}, {}
+for n = 1, N + 1 do samples[n], sh[n], sl[n] = 0, 0, 0 end
+local stats = sim:run { per_particle = cpp, every = every, call = function(s)
+  local c = s:counts()[1]
+  samples[c.total + 1] = samples[c.total + 1] + 1
+  sh[c.heavy + 1] = sh[c.heavy + 1] + 1
+  sl[c.light + 1] = sl[c.light + 1] + 1
+end }
+local seconds = os.clock() - t0
+
+local fl = sim:flux { compartment = 1 }
+local flh = sim:flux { compartment = 1, species = "heavy" }
+local fll = sim:flux { compartment = 1, species = "light" }
+local fr = sim:flux { compartment = 2 }
+local frh = sim:flux { compartment = 2, species = "heavy" }
+local frl = sim:flux { compartment = 2, species = "light" }
+
+local function summary(w, M)
+  local _, mean, mean_abs = analysis.moments(analysis.lattice(w, M))
+  return mean, mean_abs
+end
+local m, ma = summary(samples, N)
+local mh, mah = summary(sh, n1)
+local ml, mal = summary(sl, n2)
+
+local w <close> = columns.open(out, {
+  title = "demon: one run of the Maxwell demon (scenarios/paper/point.lua)\n" ..
+          "populations of the left compartment, exact flux tallies",
+  params = paper.params(sys, {
+    { "warm", warm }, { "cpp", cpp }, { "every", every },
+    { "collisions", stats.collisions }, { "sim_time", stats.time }, { "cpu_seconds", seconds },
+    { "mean_eps", m }, { "mean_abs_eps", ma }, { "mean_eps_heavy", mh },
+    { "mean_abs_eps_heavy", mah }, { "mean_eps_light", ml }, { "mean_abs_eps_light", mal },
+  }),
+  names = { "n", "eps", "time", "samples", "samples_heavy", "samples_light",
+            "out_left", "out_left_heavy", "out_left_light",
+            "out_right", "out_right_heavy", "out_right_light" },
+})
+for n = 0, N do
+  -- the right compartment holds N - n while the left holds n
+  local r = N - n + 1
+  w:row { n, analysis.eps(n, N), fl.time[n + 1], samples[n + 1], sh[n + 1], sl[n + 1],
+          fl.out[n + 1], flh.out[n + 1], fll.out[n + 1], fr.out[r], frh.out[r], frl.out[r] }
+end

@@ -1,0 +1,181 @@
+/*
+** advance.c — moving the simulation on between frames, in bounded slices.
+**
+** A frame asks for speed x N/2 x WT_FRAME collisions (the speed setting
+** is in collisions per particle per second) but never computes for
+** longer than its budget: the number of events it may do is the budget
+** times the event rate measured so far.  On the way it stops at every
+** collision per particle to add a sample to the histogram of ε, so the
+** histogram is a time average whatever the speed and frame rate.
+*/
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "binding.h"
+#include "tui.h"
+
+const double adv_speeds[] = {1, 2, 5, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000, 10000, HUGE_VAL};
+const int adv_nspeeds = (int)(sizeof adv_speeds / sizeof *adv_speeds);
+
+/* ** Reading ε ********************************************************** */
+
+/* Populations of the left compartment by species, and in all. */
+static int left_counts(const dm_sim *s, long *left, long *all, int ns) {
+  if (dm_ncompartments(s) != 2) return 0;
+  long *c = malloc(2 * (size_t)ns * sizeof *c);
+  if (c == NULL) return 0;
+  dm_counts(s, c);
+  left[0] = all[0] = 0;
+  for (int k = 0; k < ns; k++) {
+    left[1 + k] = c[k];
+    all[1 + k] = c[k] + c[ns + k];
+    left[0] += c[k];
+    all[0] += all[1 + k];
+  }
+  free(c);
+  return 1;
+}
+
+static float eps_of(long left, long all) {
+  return all > 0 ? (float)((double)(all - 2 * left) / (2.0 * (double)all)) : 0.0f;
+}
+
+int adv_point(const wt_state *w, ser_point *p) {
+  const dm_sim *s = w->sim;
+  memset(p, 0, sizeof *p);
+  p->time = dm_time(s);
+  p->n = dm_count(s);
+  p->cpp = p->n > 0 ? 2.0 * (double)dm_totals_get(s)->collisions / (double)p->n : 0;
+  int ns = dm_nspecies(s);
+  int shown = ns < WT_MAXSPECIES ? ns : WT_MAXSPECIES;
+  long *left = malloc(2 * (size_t)(ns + 1) * sizeof *left);
+  if (left == NULL) return 0;
+  long *all = left + ns + 1;
+  int ok = left_counts(s, left, all, ns);
+  if (ok)
+    for (int k = 0; k <= shown; k++) p->eps[k] = eps_of(left[k], all[k]);
+  free(left);
+  return ok;
+}
+
+static void sample(wt_state *w) {
+  long n = dm_count(w->sim);
+  int ns = dm_nspecies(w->sim);
+  long *left = malloc(2 * (size_t)(ns + 1) * sizeof *left);
+  if (left == NULL) return;
+  if (left_counts(w->sim, left, left + ns + 1, ns)) ser_hist_add(&w->hist, left[0], n);
+  free(left);
+}
+
+/* ** Changes ************************************************************ */
+
+/* FNV-1a over what a change can touch: counts, restitution, walls,
+   separators.  Equal before and after a scenario's key: nothing changed. */
+static void mix(uint64_t *h, const void *data, size_t n) {
+  const unsigned char *b = data;
+  for (size_t i = 0; i < n; i++) *h = (*h ^ b[i]) * 1099511628211ULL;
+}
+
+uint64_t adv_fingerprint(const dm_sim *s) {
+  uint64_t h = 1469598103934665603ULL;
+  if (s == NULL) return h;
+  int ns = dm_nspecies(s);
+  for (int a = 0; a < ns; a++) {
+    long n = dm_species_get(s, a)->count;
+    mix(&h, &n, sizeof n);
+    for (int b = 0; b < ns; b++) {
+      double r = dm_restitution(s, a, b);
+      mix(&h, &r, sizeof r);
+    }
+  }
+  for (int side = 0; side < DM_NSIDES; side++) {
+    dm_wall wl = dm_wall_get(s, side);
+    mix(&h, &wl.kind, sizeof wl.kind);
+    mix(&h, &wl.v0, sizeof wl.v0);
+  }
+  for (int k = 0; k < dm_nseparators(s); k++) {
+    dm_separator sp = dm_separator_get(s, k);
+    mix(&h, &sp, sizeof sp);
+  }
+  return h;
+}
+
+void adv_changed(wt_state *w) {
+  ser_hist_reset(&w->hist);
+  ser_mark(&w->ring);
+  w->next_sample = 0;
+}
+
+void adv_sync_geometry(wt_state *w) {
+  if (w->sim == NULL || w->pending || dm_nseparators(w->sim) == 0) return;
+  double width, height;
+  dm_box(w->sim, &width, &height);
+  dm_separator sp = dm_separator_get(w->sim, 0);
+  w->closed = sp.y_from <= 0;
+  if (!w->closed) w->y0 = sp.y_from / height;
+}
+
+void adv_pending(wt_state *w) {
+  if (!w->pending || w->sim == NULL) return;
+  dm_status st = dm_set_separators(w->sim, w->ntarget, w->target);
+  if (st == DM_EBLOCKED) return;               /* grains in the way: next frame */
+  w->pending = 0;
+  if (st != DM_OK) {
+    msg_add(&w->log, MSG_ERROR, "the separator cannot move: %s", dm_error(w->sim));
+    return;
+  }
+  msg_add(&w->log, MSG_INFO, w->closed ? "opening closed: the compartments are isolated"
+                                       : "separator moved: y0 = %.2f L", w->y0);
+  adv_changed(w);
+}
+
+/* ** A frame ************************************************************ */
+
+static uint64_t frame_target(const wt_state *w, uint64_t now, long n) {
+  double speed = adv_speeds[w->speed];
+  if (!isfinite(speed)) return UINT64_MAX;
+  double want = ceil(speed * (double)n / 2 * WT_FRAME);
+  return now + (uint64_t)(want < 1 ? 1 : want);
+}
+
+static void measure(wt_state *w, uint64_t events, double seconds) {
+  if (seconds < 1e-3 || events < 100) return;
+  double rate = (double)events / seconds;
+  w->event_rate = w->event_rate > 0 ? 0.7 * w->event_rate + 0.3 * rate : rate;
+}
+
+int adv_frame(wt_state *w, double budget) {
+  dm_sim *s = w->sim;
+  long n = dm_count(s);
+  if (n < 2) return 0;                        /* nothing can collide */
+  const dm_totals *t = dm_totals_get(s);
+  uint64_t c0 = t->collisions, e0 = t->events;
+  uint64_t target = frame_target(w, c0, n);
+  uint64_t per_sample = (uint64_t)ceil((double)n / 2);
+  double rate = w->event_rate > 0 ? w->event_rate : 2e5;
+  uint64_t ev_limit = e0 + (uint64_t)fmax(2000, rate * budget);
+  if (w->next_sample <= c0 || w->next_sample > c0 + per_sample) w->next_sample = c0 + per_sample;
+  double start = term_now();
+  for (;;) {
+    dm_limits lim;
+    memset(&lim, 0, sizeof lim);
+    lim.collisions = target < w->next_sample ? target : w->next_sample;
+    lim.events = ev_limit;
+    lim.interrupt = &demon_interrupted;
+    dm_status st = dm_run(s, &lim);
+    if (st == DM_EINTERRUPTED) return 0;      /* a signal: the loop will stop */
+    if (st != DM_OK) {
+      w->paused = 1;
+      msg_add(&w->log, MSG_ERROR, "paused: %s", dm_error(s));
+      return -1;
+    }
+    if (t->collisions >= w->next_sample) {
+      sample(w);
+      w->next_sample += per_sample;
+    }
+    if (t->collisions >= target || t->events >= ev_limit) break;
+    if (term_now() - start > 1.5 * budget) break;
+  }
+  measure(w, t->events - e0, term_now() - start);
+  return 0;
+}

@@ -1,0 +1,484 @@
+/*
+** script.c — the Lua side of the view: run the script, keep what it
+** returned, and call the scenario's own keys.
+**
+** The script runs as under the demon command (the global `arg`, the
+** arguments as `...`, errors with a traceback) with two differences:
+** print and io.write go to the message pane instead of the terminal, and
+** demon.new can be told to use another seed (for `r`, restart).  It
+** returns a demon.sim, or { sim = sim, title = "...", keys = {...} }
+** where keys maps a character to { help = "...", fn = function(sim) end }
+** (or just a function), optionally with a short `label` for the key bar.
+**
+** A key's function runs as a coroutine: it may return at once, or
+** yield to let the simulation go on and be resumed later —
+** coroutine.yield(n) waits n collisions per particle, coroutine.yield()
+** one frame; a string yielded or returned is shown as the key's message.
+** Pressing the key again stops it.
+*/
+#include <ctype.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <lauxlib.h>
+#include <lualib.h>
+#include "binding.h"
+#include "tui.h"
+
+#define WATCH_REG "demon.watch"       /* the registry table the seed hook reads */
+
+/* Keys of the view itself: a scenario may not take them. */
+static const char builtin_keys[] = " .+=-aAh[]<>rsq?";
+
+/* ** Output into the pane ********************************************** */
+
+static wt_state *state_of(lua_State *L) {
+  return lua_touserdata(L, lua_upvalueindex(1));
+}
+
+/* While the script is still building its sim, show what it prints. */
+static void loading_progress(wt_state *w) {
+  if (w->loading) dr_loading(w);
+}
+
+static int l_print(lua_State *L) {
+  wt_state *w = state_of(L);
+  int n = lua_gettop(L);
+  for (int i = 1; i <= n; i++) {
+    size_t len;
+    const char *s = luaL_tolstring(L, i, &len);
+    if (i > 1) msg_output(&w->log, "\t", 1);
+    msg_output(&w->log, s, len);
+    lua_pop(L, 1);
+  }
+  msg_output(&w->log, "\n", 1);
+  loading_progress(w);
+  return 0;
+}
+
+/* io.write: the same values io.write takes; returns io.stdout, as it does. */
+static int l_write(lua_State *L) {
+  wt_state *w = state_of(L);
+  int n = lua_gettop(L);
+  for (int i = 1; i <= n; i++) {
+    size_t len;
+    const char *s = luaL_checklstring(L, i, &len);
+    msg_output(&w->log, s, len);
+  }
+  loading_progress(w);
+  lua_pushvalue(L, lua_upvalueindex(2));
+  return 1;
+}
+
+static void capture_print(lua_State *L, wt_state *w) {
+  lua_pushlightuserdata(L, w);
+  lua_pushcclosure(L, l_print, 1);
+  lua_setglobal(L, "print");
+  lua_getglobal(L, "io");
+  lua_pushlightuserdata(L, w);
+  lua_getfield(L, -2, "stdout");
+  lua_pushcclosure(L, l_write, 2);
+  lua_setfield(L, -2, "write");
+  lua_pop(L, 1);
+}
+
+/* ** The seed of demon.new *********************************************
+** A tail call, so that demon.new's errors still point at the script. */
+
+static const char seed_hook[] =
+  "local new, watch = ...\n"
+  "demon.new = function(t)\n"
+  "  if type(t) == 'table' then\n"
+  "    if watch.seed then\n"
+  "      local c = {}\n"
+  "      for k, v in pairs(t) do c[k] = v end\n"
+  "      c.seed = watch.seed\n"
+  "      t = c\n"
+  "    end\n"
+  "    if t.seed == nil then watch.used = 1 else watch.used = t.seed end\n"
+  "  end\n"
+  "  return new(t)\n"
+  "end\n";
+
+static void install_seed_hook(lua_State *L, int override, unsigned long seed) {
+  if (luaL_loadbuffer(L, seed_hook, sizeof seed_hook - 1, "=(watch)") != LUA_OK) lua_error(L);
+  lua_getglobal(L, "demon");
+  lua_getfield(L, -1, "new");
+  lua_remove(L, -2);
+  lua_newtable(L);
+  if (override) {
+    lua_pushinteger(L, (lua_Integer)seed);
+    lua_setfield(L, -2, "seed");
+  }
+  lua_pushvalue(L, -1);
+  lua_setfield(L, LUA_REGISTRYINDEX, WATCH_REG);
+  lua_call(L, 2, 0);
+}
+
+/* ** Calling Lua ******************************************************** */
+
+static int msghandler(lua_State *L) {
+  const char *msg = lua_tostring(L, 1);
+  if (msg == NULL) {
+    if (luaL_callmeta(L, 1, "__tostring") && lua_type(L, -1) == LUA_TSTRING) return 1;
+    msg = lua_pushfstring(L, "(error object is a %s value)", luaL_typename(L, 1));
+  }
+  luaL_traceback(L, L, msg, 1);
+  return 1;
+}
+
+static int docall(lua_State *L, int narg, int nres) {
+  int base = lua_gettop(L) - narg;
+  lua_pushcfunction(L, msghandler);
+  lua_insert(L, base);
+  term_lua(L);
+  int status = lua_pcall(L, narg, nres, base);
+  lua_remove(L, base);
+  return status;
+}
+
+/* Everything before the script, in protected mode. */
+static int prepare(lua_State *L) {
+  wt_state *w = lua_touserdata(L, 1);
+  int override = lua_toboolean(L, 2);
+  unsigned long seed = (unsigned long)lua_tointeger(L, 3);
+  luaL_checkversion(L);
+  demon_openlibs(L);
+  capture_print(L, w);
+  install_seed_hook(L, override, seed);
+  lua_createtable(L, w->nargs, 3);
+  lua_pushliteral(L, "demon");
+  lua_rawseti(L, -2, -2);
+  lua_pushliteral(L, "watch");
+  lua_rawseti(L, -2, -1);
+  lua_pushstring(L, w->script);
+  lua_rawseti(L, -2, 0);
+  for (int i = 0; i < w->nargs; i++) {
+    lua_pushstring(L, w->args[i]);
+    lua_rawseti(L, -2, i + 1);
+  }
+  lua_setglobal(L, "arg");
+  return 0;
+}
+
+static void set_error(wt_state *w, const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(w->error, sizeof w->error, fmt, ap);
+  va_end(ap);
+}
+
+/* ** What the script returned ****************************************** */
+
+/* The first word of the help, capitalised: "isolate the dense side" -> "Isolate". */
+static void default_label(wt_key *k) {
+  size_t n = strcspn(k->help, " ,;:.");
+  if (n >= sizeof k->label) n = sizeof k->label - 1;
+  memcpy(k->label, k->help, n);
+  k->label[n] = '\0';
+  if (n == 0) snprintf(k->label, sizeof k->label, "%s", "Scenario");
+  k->label[0] = (char)toupper((unsigned char)k->label[0]);
+}
+
+static int string_field(lua_State *L, int t, const char *key, char *out, size_t outlen,
+                        wt_state *w, const char *where) {
+  int type = lua_getfield(L, t, key);
+  if (type == LUA_TSTRING) snprintf(out, outlen, "%s", lua_tostring(L, -1));
+  lua_pop(L, 1);
+  if (type == LUA_TSTRING || type == LUA_TNIL) return 0;
+  set_error(w, "watch: %s.%s: expected a string", where, key);
+  return -1;
+}
+
+/* keys[ch] at the top of the stack, with ch at -2. */
+static int read_key(lua_State *L, wt_state *w) {
+  if (lua_type(L, -2) != LUA_TSTRING || lua_rawlen(L, -2) != 1) {
+    set_error(w, "watch: keys: each key must be a single character, got '%s'",
+              lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : luaL_typename(L, -2));
+    return -1;
+  }
+  const char *ks = lua_tostring(L, -2);
+  unsigned char ch = (unsigned char)ks[0];
+  if (ch < 0x21 || ch > 0x7e || strchr(builtin_keys, ch)) {
+    set_error(w, "watch: keys['%s']: that key is one of watch's own (space . + = - a A h [ ] < > r s q ?)",
+              ks);
+    return -1;
+  }
+  if (w->nkeys >= WT_MAXKEYS) {
+    set_error(w, "watch: keys: at most %d keys", WT_MAXKEYS);
+    return -1;
+  }
+  wt_key *k = &w->keys[w->nkeys];
+  memset(k, 0, sizeof *k);
+  k->ch = ch;
+  if (lua_isfunction(L, -1)) {
+    snprintf(k->help, sizeof k->help, "the scenario's key %c", ch);
+    snprintf(k->label, sizeof k->label, "%c", ch);
+    w->nkeys++;
+    return 0;
+  }
+  char where[32];
+  snprintf(where, sizeof where, "keys['%s']", ks);
+  if (!lua_istable(L, -1)) {
+    set_error(w, "watch: %s: expected a function or a table { help = '...', fn = function(sim) ... end }",
+              where);
+    return -1;
+  }
+  for (lua_pushnil(L); lua_next(L, -2); lua_pop(L, 1)) {
+    const char *f = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : "?";
+    if (strcmp(f, "help") && strcmp(f, "fn") && strcmp(f, "label")) {
+      lua_pop(L, 2);
+      set_error(w, "watch: %s: unknown key '%s' (expected help, fn, label)", where, f);
+      return -1;
+    }
+  }
+  lua_getfield(L, -1, "fn");
+  int isfn = lua_isfunction(L, -1);
+  lua_pop(L, 1);
+  if (!isfn) {
+    set_error(w, "watch: %s.fn: expected a function (called as fn(sim))", where);
+    return -1;
+  }
+  if (string_field(L, lua_gettop(L), "help", k->help, sizeof k->help, w, where) ||
+      string_field(L, lua_gettop(L), "label", k->label, sizeof k->label, w, where))
+    return -1;
+  if (k->label[0] == '\0') default_label(k);
+  w->nkeys++;
+  return 0;
+}
+
+static int by_char(const void *a, const void *b) {
+  return ((const wt_key *)a)->ch - ((const wt_key *)b)->ch;
+}
+
+/* The keys table at the top of the stack. */
+static int read_keys(lua_State *L, wt_state *w) {
+  if (!lua_istable(L, -1)) {
+    set_error(w, "watch: keys: expected a table like { i = { help = '...', fn = function(sim) ... end } }");
+    return -1;
+  }
+  for (lua_pushnil(L); lua_next(L, -2); lua_pop(L, 1))
+    if (read_key(L, w) != 0) {
+      lua_pop(L, 2);
+      return -1;
+    }
+  qsort(w->keys, (size_t)w->nkeys, sizeof *w->keys, by_char);
+  lua_pushvalue(L, -1);
+  w->keys_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+  return 0;
+}
+
+/* A returned table: { sim = ..., title = ..., keys = ... }, nothing else. */
+static int read_table(lua_State *L, wt_state *w) {
+  int t = lua_gettop(L);
+  for (lua_pushnil(L); lua_next(L, t); lua_pop(L, 1)) {
+    const char *f = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : "?";
+    if (strcmp(f, "sim") && strcmp(f, "title") && strcmp(f, "keys")) {
+      lua_pop(L, 2);
+      set_error(w, "watch: the script's table has an unknown key '%s' (expected sim, title, keys)", f);
+      return -1;
+    }
+  }
+  lua_getfield(L, t, "sim");
+  if (demon_tosim(L, -1) == NULL) {
+    set_error(w, "watch: the script's table needs sim = a demon.sim (an open one), got %s",
+              luaL_typename(L, -1));
+    return -1;
+  }
+  w->sim_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+  if (string_field(L, t, "title", w->title, sizeof w->title, w, "the script's table")) return -1;
+  if (lua_getfield(L, t, "keys") != LUA_TNIL && read_keys(L, w) != 0) return -1;
+  lua_pop(L, 1);
+  return 0;
+}
+
+/* The script's result at the top of the stack. */
+static int read_result(lua_State *L, wt_state *w) {
+  if (demon_tosim(L, -1)) {
+    lua_pushvalue(L, -1);
+    w->sim_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+  } else if (lua_istable(L, -1)) {
+    if (read_table(L, w) != 0) return -1;
+  } else {
+    set_error(w, "watch: the script returned %s: it must end with `return sim` "
+                 "(a demon.sim) or `return { sim = sim, title = ..., keys = ... }`",
+              lua_isnil(L, -1) ? "nothing" : luaL_typename(L, -1));
+    return -1;
+  }
+  w->value_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+  return 0;
+}
+
+static void read_seed(lua_State *L, wt_state *w) {
+  lua_getfield(L, LUA_REGISTRYINDEX, WATCH_REG);
+  lua_getfield(L, -1, "used");
+  w->seed_known = lua_isinteger(L, -1) && lua_tointeger(L, -1) >= 0;
+  if (w->seed_known) w->seed = (unsigned long)lua_tointeger(L, -1);
+  lua_pop(L, 2);
+}
+
+/* ** Life cycle ********************************************************* */
+
+void scr_close(wt_state *w) {
+  w->sim = NULL;
+  w->task = NULL;
+  w->nkeys = 0;
+  w->value_ref = w->sim_ref = w->keys_ref = w->task_ref = LUA_NOREF;
+  if (w->L) {
+    term_lua(NULL);
+    lua_close(w->L);
+    w->L = NULL;
+  }
+}
+
+static const char *basename_of(const char *path) {
+  const char *slash = strrchr(path, '/');
+  return slash ? slash + 1 : path;
+}
+
+int scr_load(wt_state *w, int override, unsigned long seed) {
+  scr_close(w);
+  w->error[0] = '\0';
+  snprintf(w->title, sizeof w->title, "%s", basename_of(w->script));
+  lua_State *L = luaL_newstate();
+  if (L == NULL) {
+    set_error(w, "watch: cannot create a Lua state: not enough memory");
+    return -1;
+  }
+  w->L = L;
+  lua_gc(L, LUA_GCSTOP);
+  lua_pushcfunction(L, prepare);
+  lua_pushlightuserdata(L, w);
+  lua_pushboolean(L, override);
+  lua_pushinteger(L, (lua_Integer)seed);
+  int status = docall(L, 3, 0);
+  lua_gc(L, LUA_GCRESTART);
+  lua_gc(L, LUA_GCGEN, 0, 0);
+  if (status == LUA_OK) status = luaL_loadfile(L, w->script);
+  if (status == LUA_OK) {
+    luaL_checkstack(L, w->nargs, "too many arguments to the script");
+    for (int i = 0; i < w->nargs; i++) lua_pushstring(L, w->args[i]);
+    w->loading = 1;
+    status = docall(L, w->nargs, 1);
+    w->loading = 0;
+  }
+  msg_flush(&w->log);
+  if (status != LUA_OK) {
+    const char *msg = lua_tostring(L, -1);
+    set_error(w, "%s", msg ? msg : "(error object is not a string)");
+    scr_close(w);
+    return -1;
+  }
+  if (read_result(L, w) != 0) {
+    scr_close(w);
+    return -1;
+  }
+  read_seed(L, w);
+  lua_settop(L, 0);
+  return scr_check_sim(w) ? 0 : -1;
+}
+
+int scr_check_sim(wt_state *w) {
+  if (w->L == NULL) return 0;
+  lua_rawgeti(w->L, LUA_REGISTRYINDEX, w->sim_ref);
+  w->sim = demon_tosim(w->L, -1);
+  lua_pop(w->L, 1);
+  if (w->sim) return 1;
+  set_error(w, "watch: the scenario closed its simulation (sim:close()); press r to run the script again");
+  scr_close(w);
+  return 0;
+}
+
+/* ** The scenario's keys *********************************************** */
+
+static const wt_key *find_key(const wt_state *w, int ch) {
+  for (int i = 0; i < w->nkeys; i++)
+    if (w->keys[i].ch == ch) return &w->keys[i];
+  return NULL;
+}
+
+void scr_cancel_task(wt_state *w, const char *why) {
+  if (w->task == NULL) return;
+  const wt_key *k = find_key(w, w->task_key);
+  if (why && k) msg_add(&w->log, MSG_INFO, "%c: %s: %s", k->ch, k->help, why);
+  luaL_unref(w->L, LUA_REGISTRYINDEX, w->task_ref);
+  w->task = NULL;
+  w->task_ref = LUA_NOREF;
+}
+
+/* Waits and messages the task yielded (nres values on co). */
+static void read_yield(wt_state *w, lua_State *co, int nres, const wt_key *k) {
+  double wait = 0;
+  for (int i = 1; i <= nres; i++) {
+    if (lua_type(co, i) == LUA_TNUMBER) wait = lua_tonumber(co, i);
+    else if (lua_type(co, i) == LUA_TSTRING) msg_add(&w->log, MSG_INFO, "%c: %s", k->ch, lua_tostring(co, i));
+  }
+  lua_pop(co, nres);
+  w->task_wake = 0;
+  if (w->sim && wait > 0 && isfinite(wait)) {
+    double n = (double)dm_count(w->sim);
+    w->task_wake = dm_totals_get(w->sim)->collisions + (uint64_t)ceil(wait * n / 2);
+  }
+}
+
+/* Run the task until it yields, returns or fails. */
+static void resume(wt_state *w, int nargs) {
+  lua_State *co = w->task;
+  const wt_key *k = find_key(w, w->task_key);
+  uint64_t before = adv_fingerprint(w->sim);
+  int nres = 0;
+  term_lua(co);
+  int status = lua_resume(co, w->L, nargs, &nres);
+  term_lua(w->L);
+  if (status == LUA_YIELD) {
+    read_yield(w, co, nres, k);
+  } else if (status == LUA_OK) {
+    if (nres > 0 && lua_type(co, -nres) == LUA_TSTRING)
+      msg_add(&w->log, MSG_INFO, "%c: %s", k->ch, lua_tostring(co, -nres));
+    else
+      msg_add(&w->log, MSG_INFO, "%c: %s", k->ch, k->help);
+    scr_cancel_task(w, NULL);
+  } else {
+    const char *msg = lua_tostring(co, -1);
+    luaL_traceback(w->L, co, msg ? msg : "(error object is not a string)", 0);
+    msg_add(&w->log, MSG_ERROR, "%c: %s", k->ch, lua_tostring(w->L, -1));
+    lua_pop(w->L, 1);
+    scr_cancel_task(w, NULL);
+  }
+  if (!scr_check_sim(w)) return;
+  adv_sync_geometry(w);
+  if (adv_fingerprint(w->sim) != before) adv_changed(w);
+}
+
+int scr_key(wt_state *w, int ch) {
+  const wt_key *k = find_key(w, ch);
+  if (k == NULL || w->L == NULL) return 0;
+  if (w->task && w->task_key == ch) {
+    scr_cancel_task(w, "stopped");
+    return 1;
+  }
+  scr_cancel_task(w, w->task ? "stopped" : NULL);
+  lua_State *L = w->L;
+  lua_State *co = lua_newthread(L);
+  w->task_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+  w->task = co;
+  w->task_key = ch;
+  lua_rawgeti(L, LUA_REGISTRYINDEX, w->keys_ref);
+  char ks[2] = {(char)ch, '\0'};
+  if (lua_getfield(L, -1, ks) == LUA_TTABLE) lua_getfield(L, -1, "fn");
+  else lua_pushvalue(L, -1);
+  lua_xmove(L, co, 1);
+  lua_settop(L, 0);
+  lua_rawgeti(L, LUA_REGISTRYINDEX, w->sim_ref);
+  lua_xmove(L, co, 1);
+  resume(w, 1);
+  return 1;
+}
+
+void scr_tick(wt_state *w) {
+  if (w->task == NULL || w->sim == NULL) return;
+  if (dm_totals_get(w->sim)->collisions < w->task_wake) return;
+  resume(w, 0);
+}

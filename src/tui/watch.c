@@ -1,0 +1,322 @@
+/*
+** watch.c — `demon watch`: the command line, the frame loop and the keys.
+**
+** Each frame (WT_FRAME seconds) advances the simulation by the speed
+** setting within a computing budget, draws the screen, then waits for
+** keys until the frame's time is up; a key is acted on and shown at
+** once.  --frames K stops after K frames (for tests and recordings).
+*/
+#include <curses.h>
+#include <lauxlib.h>
+#include <locale.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "tui.h"
+#include "watch.h"
+
+#define EXIT_USAGE 2
+#define BUDGET (0.6 * WT_FRAME)        /* computing, of each frame */
+#define DEFAULT_SPEED 6                /* adv_speeds[6] = 100 per second */
+
+/* ** The command line *************************************************** */
+
+static void usage(FILE *f) {
+  fprintf(f,
+    "usage: demon watch [OPTIONS] SCRIPT.lua [ARGS...]\n"
+    "The live terminal view: the script builds a simulation and returns it\n"
+    "(or { sim = sim, title = \"...\", keys = { ... } }); watch shows it running.\n"
+    "options (anywhere before a `--`; the other arguments go to the script):\n"
+    "  --frames K     draw K frames, then exit (tests, recordings)\n"
+    "  --record FILE  write the eps series shown, one row per frame\n"
+    "  --speed S      start at S collisions per particle per second (or max)\n"
+    "  --ascii        no UTF-8 (ASCII pictures), even if the terminal has it\n"
+    "  --mono         no colours (as with NO_COLOR set)\n"
+    "  --help         this text\n"
+    "keys: space pause, . step, + - grains, a A alpha, h opening, [ ] y0,\n"
+    "      < > speed, r restart, s snapshot, ? help, q quit\n"
+    "See docs/watch.md.\n");
+}
+
+static int bad(const char *msg, const char *arg) {
+  fprintf(stderr, "demon watch: %s%s%s\n", msg, arg ? ": " : "", arg ? arg : "");
+  usage(stderr);
+  return EXIT_USAGE;
+}
+
+/* The speed level nearest to "S" (or max); -1 if S is no speed. */
+static int speed_level(const char *s) {
+  if (strcmp(s, "max") == 0) return ADV_MAX;
+  char *end;
+  double v = strtod(s, &end);
+  if (end == s || *end || !(v > 0)) return -1;
+  int best = 0;
+  for (int i = 0; i < ADV_MAX; i++)
+    if (fabs(log(adv_speeds[i] / v)) < fabs(log(adv_speeds[best] / v))) best = i;
+  return best;
+}
+
+/* Known options are taken wherever they are (until `--`); the rest is
+   the script and its arguments.  Returns -1 after --help, or the exit
+   status of a mistake (> 0), or 0. */
+static int parse(wt_state *w, int argc, char **argv) {
+  int dashdash = 0;
+  w->args = calloc((size_t)argc + 1, sizeof *w->args);
+  if (w->args == NULL) return 1;
+  for (int i = 1; i < argc; i++) {
+    const char *a = argv[i];
+    int opt = !dashdash && a[0] == '-' && a[1] != '\0';
+    if (opt && strcmp(a, "--") == 0) {
+      dashdash = 1;
+    } else if (opt && (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0)) {
+      usage(stdout);
+      return -1;
+    } else if (opt && strcmp(a, "--frames") == 0) {
+      char *end;
+      if (i + 1 >= argc) return bad("--frames needs a number of frames", NULL);
+      w->frames_max = strtol(argv[++i], &end, 10);
+      if (*end || w->frames_max <= 0) return bad("--frames needs a number > 0, got", argv[i]);
+    } else if (opt && strcmp(a, "--record") == 0) {
+      if (i + 1 >= argc) return bad("--record needs a file name", NULL);
+      w->record_path = argv[++i];
+    } else if (opt && strcmp(a, "--speed") == 0) {
+      if (i + 1 >= argc) return bad("--speed needs a speed", NULL);
+      w->speed = speed_level(argv[++i]);
+      if (w->speed < 0) return bad("--speed needs collisions per particle per second > 0, or max, got", argv[i]);
+    } else if (opt && strcmp(a, "--ascii") == 0) {
+      w->force_ascii = 1;
+    } else if (opt && (strcmp(a, "--mono") == 0 || strcmp(a, "--no-color") == 0)) {
+      w->force_mono = 1;
+    } else if (opt && w->script == NULL) {
+      return bad("unknown option", a);
+    } else if (w->script == NULL) {
+      w->script = a;
+    } else {
+      w->args[w->nargs++] = argv[i];
+    }
+  }
+  if (w->script == NULL) return bad("which script? (e.g. demon watch scenarios/classroom.lua)", NULL);
+  if (strcmp(w->script, "-") == 0) return bad("the script must be a file (standard input is the keyboard)", NULL);
+  return 0;
+}
+
+/* ** Loading and restarting ********************************************* */
+
+/* The controls from the new sim: the opening as the script made it. */
+static void init_controls(wt_state *w) {
+  w->pending = 0;
+  w->closed = 0;
+  w->y0 = 0.4;
+  w->next_sample = 0;
+  w->coll_rate = 0;
+  w->help_open = 0;
+  ser_clear(&w->ring);
+  ser_hist_reset(&w->hist);
+  if (w->sim == NULL || dm_nseparators(w->sim) == 0) return;
+  double width, height;
+  dm_box(w->sim, &width, &height);
+  double from = dm_separator_get(w->sim, 0).y_from / height;
+  w->closed = from <= 0;
+  if (!w->closed) w->y0 = from;
+}
+
+static void load(wt_state *w, int override, unsigned long seed) {
+  dr_loading(w);
+  int ok = scr_load(w, override, seed) == 0;
+  init_controls(w);
+  if (!ok) {
+    const char *nl = strchr(w->error, '\n');
+    msg_add(&w->log, MSG_ERROR, "%.*s", nl ? (int)(nl - w->error) : (int)strlen(w->error), w->error);
+    return;
+  }
+  ser_record_header(w);
+  if (w->restarts > 0) msg_add(&w->log, MSG_INFO, "r: restarted with seed %lu: N=%ld", w->seed, dm_count(w->sim));
+  else msg_add(&w->log, MSG_INFO, "%s: N=%ld; press ? for the keys", w->title, dm_count(w->sim));
+}
+
+static void restart(wt_state *w) {
+  int had_sim = w->sim != NULL;
+  unsigned long seed = w->seed_known ? w->seed + 1 : 1;
+  w->restarts++;
+  if (had_sim) msg_add(&w->log, MSG_INFO, "r: restarting with seed %lu ...", seed);
+  else msg_add(&w->log, MSG_INFO, "r: running %s again ...", w->script);
+  load(w, had_sim, seed);
+}
+
+/* ** Frames ************************************************************* */
+
+static void drain_output(wt_state *w) {
+  char buf[4096];
+  size_t n;
+  while ((n = term_drain(buf, sizeof buf)) > 0) msg_output(&w->log, buf, n);
+  msg_flush(&w->log);
+}
+
+/* Collisions per second of wall time, over about half a second. */
+static void measure_rate(wt_state *w) {
+  static double t_last;
+  static uint64_t c_last;
+  static const dm_sim *s_last;
+  double now = term_now();
+  uint64_t c = dm_totals_get(w->sim)->collisions;
+  if (w->sim != s_last || c < c_last) {
+    s_last = w->sim, c_last = c, t_last = now;
+    return;
+  }
+  if (now - t_last < 0.5) return;
+  w->coll_rate = (double)(c - c_last) / (now - t_last);
+  c_last = c, t_last = now;
+}
+
+/* One frame's worth of simulation, and what the view keeps of it. */
+static void step(wt_state *w) {
+  if (adv_frame(w, BUDGET) != 0 || term_signal()) return;
+  scr_tick(w);
+  if (w->sim == NULL) return;
+  ser_point p;
+  adv_point(w, &p);
+  ser_push(&w->ring, &p);
+  ser_record_row(w, &p);
+  w->wall_phase++;
+}
+
+/* ** Keys *************************************************************** */
+
+static void key_step(wt_state *w) {
+  if (!w->paused) {
+    msg_add(&w->log, MSG_INFO, ".: steps one frame while paused (space pauses)");
+    return;
+  }
+  double before = dm_time(w->sim);
+  step(w);
+  if (w->sim) msg_add(&w->log, MSG_INFO, ".: one step: t %.1f -> %.1f", before, dm_time(w->sim));
+}
+
+static void key_pause(wt_state *w) {
+  w->paused = !w->paused;
+  msg_add(&w->log, MSG_INFO, w->paused ? "paused (space runs, . steps)" : "running");
+}
+
+/* Keys that act on a running simulation. */
+static void sim_key(wt_state *w, int ch) {
+  switch (ch) {
+  case ' ': key_pause(w); break;
+  case '.': key_step(w); break;
+  case '+': case '=': act_grains(w, 1); break;
+  case '-': act_grains(w, 0); break;
+  case 'a': act_alpha(w, -0.01); break;
+  case 'A': act_alpha(w, +0.01); break;
+  case 'h': act_opening(w); break;
+  case '[': act_y0(w, -0.05); break;
+  case ']': act_y0(w, +0.05); break;
+  case '<': act_speed(w, -1); break;
+  case '>': act_speed(w, +1); break;
+  case 's': act_snapshot(w); break;
+  case '?': w->help_open = 1; break;
+  default:
+    if (!scr_key(w, ch) && ch > 0x20 && ch < 0x7f)
+      msg_add(&w->log, MSG_INFO, "%c: not a key here (? lists them)", ch);
+  }
+}
+
+static void handle_key(wt_state *w, int ch) {
+  if (ch == KEY_RESIZE) return;                 /* the redraw does it */
+  if (ch == 12) {                               /* Ctrl-L: repaint everything */
+    clearok(curscr, TRUE);
+    return;
+  }
+  if (ch == 'q') {
+    w->quit = 1;
+    return;
+  }
+  if (w->help_open) {
+    w->help_open = 0;
+    return;
+  }
+  if (ch == 'r') restart(w);
+  else if (w->sim) sim_key(w, ch);
+}
+
+/* Keys until the frame's time is up, each shown at once. */
+static void wait_keys(wt_state *w, double deadline) {
+  for (;;) {
+    if (term_signal() || w->quit) return;
+    double left = deadline - term_now();
+    timeout(left > 0 ? (int)ceil(left * 1000) : 0);
+    int ch = getch();
+    if (ch == ERR) {
+      if (left <= 0 || deadline - term_now() <= 0) return;
+      continue;
+    }
+    handle_key(w, ch);
+    if (w->quit) return;
+    drain_output(w);
+    dr_screen(w);
+  }
+}
+
+static void run(wt_state *w) {
+  while (!w->quit && !term_signal()) {
+    double start = term_now();
+    if (w->sim) {
+      adv_pending(w);
+      if (!w->paused) step(w);
+      if (w->sim) measure_rate(w);
+    }
+    drain_output(w);
+    dr_screen(w);
+    w->frame++;
+    if (w->frames_max && w->frame >= w->frames_max) break;
+    wait_keys(w, start + WT_FRAME);
+  }
+}
+
+/* ** The command ******************************************************** */
+
+static int finish(wt_state *w) {
+  int sig = term_signal();
+  term_close();
+  int status = sig ? 128 + sig : w->sim ? 0 : 1;
+  if (w->sim == NULL && w->error[0] && !sig) fprintf(stderr, "demon watch: %s\n", w->error);
+  scr_close(w);
+  if (w->record) fclose(w->record);
+  ser_hist_free(&w->hist);
+  free(w->args);
+  free(w);
+  return status;
+}
+
+int demon_watch(int argc, char **argv) {
+  wt_state *w = calloc(1, sizeof *w);
+  if (w == NULL) return 1;
+  w->speed = DEFAULT_SPEED;
+  w->hist.n = -1;
+  w->value_ref = w->sim_ref = w->keys_ref = w->task_ref = LUA_NOREF;
+  int st = parse(w, argc, argv);
+  if (st != 0) {
+    free(w->args);
+    free(w);
+    return st < 0 ? 0 : st;
+  }
+  setlocale(LC_ALL, "");
+  setlocale(LC_NUMERIC, "C");           /* Lua's numbers keep their decimal point */
+  if (w->record_path && ser_record_open(w) != 0) {
+    fprintf(stderr, "demon watch: cannot write the record file %s\n", w->record_path);
+    free(w->args);
+    free(w);
+    return EXIT_USAGE;
+  }
+  char err[256];
+  if (term_open(&w->caps, w->force_ascii, w->force_mono, err, sizeof err) != 0) {
+    fprintf(stderr, "demon watch: %s\n", err);
+    if (w->record) fclose(w->record);
+    free(w->args);
+    free(w);
+    return EXIT_USAGE;
+  }
+  dr_init(&w->caps);
+  load(w, 0, 0);
+  run(w);
+  return finish(w);
+}

@@ -1,0 +1,84 @@
+# paper_quick.sh — every figure script of scenarios/paper/, the flux
+# function, point.lua and scenarios/cascade.lua run and write their files,
+# well formed: every .dat has a `#` header with the demon version and a
+# last comment line naming as many columns as every data row has; the
+# gnuplot scripts render when gnuplot is installed.
+# By default the scripts run in their `smoke` mode (seconds each, the
+# same outputs from tiny systems); DEMON_PAPER_MODE=quick runs the quick
+# mode instead (about 3 minutes on 2 cores).
+# Usage: bash paper_quick.sh path/to/demon
+demon=${1:?usage: bash paper_quick.sh path/to/demon}
+case $demon in /*) ;; *) demon=$PWD/$demon ;; esac
+src=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+mode=${DEMON_PAPER_MODE:-smoke}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+passed=0 failed=0
+ok() { passed=$((passed + 1)); }
+fail() { failed=$((failed + 1)); echo "FAIL: $*"; }
+have_gnuplot=0
+command -v gnuplot >/dev/null && have_gnuplot=1
+
+# well_formed FILE: a header with "# demon = ", column names, rows that match.
+well_formed() {
+  awk '
+    /^#/ { if ($0 ~ /^# demon = /) version = 1; if ($0 !~ / = /) { n = NF - 1 }; next }
+    NF == 0 { next }
+    { rows++; if (NF != n) { bad = 1; exit } }
+    END { exit !(version && n > 0 && rows > 0 && !bad) }' "$1"
+}
+
+check_dir() {     # check_dir NAME DIR FILE...: every FILE exists in DIR, .dat well formed, .png when gnuplot
+  local name=$1 dir=$2
+  shift 2
+  for f in "$@"; do
+    case $f in
+      *.png) [ $have_gnuplot -eq 0 ] && continue ;;
+    esac
+    if [ ! -s "$dir/$f" ]; then fail "$name: $f missing"; continue; fi
+    case $f in
+      *.dat) well_formed "$dir/$f" && ok || fail "$name: $f is not well formed" ;;
+      *) ok ;;
+    esac
+  done
+}
+
+runs=$tmp/runs
+start=$(date +%s)
+for fig in fig1 fig2 fig3 fig4 fig5 fig6 fig7 fig8 flux; do
+  out=$tmp/$fig
+  if timeout 600 "$demon" "$src/scenarios/paper/$fig.lua" "$mode" "$out" runs="$runs" >"$tmp/$fig.log" 2>&1; then
+    ok
+  else
+    fail "$fig.lua $mode: exit status $?"
+    tail -20 "$tmp/$fig.log"
+    continue
+  fi
+  [ -f "$out/gnuplot.log" ] && [ -s "$out/gnuplot.log" ] && grep -qi "error\|line [0-9]*:" "$out/gnuplot.log" &&
+    { fail "$fig: gnuplot complained"; cat "$out/gnuplot.log"; }
+  # every file the script says it wrote
+  files=$(sed -n "s/^# $fig ($mode): [0-9]* s; files in [^:]*: //p" "$tmp/$fig.log")
+  [ -n "$files" ] && ok || fail "$fig: no closing line naming its files"
+  # shellcheck disable=SC2086
+  check_dir "$fig" "$out" $files
+done
+# the series of fig3 and the snapshots of fig5 in particular
+ls "$tmp"/fig3/fig3a_N=*.dat >/dev/null 2>&1 && ok || fail "fig3: no series"
+ls "$tmp"/fig5/*.xyz >/dev/null 2>&1 && ok || fail "fig5: no XYZ frames"
+head -2 "$(ls "$tmp"/fig5/*.xyz | head -1)" | tail -1 | grep -q '^Lattice="' && ok || fail "fig5: XYZ comment line"
+
+# the sweep's worker alone
+"$demon" "$src/scenarios/paper/point.lua" N=40 ratio=3 cpp=50 warm=5 out="$tmp/point.dat" >/dev/null 2>&1 && ok ||
+  fail "point.lua"
+well_formed "$tmp/point.dat" && ok || fail "point.lua: result not well formed"
+[ "$(grep -vc '^#' "$tmp/point.dat")" -eq 41 ] && ok || fail "point.lua: 41 rows (n = 0..40)"
+
+# the cascade, short
+"$demon" "$src/scenarios/cascade.lua" quick N=120 stages=2 warm=20 length=40 out="$tmp/cascade" >"$tmp/cascade.log" 2>&1 &&
+  ok || { fail "cascade.lua"; cat "$tmp/cascade.log"; }
+well_formed "$tmp/cascade/cascade.dat" && [ "$(grep -vc '^#' "$tmp/cascade/cascade.dat")" -eq 2 ] && ok ||
+  fail "cascade.dat: 2 stages"
+grep -q "^# stage" "$tmp/cascade.log" && ok || fail "cascade prints its table"
+
+echo "paper ($mode): $passed passed, $failed failed in $(( $(date +%s) - start )) s"
+[ "$failed" -eq 0 ]

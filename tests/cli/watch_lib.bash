@@ -1,0 +1,115 @@
+# watch_lib.bash — what the tests of `demon watch` (tests/cli/watch_*.sh)
+# share: a private tmux server to run the view in a real terminal, and
+# polling the screen with a deadline (never a blind sleep).
+#
+# Sourced by a test run as `bash tests/cli/watch_NAME.sh path/to/demon`.
+# (Not named *.sh, so CTest does not take it for a test.)
+
+demon=${1:?usage: bash watch_NAME.sh path/to/demon}
+demon="$(cd "$(dirname "$demon")" && pwd)/$(basename "$demon")"
+if ! command -v tmux >/dev/null; then
+  echo "FAIL: these tests need tmux (apt-get install tmux)"
+  exit 1
+fi
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+scenarios="$(cd "$here/../../scenarios" && pwd)"
+tmp=$(mktemp -d)
+sock="demon-test-$$"
+passed=0 failed=0
+session=""
+
+T() { tmux -L "$sock" "$@"; }
+cleanup() {
+  T kill-server 2>/dev/null
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+# A session that keeps the server up between the tests' own sessions (a
+# server with no session exits, and a new one could race with it).
+T new-session -d -s keeper -x 20 -y 5 "sleep 3600"
+
+# UTF-8 if the system has such a locale (the view falls back to ASCII otherwise).
+utf8=$(locale -a 2>/dev/null | grep -iE '^(c|en_us)\.utf-?8$' | head -1)
+
+ok() { passed=$((passed + 1)); echo "ok: $1"; }
+fail() {
+  failed=$((failed + 1))
+  echo "FAIL: $1"
+  if [ -n "$session" ] && T has-session -t "$session" 2>/dev/null; then
+    echo "  the screen was:"
+    screen | sed 's/^/  | /'
+  fi
+}
+check() { if eval "$2"; then ok "$1"; else fail "$1"; fi; }
+
+# start NAME [VAR=VALUE...] -- ARGS...: run `demon watch ARGS` in a new
+# 100x30 session.  When it ends, the shell writes its exit status to
+# $tmp/NAME.status and the terminal's modes (stty -a) to $tmp/NAME.stty.
+start() {
+  session=$1
+  shift
+  local envs=(TERM=xterm-256color)
+  [ -n "$utf8" ] && envs+=("LC_ALL=$utf8")
+  while [ $# -gt 0 ] && [ "$1" != "--" ]; do envs+=("$1"); shift; done
+  shift
+  local cmd
+  cmd="cd $(printf '%q' "$tmp") && env $(printf '%q ' "${envs[@]}") $(printf '%q' "$demon") watch $(printf '%q ' "$@")"
+  cmd="$cmd; echo EXIT=\$? > $tmp/$session.status; stty -a > $tmp/$session.stty 2>&1; exec sleep 600"
+  rm -f "$tmp/$session.status" "$tmp/$session.stty"
+  T new-session -d -s "$session" -x 100 -y 30 "$cmd"
+}
+
+screen() { T capture-pane -p -t "$session"; }
+
+# wait_for PATTERN [SECONDS]: until the screen matches the extended regex.
+wait_for() {
+  local pattern=$1 limit=${2:-20}
+  local deadline=$((SECONDS + limit))
+  while [ $SECONDS -lt $deadline ]; do
+    screen 2>/dev/null | grep -qE -- "$pattern" && return 0
+    sleep 0.1
+  done
+  return 1
+}
+
+# wait_until COMMAND [SECONDS]: until COMMAND (a shell string) succeeds.
+wait_until() {
+  local cond=$1 limit=${2:-20}
+  local deadline=$((SECONDS + limit))
+  while [ $SECONDS -lt $deadline ]; do
+    eval "$cond" && return 0
+    sleep 0.1
+  done
+  return 1
+}
+
+# wait_exit [SECONDS]: until the program has ended; prints its status.
+wait_exit() {
+  wait_until "[ -s $tmp/$session.status ]" "${1:-20}" || { echo "still running"; return 1; }
+  sed 's/^EXIT=//' "$tmp/$session.status"
+}
+
+keys() { T send-keys -t "$session" "$@"; }
+
+# The number after a label on the screen, e.g. value 'left +n=' -> 130.
+value() { screen | grep -oE -- "$1[+-]?[0-9.]+" | head -1 | sed "s/^$1//"; }
+# The same on the status line (the one that starts with N=): stat t= -> 431.5
+stat() { screen | grep -E '^N=[0-9]' | grep -oE -- "(^| )$1[+-]?[0-9.]+" | head -1 | sed "s/^ *$1//"; }
+
+# The terminal was given back: canonical mode and echo on, and the
+# program's screen gone (the alternate screen left).
+restored() {
+  wait_until "[ -s $tmp/$session.stty ]" 5 && grep -qE '(^| )icanon( |$)' "$tmp/$session.stty" &&
+    grep -qE '(^| )echo( |$)' "$tmp/$session.stty" && ! screen | grep -q 'Quit'
+}
+
+stop() {
+  [ -n "$session" ] && T kill-session -t "$session" 2>/dev/null
+  session=""
+}
+
+finish() {
+  stop
+  echo "$passed passed, $failed failed"
+  [ "$failed" -eq 0 ]
+}

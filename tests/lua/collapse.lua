@@ -1,0 +1,82 @@
+-- collapse.lua — inelastic collapse is detected, named with its remedy,
+-- and the TC model removes it.
+--
+-- The set-up: 1000 disks at packing 0.5, alpha = 0.5, elastic walls, no
+-- driving — a freely cooling dense gas, which collapses (McNamara &
+-- Young): clusters form in which disks collide ever more often while the
+-- clock stands still.
+--
+--  1. A run that waits for 10^7 collisions stops with "inelastic
+--     collapse", naming the remedy (the TC model, tc), well before; the
+--     sim is still usable where it stopped, with no overlap.
+--  2. With the guard off (sim:set{ collapse_guard = false }), the same
+--     trajectory goes on colliding past that point while the clock has
+--     not moved: so it was a real collapse the guard saw, not a slow run.
+--  3. A guard with a shorter window ({ events = 10^5 }) sees it too; a
+--     window of one event is refused.
+--  4. The TC model (tc = 1e-4, about 1% of the mean time between a
+--     disk's collisions here) removes it: the same set-up runs through
+--     twice the collisions at which the plain one collapsed, its clock
+--     goes far past the time of the collapse, no overlap appears, and the
+--     energy balance closes (no walls drive it: E - E0 = -dissipated, to
+--     the round-off of n events, at most n u (E0 + dissipated)).
+
+local function cooling(extra)
+  local c = { species = { { name = "disk", count = 1000 } }, packing = 0.5, restitution = 0.5, seed = 1 }
+  for k, v in pairs(extra or {}) do c[k] = v end
+  return demon.new(c)
+end
+
+-- 1. detected, with its remedy
+local sim = cooling()
+local ok, err = pcall(sim.run, sim, { collisions = 10000000 })
+assert(not ok, "the dense cooling gas must collapse")
+assert(err:match("sim:run: inelastic collapse") and err:match("TC model") and err:match("tc ="),
+       "the message names the collapse and the remedy: " .. err)
+local collapse_collisions, collapse_time, collapse_events = sim:collisions(), sim:time(), sim:events()
+assert(collapse_collisions < 10000000, "stopped early")
+assert(sim:overlaps() == 0, "no overlap at the collapse")
+local stats = sim:run { time = 0 }                   -- still usable
+assert(stats.collisions == 0)
+
+-- 2. the guard off: the same trajectory, colliding on with the clock stopped
+local off = cooling()
+off:set { collapse_guard = false }
+off:run { collisions = collapse_collisions + 200000 }
+assert(off:collisions() == collapse_collisions + 200000)
+assert(off:time() - collapse_time <= 1e-6 * collapse_time,
+       string.format("the clock stood still: %.17g after %.17g", off:time(), collapse_time))
+
+-- 3. a shorter window sees it too; bad guards are refused
+local short = cooling()
+short:set { collapse_guard = { events = 100000 } }
+ok, err = pcall(short.run, short, { collisions = 10000000 })
+assert(not ok and err:match("inelastic collapse: 100000 events"), tostring(err))
+assert(short:events() <= collapse_events + 100000,
+       string.format("the shorter window fires no later: %d vs %d", short:events(), collapse_events))
+ok, err = pcall(short.set, short, { collapse_guard = { events = 0 } })
+assert(not ok and err:match("collapse_guard%.events: expected an integer >= 1"), tostring(err))
+ok, err = pcall(short.set, short, { collapse_guard = { fraction = -1 } })
+assert(not ok and err:match("collapse_guard%.fraction"), tostring(err))
+ok, err = pcall(short.set, short, { collapse_guard = { event = 10 } })
+assert(not ok and err:match("unknown key 'event'"), tostring(err))
+ok, err = pcall(short.set, short, { collapse_guard = 3 })
+assert(not ok and err:match("collapse_guard: expected false, true or a table"), tostring(err))
+
+-- 4. the TC model removes it
+local tc = cooling { tc = 1e-4 }
+local E0 = tc:energy()
+local run = tc:run { collisions = 2 * collapse_collisions }
+assert(run.collisions == 2 * collapse_collisions)
+assert(tc:time() > 100 * collapse_time,
+       string.format("the clock goes on: t = %g, the collapse was at %g", tc:time(), collapse_time))
+assert(tc:overlaps() == 0, "no overlap with the TC model")
+-- Each event adds one rounded term to running sums of size at most
+-- S = E0 + dissipated: n events can be off by at most n u S (u = 2^-53).
+local residual = tc:energy() - E0 + run.energy_lost
+local bound = run.events * 2.0 ^ -53 * (E0 + run.energy_lost)
+assert(math.abs(residual) <= bound, string.format("energy balance: residual %.3e, bound %.3e", residual, bound))
+assert(run.energy_in == 0)
+
+print(string.format("collapse: at %d collisions (t = %.6g); with tc = 1e-4, %d collisions to t = %.6g",
+                    collapse_collisions, collapse_time, tc:collisions(), tc:time()))
