@@ -41,7 +41,7 @@ typedef struct {
 } writer;
 
 static void put(writer *w, const void *p, size_t n) {
-  if (w->failed) return;
+  if (w->failed || n == 0) return;          /* an empty array may be NULL */
   if (w->len + n > w->cap) {
     size_t cap = w->cap ? w->cap : 4096;
     while (cap < w->len + n) cap *= 2;
@@ -64,6 +64,7 @@ typedef struct {
 } reader;
 
 static int get(reader *r, void *p, size_t n) {
+  if (n == 0) return !r->failed;            /* an empty array may be NULL */
   if (r->failed || n > r->len - r->pos) {
     r->failed = 1;
     memset(p, 0, n);
@@ -261,8 +262,30 @@ static dm_status check_header(const unsigned char *d, size_t len, const char *pa
 /* Is every index in the loaded state within its range?  A checkpoint that
    passes the checksum but lies (a bug, or a forged file) must not make the
    engine read out of bounds. */
+static int finite_pos(double x) { return isfinite(x) && x > 0; }
+
+/* A time of a plan: at or after the particle's clock, or NEVER. */
+static int plan_time_ok(double t, double clock) { return t == NEVER || (isfinite(t) && t >= clock); }
+
 static const char *check_state(const dm_sim *s) {
   long ncell = (long)s->cells.nx * s->cells.ny;
+  if (!finite_pos(s->width) || !finite_pos(s->height) || !finite_pos(s->cells.wx) ||
+      !finite_pos(s->cells.wy) || fabs(s->cells.wx * s->cells.nx - s->width) > 1e-9 * s->width ||
+      fabs(s->cells.wy * s->cells.ny - s->height) > 1e-9 * s->height)
+    return "the box or its cell grid is invalid";
+  if (!isfinite(s->base) || !isfinite(s->now) || s->now < 0 || !(s->tc >= 0 && isfinite(s->tc)) ||
+      !isfinite(s->cell_size_request) || s->rebase_every == 0)
+    return "the clock is invalid";
+  for (int k = 0; k < DM_NSIDES; k++)
+    if (s->walls[k].kind < DM_WALL_ELASTIC || s->walls[k].kind > DM_WALL_SAWTOOTH ||
+        !(s->walls[k].v0 >= 0 && isfinite(s->walls[k].v0)))
+      return "a wall is invalid";
+  for (int k = 0; k < s->nsep; k++)
+    if (!(s->sep[k].x > 0 && s->sep[k].x < s->width && s->sep[k].y_from >= 0 &&
+          s->sep[k].y_from < s->sep[k].y_to && s->sep[k].y_to <= s->height))
+      return "a separator is invalid";
+  for (int k = 0; k < s->nspecies * s->nspecies; k++)
+    if (!(s->alpha[k] >= 0 && s->alpha[k] <= 1)) return "the restitution is invalid";
   for (int k = 0; k < s->nspecies; k++)
     if (!(s->species[k].mass > 0) || !(s->species[k].diameter > 0) ||
         memchr(s->species[k].name, 0, DM_NAME_MAX) == NULL)
@@ -279,6 +302,12 @@ static const char *check_state(const dm_sim *s) {
         p->wall < WALL_NONE || p->wall >= geo_nwalls(s) || p->cross < 0 || p->cross > CROSS_GATE)
       return "a particle's plan is invalid";
     if (p->partner < 0 && isfinite(p->t_coll)) return "a particle's plan is invalid";
+    if (!isfinite(b->x) || !isfinite(b->y) || !isfinite(b->vx) || !isfinite(b->vy) ||
+        !isfinite(b->t) || b->t > s->now || isnan(b->t_last))
+      return "a particle's state is invalid";
+    if (!plan_time_ok(p->t_coll, s->now) || !plan_time_ok(p->t_wall, s->now) ||
+        !plan_time_ok(p->t_cross, s->now))
+      return "a particle's plan is invalid";
     if (p->wall == WALL_NONE && isfinite(p->t_wall)) return "a particle's plan is invalid";
   }
   return NULL;
@@ -300,13 +329,20 @@ static const char *get_state(reader *r, dm_sim *s) {
   if (!GET(r, s->nsep) || s->nsep < 0 || s->nsep > 1 << 16) return "bad separator count";
   if (s->nsep && !(s->sep = calloc((size_t)s->nsep, sizeof *s->sep))) return "out of memory";
   get(r, s->sep, (size_t)s->nsep * sizeof *s->sep);
+  for (int k = 0; k < s->nsep; k++)            /* before anything uses them */
+    if (!(s->sep[k].x > 0 && s->sep[k].x < s->width && s->sep[k].y_from >= 0 &&
+          s->sep[k].y_from < s->sep[k].y_to && s->sep[k].y_to <= s->height))
+      return "a separator is invalid";
   GET(r, s->cell_size_request);
   GET(r, s->cells.nx);
   GET(r, s->cells.ny);
   GET(r, s->cells.wx);
   GET(r, s->cells.wy);
   if (r->failed || s->cells.nx < 1 || s->cells.ny < 1 || s->cells.nx > 1 << 15 ||
-      s->cells.ny > 1 << 15)
+      s->cells.ny > 1 << 15 || !finite_pos(s->width) || !finite_pos(s->height) ||
+      !finite_pos(s->cells.wx) || !finite_pos(s->cells.wy) ||
+      fabs(s->cells.wx * s->cells.nx - s->width) > 1e-9 * s->width ||
+      fabs(s->cells.wy * s->cells.ny - s->height) > 1e-9 * s->height)
     return "bad cell grid";
   s->cells.periodic_x = s->walls[DM_LEFT].kind == DM_WALL_PERIODIC;
   s->cells.periodic_y = s->walls[DM_BOTTOM].kind == DM_WALL_PERIODIC;
