@@ -114,25 +114,40 @@ function M.guard(sim, opts)
                         kicks = 0, energy = 0 }, guard)
 end
 
--- Returns the number of particles kicked.
+-- The energy per unit mass of the grains in compartment c: v^2/2 + g y, and
+-- their species (for a compartment of one grain, its own).
+local function alone_energy(self, c)
+  local p = self.sim:particles()
+  for i = 1, #p.x do
+    if p.compartment[i] == c then
+      return 0.5 * (p.vx[i] ^ 2 + p.vy[i] ^ 2) + self.g * p.y[i], p.species[i]
+    end
+  end
+end
+
+-- Returns the number of particles kicked.  A grain put back with the
+-- energy to reach the ceiling (placed high up) is drawn again, so that
+-- after a check no lone grain has it.
 function guard:check()
   local sim = self.sim
-  local counts, alone = sim:counts(), nil
+  local counts, kicked = sim:counts(), 0
   for c = 1, #counts do
-    if counts[c].total == 1 then alone = alone or {}; alone[c] = true end
-  end
-  if not alone then return 0 end
-  local p, kicked = sim:particles(), 0
-  for i = 1, #p.x do
-    local c = p.compartment[i]
-    if alone[c] and 0.5 * (p.vx[i] ^ 2 + p.vy[i] ^ 2) + self.g * p.y[i] > self.g * self.height then
-      if self.tally then self.tally:collect() end
-      local before = sim:energy() + sim:potential_energy()
-      sim:remove{ compartment = c }
-      sim:add{ species = p.species[i], compartment = c, count = 1, temperature = self.temperature }
-      self.energy = self.energy + sim:energy() + sim:potential_energy() - before
-      self.kicks = self.kicks + 1
-      kicked = kicked + 1
+    if counts[c].total == 1 then
+      local e, species = alone_energy(self, c)
+      local tries = 0
+      while e > self.g * self.height and tries < 100 do
+        if self.tally then self.tally:collect() end
+        local before = sim:energy() + sim:potential_energy()
+        sim:remove{ compartment = c }
+        sim:add{ species = species, compartment = c, count = 1, temperature = self.temperature }
+        self.energy = self.energy + sim:energy() + sim:potential_energy() - before
+        if tries == 0 then
+          self.kicks = self.kicks + 1
+          kicked = kicked + 1
+        end
+        tries = tries + 1
+        e = alone_energy(self, c)
+      end
     end
   end
   return kicked
@@ -143,10 +158,12 @@ end
 -- ln F(n) = c + p ln n - a n^2 is linear in (1, ln n, n^2): weighted least
 -- squares over the populations with at least `min_out` departures, with
 -- weight out[n] (a count of k departures gives ln F to about 1/sqrt(k)).
--- fit{ p = 2 } holds Eggers' exponent; without it p is fitted too.
+-- fit{ p = 2 } holds Eggers' exponent; without it p is fitted too;
+-- fit{ a = 0 } fits a power law alone, ln F = c + p ln n, whose p is then
+-- the local slope d ln F / d ln n over the populations seen.
 
--- Solve the small symmetric system A x = b (Gaussian elimination with
--- partial pivoting); returns x and the inverse of A (for the errors).
+-- Solve the small symmetric system A x = b (Gauss-Jordan with partial
+-- pivoting); returns x and the inverse of A (for the errors).
 local function solve(A, b)
   local n = #b
   local m = {}
@@ -179,23 +196,25 @@ local function solve(A, b)
   return x, inv
 end
 
--- fit(time, out, { N =, p =, nmin =, nmax =, min_out = }) ->
---   { A =, a =, p =, a_err =, p_err =, B = a N^2, F = function(n), points = n, chi2 = }
+-- fit(time, out, { N =, p =, a =, nmin =, nmax =, min_out = }) ->
+--   { A =, a =, p =, a_err =, p_err =, B = a N^2, B_err =, F = function(n), points =, chi2 =, dof = }
+-- or nil and a message when too few populations have departures.
 function M.fit(time, out, opts)
   opts = opts or {}
   local min_out, nmin = opts.min_out or 5, opts.nmin or 1
   local nmax = opts.nmax or (#time - 1)
-  local fixed_p = opts.p
+  local fixed_p, fixed_a = opts.p, opts.a
   local rows = {}
-  for n = nmin, nmax do
+  for n = math.max(1, nmin), nmax do
     local t, o = time[n + 1] or 0, out[n + 1] or 0
     if t > 0 and o >= min_out then
-      local y = math.log(o / t)
-      if fixed_p then rows[#rows + 1] = { w = o, x = { 1, -n * n }, y = y - fixed_p * math.log(n), n = n }
-      else rows[#rows + 1] = { w = o, x = { 1, math.log(n), -n * n }, y = y, n = n } end
+      local x, y = { 1 }, math.log(o / t)
+      if fixed_p then y = y - fixed_p * math.log(n) else x[#x + 1] = math.log(n) end
+      if fixed_a then y = y + fixed_a * n * n else x[#x + 1] = -n * n end
+      rows[#rows + 1] = { w = o, x = x, y = y }
     end
   end
-  local k = fixed_p and 2 or 3
+  local k = 1 + (fixed_p and 0 or 1) + (fixed_a and 0 or 1)
   if #rows <= k then return nil, "too few populations with departures to fit" end
   local A, b = {}, {}
   for i = 1, k do A[i] = {}; b[i] = 0; for j = 1, k do A[i][j] = 0 end end
@@ -213,14 +232,17 @@ function M.fit(time, out, opts)
     for i = 1, k do yhat = yhat + coef[i] * r.x[i] end
     chi2 = chi2 + r.w * (r.y - yhat) ^ 2
   end
-  -- Departures come in bursts (a particle goes back and forth through the
+  -- Departures come in bursts (a grain goes back and forth through the
   -- window), so the counts are over-dispersed: the errors are scaled by
-  -- the reduced chi^2 rather than taken as Poisson.
+  -- the reduced chi^2 when it exceeds 1 rather than taken as Poisson.
   local scale = math.max(1, chi2 / (#rows - k))
-  local c, p, a = coef[1], fixed_p or coef[2], coef[k]
-  local res = { A = math.exp(c), p = p, a = a, points = #rows, chi2 = chi2, dof = #rows - k,
-                a_err = math.sqrt(inv[k][k] * scale),
-                p_err = fixed_p and 0 or math.sqrt(inv[2][2] * scale) }
+  local ip = not fixed_p and 2 or nil
+  local ia = not fixed_a and k or nil
+  local p = fixed_p or coef[ip]
+  local a = fixed_a or coef[ia]
+  local res = { A = math.exp(coef[1]), p = p, a = a, points = #rows, chi2 = chi2, dof = #rows - k,
+                a_err = ia and math.sqrt(inv[ia][ia] * scale) or 0,
+                p_err = ip and math.sqrt(inv[ip][ip] * scale) or 0 }
   if opts.N then res.B = a * opts.N ^ 2; res.B_err = res.a_err * opts.N ^ 2 end
   res.F = function(n) return res.A * n ^ p * math.exp(-a * n * n) end
   return res

@@ -2,29 +2,34 @@
 -- their command line, their output folder and their gnuplot figures.
 --
 --   local report = require "demon.gravity_report"
---   local opt = report.options(arg, "eggers")   --> { quick =, outdir =, seed = }
+--   local opt = report.options(arg, "eggers")   --> { quick =, smoke =, outdir =, seed = }
+--   local opt = report.options(arg, "compartments", { ring = true })  -- and opt.ring
 --   report.folder(opt.outdir)                    -- made if need be
 --   report.figure(opt.outdir, "eggers.gp", script) --> true when the PNGs were drawn
 --
--- Command line of every scenario:  demon scenarios/NAME.lua [quick] [seed=N] [OUTDIR]
--- (OUTDIR defaults to out/NAME).  Data files themselves are written with
--- demon.columns (a `#` header with every parameter, the seed and the
--- version; written whole or not at all).
+-- Command line of every scenario:  demon scenarios/NAME.lua [quick|smoke] [seed=N] [OUTDIR]
+-- (OUTDIR defaults to out/NAME), and the scenario's own words (`words`).
+-- quick: under a minute, the shape of the results; smoke: a few seconds,
+-- only that the script runs and writes its files (the tests use it).
+-- Data files themselves are written with demon.columns (a `#` header with
+-- every parameter, the seed and the version; written whole or not at all).
 
 local M = {}
 
-function M.options(args, name)
+function M.options(args, name, words)
   local opt = { quick = false, seed = 1, outdir = "out/" .. name }
   for i = 1, #(args or {}) do
     local a = args[i]
     if a == "quick" then opt.quick = true
+    elseif a == "smoke" then opt.quick, opt.smoke = true, true
+    elseif words and words[a] then opt[a] = true
     elseif a == "full" then opt.quick = false
     elseif a:match("^seed=") then
       opt.seed = math.tointeger(tonumber(a:sub(6)))
       if not opt.seed or opt.seed < 0 then error(name .. ": seed=N needs an integer N >= 0, got '" .. a .. "'", 2) end
     elseif a:match("^outdir=") then opt.outdir = a:sub(8)
     elseif a:match("^%-") or a:match("=") then
-      error(name .. ": unknown argument '" .. a .. "' (expected quick, seed=N or an output folder)", 2)
+      error(name .. ": unknown argument '" .. a .. "' (expected quick, smoke, seed=N or an output folder)", 2)
     else opt.outdir = a end
   end
   return opt
@@ -49,14 +54,13 @@ function M.have_gnuplot()
   return os.execute("command -v gnuplot >/dev/null 2>&1") == true
 end
 
--- Write the gnuplot script `name` into dir and, when gnuplot is there, run
--- it from dir (the script reads and writes files by their bare names).
+-- Write the gnuplot script `name` into dir (whole or not at all) and, when
+-- gnuplot is there and DEMON_NO_GNUPLOT is not set, run it from dir (the
+-- script reads and writes files by their bare names).
 function M.figure(dir, name, script)
   local path = dir .. "/" .. name
-  local f = assert(io.open(path .. ".part", "w"))
-  f:write(script)
-  f:close()
-  assert(os.rename(path .. ".part", path))
+  require("demon.output").atomic_write(path, script)
+  if os.getenv("DEMON_NO_GNUPLOT") then return false end
   if not M.have_gnuplot() then
     io.stderr:write("# gnuplot not found: " .. path .. " is written but not drawn\n")
     return false

@@ -99,16 +99,17 @@ local function header_text(header)
   error("demon.output.open_series: header: expected a string or a list of column names, got " .. type(header), 3)
 end
 
--- On resume: the file's header and the rows keep accepts, rewritten whole.
+-- On resume: the file's header and the rows keep accepts (all, without
+-- keep), rewritten whole.  A last line without its newline — a row cut by
+-- a kill in the middle of writing it — is dropped.
 local function filtered(path, keep)
   local f = io.open(path, "rb")
   if not f then return nil end
   local text = f:read("a")
   f:close()
-  if not keep then return text end
   local lines = {}
   for line in text:gmatch("([^\n]*)\n") do
-    if line:sub(1, 1) == "#" or keep(line) then lines[#lines + 1] = line .. "\n" end
+    if not keep or line:sub(1, 1) == "#" or keep(line) then lines[#lines + 1] = line .. "\n" end
   end
   return table.concat(lines)
 end

@@ -9,7 +9,7 @@
 -- collisions per particle sampled every one), run by demon sweep on all
 -- cores; the runs land in runs=DIR (default OUTDIR/runs) and are reused by
 -- fig3, fig4 and flux when given the same folder.
---   full : N = 200..1600 step 200 and 700, 900, m1/m2 = 2, 3, 5, 4 seeds, 2e4 coll./particle;
+--   full : N = 200..1600 step 200 and 700, 750, 900, m1/m2 = 2, 3, 5, 4 seeds, 2e4 coll./particle;
 --          (b) N = 1000, m1/m2 = 1, 1.5, 2, 2.5, 3, 4, 5.  About 70 min of one
 --          core here (35 min on both), 1.0e9 collisions.
 --   quick: N = 200..1200 step 200, 1 seed, 2000 coll./particle, (b) at N = 1000:
@@ -25,7 +25,7 @@ local opt = paper.options(arg, {
 })
 local runs = opt.runs or (opt.out .. "/runs")
 local sets = {
-  full  = { Ns = { 200, 400, 600, 700, 800, 900, 1000, 1200, 1400, 1600 }, ratios = { 2, 3, 5 },
+  full  = { Ns = { 200, 400, 600, 700, 750, 800, 900, 1000, 1200, 1400, 1600 }, ratios = { 2, 3, 5 },
             Nb = 1000, ratios_b = { 1, 1.5, 2, 2.5, 3, 4, 5 } },
   quick = { Ns = { 200, 400, 600, 800, 1000, 1200 }, ratios = { 2, 3, 5 },
             Nb = 1000, ratios_b = { 1, 2, 3, 4, 5 } },

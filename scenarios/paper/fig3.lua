@@ -9,11 +9,12 @@
 --
 --   demon scenarios/paper/fig3.lua [quick|smoke] [OUTDIR] [runs=DIR] [jobs=K] [seeds=S]
 --
---   full : (a) N = 400, 600, 700, 800, 1000, 3e4 collisions per particle each
---          (about 2 min of one core); (b) point.lua runs N = 200..1600 step 200 and 700, 900,
+--   full : (a) N = 400, 600, 700, 800, 900, 1000, 3e4 collisions per particle each,
+--          and (c) with 4 seeds at N = 750 and 800 (about 6 min of one core);
+--          (b) point.lua runs N = 200..1600 step 200 and 700, 750, 900,
 --          4 seeds, 2e4 coll./particle (the runs of fig2: 0 s if they exist,
 --          else about 25 min of one core).
---   quick: (a) N = 400, 800, 1000, 3000 coll./particle; (b) N = 200..1200, 1 seed,
+--   quick: (a) N = 400, 800, 1000, 3000 coll./particle, (c) 2 seeds at 800; (b) N = 200..1200, 1 seed,
 --          2000 coll./particle: about 25 s of one core.
 --   smoke: a few seconds.
 -- Writes fig3a_N=*.dat (the series), fig3b.dat (pdfs), fig3c.dat (survival of
@@ -28,10 +29,11 @@ local opt = paper.options(arg, { full = { seeds = 4 }, quick = { seeds = 1 }, sm
 local runs = opt.runs or (opt.out .. "/runs")
 local ratio = opt.ratio or 3
 local sets = {
-  full  = { series = { 400, 600, 700, 800, 1000 }, length = 30000, every = 2,
-            Ns = { 200, 400, 600, 700, 800, 900, 1000, 1200, 1400, 1600 } },
-  quick = { series = { 400, 800, 1000 }, length = 3000, every = 2, Ns = { 200, 400, 600, 800, 1000, 1200 } },
-  smoke = { series = { 40, 80 }, length = 100, every = 1, Ns = { 40, 80 } },
+  full  = { series = { 400, 600, 700, 800, 900, 1000 }, length = 30000, every = 2,
+            flips = { 750, 800 }, flip_seeds = 4,
+            Ns = { 200, 400, 600, 700, 750, 800, 900, 1000, 1200, 1400, 1600 } },
+  quick = { series = { 400, 800, 1000 }, length = 3000, every = 2, flips = { 800 }, flip_seeds = 2, Ns = { 200, 400, 600, 800, 1000, 1200 } },
+  smoke = { series = { 40, 80 }, length = 100, every = 1, flips = { 80 }, flip_seeds = 2, Ns = { 40, 80 } },
 }
 local S = sets[opt.mode]
 local length = opt.length or S.length
@@ -71,52 +73,87 @@ for _, g in ipairs(groups) do
 end
 pdf:close()
 
--- (a): the series, and their flips
+-- (a): the series (seed 1 of each N of S.series); (c): the flips in every
+-- series, with more seeds for the N of S.flips, pooled per N
+local runs_of = {}                          -- N -> list of seeds
+local order = {}
+for _, N in ipairs(S.series) do runs_of[N] = { 1 }; order[#order + 1] = N end
+for _, N in ipairs(S.flips or {}) do
+  if not runs_of[N] then runs_of[N] = {}; order[#order + 1] = N end
+  for k = 1, S.flip_seeds do
+    local seen = false
+    for _, s0 in ipairs(runs_of[N]) do if s0 == k then seen = true end end
+    if not seen then table.insert(runs_of[N], k) end
+  end
+end
+table.sort(order)
+local in_a = {}
+for _, N in ipairs(S.series) do in_a[N] = true end
 local flips = {}
 local surv = columns.open(opt.out .. "/fig3c.dat", {
   title = "Fig. 3c (beyond the paper): residence times between flips, m1/m2 = " .. ratio ..
-          " (one block per N)\nS = fraction of residences >= tau (tau in collisions per particle)",
+          " (one block per N, pooled over its runs)\nS = fraction of residences >= tau (tau in collisions per particle)",
   params = paper.common_params { { "mass_ratio", ratio }, { "length", length } },
   names = { "N", "tau", "S" } })
 local series_files = {}
-for _, N in ipairs(S.series) do
-  local sys = { N = N, ratio = ratio, seed = opt.seed or 1 }
-  local sim = paper.system(sys)
-  local file = string.format("fig3a_N=%d.dat", N)
-  series_files[#series_files + 1] = file
-  local rec = measure.series(sim, { path = opt.out .. "/" .. file,
-    title = string.format("Fig. 3a: populations of the left compartment against time, N = %d, m1/m2 = %g", N, ratio),
-    params = paper.params(sys, { { "every", S.every }, { "length", length } }) })
-  rec:sample()
-  sim:run { per_particle = length, every = S.every, call = function() rec:sample() end }
-  rec:close()
-  -- flips of eps with thresholds at half the most probable value
-  local star = star_of[N] or analysis.most_probable(rec:distribution())
-  local r = { flips = {}, residences = {}, mean = math.huge, h = 0 }
-  if star > 0 then r = analysis.flips(rec.cpp, rec.eps, { h = star / 2 }) end
-  flips[#flips + 1] = { N, star, r.h, #r.flips, #r.residences, r.mean, length }
-  local tau, Sv = analysis.survival(r.residences)
+for _, N in ipairs(order) do
+  local recs = {}
+  for _, seed in ipairs(runs_of[N]) do
+    local sys = { N = N, ratio = ratio, seed = seed }
+    local sim = paper.system(sys)
+    local opts = {}
+    if seed == 1 and in_a[N] then
+      local file = string.format("fig3a_N=%d.dat", N)
+      series_files[#series_files + 1] = { N, file }
+      opts = { path = opt.out .. "/" .. file,
+        title = string.format("Fig. 3a: populations of the left compartment against time, N = %d, m1/m2 = %g", N, ratio),
+        params = paper.params(sys, { { "every", S.every }, { "length", length } }) }
+    end
+    local rec = measure.series(sim, opts)
+    rec:sample()
+    sim:run { per_particle = length, every = S.every, call = function() rec:sample() end }
+    rec:close()
+    recs[#recs + 1] = rec
+    sim:close()
+  end
+  -- flips of eps with thresholds at half the most probable value (of the
+  -- point.lua runs of this N when there are some, else of these series)
+  local star = star_of[N]
+  if not star then
+    local ds = {}
+    for i, rec in ipairs(recs) do ds[i] = rec:distribution() end
+    local d = analysis.pool(ds)
+    d.N = N
+    star = analysis.most_probable(d)
+  end
+  local list = {}
+  if star > 0 then
+    for i, rec in ipairs(recs) do list[i] = analysis.flips(rec.cpp, rec.eps, { h = star / 2 }) end
+  end
+  local pooled = analysis.pool_flips(list)
+  if star == 0 then pooled.time = #recs * length end
+  flips[#flips + 1] = { N, star, star / 2, pooled.nflips, #pooled.residences, pooled.mean, #recs * length, #recs }
+  local tau, Sv = analysis.survival(pooled.residences)
   for i = 1, #tau do surv:row { N, tau[i], Sv[i] } end
   surv:row { N, 0 / 0, 0 / 0 }
   surv:blank(); surv:blank()
-  sim:close()
 end
 surv:close()
 paper.write(opt.out .. "/fig3_flips.dat", {
-  title = "flips between the asymmetric states in the series of Fig. 3a (hysteresis +-h, h = eps*/2)\n" ..
-          "mean_residence = length / flips (collisions per particle; inf: no flip)",
+  title = "flips between the asymmetric states in the series (hysteresis +-h, h = eps*/2; no flips counted when eps* = 0)\n" ..
+          "mean_residence = total length / flips (collisions per particle; inf: no flip), runs = seeds pooled",
   params = paper.common_params { { "mass_ratio", ratio }, { "length", length } },
-  names = { "N", "eps_star", "h", "flips", "residences", "mean_residence", "length" }, rows = flips })
-print(string.format("# Fig. 3 (%s): m1/m2 = %g; flips in %g collisions per particle", opt.mode, ratio, length))
-print("#    N    eps*      h  flips  mean residence (coll./particle)")
+  names = { "N", "eps_star", "h", "flips", "residences", "mean_residence", "total_length", "runs" }, rows = flips })
+print(string.format("# Fig. 3 (%s): m1/m2 = %g; flips in runs of %g collisions per particle", opt.mode, ratio, length))
+print("#    N    eps*      h  runs  flips  mean residence (coll./particle)")
 for _, f in ipairs(flips) do
-  print(string.format("%6d %7.4f %6.4f %6d  %s", f[1], f[2], f[3], f[4],
+  print(string.format("%6d %7.4f %6.4f %5d %6d  %s", f[1], f[2], f[3], f[8], f[4],
                       f[6] == math.huge and "-" or string.format("%.0f", f[6])))
 end
 
 local pa, pb, pc = {}, {}, {}
-for i, file in ipairs(series_files) do
-  local N = S.series[i]
+for _, sf in ipairs(series_files) do
+  local N, file = sf[1], sf[2]
   pa[#pa + 1] = string.format("'%s' u 1:($5 - %g) w l lw 1 t 'N = %d'", file, (N - math.floor(N / 2 + 0.5)) / 2, N)
 end
 for i, f in ipairs(flips) do
@@ -126,7 +163,7 @@ for i, f in ipairs(flips) do
 end
 if #pc == 0 then pc[1] = "[0:1] 0.5 w l lc rgb 'white' t 'no flips in these runs'" end
 for i, N in ipairs(Nb) do
-  pb[#pb + 1] = string.format("'fig3b.dat' index %d u 2:4 w l lw 1.5 t 'N = %d'", i - 1, N)
+  pb[#pb + 1] = string.format("'fig3b.dat' index %d u 2:6 w l lw 1.5 t 'N = %d'", i - 1, N)
 end
 paper.gnuplot(opt.out, "fig3.gp", paper.gnuplot_head("fig3.png", 1500, 480) .. string.format([[
 set multiplot layout 1,3 title "Fig. 3 (demon, %s): m_1/m_2 = %g, α = 0.9"
@@ -135,15 +172,15 @@ set xlabel "collisions per particle"; set ylabel "N_2^{left} - N_2/2"; set key t
 set arrow 1 from graph 0, first 0 to graph 1, first 0 nohead dt 2
 plot %s
 unset arrow 1
-set title "(b) pdf of ε (symmetrised, pooled over seeds)"
-set xlabel "ε"; set ylabel "p(ε)"; set xrange [-0.5:0.5]
+set title "(b) pdf of ε (pooled over seeds; kernel estimate, width 1/(4√N))"
+set xlabel "ε"; set ylabel "p(ε)"; set xrange [-0.5:0.5]; set yrange [0:*]
 plot %s
 set title "(c) residence times between flips"
-set xrange [*:*]; set xlabel "τ (collisions per particle)"; set ylabel "fraction of residences ≥ τ"; set logscale y
+set autoscale; set xlabel "τ (collisions per particle)"; set ylabel "fraction of residences ≥ τ"; set logscale y
 plot %s
 unset multiplot
 ]], opt.mode, ratio, table.concat(pa, ", \\\n     "), table.concat(pb, ", \\\n     "),
     table.concat(pc, ", \\\n     ")))
 local files = { "fig3b.dat", "fig3c.dat", "fig3_flips.dat", "fig3.gp", "fig3.png" }
-for _, f in ipairs(series_files) do files[#files + 1] = f end
+for _, f in ipairs(series_files) do files[#files + 1] = f[2] end
 paper.finish(opt, t0, files)

@@ -7,7 +7,7 @@
 --   demon scenarios/paper/fig4.lua [quick|smoke] [OUTDIR] [runs=DIR] [jobs=K] [seeds=S]
 --         [ratio=5] [Ns=200,400,...]
 --
---   full : point.lua runs N = 200..1600 step 200 and 700, 900, 4 seeds, 2e4 collisions per
+--   full : point.lua runs N = 200..1600 step 200 and 700, 750, 900, 4 seeds, 2e4 collisions per
 --          particle (the runs of fig2 when runs= is the same folder; else about
 --          25 min of one core).
 --   quick: N = 200..1200 step 200, 1 seed, 2000 coll./particle: about 15 s.
@@ -23,7 +23,7 @@ local opt = paper.options(arg, { full = { seeds = 4 }, quick = { seeds = 1 }, sm
 local runs = opt.runs or (opt.out .. "/runs")
 local ratio = opt.ratio or 5
 local sets = {
-  full  = { 200, 400, 600, 700, 800, 900, 1000, 1200, 1400, 1600 },
+  full  = { 200, 400, 600, 700, 750, 800, 900, 1000, 1200, 1400, 1600 },
   quick = { 200, 400, 600, 800, 1000, 1200 },
   smoke = { 40, 80 },
 }

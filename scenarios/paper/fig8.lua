@@ -183,7 +183,7 @@ plot '%s' u 1:2:4 w image notitle
 end
 paper.gnuplot(opt.out, "fig8.gp", paper.gnuplot_head("fig8.png", 1100, 1000) .. string.format([[
 set multiplot layout 2,2 title "Fig. 8 (demon, %s): pressure tensor from the equation of state, m_1/m_2 = %g, α = 0.9%s"
-]], opt.mode, opt.ratio, info_of[Ns[2]].aligned and "; dense side on the left" or "") .. head ..
+]], opt.mode, opt.ratio, info_of[Ns[2]].aligned and string.format("; N = %d: dense side on the left", Ns[2]) or "") .. head ..
   table.concat(p4) .. "unset multiplot\n")
 local N2 = Ns[2]
 paper.gnuplot(opt.out, "fig8b.gp", paper.gnuplot_head("fig8b.png", 1500, 1000) .. string.format([[

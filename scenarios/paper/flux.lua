@@ -12,7 +12,7 @@
 --
 --   demon scenarios/paper/flux.lua [quick|smoke] [OUTDIR] [runs=DIR] [jobs=K] [seeds=S]
 --
---   full : point.lua runs N = 200..1600 step 200 and 700, 900, m1/m2 = 2, 3, 5, 4 seeds, 2e4
+--   full : point.lua runs N = 200..1600 step 200 and 700, 750, 900, m1/m2 = 2, 3, 5, 4 seeds, 2e4
 --          collisions per particle (the runs of fig2 when runs= is the same folder).
 --   quick: N = 200..1200, m1/m2 = 3, 1 seed, 2000 coll./particle: about 15 s.
 --   smoke: a few seconds.
@@ -33,7 +33,7 @@ local t0 = paper.clock()
 local opt = paper.options(arg, { full = { seeds = 4 }, quick = { seeds = 1 }, smoke = { seeds = 1 } })
 local runs = opt.runs or (opt.out .. "/runs")
 local sets = {
-  full  = { Ns = { 200, 400, 600, 700, 800, 900, 1000, 1200, 1400, 1600 }, ratios = { 2, 3, 5 } },
+  full  = { Ns = { 200, 400, 600, 700, 750, 800, 900, 1000, 1200, 1400, 1600 }, ratios = { 2, 3, 5 } },
   quick = { Ns = { 200, 400, 600, 800, 1000, 1200 }, ratios = { 3 } },
   smoke = { Ns = { 40, 80 }, ratios = { 3 } },
 }
@@ -105,9 +105,14 @@ local function balance(F, W, N)
       end
     end
   end
+  -- the slope at N/2, over +-sqrt(N)/2 populations, where the symmetric
+  -- state is visited (10% of the most visited population; NaN if it is
+  -- not, as above the transition)
   local h = math.max(1, math.floor(math.sqrt(N) / 2 + 0.5))
   local c = N // 2
-  local slope = (F[math.min(N, c + h)] - F[math.max(0, c - h)]) / (2 * h)
+  local lo, hi = math.max(0, c - h), math.min(N, c + h)
+  if W[lo] < 10 * floor or W[hi] < 10 * floor then return D, eps_flux, 0 / 0 end
+  local slope = (F[hi] - F[lo]) / (hi - lo)
   return D, eps_flux, slope * N / F[c]
 end
 
@@ -181,7 +186,9 @@ print("# m1/m2     N  (N/F) F'(N/2)   eps (flux)  eps* (pdf)")
 local nstar = {}
 local prev = {}
 for _, r in ipairs(bif) do
-  local slope = r[3] == r[3] and string.format("%8.3f +- %-6.3f", r[3], r[4]) or "  (N/2 never visited)"
+  local slope = r[3] ~= r[3] and "  (N/2 hardly visited)"
+                or r[4] == r[4] and string.format("%8.3f +- %-6.3f", r[3], r[4])
+                or string.format("%8.3f +- ?     ", r[3])
   print(string.format("%8g %5d %s %8.4f %10.4f", r[1], r[2], slope, r[5], r[6]))
   local q = r[1]
   if r[3] < 0 and prev[q] and prev[q][3] >= 0 and not nstar[q] then

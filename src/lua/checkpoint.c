@@ -109,6 +109,11 @@ int dl_atomic_write(const char *path, const char *text, size_t len, char *err, s
     free(tmp);
     return -1;
   }
+  /* mkstemp makes the file private (0600); give it the mode any new
+     file would have. */
+  mode_t mask = umask(0);
+  umask(mask);
+  fchmod(fd, 0666 & ~mask);
   FILE *f = fdopen(fd, "wb");
   int ok = f && fwrite(text, 1, len, f) == len && fflush(f) == 0 && fsync(fd) == 0;
   int why = errno;

@@ -47,10 +47,11 @@ static double monotonic(void) {
 
 static void hook(lua_State *L, lua_Debug *ar);
 
-/* The hook as it should be when no signal is pending. */
+/* The hook as it should be when no signal is pending.  A hook that is
+   not ours (the terminal view may set its own) is left alone. */
 static void settle_hook(lua_State *L) {
   if (dog.armed) lua_sethook(L, hook, LUA_MASKCOUNT, dog.instructions);
-  else lua_sethook(L, NULL, 0, 0);
+  else if (lua_gethook(L) == hook) lua_sethook(L, NULL, 0, 0);
 }
 
 static void check_watchdog(lua_State *L) {
@@ -73,7 +74,9 @@ int demon_interrupt_error(lua_State *L) {
   int sig = demon_interrupted;
   demon_interrupted = 0;
   settle_hook(L);
-  if (sig == 0 || sig == SIGINT) return luaL_error(L, "interrupted");
+  /* Ctrl-C is the usual case and says "interrupted", as lua.c does; a
+     flag set by other code (the terminal view's keys) is not a signal. */
+  if (sig != SIGTERM) return luaL_error(L, "interrupted");
   return luaL_error(L, "interrupted by %s", demon_signal_name(sig));
 }
 

@@ -281,12 +281,21 @@ static void save_checkpoint(lua_State *L, keeper *kp, const dm_sim *s) {
   kp->saved = 1;
 }
 
+/* A run starting afresh writes its record at once (with no checkpoint
+   yet), so that a checkpoint that cannot be written is an error now, not
+   after the first hours of the run. */
+static void start_record(lua_State *L, const keeper *kp) {
+  char err[DM_ERR_MAX + 64] = "";
+  if (dl_record_write(L, kp->record_path, &kp->rec, err, sizeof err) != 0)
+    luaL_error(L, "sim:run: checkpoint: %s", err);
+}
+
 /* A deferred signal: save, then raise. */
 static int stop(lua_State *L, keeper *kp, const dm_sim *s) {
   save_checkpoint(L, kp, s);
   int sig = demon_interrupted;
   demon_interrupted = 0;
-  const char *by = sig == SIGINT ? "" : sig == SIGTERM ? " by SIGTERM" : " by a signal";
+  const char *by = sig == SIGTERM ? " by SIGTERM" : "";
   return luaL_error(L, "interrupted%s; the run is saved in %s (t = %f, %I collisions): run the "
                        "script again, with resume = true, to go on",
                     by, kp->path, dm_time(s), (lua_Integer)dm_totals_get(s)->collisions);
@@ -423,6 +432,7 @@ int dl_run(lua_State *L) {
   dm_totals t0 = *dm_totals_get(s);
   if (kp.path) defer_interrupts(L);
   if (want_resume) resume(L, &kp);
+  if (kp.path && !kp.saved) start_record(L, &kp);
   run_boundaries(L, &pl, &kp);
   push_stats(L, check_sim(L, SIM), &t0);
   return 1;

@@ -11,7 +11,8 @@
 #     and a message naming the file and what is wrong: missing, empty, a
 #     folder, a foreign file, wrong magic, a future format version, the
 #     other byte order, truncated at several lengths, trailing bytes,
-#     flipped bytes in the header and in the data.
+#     flipped bytes in the header and in the data; and a checkpoint written
+#     by an earlier build still loads, to exactly its state.
 #  3. The same through sim:run{ resume = true }, and a bad run record
 #     (named with its line).
 # Usage: bash checkpoint.sh path/to/demon
@@ -143,6 +144,24 @@ make flipsum.demon "flip(d, 41)"
 refused "a flipped byte in the checksum" flipsum.demon "corrupt \(checksum does not match\)"
 make fliplen.demon "flip(d, 33)"
 refused "a flipped byte in the length" fliplen.demon "truncated|trailing bytes"
+
+# A checkpoint of format 1 written by an earlier build (tests/data/) loads to
+# exactly the state it held.  The saved layout is the engine's structs: when
+# it changes, FORMAT_VERSION must change too, and this file must then be
+# refused as "format version 1" (update this check and the file together).
+cat >golden.lua <<'EOF2'
+local s = demon.load(arg[1])
+local p, t = s:particles(), s:totals()
+local v = { t.time, t.energy_in, t.energy_lost, t.kinetic_integral.xx, t.virial.xy, s:tc() }
+for i = 1, #p.x do v[#v + 1] = p.x[i]; v[#v + 1] = p.y[i]; v[#v + 1] = p.vx[i]; v[#v + 1] = p.vy[i] end
+for i = 1, #v do v[i] = string.format("%a", v[i]) end
+io.write(string.format("%d %d %d ", s:count(), t.collisions, t.events) .. table.concat(v, " ") .. "\n")
+assert(s:run { collisions = 2000 }.collisions == 2000 and s:overlaps() == 0)
+EOF2
+data=$(cd "$(dirname "$0")/../data" && pwd)
+"$demon" golden.lua "$data/checkpoint-format1.demon" >golden.txt 2>golden.err &&
+  cmp -s golden.txt "$data/checkpoint-format1.state" && ok ||
+  fail "the format-1 checkpoint of tests/data does not load to its state: $(cat golden.err)"
 
 # ** 3. The same through resume ***********************************************
 

@@ -54,7 +54,8 @@ for fig in fig1 fig2 fig3 fig4 fig5 fig6 fig7 fig8 flux; do
     tail -20 "$tmp/$fig.log"
     continue
   fi
-  [ -f "$out/gnuplot.log" ] && [ -s "$out/gnuplot.log" ] && grep -qi "error\|line [0-9]*:" "$out/gnuplot.log" &&
+  # gnuplot's errors name a line of the script; its warnings are fine
+  [ -s "$out/gnuplot.log" ] && grep -vi "warning" "$out/gnuplot.log" | grep -qi "error\|line [0-9]*:" &&
     { fail "$fig: gnuplot complained"; cat "$out/gnuplot.log"; }
   # every file the script says it wrote
   files=$(sed -n "s/^# $fig ($mode): [0-9]* s; files in [^:]*: //p" "$tmp/$fig.log")

@@ -240,6 +240,11 @@ do
   assert(not ok and err:match("checkpoint_every needs checkpoint"), tostring(err))
   ok, err = pcall(longer.run, longer, { collisions = 4000, checkpoint = "" })
   assert(not ok and err:match("checkpoint: expected a file name"), tostring(err))
+  -- a checkpoint that cannot be written fails at once, before running
+  local c0 = longer:collisions()
+  ok, err = pcall(longer.run, longer, { collisions = 4000, checkpoint = path .. ".no/such/dir/x.demon" })
+  assert(not ok and err:match("sim:run: checkpoint: cannot write .*no/such/dir/x.demon.run"), tostring(err))
+  assert(longer:collisions() == c0, "nothing ran")
 end
 
 for _, f in ipairs(files) do os.remove(f) end

@@ -6,7 +6,8 @@
 --  * open_series: the header, then each row on disk as soon as it is
 --    written (read back through another handle before the series is
 --    closed); numbers in full precision (read back equal); resume keeps
---    the rows, drops those keep() refuses, and never repeats the header.
+--    the rows, drops those keep() refuses and a row cut short, and never
+--    repeats the header.
 --  * bad arguments are errors naming the function and the argument.
 
 local output = require "demon.output"
@@ -66,6 +67,14 @@ end })
 r:row(25, 1)
 r:close()
 assert(slurp(data) == "# c eps\n10 " .. string.format("%.17g", x) .. "\n20 free text\n25 1\n", slurp(data))
+-- a row cut in the middle of writing it (a kill) is dropped on resume
+local f = assert(io.open(data, "ab"))
+f:write("26 hal")
+f:close()
+local cut = output.open_series(data, { "c", "eps" }, { resume = true })
+cut:row(26, 2)
+cut:close()
+assert(slurp(data):match("\n25 1\n26 2\n$"), slurp(data))
 local fresh = output.open_series(data, "# new")
 fresh:close()
 assert(slurp(data) == "# new\n", "without resume the file starts afresh")
