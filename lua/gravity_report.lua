@@ -4,11 +4,13 @@
 --   local report = require "demon.gravity_report"
 --   local opt = report.options(arg, "eggers")   --> { quick =, smoke =, outdir =, seed = }
 --   local opt = report.options(arg, "compartments", { ring = true })  -- and opt.ring
+--   local opt = report.options(arg, "bidisperse", nil, { large = 33 })  -- large=N, opt.large
 --   report.folder(opt.outdir)                    -- made if need be
 --   report.figure(opt.outdir, "eggers.gp", script) --> true when the PNGs were drawn
 --
 -- Command line of every scenario:  demon scenarios/NAME.lua [quick|smoke] [seed=N] [OUTDIR]
--- (OUTDIR defaults to out/NAME), and the scenario's own words (`words`).
+-- (OUTDIR defaults to out/NAME), the scenario's own words (`words`) and its
+-- own integer settings key=N (`values`, with their defaults).
 -- quick: under a minute, the shape of the results; smoke: a few seconds,
 -- only that the script runs and writes its files (the tests use it).
 -- Data files themselves are written with demon.columns (a `#` header with
@@ -16,8 +18,9 @@
 
 local M = {}
 
-function M.options(args, name, words)
+function M.options(args, name, words, values)
   local opt = { quick = false, seed = 1, outdir = "out/" .. name }
+  for k, v in pairs(values or {}) do opt[k] = v end
   for i = 1, #(args or {}) do
     local a = args[i]
     if a == "quick" then opt.quick = true
@@ -28,6 +31,11 @@ function M.options(args, name, words)
       opt.seed = math.tointeger(tonumber(a:sub(6)))
       if not opt.seed or opt.seed < 0 then error(name .. ": seed=N needs an integer N >= 0, got '" .. a .. "'", 2) end
     elseif a:match("^outdir=") then opt.outdir = a:sub(8)
+    elseif values and a:match("^[%w_]+=") and values[a:match("^([%w_]+)=")] ~= nil then
+      local key = a:match("^([%w_]+)=")
+      local v = math.tointeger(tonumber(a:sub(#key + 2)))
+      if not v or v < 0 then error(name .. ": " .. key .. "=N needs an integer N >= 0, got '" .. a .. "'", 2) end
+      opt[key] = v
     elseif a:match("^%-") or a:match("=") then
       error(name .. ": unknown argument '" .. a .. "' (expected quick, smoke, seed=N or an output folder)", 2)
     else opt.outdir = a end

@@ -15,9 +15,10 @@
 -- and what decides is what that leading order leaves out: how high each
 -- species is thrown, and how the heavy grains pass their energy on.
 --
---   demon scenarios/bidisperse.lua [quick|smoke] [equal] [seed=N] [OUTDIR]   (default out/bidisperse)
+--   demon scenarios/bidisperse.lua [quick|smoke] [equal] [large=N] [seed=N] [OUTDIR]   (default out/bidisperse)
 --
--- `equal` gives both species mass 1 instead.  Writes bidisperse_runs.dat
+-- `equal` gives both species mass 1 instead; large=N puts N large grains
+-- among the 100 (default 33).  Writes bidisperse_runs.dat
 -- (one line per run: where each species ended), bidisperse_summary.dat (per
 -- v0: how often the cluster went to the large or to the small side),
 -- bidisperse_series.dat (the first seed of each v0 in time), bidisperse.gp
@@ -29,11 +30,13 @@ local flux = require "demon.gravity_flux"
 local report = require "demon.gravity_report"
 local columns = require "demon.columns"
 
-local opt = report.options(arg, "bidisperse", { equal = true })
+local opt = report.options(arg, "bidisperse", { equal = true }, { large = 33 })
 
 local D = 2                                -- large diameter (small: 1)
 local m_large = opt.equal and 1 or D * D   -- disks of one material: mass as area
-local N_large, N_small = 33, 67            -- N_small ~ D N_large: Eggers' balance
+local N_large = opt.large                  -- of 100 grains; 33: N_small ~ D N_large, Eggers' balance
+local N_small = 100 - N_large
+assert(N_large <= 100, "bidisperse: large=N needs N <= 100")
 local alpha = 0.7
 local width, height = 100, 200             -- two compartments 50 x 200
 local window_at, window_width = 20, 4      -- large centres pass for 21 < y < 23
@@ -148,18 +151,18 @@ local script = table.concat({
   "set multiplot layout 1,2",
   "set title 'Where the grains gather: fraction in the compartment that started with the large'",
   "set xlabel 'floor speed v_0'", "set ylabel 'fraction of the grains on the large side'",
-  "set yrange [-0.05:1.05]", "set key center right",
+  "set yrange [-0.05:1.05]", "set key outside bottom center horizontal",
   string.format("set arrow from graph 0, first %g to graph 1, first %g nohead dt 3 lc 'gray'", clustered, clustered),
   string.format("set arrow from graph 0, first %g to graph 1, first %g nohead dt 3 lc 'gray'", 1 - clustered, 1 - clustered),
   "set label 'cluster with the large (Goliath)' at graph 0.03, first 0.9",
   "set label 'cluster with the small (David)' at graph 0.03, first 0.1",
   "plot 'bidisperse_runs.dat' u 1:5 w p pt 7 lc 'black' t 'all grains, each run', \\",
   "  '' u ($1 + 0.015):3 w p pt 6 lc 'red' t 'large grains', '' u ($1 - 0.015):4 w p pt 4 lc 'blue' t 'small grains', \\",
-  "  'bidisperse_summary.dat' u 1:5 w l lw 2 lc 'black' t 'mean'",
+  "  'bidisperse_summary.dat' u 1:2 w lp lw 2 pt 5 lc 'dark-green' t 'share of runs: cluster on the large side'",
   "unset arrow", "unset label",
   "set title 'Fraction on the large side in time (first seed of each v_0)'",
-  "set xlabel 'time'", "set key outside right",
-  string.format("plot for [i=0:%d] 'bidisperse_series.dat' index i u 2:7 w l lw 1.5 t sprintf('v_0 = %%s', word('%s', i+1))",
+  "set xlabel 'time / 1000'", "set key outside right",
+  string.format("plot for [i=0:%d] 'bidisperse_series.dat' index i u ($2/1000):7 w l lw 1.5 t sprintf('v_0 = %%s', word('%s', i+1))",
     #v0s - 1, table.concat((function() local t = {} for i, v in ipairs(v0s) do t[i] = tostring(v) end return t end)(), " ")),
   "unset multiplot",
 }, "\n") .. "\n"

@@ -10,8 +10,8 @@
 -- cores; the runs land in runs=DIR (default OUTDIR/runs) and are reused by
 -- fig3, fig4 and flux when given the same folder.
 --   full : N = 200..1600 step 200 and 700, 750, 900, m1/m2 = 2, 3, 5, 4 seeds, 2e4 coll./particle;
---          (b) N = 1000, m1/m2 = 1, 1.5, 2, 2.5, 3, 4, 5.  About 70 min of one
---          core here (35 min on both), 1.0e9 collisions.
+--          (b) N = 1000, m1/m2 = 1, 1.5, 2, 2.5, 3, 4, 5: 148 runs, 1.3e9
+--          collisions, about 1 h of one core here (half that on two).
 --   quick: N = 200..1200 step 200, 1 seed, 2000 coll./particle, (b) at N = 1000:
 --          about 40 s of one core.
 --   smoke: a few seconds (for the tests).

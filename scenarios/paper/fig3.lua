@@ -13,7 +13,7 @@
 --          and (c) with 4 seeds at N = 750 and 800 (about 6 min of one core);
 --          (b) point.lua runs N = 200..1600 step 200 and 700, 750, 900,
 --          4 seeds, 2e4 coll./particle (the runs of fig2: 0 s if they exist,
---          else about 25 min of one core).
+--          else about 17 min of one core).
 --   quick: (a) N = 400, 800, 1000, 3000 coll./particle, (c) 2 seeds at 800; (b) N = 200..1200, 1 seed,
 --          2000 coll./particle: about 25 s of one core.
 --   smoke: a few seconds.

@@ -9,7 +9,7 @@
 --
 --   full : point.lua runs N = 200..1600 step 200 and 700, 750, 900, 4 seeds, 2e4 collisions per
 --          particle (the runs of fig2 when runs= is the same folder; else about
---          25 min of one core).
+--          17 min of one core).
 --   quick: N = 200..1200 step 200, 1 seed, 2000 coll./particle: about 15 s.
 --   smoke: a few seconds.
 -- eps* is estimated on the pdf pooled over seeds (demon.analysis, kernel

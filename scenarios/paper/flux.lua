@@ -13,7 +13,8 @@
 --   demon scenarios/paper/flux.lua [quick|smoke] [OUTDIR] [runs=DIR] [jobs=K] [seeds=S]
 --
 --   full : point.lua runs N = 200..1600 step 200 and 700, 750, 900, m1/m2 = 2, 3, 5, 4 seeds, 2e4
---          collisions per particle (the runs of fig2 when runs= is the same folder).
+--          collisions per particle (the runs of fig2 when runs= is the same folder;
+--          else about 50 min of one core).
 --   quick: N = 200..1200, m1/m2 = 3, 1 seed, 2000 coll./particle: about 15 s.
 --   smoke: a few seconds.
 -- F is pooled over both compartments (a compartment holding n, left or
@@ -93,15 +94,16 @@ local function balance(F, W, N)
   local wmax = 0
   for n = 0, N do if W[n] > wmax then wmax = W[n] end end
   local floor = 0.01 * wmax
-  local eps_flux = 0
   -- going down from n = N/2, a stable zero is where D turns from < 0 (the
-  -- population is pushed further down) to >= 0 (pushed back up)
+  -- population is pushed further down) to >= 0 (pushed back up).  Where
+  -- D is nearly flat (at the threshold) noise makes several; the one
+  -- reported is the most visited, the place of the pdf's maximum.
+  local eps_flux, best = 0, -1
   for n = math.floor(N / 2) - 1, 1, -1 do
     if W[n] > floor and W[n - 1] > floor and D[n] == D[n] and D[n - 1] == D[n - 1] then
-      if D[n] < 0 and D[n - 1] >= 0 then
+      if D[n] < 0 and D[n - 1] >= 0 and W[n] > best then
         local z = n - 1 + D[n - 1] / (D[n - 1] - D[n])
-        eps_flux = (N - 2 * z) / (2 * N)
-        break
+        eps_flux, best = (N - 2 * z) / (2 * N), W[n]
       end
     end
   end
@@ -176,7 +178,7 @@ out:close()
 paper.write(opt.out .. "/flux_bifurcation.dat", {
   title = "The bifurcation from the flux balance next to the pdf\n" ..
           "rel_slope = (N/F) dF/dn at n = N/2 (the symmetric state is unstable when < 0, Eggers' criterion); " ..
-          "eps_flux = the stable zero of D = F(N-n) - F(n) with eps > 0 (0: none); eps_star = eps* of the pooled pdf",
+          "eps_flux = the most visited stable zero of D = F(N-n) - F(n) with eps > 0 (0: none); eps_star = eps* of the pooled pdf",
   params = paper.common_params { { "seeds", opt.seeds }, { "runs", runs } },
   names = { "ratio", "N", "rel_slope", "rel_slope_err", "eps_flux", "eps_star", "eps_star_err", "eps_star_heavy" },
   rows = bif })
