@@ -101,13 +101,7 @@ void gate_cross(dm_sim *s, int32_t i) {
    a compartment out of range (a bad checkpoint). */
 int gates_rebuild(dm_sim *s, int keep_comps) {
   int nc = dm_ncompartments(s), ns = s->nspecies;
-  free(s->gate_x);
-  free(s->comp_count);
-  free(s->comp_total);
-  free(s->comp_since);
-  free(s->flux_time);
-  free(s->flux_out);
-  free(s->gate_col);
+  gates_free(s);
   s->gate_col = calloc((size_t)s->cells.nx, 1);
   s->gate_x = malloc((size_t)(s->nsep + 1) * sizeof *s->gate_x);
   s->comp_count = calloc((size_t)nc * ns, sizeof *s->comp_count);
