@@ -135,6 +135,26 @@ void cell_rebuild(dm_sim *s) {
     cell_insert(s, (int32_t)i, cell_of(g, s->b[i].x, s->b[i].y));
 }
 
+/* The particles cell by cell, each cell's in the order a search meets
+   them (which decides exact ties): the layout-free record of the grid
+   that a checkpoint keeps.  `order` holds n indices. */
+void cell_order(const dm_sim *s, int32_t *order) {
+  const cellgrid *g = &s->cells;
+  long ncell = (long)g->nx * g->ny, k = 0;
+  for (long c = 0; c < ncell; c++)
+    for (int32_t j = g->head[c]; j >= 0; j = s->b[j].cell_next) order[k++] = j;
+}
+
+/* File the particles so that cell_order gives back `order`: each cell's
+   list is built from its end (cell_insert puts a particle first).  The
+   cells are those of the plans. */
+void cell_restore(dm_sim *s, const int32_t *order) {
+  cellgrid *g = &s->cells;
+  long ncell = (long)g->nx * g->ny;
+  for (long c = 0; c < ncell; c++) g->head[c] = -1;
+  for (long k = s->n - 1; k >= 0; k--) cell_insert(s, order[k], s->p[order[k]].cell);
+}
+
 /* One axis of cell_exit_time: when does coordinate q, moving at v, leave
    cell index k of width w out of nk?  The far side of the last cell is
    `length` exactly, so periodic wrapping meets it without round-off. */

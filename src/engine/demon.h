@@ -137,8 +137,17 @@ dm_status dm_run(dm_sim *s, const dm_limits *lim);
    window of `events` events advances the time by less than
    `min_fraction` of the time a disk at the rms speed takes to cross its
    diameter (the clock has stalled), and, when the run waits for a number
-   of collisions, fails with DM_EINVAL when a window sees none.  events = 0
-   turns the guard off.  Default: 10 N + 10^6 events, fraction 1e-6. */
+   of collisions, fails with DM_EINVAL when a window sees none.  The
+   windows run on from one dm_run to the next (and are saved with the
+   state), so a run cut into short chunks stops where one long run would.
+   events = 0 turns the guard off; DM_GUARD_AUTO (the default) sizes the
+   window to the particles, DM_GUARD_PER_PARTICLE N + DM_GUARD_BASE events,
+   and resizes it when N changes; min_fraction <= 0 means the default,
+   DM_GUARD_FRACTION.  Setting the guard starts a new window. */
+#define DM_GUARD_AUTO UINT64_MAX
+#define DM_GUARD_PER_PARTICLE 10
+#define DM_GUARD_BASE 1000000
+#define DM_GUARD_FRACTION 1e-6
 void dm_set_collapse_guard(dm_sim *s, uint64_t events, double min_fraction);
 
 /* ** Reading the state (none of these changes the trajectory) ************ */

@@ -320,9 +320,24 @@ static void do_event(dm_sim *s, int32_t i, double t) {
 
 /* ** The run ************************************************************* */
 
+/* Start a new window at the present time. */
+static void guard_restart(dm_sim *s) {
+  s->guard.count = 0;
+  s->guard.start = s->tot.time;
+  s->guard.collisions = s->tot.collisions;
+}
+
+void guard_size(dm_sim *s) {
+  if (s->guard.automatic)
+    s->guard.window = DM_GUARD_PER_PARTICLE * (uint64_t)s->n + DM_GUARD_BASE;
+}
+
 void dm_set_collapse_guard(dm_sim *s, uint64_t events, double min_fraction) {
-  s->guard_events = events;
-  s->guard_time = min_fraction;
+  s->guard.automatic = events == DM_GUARD_AUTO;
+  s->guard.window = events;
+  s->guard.min_fraction = min_fraction > 0 ? min_fraction : DM_GUARD_FRACTION;
+  guard_size(s);
+  guard_restart(s);
 }
 
 /* The time scale against which a stalled clock is judged: the time a disk
@@ -334,23 +349,26 @@ static double crossing_time(const dm_sim *s) {
   return e > 0 ? s->max_diameter / sqrt(e / mass) : NEVER;
 }
 
-/* Called every guard window: has the clock stalled, or (when the run waits
-   for collisions) have collisions stopped? */
-static dm_status check_guard(dm_sim *s, const dm_limits *lim, uint64_t coll_at_window) {
-  double advanced = s->tot.time - s->guard_start;
+/* At the end of each window: has the clock stalled, or (when the run
+   waits for collisions) have collisions stopped?  Either way a new window
+   begins, so that a run that goes on after the error (with the TC model
+   turned on, say) is judged afresh. */
+static dm_status check_guard(dm_sim *s, const dm_limits *lim) {
+  double advanced = s->tot.time - s->guard.start;
   double scale = crossing_time(s);
-  if (isfinite(scale) && advanced < s->guard_time * scale)
+  uint64_t window = s->guard.window, coll_at_start = s->guard.collisions;
+  guard_restart(s);
+  if (isfinite(scale) && advanced < s->guard.min_fraction * scale)
     return sim_fail(s, DM_ECOLLAPSE,
                     "inelastic collapse: %llu events advanced the time by only %.3g "
                     "(at t = %.6g); raise the restitution, lower the density, or use "
                     "the TC model (tc = a small time, e.g. 1e-3 of the collision time)",
-                    (unsigned long long)s->guard_events, advanced, s->tot.time);
-  if (lim->collisions && s->tot.collisions == coll_at_window)
+                    (unsigned long long)window, advanced, s->tot.time);
+  if (lim->collisions && s->tot.collisions == coll_at_start)
     return sim_fail(s, DM_EINVAL,
                     "no collision in the last %llu events, so %llu collisions will not be "
                     "reached; run for a time instead",
-                    (unsigned long long)s->guard_events, (unsigned long long)lim->collisions);
-  s->guard_start = s->tot.time;
+                    (unsigned long long)window, (unsigned long long)lim->collisions);
   return DM_OK;
 }
 
@@ -359,9 +377,6 @@ dm_status dm_run(dm_sim *s, const dm_limits *lim) {
   if (!lim->collisions && !lim->events && !isfinite(t_end))
     return sim_fail(s, DM_EINVAL, "a run needs a limit: collisions, events or time");
   if (t_end < s->base + s->now) return DM_OK;   /* that time is past: nothing to do */
-  uint64_t coll_at_window = s->tot.collisions;
-  s->guard_count = 0;
-  s->guard_start = s->tot.time;
   for (;;) {
     if (lim->collisions && s->tot.collisions >= lim->collisions) return DM_OK;
     if (lim->events && s->tot.events >= lim->events) return DM_OK;
@@ -378,11 +393,9 @@ dm_status dm_run(dm_sim *s, const dm_limits *lim) {
     if (++s->events_since_rebase >= s->rebase_every) rebase(s);
     if ((s->tot.events & 4095) == 0 && lim->interrupt && *lim->interrupt)
       return sim_fail(s, DM_EINTERRUPTED, "interrupted");
-    if (s->guard_events && ++s->guard_count >= s->guard_events) {
-      dm_status st = check_guard(s, lim, coll_at_window);
+    if (s->guard.window && ++s->guard.count >= s->guard.window) {
+      dm_status st = check_guard(s, lim);
       if (st != DM_OK) return st;
-      s->guard_count = 0;
-      coll_at_window = s->tot.collisions;
     }
   }
 }

@@ -125,6 +125,7 @@ static dm_status refresh(dm_sim *s) {
   if (gates_rebuild(s, 0)) return sim_fail(s, DM_ENOMEM, "out of memory");
   kin_recompute(s);
   s->rebase_every = 32 * (uint64_t)s->n + 1024;
+  guard_size(s);
   if (ev_predict_all(s)) return sim_fail(s, DM_ENOMEM, "out of memory");
   return DM_OK;
 }
@@ -213,7 +214,7 @@ static dm_status build(dm_sim *s, const dm_config *cfg) {
     reset_particle(s, i);
     s->species[s->b[i].species].count++;
   }
-  dm_set_collapse_guard(s, 10 * (uint64_t)n + 1000000, 1e-6);
+  dm_set_collapse_guard(s, DM_GUARD_AUTO, DM_GUARD_FRACTION);
   return refresh(s);
 }
 

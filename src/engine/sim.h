@@ -106,6 +106,19 @@ typedef struct {
   double impulse[2];        /* momentum given to the separator */
 } separator;
 
+/* ** The inelastic-collapse guard (events.c) ***************************
+** Its window belongs to the simulation, not to a run: a run cut into
+** chunks of any size sees the same windows as one long run. */
+
+typedef struct {
+  uint64_t window;          /* events per window; 0 = off */
+  double min_fraction;      /* of the crossing time a window must advance */
+  int automatic;            /* window = DM_GUARD_PER_PARTICLE N + DM_GUARD_BASE */
+  uint64_t count;           /* events so far in the present window */
+  double start;             /* the time when it began */
+  uint64_t collisions;      /* the collisions when it began */
+} collapse_guard;
+
 /* ** The simulation ***************************************************** */
 
 struct dm_sim {
@@ -146,10 +159,7 @@ struct dm_sim {
   double mass;              /* sum of m */
   gsl_poly_complex_workspace *quartic; /* for tips under gravity */
   dm_totals tot;
-  uint64_t guard_events;    /* collapse guard: events per window */
-  double guard_time;        /* minimum time a window must advance */
-  uint64_t guard_count;
-  double guard_start;
+  collapse_guard guard;     /* carried from run to run (events.c) */
 
   dm_fields *fields;        /* collisions feed it when attached (fields.c) */
 
@@ -238,6 +248,8 @@ int cell_of(const cellgrid *g, double x, double y);
 void cell_insert(dm_sim *s, int32_t i, int cell);
 void cell_unlink(dm_sim *s, int32_t i);
 void cell_rebuild(dm_sim *s);
+void cell_order(const dm_sim *s, int32_t *order);
+void cell_restore(dm_sim *s, const int32_t *order);
 double cell_exit_time(const dm_sim *s, const body *b, int cell, int *dir);
 /* Neighbour cell (cx + dx, cy + dy), or -1 outside a non-periodic box.
    Across a periodic side, *sx and *sy get the shift that brings that
@@ -292,6 +304,7 @@ int gates_rebuild(dm_sim *s, int keep_comps);
 void gates_free(dm_sim *s);
 
 /* events.c */
+void guard_size(dm_sim *s);
 void ev_predict(dm_sim *s, int32_t i);
 int ev_predict_all(dm_sim *s);
 int ev_schedule_all(dm_sim *s);

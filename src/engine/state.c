@@ -3,11 +3,15 @@
 **
 ** A loaded simulation continues bit for bit as if it had never stopped, so
 ** everything that affects the future is written: particles with their
-** clocks and cell links (the order of a cell's list decides exact ties),
+** clocks and the order of each cell's particles (which decides exact ties),
 ** every particle's plan, the counters, the accumulators, the geometry, the
 ** species, and the random generator's state.  The calendar is not written:
 ** it is a priority queue ordered by (time, particle), so rebuilt from the
 ** plans it pops the same sequence.
+**
+** Format 2 writes each field by name, not the engine's structs, so the
+** in-memory layout can change without changing the file; format 1 (the
+** structs of demon 0.1 as they were) is still read.
 **
 ** The file: a 64-byte header, then the payload.
 **   magic "DEMONSIM", format version (u32), byte-order mark (u32),
@@ -28,7 +32,7 @@
 #include "sim.h"
 
 #define MAGIC "DEMONSIM"
-#define FORMAT_VERSION 1u
+#define FORMAT_VERSION 2u
 #define BYTE_ORDER_MARK 0x01020304u
 #define HEADER_SIZE 64
 
@@ -89,6 +93,27 @@ static uint64_t fnv1a(const unsigned char *p, size_t n) {
 
 /* ** Writing **************************************************************/
 
+/* Every particle's state and plan, field by field, then the cell order. */
+static void put_particles(writer *w, const dm_sim *s) {
+  for (long i = 0; i < s->n; i++) {
+    const body *b = &s->b[i];
+    const plan *p = &s->p[i];
+    PUT(w, b->x); PUT(w, b->y); PUT(w, b->vx); PUT(w, b->vy);
+    PUT(w, b->t); PUT(w, b->t_last); PUT(w, b->ncoll); PUT(w, b->species);
+    PUT(w, p->t_coll); PUT(w, p->t_wall); PUT(w, p->t_cross);
+    PUT(w, p->partner); PUT(w, p->partner_ncoll); PUT(w, p->cell);
+    PUT(w, p->wall); PUT(w, p->cross); PUT(w, p->comp);
+  }
+  int32_t *order = malloc((size_t)(s->n > 0 ? s->n : 1) * sizeof *order);
+  if (!order) {
+    w->failed = 1;
+    return;
+  }
+  cell_order(s, order);
+  put(w, order, (size_t)s->n * sizeof *order);
+  free(order);
+}
+
 static void put_state(writer *w, const dm_sim *s) {
   PUT(w, s->nspecies);
   put(w, s->species, (size_t)s->nspecies * sizeof *s->species);
@@ -103,10 +128,8 @@ static void put_state(writer *w, const dm_sim *s) {
   PUT(w, s->cells.ny);
   PUT(w, s->cells.wx);
   PUT(w, s->cells.wy);
-  put(w, s->cells.head, (size_t)s->cells.nx * s->cells.ny * sizeof *s->cells.head);
   PUT(w, s->n);
-  put(w, s->b, (size_t)s->n * sizeof *s->b);
-  put(w, s->p, (size_t)s->n * sizeof *s->p);
+  put_particles(w, s);
   PUT(w, s->base);
   PUT(w, s->now);
   PUT(w, s->rebase_every);
@@ -117,8 +140,12 @@ static void put_state(writer *w, const dm_sim *s) {
   put(w, s->mom, sizeof s->mom);
   PUT(w, s->mass);
   PUT(w, s->tot);
-  PUT(w, s->guard_events);
-  PUT(w, s->guard_time);
+  PUT(w, s->guard.window);
+  PUT(w, s->guard.min_fraction);
+  PUT(w, s->guard.automatic);
+  PUT(w, s->guard.count);
+  PUT(w, s->guard.start);
+  PUT(w, s->guard.collisions);
   int nc = dm_ncompartments(s);
   PUT(w, s->flux_on);
   put(w, s->comp_since, (size_t)nc * sizeof *s->comp_since);
@@ -230,8 +257,8 @@ static unsigned char *slurp(const char *path, size_t *len, char *err, size_t err
 }
 
 /* Check the header; on success the payload is data[HEADER_SIZE..]. */
-static dm_status check_header(const unsigned char *d, size_t len, const char *path, char *err,
-                              size_t errlen) {
+static dm_status check_header(const unsigned char *d, size_t len, const char *path,
+                              uint32_t *format, char *err, size_t errlen) {
   if (len < HEADER_SIZE || memcmp(d, MAGIC, 8) != 0)
     return fail(err, errlen, DM_EFORMAT, "%s: %s", path,
                 len == 0 ? "the file is empty" : "not a demon checkpoint (wrong magic number)");
@@ -244,10 +271,11 @@ static dm_status check_header(const unsigned char *d, size_t len, const char *pa
   if (bom != BYTE_ORDER_MARK)
     return fail(err, errlen, DM_EFORMAT, "%s: %s", path,
                 "written on a machine of the other byte order");
-  if (version != FORMAT_VERSION) {
+  *format = version;
+  if (version != FORMAT_VERSION && version != 1) {
     char why[96];
-    snprintf(why, sizeof why, "format version %u, but this demon reads version %u%s", version,
-             FORMAT_VERSION, version > FORMAT_VERSION ? " (written by a newer demon)" : "");
+    snprintf(why, sizeof why, "format version %u, but this demon reads versions 1 to %u%s",
+             version, FORMAT_VERSION, version > FORMAT_VERSION ? " (written by a newer demon)" : "");
     return fail(err, errlen, DM_EFORMAT, "%s: %s", path, why);
   }
   if (plen != len - HEADER_SIZE)
@@ -313,7 +341,117 @@ static const char *check_state(const dm_sim *s) {
   return NULL;
 }
 
-static const char *get_state(reader *r, dm_sim *s) {
+/* The particles' fields and the cell order, read into place. */
+/* File the particles in their cells in the saved order, once it is known
+   to list each particle exactly once, cell by cell. */
+static const char *restore_cells(dm_sim *s, const int32_t *order) {
+  unsigned char *seen = calloc((size_t)(s->n > 0 ? s->n : 1), 1);
+  if (!seen) return "out of memory";
+  const char *why = NULL;
+  for (long k = 0; k < s->n && !why; k++) {
+    int32_t j = order[k];
+    if (j < 0 || j >= s->n || seen[j] || (k > 0 && s->p[j].cell < s->p[order[k - 1]].cell))
+      why = "a cell list is broken";
+    else seen[j] = 1;
+  }
+  free(seen);
+  if (!why) cell_restore(s, order);
+  return why;
+}
+
+static const char *get_particles(reader *r, dm_sim *s, size_t ncell) {
+  long n;
+  if (!GET(r, n) || n < 0 || n > INT32_MAX / 2) return "bad particle count";
+  if ((size_t)n * 99 > r->len - r->pos) return "truncated";    /* 99 bytes a particle */
+  if (body_reserve(s, n > 0 ? n : 1)) return "out of memory";
+  if (!(s->cells.head = malloc(ncell * sizeof *s->cells.head))) return "out of memory";
+  s->n = n;
+  for (long i = 0; i < n; i++) {
+    body *b = &s->b[i];
+    plan *p = &s->p[i];
+    memset(b, 0, sizeof *b);
+    memset(p, 0, sizeof *p);
+    GET(r, b->x); GET(r, b->y); GET(r, b->vx); GET(r, b->vy);
+    GET(r, b->t); GET(r, b->t_last); GET(r, b->ncoll); GET(r, b->species);
+    GET(r, p->t_coll); GET(r, p->t_wall); GET(r, p->t_cross);
+    GET(r, p->partner); GET(r, p->partner_ncoll); GET(r, p->cell);
+    GET(r, p->wall); GET(r, p->cross); GET(r, p->comp);
+    if (p->cell < 0 || (size_t)p->cell >= ncell) return "a particle's plan is invalid";
+  }
+  int32_t *order = malloc((size_t)(n > 0 ? n : 1) * sizeof *order);
+  if (!order) return "out of memory";
+  get(r, order, (size_t)n * sizeof *order);
+  const char *why = r->failed ? "truncated" : restore_cells(s, order);
+  free(order);
+  return why;
+}
+
+/* Format 1: the structs of demon 0.1, and the cell lists threaded through
+   them.  Read as they were laid out, then moved field by field. */
+typedef struct {
+  double x, y, vx, vy, t, t_last;
+  uint32_t ncoll;
+  uint16_t species, mark;
+  int32_t cell_next, cell_prev;
+} body_v1;
+typedef struct {
+  double t_coll, t_wall, t_cross;
+  int32_t partner;
+  uint32_t partner_ncoll;
+  int32_t cell;
+  int16_t wall;
+  int8_t cross, spare;
+  int16_t comp;
+} plan_v1;
+
+static const char *get_particles_v1(reader *r, dm_sim *s, size_t ncell) {
+  if (ncell * sizeof(int32_t) > r->len - r->pos) return "truncated";
+  int32_t *head = malloc(ncell * sizeof *head);
+  if (!head) return "out of memory";
+  get(r, head, ncell * sizeof *head);
+  long n;
+  const char *why = NULL;
+  body_v1 *b = NULL;
+  plan_v1 *p = NULL;
+  int32_t *order = NULL;
+  if (!GET(r, n) || n < 0 || n > INT32_MAX / 2) why = "bad particle count";
+  else if ((size_t)n * (sizeof *b + sizeof *p) > r->len - r->pos) why = "truncated";
+  else if (body_reserve(s, n > 0 ? n : 1) ||
+           !(s->cells.head = malloc(ncell * sizeof *s->cells.head)) ||
+           !(b = malloc((size_t)(n > 0 ? n : 1) * sizeof *b)) ||
+           !(p = malloc((size_t)(n > 0 ? n : 1) * sizeof *p)) ||
+           !(order = malloc((size_t)(n > 0 ? n : 1) * sizeof *order)))
+    why = "out of memory";
+  if (!why) {
+    s->n = n;
+    get(r, b, (size_t)n * sizeof *b);
+    get(r, p, (size_t)n * sizeof *p);
+    for (long i = 0; i < n; i++) {
+      s->b[i] = (body){b[i].x, b[i].y, b[i].vx, b[i].vy, b[i].t, b[i].t_last, b[i].ncoll,
+                       b[i].species, 0, -1, -1};
+      s->p[i] = (plan){p[i].t_coll, p[i].t_wall, p[i].t_cross, p[i].partner, p[i].partner_ncoll,
+                       p[i].cell, p[i].wall, p[i].cross, 0, p[i].comp};
+      if (p[i].cell < 0 || (size_t)p[i].cell >= ncell) why = "a particle's plan is invalid";
+    }
+    /* The lists, walked from their heads: at most n steps in all, so a
+       forged cycle ends as a broken list. */
+    long k = 0;
+    for (size_t c = 0; c < ncell && !why; c++)
+      for (int32_t j = head[c]; j != -1 && !why; j = b[j].cell_next) {
+        if (j < -1 || j >= n || k >= n) why = "a cell list is broken";
+        else order[k++] = j;
+      }
+    if (!why && k != n) why = "a cell list is broken";
+    if (!why) why = restore_cells(s, order);
+  }
+  free(head);
+  free(b);
+  free(p);
+  free(order);
+  return why;
+}
+
+static const char *get_state(reader *r, dm_sim *s, uint32_t version) {
   if (!GET(r, s->nspecies) || s->nspecies < 1 || s->nspecies > 1 << 12) return "bad species count";
   size_t ns = (size_t)s->nspecies;
   s->species = calloc(ns, sizeof *s->species);
@@ -347,16 +485,8 @@ static const char *get_state(reader *r, dm_sim *s) {
   s->cells.periodic_x = s->walls[DM_LEFT].kind == DM_WALL_PERIODIC;
   s->cells.periodic_y = s->walls[DM_BOTTOM].kind == DM_WALL_PERIODIC;
   size_t ncell = (size_t)s->cells.nx * (size_t)s->cells.ny;
-  if (ncell * sizeof(int32_t) > r->len - r->pos) return "truncated";
-  if (!(s->cells.head = malloc(ncell * sizeof *s->cells.head))) return "out of memory";
-  get(r, s->cells.head, ncell * sizeof *s->cells.head);
-  long n;
-  if (!GET(r, n) || n < 0 || n > INT32_MAX / 2) return "bad particle count";
-  if ((size_t)n * (sizeof(body) + sizeof(plan)) > r->len - r->pos) return "truncated";
-  if (body_reserve(s, n > 0 ? n : 1)) return "out of memory";
-  s->n = n;
-  get(r, s->b, (size_t)n * sizeof *s->b);
-  get(r, s->p, (size_t)n * sizeof *s->p);
+  const char *why = version == 1 ? get_particles_v1(r, s, ncell) : get_particles(r, s, ncell);
+  if (why) return why;
   GET(r, s->base);
   GET(r, s->now);
   GET(r, s->rebase_every);
@@ -368,8 +498,22 @@ static const char *get_state(reader *r, dm_sim *s) {
   get(r, s->mom, sizeof s->mom);
   GET(r, s->mass);
   GET(r, s->tot);
-  GET(r, s->guard_events);
-  GET(r, s->guard_time);
+  if (version == 1) {                /* windows began at each run then */
+    GET(r, s->guard.window);
+    GET(r, s->guard.min_fraction);
+    s->guard.start = s->tot.time;
+    s->guard.collisions = s->tot.collisions;
+  } else {
+    GET(r, s->guard.window);
+    GET(r, s->guard.min_fraction);
+    GET(r, s->guard.automatic);
+    GET(r, s->guard.count);
+    GET(r, s->guard.start);
+    GET(r, s->guard.collisions);
+  }
+  if (r->failed || !(s->guard.min_fraction > 0) || !isfinite(s->guard.start) ||
+      (s->guard.automatic != 0 && s->guard.automatic != 1))
+    return "bad collapse guard";
   /* compartments: rebuilt from the positions, then each particle's own
      compartment from its plan, and the flux tallies from the file */
   if (!GET(r, s->flux_on) || (s->flux_on != 0 && s->flux_on != 1)) return "bad flux tallies";
@@ -414,7 +558,8 @@ dm_sim *dm_load(const char *path, char *err, size_t errlen) {
   size_t len;
   unsigned char *data = slurp(path, &len, err, errlen);
   if (!data) return NULL;
-  if (check_header(data, len, path, err, errlen) != DM_OK) {
+  uint32_t format;
+  if (check_header(data, len, path, &format, err, errlen) != DM_OK) {
     free(data);
     return NULL;
   }
@@ -423,7 +568,7 @@ dm_sim *dm_load(const char *path, char *err, size_t errlen) {
   if (s && cal_init(&s->cal, 16)) why = "out of memory";
   if (!why) {
     reader r = {data + HEADER_SIZE, len - HEADER_SIZE, 0, 0};
-    why = get_state(&r, s);
+    why = get_state(&r, s, format);
   }
   if (!why) {
     derive(s);

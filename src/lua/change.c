@@ -137,18 +137,19 @@ static dm_status apply(dm_sim *s, int what, const settings *c) {
 /* collapse_guard = false | true | { events = n, fraction = f }: the
    engine's inelastic-collapse guard, off, the default, or tuned.  Returns
    whether it was given. */
-static int read_guard(lua_State *L, int t, const dl_place *p, const dm_sim *s, uint64_t *events,
+static int read_guard(lua_State *L, int t, const dl_place *p, uint64_t *events,
                       double *fraction) {
   dl_place q = dl_key(p, "collapse_guard");
   int type = dl_field(L, t, "collapse_guard");
   int v = lua_gettop(L);
-  *events = 10 * (uint64_t)dm_count(s) + 1000000;     /* the engine's default */
-  *fraction = 1e-6;
+  *events = DM_GUARD_AUTO;                   /* the engine's default */
+  *fraction = DM_GUARD_FRACTION;
   if (type == LUA_TBOOLEAN && !lua_toboolean(L, v)) *events = 0;
   else if (type == LUA_TTABLE) {
     static const char *const keys[] = {"events", "fraction", NULL};
     dl_checkkeys(L, v, &q, keys);
-    *events = (uint64_t)dl_optinteger(L, v, "events", &q, 1, LUA_MAXINTEGER, (lua_Integer)*events);
+    lua_Integer e = dl_optinteger(L, v, "events", &q, 1, LUA_MAXINTEGER, 0);
+    if (e > 0) *events = (uint64_t)e;
     *fraction = dl_optnumber(L, v, "fraction", &q, DL_POSITIVE, *fraction);
   } else if (type != LUA_TNIL && type != LUA_TBOOLEAN)
     dl_expected(L, &q, v, "false, true or a table like { events = 1e6, fraction = 1e-6 }");
@@ -169,7 +170,7 @@ int dl_set(lua_State *L) {
   read_settings(L, 2, &p, s, &want, given);
   uint64_t guard_events;
   double guard_fraction;
-  int guard = read_guard(L, 2, &p, s, &guard_events, &guard_fraction);
+  int guard = read_guard(L, 2, &p, &guard_events, &guard_fraction);
   /* Separators and gravity need a bottom and top that are not periodic,
      and periodic ones need neither: change first whichever makes room. */
   int order[NSET] = {SET_WALLS, SET_SEPARATORS, SET_GRAVITY, SET_RESTITUTION, SET_TC, SET_FLUX};

@@ -120,8 +120,10 @@ cp run.lua foreign.demon
 refused "a foreign file" foreign.demon "not a demon checkpoint \(wrong magic number\)"
 make magic.demon "'DEMONSIX' .. d:sub(9)"
 refused "wrong magic" magic.demon "wrong magic number"
-make future.demon "u32(d, 9, 2)"
-refused "a future version" future.demon "format version 2, but this demon reads version 1 \(written by a newer demon\)"
+make future.demon "u32(d, 9, 3)"
+refused "a future version" future.demon "format version 3, but this demon reads versions 1 to 2 \(written by a newer demon\)"
+make ancient.demon "u32(d, 9, 0)"
+refused "version 0" ancient.demon "format version 0, but this demon reads versions 1 to 2\$"
 make endian.demon "u32(d, 13, 0x04030201)"
 refused "the other byte order" endian.demon "other byte order"
 for n in 64 65 100 $((size / 2)) $((size - 9)) $((size - 1)); do
@@ -146,9 +148,9 @@ make fliplen.demon "flip(d, 33)"
 refused "a flipped byte in the length" fliplen.demon "truncated|trailing bytes"
 
 # A checkpoint of format 1 written by an earlier build (tests/data/) loads to
-# exactly the state it held.  The saved layout is the engine's structs: when
-# it changes, FORMAT_VERSION must change too, and this file must then be
-# refused as "format version 1" (update this check and the file together).
+# exactly the state it held.  Format 1 was the engine's structs as they
+# were; format 2 writes each field by name, and the reader keeps reading
+# format 1 (state.c: get_particles_v1), so this file must always load.
 cat >golden.lua <<'EOF2'
 local s = demon.load(arg[1])
 local p, t = s:particles(), s:totals()

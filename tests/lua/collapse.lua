@@ -20,6 +20,14 @@
 --     goes far past the time of the collapse, no overlap appears, and the
 --     energy balance closes (no walls drive it: E - E0 = -dissipated, to
 --     the round-off of n events, at most n u (E0 + dissipated)).
+--  5. The guard's window belongs to the simulation, not to a run: the
+--     frozen state of 2, loaded and run in chunks of 1, 10, 100 and 1000
+--     collisions per particle (a call after each) or in one chunk, raises
+--     the collapse error every time, within two windows of each other
+--     (the error comes at the first window end after the freeze, and a
+--     saved state resumes its window where it was); a healthy dense gas
+--     run in the finest chunks, with a window shorter than the run,
+--     never does.
 
 local function cooling(extra)
   local c = { species = { { name = "disk", count = 1000 } }, packing = 0.5, restitution = 0.5, seed = 1 }
@@ -77,6 +85,49 @@ local residual = tc:energy() - E0 + run.energy_lost
 local bound = run.events * 2.0 ^ -53 * (E0 + run.energy_lost)
 assert(math.abs(residual) <= bound, string.format("energy balance: residual %.3e, bound %.3e", residual, bound))
 assert(run.energy_in == 0)
+
+-- 5. whatever the chunking
+local frozen_file = os.tmpname()
+local frozen = cooling()
+frozen:set { collapse_guard = false }
+frozen:run { collisions = collapse_collisions }
+frozen:set { collapse_guard = true }        -- a new default window begins here
+frozen:save(frozen_file)
+local window = 10 * 1000 + 1000000            -- the default for N = 1000
+local seen = {}
+for _, every in ipairs { 1, 10, 100, 1000, false } do
+  local s = demon.load(frozen_file)
+  local e0, clock = os.clock(), s:time()
+  local calls = 0
+  local spec = { per_particle = 20000 }
+  if every then
+    spec.every = every
+    spec.call = function() calls = calls + 1 end
+  end
+  ok, err = pcall(s.run, s, spec)
+  local label = every and ("every = " .. every) or "one chunk"
+  assert(not ok and tostring(err):match("inelastic collapse"),
+         label .. ": the frozen state must raise the collapse error, got " .. tostring(err))
+  assert(s:time() - clock <= 1e-6 * clock, label .. ": the clock was frozen")
+  assert(not every or every >= 1000 or calls > 0, label .. ": it ran in chunks")
+  seen[#seen + 1] = s:events()
+  print(string.format("collapse guard, %s: raised after %d events (%d calls, %.2f s)",
+                      label, s:events() - frozen:events(), calls, os.clock() - e0))
+end
+os.remove(frozen_file)
+for k = 2, #seen do
+  assert(math.abs(seen[k] - seen[1]) <= 2 * window,
+         string.format("the error comes at about the same event: %d vs %d", seen[k], seen[1]))
+  assert(seen[k] - frozen:events() <= 2 * window, "within two windows of the freeze")
+end
+local healthy = demon.new { species = { { name = "a", count = 200, mass = 3 }, { name = "b", count = 200 } },
+                            packing = 0.3, restitution = 0.95, seed = 4,
+                            walls = { bottom = { sawtooth = 1 }, top = { sawtooth = 1 } } }
+healthy:set { collapse_guard = { events = 5000 } }
+local chunks = 0
+healthy:run { per_particle = 500, every = 0.5, call = function() chunks = chunks + 1 end }
+assert(chunks == 1000 and healthy:events() > 20 * 5000,
+       string.format("the healthy run spans many windows: %d events, %d chunks", healthy:events(), chunks))
 
 print(string.format("collapse: at %d collisions (t = %.6g); with tc = 1e-4, %d collisions to t = %.6g",
                     collapse_collisions, collapse_time, tc:collisions(), tc:time()))
