@@ -4,94 +4,57 @@
 ** One entry per particle, keyed by the time of its soonest event.  The
 ** calendar is a bucket queue in the manner of Paul (J. Comput. Phys. 221,
 ** 615 (2007)): time is cut into buckets of width w, and
-**   - the entries of the current bucket sit in a small binary heap,
-**   - the entries of the next nb - 1 buckets sit, unsorted, in doubly
-**     linked lists, one per bucket (bucket k of the future in list k % nb),
+**   - the entries of the current bucket and of the next nb - 1 buckets
+**     sit, unsorted, in doubly linked lists, one per bucket (bucket k in
+**     list k % nb);
 **   - entries further ahead (and entries that never happen) sit in an
 **     overflow list, sorted out once per turn of the nb buckets.
-** Filing, moving and removing an entry is O(1) outside the current bucket
-** and O(log m) inside it, m its few entries; finding the soonest entry
-** is O(1) amortised.  With w about twice the mean time between events a
-** bucket holds one or two entries, and the heap stays tiny.
+** The soonest entry is found by a scan of the current bucket's list, and
+** remembered until that entry leaves or a sooner one arrives.  With w
+** about twice the mean time between events a bucket holds one or two
+** entries, so the scan costs less than keeping them in a heap would;
+** filing, moving and removing an entry is O(1), and finding the soonest
+** O(1) amortised.
 **
 ** w is chosen again at each cal_rebuild from the spread of the keys.
 ** Ties are broken by particle index, so the order of simultaneous
-** events — and the whole run — is deterministic.
+** events — and the whole run — is deterministic, and depends on the keys
+** alone: a calendar rebuilt from the same keys pops the same sequence.
 */
 #include <stdlib.h>
 #include "sim.h"
 
-enum { IN_HEAP = -1, UNFILED = -3 };   /* where[]; >= 0: a bucket list */
+enum { UNFILED = -3 };      /* where[]: a list (0..nb - 1; nb is the overflow) */
+enum { TOP_UNKNOWN = -2 };
 
 static inline int before(const calendar *c, int32_t a, int32_t b) {
   return c->node[a].key < c->node[b].key || (c->node[a].key == c->node[b].key && a < b);
 }
 
-/* ** The heap of the current bucket ************************************* */
+/* ** Lists ************************************************************** */
 
-static void heap_up(calendar *c, long k) {
-  int32_t e = c->heap[k];
-  while (k > 0) {
-    long parent = (k - 1) / 2;
-    if (!before(c, e, c->heap[parent])) break;
-    c->heap[k] = c->heap[parent];
-    c->node[c->heap[k]].hpos = (int32_t)k;
-    k = parent;
-  }
-  c->heap[k] = e;
-  c->node[e].hpos = (int32_t)k;
+static inline int32_t current_list(const calendar *c) {
+  return (int32_t)(c->current & (c->nbucket - 1));
 }
 
-static void heap_down(calendar *c, long k) {
-  int32_t e = c->heap[k];
-  long n = c->nheap;
-  for (;;) {
-    long child = 2 * k + 1;
-    if (child >= n) break;
-    if (child + 1 < n && before(c, c->heap[child + 1], c->heap[child])) child++;
-    if (!before(c, c->heap[child], e)) break;
-    c->heap[k] = c->heap[child];
-    c->node[c->heap[k]].hpos = (int32_t)k;
-    k = child;
-  }
-  c->heap[k] = e;
-  c->node[e].hpos = (int32_t)k;
-}
-
-static void heap_push(calendar *c, int32_t id) {
-  c->node[id].where = IN_HEAP;
-  c->heap[c->nheap] = id;
-  heap_up(c, c->nheap++);
-}
-
-static void heap_remove(calendar *c, int32_t id) {
-  long k = c->node[id].hpos;
-  int32_t last = c->heap[--c->nheap];
-  if (k == c->nheap) return;
-  c->heap[k] = last;
-  c->node[last].hpos = (int32_t)k;
-  heap_up(c, k);
-  heap_down(c, c->node[last].hpos);
-}
-
-/* ** Bucket lists ******************************************************* */
-
-static void list_push(calendar *c, int32_t list, int32_t id) {
+static inline void list_push(calendar *c, int32_t list, int32_t id) {
+  cal_node *e = &c->node[id];
   int32_t h = c->head[list];
-  c->node[id].next = h;
-  c->node[id].prev = -1;
+  e->next = h;
+  e->prev = -1;
+  e->where = list;
   if (h >= 0) c->node[h].prev = id;
   c->head[list] = id;
-  c->node[id].where = list;
   if (list < c->nbucket) c->nlisted++;
 }
 
-static void list_remove(calendar *c, int32_t id) {
-  int32_t nx = c->node[id].next, pv = c->node[id].prev;
+static inline void list_remove(calendar *c, int32_t id) {
+  const cal_node *e = &c->node[id];
+  int32_t nx = e->next, pv = e->prev;
   if (pv >= 0) c->node[pv].next = nx;
-  else c->head[c->node[id].where] = nx;
+  else c->head[e->where] = nx;
   if (nx >= 0) c->node[nx].prev = pv;
-  if (c->node[id].where < c->nbucket) c->nlisted--;
+  if (e->where < c->nbucket) c->nlisted--;
 }
 
 /* The bucket of time t, counted from zero.  Times beyond the range of a
@@ -101,17 +64,25 @@ static inline int64_t bucket_of(const calendar *c, double t) {
   return k < 4e18 ? (int64_t)k : INT64_MAX;
 }
 
+/* File an entry by its key.  A key in the current bucket (or, by
+   round-off, before it) joins the current list, and replaces the
+   remembered soonest entry if it comes first. */
 static void file(calendar *c, int32_t id) {
   c->count++;
   int64_t k = bucket_of(c, c->node[id].key);
-  if (k <= c->current) heap_push(c, id);
-  else if (k < c->current + c->nbucket) list_push(c, (int32_t)(k & (c->nbucket - 1)), id);
-  else list_push(c, (int32_t)c->nbucket, id);      /* the overflow list */
+  if (k <= c->current) {
+    list_push(c, current_list(c), id);
+    if (c->top >= 0 && before(c, id, c->top)) c->top = id;
+  } else if (k < c->current + c->nbucket) {
+    list_push(c, (int32_t)(k & (c->nbucket - 1)), id);
+  } else {
+    list_push(c, (int32_t)c->nbucket, id);      /* the overflow list */
+  }
 }
 
 static void unfile(calendar *c, int32_t id) {
-  if (c->node[id].where == IN_HEAP) heap_remove(c, id);
-  else list_remove(c, id);
+  list_remove(c, id);
+  if (c->top == id) c->top = TOP_UNKNOWN;
   c->node[id].where = UNFILED;
   c->count--;
 }
@@ -120,27 +91,21 @@ static void unfile(calendar *c, int32_t id) {
 
 int cal_init(calendar *c, long cap) {
   *c = (calendar){0};
+  c->top = TOP_UNKNOWN;
   return cal_reserve(c, cap);
 }
 
 void cal_free(calendar *c) {
   free(c->node);
-  free(c->heap);
   free(c->head);
   *c = (calendar){0};
 }
 
-#define GROW(p, n)                                              \
-  do {                                                          \
-    void *grown = realloc((p), (size_t)(n) * sizeof *(p));      \
-    if (!grown) return -1;                                      \
-    (p) = grown;                                                \
-  } while (0)
-
 int cal_reserve(calendar *c, long cap) {
   if (cap <= c->cap) return 0;
-  GROW(c->node, cap);
-  GROW(c->heap, cap);
+  cal_node *grown = realloc(c->node, (size_t)cap * sizeof *grown);
+  if (!grown) return -1;
+  c->node = grown;
   for (long i = c->cap; i < cap; i++) c->node[i].where = UNFILED;
   c->cap = cap;
   return 0;
@@ -161,34 +126,37 @@ int cal_rebuild(calendar *c, long n, double horizon) {
   }
   for (long k = 0; k <= nb; k++) c->head[k] = -1;
   for (long i = 0; i < c->cap; i++) c->node[i].where = UNFILED;
-  c->nheap = 0;
   c->count = 0;
   c->nlisted = 0;
+  c->top = TOP_UNKNOWN;
   double width = horizon > 0 && isfinite(horizon) ? 2 * horizon / (double)(n > 0 ? n : 1) : 1;
   c->inv_width = 1 / width;
   c->current = 0;
   return 0;
 }
 
-/* Give particle id the key `key`, filing it if it is not filed yet. */
+/* Give particle id the key `key`, filing it if it is not filed yet.  An
+   entry that stays in its bucket only changes its key. */
 void cal_set(calendar *c, int32_t id, double key) {
-  if (c->node[id].where != UNFILED) {
-    if (c->node[id].where == IN_HEAP && bucket_of(c, key) <= c->current) {
-      double old = c->node[id].key;               /* stays in the heap: re-sift */
-      c->node[id].key = key;
-      if (key < old) heap_up(c, c->node[id].hpos);
-      else heap_down(c, c->node[id].hpos);
+  cal_node *e = &c->node[id];
+  if (e->where != UNFILED) {
+    if (e->where == current_list(c) && bucket_of(c, key) <= c->current) {
+      e->key = key;                                /* stays in the current bucket */
+      if (c->top == id) c->top = TOP_UNKNOWN;
+      else if (c->top >= 0 && before(c, id, c->top)) c->top = id;
       return;
     }
     unfile(c, id);
   }
-  c->node[id].key = key;
+  e->key = key;
   file(c, id);
 }
 
 void cal_remove(calendar *c, int32_t id) {
   if (c->node[id].where != UNFILED) unfile(c, id);
 }
+
+/* ** Finding the soonest ************************************************ */
 
 /* Sort the overflow list out: what now falls within a turn goes to its
    bucket.  If nothing at all is in the buckets, jump the current bucket
@@ -211,40 +179,38 @@ static void spill_overflow(calendar *c, int jump) {
   }
 }
 
-static void load_list(calendar *c, int32_t list) {
-  int32_t id = c->head[list];
-  c->head[list] = -1;
-  while (id >= 0) {
-    int32_t nx = c->node[id].next;
-    if (list < c->nbucket) c->nlisted--;
-    heap_push(c, id);
-    id = nx;
-  }
-}
-
-/* Make the heap hold the soonest entries: move on bucket by bucket while
-   the buckets hold anything (it is then less than a turn away), else jump
+/* Move on to the first bucket that holds anything: bucket by bucket while
+   the lists hold anything (it is then less than a turn away), else jump
    straight to the soonest entry of the overflow.  Entries that never
-   happen stay in the overflow: the heap holds only the current bucket. */
-static void advance(calendar *c) {
-  while (c->nheap == 0 && c->count > 0) {
+   happen stay in the overflow.  Returns 0 if only those are left. */
+static int advance(calendar *c) {
+  while (c->head[current_list(c)] < 0) {
     if (c->nlisted == 0) {
+      if (c->count == 0) return 0;
       spill_overflow(c, 1);
-      if (c->nheap == 0 && c->nlisted == 0) return;   /* only NEVER is left */
+      if (c->nlisted == 0) return 0;         /* only NEVER is left */
       continue;
     }
     c->current++;
     if ((c->current & (c->nbucket - 1)) == 0) spill_overflow(c, 0);
-    load_list(c, (int32_t)(c->current & (c->nbucket - 1)));
   }
+  return 1;
+}
+
+/* The least (key, id) of the current bucket's list. */
+static int32_t scan_current(const calendar *c) {
+  int32_t best = c->head[current_list(c)];
+  for (int32_t id = c->node[best].next; id >= 0; id = c->node[id].next)
+    if (before(c, id, best)) best = id;
+  return best;
 }
 
 /* The entry with the soonest (key, id); -1 only if the calendar is empty.
    When nothing will ever happen, the never-entry of lowest id (a scan of
    the overflow, which only happens when a run is about to stop). */
 int32_t cal_top(calendar *c) {
-  if (c->nheap == 0) advance(c);
-  if (c->nheap) return c->heap[0];
+  if (c->top >= 0) return c->top;
+  if (advance(c)) return c->top = scan_current(c);
   int32_t best = -1;
   for (int32_t id = c->head[c->nbucket]; id >= 0; id = c->node[id].next)
     if (best < 0 || id < best) best = id;

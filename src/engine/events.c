@@ -54,11 +54,53 @@ static inline void cells_add(cell_set *c, const cellgrid *g, int cx, int cy, int
   c->n++;
 }
 
+/* The nine cells around `cell`, itself included, row by row.  Away from
+   the sides of the box no cell wraps round and no shift is needed. */
+static void neighbourhood(const cellgrid *g, int cell, cell_set *cs) {
+  int nx = g->nx, cx = cell % nx, cy = cell / nx;
+  cs->n = 0;
+  if (cx > 0 && cx < nx - 1 && cy > 0 && cy < g->ny - 1) {
+    for (int dy = -1; dy <= 1; dy++)
+      for (int dx = -1; dx <= 1; dx++) {
+        cs->cell[cs->n] = cell + dy * nx + dx;
+        cs->sx[cs->n] = cs->sy[cs->n] = 0;
+        cs->n++;
+      }
+    return;
+  }
+  for (int dy = -1; dy <= 1; dy++)
+    for (int dx = -1; dx <= 1; dx++) cells_add(cs, g, cx, cy, dx, dy);
+}
+
+/* The three cells that come into reach when a particle moves from its
+   cell into (cx, cy) one step along (ddx, ddy): the row or column one step
+   further the way it went. */
+static void new_neighbours(const cellgrid *g, int cx, int cy, int ddx, int ddy, cell_set *cs) {
+  int nx = g->nx, fx = cx + ddx, fy = cy + ddy;
+  cs->n = 0;
+  if (fx > 0 && fx < nx - 1 && fy > 0 && fy < g->ny - 1) {
+    int centre = fy * nx + fx, step = ddx ? nx : 1;
+    for (int k = -1; k <= 1; k++) {
+      cs->cell[cs->n] = centre + k * step;
+      cs->sx[cs->n] = cs->sy[cs->n] = 0;
+      cs->n++;
+    }
+    return;
+  }
+  for (int k = -1; k <= 1; k++) {
+    if (ddx) cells_add(cs, g, cx, cy, ddx, k);
+    else cells_add(cs, g, cx, cy, k, ddy);
+  }
+}
+
 /* The particles of one cell, whose periodic image is shifted by (sx, sy).
    This loop is where the engine spends most of its time.  i itself needs
-   no test: with r = 0 it is "separating" (r.v = 0). */
+   no test: with r = 0 it is "separating" (r.v = 0).  `falling` is a
+   constant at each call site, so the terms of gravity vanish from the
+   loop without gravity (multiplying by g = 0 would cost the same as
+   computing them). */
 DM_INLINE void probe_cell(const dm_sim *s, int32_t i, probe *pr, int cell, double sx, double sy,
-                          double g) {
+                          const int falling, double g) {
   const body *restrict b = s->b;
   const double ax = pr->ax - sx, ay = pr->ay - sy, avx = pr->avx, avy = pr->avy, t0 = pr->t0;
   double bound = pr->bound;
@@ -67,8 +109,9 @@ DM_INLINE void probe_cell(const dm_sim *s, int32_t i, probe *pr, int cell, doubl
     double dtq = t0 - q->t;
     /* q at i's clock; under gravity both fall alike, so the relative
        motion from there on is a straight line */
-    double rx = q->x + q->vx * dtq - ax, ry = q->y + (q->vy - 0.5 * g * dtq) * dtq - ay;
-    double vx = q->vx - avx, vy = q->vy - g * dtq - avy;
+    double rx = q->x + q->vx * dtq - ax;
+    double ry = (falling ? q->y + (q->vy - 0.5 * g * dtq) * dtq : q->y + q->vy * dtq) - ay;
+    double vx = q->vx - avx, vy = (falling ? q->vy - g * dtq : q->vy) - avy;
     double rv = rx * vx + ry * vy;
     if (rv >= 0) continue;                       /* separating */
     double c = rx * rx + ry * ry - pr->contact2[q->species];
@@ -100,11 +143,11 @@ static void scan_cells(dm_sim *s, int32_t i, const cell_set *cs) {
   plan *pi = &s->p[i];
   probe pr = {s->contact2 + bi->species * s->nspecies, bi->x, bi->y, bi->vx, bi->vy, bi->t,
               (pi->t_coll < pi->t_wall ? pi->t_coll : pi->t_wall) - bi->t, -1};
-  if (s->gravity == 0)                 /* the terms of gravity folded away */
-    for (int k = 0; k < cs->n; k++) probe_cell(s, i, &pr, cs->cell[k], cs->sx[k], cs->sy[k], 0.0);
+  if (s->gravity == 0)
+    for (int k = 0; k < cs->n; k++) probe_cell(s, i, &pr, cs->cell[k], cs->sx[k], cs->sy[k], 0, 0);
   else
     for (int k = 0; k < cs->n; k++)
-      probe_cell(s, i, &pr, cs->cell[k], cs->sx[k], cs->sy[k], s->gravity);
+      probe_cell(s, i, &pr, cs->cell[k], cs->sx[k], cs->sy[k], 1, s->gravity);
   if (pr.best >= 0) {
     pi->t_coll = pr.t0 + pr.bound;
     pi->partner = pr.best;
@@ -146,12 +189,8 @@ static void predict_plan(dm_sim *s, int32_t i) {
   next_crossing(s, i);
   pi->t_coll = NEVER;
   pi->partner = -1;
-  const cellgrid *g = &s->cells;
-  int cx = pi->cell % g->nx, cy = pi->cell / g->nx;
   cell_set cs;
-  cs.n = 0;
-  for (int dy = -1; dy <= 1; dy++)
-    for (int dx = -1; dx <= 1; dx++) cells_add(&cs, g, cx, cy, dx, dy);
+  neighbourhood(&s->cells, pi->cell, &cs);
   scan_cells(s, i, &cs);
 }
 
@@ -219,13 +258,8 @@ static void do_crossing(dm_sim *s, int32_t i) {
     }
   }
   s->tot.cell_crossings++;
-  /* The newly adjacent row or column: one step further the way it went. */
   cell_set cs;
-  cs.n = 0;
-  for (int k = -1; k <= 1; k++) {
-    if (ddx) cells_add(&cs, g, cx, cy, ddx, k);
-    else cells_add(&cs, g, cx, cy, k, ddy);
-  }
+  new_neighbours(g, cx, cy, ddx, ddy, &cs);
   scan_cells(s, i, &cs);
   next_crossing(s, i);
   ev_schedule(s, i);

@@ -415,7 +415,7 @@ int dm_species_find(const dm_sim *s, const char *name) {
 /* Memory held per particle: its records, its calendar entry and its share
    of the cell grid. */
 size_t dm_bytes_per_particle(const dm_sim *s) {
-  size_t per = sizeof(body) + sizeof(plan) + sizeof(cal_node) + sizeof(int32_t) /* heap */;
+  size_t per = sizeof(body) + sizeof(plan) + sizeof(cal_node);
   size_t grid = ((size_t)s->cells.nx * s->cells.ny + (size_t)s->cal.nbucket) * sizeof(int32_t);
   if (s->flux_on)                            /* the flux tallies */
     grid += (size_t)dm_ncompartments(s) * (1 + (size_t)s->nspecies) * (size_t)(s->flux_nmax + 1) *

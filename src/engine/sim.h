@@ -71,18 +71,17 @@ typedef struct {
 typedef struct {
   double key;           /* the time of the particle's soonest event */
   int32_t next, prev;   /* its bucket list */
-  int32_t where;        /* a bucket list (>= 0), the heap, or unfiled */
-  int32_t hpos;         /* where it sits in the heap */
+  int32_t where;        /* the list it is in, or unfiled */
 } cal_node;
 
 typedef struct {
   cal_node *node;       /* one per particle */
-  int32_t *heap;        /* the current bucket's entries, a binary heap */
   int32_t *head;        /* nbucket lists, then the overflow list */
-  long nheap, count, cap, nbucket;
+  long count, cap, nbucket;
   long nlisted;         /* entries in the bucket lists (not the overflow) */
-  int64_t current;      /* the bucket of the heap, counted from time 0 */
+  int64_t current;      /* the bucket being taken, counted from time 0 */
   double inv_width;     /* 1 / bucket width */
+  int32_t top;          /* the soonest entry, once known (else < 0) */
 } calendar;
 
 /* ** The cell grid (cells.c) ******************************************** */
@@ -186,7 +185,7 @@ struct dm_sim {
 
 /* Position and vertical velocity of a body dt after its clock. */
 static inline double fly_y(const body *b, double dt, double g) {
-  return b->y + (b->vy - 0.5 * g * dt) * dt;
+  return g == 0 ? b->y + b->vy * dt : b->y + (b->vy - 0.5 * g * dt) * dt;
 }
 static inline double fly_vy(const body *b, double dt, double g) { return b->vy - g * dt; }
 
@@ -207,12 +206,18 @@ void kin_recompute(dm_sim *s);
 
 /* Free flight: bring a particle forward to time t, along a straight line,
    or a parabola under gravity.  This is the only place positions move.
-   With g = 0 it is exactly x += v dt. */
+   With g = 0 it is exactly x += v dt: the terms of gravity are skipped,
+   not multiplied by zero (IEEE arithmetic forbids the compiler to drop
+   them, and the results are the same for any finite dt). */
 static inline void body_move_to(body *b, double t, double g) {
   double dt = t - b->t;
   b->x += b->vx * dt;
-  b->y += (b->vy - 0.5 * g * dt) * dt;
-  b->vy -= g * dt;
+  if (g == 0) {
+    b->y += b->vy * dt;
+  } else {
+    b->y += (b->vy - 0.5 * g * dt) * dt;
+    b->vy -= g * dt;
+  }
   b->t = t;
 }
 
