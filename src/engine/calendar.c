@@ -103,7 +103,7 @@ void cal_free(calendar *c) {
 
 int cal_reserve(calendar *c, long cap) {
   if (cap <= c->cap) return 0;
-  cal_node *grown = realloc(c->node, (size_t)cap * sizeof *grown);
+  cal_node *grown = big_grow(c->node, (size_t)c->cap * sizeof *grown, (size_t)cap * sizeof *grown);
   if (!grown) return -1;
   c->node = grown;
   for (long i = c->cap; i < cap; i++) c->node[i].where = UNFILED;

@@ -88,7 +88,7 @@ void cell_choose(dm_sim *s) {
 int cell_alloc(dm_sim *s) {
   cellgrid *g = &s->cells;
   free(g->head);
-  g->head = malloc((size_t)g->nx * (size_t)g->ny * sizeof *g->head);
+  g->head = big_alloc((size_t)g->nx * (size_t)g->ny * sizeof *g->head);
   return g->head ? 0 : -1;
 }
 

@@ -2,10 +2,40 @@
 ** particles.c — particles and species: storage, free flight, and the
 ** running kinetic tensor.
 */
-#define _POSIX_C_SOURCE 200809L  /* posix_memalign */
+#define _DEFAULT_SOURCE          /* posix_memalign, madvise */
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 #include "sim.h"
+
+/* ** Large arrays ********************************************************
+** A million particles' records span hundreds of megabytes, and with 4 KiB
+** pages nearly every event misses the TLB.  Arrays of more than a few
+** megabytes are therefore aligned to 2 MiB and offered to the kernel as
+** huge pages (madvise; a hint only: where the kernel says no, nothing
+** changes but the speed).  Smaller ones are aligned to a cache line. */
+
+#define HUGE_PAGE ((size_t)2 << 20)
+
+void *big_alloc(size_t bytes) {
+  size_t align = bytes >= 2 * HUGE_PAGE ? HUGE_PAGE : 64;
+  void *mem = NULL;
+  if (bytes == 0) bytes = 1;
+  if (posix_memalign(&mem, align, (bytes + align - 1) / align * align)) return NULL;
+#if defined(MADV_HUGEPAGE)
+  if (align == HUGE_PAGE) madvise(mem, (bytes + align - 1) / align * align, MADV_HUGEPAGE);
+#endif
+  return mem;
+}
+
+/* Grow a big_alloc array from `used` bytes of content to `bytes`. */
+void *big_grow(void *old, size_t used, size_t bytes) {
+  void *mem = big_alloc(bytes);
+  if (!mem) return NULL;
+  if (used) memcpy(mem, old, used);
+  free(old);
+  return mem;
+}
 
 /* Grow every per-particle array to hold at least n particles.  Done only
    between runs, never in the event loop. */
@@ -13,13 +43,10 @@ dm_status body_reserve(dm_sim *s, long n) {
   if (n <= s->cap) return DM_OK;
   long cap = s->cap ? s->cap : n;             /* exact at first, then doubling */
   while (cap < n) cap *= 2;
-  /* bodies on cache-line boundaries: one line per particle */
-  void *mem = NULL;
-  if (posix_memalign(&mem, 64, (size_t)cap * sizeof(body))) return DM_ENOMEM;
-  if (s->n) memcpy(mem, s->b, (size_t)s->n * sizeof(body));
-  free(s->b);
-  s->b = mem;
-  plan *p = realloc(s->p, (size_t)cap * sizeof *p);
+  body *b = big_grow(s->b, (size_t)s->n * sizeof *b, (size_t)cap * sizeof *b);
+  if (!b) return DM_ENOMEM;
+  s->b = b;
+  plan *p = big_grow(s->p, (size_t)s->n * sizeof *p, (size_t)cap * sizeof *p);
   if (!p) return DM_ENOMEM;
   s->p = p;
   if (cal_reserve(&s->cal, cap)) return DM_ENOMEM;

@@ -200,6 +200,8 @@ dm_status sim_fail(dm_sim *s, dm_status st, const char *fmt, ...)
   ;
 
 /* particles.c */
+void *big_alloc(size_t bytes);
+void *big_grow(void *old, size_t used, size_t bytes);
 dm_status body_reserve(dm_sim *s, long n);
 double body_mass(const dm_sim *s, long i);
 void kin_recompute(dm_sim *s);
