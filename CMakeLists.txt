@@ -55,7 +55,7 @@ add_custom_command(
 
 file(GLOB BINDING_SOURCES CONFIGURE_DEPENDS src/lua/*.c)
 file(GLOB TUI_SOURCES CONFIGURE_DEPENDS src/tui/*.c)
-add_executable(demon src/main.c src/bench.c ${BINDING_SOURCES} ${TUI_SOURCES} ${EMBEDDED_C})
+add_executable(demon src/main.c src/bench.c src/bench_against.c ${BINDING_SOURCES} ${TUI_SOURCES} ${EMBEDDED_C})
 target_include_directories(demon PRIVATE src src/lua src/tui ${LUA_INCLUDE_DIR} ${CURSES_INCLUDE_DIRS})
 target_link_libraries(demon PRIVATE demon_engine ${LUA_LIBRARIES} ${CURSES_LIBRARIES})
 target_compile_definitions(demon PRIVATE _POSIX_C_SOURCE=200809L _XOPEN_SOURCE_EXTENDED
