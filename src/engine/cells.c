@@ -109,7 +109,7 @@ int cell_of(const cellgrid *g, double x, double y) {
   return clamp_index(y, g->wy, g->ny) * g->nx + clamp_index(x, g->wx, g->nx);
 }
 
-void cell_insert(dm_sim *s, int32_t i, int cell) {
+static inline void link_first(dm_sim *s, int32_t i, int cell) {
   cellgrid *g = &s->cells;
   int32_t h = g->head[cell];
   s->b[i].cell_next = h;
@@ -117,6 +117,20 @@ void cell_insert(dm_sim *s, int32_t i, int cell) {
   if (h >= 0) s->b[h].cell_prev = i;
   g->head[cell] = i;
   s->p[i].cell = cell;
+}
+
+void cell_insert(dm_sim *s, int32_t i, int cell) {
+  link_first(s, i, cell);
+  s->p[i].cx = (uint16_t)(cell % s->cells.nx);
+  s->p[i].cy = (uint16_t)(cell / s->cells.nx);
+}
+
+/* From its cell into cell (cx, cy), which the caller knows: a crossing. */
+void cell_move(dm_sim *s, int32_t i, int cx, int cy) {
+  cell_unlink(s, i);
+  link_first(s, i, cy * s->cells.nx + cx);
+  s->p[i].cx = (uint16_t)cx;
+  s->p[i].cy = (uint16_t)cy;
 }
 
 void cell_unlink(dm_sim *s, int32_t i) {
@@ -187,9 +201,9 @@ static double exit_vertical_gravity(const body *b, int cy, int ny, double wy, do
 }
 
 /* The time at which a body leaves `cell`, and which way (*dir). */
-double cell_exit_time(const dm_sim *s, const body *b, int cell, int *dir) {
+double cell_exit_time(const dm_sim *s, const body *b, int cx, int cy, int *dir) {
   const cellgrid *g = &s->cells;
-  int cx = cell % g->nx, cy = cell / g->nx, up = b->vy > 0;
+  int up = b->vy > 0;
   double tx = exit_along(b->x, b->vx, cx, g->nx, g->wx, s->width, g->periodic_x);
   double ty = s->gravity == 0
                   ? exit_along(b->y, b->vy, cy, g->ny, g->wy, s->height, g->periodic_y)

@@ -56,8 +56,8 @@ static inline void cells_add(cell_set *c, const cellgrid *g, int cx, int cy, int
 
 /* The nine cells around `cell`, itself included, row by row.  Away from
    the sides of the box no cell wraps round and no shift is needed. */
-static void neighbourhood(const cellgrid *g, int cell, cell_set *cs) {
-  int nx = g->nx, cx = cell % nx, cy = cell / nx;
+static void neighbourhood(const cellgrid *g, int cx, int cy, cell_set *cs) {
+  int nx = g->nx, cell = cy * nx + cx;
   cs->n = 0;
   if (cx > 0 && cx < nx - 1 && cy > 0 && cy < g->ny - 1) {
     for (int dy = -1; dy <= 1; dy++)
@@ -168,9 +168,9 @@ static void next_crossing(dm_sim *s, int32_t i) {
   const body *b = &s->b[i];
   plan *p = &s->p[i];
   int dir, to;
-  p->t_cross = cell_exit_time(s, b, p->cell, &dir);
+  p->t_cross = cell_exit_time(s, b, p->cx, p->cy, &dir);
   p->cross = (int8_t)dir;
-  if (s->ngates && s->gate_col[p->cell % s->cells.nx]) {
+  if (s->ngates && s->gate_col[p->cx]) {
     double tg = gate_time(s, b, p->comp, &to);
     if (tg < p->t_cross) {
       p->t_cross = tg;
@@ -190,7 +190,7 @@ static void predict_plan(dm_sim *s, int32_t i) {
   pi->t_coll = NEVER;
   pi->partner = -1;
   cell_set cs;
-  neighbourhood(&s->cells, pi->cell, &cs);
+  neighbourhood(&s->cells, pi->cx, pi->cy, &cs);
   scan_cells(s, i, &cs);
 }
 
@@ -237,7 +237,7 @@ static void do_crossing(dm_sim *s, int32_t i) {
   plan *p = &s->p[i];
   const cellgrid *g = &s->cells;
   body_move_to(b, s->now, s->gravity);
-  int cx = p->cell % g->nx, cy = p->cell / g->nx;
+  int cx = p->cx, cy = p->cy;
   int ddx = 0, ddy = 0;
   switch (p->cross) {
   case CROSS_XP: ddx = 1; if (++cx == g->nx) { cx = 0; b->x -= s->width; } break;
@@ -245,8 +245,7 @@ static void do_crossing(dm_sim *s, int32_t i) {
   case CROSS_YP: ddy = 1; if (++cy == g->ny) { cy = 0; b->y -= s->height; } break;
   default: ddy = -1; if (--cy < 0) { cy = g->ny - 1; b->y += s->height; } break;
   }
-  cell_unlink(s, i);
-  cell_insert(s, i, cy * g->nx + cx);
+  cell_move(s, i, cx, cy);
   /* Round a periodic side, the separators are met anew: their images were
      reckoned from where it stood. */
   if (s->nsep > 0 && ddx != 0 && (cx == 0 || cx == g->nx - 1) && g->periodic_x) {

@@ -96,7 +96,7 @@ long dm_overlaps(const dm_sim *s) {
     const body *b = &s->b[i];
     double x = x_now(s, b), y = y_now(s, b), r = s->half_diameter[b->species];
     if (geo_wall_overlap(s, x, y, r) > OVERLAP_TOLERANCE * r) n++;
-    int cx = s->p[i].cell % g->nx, cy = s->p[i].cell / g->nx;
+    int cx = s->p[i].cx, cy = s->p[i].cy;
     for (int dy = -1; dy <= 1; dy++)
       for (int dx = -1; dx <= 1; dx++) {
         int c = cell_neighbour(g, cx, cy, dx, dy);

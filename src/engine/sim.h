@@ -64,6 +64,8 @@ typedef struct {
   int8_t cross;         /* CROSS_* */
   int8_t spare;
   int16_t comp;         /* the compartment it is in */
+  uint16_t cx, cy;      /* the cell's column and row: cell = cy nx + cx, kept
+                           so that no event divides by nx */
 } plan;
 
 /* ** The event calendar (calendar.c): a bucket queue ******************** */
@@ -253,11 +255,12 @@ int cell_alloc(dm_sim *s);
 void cell_free(cellgrid *g);
 int cell_of(const cellgrid *g, double x, double y);
 void cell_insert(dm_sim *s, int32_t i, int cell);
+void cell_move(dm_sim *s, int32_t i, int cx, int cy);
 void cell_unlink(dm_sim *s, int32_t i);
 void cell_rebuild(dm_sim *s);
 void cell_order(const dm_sim *s, int32_t *order);
 void cell_restore(dm_sim *s, const int32_t *order);
-double cell_exit_time(const dm_sim *s, const body *b, int cell, int *dir);
+double cell_exit_time(const dm_sim *s, const body *b, int cx, int cy, int *dir);
 /* Neighbour cell (cx + dx, cy + dy), or -1 outside a non-periodic box.
    Across a periodic side, *sx and *sy get the shift that brings that
    cell's particles next to cell (cx, cy): the minimum image without a

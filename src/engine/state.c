@@ -427,10 +427,12 @@ static const char *get_particles_v1(reader *r, dm_sim *s, size_t ncell) {
     get(r, b, (size_t)n * sizeof *b);
     get(r, p, (size_t)n * sizeof *p);
     for (long i = 0; i < n; i++) {
-      s->b[i] = (body){b[i].x, b[i].y, b[i].vx, b[i].vy, b[i].t, b[i].t_last, b[i].ncoll,
-                       b[i].species, 0, -1, -1};
-      s->p[i] = (plan){p[i].t_coll, p[i].t_wall, p[i].t_cross, p[i].partner, p[i].partner_ncoll,
-                       p[i].cell, p[i].wall, p[i].cross, 0, p[i].comp};
+      s->b[i] = (body){.x = b[i].x, .y = b[i].y, .vx = b[i].vx, .vy = b[i].vy, .t = b[i].t,
+                       .t_last = b[i].t_last, .ncoll = b[i].ncoll, .species = b[i].species};
+      s->p[i] = (plan){.t_coll = p[i].t_coll, .t_wall = p[i].t_wall, .t_cross = p[i].t_cross,
+                       .partner = p[i].partner, .partner_ncoll = p[i].partner_ncoll,
+                       .cell = p[i].cell, .wall = p[i].wall, .cross = p[i].cross,
+                       .comp = p[i].comp};
       if (p[i].cell < 0 || (size_t)p[i].cell >= ncell) why = "a particle's plan is invalid";
     }
     /* The lists, walked from their heads: at most n steps in all, so a
