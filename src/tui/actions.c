@@ -54,6 +54,11 @@ void act_grains(wt_state *w, int more) {
 
 static double clamp(double x, double lo, double hi) { return x < lo ? lo : x > hi ? hi : x; }
 
+/* `a` stops at this: at α = 0 two grains that meet stay touching, closing
+   in at rounding errors, and the clock stops even with the TC model on
+   (measured on classroom.lua).  A scenario's own smaller α stays. */
+#define ALPHA_MIN 0.01
+
 void act_alpha(wt_state *w, double step) {
   dm_sim *s = w->sim;
   int ns = dm_nspecies(s);
@@ -64,7 +69,7 @@ void act_alpha(wt_state *w, double step) {
   for (int a = 0; a < ns; a++)
     for (int b = 0; b < ns; b++) {
       double old = dm_restitution(s, a, b);
-      double v = clamp(round((old + step) * 1e6) / 1e6, 0, 1);
+      double v = clamp(round((old + step) * 1e6) / 1e6, fmin(old, ALPHA_MIN), 1);
       changed |= v != old;
       m[a * ns + b] = v;
       lo = fmin(lo, v);
@@ -72,13 +77,16 @@ void act_alpha(wt_state *w, double step) {
     }
   dm_status st = changed ? dm_set_restitution(s, m) : DM_OK;
   free(m);
-  if (!changed) msg_add(&w->log, MSG_INFO, "α is already %g", before);
+  if (!changed && step < 0 && before <= ALPHA_MIN)
+    msg_add(&w->log, MSG_INFO, "a: α stays at %g: at 0 the grains would stick together for good", before);
+  else if (!changed) msg_add(&w->log, MSG_INFO, "α is already %g", before);
   else if (st != DM_OK) msg_add(&w->log, MSG_ERROR, "cannot change α: %s", dm_error(s));
   else {
     adv_changed(w);
     if (lo == hi) msg_add(&w->log, MSG_INFO, "%s: α %.2f -> %.2f (every pair)", step < 0 ? "a" : "A", before, lo);
     else msg_add(&w->log, MSG_INFO, "%s: α %+.2f for every pair (now %.2f .. %.2f)", step < 0 ? "a" : "A",
                  step, lo, hi);
+    col_guard(w);                              /* TC on below the scenario's α, off above */
   }
 }
 

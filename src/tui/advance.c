@@ -164,6 +164,10 @@ int adv_frame(wt_state *w, double budget) {
     lim.interrupt = &demon_interrupted;
     dm_status st = dm_run(s, &lim);
     if (st == DM_EINTERRUPTED) return 0;      /* a signal: the loop will stop */
+    if (st == DM_ECOLLAPSE) {
+      col_collapsed(w, dm_error(s));
+      return -1;
+    }
     if (st != DM_OK) {
       w->paused = 1;
       msg_add(&w->log, MSG_ERROR, "paused: %s", dm_error(s));

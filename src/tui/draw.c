@@ -367,7 +367,9 @@ static void draw_geometry(const wt_state *w, int y, int x, int width) {
   int uniform = 1, ns = dm_nspecies(s);
   for (int i = 0; i < ns; i++)
     for (int j = 0; j < ns; j++) uniform &= dm_restitution(s, i, j) == a;
-  int used = put(y, x, width, plain, uniform ? "%s=%.2f  " : "%s=%.2f..  ", U("α", "alpha"), a);
+  int used = put(y, x, width, plain, uniform ? "%s=%.2f" : "%s=%.2f..", U("α", "alpha"), a);
+  if (dm_tc(s) > 0) used += put(y, x + used, width - used, st_bold(), " TC");   /* collisions softened */
+  used += put(y, x + used, width - used, plain, "  ");
   const char *state;
   if (dm_nseparators(s) == 0) state = "no separator";
   else if (w->pending) state = w->closed ? "opening: closing..." : "opening: moving...";

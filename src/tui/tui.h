@@ -8,6 +8,8 @@
 **                    pane, the scenario's own keys (as coroutines)
 **         advance.c  advancing the simulation in bounded slices
 **         actions.c  the built-in keys that change the simulation
+**         collapse.c the guard against inelastic collapse: TC on when α
+**                    is lowered, a stalled clock noticed, recovery
 **         series.c   ε over time, its histogram, the --record file
 **         canvas.c   a grid of dots drawn as braille or ASCII cells
 **         draw.c     the screen: box, panels, charts, bars, help
@@ -165,6 +167,16 @@ typedef struct wt_state {
   double coll_rate;            /* collisions per second of wall time, smoothed */
   FILE *record;
   long frame, wall_phase;
+  /* the collapse guard (collapse.c) */
+  double *alpha0;              /* the scenario's restitution matrix, ns x ns */
+  int alpha0_n;
+  double tc0;                  /* the scenario's own tc */
+  double tc_auto;              /* the tc the view set, 0: none */
+  double tc_hold;              /* keep it on until the time reaches this */
+  double tau_num, tau_den;     /* mean time between a grain's collisions: decayed sums */
+  double stall_wall, stall_time, last_frame;   /* the window with the clock still */
+  uint64_t stall_events;
+  int collapsed;               /* paused for a collapse, not yet resumed */
   /* the pane */
   msg_log log;
   int quit, status;
@@ -206,6 +218,23 @@ void adv_sync_geometry(wt_state *w);
 /* A hash of what the keys can change (counts, restitution, walls,
    separators): equal before and after, nothing changed. */
 uint64_t adv_fingerprint(const dm_sim *s);
+
+/* ** collapse.c ********************************************************* */
+
+/* After a load: remember the scenario's α and tc, forget the rest. */
+void col_reset(wt_state *w);
+void col_free(wt_state *w);
+/* TC on while α is below the scenario's, the scenario's tc back after;
+   each frame and after a change of α. */
+void col_guard(wt_state *w);
+/* After a frame that started at time t0 with c0 collisions: measure the
+   time between collisions, and pause if the clock has stood still. */
+void col_frame(wt_state *w, double t0, uint64_t c0);
+/* Pause for a collapse and say so (detail: the engine's words, or NULL). */
+void col_collapsed(wt_state *w, const char *detail);
+/* After a collapse: TC on (stronger if it was), and run again if `run`.
+   0 if there was no collapse to recover from. */
+int col_resume(wt_state *w, int run);
 
 /* ** actions.c ********************************************************** */
 

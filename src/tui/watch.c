@@ -113,6 +113,7 @@ static void init_controls(wt_state *w) {
   w->help_open = 0;
   ser_clear(&w->ring);
   ser_hist_reset(&w->hist);
+  col_reset(w);
   if (w->sim == NULL || dm_nseparators(w->sim) == 0) return;
   double width, height;
   dm_box(w->sim, &width, &height);
@@ -171,7 +172,11 @@ static void measure_rate(wt_state *w) {
 
 /* One frame's worth of simulation, and what the view keeps of it. */
 static void step(wt_state *w) {
+  double t0 = dm_time(w->sim);
+  uint64_t c0 = dm_totals_get(w->sim)->collisions;
+  col_guard(w);
   if (adv_frame(w, BUDGET) != 0 || term_signal()) return;
+  col_frame(w, t0, c0);
   scr_tick(w);
   if (w->sim == NULL) return;
   ser_point p;
@@ -188,12 +193,14 @@ static void key_step(wt_state *w) {
     msg_add(&w->log, MSG_INFO, ".: steps one frame while paused (space pauses)");
     return;
   }
+  col_resume(w, 0);                            /* after a collapse: TC on first */
   double before = dm_time(w->sim);
   step(w);
   if (w->sim) msg_add(&w->log, MSG_INFO, ".: one step: t %.1f -> %.1f", before, dm_time(w->sim));
 }
 
 static void key_pause(wt_state *w) {
+  if (col_resume(w, 1)) return;                /* after a collapse: on, with TC */
   w->paused = !w->paused;
   msg_add(&w->log, MSG_INFO, w->paused ? "paused (space runs, . steps)" : "running");
 }
@@ -206,7 +213,10 @@ static void sim_key(wt_state *w, int ch) {
   case '+': case '=': act_grains(w, 1); break;
   case '-': act_grains(w, 0); break;
   case 'a': act_alpha(w, -0.01); break;
-  case 'A': act_alpha(w, +0.01); break;
+  case 'A':
+    act_alpha(w, +0.01);
+    col_resume(w, 1);                          /* after a collapse: raising α goes on */
+    break;
   case 'h': act_opening(w); break;
   case '[': act_y0(w, -0.05); break;
   case ']': act_y0(w, +0.05); break;
@@ -280,6 +290,7 @@ static int finish(wt_state *w) {
   int status = sig ? 128 + sig : w->sim ? 0 : 1;
   if (w->sim == NULL && w->error[0] && !sig) fprintf(stderr, "demon watch: %s\n", w->error);
   scr_close(w);
+  col_free(w);
   if (w->record) fclose(w->record);
   ser_hist_free(&w->hist);
   free(w->args);

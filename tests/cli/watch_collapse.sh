@@ -2,7 +2,9 @@
 # At α = 0.50 the classroom's grains collapse (inelastic collapse: the
 # collisions pile up while the clock stands still).  The view must either
 # prevent it (the TC model on) so that t= keeps advancing, or pause and
-# say so; then raising α back to 0.90 must get t= advancing again.
+# say so; then raising α back to 0.90 must get t= advancing again.  A
+# scenario whose own α collapses must pause with the message, and space
+# must get it going again.
 # Usage: bash watch_collapse.sh path/to/demon
 source "$(dirname "${BASH_SOURCE[0]}")/watch_lib.bash"
 
@@ -36,7 +38,7 @@ for _ in 1 2 3 4; do
 done
 case $outcome in
   running) ok "at α = 0.50 the time keeps advancing (t=$(stat 't='))"
-           check "the screen says the TC model is on" "screen | grep -q 'TC'" ;;
+           check "the screen says the TC model is on (α=0.50 TC)" "screen | grep -q '=0\.50 TC'" ;;
   paused)  ok "at α = 0.50 the view paused and says why"
            check "the collapse pause shows PAUSED" "screen | grep -q 'PAUSED'" ;;
   *)       fail "at α = 0.50 the time stopped (t=$(stat 't=')) and nothing was said" ;;
@@ -50,6 +52,29 @@ advances 5; r1=$?
 check "back at α = 0.90 t= advances again (t=$(stat 't='))" '[ $r1 -eq 0 ]'
 advances 5; r2=$?
 check "... and keeps advancing (t=$(stat 't='))" '[ $r2 -eq 0 ]'
+stop
+
+# ** A scenario that collapses by itself ****************************** #
+# Its own α is 0.5, so the view has no reason to turn TC on: the clock
+# stops, and the view must notice it (within ~2 s), pause and say so.
+cat > "$tmp/sticky.lua" <<EOF
+local t = dofile("$scenarios/classroom.lua")
+t.sim:set{ restitution = 0.5 }
+return t
+EOF
+start sticky -- --speed max "$tmp/sticky.lua"
+wait_for 'N=[0-9]+' 20 || fail "the sticky scenario draws"
+if wait_for "$stuck" 20; then ok "a scenario that collapses: the view says the grains stuck together"
+else fail "a scenario that collapses: no message within 20 s (t=$(stat 't='))"; fi
+check "... and it is paused" "screen | grep -q PAUSED"
+check "... and the message says what to press" "screen | grep -q 'space (or A)'"
+keys Space
+check "space runs it again" "wait_until '! screen | grep -q PAUSED' 5"
+advances 5; r3=$?
+check "after space t= advances (t=$(stat 't='))" '[ $r3 -eq 0 ]'
+check "... with the TC model on (α=0.50 TC)" "screen | grep -q '=0\.50 TC'"
+advances 5; r4=$?
+check "... and keeps advancing (t=$(stat 't='))" '[ $r4 -eq 0 ]'
 stop
 
 finish
