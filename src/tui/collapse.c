@@ -104,7 +104,7 @@ void col_guard(wt_state *w) {
   if (!set_tc(w, tc)) return;
   w->tc_auto = tc;
   msg_add(&w->log, MSG_INFO,
-          "α below the scenario's: the TC model is on, so the grains cannot stick together\n"
+          "α below the scenario's: TC model on, so the grains cannot stick together\n"
           "  (tc = %.3g, %g%% of the time between a grain's collisions; A back to the scenario's α turns it off)",
           tc, 100 * TC_FRACTION);
 }

@@ -655,10 +655,10 @@ static void frame(int y0, int x0, int h, int w) {
 
 static void draw_help(const wt_state *w) {
   static const char *const lines[][2] = {
-    {"space", "pause / run"},
+    {"space", "pause / run (after grains stuck: loosen them, TC on)"},
     {".", "one step (a frame's worth) while paused"},
     {"+ -", "add / remove grains: 10% of each species, at least one"},
-    {"a A", "lower / raise the restitution of every pair by 0.01"},
+    {"a A", "lower / raise the restitution by 0.01 (TC on below its start)"},
     {"h", "close / open the opening under the separator"},
     {"[ ]", "lower / raise the separator's lower end y0 by 0.05 L"},
     {"< >", "slower / faster (collisions per particle per second)"},
