@@ -368,7 +368,7 @@ static void draw_geometry(const wt_state *w, int y, int x, int width) {
   for (int i = 0; i < ns; i++)
     for (int j = 0; j < ns; j++) uniform &= dm_restitution(s, i, j) == a;
   int used = put(y, x, width, plain, uniform ? "%s=%.2f" : "%s=%.2f..", U("α", "alpha"), a);
-  if (dm_tc(s) > 0) used += put(y, x + used, width - used, st_bold(), " TC");   /* collisions softened */
+  if (dm_tc(s) > 0) used += put(y, x + used, width - used, st_bold(), " TC");   /* the TC model is on */
   used += put(y, x + used, width - used, plain, "  ");
   const char *state;
   if (dm_nseparators(s) == 0) state = "no separator";

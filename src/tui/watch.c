@@ -193,7 +193,7 @@ static void key_step(wt_state *w) {
     msg_add(&w->log, MSG_INFO, ".: steps one frame while paused (space pauses)");
     return;
   }
-  col_resume(w, 0);                            /* after a collapse: TC on first */
+  col_resume(w, 0);                            /* after a collapse: loosen, TC on, stay paused */
   double before = dm_time(w->sim);
   step(w);
   if (w->sim) msg_add(&w->log, MSG_INFO, ".: one step: t %.1f -> %.1f", before, dm_time(w->sim));
