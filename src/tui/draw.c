@@ -367,7 +367,9 @@ static void draw_geometry(const wt_state *w, int y, int x, int width) {
   int uniform = 1, ns = dm_nspecies(s);
   for (int i = 0; i < ns; i++)
     for (int j = 0; j < ns; j++) uniform &= dm_restitution(s, i, j) == a;
-  int used = put(y, x, width, plain, uniform ? "%s=%.2f  " : "%s=%.2f..  ", U("α", "alpha"), a);
+  int used = put(y, x, width, plain, uniform ? "%s=%.2f" : "%s=%.2f..", U("α", "alpha"), a);
+  if (dm_tc(s) > 0) used += put(y, x + used, width - used, st_bold(), " TC");   /* the TC model is on */
+  used += put(y, x + used, width - used, plain, "  ");
   const char *state;
   if (dm_nseparators(s) == 0) state = "no separator";
   else if (w->pending) state = w->closed ? "opening: closing..." : "opening: moving...";
@@ -653,10 +655,10 @@ static void frame(int y0, int x0, int h, int w) {
 
 static void draw_help(const wt_state *w) {
   static const char *const lines[][2] = {
-    {"space", "pause / run"},
+    {"space", "pause / run (after grains stuck: loosen them, TC on)"},
     {".", "one step (a frame's worth) while paused"},
     {"+ -", "add / remove grains: 10% of each species, at least one"},
-    {"a A", "lower / raise the restitution of every pair by 0.01"},
+    {"a A", "lower / raise the restitution by 0.01 (TC on below its start)"},
     {"h", "close / open the opening under the separator"},
     {"[ ]", "lower / raise the separator's lower end y0 by 0.05 L"},
     {"< >", "slower / faster (collisions per particle per second)"},
