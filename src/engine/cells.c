@@ -28,8 +28,10 @@
 #define COST_CELL 0.7
 #define COST_EVENT 12.0
 /* Never more cells than this many per particle: it bounds the memory of
-   the grid (6 bytes a particle) at a small cost in speed at high packing. */
-#define CELL_MAX_PER_PARTICLE 1.5
+   the grid (16 bytes a particle) for a nearly empty box.  A dense gas wants
+   about three (cells of one diameter at packing 0.3), so the bound never
+   overrides the cost model there. */
+#define CELL_MAX_PER_PARTICLE 4.0
 
 static int cells_along(double length, double size, int periodic) {
   long k = (long)floor(length / size);

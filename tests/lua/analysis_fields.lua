@@ -29,17 +29,22 @@ local function mean_sd(list)
 end
 
 -- ** 1 and 2: a periodic elastic gas of two species ***************************
+-- Eight independent replicas (seeds 1..8), not blocks of one run: the
+-- density of a bin relaxes by diffusion over its own height (~9 diameters,
+-- hundreds of collision times), far longer than any block of a short run,
+-- so consecutive blocks are correlated and their scatter would understate
+-- the error.  Replicas are independent by construction.
 do
-  local sim = demon.new {
-    species = { { name = "heavy", mass = 3, count = 600 }, { name = "light", mass = 1, count = 600 } },
-    packing = 0.2, restitution = 1, seed = 4,
-    walls = { left = "periodic", right = "periodic", bottom = "periodic", top = "periodic" },
-  }
-  sim:run { per_particle = 20 }
   local nblocks, ny = 8, 8
   local blocks = {}                      -- blocks[b][iy] = eta of the light species, left half
   local P_meas, P_eos, P_paper = {}, {}, {}
   for b = 1, nblocks do
+    local sim = demon.new {
+      species = { { name = "heavy", mass = 3, count = 600 }, { name = "light", mass = 1, count = 600 } },
+      packing = 0.2, restitution = 1, seed = b,
+      walls = { left = "periodic", right = "periodic", bottom = "periodic", top = "periodic" },
+    }
+    sim:run { per_particle = 20 }
     local acc = measure.fields(sim, { nx = 2, ny = ny })
     sim:run { per_particle = 40, every = 0.5, call = function() acc:sample() end }
     local g = acc:grids()
@@ -56,24 +61,29 @@ do
     end
     P_meas[b], P_eos[b], P_paper[b] = sm / (g.nx * g.ny), se / (g.nx * g.ny), sp / (g.nx * g.ny)
     acc:close()
+    sim:close()
   end
-  -- flat profiles: each bin within 4 standard errors of the mean over bins
+  -- Flat profiles: each bin's mean over the replicas within 4 standard
+  -- errors of the mean over bins, and chi2 over the bins below 3 per bin.
+  -- The replica-to-replica variance is pooled over the bins (the same in
+  -- every bin of a uniform gas: 8 x 7 = 56 degrees of freedom, so the
+  -- z-scores are nearly normal): a false alarm has odds below 1 in 500.
   for q, what in ipairs { "eta light (left)", "eta heavy (right)", "T all (left)" } do
-    local per_bin, all = {}, {}
+    local mb, all, ss = {}, {}, 0
     for iy = 1, ny do
       local v = {}
       for b = 1, nblocks do v[b] = blocks[b][iy][q]; all[#all + 1] = v[b] end
-      per_bin[iy] = { mean_sd(v) }
+      mb[iy] = mean_sd(v)
+      for b = 1, nblocks do ss = ss + (v[b] - mb[iy]) ^ 2 end
     end
     local m = mean_sd(all)
+    local err = math.sqrt(ss / (nblocks * ny - ny) / nblocks)
     local chi2 = 0
     for iy = 1, ny do
-      local mb, sd = per_bin[iy][1], per_bin[iy][2]
-      local err = sd / math.sqrt(nblocks)
-      check(math.abs(mb - m) < 4 * err + 1e-12, "%s, bin %d: %.5g vs mean %.5g (error %.2g)", what, iy, mb, m, err)
-      chi2 = chi2 + ((mb - m) / err) ^ 2
+      check(math.abs(mb[iy] - m) < 4 * err + 1e-12, "%s, bin %d: %.5g vs mean %.5g (error %.2g)", what, iy, mb[iy], m, err)
+      chi2 = chi2 + ((mb[iy] - m) / err) ^ 2
     end
-    check(chi2 < 3 * ny, "%s: chi2 %.1g over %d bins", what, chi2, ny)
+    check(chi2 < 3 * ny, "%s: chi2 %.1f over %d bins", what, chi2, ny)
   end
   local pm, pm_sd = mean_sd(P_meas)
   local pe = mean_sd(P_eos)
@@ -84,7 +94,6 @@ do
   check(math.abs(pp - pm) > 0.05 * pm,
         "elastic gas at eta = 0.2: the chi = 1 EOS (%.5g) should miss the measured %.5g", pp, pm)
   -- the equal-mass check of the formula: the EOS is the bulk Z = 1 + 2 eta chi
-  sim:close()
 end
 
 -- ** 3: vertical momentum balance in the vibrated box ******************************
