@@ -174,7 +174,7 @@ void cell_restore(dm_sim *s, const int32_t *order) {
 /* One axis of cell_exit_time: when does coordinate q, moving at v, leave
    cell index k of width w out of nk?  The far side of the last cell is
    `length` exactly, so periodic wrapping meets it without round-off. */
-static double exit_along(double q, double v, int k, int nk, double w,
+DM_INLINE double exit_along(double q, double v, int k, int nk, double w,
                          double length, int periodic) {
   if (v > 0) {
     if (k == nk - 1 && !periodic) return NEVER;

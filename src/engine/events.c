@@ -19,6 +19,7 @@
 ** while approaching collides at once, so overlaps never grow.
 **
 */
+#include <stdlib.h>
 #include "sim.h"
 
 /* Is the contact of a and b, dt after a's clock, through a separator? */
@@ -93,9 +94,35 @@ static void new_neighbours(const cellgrid *g, int cx, int cy, int ddx, int ddy, 
   }
 }
 
+/* One candidate q (index j) for i's probe: q at i's clock stands at r
+   from i and moves at v relative to it.  i itself needs no test: with
+   r = 0 it is "separating" (r.v = 0). */
+DM_INLINE void consider(const dm_sim *s, int32_t i, probe *pr, int32_t j, const body *q,
+                        double rx, double ry, double vx, double vy, double sx, double sy) {
+  double rv = rx * vx + ry * vy;
+  if (rv >= 0) return;                           /* separating */
+  double c = rx * rx + ry * ry - pr->contact2[q->species];
+  double dt, bound = pr->bound;
+  if (c <= 0) {
+    dt = 0;                                      /* touching, approaching */
+  } else {
+    double v2 = vx * vx + vy * vy;
+    /* Cheap rejection before the square root: if at the bound (before
+       the closest approach, bound v2 < -rv) the gap is still open, they
+       meet later. */
+    if (bound * v2 < -rv && (v2 * bound + 2 * rv) * bound + c > 0) return;
+    double disc = rv * rv - v2 * c;
+    if (disc < 0) return;                        /* they miss */
+    dt = c / (-rv + sqrt(disc));
+  }
+  if (dt < bound && !(s->nsep > 0 && blocked(s, &s->b[i], q, sx, sy, dt))) {
+    pr->bound = dt;
+    pr->best = j;
+  }
+}
+
 /* The particles of one cell, whose periodic image is shifted by (sx, sy).
-   This loop is where the engine spends most of its time.  i itself needs
-   no test: with r = 0 it is "separating" (r.v = 0).  `falling` is a
+   This loop is where the engine spends most of its time.  `falling` is a
    constant at each call site, so the terms of gravity vanish from the
    loop without gravity (multiplying by g = 0 would cost the same as
    computing them). */
@@ -103,7 +130,6 @@ DM_INLINE void probe_cell(const dm_sim *s, int32_t i, probe *pr, int cell, doubl
                           const int falling, double g) {
   const body *restrict b = s->b;
   const double ax = pr->ax - sx, ay = pr->ay - sy, avx = pr->avx, avy = pr->avy, t0 = pr->t0;
-  double bound = pr->bound;
   for (int32_t j = s->cells.head[cell]; j >= 0; j = b[j].cell_next) {
     const body *q = &b[j];
     double dtq = t0 - q->t;
@@ -112,47 +138,59 @@ DM_INLINE void probe_cell(const dm_sim *s, int32_t i, probe *pr, int cell, doubl
     double rx = q->x + q->vx * dtq - ax;
     double ry = (falling ? q->y + (q->vy - 0.5 * g * dtq) * dtq : q->y + q->vy * dtq) - ay;
     double vx = q->vx - avx, vy = (falling ? q->vy - g * dtq : q->vy) - avy;
-    double rv = rx * vx + ry * vy;
-    if (rv >= 0) continue;                       /* separating */
-    double c = rx * rx + ry * ry - pr->contact2[q->species];
-    double dt;
-    if (c <= 0) {
-      dt = 0;                                    /* touching, approaching */
-    } else {
-      double v2 = vx * vx + vy * vy;
-      /* Cheap rejection before the square root: if at the bound (before
-         the closest approach, bound v2 < -rv) the gap is still open, they
-         meet later. */
-      if (bound * v2 < -rv && (v2 * bound + 2 * rv) * bound + c > 0) continue;
-      double disc = rv * rv - v2 * c;
-      if (disc < 0) continue;                    /* they miss */
-      dt = c / (-rv + sqrt(disc));
-    }
-    if (dt < bound && !(s->nsep > 0 && blocked(s, &b[i], q, sx, sy, dt))) {
-      bound = dt;
-      pr->best = j;
-    }
+    consider(s, i, pr, j, q, rx, ry, vx, vy, sx, sy);
   }
-  pr->bound = bound;
+}
+
+/* The same for two particles a and b at once, both standing at t0, over
+   a cell that neighbours them both (no gravity, no periodic shift): each
+   candidate is read and brought to t0 once.  For each of the two the
+   candidates come in the order its own search would meet them, so the
+   result is exactly that of two searches. */
+DM_INLINE void probe_cell_both(const dm_sim *s, int32_t a, probe *pa, int32_t b, probe *pb,
+                               int cell) {
+  const body *restrict bodies = s->b;
+  const double t0 = pa->t0;
+  for (int32_t j = s->cells.head[cell]; j >= 0; j = bodies[j].cell_next) {
+    const body *q = &bodies[j];
+    double dtq = t0 - q->t;
+    double qx = q->x + q->vx * dtq, qy = q->y + q->vy * dtq;
+    consider(s, a, pa, j, q, qx - pa->ax, qy - pa->ay, q->vx - pa->avx, q->vy - pa->avy, 0, 0);
+    consider(s, b, pb, j, q, qx - pb->ax, qy - pb->ay, q->vx - pb->avx, q->vy - pb->avy, 0, 0);
+  }
+}
+
+/* A probe for i's search, bounded by the soonest event it already has
+   (a collision or a wall: a crossing does not end the search, since the
+   partners it finds stay partners beyond it). */
+static inline probe probe_start(const dm_sim *s, int32_t i) {
+  const body *bi = &s->b[i];
+  const plan *pi = &s->p[i];
+  probe pr = {s->contact2 + bi->species * s->nspecies, bi->x, bi->y, bi->vx, bi->vy, bi->t,
+              (pi->t_coll < pi->t_wall ? pi->t_coll : pi->t_wall) - bi->t, -1};
+  return pr;
+}
+
+/* Write what the search found into i's plan. */
+static inline void probe_done(dm_sim *s, int32_t i, const probe *pr) {
+  if (pr->best >= 0) {
+    plan *pi = &s->p[i];
+    pi->t_coll = pr->t0 + pr->bound;
+    pi->partner = pr->best;
+    pi->partner_ncoll = s->b[pr->best].ncoll;
+  }
 }
 
 /* Look for a sooner collision of i with the particles of a set of cells
    (i stands at its clock), keeping the one it already has if sooner. */
 static void scan_cells(dm_sim *s, int32_t i, const cell_set *cs) {
-  const body *bi = &s->b[i];
-  plan *pi = &s->p[i];
-  probe pr = {s->contact2 + bi->species * s->nspecies, bi->x, bi->y, bi->vx, bi->vy, bi->t,
-              (pi->t_coll < pi->t_wall ? pi->t_coll : pi->t_wall) - bi->t, -1};
+  probe pr = probe_start(s, i);
   if (s->gravity == 0)
     for (int k = 0; k < cs->n; k++) probe_cell(s, i, &pr, cs->cell[k], cs->sx[k], cs->sy[k], 0, 0);
   else
     for (int k = 0; k < cs->n; k++)
       probe_cell(s, i, &pr, cs->cell[k], cs->sx[k], cs->sy[k], 1, s->gravity);
-  if (pr.best >= 0) {
-    pi->t_coll = pr.t0 + pr.bound;
-    pi->partner = pr.best;
-    pi->partner_ncoll = s->b[pr.best].ncoll;
-  }
+  probe_done(s, i, &pr);
 }
 
 static inline double plan_key(const plan *p) {
@@ -179,16 +217,22 @@ static void next_crossing(dm_sim *s, int32_t i) {
   }
 }
 
-/* Everything particle i (standing at the current time) will do next. */
-static void predict_plan(dm_sim *s, int32_t i) {
-  body *bi = &s->b[i];
+/* Particle i's events that involve no other particle, from scratch: its
+   wall and its crossing; no collision yet. */
+static void plan_alone(dm_sim *s, int32_t i) {
   plan *pi = &s->p[i];
   int wall;
-  pi->t_wall = geo_wall_time(s, bi, &wall);
+  pi->t_wall = geo_wall_time(s, &s->b[i], &wall);
   pi->wall = (int16_t)wall;
   next_crossing(s, i);
   pi->t_coll = NEVER;
   pi->partner = -1;
+}
+
+/* Everything particle i (standing at the current time) will do next. */
+static void predict_plan(dm_sim *s, int32_t i) {
+  plan *pi = &s->p[i];
+  plan_alone(s, i);
   cell_set cs;
   neighbourhood(&s->cells, pi->cx, pi->cy, &cs);
   scan_cells(s, i, &cs);
@@ -197,6 +241,44 @@ static void predict_plan(dm_sim *s, int32_t i) {
 void ev_predict(dm_sim *s, int32_t i) {
   predict_plan(s, i);
   ev_schedule(s, i);
+}
+
+static inline int interior(const cellgrid *g, int cx, int cy) {
+  return cx > 0 && cx < g->nx - 1 && cy > 0 && cy < g->ny - 1;
+}
+
+/* Both partners of a collision, standing together at the current time:
+   their neighbourhoods overlap (4 to 9 of their 9 cells each), and the
+   cells they share are searched once for both.  Each still meets its
+   candidates in its own order, so this is exactly ev_predict(a) and then
+   ev_predict(b), at about two thirds of the cost.  Under gravity or by a
+   side of the box, it is just that. */
+static void predict_pair(dm_sim *s, int32_t a, int32_t b) {
+  const cellgrid *g = &s->cells;
+  int ax = s->p[a].cx, ay = s->p[a].cy, bx = s->p[b].cx, by = s->p[b].cy;
+  if (s->gravity != 0 || !interior(g, ax, ay) || !interior(g, bx, by) || abs(ax - bx) > 1 ||
+      abs(ay - by) > 1) {
+    ev_predict(s, a);
+    ev_predict(s, b);
+    return;
+  }
+  plan_alone(s, a);
+  plan_alone(s, b);
+  probe pa = probe_start(s, a), pb = probe_start(s, b);
+  int x0 = (ax < bx ? ax : bx) - 1, x1 = (ax > bx ? ax : bx) + 1;
+  int y0 = (ay < by ? ay : by) - 1, y1 = (ay > by ? ay : by) + 1;
+  for (int y = y0; y <= y1; y++)           /* row by row, as each one's own search */
+    for (int x = x0; x <= x1; x++) {
+      int near_a = abs(x - ax) <= 1 && abs(y - ay) <= 1, near_b = abs(x - bx) <= 1 && abs(y - by) <= 1;
+      int cell = y * g->nx + x;
+      if (near_a && near_b) probe_cell_both(s, a, &pa, b, &pb, cell);
+      else if (near_a) probe_cell(s, a, &pa, cell, 0, 0, 0, 0);
+      else if (near_b) probe_cell(s, b, &pb, cell, 0, 0, 0, 0);
+    }
+  probe_done(s, a, &pa);
+  probe_done(s, b, &pb);
+  ev_schedule(s, a);
+  ev_schedule(s, b);
 }
 
 /* File every particle's plan in a calendar sized for the spread of the
@@ -288,8 +370,7 @@ static void do_collision(dm_sim *s, int32_t i) {
   }
   body_move_to(&s->b[j], s->now, s->gravity);
   coll_pair(s, i, j);
-  ev_predict(s, i);
-  ev_predict(s, j);
+  predict_pair(s, i, j);
 }
 
 /* Advance the clock to local time t, integrating the kinetic tensor
