@@ -37,7 +37,7 @@ static inline int32_t current_list(const calendar *c) {
   return (int32_t)(c->current & (c->nbucket - 1));
 }
 
-static inline void list_push(calendar *c, int32_t list, int32_t id) {
+DM_INLINE void list_push(calendar *c, int32_t list, int32_t id) {
   cal_node *e = &c->node[id];
   int32_t h = c->head[list];
   e->next = h;
@@ -48,7 +48,7 @@ static inline void list_push(calendar *c, int32_t list, int32_t id) {
   if (list < c->nbucket) c->nlisted++;
 }
 
-static inline void list_remove(calendar *c, int32_t id) {
+DM_INLINE void list_remove(calendar *c, int32_t id) {
   const cal_node *e = &c->node[id];
   int32_t nx = e->next, pv = e->prev;
   if (pv >= 0) c->node[pv].next = nx;
@@ -67,7 +67,7 @@ static inline int64_t bucket_of(const calendar *c, double t) {
 /* File an entry by its key.  A key in the current bucket (or, by
    round-off, before it) joins the current list, and replaces the
    remembered soonest entry if it comes first. */
-static void file(calendar *c, int32_t id) {
+DM_INLINE void file(calendar *c, int32_t id) {
   c->count++;
   int64_t k = bucket_of(c, c->node[id].key);
   if (k <= c->current) {
@@ -80,7 +80,7 @@ static void file(calendar *c, int32_t id) {
   }
 }
 
-static void unfile(calendar *c, int32_t id) {
+DM_INLINE void unfile(calendar *c, int32_t id) {
   list_remove(c, id);
   if (c->top == id) c->top = TOP_UNKNOWN;
   c->node[id].where = UNFILED;
@@ -198,7 +198,7 @@ static int advance(calendar *c) {
 }
 
 /* The least (key, id) of the current bucket's list. */
-static int32_t scan_current(const calendar *c) {
+DM_INLINE int32_t scan_current(const calendar *c) {
   int32_t best = c->head[current_list(c)];
   for (int32_t id = c->node[best].next; id >= 0; id = c->node[id].next)
     if (before(c, id, best)) best = id;
