@@ -103,6 +103,20 @@ static int parse(wt_state *w, int argc, char **argv) {
 
 /* ** Loading and restarting ********************************************* */
 
+/* A script that cannot be opened or read ends the command as it ends
+   `demon SCRIPT` (the same words, status 1) before the screen is taken:
+   there is nothing to edit and press r for.  Lua's own loader is asked,
+   so the message is the one it gives; a script that fails to compile or
+   run is shown in the view instead (edit it, press r). */
+static int script_unreadable(const char *script) {
+  lua_State *L = luaL_newstate();
+  if (L == NULL) return 0;                     /* the load will say so */
+  int unreadable = luaL_loadfile(L, script) == LUA_ERRFILE;
+  if (unreadable) fprintf(stderr, "demon: %s\n", lua_tostring(L, -1));
+  lua_close(L);
+  return unreadable;
+}
+
 /* The controls from the new sim: the opening as the script made it. */
 static void init_controls(wt_state *w) {
   w->pending = 0;
@@ -309,6 +323,11 @@ int demon_watch(int argc, char **argv) {
     free(w->args);
     free(w);
     return st < 0 ? 0 : st;
+  }
+  if (script_unreadable(w->script)) {
+    free(w->args);
+    free(w);
+    return 1;
   }
   setlocale(LC_ALL, "");
   setlocale(LC_NUMERIC, "C");           /* Lua's numbers keep their decimal point */
