@@ -708,9 +708,13 @@ static void draw_title(const wt_state *w) {
   if (used + rw + 3 < COLS) put(0, COLS - rw - 1, rw, st_title(), "%s", right);
 }
 
+int dr_too_small(void) { return COLS < MIN_W || LINES < MIN_H; }
+
+/* Short lines: the terminal may be very narrow. */
 static void draw_too_small(void) {
-  put(LINES / 2, 0, COLS, st_bold(), "demon watch needs at least %dx%d", MIN_W, MIN_H);
-  put(LINES / 2 + 1, 0, COLS, plain, "(this terminal is %dx%d; q quits)", COLS, LINES);
+  put(LINES / 2 - 1, 0, COLS, st_bold(), "demon watch needs at least %dx%d", MIN_W, MIN_H);
+  put(LINES / 2, 0, COLS, plain, "(this terminal is %dx%d)", COLS, LINES);
+  put(LINES / 2 + 1, 0, COLS, plain, "paused until it grows; q quits");
 }
 
 static void draw_error(const wt_state *w, const layout *l) {
@@ -738,7 +742,7 @@ static void draw_error(const wt_state *w, const layout *l) {
 
 void dr_screen(wt_state *w) {
   erase();
-  if (COLS < MIN_W || LINES < MIN_H) {
+  if (dr_too_small()) {
     draw_too_small();
     refresh();
     return;

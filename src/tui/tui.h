@@ -255,6 +255,8 @@ void ser_record_row(wt_state *w, const ser_point *p);
 void dr_init(const wt_caps *caps);
 void dr_screen(wt_state *w);        /* the whole screen, then refresh */
 void dr_loading(wt_state *w);       /* while the script runs */
+/* Smaller than the view needs: it pauses and takes only q (and resizes). */
+int dr_too_small(void);
 
 /* ** term.c ************************************************************* */
 

@@ -254,6 +254,7 @@ static void handle_key(wt_state *w, int ch) {
     w->quit = 1;
     return;
   }
+  if (dr_too_small()) return;                   /* nobody sees what a key would do */
   if (w->help_open) {
     w->help_open = 0;
     return;
@@ -283,7 +284,7 @@ static void wait_keys(wt_state *w, double deadline) {
 static void run(wt_state *w) {
   while (!w->quit && !term_signal()) {
     double start = term_now();
-    if (w->sim) {
+    if (w->sim && !dr_too_small()) {           /* too small: paused until it grows */
       adv_pending(w);
       if (!w->paused) step(w);
       if (w->sim) measure_rate(w);
