@@ -109,6 +109,11 @@ void col_guard(wt_state *w) {
           tc, 100 * TC_FRACTION);
 }
 
+void col_keep_tc(wt_state *w, double tc) {
+  if (w->sim == NULL || !(tc > 0) || !alpha_lowered(w) || dm_tc(w->sim) >= tc) return;
+  if (set_tc(w, tc)) w->tc_auto = tc;
+}
+
 /* ** Noticing a collapse ************************************************ */
 
 void col_collapsed(wt_state *w, const char *detail) {

@@ -654,18 +654,21 @@ static void frame(int y0, int x0, int h, int w) {
 }
 
 static void draw_help(const wt_state *w) {
+  /* At most 60 columns each: the width of the help at 80 columns. */
   static const char *const lines[][2] = {
     {"space", "pause / run (after grains stuck: loosen them, TC on)"},
     {".", "one step (a frame's worth) while paused"},
-    {"+ -", "add / remove grains: 10% of each species, at least one"},
-    {"a A", "lower / raise the restitution by 0.01 (TC on below its start)"},
+    {"+ -", "add / remove grains: 10% of each species (= adds too)"},
+    {"a A", "lower / raise the restitution α by 0.01 (TC below start)"},
     {"h", "close / open the opening under the separator"},
     {"[ ]", "lower / raise the separator's lower end y0 by 0.05 L"},
     {"< >", "slower / faster (collisions per particle per second)"},
-    {"r", "restart the scenario with a new seed"},
+    {"r", "restart: a new seed, the same N, α, opening and speed"},
+    {"R", "reset: all back to the scenario's start (its seed too)"},
     {"s", "save a snapshot here: positions (.dat), checkpoint (.demon)"},
     {"?", "this help (any key closes it)"},
     {"q", "quit"},
+    {"Ctrl-L", "repaint the screen"},
   };
   int nl = (int)(sizeof lines / sizeof *lines);
   int h = nl + w->nkeys + 7, wd = COLS - 8 < 76 ? COLS - 8 : 76;

@@ -30,7 +30,7 @@
 #define WATCH_REG "demon.watch"       /* the registry table the seed hook reads */
 
 /* Keys of the view itself: a scenario may not take them. */
-static const char builtin_keys[] = " .+=-aAh[]<>rsq?";
+static const char builtin_keys[] = " .+=-aAh[]<>rRsq?";
 
 /* ** Output into the pane ********************************************** */
 
@@ -202,7 +202,7 @@ static int read_key(lua_State *L, wt_state *w) {
   const char *ks = lua_tostring(L, -2);
   unsigned char ch = (unsigned char)ks[0];
   if (ch < 0x21 || ch > 0x7e || strchr(builtin_keys, ch)) {
-    set_error(w, "watch: keys['%s']: that key is one of watch's own (space . + = - a A h [ ] < > r s q ?)",
+    set_error(w, "watch: keys['%s']: that key is one of watch's own (space . + = - a A h [ ] < > r R s q ?)",
               ks);
     return -1;
   }

@@ -8,6 +8,7 @@
 **                    pane, the scenario's own keys (as coroutines)
 **         advance.c  advancing the simulation in bounded slices
 **         actions.c  the built-in keys that change the simulation
+**         keep.c     what r carries over to its new start
 **         collapse.c the guard against inelastic collapse: TC on when α
 **                    is lowered, a stalled clock noticed, recovery
 **         series.c   ε over time, its histogram, the --record file
@@ -144,7 +145,7 @@ typedef struct wt_state {
   dm_sim *sim;                 /* NULL while there is none (an error) */
   char title[96];
   unsigned long seed;
-  int seed_known, loading, restarts;
+  int seed_known, loading;
   char error[4096];            /* why there is no sim */
   wt_key keys[WT_MAXKEYS];
   int nkeys;
@@ -153,6 +154,7 @@ typedef struct wt_state {
   uint64_t task_wake;          /* resume once collisions reach this */
   /* controls */
   int paused, speed, help_open;
+  int speed0;                  /* the speed at the start: R goes back to it */
   double y0;                   /* the opening's height, a fraction of L */
   int closed;                  /* the separators reach the floor */
   int pending;                 /* separators wait for the way to clear */
@@ -235,6 +237,29 @@ void col_collapsed(wt_state *w, const char *detail);
 /* After a collapse: TC on (stronger if it was), and run again if `run`.
    0 if there was no collapse to recover from. */
 int col_resume(wt_state *w, int run);
+
+/* Keep the TC model the view had on before r (the same system: the
+   same tc), if α is below the scenario's on the new sim too. */
+void col_keep_tc(wt_state *w, double tc);
+
+/* ** keep.c ************************************************************* */
+
+typedef struct {
+  int ns;                      /* 0: nothing kept */
+  long *count;                 /* per species */
+  double *alpha;               /* ns x ns */
+  char *names;                 /* ns x DM_NAME_MAX: the same species? */
+  dm_separator sep[WT_MAXSEP];
+  int nsep, closed;
+  double y0, tc;               /* tc: the one the view set, 0: none */
+} wt_kept;
+
+/* What the class changed, from w->sim (1, or 0 if there is none). */
+int kp_save(const wt_state *w, wt_kept *k);
+/* Onto the new w->sim; `said` lists what differed from its start.
+   1 if something did, 0 if not, -1 if the species are not the same. */
+int kp_apply(wt_state *w, const wt_kept *k, char *said, size_t len);
+void kp_free(wt_kept *k);
 
 /* ** actions.c ********************************************************** */
 

@@ -35,7 +35,8 @@ static void usage(FILE *f) {
     "  --mono         no colours (as with NO_COLOR set)\n"
     "  --help         this text\n"
     "keys: space pause, . step, + - grains, a A alpha, h opening, [ ] y0,\n"
-    "      < > speed, r restart, s snapshot, ? help, q quit\n"
+    "      < > speed, r restart (new seed, same set-up), R reset (the scenario's\n"
+    "      start), s snapshot, Ctrl-L repaint, ? help, q quit\n"
     "See docs/watch.md.\n");
 }
 
@@ -136,27 +137,61 @@ static void init_controls(wt_state *w) {
   if (!w->closed) w->y0 = from;
 }
 
-static void load(wt_state *w, int override, unsigned long seed) {
+/* Run the script (with `seed` instead of its own if override); 1 if it
+   gave a sim, else its error is the latest message. */
+static int load(wt_state *w, int override, unsigned long seed) {
   dr_loading(w);
   int ok = scr_load(w, override, seed) == 0;
   init_controls(w);
   if (!ok) {
     const char *nl = strchr(w->error, '\n');
     msg_add(&w->log, MSG_ERROR, "%.*s", nl ? (int)(nl - w->error) : (int)strlen(w->error), w->error);
-    return;
+    return 0;
   }
   ser_record_header(w);
-  if (w->restarts > 0) msg_add(&w->log, MSG_INFO, "r: restarted with seed %lu: N=%ld", w->seed, dm_count(w->sim));
-  else msg_add(&w->log, MSG_INFO, "%s: N=%ld; press ? for the keys", w->title, dm_count(w->sim));
+  return 1;
 }
 
+static const char *speed_name(int level, char *buf, size_t len) {
+  if (level == ADV_MAX) snprintf(buf, len, "max");
+  else snprintf(buf, len, "%g/s", adv_speeds[level]);
+  return buf;
+}
+
+/* r: the next seed, and what the class changed put back (keep.c).
+   After an error: the script again as it is. */
 static void restart(wt_state *w) {
-  int had_sim = w->sim != NULL;
+  if (w->sim == NULL) {
+    msg_add(&w->log, MSG_INFO, "r: running %s again ...", w->script);
+    if (load(w, 0, 0)) msg_add(&w->log, MSG_INFO, "r: %s: N=%ld", w->title, dm_count(w->sim));
+    return;
+  }
   unsigned long seed = w->seed_known ? w->seed + 1 : 1;
-  w->restarts++;
-  if (had_sim) msg_add(&w->log, MSG_INFO, "r: restarting with seed %lu ...", seed);
-  else msg_add(&w->log, MSG_INFO, "r: running %s again ...", w->script);
-  load(w, had_sim, seed);
+  wt_kept kept;
+  kp_save(w, &kept);
+  msg_add(&w->log, MSG_INFO, "r: restarting with seed %lu ...", seed);
+  if (load(w, 1, seed)) {
+    char said[160];
+    int r = kp_apply(w, &kept, said, sizeof said);
+    if (r < 0) msg_add(&w->log, MSG_INFO, "r: restarted with seed %lu: the scenario's species changed, "
+                                          "so it starts as written: N=%ld", w->seed, dm_count(w->sim));
+    else if (r > 0) msg_add(&w->log, MSG_INFO, "r: restarted with seed %lu, kept %s (R: the start)", w->seed, said);
+    else msg_add(&w->log, MSG_INFO, "r: restarted with seed %lu: N=%ld", w->seed, dm_count(w->sim));
+  }
+  kp_free(&kept);
+}
+
+/* R: everything as when the view started — the script as written (its
+   own seed), the speed of the command line. */
+static void reset(wt_state *w) {
+  char sp[16];
+  msg_add(&w->log, MSG_INFO, "R: back to the scenario's start ...");
+  w->speed = w->speed0;
+  if (!load(w, 0, 0)) return;
+  char seed[32] = "";
+  if (w->seed_known) snprintf(seed, sizeof seed, "seed %lu, ", w->seed);
+  msg_add(&w->log, MSG_INFO, "R: back to the scenario's start: %sN=%ld, α %.2f, speed %s", seed,
+          dm_count(w->sim), dm_restitution(w->sim, 0, 0), speed_name(w->speed, sp, sizeof sp));
 }
 
 /* ** Frames ************************************************************* */
@@ -260,6 +295,7 @@ static void handle_key(wt_state *w, int ch) {
     return;
   }
   if (ch == 'r') restart(w);
+  else if (ch == 'R') reset(w);
   else if (w->sim) sim_key(w, ch);
 }
 
@@ -320,6 +356,7 @@ int demon_watch(int argc, char **argv) {
   w->hist.n = -1;
   w->value_ref = w->sim_ref = w->keys_ref = w->task_ref = LUA_NOREF;
   int st = parse(w, argc, argv);
+  w->speed0 = w->speed;
   if (st != 0) {
     free(w->args);
     free(w);
@@ -347,7 +384,8 @@ int demon_watch(int argc, char **argv) {
     return EXIT_USAGE;
   }
   dr_init(&w->caps);
-  load(w, 0, 0);
+  if (load(w, 0, 0))
+    msg_add(&w->log, MSG_INFO, "%s: N=%ld; press ? for the keys", w->title, dm_count(w->sim));
   run(w);
   return finish(w);
 }

@@ -1,0 +1,141 @@
+/*
+** keep.c — what `r` carries over to its new start.
+**
+** `r` runs the script again with the next seed: a new random start of
+** the system the class has set up, so the grains (per species), the
+** restitution, the separators (h, [ ], a scenario's key) and the TC
+** model the view turned on are put back on the new sim; the speed is the
+** view's own and stays anyway.  `R` (watch.c) keeps nothing.  Only a
+** scenario with the same species (names, in order) gets them: an edited
+** script starts as written.
+*/
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "tui.h"
+
+void kp_free(wt_kept *k) {
+  free(k->count);
+  free(k->alpha);
+  free(k->names);
+  memset(k, 0, sizeof *k);
+}
+
+int kp_save(const wt_state *w, wt_kept *k) {
+  memset(k, 0, sizeof *k);
+  const dm_sim *s = w->sim;
+  if (s == NULL) return 0;
+  int ns = dm_nspecies(s);
+  k->count = malloc((size_t)ns * sizeof *k->count);
+  k->alpha = malloc((size_t)ns * (size_t)ns * sizeof *k->alpha);
+  k->names = calloc((size_t)ns, DM_NAME_MAX);
+  if (k->count == NULL || k->alpha == NULL || k->names == NULL) {
+    kp_free(k);
+    return 0;
+  }
+  k->ns = ns;
+  for (int a = 0; a < ns; a++) {
+    const dm_species *sp = dm_species_get(s, a);
+    k->count[a] = sp->count;
+    memcpy(k->names + (size_t)a * DM_NAME_MAX, sp->name, DM_NAME_MAX);
+    for (int b = 0; b < ns; b++) k->alpha[a * ns + b] = dm_restitution(s, a, b);
+  }
+  /* The separators as asked: a closing that waits is still the class's. */
+  k->nsep = w->pending ? w->ntarget : dm_nseparators(s);
+  if (k->nsep > WT_MAXSEP) k->nsep = WT_MAXSEP;
+  for (int i = 0; i < k->nsep; i++) k->sep[i] = w->pending ? w->target[i] : dm_separator_get(s, i);
+  k->closed = w->closed;
+  k->y0 = w->y0;
+  k->tc = w->tc_auto;
+  return 1;
+}
+
+/* ** Putting it back **************************************************** */
+
+static int same_species(const dm_sim *s, const wt_kept *k) {
+  if (dm_nspecies(s) != k->ns) return 0;
+  for (int a = 0; a < k->ns; a++)
+    if (strncmp(dm_species_get(s, a)->name, k->names + (size_t)a * DM_NAME_MAX, DM_NAME_MAX)) return 0;
+  return 1;
+}
+
+static void note(char *buf, size_t len, const char *what) {
+  size_t used = strlen(buf);
+  if (used < len) snprintf(buf + used, len - used, "%s%s", used ? ", " : "", what);
+}
+
+/* Before the grains: the fewer grains there are, the likelier the way
+   is clear.  Blocked, it waits as a closing by h does. */
+static void put_separators(wt_state *w, const wt_kept *k, char *said, size_t len) {
+  int n = dm_nseparators(w->sim);
+  if (n != k->nsep) return;
+  int differs = w->closed != k->closed || fabs(w->y0 - k->y0) > 1e-9;
+  for (int i = 0; i < n; i++) {
+    dm_separator now = dm_separator_get(w->sim, i);
+    differs |= memcmp(&now, &k->sep[i], sizeof now) != 0;
+    w->target[i] = k->sep[i];
+  }
+  if (!differs) return;
+  w->ntarget = n;
+  w->closed = k->closed;
+  w->y0 = k->y0;
+  dm_status st = dm_set_separators(w->sim, n, w->target);
+  w->pending = st == DM_EBLOCKED;
+  if (st != DM_OK && st != DM_EBLOCKED) {
+    msg_add(&w->log, MSG_ERROR, "r: cannot put the separators back: %s", dm_error(w->sim));
+    adv_sync_geometry(w);
+    return;
+  }
+  char what[48];
+  if (k->closed) snprintf(what, sizeof what, "opening closed");
+  else snprintf(what, sizeof what, "y0=%.2f L", k->y0);
+  note(said, len, what);
+}
+
+static void put_grains(wt_state *w, const wt_kept *k, char *said, size_t len) {
+  dm_sim *s = w->sim;
+  int changed = 0;
+  for (int a = 0; a < k->ns; a++) {
+    long d = k->count[a] - dm_species_get(s, a)->count, removed = 0;
+    if (d == 0) continue;
+    dm_status st = d > 0 ? dm_add(s, a, d, -1, -1.0) : dm_remove(s, a, -1, -d, &removed);
+    if (st != DM_OK) {
+      msg_add(&w->log, MSG_ERROR, "r: cannot put the grains back: %s", dm_error(s));
+      break;
+    }
+    changed = 1;
+  }
+  char what[32];
+  snprintf(what, sizeof what, "N=%ld", dm_count(s));
+  if (changed) note(said, len, what);
+}
+
+static void put_alpha(wt_state *w, const wt_kept *k, char *said, size_t len) {
+  int ns = k->ns, differs = 0;
+  double lo = 1, hi = 0;
+  for (int i = 0; i < ns * ns; i++) {
+    differs |= dm_restitution(w->sim, i / ns, i % ns) != k->alpha[i];
+    lo = fmin(lo, k->alpha[i]);
+    hi = fmax(hi, k->alpha[i]);
+  }
+  if (!differs) return;
+  if (dm_set_restitution(w->sim, k->alpha) != DM_OK) {
+    msg_add(&w->log, MSG_ERROR, "r: cannot put α back: %s", dm_error(w->sim));
+    return;
+  }
+  char what[48];
+  if (lo == hi) snprintf(what, sizeof what, "α %.2f", lo);
+  else snprintf(what, sizeof what, "α %.2f .. %.2f", lo, hi);
+  note(said, len, what);
+}
+
+int kp_apply(wt_state *w, const wt_kept *k, char *said, size_t len) {
+  said[0] = '\0';
+  if (w->sim == NULL || k->ns == 0) return 0;
+  if (!same_species(w->sim, k)) return -1;
+  put_separators(w, k, said, len);
+  put_grains(w, k, said, len);
+  put_alpha(w, k, said, len);
+  col_keep_tc(w, k->tc);
+  return said[0] != '\0';
+}
