@@ -160,22 +160,25 @@ typedef struct {
   int y, x, h, w;
 } rect;
 
+static int keybar_rows(const wt_state *w);
+
 typedef struct {
   rect box;                  /* the picture inside its walls */
   rect side;                 /* compartments, geometry, chart, histogram */
   rect pane;                 /* message history */
-  int latest, status, keys;  /* rows */
+  int latest, status, keys;  /* rows (keys: the first of the key bar's) */
 } layout;
 
 static layout make_layout(const wt_state *w) {
   layout l;
   int H = LINES, W = COLS;
   int pane = H >= 34 ? 5 : H >= 28 ? 3 : 2;
-  l.keys = H - 1;
-  l.status = H - 2;
-  l.latest = H - 3;
-  l.pane = (rect){H - 3 - pane, 0, pane, W};
-  int main_h = H - 4 - pane;           /* rows 1 .. main_h */
+  int kr = keybar_rows(w);
+  l.keys = H - kr;
+  l.status = H - kr - 1;
+  l.latest = H - kr - 2;
+  l.pane = (rect){l.latest - pane, 0, pane, W};
+  int main_h = l.pane.y - 1;           /* rows 1 .. main_h */
   double width = 1, height = 1;
   if (w->sim) dm_box(w->sim, &width, &height);
   double aspect = height / width;
@@ -481,11 +484,29 @@ static void draw_hist_bars(const wt_state *w, rect c) {
   free(col);
 }
 
+/* The longest caption that fits whole: a caption cut mid-word reads
+   as nonsense from the back of a room. */
+static void hist_caption(const wt_state *w, int y, int x, int width) {
+  static const char *const forms[] = {
+    "  %ld samples, one per collision per particle, since the last change",
+    "  %ld samples, one per coll/part, since the last change",
+    "  %ld samples since the last change",
+    "  %ld samples",
+  };
+  char buf[128];
+  for (size_t i = 0; i < sizeof forms / sizeof *forms; i++) {
+    snprintf(buf, sizeof buf, forms[i], w->hist.samples);
+    if (text_width(buf) <= width) {
+      put(y, x, width, st_dim(), "%s", buf);
+      return;
+    }
+  }
+}
+
 static void draw_hist(const wt_state *w, rect r, const ser_point *now) {
   if (r.h < 3 || dm_ncompartments(w->sim) != 2) return;
-  put(r.y, r.x, r.w, st_bold(), "histogram of %s", U("ε", "eps"));
-  put(r.y, r.x + 13 + text_width(U("ε", "eps")), r.w - 14, st_dim(),
-      "  %ld samples, one per collision per particle, since the last change", w->hist.samples);
+  int used = put(r.y, r.x, r.w, st_bold(), "histogram of %s", U("ε", "eps"));
+  hist_caption(w, r.y, r.x + used, r.w - used);
   rect c = {r.y + 1, r.x + 4, r.h - 2, r.w - 4};
   if (w->hist.bins && w->hist.samples > 0) draw_hist_bars(w, c);
   int axis = r.y + r.h - 1;
@@ -568,17 +589,64 @@ static void draw_status(const wt_state *w, int y, const ser_point *p, int has_ep
 
 /* ** Messages *********************************************************** */
 
+/* The bytes of text that fill at most `width` columns, ending at a space
+   when there is one to end at: lines are wrapped, not cut mid-word. */
+static size_t wrap_len(const char *text, int width) {
+  size_t i = 0, at_space = 0;
+  int cols = 0;
+  while (text[i]) {
+    if (((unsigned char)text[i] & 0xc0) != 0x80) {
+      if (cols == width) break;
+      cols++;
+    }
+    if (text[i] == ' ') at_space = i;
+    i++;
+  }
+  while (((unsigned char)text[i] & 0xc0) == 0x80) i++;
+  if (text[i] == '\0' || at_space == 0) return i;
+  return at_space;
+}
+
+#define WRAP_MAX 8            /* rows one message may take in the pane */
+
+/* The message's rows (a start and length each), the later ones indented. */
+static int wrap_rows(const char *text, int width, const char **start, int *len) {
+  int n = 0;
+  while (*text && n < WRAP_MAX) {
+    int w = n == 0 ? width : width - 2;
+    if (w < 8) w = 8;
+    size_t k = wrap_len(text, w);
+    start[n] = text, len[n++] = (int)k;
+    text += k;
+    while (*text == ' ') text++;
+  }
+  return n;
+}
+
 static void draw_pane(const wt_state *w, rect r, int latest) {
   int skip = 0;                     /* the latest message has a row of its own */
   const msg_line *newest = msg_get(&w->log, 0);
   if (newest && newest->kind != MSG_OUTPUT && strcmp(newest->text, w->log.latest.text) == 0) skip = 1;
-  for (int i = 0; i < r.h; i++) {
+  int bottom = r.y + r.h - 1;
+  for (int i = 0; bottom >= r.y; i++) {
     const msg_line *l = msg_get(&w->log, skip + i);
     if (l == NULL) break;
-    put(r.y + r.h - 1 - i, 0, COLS, l->kind == MSG_OUTPUT ? plain : st_kind(l->kind), "%s", l->text);
+    const char *start[WRAP_MAX];
+    int len[WRAP_MAX];
+    int n = wrap_rows(l->text, COLS, start, len);
+    style st = l->kind == MSG_OUTPUT ? plain : st_kind(l->kind);
+    for (int j = n - 1; j >= 0 && bottom >= r.y; j--, bottom--)
+      put(bottom, j ? 2 : 0, COLS, st, "%.*s", len[j], start[j]);
+    if (n == 0) bottom--;
   }
-  if (w->log.latest.text[0])
-    put(latest, 0, COLS, st_kind(w->log.latest.kind), "%s %s", U("»", ">"), w->log.latest.text);
+  if (w->log.latest.text[0]) {
+    int used = put(latest, 0, COLS, st_kind(w->log.latest.kind), "%s ", U("»", ">"));
+    const char *t = w->log.latest.text;
+    size_t k = wrap_len(t, COLS - used);
+    if (t[k]) k = wrap_len(t, COLS - used - 1);        /* room for the ellipsis */
+    used += put(latest, used, COLS - used, st_kind(w->log.latest.kind), "%.*s", (int)k, t);
+    if (t[k]) put(latest, used, COLS - used, st_kind(w->log.latest.kind), "%s", U("…", "~"));
+  }
 }
 
 /* ** The key bar ******************************************************** */
@@ -591,7 +659,7 @@ typedef struct {
 static int bar_keys(const wt_state *w, barkey *b) {
   static const barkey fixed[] = {
     {"Spc", "Pause", 0}, {".", "Step", 4}, {"+-", "Grains", 0}, {"aA", "Alpha", 2}, {"h", "Opening", 0},
-    {"[]", "y0", 3}, {"<>", "Speed", 1}, {"r", "Restart", 2}, {"s", "Save", 3},
+    {"[]", "y0", 3}, {"<>", "Speed", 1}, {"r", "Restart", 2}, {"R", "Reset", 2}, {"s", "Save", 3},
   };
   int n = 0;
   if (w->sim == NULL) {
@@ -615,24 +683,50 @@ static int bar_keys(const wt_state *w, barkey *b) {
   return n;
 }
 
+static int entry_width(const barkey *b) { return (int)strlen(b->key) + text_width(b->label) + 2; }
+
+/* Lay the entries of priority below `drop` out in rows of `width`, in
+   order, a new row where the next does not fit; row[i] is entry i's (-1:
+   dropped).  The number of rows used. */
+static int pack(const barkey *b, int n, int drop, int width, int *row) {
+  int r = 0, x = 0;
+  for (int i = 0; i < n; i++) {
+    row[i] = -1;
+    if (b[i].prio >= drop) continue;
+    int ew = entry_width(&b[i]);
+    if (x > 0 && x + ew > width) r++, x = 0;
+    row[i] = r;
+    x += ew;
+  }
+  return x > 0 || r > 0 ? r + 1 : 1;
+}
+
+/* One row if every key fits in it, else two (80 columns need two for
+   the lesson's keys); keys are dropped, least needed first, only when
+   two rows are not enough. */
+static int keybar_rows(const wt_state *w) {
+  barkey b[WT_MAXKEYS + 16];
+  int row[WT_MAXKEYS + 16];
+  int n = bar_keys(w, b);
+  return pack(b, n, 5, COLS, row) > 1 ? 2 : 1;
+}
+
 static void draw_keybar(const wt_state *w, int y) {
   barkey b[WT_MAXKEYS + 16];
-  int n = bar_keys(w, b);
-  int drop = 5;
-  for (; drop > 1; drop--) {
-    int total = 0;
-    for (int i = 0; i < n; i++)
-      if (b[i].prio < drop) total += (int)strlen(b[i].key) + text_width(b[i].label) + 2;
-    if (total <= COLS) break;
+  int row[WT_MAXKEYS + 16];
+  int n = bar_keys(w, b), rows = keybar_rows(w), drop = 5;
+  while (drop > 1 && pack(b, n, drop, COLS, row) > rows) drop--;
+  pack(b, n, drop, COLS, row);
+  for (int r = 0; r < rows; r++) {
+    int x = 0;
+    for (int i = 0; i < n && x < COLS; i++) {
+      if (row[i] != r) continue;
+      x += put(y + r, x, COLS - x, st_key(), "%s", b[i].key);
+      x += put(y + r, x, COLS - x, st_label(), "%s ", b[i].label);
+      if (x < COLS) x += put(y + r, x, COLS - x, plain, " ");
+    }
+    fill(y + r, x, COLS - x, st_label());
   }
-  int x = 0;
-  for (int i = 0; i < n && x < COLS; i++) {
-    if (b[i].prio >= drop) continue;
-    x += put(y, x, COLS - x, st_key(), "%s", b[i].key);
-    x += put(y, x, COLS - x, st_label(), "%s ", b[i].label);
-    if (x < COLS) x += put(y, x, COLS - x, plain, " ");
-  }
-  fill(y, x, COLS - x, st_label());
 }
 
 /* ** Help *************************************************************** */
