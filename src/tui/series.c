@@ -24,11 +24,18 @@ const ser_point *ser_get(const ser_ring *r, int k) {
   return &r->p[(r->head - 1 - k + 2 * SER_CAP) % SER_CAP];
 }
 
-void ser_mark(ser_ring *r) { r->pending_mark = 1; }
+/* One marker per burst: ten presses of `a` in two seconds are one
+   change to the eye, and ten dotted lines would hide the curve. */
+void ser_mark(ser_ring *r, double now) {
+  int burst = r->last_change > 0 && now - r->last_change < SER_BURST;
+  r->last_change = now;
+  if (!burst) r->pending_mark = 1;
+}
 
 void ser_clear(ser_ring *r) {
   r->head = r->count = 0;
   r->pending_mark = 0;
+  r->last_change = 0;
 }
 
 /* ** The histogram *****************************************************

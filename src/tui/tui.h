@@ -78,6 +78,7 @@ typedef struct {
   ser_point p[SER_CAP];
   int head, count;
   int pending_mark;
+  double last_change;          /* wall time of the last change marked, 0: none */
 } ser_ring;
 
 typedef struct {
@@ -88,7 +89,10 @@ typedef struct {
 
 void ser_push(ser_ring *r, const ser_point *p);
 const ser_point *ser_get(const ser_ring *r, int k);  /* 0: the newest */
-void ser_mark(ser_ring *r);
+/* A change at wall time `now`: a marker on the next point, unless the
+   last change was less than SER_BURST seconds before (then it shares). */
+#define SER_BURST 1.0
+void ser_mark(ser_ring *r, double now);
 void ser_clear(ser_ring *r);
 /* Add a sample of n_left out of n (a new n starts afresh). */
 void ser_hist_add(ser_hist *h, long n_left, long n);
