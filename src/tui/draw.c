@@ -547,6 +547,31 @@ static field *add_field(field *f, int *n, int prio, style s, const char *fmt, ..
   return x;
 }
 
+/* The speed asked for, and what the computer gives when that is less:
+   the class should not wait for a symmetry breaking the screen promised
+   at 2000/s while it runs at 490/s.  Below LAG_SHOWN of the speed only,
+   so that frame-to-frame jitter says nothing. */
+#define LAG_SHOWN 0.85
+
+static const char *per_second(char *buf, size_t len, double x) {
+  snprintf(buf, len, x < 10 ? "%.2g" : "%.0f", x);
+  return buf;
+}
+
+static void speed_field(const wt_state *w, const ser_point *p, field *f, int *n) {
+  char buf[32];
+  double got = p->n >= 2 && w->coll_rate > 0 && !w->paused ? 2 * w->coll_rate / (double)p->n : 0;
+  if (w->speed == ADV_MAX) {
+    if (got > 0) add_field(f, n, 3, plain, "speed max (%s/s)", per_second(buf, sizeof buf, got));
+    else add_field(f, n, 3, plain, "speed max");
+    return;
+  }
+  double asked = adv_speeds[w->speed];
+  if (got > 0 && got < LAG_SHOWN * asked)        /* kept before coll/part: it matters more now */
+    add_field(f, n, 1, st_error(), "speed %g/s (getting %s/s)", asked, per_second(buf, sizeof buf, got));
+  else add_field(f, n, 3, plain, "speed %g/s", asked);
+}
+
 /* N, ε and the ε_i stay longest, then the pause, collisions per
    particle, the speed and the time; the rate goes first. */
 static int status_fields(const wt_state *w, const ser_point *p, int has_eps, field *f) {
@@ -560,8 +585,7 @@ static int status_fields(const wt_state *w, const ser_point *p, int has_eps, fie
   }
   if (w->paused) add_field(f, &n, 0, st_title(), "PAUSED");
   add_field(f, &n, 2, plain, p->cpp < 100 ? "coll/part=%.1f" : "coll/part=%.0f", p->cpp);
-  if (w->speed == ADV_MAX) add_field(f, &n, 3, plain, "speed max");
-  else add_field(f, &n, 3, plain, "speed %g/s", adv_speeds[w->speed]);
+  speed_field(w, p, f, &n);
   add_field(f, &n, 3, plain, p->time < 1000 ? "t=%.1f" : p->time < 1e7 ? "t=%.0f" : "t=%.4g", p->time);
   char rate[32];
   human(rate, sizeof rate, w->paused ? 0 : w->coll_rate);

@@ -203,15 +203,20 @@ static void drain_output(wt_state *w) {
   msg_flush(&w->log);
 }
 
-/* Collisions per second of wall time, over about half a second. */
-static void measure_rate(wt_state *w) {
+/* Collisions per second of wall time, over about half a second of
+   running at one speed: a window that spans a pause, a too-small
+   terminal or a change of speed would say the computer is slower than it
+   is (and the status line would show a lag that is not there). */
+static void measure_rate(wt_state *w, int running) {
   static double t_last;
   static uint64_t c_last;
   static const dm_sim *s_last;
+  static int speed_last = -1;
   double now = term_now();
   uint64_t c = dm_totals_get(w->sim)->collisions;
-  if (w->sim != s_last || c < c_last) {
-    s_last = w->sim, c_last = c, t_last = now;
+  if (!running || w->sim != s_last || c < c_last || w->speed != speed_last) {
+    if (!running || w->speed != speed_last) w->coll_rate = 0;
+    s_last = w->sim, c_last = c, t_last = now, speed_last = w->speed;
     return;
   }
   if (now - t_last < 0.5) return;
@@ -320,11 +325,12 @@ static void wait_keys(wt_state *w, double deadline) {
 static void run(wt_state *w) {
   while (!w->quit && !term_signal()) {
     double start = term_now();
-    if (w->sim && !dr_too_small()) {           /* too small: paused until it grows */
+    int small = dr_too_small();               /* too small: paused until it grows */
+    if (w->sim && !small) {
       adv_pending(w);
       if (!w->paused) step(w);
-      if (w->sim) measure_rate(w);
     }
+    if (w->sim) measure_rate(w, !w->paused && !small);
     drain_output(w);
     dr_screen(w);
     w->frame++;
