@@ -8,6 +8,7 @@
 **                    pane, the scenario's own keys (as coroutines)
 **         advance.c  advancing the simulation in bounded slices
 **         actions.c  the built-in keys that change the simulation
+**         keep.c     what r carries over to its new start
 **         collapse.c the guard against inelastic collapse: TC on when α
 **                    is lowered, a stalled clock noticed, recovery
 **         series.c   ε over time, its histogram, the --record file
@@ -77,6 +78,7 @@ typedef struct {
   ser_point p[SER_CAP];
   int head, count;
   int pending_mark;
+  double last_change;          /* wall time of the last change marked, 0: none */
 } ser_ring;
 
 typedef struct {
@@ -87,7 +89,10 @@ typedef struct {
 
 void ser_push(ser_ring *r, const ser_point *p);
 const ser_point *ser_get(const ser_ring *r, int k);  /* 0: the newest */
-void ser_mark(ser_ring *r);
+/* A change at wall time `now`: a marker on the next point, unless the
+   last change was less than SER_BURST seconds before (then it shares). */
+#define SER_BURST 1.0
+void ser_mark(ser_ring *r, double now);
 void ser_clear(ser_ring *r);
 /* Add a sample of n_left out of n (a new n starts afresh). */
 void ser_hist_add(ser_hist *h, long n_left, long n);
@@ -144,7 +149,7 @@ typedef struct wt_state {
   dm_sim *sim;                 /* NULL while there is none (an error) */
   char title[96];
   unsigned long seed;
-  int seed_known, loading, restarts;
+  int seed_known, loading;
   char error[4096];            /* why there is no sim */
   wt_key keys[WT_MAXKEYS];
   int nkeys;
@@ -153,6 +158,7 @@ typedef struct wt_state {
   uint64_t task_wake;          /* resume once collisions reach this */
   /* controls */
   int paused, speed, help_open;
+  int speed0;                  /* the speed at the start: R goes back to it */
   double y0;                   /* the opening's height, a fraction of L */
   int closed;                  /* the separators reach the floor */
   int pending;                 /* separators wait for the way to clear */
@@ -236,6 +242,29 @@ void col_collapsed(wt_state *w, const char *detail);
    0 if there was no collapse to recover from. */
 int col_resume(wt_state *w, int run);
 
+/* Keep the TC model the view had on before r (the same system: the
+   same tc), if α is below the scenario's on the new sim too. */
+void col_keep_tc(wt_state *w, double tc);
+
+/* ** keep.c ************************************************************* */
+
+typedef struct {
+  int ns;                      /* 0: nothing kept */
+  long *count;                 /* per species */
+  double *alpha;               /* ns x ns */
+  char *names;                 /* ns x DM_NAME_MAX: the same species? */
+  dm_separator sep[WT_MAXSEP];
+  int nsep, closed;
+  double y0, tc;               /* tc: the one the view set, 0: none */
+} wt_kept;
+
+/* What the class changed, from w->sim (1, or 0 if there is none). */
+int kp_save(const wt_state *w, wt_kept *k);
+/* Onto the new w->sim; `said` lists what differed from its start.
+   1 if something did, 0 if not, -1 if the species are not the same. */
+int kp_apply(wt_state *w, const wt_kept *k, char *said, size_t len);
+void kp_free(wt_kept *k);
+
 /* ** actions.c ********************************************************** */
 
 void act_grains(wt_state *w, int more);
@@ -255,6 +284,8 @@ void ser_record_row(wt_state *w, const ser_point *p);
 void dr_init(const wt_caps *caps);
 void dr_screen(wt_state *w);        /* the whole screen, then refresh */
 void dr_loading(wt_state *w);       /* while the script runs */
+/* Smaller than the view needs: it pauses and takes only q (and resizes). */
+int dr_too_small(void);
 
 /* ** term.c ************************************************************* */
 
