@@ -16,6 +16,7 @@
 **   tip                 specular reflection about the line from the tip to
 **                       the centre
 */
+#include <float.h>
 #include <stdlib.h>
 #include <string.h>
 #include "sim.h"
@@ -34,11 +35,19 @@ static inline double to_plane(double q, double edge, double v) {
   return dt > 0 ? dt : 0;
 }
 
-/* When does the body first touch a fixed point (px, py) at distance r?
-   Same algebra as two disks (collide.c), with a partner at rest. */
-static double point_time(const body *b, double px, double py, double r) {
-  double rx = b->x - px, ry = b->y - py;
-  double bb = rx * b->vx + ry * b->vy;
+/* The body's centre relative to a tip, and how fast it closes on it.
+   hit_tip computes both the same way, so that the prediction and the
+   event agree on the sign: a contact predicted as "going in now" is
+   reflected, never left as it is to be predicted again. */
+static inline double tip_dot(double rx, double ry, double vx, double vy) {
+  return rx * vx + ry * vy;
+}
+
+/* When does the body first touch a fixed point at distance r, its centre
+   being at (rx, ry) from it?  Same algebra as two disks (collide.c), with
+   a partner at rest. */
+static double point_time(const body *b, double rx, double ry, double r) {
+  double bb = tip_dot(rx, ry, b->vx, b->vy);
   if (bb >= 0) return NEVER;                 /* moving away */
   double c = rx * rx + ry * ry - r * r;
   if (c <= 0) return 0;                      /* touching: now */
@@ -97,58 +106,182 @@ static void face_time(const dm_sim *s, const separator *sp, int k, const body *b
   if (y >= sp->y_from && y <= sp->y_to) keep_sooner(dt, face_id(k, !right), best, wall);
 }
 
-/* Under gravity a disk meets a fixed point when the quartic
-     |(rx + vx t, ry + vy t - g t^2/2)|^2 - r^2 = 0
-   has its first root going in.  GSL's polynomial solver finds the roots
-   (the workspace is the simulation's, allocated once); each real one is
-   polished by Newton's method on the quartic itself. */
-static double point_time_gravity(const dm_sim *s, const body *b, double px, double py, double r,
+/* ** A tip under gravity *************************************************
+** The centre flies along R(t) = (rx + vx t, ry + vy t - g t^2/2) relative
+** to the tip, and touches it where f(t) = |R(t)|^2 - r^2 falls to zero.
+** f is a quartic, but its expanded coefficients are no way to find the
+** contact: they are of size v^2, v^3/g, ..., and at the contact they
+** cancel down to r^2, so that round-off of the coefficients alone looks
+** like a contact to a fast disk (a disk leaving a tip at |v| = 10^4 was
+** seen to hit it again "now", for ever).  Instead:
+**   - f is only ever evaluated in the form of the positions, X^2 + Y^2 - r^2
+**     with X, Y as body_move_to would place the centre, so its error is that
+**     of the positions (times 2r), whatever the speed;
+**   - the times where f' = 0 (a cubic, in a time scaled by g so that its
+**     coefficients are speeds: no overflow for small g, no loss for large
+**     v) cut [0, bound] into pieces on which f is monotone; each root of
+**     the cubic is polished by Newton's method on f' in the same form;
+**   - the contact is the first piece on which f goes from > 0 to <= 0, and
+**     the time returned is the last one found with f > 0: the disk is
+**     reflected a hair outside, never inside.
+** What happens at t = 0 is decided by the sign of R.v (tip_dot), with a
+** tolerance for its round-off, tol = 8 eps (|rx| + |ry|)(|vx| + |vy|)
+** (at least 8 eps |R||v|, without a square root):
+**   - touching (f(0) <= 0) and going in by more than tol: now;
+**   - touching to round-off (f(0) <= tolf, tolf = 16 eps (|R|^2 + r^2)) and
+**     not going in: the contact is one just processed (or a tangent one);
+**     it is skipped until f has become positive, so a disk leaving a tip
+**     never meets it again at once.  Skipping loses at most a dip of f of
+**     tolf below the highest f seen since (a graze at |R.v| <= tol sinks by
+**     ~ r (tol / |R||v|)^2 only); a deeper dip before f gets positive means
+**     that gravity presses the disk on the tip while it touches it (a disk
+**     resting or sliding on top of a tip, v^2 < g r n_y, n the normal): the
+**     contact is taken where f has sunk tolf below that highest value.  The
+**     disk then bounces off with a normal speed of ~ sqrt(g tolf / r): it
+**     hops on the tip, each hop taken tolf below the top of the last
+**     (elastic: as high as the last, to round-off, which adds up slowly,
+**     ~1e-16 r a hop in tests/engine/gravity_tip.c), and the clock moves on
+**     by ~ 1e-7 sqrt(r/g) a hop instead of stalling on a contact with no
+**     normal speed (what a disk resting on an elastic floor does).  Hops
+**     can still shrink until the clock crawls (seen once, from a contrived
+**     start); the collapse guard then reports it;
+**   - otherwise the search starts at 0.
+** After a reflection R.v' = -R.v to within ~4 eps |R||v|, so a contact
+** taken as "going in" leaves with R.v' > -tol: no event is taken twice at
+** one time. */
+
+#define TIP_EPS (DBL_EPSILON / 2)
+
+/* f(t) and f'(t)/2, f''(t)/2 in the form of the positions. */
+static inline double tip_f(const body *b, double rx, double ry, double g, double r, double t) {
+  double X = rx + b->vx * t, Y = ry + (b->vy - 0.5 * g * t) * t;
+  return X * X + Y * Y - r * r;
+}
+static inline double tip_df(const body *b, double rx, double ry, double g, double t) {
+  double X = rx + b->vx * t, Y = ry + (b->vy - 0.5 * g * t) * t;
+  return X * b->vx + Y * (b->vy - g * t);
+}
+static inline double tip_ddf(const body *b, double ry, double g, double t) {
+  double Y = ry + (b->vy - 0.5 * g * t) * t, wy = b->vy - g * t;
+  return b->vx * b->vx + wy * wy - g * Y;
+}
+
+/* The time in (lo, hi] where f falls to `level`, f(lo) > level >= f(hi),
+   f monotone between: regula falsi with the Illinois modification and a
+   bisection every few steps, until the bracket is two neighbouring
+   doubles.  Returns lo: the last time known to be above the level (for
+   level 0, outside: the disk is reflected a hair outside, never inside). */
+static double tip_refine(const body *b, double rx, double ry, double g, double r, double level,
+                         double lo, double hi) {
+  double flo = tip_f(b, rx, ry, g, r, lo) - level, fhi = tip_f(b, rx, ry, g, r, hi) - level;
+  int side = 0;
+  for (int it = 0; it < 200 && flo > 0; it++) {
+    double m = lo + (hi - lo) * (flo / (flo - fhi));
+    if (!(m > lo && m < hi) || it % 8 == 7) m = lo + 0.5 * (hi - lo);   /* keep it shrinking */
+    if (!(m > lo && m < hi)) break;          /* neighbouring doubles */
+    double fm = tip_f(b, rx, ry, g, r, m) - level;
+    if (fm > 0) {
+      lo = m;
+      flo = fm;
+      if (side == 1) fhi *= 0.5;             /* Illinois: the stuck end's weight halves */
+      side = 1;
+    } else {
+      hi = m;
+      fhi = fm;
+      if (side == -1) flo *= 0.5;
+      side = -1;
+    }
+  }
+  return lo;
+}
+
+static double point_time_gravity(const body *b, double rx, double ry, double r, double g,
                                  double bound) {
-  double g = s->gravity, rx = b->x - px, ry = b->y - py;
-  double c[5] = {rx * rx + ry * ry - r * r, 2 * (rx * b->vx + ry * b->vy),
-                 b->vx * b->vx + b->vy * b->vy - g * ry, -g * b->vy, 0.25 * g * g};
-  if (c[0] <= 0 && c[1] < 0) return 0;        /* touching, going in: now */
+  double vx = b->vx, vy = b->vy;
+  double dot = tip_dot(rx, ry, vx, vy);
+  double tol = 8 * TIP_EPS * (fabs(rx) + fabs(ry)) * (fabs(vx) + fabs(vy));
+  double f0 = rx * rx + ry * ry - r * r;
+  if (f0 <= 0 && dot < -tol) return 0;       /* touching, going in: now */
   /* Cheap rejection: the box swept by the flight until `bound` misses the
      point by more than r. */
   if (isfinite(bound)) {
-    double x1 = b->x + b->vx * bound, y1 = fly_y(b, bound, g);
-    double ymax = b->y, ymin = fmin(b->y, y1);
-    ymax = fmax(ymax, y1);
-    double tapex = b->vy / g;
-    if (tapex > 0 && tapex < bound) ymax = fmax(ymax, fly_y(b, tapex, g));
-    if (px < fmin(b->x, x1) - r || px > fmax(b->x, x1) + r || py < ymin - r || py > ymax + r)
-      return NEVER;
+    double x1 = rx + vx * bound, y1 = ry + (vy - 0.5 * g * bound) * bound;
+    double ymin = fmin(ry, y1), ymax = fmax(ry, y1);
+    double tapex = vy / g;
+    if (tapex > 0 && tapex < bound) ymax = fmax(ymax, ry + 0.5 * vy * tapex);
+    if (fmin(rx, x1) > r || fmax(rx, x1) < -r || ymin > r || ymax < -r) return NEVER;
   }
-  double z[8];
-  if (gsl_poly_complex_solve(c, 5, s->quartic, z) != 0) return NEVER;
-  double best = NEVER, scale = fabs(c[1]) + fabs(c[2]) + fabs(c[3]) + fabs(c[4]) + 1e-300;
-  for (int k = 0; k < 4; k++) {
-    double t = z[2 * k];
-    if (fabs(z[2 * k + 1]) > 1e-6 * (1 + fabs(t))) continue;   /* not real */
-    for (int it = 0; it < 3; it++) {                            /* polish */
-      double f = (((c[4] * t + c[3]) * t + c[2]) * t + c[1]) * t + c[0];
-      double df = ((4 * c[4] * t + 3 * c[3]) * t + 2 * c[2]) * t + c[1];
-      if (df == 0) break;
-      t -= f / df;
+  /* The times where f' = 0.  In s = g t, 2 g f'/2 = s^3 - 3 vy s^2 + 2 c2 s
+     + 2 g R.v with c2 = v^2 - g ry: speeds, whatever g. */
+  double c2 = vx * vx + vy * vy - g * ry, s[3];
+  int ns = gsl_poly_solve_cubic(-3 * vy, 2 * c2, 2 * g * dot, &s[0], &s[1], &s[2]);
+  if (ns == 1) {                             /* and the real part of the other two */
+    s[1] = 0.5 * (3 * vy - s[0]);
+    ns = 2;
+  }
+  double cut[4];
+  int ncut = 0;
+  for (int k = 0; k < ns; k++) {
+    double t = s[k] / g;
+    if (!isfinite(t)) continue;
+    double d = tip_df(b, rx, ry, g, t);
+    for (int it = 0; it < 4 && d != 0; it++) {   /* polish, while it helps */
+      double dd = tip_ddf(b, ry, g, t);
+      if (dd == 0) break;
+      double tn = t - d / dd, dn = tip_df(b, rx, ry, g, tn);
+      if (!(fabs(dn) < fabs(d))) break;
+      t = tn;
+      d = dn;
     }
-    double df = ((4 * c[4] * t + 3 * c[3]) * t + 2 * c[2]) * t + c[1];
-    if (t >= -1e-12 * scale && df < 0 && t < best) best = t > 0 ? t : 0;
+    if (t > 0 && t < bound) cut[ncut++] = t;
   }
-  return best;
+  for (int i = 1; i < ncut; i++)             /* sort (at most three) */
+    for (int j = i; j > 0 && cut[j] < cut[j - 1]; j--) {
+      double x = cut[j];
+      cut[j] = cut[j - 1];
+      cut[j - 1] = x;
+    }
+  if (isfinite(bound)) cut[ncut++] = bound;  /* past the last cut f only grows */
+  /* Round-off of f near the contact, in the units of f (r^2). */
+  double tolf = 16 * TIP_EPS * (rx * rx + ry * ry + r * r);
+  int outside = !(f0 <= tolf && dot >= -tol);
+  double a = 0, fa = f0, highest = f0;
+  for (int k = 0; k < ncut; k++) {
+    double bk = cut[k], fb = tip_f(b, rx, ry, g, r, bk);
+    if (!outside) {                          /* in contact, not going in */
+      if (fb > 0) {
+        outside = 1;                         /* it has left */
+      } else if (fb < highest - tolf) {      /* pressed in: take it where it sinks tolf */
+        double level = highest - tolf;
+        return fa <= level ? a : tip_refine(b, rx, ry, g, r, level, a, bk);
+      } else {
+        highest = fmax(highest, fb);
+      }
+    } else if (fa > 0 && fb <= 0) {
+      return tip_refine(b, rx, ry, g, r, 0, a, bk);
+    }
+    a = bk;
+    fa = fb;
+  }
+  return NEVER;
 }
 
-static inline double tip_point_time(const dm_sim *s, const body *b, double px, double py, double r,
-                             double bound) {
-  return s->gravity == 0 ? point_time(b, px, py, r) : point_time_gravity(s, b, px, py, r, bound);
+static inline double tip_point_time(const dm_sim *s, const body *b, double rx, double ry,
+                                    double r, double bound) {
+  return s->gravity == 0 ? point_time(b, rx, ry, r)
+                         : point_time_gravity(b, rx, ry, r, s->gravity, bound);
 }
 
-/* A tip, and with periodic sides its images one box width either side. */
+/* A tip, and with periodic sides its images one box width either side.
+   The centre's offset from each is formed as geo_min_image forms it for
+   hit_tip: the same numbers, so the same sign of R.v. */
 static void tip_time(const dm_sim *s, const body *b, double x, double y, double r, int id,
                      double *best, int *wall) {
-  keep_sooner(tip_point_time(s, b, x, y, r, *best), id, best, wall);
+  double rx = b->x - x, ry = b->y - y;
+  keep_sooner(tip_point_time(s, b, rx, ry, r, *best), id, best, wall);
   if (s->cells.periodic_x) {
-    keep_sooner(tip_point_time(s, b, x - s->width, y, r, *best), id, best, wall);
-    keep_sooner(tip_point_time(s, b, x + s->width, y, r, *best), id, best, wall);
+    keep_sooner(tip_point_time(s, b, rx - s->width, ry, r, *best), id, best, wall);
+    keep_sooner(tip_point_time(s, b, rx + s->width, ry, r, *best), id, best, wall);
   }
 }
 
@@ -183,9 +316,9 @@ static void hit_side(dm_sim *s, int side, double *v, double m) {
 }
 
 static void hit_tip(dm_sim *s, body *b, separator *sp, int top, double m) {
-  double nx = b->x - sp->x, ny = b->y - (top ? sp->y_to : sp->y_from);
-  geo_min_image(s, &nx, &ny);
-  double d = sqrt(nx * nx + ny * ny);
+  double rx = b->x - sp->x, ry = b->y - (top ? sp->y_to : sp->y_from);
+  geo_min_image(s, &rx, &ry);
+  double nx = rx, ny = ry, d = sqrt(nx * nx + ny * ny);
   if (d > 0) {
     nx /= d;
     ny /= d;
@@ -194,7 +327,7 @@ static void hit_tip(dm_sim *s, body *b, separator *sp, int top, double m) {
     ny = top ? 1 : -1;
   }
   double vn = b->vx * nx + b->vy * ny;
-  if (vn < 0) {
+  if (tip_dot(rx, ry, b->vx, b->vy) < 0) {   /* the prediction's test, same numbers */
     b->vx -= 2 * vn * nx;
     b->vy -= 2 * vn * ny;
     sp->impulse[0] += 2 * m * vn * nx;
