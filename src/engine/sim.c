@@ -177,8 +177,6 @@ static dm_status build(dm_sim *s, const dm_config *cfg) {
   if (cfg->gravity > 0 && cfg->walls[DM_BOTTOM].kind == DM_WALL_PERIODIC)
     return sim_fail(s, DM_EINVAL, "gravity needs a floor: bottom and top cannot be periodic");
   s->gravity = cfg->gravity;
-  if (!(s->quartic = gsl_poly_complex_workspace_alloc(5)))
-    return sim_fail(s, DM_ENOMEM, "out of memory");
   if ((st = install_species(s, cfg))) return st;
   s->width = cfg->width;
   s->height = cfg->height;
@@ -246,7 +244,6 @@ void dm_free(dm_sim *s) {
   cell_free(&s->cells);
   gates_free(s);
   if (s->rng) gsl_rng_free(s->rng);
-  if (s->quartic) gsl_poly_complex_workspace_free(s->quartic);
   free(s);
 }
 

@@ -158,7 +158,6 @@ struct dm_sim {
   double kin[2][2];         /* current sum of m v (x) v, updated at each change */
   double mom[2];            /* current sum of m v */
   double mass;              /* sum of m */
-  gsl_poly_complex_workspace *quartic; /* for tips under gravity */
   dm_totals tot;
   collapse_guard guard;     /* carried from run to run (events.c) */
 

@@ -533,7 +533,6 @@ static const char *get_state(reader *r, dm_sim *s, uint32_t version) {
   GET(r, rng_size);
   if (r->failed) return "truncated";
   if (!(s->rng = gsl_rng_alloc(gsl_rng_mt19937))) return "out of memory";
-  if (!(s->quartic = gsl_poly_complex_workspace_alloc(5))) return "out of memory";
   if (rng_size != gsl_rng_size(s->rng)) return "bad random generator state";
   get(r, gsl_rng_state(s->rng), rng_size);
   if (r->failed) return "truncated";
