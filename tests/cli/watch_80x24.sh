@@ -1,5 +1,5 @@
 # watch_80x24.sh — 80x24 is a first-class size (issue 10, point 3): the
-# key bar shows every key the lesson uses (. a h [ r R s g ? q), nothing
+# key bar shows every key the lesson uses (. a h [ r R s v g ? q), nothing
 # is cut mid-word (the key bar, the histogram's caption, the help), and
 # the help (?) lists every key, Ctrl-L too.
 # Usage: bash watch_80x24.sh path/to/demon
@@ -10,14 +10,14 @@ bar() { screen | awk '/^N=[0-9]/ { on = 1; next } on'; }
 # A key is on the bar when an entry starts with it: "  .Step", "  aAα".
 has_key() { bar | grep -qE "(^| )$(printf '%s' "$1" | sed 's/[].[?]/\\&/g')[^ ]"; }
 # The caption of the histogram ends with a whole word at the right edge.
-all_keys() { for k in . a h '[' r R s g '?' q; do has_key "$k" || return 1; done; }
+all_keys() { for k in . a h '[' r R s v g '?' q; do has_key "$k" || return 1; done; }
 caption() { screen | grep 'histogram of' | sed 's/.*histogram of//'; }
 
 start main -- "$scenarios/classroom.lua"
 T resize-window -t main -x 80 -y 24
 wait_until '[ "$(screen | wc -l)" -eq 24 ] && screen | grep -q "^N="' 20 || fail "the view draws at 80x24"
 sleep 0.3
-for k in . a h '[' '<' r R s g i '?' q; do
+for k in . a h '[' '<' r R s v g i '?' q; do
   check "at 80x24 the key bar shows $k" "has_key '$k'"
 done
 check "the key bar ends with whole entries (qQuit last)" "bar | tail -1 | grep -qE 'qQuit *$'"
@@ -32,6 +32,7 @@ for line in 'space +pause / run' '\. +one step' '\+ - +add / remove grains' 'a A
             'r +restart: a new seed, the same N, α, opening and speed' \
             "R +reset: all back to the scenario.s start \(its seed too\)" \
             's +save a snapshot here: positions \(\.dat\), checkpoint \(\.demon\)' \
+            'v +the picture: dots, large grains, density' \
             '\? +this help' 'q +quit' 'Ctrl-L +repaint' 'g +add grains .*breaks' 'i +isolate .*opening\)'; do
   check "the help at 80x24 has the whole line '$line'" "screen | grep -qE -- '$line'"
 done
