@@ -8,8 +8,9 @@
 -- diameter 1) in an 80 x 80 box, restitution 0.9, floor and ceiling
 -- saw-tooth walls at v0 = 1, the wall at x = 40 from y0 = 0.4 L up to the
 -- ceiling.  Below N ~ 350 both sides hold as many grains; above, one side
--- becomes dense and cold.  Grains are one braille dot each on an 80-column
--- terminal, so the class sees every one of them.
+-- becomes dense and cold.  Watch draws each grain as a character (or, on
+-- a small terminal, the box shaded by density; v switches), so the class
+-- sees from the back which side fills up.
 --
 -- Keys of its own (besides watch's: + adds 10% of each species, h closes
 -- the opening, a/A change the restitution, ...):
@@ -80,6 +81,8 @@ end
 return {
   sim = sim,
   title = "Maxwell's demon for a class",
+  -- the line for the class, under the title (at most 80 columns)
+  caption = "ε is 0 when both sides hold as many grains. Add grains: see one side fill up.",
   keys = {
     g = { help = "add grains (5% at a time) until the symmetry breaks", label = "Grow", fn = grow },
     i = { help = "isolate the dense compartment (close the opening)", label = "Isolate", fn = isolate },

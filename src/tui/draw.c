@@ -2,11 +2,13 @@
 ** draw.c — the screen.
 **
 **   title bar                                            seed, state
+**   the scenario's line for the class (its caption), if it has one
 **   ┌──────────────┐  left  n=… T=…   right  n=… T=…
 **   │ the box:     │  heavy  97 ████   heavy 103 █████
 **   │ grains,      │  α=0.90  opening: open (y0=0.40 L)
-**   │ separator,   │  ε(t) strip chart
-**   │ walls        │  histogram of ε
+**   │ separator,   │  what the picture shows (dots, grains, density)
+**   │ walls        │  ε(t) strip chart
+**   │              │  histogram of ε
 **   └──────────────┘
 **   message pane (script output, errors, what keys did)
 **   the latest message
@@ -20,6 +22,7 @@
 ** are told apart by bold and plain.
 */
 #define _XOPEN_SOURCE 700               /* wcwidth */
+#include <ctype.h>
 #include <curses.h>
 #include <math.h>
 #include <stdarg.h>
@@ -42,6 +45,7 @@ enum { P_SPECIES = 1, P_TITLE = P_SPECIES + NCOLOURS, P_LABEL, P_ERROR, P_INFO, 
 
 static wt_caps caps;
 static cv_canvas box_cv, chart_cv;
+static gr_grid box_grid;
 static double last_loading;
 
 /* ** Styles ************************************************************* */
@@ -163,6 +167,7 @@ typedef struct {
 static int keybar_rows(const wt_state *w);
 
 typedef struct {
+  int caption;               /* the caption's row, -1: none */
   rect box;                  /* the picture inside its walls */
   rect side;                 /* compartments, geometry, chart, histogram */
   rect pane;                 /* message history */
@@ -178,7 +183,9 @@ static layout make_layout(const wt_state *w) {
   l.status = H - kr - 1;
   l.latest = H - kr - 2;
   l.pane = (rect){l.latest - pane, 0, pane, W};
-  int main_h = l.pane.y - 1;           /* rows 1 .. main_h */
+  l.caption = w->sim && w->caption[0] ? 1 : -1;
+  int top = l.caption > 0 ? 2 : 1;
+  int main_h = l.pane.y - top;         /* rows top .. pane.y - 1 */
   double width = 1, height = 1;
   if (w->sim) dm_box(w->sim, &width, &height);
   double aspect = height / width;
@@ -191,8 +198,8 @@ static layout make_layout(const wt_state *w) {
   int ph = (int)lround(aspect * pw / 2);
   if (ph < 2) ph = 2;
   if (ph > main_h - 2) ph = main_h - 2;
-  l.box = (rect){1 + 1, 1, ph, pw};
-  l.side = (rect){1, pw + 3, main_h, W - pw - 3};
+  l.box = (rect){top + 1, 1, ph, pw};
+  l.side = (rect){top, pw + 3, main_h, W - pw - 3};
   return l;
 }
 
@@ -286,14 +293,86 @@ static void draw_walls(const wt_state *w, rect b) {
   cell(b.y + b.h, b.x + b.w, caps.utf8 ? L'┘' : L'+', ws);
 }
 
-static void draw_box(const wt_state *w, rect b) {
+static void draw_dots(const wt_state *w, rect b) {
   double width, height;
   dm_box(w->sim, &width, &height);
   if (cv_resize(&box_cv, b.w, b.h, caps.utf8, 1 + NCOLOURS) != 0) return;
   plot_separators(w, &box_cv, width, height);
   plot_grains(w, &box_cv, width, height);
   blit(&box_cv, b.y, b.x, st_bold(), caps.utf8 ? L'│' : L'|', -1);
+}
+
+/* A large grain: a disc per species with UTF-8; in ASCII the species'
+   initial in capitals (H, L), when no other species shares it. */
+static wchar_t grain_glyph(const dm_sim *s, int k) {
+  static const wchar_t discs[NCOLOURS] = {L'●', L'○', L'◆', L'◇', L'■', L'□'};
+  if (caps.utf8) return discs[k % NCOLOURS];
+  int ns = dm_nspecies(s);
+  unsigned char c = (unsigned char)toupper((unsigned char)dm_species_get(s, k)->name[0]);
+  if (!isalnum(c)) return ascii_glyph[k % NCOLOURS];
+  for (int j = 0; j < ns; j++)
+    if (j != k && toupper((unsigned char)dm_species_get(s, j)->name[0]) == c) return ascii_glyph[k % NCOLOURS];
+  return (wchar_t)c;
+}
+
+static void draw_wall_cells(const gr_grid *g, rect b) {
+  for (int cy = 0; cy < g->h; cy++)
+    for (int cx = 0; cx < g->w; cx++)
+      if (g->wall[(size_t)cy * (size_t)g->w + (size_t)cx]) cell(b.y + cy, b.x + cx, caps.utf8 ? L'│' : L'|', st_bold());
+}
+
+/* One character a grain, in its species' colour: readable from the back
+   of a room.  Two in a cell show the heavier, the one that gathers. */
+static void draw_large(const wt_state *w, rect b) {
+  if (gr_fill(&box_grid, w->sim, b.w, b.h, 0) != 0) return;
+  draw_wall_cells(&box_grid, b);
+  for (int cy = 0; cy < b.h; cy++)
+    for (int cx = 0; cx < b.w; cx++) {
+      int k = gr_heaviest(&box_grid, w->sim, cx, cy);
+      if (k >= 0) cell(b.y + cy, b.x + cx, grain_glyph(w->sim, k), st_species(k));
+    }
+}
+
+/* The shades of the density picture: the lower bound of each, as a
+   multiple of the box's mean packing (geometric, so the dense side and
+   the dilute one are as many shades from the mean). */
+static const double shade_from[4] = {0.5, 0.8, 1.25, 2.0};
+
+static int shade_level(double packing, double mean) {
+  int level = 0;
+  while (level < 4 && mean > 0 && packing >= shade_from[level] * mean) level++;
+  return level;
+}
+
+static wchar_t shade_glyph(int level) {
+  return (caps.utf8 ? L" ░▒▓█" : L" .:*#")[level];
+}
+
+static void draw_density(const wt_state *w, rect b) {
+  if (gr_fill(&box_grid, w->sim, b.w, b.h, 1) != 0) return;
+  draw_wall_cells(&box_grid, b);
+  for (int cy = 0; cy < b.h; cy++)
+    for (int cx = 0; cx < b.w; cx++) {
+      size_t c = (size_t)cy * (size_t)b.w + (size_t)cx;
+      if (box_grid.wall[c]) continue;
+      int level = shade_level(box_grid.packing[c], box_grid.mean);
+      if (level > 0) cell(b.y + cy, b.x + cx, shade_glyph(level), level == 4 ? st_bold() : plain);
+    }
+}
+
+static void draw_box(const wt_state *w, rect b) {
+  if (w->view == WT_GRAINS) draw_large(w, b);
+  else if (w->view == WT_DENSITY) draw_density(w, b);
+  else draw_dots(w, b);
   draw_walls(w, b);
+}
+
+/* Without a choice (v), the picture the class reads best at this size:
+   one character a grain while the box has two cells a grain or more (few
+   cells then hold two), else the density, which shows the dense side
+   however many grains there are. */
+static int default_view(const wt_state *w, rect b) {
+  return dm_count(w->sim) * 2 <= (long)b.w * b.h ? WT_GRAINS : WT_DENSITY;
 }
 
 /* ** The compartments *************************************************** */
@@ -382,6 +461,46 @@ static void draw_geometry(const wt_state *w, int y, int x, int width) {
     used += put(y, x + used, width - used, plain, " (y0=%.2f L)", w->y0);
   dm_wall bottom = dm_wall_get(s, DM_BOTTOM);
   if (bottom.kind == DM_WALL_SAWTOOTH) put(y, x + used, width - used, st_dim(), "  v0=%g", bottom.v0);
+}
+
+/* What the picture shows, on a row of the side panel. */
+static void draw_legend(const wt_state *w, int y, int x, int width) {
+  const dm_sim *s = w->sim;
+  if (w->view == WT_DOTS) {
+    put(y, x, width, st_dim(), "picture: a dot a grain (v: large grains, density)");
+    return;
+  }
+  int used = 0, ns = dm_nspecies(s);
+  if (w->view == WT_GRAINS) {
+    for (int k = 0; k < ns && k < WT_MAXSPECIES && used < width; k++) {
+      wchar_t g[2] = {grain_glyph(s, k), L'\0'};
+      char glyph[8];
+      if (wcstombs(glyph, g, sizeof glyph) == (size_t)-1) snprintf(glyph, sizeof glyph, "?");
+      used += put(y, x + used, width - used, st_species(k), "%s%s %s", k ? " " : "", glyph,
+                  dm_species_get(s, k)->name);
+    }
+    const char *tail = ": one a cell, two: the heavier";
+    if (used + text_width(tail) <= width) put(y, x + used, width - used, st_dim(), "%s", tail);
+    return;
+  }
+  char buf[160];
+  int n = snprintf(buf, sizeof buf, "packing");
+  for (int i = 0; i < 4; i++) {
+    wchar_t g[2] = {shade_glyph(i + 1), L'\0'};
+    char glyph[8];
+    if (wcstombs(glyph, g, sizeof glyph) == (size_t)-1) snprintf(glyph, sizeof glyph, "#");
+    n += snprintf(buf + n, sizeof buf - (size_t)n, " %s%.2g%%", glyph, 100 * shade_from[i] * box_grid.mean);
+  }
+  used = put(y, x, width, plain, "%s", buf);
+  /* each compartment's own packing, if it fits whole */
+  char comp[96] = "";
+  int m = 0;
+  for (int c = 0; c < box_grid.ncomp && m < (int)sizeof comp - 24; c++) {
+    char nb[16];
+    m += snprintf(comp + m, sizeof comp - (size_t)m, "  %s %.2g%%", compartment_name(c, box_grid.ncomp, nb),
+                  100 * box_grid.comp_mean[c]);
+  }
+  if (used + text_width(comp) <= width) put(y, x + used, width - used, st_dim(), "%s", comp);
 }
 
 /* ** The strip chart of ε(t) ******************************************* */
@@ -684,6 +803,7 @@ static int bar_keys(const wt_state *w, barkey *b) {
   static const barkey fixed[] = {
     {"Spc", "Pause", 0}, {".", "Step", 4}, {"+-", "Grains", 0}, {"aA", "Alpha", 2}, {"h", "Opening", 0},
     {"[]", "y0", 3}, {"<>", "Speed", 1}, {"r", "Restart", 2}, {"R", "Reset", 2}, {"s", "Save", 3},
+    {"v", "View", 2},
   };
   int n = 0;
   if (w->sim == NULL) {
@@ -784,6 +904,7 @@ static void draw_help(const wt_state *w) {
     {"r", "restart: a new seed, the same N, α, opening and speed"},
     {"R", "reset: all back to the scenario's start (its seed too)"},
     {"s", "save a snapshot here: positions (.dat), checkpoint (.demon)"},
+    {"v", "the picture: dots, large grains, density (cycles)"},
     {"?", "this help (any key closes it)"},
     {"q", "quit"},
     {"Ctrl-L", "repaint the screen"},
@@ -829,6 +950,47 @@ static void draw_title(const wt_state *w) {
   if (used + rw + 3 < COLS) put(0, COLS - rw - 1, rw, st_title(), "%s", right);
 }
 
+/* ASCII for the characters a caption is likely to hold (ε, ½, …): a
+   line for the class in question marks would say nothing. */
+static void to_ascii(const char *in, char *out, size_t len) {
+  static const char *const map[][2] = {
+    {"ε", "eps"}, {"α", "alpha"}, {"½", "1/2"}, {"¼", "1/4"}, {"±", "+-"}, {"→", "->"},
+    {"…", "..."}, {"—", "-"}, {"–", "-"}, {"·", "-"}, {"×", "x"}, {"’", "'"}, {"≈", "~"},
+  };
+  size_t n = 0;
+  while (*in && n + 6 < len) {
+    if ((unsigned char)*in < 0x80) {
+      out[n++] = *in++;
+      continue;
+    }
+    size_t i = 0, nmap = sizeof map / sizeof *map;
+    while (i < nmap && strncmp(in, map[i][0], strlen(map[i][0])) != 0) i++;
+    if (i < nmap) {
+      n += (size_t)snprintf(out + n, len - n, "%s", map[i][1]);
+      in += strlen(map[i][0]);
+    } else {
+      out[n++] = '?';
+      for (in++; ((unsigned char)*in & 0xc0) == 0x80; in++) continue;
+    }
+  }
+  out[n] = '\0';
+}
+
+/* The scenario's line for the class, on a row of its own: whole if it
+   fits, else cut at a word and ended with an ellipsis. */
+static void draw_caption(const wt_state *w, int y) {
+  char text[sizeof w->caption * 2];
+  if (caps.utf8) snprintf(text, sizeof text, "%s", w->caption);
+  else to_ascii(w->caption, text, sizeof text);
+  for (char *p = text; *p; p++)
+    if (*p == '\n' || *p == '\t' || *p == '\r') *p = ' ';
+  int width = COLS - 1;
+  size_t k = wrap_len(text, width);
+  if (text[k]) k = wrap_len(text, width - 1);         /* room for the ellipsis */
+  int used = put(y, 1, width, st_bold(), "%.*s", (int)k, text);
+  if (text[k]) put(y, 1 + used, width - used, st_bold(), "%s", U("…", "~"));
+}
+
 int dr_too_small(void) { return COLS < MIN_W || LINES < MIN_H; }
 
 /* Short lines: the terminal may be very narrow. */
@@ -870,19 +1032,23 @@ void dr_screen(wt_state *w) {
   }
   layout l = make_layout(w);
   draw_title(w);
+  if (l.caption >= 0) draw_caption(w, l.caption);
   if (w->sim == NULL) {
     draw_error(w, &l);
   } else {
     ser_point now;
     int has_eps = adv_point(w, &now);
+    if (!w->view_chosen) w->view = default_view(w, l.box);
     draw_box(w, l.box);
     rect side = l.side;
     int used = draw_compartments(w, side);
     draw_geometry(w, side.y + used, side.x, side.w);
-    int rest = side.h - used - 1;
+    draw_legend(w, side.y + used + 1, side.x, side.w);
+    used += 2;
+    int rest = side.h - used;
     int ch = rest * 55 / 100;
-    draw_chart(w, (rect){side.y + used + 1, side.x, ch, side.w});
-    draw_hist(w, (rect){side.y + used + 1 + ch, side.x, rest - ch, side.w}, &now);
+    draw_chart(w, (rect){side.y + used, side.x, ch, side.w});
+    draw_hist(w, (rect){side.y + used + ch, side.x, rest - ch, side.w}, &now);
     draw_status(w, l.status, &now, has_eps);
   }
   draw_pane(w, l.pane, l.latest);

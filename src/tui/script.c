@@ -6,8 +6,9 @@
 ** arguments as `...`, errors with a traceback) with two differences:
 ** print and io.write go to the message pane instead of the terminal, and
 ** demon.new can be told to use another seed (for `r`, restart).  It
-** returns a demon.sim, or { sim = sim, title = "...", keys = {...} }
-** where keys maps a character to { help = "...", fn = function(sim) end }
+** returns a demon.sim, or { sim = sim, title = "...", caption = "...",
+** keys = {...} } (caption: a line for the class, under the title) where
+** keys maps a character to { help = "...", fn = function(sim) end }
 ** (or just a function), optionally with a short `label` for the key bar.
 **
 ** A key's function runs as a coroutine: it may return at once, or
@@ -30,7 +31,7 @@
 #define WATCH_REG "demon.watch"       /* the registry table the seed hook reads */
 
 /* Keys of the view itself: a scenario may not take them. */
-static const char builtin_keys[] = " .+=-aAh[]<>rRsq?";
+static const char builtin_keys[] = " .+=-aAh[]<>rRsvq?";
 
 /* ** Output into the pane ********************************************** */
 
@@ -202,7 +203,7 @@ static int read_key(lua_State *L, wt_state *w) {
   const char *ks = lua_tostring(L, -2);
   unsigned char ch = (unsigned char)ks[0];
   if (ch < 0x21 || ch > 0x7e || strchr(builtin_keys, ch)) {
-    set_error(w, "watch: keys['%s']: that key is one of watch's own (space . + = - a A h [ ] < > r R s q ?)",
+    set_error(w, "watch: keys['%s']: that key is one of watch's own (space . + = - a A h [ ] < > r R s v q ?)",
               ks);
     return -1;
   }
@@ -270,14 +271,15 @@ static int read_keys(lua_State *L, wt_state *w) {
   return 0;
 }
 
-/* A returned table: { sim = ..., title = ..., keys = ... }, nothing else. */
+/* A returned table: { sim = ..., title = ..., caption = ..., keys = ... },
+   nothing else. */
 static int read_table(lua_State *L, wt_state *w) {
   int t = lua_gettop(L);
   for (lua_pushnil(L); lua_next(L, t); lua_pop(L, 1)) {
     const char *f = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : "?";
-    if (strcmp(f, "sim") && strcmp(f, "title") && strcmp(f, "keys")) {
+    if (strcmp(f, "sim") && strcmp(f, "title") && strcmp(f, "caption") && strcmp(f, "keys")) {
       lua_pop(L, 2);
-      set_error(w, "watch: the script's table has an unknown key '%s' (expected sim, title, keys)", f);
+      set_error(w, "watch: the script's table has an unknown key '%s' (expected sim, title, caption, keys)", f);
       return -1;
     }
   }
@@ -288,7 +290,9 @@ static int read_table(lua_State *L, wt_state *w) {
     return -1;
   }
   w->sim_ref = luaL_ref(L, LUA_REGISTRYINDEX);
-  if (string_field(L, t, "title", w->title, sizeof w->title, w, "the script's table")) return -1;
+  if (string_field(L, t, "title", w->title, sizeof w->title, w, "the script's table") ||
+      string_field(L, t, "caption", w->caption, sizeof w->caption, w, "the script's table"))
+    return -1;
   if (lua_getfield(L, t, "keys") != LUA_TNIL && read_keys(L, w) != 0) return -1;
   lua_pop(L, 1);
   return 0;
@@ -342,6 +346,7 @@ int scr_load(wt_state *w, int override, unsigned long seed) {
   scr_close(w);
   w->error[0] = '\0';
   snprintf(w->title, sizeof w->title, "%s", basename_of(w->script));
+  w->caption[0] = '\0';
   lua_State *L = luaL_newstate();
   if (L == NULL) {
     set_error(w, "watch: cannot create a Lua state: not enough memory");

@@ -13,6 +13,8 @@
 **                    is lowered, a stalled clock noticed, recovery
 **         series.c   ε over time, its histogram, the --record file
 **         canvas.c   a grid of dots drawn as braille or ASCII cells
+**         grid.c     the box in character cells: grains per cell, local
+**                    packing (the projector pictures)
 **         draw.c     the screen: box, panels, charts, bars, help
 **         msglog.c   the message pane
 **
@@ -119,6 +121,31 @@ void cv_line(cv_canvas *c, int x0, int y0, int x1, int y1, int colour);
 unsigned cv_mask(const cv_canvas *c, int cx, int cy);
 int cv_colour(const cv_canvas *c, int cx, int cy);
 
+/* ** The box in character cells (grid.c) ******************************* */
+
+#define GR_MAXCOMP 16            /* compartments with a mean packing of their own */
+
+typedef struct {
+  int w, h, ns;                /* cells, species */
+  unsigned short *count;       /* per cell and species: grains */
+  unsigned char *wall;         /* per cell: 1 + the separator drawn in it, 0: none */
+  unsigned char *comp;         /* per cell: its compartment */
+  double *area;                /* per cell: the grains' area in it */
+  double *packing;             /* per cell: local packing fraction (density only) */
+  double *sum;                 /* summed-area tables, (w + 1) x (h + 1), two */
+  double mean;                 /* the packing of the whole box */
+  double comp_mean[GR_MAXCOMP];
+  int ncomp;
+  size_t cap;
+  int ns_cap;
+} gr_grid;
+
+int gr_resize(gr_grid *g, int w, int h, int ns);
+void gr_free(gr_grid *g);
+/* The sim's grains into a w x h grid (and the packing, if density). */
+int gr_fill(gr_grid *g, const dm_sim *s, int w, int h, int density);
+int gr_heaviest(const gr_grid *g, const dm_sim *s, int cx, int cy);
+
 /* ** The state of the view ********************************************** */
 
 typedef struct {
@@ -132,6 +159,9 @@ typedef struct {
   int colour, colours256;      /* colour pairs, and 256 of them */
   int default_bg;              /* the terminal's own background (-1) works */
 } wt_caps;
+
+/* The pictures of the box, in the order v cycles through them. */
+enum { WT_DOTS, WT_GRAINS, WT_DENSITY, WT_NVIEWS };
 
 typedef struct wt_state {
   /* the command line */
@@ -148,6 +178,7 @@ typedef struct wt_state {
   int value_ref, sim_ref, keys_ref;   /* registry references */
   dm_sim *sim;                 /* NULL while there is none (an error) */
   char title[96];
+  char caption[512];           /* the line for the class, "" if none */
   unsigned long seed;
   int seed_known, loading;
   char error[4096];            /* why there is no sim */
@@ -158,6 +189,7 @@ typedef struct wt_state {
   uint64_t task_wake;          /* resume once collisions reach this */
   /* controls */
   int paused, speed, help_open;
+  int view, view_chosen;       /* the picture; chosen with v (else from the size) */
   int speed0;                  /* the speed at the start: R goes back to it */
   double y0;                   /* the opening's height, a fraction of L */
   int closed;                  /* the separators reach the floor */

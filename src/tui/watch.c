@@ -26,7 +26,8 @@ static void usage(FILE *f) {
   fprintf(f,
     "usage: demon watch [OPTIONS] SCRIPT.lua [ARGS...]\n"
     "The live terminal view: the script builds a simulation and returns it\n"
-    "(or { sim = sim, title = \"...\", keys = { ... } }); watch shows it running.\n"
+    "(or { sim = sim, title = \"...\", caption = \"...\", keys = { ... } });\n"
+    "watch shows it running.\n"
     "options (anywhere before a `--`; the other arguments go to the script):\n"
     "  --frames K     draw K frames, then exit (tests, recordings)\n"
     "  --record FILE  write the eps series shown, one row per frame\n"
@@ -36,7 +37,8 @@ static void usage(FILE *f) {
     "  --help         this text\n"
     "keys: space pause, . step, + - grains, a A alpha, h opening, [ ] y0,\n"
     "      < > speed, r restart (new seed, same set-up), R reset (the scenario's\n"
-    "      start), s snapshot, Ctrl-L repaint, ? help, q quit\n"
+    "      start), s snapshot, v picture (dots, large grains, density),\n"
+    "      Ctrl-L repaint, ? help, q quit\n"
     "See docs/watch.md.\n");
 }
 
@@ -253,6 +255,18 @@ static void key_step(wt_state *w) {
   if (w->sim) msg_add(&w->log, MSG_INFO, ".: one step: t %.1f -> %.1f", before, dm_time(w->sim));
 }
 
+/* v: the next picture; from then on the class's choice, not the size's. */
+static void key_view(wt_state *w) {
+  static const char *const said[WT_NVIEWS] = {
+    "v: dots, a braille dot a grain (v: large grains)",
+    "v: large grains, one character a grain (v: density)",
+    "v: density, each cell shaded by the packing around it (v: dots)",
+  };
+  w->view = (w->view + 1) % WT_NVIEWS;
+  w->view_chosen = 1;
+  msg_add(&w->log, MSG_INFO, "%s", said[w->view]);
+}
+
 static void key_pause(wt_state *w) {
   if (col_resume(w, 1)) return;                /* after a collapse: on, with TC */
   w->paused = !w->paused;
@@ -277,6 +291,7 @@ static void sim_key(wt_state *w, int ch) {
   case '<': act_speed(w, -1); break;
   case '>': act_speed(w, +1); break;
   case 's': act_snapshot(w); break;
+  case 'v': key_view(w); break;
   case '?': w->help_open = 1; break;
   default:
     if (!scr_key(w, ch) && ch > 0x20 && ch < 0x7f)

@@ -27,7 +27,7 @@ start long -- "$tmp/long.lua"
 T resize-window -t long -x 80 -y 24
 wait_until '[ "$(screen | wc -l)" -eq 24 ] && screen | grep -q "^N="' 20
 sleep 0.3
-r=$(row2 | sed 's/ *$//')
+r=$(row2 | sed 's/^ *//; s/ *$//')
 check "a long caption is cut with … ($r)" "printf '%s' \"\$r\" | grep -qE '[a-z]…\$'"
 check "... at a word: what is shown is a start of the caption's words" \
   "case \"$long \" in \"\${r%…} \"*) true;; *) false;; esac"
