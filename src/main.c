@@ -4,10 +4,14 @@
 **   demon SCRIPT.lua [ARGS...]   run a script with the demon module
 **   demon -e CODE ...            run a chunk given on the command line
 **   demon --safe SCRIPT ...      run a script someone shared, sandboxed
+**   demon --traceback SCRIPT ... a traceback with every error
 **   demon COMMAND [ARGS...]      run a subcommand (bench, ...)
 **
 ** Scripts run as under the lua interpreter: the same global `arg`, the
-** arguments as `...`, errors reported with a traceback.  Exit status:
+** arguments as `...`.  An error is reported in one line when it is a
+** mistake in a call (a traceback adds nothing but C frames), with a
+** traceback when it is a bug (src/lua/report.c says which is which).
+** Exit status:
 ** 0 success, 1 an error in the Lua code (or in opening it), 2 a bad
 ** command line, 128 + N when signal N (SIGINT, SIGTERM) stopped it.
 */
@@ -59,10 +63,13 @@ static void usage(FILE *f) {
           "       %s -e CODE [SCRIPT [ARGS...]]  run CODE, then the script if one is given\n"
           "       %s --safe [-e CODE] SCRIPT ...  the same without io, os, debug, binary\n"
           "                                      chunks, C modules or file access (a shared script)\n"
+          "       %s --traceback ...             show the traceback of every error (also:\n"
+          "                                      DEMON_TRACEBACK=1 in the environment, which\n"
+          "                                      reaches demon sweep and demon merge too)\n"
           "       %s COMMAND [ARGS...]           run a command (below)\n"
           "       %s --help | --version\n"
           "commands:\n",
-          progname, progname, progname, progname, progname);
+          progname, progname, progname, progname, progname, progname);
   for (const struct command *c = commands; c->name; c++)
     fprintf(f, "  %-10s %s\n", c->name, c->help);
   fprintf(f, "Scripts see the module as the global `demon` (or require \"demon\");\n"
@@ -86,21 +93,11 @@ static int report(lua_State *L, int status) {
   return status;
 }
 
-/* The message handler of every chunk: add a traceback to the message. */
-static int msghandler(lua_State *L) {
-  const char *msg = lua_tostring(L, 1);
-  if (msg == NULL) {
-    if (luaL_callmeta(L, 1, "__tostring") && lua_type(L, -1) == LUA_TSTRING) return 1;
-    msg = lua_pushfstring(L, "(error object is a %s value)", luaL_typename(L, 1));
-  }
-  luaL_traceback(L, L, msg, 1);
-  return 1;
-}
-
-/* Call the function below its narg arguments, catching Ctrl-C meanwhile. */
+/* Call the function below its narg arguments, catching Ctrl-C meanwhile;
+   demon_msghandler decides whether the message gets a traceback. */
 static int docall(lua_State *L, int narg) {
   int base = lua_gettop(L) - narg;
-  lua_pushcfunction(L, msghandler);
+  lua_pushcfunction(L, demon_msghandler);
   lua_insert(L, base);
   demon_sigint_catch(L);
   int status = lua_pcall(L, narg, 0, base);
@@ -139,6 +136,8 @@ static options collect(int argc, char **argv) {
       o.has_code = 1;
     } else if (strcmp(a, "--safe") == 0) {
       o.safe = 1;
+    } else if (strcmp(a, "--traceback") == 0) {
+      setenv("DEMON_TRACEBACK", "1", 1);     /* for the programs it starts too */
     } else if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
       usage(stdout);
       exit(EXIT_SUCCESS);
@@ -224,7 +223,7 @@ static int pcommand(lua_State *L) {
   lua_getfield(L, -1, "main");
   for (int i = 0; i < argc; i++) lua_pushstring(L, argv[i]);
   int base = lua_gettop(L) - argc;
-  lua_pushcfunction(L, msghandler);
+  lua_pushcfunction(L, demon_msghandler);
   lua_insert(L, base);
   demon_sigint_catch(L);
   int status = lua_pcall(L, argc, 1, base);

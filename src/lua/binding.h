@@ -70,6 +70,14 @@ void demon_watchdog_arm(lua_State *L, int instructions, double seconds,
                         demon_watchdog_poll poll, void *ud);
 void demon_watchdog_disarm(lua_State *L);
 
+/* The message handler of the demon command (report.c), for lua_pcall
+   (and, as demon.errorhandler, for xpcall): the message alone, in one
+   line, for a mistake in a call that the binding or the library reports
+   at the caller's line; with a traceback for an error inside the Lua files of lua/,
+   an error the script's own code raised at a place, or when the
+   environment variable DEMON_TRACEBACK is set (not "" or "0"). */
+int demon_msghandler(lua_State *L);
+
 /* The sandbox of `demon --safe` (safe.c): call after demon_openlibs.
    Removes io, os (but os.clock and os.time), debug, dofile, loadfile,
    binary chunks and C modules, and makes every demon function that reads

@@ -1,5 +1,6 @@
 /*
-** demon.c — the `demon` module (demon.new, demon.load, demon.version),
+** demon.c — the `demon` module (demon.new, demon.load, demon.version,
+** demon.errorhandler),
 ** and the one call that gives a Lua state everything (demon_openlibs).
 */
 #include <unistd.h>
@@ -19,6 +20,7 @@ static void push_executable(lua_State *L) {
 static const luaL_Reg functions[] = {
   {"new", dl_new},
   {"load", dl_load},
+  {"errorhandler", demon_msghandler},
   {NULL, NULL}
 };
 
@@ -40,6 +42,7 @@ int luaopen_demon(lua_State *L) {
 /* Raises on failure (the prelude runs): call it in protected mode. */
 void demon_openlibs(lua_State *L) {
   luaL_openlibs(L);
+  dl_report_init(L);
   luaL_getsubtable(L, LUA_REGISTRYINDEX, LUA_PRELOAD_TABLE);
   lua_pushcfunction(L, luaopen_demon);
   lua_setfield(L, -2, "demon");

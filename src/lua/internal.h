@@ -15,6 +15,7 @@
 **         interrupt.c SIGINT and SIGTERM, the flag, the hook, the watchdog
 **         fields.c coarse-grained fields (demon.fields) and the flux function
 **         stats.c  demon.stats: GSL histograms, means, kernel densities
+**         report.c how an error that no pcall caught is shown
 **
 ** Argument checking is done here and only here: the engine trusts its
 ** caller to have said what was wrong in the words of the Lua API.
@@ -53,6 +54,10 @@ dl_place dl_item(const dl_place *p, lua_Integer i);       /* path[i] */
 int dl_error(lua_State *L, const dl_place *p, const char *fmt, ...);
 /* Raise "fn: path: expected WHAT, got DESCRIPTION-OF-VALUE-AT-idx". */
 int dl_expected(lua_State *L, const dl_place *p, int idx, const char *what);
+
+/* Remember error and assert, for demon_msghandler (report.c): call once
+   the base library is open. */
+void dl_report_init(lua_State *L);
 
 /* ** Tables ************************************************************* */
 

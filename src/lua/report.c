@@ -1,0 +1,95 @@
+/*
+** report.c — how an error that reaches the top of a script is shown:
+** the message handler of the demon command, also demon.errorhandler.
+**
+** A traceback helps whoever must find a bug, and buries the message of a
+** mistake in a call: `demon.new: unknown key 'pakcing'` under lines of
+** [C] frames.  So the handler tells them apart by where the error came
+** from, and adds lua's traceback only for
+**   - an error whose place (the "FILE:LINE:" in front of the message) is
+**     inside demon's own Lua library (the files of lua/): a bug there
+**     shows where;
+**   - an error the script's own Lua code raised with a place: error("x")
+**     or a runtime error such as indexing nil — as the lua interpreter
+**     does, the traceback shows how the code got there;
+**   - "assertion failed!", which says nothing else;
+**   - any error when the environment variable DEMON_TRACEBACK is set (to
+**     anything but "" or "0"; demon --traceback sets it).
+** Every other error is one line: a mistake that a C function (the
+** binding, a standard function) or the library reported in the caller's
+** words, at the caller's line, and messages raised with error(msg, 0).
+*/
+#include <ctype.h>
+#include <stdlib.h>
+#include <string.h>
+#include "internal.h"
+
+#define ERROR_KEY "demon.report.error"     /* the base library's error */
+#define ASSERT_KEY "demon.report.assert"   /* and assert */
+
+void dl_report_init(lua_State *L) {
+  lua_getglobal(L, "error");
+  lua_setfield(L, LUA_REGISTRYINDEX, ERROR_KEY);
+  lua_getglobal(L, "assert");
+  lua_setfield(L, LUA_REGISTRYINDEX, ASSERT_KEY);
+}
+
+static int requested(void) {
+  const char *e = getenv("DEMON_TRACEBACK");
+  return e && *e && strcmp(e, "0") != 0;
+}
+
+static int library(const lua_Debug *ar) {
+  return strncmp(ar->source, "=lua/", 5) == 0;
+}
+
+/* Does msg start with "PLACE:"? */
+static int placed_at(const char *msg, const char *place) {
+  size_t n = strlen(place);
+  return n > 0 && strncmp(msg, place, n) == 0 && msg[n] == ':';
+}
+
+/* Does msg start with a place, "FILE:LINE:"? */
+static int has_place(const char *msg) {
+  const char *colon = strchr(msg, ':');
+  if (colon == NULL || colon == msg || memchr(msg, '\n', (size_t)(colon - msg))) return 0;
+  const char *d = colon + 1;
+  if (!isdigit((unsigned char)*d)) return 0;
+  while (isdigit((unsigned char)*d)) d++;
+  return *d == ':';
+}
+
+/* Is the function just pushed (and now popped) error or assert? */
+static int thrower(lua_State *L) {
+  lua_getfield(L, LUA_REGISTRYINDEX, ERROR_KEY);
+  int is = lua_rawequal(L, -1, -2);
+  lua_getfield(L, LUA_REGISTRYINDEX, ASSERT_KEY);
+  is = is || lua_rawequal(L, -1, -3);
+  lua_pop(L, 3);
+  return is;
+}
+
+static int wants_traceback(lua_State *L, const char *msg) {
+  if (requested() || strcmp(msg, "assertion failed!") == 0) return 1;
+  lua_Debug ar;
+  for (int level = 1; lua_getstack(L, level, &ar); level++) {
+    lua_getinfo(L, "S", &ar);
+    if (library(&ar) && placed_at(msg, ar.short_src)) return 1;
+  }
+  /* Who raised it: level 1, or the caller of error or assert. */
+  if (!lua_getstack(L, 1, &ar)) return 0;
+  lua_getinfo(L, "Sf", &ar);
+  if (thrower(L) && !(lua_getstack(L, 2, &ar) && lua_getinfo(L, "S", &ar))) return 0;
+  return *ar.what != 'C' && !library(&ar) && has_place(msg);
+}
+
+int demon_msghandler(lua_State *L) {
+  const char *msg = lua_tostring(L, 1);
+  if (msg == NULL) {
+    if (luaL_callmeta(L, 1, "__tostring") && lua_type(L, -1) == LUA_TSTRING) return 1;
+    msg = lua_pushfstring(L, "(error object is a %s value)", luaL_typename(L, 1));
+  }
+  if (wants_traceback(L, msg)) luaL_traceback(L, L, msg, 1);
+  else lua_pushstring(L, msg);
+  return 1;
+}

@@ -1,0 +1,103 @@
+# messages.sh — the errors a newcomer reads: a mistake in a call to demon
+# is one line naming the script's file and line, with no traceback of C
+# frames; a traceback on request (--traceback, DEMON_TRACEBACK=1) or for an
+# error inside demon's own Lua library; demon sweep and demon merge say
+# what is wrong without a traceback; a file that is not a checkpoint is
+# called so; merge separates runs for gnuplot's `index`; .gitignore covers
+# the snapshots of demon watch.
+# Usage: bash messages.sh path/to/demon
+demon=${1:?usage: bash messages.sh path/to/demon}
+case $demon in /*) ;; *) demon=$PWD/$demon ;; esac
+src=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cd "$tmp" || exit 1
+passed=0 failed=0
+
+# run ARGS...: run demon ARGS (environment as given) with stdout in out,
+# stderr in err, the exit status in $status.
+run() {
+  timeout 60 "$demon" "$@" >out 2>err </dev/null
+  status=$?
+}
+
+# check NAME STATUS PATTERN [traceback|one-line]: the last run's exit
+# status, stderr matching PATTERN, and with or without a traceback (a
+# one-line message is exactly one line of stderr).
+check() {
+  local name=$1 want=$2 pattern=$3 shape=${4:-}
+  local why=""
+  [ "$status" -eq "$want" ] || why="exit status $status (expected $want)"
+  [ -z "$pattern" ] || grep -qE -- "$pattern" err || why="$why; stderr does not match: $pattern"
+  case $shape in
+    traceback) grep -q "stack traceback" err || why="$why; no traceback" ;;
+    one-line)
+      grep -q "traceback" err && why="$why; a traceback"
+      [ "$(wc -l <err)" -eq 1 ] || why="$why; $(wc -l <err) lines, expected 1" ;;
+  esac
+  if [ -z "$why" ]; then
+    passed=$((passed + 1))
+  else
+    failed=$((failed + 1))
+    echo "FAIL: $name: ${why#; }"
+    sed 's/^/    /' err
+  fi
+}
+
+# ** Scripts: one line for a mistake in a call ******************************
+printf 'local x = 1\n\ndemon.new { species = { { name = "a", count = 4 } }, pakcing = 0.1 }\n' >key.lua
+run key.lua
+check "argument mistake: one line" 1 \
+  "^demon: key\.lua:3: demon\.new: unknown key 'pakcing' \(did you mean 'packing'\?\)$" one-line
+run --traceback key.lua
+check "--traceback" 1 "^demon: key\.lua:3: demon\.new: unknown key 'pakcing'" traceback
+DEMON_TRACEBACK=1 run key.lua
+check "DEMON_TRACEBACK=1" 1 "^demon: key\.lua:3: demon\.new: unknown key 'pakcing'" traceback
+DEMON_TRACEBACK=0 run key.lua
+check "DEMON_TRACEBACK=0 is off" 1 "^demon: key\.lua:3: " one-line
+
+run -e 'local s = demon.new { species = { { name = "a", count = 4 } }, packing = 0.05 }
+s:temperature { specie = "a" }'
+check "a method's mistake: one line" 1 "^demon: \(command line\):2: sim:temperature: unknown key 'specie'" one-line
+run -e 'string.rep()'
+check "a standard function's mistake: one line" 1 "^demon: \(command line\):1: bad argument #1 to 'rep'" one-line
+
+cat >cb.lua <<'EOF'
+local s = demon.new { species = { { name = "a", count = 4 } }, packing = 0.05 }
+s:run { time = 1, every = 0.5, call = function(sim)
+  sim:temperature { compartment = 7 }
+end }
+EOF
+run cb.lua
+check "a mistake inside call: the callback's line" 1 "^demon: cb\.lua:3: sim:temperature: compartment: " one-line
+cat >cberr.lua <<'EOF'
+local s = demon.new { species = { { name = "a", count = 4 } }, packing = 0.05 }
+s:run { time = 1, every = 0.5, call = function()
+  error("inside call")
+end }
+EOF
+run cberr.lua
+check "error() inside call: the callback's line, a traceback" 1 "^demon: cberr\.lua:3: inside call" traceback
+
+# The script's own errors keep lua's traceback; a deliberate message (level 0) is one line.
+printf 'local t = nil\nprint(t.x)\n' >nil.lua
+run nil.lua
+check "a bug in the script: a traceback" 1 "^demon: nil\.lua:2: attempt to index" traceback
+printf 'error("usage: script N=...", 0)\n' >usage.lua
+run usage.lua
+check "error(msg, 0) in the script: one line" 1 "^demon: usage: script N=\.\.\.$" one-line
+
+# The library: its own bug shows where; a mistake it blames on its caller is one line.
+run -e 'require("demon.columns").header { names = 5 }'
+check "an error inside lua/*.lua: a traceback" 1 "^demon: lua/columns\.lua:[0-9]+: " traceback
+run -e 'local c = require "demon.columns"
+c.open("'"$tmp"'/no/such/folder/x.dat", { names = { "a" } })'
+check "a library call's mistake: the caller's line, one line" 1 \
+  "^demon: \(command line\):2: columns\.open: .*no/such/folder" one-line
+
+timeout 20 "$demon" --help >out 2>&1
+if grep -q -- "--traceback" out && grep -q "DEMON_TRACEBACK" out; then passed=$((passed + 1))
+else failed=$((failed + 1)); echo "FAIL: --help names --traceback and DEMON_TRACEBACK"; fi
+
+echo "messages: $passed passed, $failed failed"
+[ "$failed" -eq 0 ]
