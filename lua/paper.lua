@@ -34,7 +34,7 @@ function M.system(p)
   if p.counts then n1, n2 = p.counts.heavy, p.counts.light
   else n1, n2 = M.split(p.N, get(p, "heavy_fraction")) end
   local v0 = get(p, "v0")
-  return demon.new {
+  local ok, sim = pcall(demon.new, {
     species = {
       { name = "heavy", mass = p.ratio or 3, diameter = 1, count = n1 },
       { name = "light", mass = 1, diameter = 1, count = n2 },
@@ -45,7 +45,11 @@ function M.system(p)
     separators = { { x = 0.5, from = get(p, "y0"), to = 1.0 } },
     seed = p.seed or 1, flux = p.flux or false,
     temperature = p.temperature or v0 * v0,
-  }
+  })
+  if ok then return sim end
+  -- a value the caller gave that demon.new refuses: the caller's mistake
+  if type(sim) == "string" and sim:match("^demon%.new: ") then error("paper.system: " .. sim, 2) end
+  error(sim, 0)
 end
 
 -- The parameters of a system, in order, for a file header.

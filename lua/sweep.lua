@@ -54,21 +54,32 @@ local function number_text(v)
   return (string.format("%.10g", v))
 end
 
--- "a:b:step" (inclusive), "v1,v2,...", or one value -> list of strings.
-function M.parse_values(spec)
-  local a, b, step = spec:match("^([^:]+):([^:]+):([^:]+)$")
-  if not a then a, b = spec:match("^([^:]+):([^:]+)$"); step = a and "1" end
+-- "a:b:step" (inclusive), "v1,v2,...", or one value -> list of strings;
+-- or nil and what is wrong with spec.
+local function values(spec)
+  local a, b, step = spec:match("^([^:]*):([^:]*):([^:]*)$")
+  if not a then a, b = spec:match("^([^:]*):([^:]*)$"); step = a and "1" end
   if a then
-    a, b, step = tonumber(a), tonumber(b), tonumber(step)
-    if not (a and b and step) or step <= 0 then error("sweep: bad range '" .. spec .. "' (expected FROM:TO:STEP)", 0) end
+    local x, y, s = tonumber(a), tonumber(b), tonumber(step)
+    if not x then return nil, "FROM '" .. a .. "' is not a number (expected FROM:TO:STEP)" end
+    if not y then return nil, "TO '" .. b .. "' is not a number (expected FROM:TO:STEP)" end
+    if not s then return nil, "STEP '" .. step .. "' is not a number (expected FROM:TO:STEP)" end
+    if not (s > 0 and s < math.huge) then return nil, "STEP must be > 0 and finite" end
+    if x > y then return nil, "FROM is above TO, so the range holds no values" end
     local list = {}
-    local n = math.floor((b - a) / step + 1e-9)
-    for i = 0, n do list[#list + 1] = number_text(a + i * step) end
+    local n = math.floor((y - x) / s + 1e-9)
+    for i = 0, n do list[#list + 1] = number_text(x + i * s) end
     return list
   end
   local list = {}
   for v in spec:gmatch("[^,]+") do list[#list + 1] = v end
-  if #list == 0 then error("sweep: no values in '" .. spec .. "'", 0) end
+  if #list == 0 then return nil, "no values" end
+  return list
+end
+
+function M.parse_values(spec)
+  local list, why = values(spec)
+  if not list then error("sweep: '" .. spec .. "': " .. why, 2) end
   return list
 end
 
@@ -139,15 +150,23 @@ function M.parse(args)
       local k, spec = value(a):match("^([%w_]+)=(.+)$")
       if not k then die("--grid expects KEY=SPEC, got '" .. args[i] .. "'") end
       if k == "seed" or k == "out" then die("--grid: '" .. k .. "' is set by the sweep (use --seeds)") end
-      cfg.grid[#cfg.grid + 1] = { k, M.parse_values(spec) }
+      local list, why = values(spec)
+      if not list then die("--grid " .. k .. "=" .. spec .. ": " .. why) end
+      cfg.grid[#cfg.grid + 1] = { k, list }
     elseif a == "--seeds" then
       local s = value(a)
+      cfg.seeds = {}
       if s:match("^%d+$") then
-        cfg.seeds = {}
         for k = 1, tonumber(s) do cfg.seeds[k] = k end
+        if #cfg.seeds == 0 then die("--seeds 0: a sweep needs at least one seed") end
       else
-        cfg.seeds = {}
-        for _, v in ipairs(M.parse_values(s)) do cfg.seeds[#cfg.seeds + 1] = math.tointeger(tonumber(v)) or die("--seeds: bad seed " .. v) end
+        local list, why = values(s)
+        if not list then die("--seeds " .. s .. ": " .. why) end
+        for _, v in ipairs(list) do
+          local seed = math.tointeger(tonumber(v))
+          if not seed or seed < 0 then die("--seeds " .. s .. ": '" .. v .. "' is not a seed (a whole number >= 0)") end
+          cfg.seeds[#cfg.seeds + 1] = seed
+        end
       end
     elseif a == "--set" then
       local k, v = value(a):match("^([%w_]+)=(.*)$")
@@ -250,7 +269,7 @@ local function run_task(cfg, task)
   for i, a in ipairs(args) do arg[i] = a end
   local chunk, err = loadfile(cfg.script)
   local ok = chunk ~= nil
-  if ok then ok, err = xpcall(chunk, debug.traceback, table.unpack(args)) end
+  if ok then ok, err = xpcall(chunk, demon.errorhandler, table.unpack(args)) end
   arg, demon.params = saved_arg, saved_params
   collectgarbage()
   if not ok then
@@ -303,6 +322,19 @@ local function alive(pid)
   return pid ~= nil and os.execute("kill -0 " .. pid .. " 2>/dev/null") == true
 end
 
+-- Why a run failed, from its log: the first line of the error it reported.
+local function reason(log, name)
+  local f = io.open(log, "r")
+  if not f then return nil end
+  local why
+  for line in f:lines() do
+    why = line:match("^sweep: " .. name:gsub("%p", "%%%0") .. ": (.+)$") or line:match("^demon: (.+)$")
+    if why then break end
+  end
+  f:close()
+  return why
+end
+
 local function duration(s)
   if s ~= s or s == math.huge then return "?" end
   if s < 90 then return string.format("%.0f s", s) end
@@ -337,8 +369,8 @@ function M.run(given)
   local jobs = cfg.jobs or cores()
   local total, skipped = #tasks, #tasks - #todo
   local tty = os.execute("test -t 2") == true
-  local function say(s)
-    if cfg.quiet then return end
+  local function say(s, always)
+    if cfg.quiet and not always then return end
     if tty then io.stderr:write("\r\27[K", s) else io.stderr:write(s, "\n") end
     io.stderr:flush()
   end
@@ -383,7 +415,9 @@ function M.run(given)
             os.remove(r.status)
           else
             failed = failed + 1
-            say(string.format("sweep: %s failed (exit %s); see %s\n", r.task.name, tostring(code), r.log))
+            local why = reason(r.log, r.task.name)
+            say(string.format("sweep: %s failed (exit %s)%s; see %s\n", r.task.name, tostring(code),
+                              why and (": " .. why) or "", r.log), true)
           end
           done = done + 1
           table.remove(running, k)
@@ -433,6 +467,10 @@ end
 -- the first columns, then each file's own columns; the header keeps the
 -- parameters common to all files.
 function M.merge(dir, out)
+  if not os.execute("test -d " .. quote(dir)) then
+    if os.execute("test -e " .. quote(dir)) then error("merge: " .. dir .. " is not a folder", 0) end
+    error("merge: no such folder: " .. dir, 0)
+  end
   local res = M.results(dir)
   if #res == 0 then error("merge: no sweep results (*.dat with a '# sweep =' line) in " .. dir, 0) end
   local tables, keys = {}, res[1].order

@@ -34,15 +34,31 @@ local P = {}
 for k, v in pairs(demon.params or {}) do P[k] = v end
 for i = 1, #arg do
   local k, v = arg[i]:match("^([%w_]+)=(.*)$")
-  if not k then error("point.lua: arguments are key=value, got '" .. arg[i] .. "'") end
+  if not k then error("point.lua: arguments are key=value, got '" .. arg[i] .. "'", 0) end
   P[k] = tonumber(v) or v
 end
-local N = assert(tonumber(P.N), "point.lua: N=... required")
-local ratio = tonumber(P.ratio) or 3
-local seed = tonumber(P.seed) or 1
-local cpp = tonumber(P.cpp) or 20000
-local warm = tonumber(P.warm) or 1000
-local every = tonumber(P.every) or 1
+
+-- P[key] as a number, default if it is not given; a value that is not
+-- what it must be is an error that says which value and why.
+local function number(key, default, what, good)
+  local v = P[key]
+  if v == nil then return default end
+  if type(v) ~= "number" or v ~= v or not (good or function() return true end)(v) then
+    error(string.format("point.lua: %s=%s: expected %s", key, tostring(v), what), 0)
+  end
+  return v
+end
+local function whole(lo) return function(x) return x == math.floor(x) and x >= lo end end
+local function positive(x) return x > 0 end
+
+local N = number("N", nil, "a whole number >= 2 (the number of grains)", whole(2))
+if not N then error("point.lua: N=... is missing (the number of grains, a whole number >= 2)", 0) end
+local ratio = number("ratio", 3, "a number > 0 (the mass ratio)", positive)
+local seed = number("seed", 1, "a whole number >= 0", whole(0))
+local cpp = number("cpp", 20000, "a number > 0 (collisions per particle)", positive)
+local warm = number("warm", 1000, "a number >= 0 (collisions per particle)", function(x) return x >= 0 end)
+local every = number("every", 1, "a number > 0 (collisions per particle)", positive)
+for _, k in ipairs { "alpha", "y0", "packing", "aspect", "heavy_fraction" } do number(k, nil, "a number") end
 local sys = { N = N, ratio = ratio, seed = seed, alpha = P.alpha, y0 = P.y0, packing = P.packing,
               aspect = P.aspect, heavy_fraction = P.heavy_fraction, flux = true }
 local out = P.out or string.format("out/point/N=%d_ratio=%s_seed=%d.dat", N, tostring(ratio), seed)

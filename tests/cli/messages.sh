@@ -99,5 +99,46 @@ timeout 20 "$demon" --help >out 2>&1
 if grep -q -- "--traceback" out && grep -q "DEMON_TRACEBACK" out; then passed=$((passed + 1))
 else failed=$((failed + 1)); echo "FAIL: --help names --traceback and DEMON_TRACEBACK"; fi
 
+# ** demon sweep and demon merge ***********************************************
+cat >work.lua <<'EOF'
+local P = demon.params
+local f = assert(io.open(P.out, "w"))
+f:write("# a b\n1 ", P.N, "\n2 ", P.N, "\n")
+f:close()
+EOF
+run sweep work.lua --grid N=1,2 --seeds 2 --out S --jobs 2 --quiet
+check "a sweep runs" 0 "" 
+run sweep work.lua --grid N=3 --set cpp=10 --out S --quiet
+check "a folder holding another sweep" 1 "^demon: sweep: S holds another sweep" 
+grep -q "traceback" err && { failed=$((failed + 1)); echo "FAIL: another sweep: a traceback"; sed 's/^/    /' err; } ||
+  passed=$((passed + 1))
+run sweep work.lua --grid N=1:x:1 --out T
+check "--grid with a range that is not one" 2 "demon sweep: --grid N=1:x:1: TO 'x' is not a number"
+grep -q "traceback" err && { failed=$((failed + 1)); echo "FAIL: bad --grid: a traceback"; } || passed=$((passed + 1))
+run sweep work.lua --grid N=10:1:1 --out T
+check "--grid with an empty range" 2 "demon sweep: --grid N=10:1:1: FROM is above TO"
+run sweep work.lua --grid N=1:3:0 --out T
+check "--grid with a step of 0" 2 "demon sweep: --grid N=1:3:0: STEP must be > 0"
+run sweep work.lua --seeds x --out T
+check "--seeds not a number" 2 "demon sweep: --seeds x: "
+
+run merge nonexistent
+check "merge of a folder that does not exist" 1 "^demon: merge: no such folder: nonexistent$" one-line
+: >plain
+run merge plain
+check "merge of a file" 1 "^demon: merge: plain is not a folder$" one-line
+mkdir empty
+run merge empty
+check "merge of a folder without results" 1 "^demon: merge: no sweep results .* in empty$" one-line
+
+# point.lua: a grid value that is not a number says which and why.
+run "$src/scenarios/paper/point.lua" N=abc
+check "point.lua N=abc" 1 "point\.lua: N=abc: expected a whole number >= 2" one-line
+run "$src/scenarios/paper/point.lua" N=40 ratio=heavy
+check "point.lua ratio=heavy" 1 "point\.lua: ratio=heavy: expected a number > 0" one-line
+# and a sweep over such a value says why its runs failed, not only that they did
+run sweep "$src/scenarios/paper/point.lua" --grid N=abc --out P --jobs 1 --quiet
+check "a sweep whose runs fail says why" 1 "N=abc_seed=1 failed .*point\.lua: N=abc: expected a whole number"
+
 echo "messages: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]
