@@ -131,7 +131,8 @@ seed=S and out=FILE as arguments (and as demon.params) and must write its
 result to FILE.  Runs whose result exists are skipped: a killed sweep
 resumes.  --tasks prints one command per task (for GNU parallel or a batch
 system); --task I runs task I alone (1-based, e.g. $SLURM_ARRAY_TASK_ID).
-`demon merge DIR` gathers the results into one table on standard output.
+`demon merge DIR` gathers the results into one table on standard output,
+one block per run, two blank lines apart (gnuplot: `index K` is run K).
 ]]
 
 local function die(msg) error({ usage_error = msg }, 0) end
@@ -464,8 +465,9 @@ end
 -- ** merge ********************************************************************
 
 -- One table of every result in dir: the sweep's values (grid, seed) as
--- the first columns, then each file's own columns; the header keeps the
--- parameters common to all files.
+-- the first columns, then each file's own columns, one block per file
+-- (run) in the order of the values; the header keeps the parameters
+-- common to all files.
 function M.merge(dir, out)
   if not os.execute("test -d " .. quote(dir)) then
     if os.execute("test -e " .. quote(dir)) then error("merge: " .. dir .. " is not a folder", 0) end
@@ -512,7 +514,7 @@ function M.merge(dir, out)
       local parts = {}
       for i, v in ipairs(r) do parts[i] = type(v) == "number" and (math.type(v) == "integer" and string.format("%d", v) or string.format("%.10g", v)) or tostring(v) end
       io.write(table.concat(parts, " "), "\n")
-    end, close = function() end }
+    end, blank = function() io.write("\n") end, close = function() end }
   end
   -- files in the order of their values (numbers numerically)
   local order = {}
@@ -527,8 +529,11 @@ function M.merge(dir, out)
     end
     return false
   end)
+  -- one block per run, two blank lines between blocks: gnuplot's
+  -- `index K` is run K (from 0); numpy.loadtxt skips blank lines
   local rows = 0
-  for _, i in ipairs(order) do
+  for n, i in ipairs(order) do
+    if n > 1 then w:blank() w:blank() end
     for _, row in ipairs(tables[i].rows) do
       local r = {}
       for _, k in ipairs(keys) do r[#r + 1] = res[i].values[k] end

@@ -140,5 +140,21 @@ check "point.lua ratio=heavy" 1 "point\.lua: ratio=heavy: expected a number > 0"
 run sweep "$src/scenarios/paper/point.lua" --grid N=abc --out P --jobs 1 --quiet
 check "a sweep whose runs fail says why" 1 "N=abc_seed=1 failed .*point\.lua: N=abc: expected a whole number"
 
+# ** merge: runs separated by two blank lines ***********************************
+run merge S
+check "merge" 0 ""
+cp out merged
+# 4 runs of 2 rows: 3 gaps of exactly two blank lines, none at the ends
+gaps=$(awk '/^$/ { b++; next } { if (b) print b; b = 0 } END { if (b) print "end" b }' merged | tr '\n' ' ')
+[ "$gaps" = "2 2 2 " ] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: merge gaps: '$gaps' (expected '2 2 2 ')"; }
+"$demon" merge S -o merged.dat 2>/dev/null && cmp -s merged merged.dat && passed=$((passed + 1)) ||
+  { failed=$((failed + 1)); echo "FAIL: merge -o FILE is the same table"; }
+if command -v gnuplot >/dev/null; then
+  # index 2 (the third run: N=2 seed=1) holds its two rows
+  got=$(gnuplot -e "set print '-'; stats 'merged' index 2 using 1:2 nooutput; print STATS_records, STATS_min_x, STATS_max_x" 2>&1)
+  echo "$got" | grep -qE "^2[[:space:]]+2\.0*[[:space:]]+2\.0*$" && passed=$((passed + 1)) ||
+    { failed=$((failed + 1)); echo "FAIL: gnuplot index 2: $got"; }
+fi
+
 echo "messages: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

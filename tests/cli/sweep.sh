@@ -93,8 +93,9 @@ SWEEP_FAIL=1 "$demon" sweep work.lua --grid N=60 --grid alpha=0.5,0.9 --set cpp=
 # merge: one table, the sweep's values first
 "$demon" merge A >merged 2>err && ok || { fail "merge"; cat err; }
 grep -q "^# N alpha seed k T collisions$" merged && ok || fail "merge: column names"
-[ "$(grep -vc '^#' merged)" -eq 24 ] && ok || fail "merge: $(grep -vc '^#' merged) rows, expected 24"
-awk '!/^#/ && NF != 6 { bad = 1 } END { exit bad }' merged && ok || fail "merge: rows of 6 columns"
+[ "$(grep -vcE '^(#|$)' merged)" -eq 24 ] && ok || fail "merge: $(grep -vcE '^(#|$)' merged) rows, expected 24"
+awk '!/^#/ && NF && NF != 6 { bad = 1 } END { exit bad }' merged && ok || fail "merge: rows of 6 columns"
+[ "$(grep -c '^$' merged)" -eq 22 ] && ok || fail "merge: $(grep -c '^$' merged) blank lines, expected 2 between each of 12 runs"
 grep -q "^60 0.8 1 1 " merged && ok || fail "merge: sorted by the values"
 "$demon" merge A -o merged.dat 2>/dev/null && cmp -s merged merged.dat && ok || fail "merge -o FILE"
 "$demon" merge nonexistent >/dev/null 2>&1; [ $? -ne 0 ] && ok || fail "merge of nothing fails"
