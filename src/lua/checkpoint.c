@@ -245,3 +245,29 @@ int dl_file_exists(const char *path) {
   struct stat st;
   return stat(path, &st) == 0;
 }
+
+/* The first bytes of every checkpoint (src/engine/state.c, the header). */
+#define CHECKPOINT_MAGIC "DEMONSIM"
+
+int dl_not_checkpoint(const char *path, char *why, size_t len) {
+  struct stat st;
+  if (stat(path, &st) != 0) return 0;
+  if (S_ISDIR(st.st_mode)) {
+    snprintf(why, len, "%s is a folder, not a demon checkpoint", path);
+    return 1;
+  }
+  FILE *f = fopen(path, "rb");
+  if (f == NULL) {
+    snprintf(why, len, "cannot read %s: %s", path, strerror(errno));
+    return 1;
+  }
+  char head[8];
+  size_t n = fread(head, 1, sizeof head, f);
+  fclose(f);
+  if (n == 0) snprintf(why, len, "%s is empty, not a demon checkpoint", path);
+  else if (n < sizeof head || memcmp(head, CHECKPOINT_MAGIC, sizeof head) != 0)
+    snprintf(why, len, "%s is not a demon checkpoint (it does not start with %s)", path,
+             CHECKPOINT_MAGIC);
+  else return 0;
+  return 1;
+}

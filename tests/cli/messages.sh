@@ -156,5 +156,29 @@ if command -v gnuplot >/dev/null; then
     { failed=$((failed + 1)); echo "FAIL: gnuplot index 2: $got"; }
 fi
 
+# ** resume from a file that is not a checkpoint ******************************
+resume() {
+  run -e 'local s = demon.new { species = { { name = "a", count = 4 } }, packing = 0.05 }
+s:run { time = 1, checkpoint = "'"$1"'", resume = true }'
+}
+: >empty.demon
+resume empty.demon
+check "resume from an empty file" 1 "sim:run: resume: empty\.demon is empty, not a demon checkpoint" one-line
+printf 'x y\n1 2\n' >text.demon
+resume text.demon
+check "resume from a text file" 1 "sim:run: resume: text\.demon is not a demon checkpoint \(it does not start with DEMONSIM\)" one-line
+mkdir dir.demon
+resume dir.demon
+check "resume from a folder" 1 "sim:run: resume: dir\.demon is a folder, not a demon checkpoint" one-line
+run -e 'local s = demon.new { species = { { name = "a", count = 4 } }, packing = 0.05 }
+s:run { time = 1, checkpoint = "text.demon" }'
+check "a checkpoint that would replace another file" 1 \
+  "sim:run: checkpoint: text\.demon is not a demon checkpoint .*a run would replace it" one-line
+grep -q "^1 2$" text.demon && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: text.demon was replaced"; }
+run -e 'local s = demon.new { species = { { name = "a", count = 4 } }, packing = 0.05 }
+s:save "saved.demon"
+s:run { time = 1, checkpoint = "saved.demon", resume = true }'
+check "resume from a checkpoint sim:run did not write" 1 "saved\.demon has no run record .* load it with demon\.load" one-line
+
 echo "messages: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]
