@@ -180,5 +180,13 @@ s:save "saved.demon"
 s:run { time = 1, checkpoint = "saved.demon", resume = true }'
 check "resume from a checkpoint sim:run did not write" 1 "saved\.demon has no run record .* load it with demon\.load" one-line
 
+# ** .gitignore: the snapshots of demon watch ************************************
+if git -C "$src" rev-parse --is-inside-work-tree >/dev/null 2>&1; then
+  for f in snapshot-1.dat snapshot-12.demon scenarios/snapshot-3.dat; do
+    git -C "$src" check-ignore -q "$f" && passed=$((passed + 1)) ||
+      { failed=$((failed + 1)); echo "FAIL: .gitignore does not cover $f"; }
+  done
+fi
+
 echo "messages: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]
