@@ -264,8 +264,11 @@ int dl_not_checkpoint(const char *path, char *why, size_t len) {
   char head[8];
   size_t n = fread(head, 1, sizeof head, f);
   fclose(f);
-  if (n == 0) snprintf(why, len, "%s is empty, not a demon checkpoint", path);
-  else if (n < sizeof head || memcmp(head, CHECKPOINT_MAGIC, sizeof head) != 0)
+  if (n == 0) {
+    snprintf(why, len, "%s is empty, not a demon checkpoint", path);
+    return 2;
+  }
+  if (n < sizeof head || memcmp(head, CHECKPOINT_MAGIC, sizeof head) != 0)
     snprintf(why, len, "%s is not a demon checkpoint (it does not start with %s)", path,
              CHECKPOINT_MAGIC);
   else return 0;

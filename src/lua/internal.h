@@ -178,9 +178,10 @@ void dl_refuse_in_sandbox(lua_State *L, const char *fn);
 /* The file name at idx: a non-empty string without zero bytes. */
 const char *dl_check_path(lua_State *L, int idx, const dl_place *p);
 int dl_file_exists(const char *path);
-/* Is path there but no demon checkpoint (a folder, empty, another kind of
-   file, unreadable)?  1 with what it is in why ("F is empty, not a demon
-   checkpoint"); 0 if it is not there or starts as a checkpoint does. */
+/* Is path there but no demon checkpoint?  1 (a folder, another kind of
+   file, unreadable) or 2 (empty), with what it is in why ("F is a folder,
+   not a demon checkpoint"); 0 if it is not there or starts as a
+   checkpoint does. */
 int dl_not_checkpoint(const char *path, char *why, size_t len);
 /* Text to path through a temporary file, flushed, fsync'ed and renamed;
    0, or -1 with the reason in err. */

@@ -243,10 +243,12 @@ static int read_checkpoint(lua_State *L, const dl_place *p) {
   int resume = lua_toboolean(L, -1);
   lua_pop(L, 1);
   if (resume && !given) dl_error(L, p, "resume needs checkpoint (the file to resume from)");
-  /* A file that is no checkpoint is neither resumed from nor replaced. */
+  /* A file that is no checkpoint is not resumed from, nor replaced
+     unless it is empty (a name from mktemp or os.tmpname). */
   char why[512];
-  if (given && dl_not_checkpoint(lua_tostring(L, CKPATH), why, sizeof why)) {
-    if (resume) dl_error(L, &q, "%s", why);
+  int kind = given ? dl_not_checkpoint(lua_tostring(L, CKPATH), why, sizeof why) : 0;
+  if (kind && resume) dl_error(L, &q, "%s", why);
+  if (kind == 1) {
     q = dl_key(p, "checkpoint");
     dl_error(L, &q, "%s; a run would replace it (give another file name)", why);
   }

@@ -176,6 +176,10 @@ check "a checkpoint that would replace another file" 1 \
   "sim:run: checkpoint: text\.demon is not a demon checkpoint .*a run would replace it" one-line
 grep -q "^1 2$" text.demon && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: text.demon was replaced"; }
 run -e 'local s = demon.new { species = { { name = "a", count = 4 } }, packing = 0.05 }
+s:run { time = 1, checkpoint = "empty.demon" }
+assert(demon.load("empty.demon"):time() == s:time())'
+check "an empty file (mktemp, os.tmpname) is a checkpoint's name" 0 ""
+run -e 'local s = demon.new { species = { { name = "a", count = 4 } }, packing = 0.05 }
 s:save "saved.demon"
 s:run { time = 1, checkpoint = "saved.demon", resume = true }'
 check "resume from a checkpoint sim:run did not write" 1 "saved\.demon has no run record .* load it with demon\.load" one-line
