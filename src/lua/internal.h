@@ -15,6 +15,7 @@
 **         interrupt.c SIGINT and SIGTERM, the flag, the hook, the watchdog
 **         fields.c coarse-grained fields (demon.fields) and the flux function
 **         stats.c  demon.stats: GSL histograms, means, kernel densities
+**         report.c how an error that no pcall caught is shown
 **
 ** Argument checking is done here and only here: the engine trusts its
 ** caller to have said what was wrong in the words of the Lua API.
@@ -53,6 +54,10 @@ dl_place dl_item(const dl_place *p, lua_Integer i);       /* path[i] */
 int dl_error(lua_State *L, const dl_place *p, const char *fmt, ...);
 /* Raise "fn: path: expected WHAT, got DESCRIPTION-OF-VALUE-AT-idx". */
 int dl_expected(lua_State *L, const dl_place *p, int idx, const char *what);
+
+/* Remember error and assert, for demon_msghandler (report.c): call once
+   the base library is open. */
+void dl_report_init(lua_State *L);
 
 /* ** Tables ************************************************************* */
 
@@ -173,6 +178,11 @@ void dl_refuse_in_sandbox(lua_State *L, const char *fn);
 /* The file name at idx: a non-empty string without zero bytes. */
 const char *dl_check_path(lua_State *L, int idx, const dl_place *p);
 int dl_file_exists(const char *path);
+/* Is path there but no demon checkpoint?  1 (a folder, another kind of
+   file, unreadable) or 2 (empty), with what it is in why ("F is a folder,
+   not a demon checkpoint"); 0 if it is not there or starts as a
+   checkpoint does. */
+int dl_not_checkpoint(const char *path, char *why, size_t len);
 /* Text to path through a temporary file, flushed, fsync'ed and renamed;
    0, or -1 with the reason in err. */
 int dl_atomic_write(const char *path, const char *text, size_t len, char *err, size_t errlen);
