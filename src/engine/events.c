@@ -55,12 +55,17 @@ static inline void cells_add(cell_set *c, const cellgrid *g, int cx, int cy, int
   c->n++;
 }
 
+/* Is cell (cx, cy) away from the sides of the box (no neighbour wraps)? */
+static inline int interior(const cellgrid *g, int cx, int cy) {
+  return cx > 0 && cx < g->nx - 1 && cy > 0 && cy < g->ny - 1;
+}
+
 /* The nine cells around `cell`, itself included, row by row.  Away from
    the sides of the box no cell wraps round and no shift is needed. */
 static void neighbourhood(const cellgrid *g, int cx, int cy, cell_set *cs) {
   int nx = g->nx, cell = cy * nx + cx;
   cs->n = 0;
-  if (cx > 0 && cx < nx - 1 && cy > 0 && cy < g->ny - 1) {
+  if (interior(g, cx, cy)) {
     for (int dy = -1; dy <= 1; dy++)
       for (int dx = -1; dx <= 1; dx++) {
         cs->cell[cs->n] = cell + dy * nx + dx;
@@ -79,7 +84,7 @@ static void neighbourhood(const cellgrid *g, int cx, int cy, cell_set *cs) {
 static void new_neighbours(const cellgrid *g, int cx, int cy, int ddx, int ddy, cell_set *cs) {
   int nx = g->nx, fx = cx + ddx, fy = cy + ddy;
   cs->n = 0;
-  if (fx > 0 && fx < nx - 1 && fy > 0 && fy < g->ny - 1) {
+  if (interior(g, fx, fy)) {
     int centre = fy * nx + fx, step = ddx ? nx : 1;
     for (int k = -1; k <= 1; k++) {
       cs->cell[cs->n] = centre + k * step;
@@ -241,10 +246,6 @@ static void predict_plan(dm_sim *s, int32_t i) {
 void ev_predict(dm_sim *s, int32_t i) {
   predict_plan(s, i);
   ev_schedule(s, i);
-}
-
-static inline int interior(const cellgrid *g, int cx, int cy) {
-  return cx > 0 && cx < g->nx - 1 && cy > 0 && cy < g->ny - 1;
 }
 
 /* Both partners of a collision, standing together at the current time:

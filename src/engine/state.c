@@ -364,7 +364,7 @@ static const char *get_particles(reader *r, dm_sim *s, size_t ncell) {
   if (!GET(r, n) || n < 0 || n > INT32_MAX / 2) return "bad particle count";
   if ((size_t)n * 99 > r->len - r->pos) return "truncated";    /* 99 bytes a particle */
   if (body_reserve(s, n > 0 ? n : 1)) return "out of memory";
-  if (!(s->cells.head = malloc(ncell * sizeof *s->cells.head))) return "out of memory";
+  if (cell_alloc(s)) return "out of memory";
   s->n = n;
   for (long i = 0; i < n; i++) {
     body *b = &s->b[i];
@@ -417,7 +417,7 @@ static const char *get_particles_v1(reader *r, dm_sim *s, size_t ncell) {
   if (!GET(r, n) || n < 0 || n > INT32_MAX / 2) why = "bad particle count";
   else if ((size_t)n * (sizeof *b + sizeof *p) > r->len - r->pos) why = "truncated";
   else if (body_reserve(s, n > 0 ? n : 1) ||
-           !(s->cells.head = malloc(ncell * sizeof *s->cells.head)) ||
+           cell_alloc(s) ||
            !(b = malloc((size_t)(n > 0 ? n : 1) * sizeof *b)) ||
            !(p = malloc((size_t)(n > 0 ? n : 1) * sizeof *p)) ||
            !(order = malloc((size_t)(n > 0 ? n : 1) * sizeof *order)))
