@@ -65,9 +65,19 @@ add_custom_command(
   COMMENT "Embedding the Lua library"
   VERBATIM)
 
+# The git commit built from, for `demon --version`: looked up at every build.
+set(COMMIT_C ${CMAKE_BINARY_DIR}/demon_commit.c)
+add_custom_target(demon_commit
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${COMMIT_C}
+          -P ${CMAKE_SOURCE_DIR}/cmake/commit.cmake
+  BYPRODUCTS ${COMMIT_C}
+  COMMENT "Looking up the git commit"
+  VERBATIM)
+
 file(GLOB BINDING_SOURCES CONFIGURE_DEPENDS src/lua/*.c)
 file(GLOB TUI_SOURCES CONFIGURE_DEPENDS src/tui/*.c)
-add_executable(demon src/main.c src/bench.c src/bench_against.c ${BINDING_SOURCES} ${TUI_SOURCES} ${EMBEDDED_C})
+add_executable(demon src/main.c src/bench.c src/bench_against.c ${BINDING_SOURCES} ${TUI_SOURCES} ${EMBEDDED_C} ${COMMIT_C})
+add_dependencies(demon demon_commit)
 target_include_directories(demon PRIVATE src src/lua src/tui ${LUA_INCLUDE_DIR} ${CURSES_INCLUDE_DIRS})
 target_link_libraries(demon PRIVATE demon_engine ${LUA_LIBRARIES} ${CURSES_LIBRARIES})
 target_compile_definitions(demon PRIVATE _POSIX_C_SOURCE=200809L _XOPEN_SOURCE_EXTENDED

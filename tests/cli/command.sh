@@ -23,7 +23,7 @@ expect() {
   fi
 }
 
-expect "--version" 0 "^demon [0-9]+\.[0-9]+\.[0-9]+ \(Lua 5\.4" --version
+expect "--version" 0 "^demon [0-9]+\.[0-9]+\.[0-9]+ \(commit ([0-9a-f]+(-dirty)?|unknown), Lua 5\.4" --version
 expect "--help" 0 "^usage: demon SCRIPT\.lua" --help
 expect "--help lists bench" 0 "^  bench " --help
 expect "-e" 0 "^42$" -e 'print(6 * 7)'
