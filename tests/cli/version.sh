@@ -5,12 +5,7 @@
 # with neither ("unknown").
 # Usage: bash version.sh path/to/demon
 demon=${1:?usage: bash version.sh path/to/demon}
-src=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-passed=0 failed=0
-ok() { passed=$((passed + 1)); }
-fail() { failed=$((failed + 1)); echo "FAIL: $*"; }
+source "$(dirname "${BASH_SOURCE[0]}")/checks.bash"
 git() { command git -c safe.directory='*' "$@"; }
 
 # commit_of DIR: what cmake/commit.cmake finds for the sources in DIR.
@@ -62,5 +57,4 @@ cp "$src/cmake/commit.cmake" "$src/cmake/git-commit.txt" "$tmp/plain/cmake/"
 got=$(commit_of "$tmp/plain")
 [ "$got" = unknown ] && ok || fail "no git, no archive: '$got', expected 'unknown'"
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish
