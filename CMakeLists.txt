@@ -85,3 +85,55 @@ target_compile_definitions(demon PRIVATE _POSIX_C_SOURCE=200809L _XOPEN_SOURCE_E
 
 enable_testing()
 add_subdirectory(tests)
+
+# ** Installing: cmake --install build [--prefix P] *************************
+# The binary (the Lua library is inside it), the man page, and under
+# share/demon/ the scenarios and the documentation (README.md at the top so
+# that its links to docs/ still lead somewhere).
+# Installing builds nothing (cmake --install never does): cpack, and the test
+# that runs it while other tests use build/demon, pack what was built.
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY TRUE)
+include(GNUInstallDirs)
+install(TARGETS demon RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+set(MAN_PAGE ${CMAKE_SOURCE_DIR}/docs/demon.1)
+find_program(GZIP gzip)
+if(GZIP)           # compressed, as Debian's man pages are
+  set(MAN_PAGE ${CMAKE_BINARY_DIR}/demon.1.gz)
+  add_custom_command(OUTPUT ${MAN_PAGE}
+    COMMAND sh -c "${GZIP} -9n -c '${CMAKE_SOURCE_DIR}/docs/demon.1' > '${MAN_PAGE}'"
+    DEPENDS ${CMAKE_SOURCE_DIR}/docs/demon.1
+    VERBATIM)
+  add_custom_target(manpage ALL DEPENDS ${MAN_PAGE})
+endif()
+install(FILES ${MAN_PAGE} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+set(DEMON_SHARE ${CMAKE_INSTALL_DATADIR}/demon)
+install(DIRECTORY scenarios/ DESTINATION ${DEMON_SHARE}/scenarios)
+install(FILES README.md DESTINATION ${DEMON_SHARE})
+install(DIRECTORY docs/ DESTINATION ${DEMON_SHARE}/docs PATTERN demon.1 EXCLUDE)
+
+# ** The Debian package: cd build && cpack -G DEB ***************************
+set(CPACK_PACKAGE_NAME demon)
+set(CPACK_PACKAGE_CONTACT "demon developers <demon@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+    "event-driven molecular dynamics of vibrated granular gases, scripted in Lua")
+set(CPACK_PACKAGE_DESCRIPTION
+    "Exact event-driven simulation of inelastic hard disks of several species in a box shaken by saw-tooth walls and split by separating walls (Barrat and Trizac's Maxwell demon for granular mixtures), scripted in Lua 5.4, with a live terminal view and sweeps over parameters and seeds.")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_STRIP_FILES ON)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)               # demon_VERSION_ARCH.deb
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "gnuplot-nox, parallel")
+# The runtime dependencies from the libraries the binary links, as
+# dpkg-shlibdeps (dpkg-dev, part of build-essential) finds them; the
+# Debian 12 names by hand where it is missing.
+find_program(DPKG_SHLIBDEPS dpkg-shlibdeps)
+if(DPKG_SHLIBDEPS)
+  set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+else()
+  set(CPACK_DEBIAN_PACKAGE_DEPENDS "libc6, liblua5.4-0, libgsl27, libgslcblas0, libncursesw6, libtinfo6")
+endif()
+# cpack --config CPackSourceConfig.cmake: the sources without build output
+# (its demon --version says commit "unknown": there is no .git in it).
+set(CPACK_SOURCE_GENERATOR TGZ)
+set(CPACK_SOURCE_IGNORE_FILES "/\\\\.git" "/build" "/out/" "\\\\.swp$")
+include(CPack)
