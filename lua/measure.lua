@@ -389,28 +389,46 @@ trajectory.__index = trajectory
 -- An extended-XYZ trajectory (OVITO, ASE): traj:frame(sim) appends one
 -- frame, traj:close() finishes the file (written to PATH.part until then).
 -- Each frame: N, then Lattice="S 0 0 0 L 0 0 0 1"
--- Properties=species:S:1:pos:R:3:velo:R:3:radius:R:1 Time=t pbc="F F F",
--- then one line per particle (z = 0).
+-- Properties=species:S:1:pos:R:3:velo:R:3:radius:R:1:masses:R:1:name:S:1
+-- Time=t pbc="F F F", then one line per particle (z = 0).  The species
+-- column must hold chemical symbols (ASE refuses any other word), so it
+-- gives species k the element of atomic number k (H, He, Li, ...); the
+-- species' own name is the column name.  velo and radius are the names
+-- OVITO maps to velocities and radii, masses the one ASE maps to masses.
+local element = { "H", "He", "Li", "Be", "B", "C", "N", "O", "F", "Ne", "Na", "Mg", "Al", "Si",
+                  "P", "S", "Cl", "Ar", "K", "Ca", "Sc", "Ti", "V", "Cr", "Mn", "Fe", "Co", "Ni",
+                  "Cu", "Zn", "Ga", "Ge", "As", "Se", "Br", "Kr" }
+
 function M.trajectory(path)
   local f = assert(io.open(path .. ".part", "w"))
   return setmetatable({ f = f, path = path, frames = 0 }, trajectory)
 end
 
+-- Per species name: its stand-in element, radius and mass.
+local function species_columns(sim)
+  local by = {}
+  for k, sp in ipairs(sim:species()) do
+    by[sp.name] = { element = element[k] or "X", radius = sp.diameter / 2, mass = sp.mass }
+  end
+  return by
+end
+
 function trajectory:frame(sim)
   local p = sim:particles()
   local W, H = sim:box()
-  local radius = {}
-  for _, sp in ipairs(sim:species()) do radius[sp.name] = sp.diameter / 2 end
+  local by = species_columns(sim)
   local walls = sim:walls()
   local pbc = string.format('pbc="%s %s F"', walls.left == "periodic" and "T" or "F",
                             walls.bottom == "periodic" and "T" or "F")
   local f = self.f
   f:write(#p.x, "\n")
-  f:write(string.format('Lattice="%.10g 0 0 0 %.10g 0 0 0 1" Properties=species:S:1:pos:R:3:velo:R:3:radius:R:1 Time=%.10g %s\n',
+  f:write(string.format('Lattice="%.10g 0 0 0 %.10g 0 0 0 1" ' ..
+                        'Properties=species:S:1:pos:R:3:velo:R:3:radius:R:1:masses:R:1:name:S:1 Time=%.10g %s\n',
                         W, H, sim:time(), pbc))
   for i = 1, #p.x do
-    f:write(string.format("%s %.8g %.8g 0 %.8g %.8g 0 %g\n", p.species[i], p.x[i], p.y[i],
-                          p.vx[i], p.vy[i], radius[p.species[i]]))
+    local sp = by[p.species[i]]
+    f:write(string.format("%s %.10g %.10g 0 %.10g %.10g 0 %.10g %.10g %s\n", sp.element, p.x[i], p.y[i],
+                          p.vx[i], p.vy[i], sp.radius, sp.mass, p.species[i]))
   end
   self.frames = self.frames + 1
 end

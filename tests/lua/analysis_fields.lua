@@ -155,10 +155,11 @@ do
   f:close()
   check(#lines == 2 * 302, "xyz: %d lines, expected %d", #lines, 2 * 302)
   check(lines[1] == "300", "xyz: first line %s", lines[1])
-  check(lines[2]:match('^Lattice="[%d%.]+ 0 0 0 [%d%.]+ 0 0 0 1" Properties=species:S:1:pos:R:3:velo:R:3:radius:R:1 Time=') ~= nil,
+  check(lines[2]:match('^Lattice="[%d%.]+ 0 0 0 [%d%.]+ 0 0 0 1" Properties=species:S:1:pos:R:3:velo:R:3:radius:R:1:masses:R:1:name:S:1 Time=') ~= nil,
         "xyz: comment line %s", lines[2])
-  local name, x, y, z = lines[3]:match("^(%a+) (%S+) (%S+) (%S+)")
-  check((name == "heavy" or name == "light") and tonumber(x) and tonumber(y) and z == "0", "xyz: atom line %s", lines[3])
+  local element, x, y, z, name = lines[3]:match("^(%a+) (%S+) (%S+) (%S+) .* (%a+)$")
+  check((element == "H" and name == "heavy" or element == "He" and name == "light") and tonumber(x) and tonumber(y)
+        and z == "0", "xyz: atom line %s", lines[3])
   os.execute("rm -rf " .. dir)
 
   -- mirrored accumulation: force the dense side to the right, then check
