@@ -13,8 +13,13 @@
 ** traceback when it is a bug (src/lua/report.c says which is which).
 ** Exit status:
 ** 0 success, 1 an error in the Lua code (or in opening it), 2 a bad
-** command line, 128 + N when signal N (SIGINT, SIGTERM) stopped it.
+** command line, 3 the memory limit of --safe, 4 its CPU-time limit,
+** 128 + N when signal N (SIGINT, SIGTERM) stopped it.
 */
+#include <ctype.h>
+#include <errno.h>
+#include <stdint.h>
+#include <math.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -31,6 +36,10 @@
 #endif
 
 #define EXIT_USAGE 2
+
+/* The limits of --safe when no option says otherwise (docs/lua-api.md). */
+#define DEFAULT_MAX_MEMORY (1024.0 * 1024 * 1024)   /* 1 GiB */
+#define DEFAULT_MAX_SECONDS 3600L
 
 static const char *progname = "demon";
 
@@ -63,6 +72,12 @@ static void usage(FILE *f) {
           "       %s -e CODE [SCRIPT [ARGS...]]  run CODE, then the script if one is given\n"
           "       %s --safe [-e CODE] SCRIPT ...  the same without io, os, debug, binary\n"
           "                                      chunks, C modules or file access (a shared script)\n"
+          "         --max-memory SIZE             with --safe: the memory the script may use\n"
+          "                                      (bytes, or with K, M, G; 0: no limit; 1G if not\n"
+          "                                      given); beyond it the script stops, exit status 3\n"
+          "         --max-seconds N               with --safe: the CPU time it may use (whole\n"
+          "                                      seconds; 0: no limit; 3600 if not given); beyond\n"
+          "                                      it the script stops, exit status 4\n"
           "       %s --traceback ...             show the traceback of every error (also:\n"
           "                                      DEMON_TRACEBACK=1 in the environment, which\n"
           "                                      reaches demon sweep and demon merge too)\n"
@@ -83,11 +98,26 @@ static void message(const char *msg) {
   fflush(stderr);
 }
 
+static int memory_stop = 0;          /* the memory limit ended the script */
+
+/* "not enough memory" under a cap says which cap. */
+static void report_memory(lua_State *L) {
+  char size[32], msg[160];
+  snprintf(msg, sizeof msg,
+           "out of memory: the script needs more than the memory limit allows "
+           "(demon --max-memory %s)",
+           demon_memory_size(size, (double)demon_memory_limit_of(L)));
+  message(msg);
+  memory_stop = 1;
+}
+
 /* Print the error on top of the stack, if status says there is one. */
 static int report(lua_State *L, int status) {
   if (status != LUA_OK) {
     const char *msg = lua_tostring(L, -1);
-    message(msg ? msg : "(error object is not a string)");
+    if (status == LUA_ERRMEM && demon_memory_limit_of(L) > 0) report_memory(L);
+    else message(msg ? msg : "(error object is not a string)");
+    if (demon_memory_refusal(L, msg)) memory_stop = 1;
     lua_pop(L, 1);
   }
   return status;
@@ -112,21 +142,76 @@ typedef struct {
   int script;              /* index of the script in argv, 0 if none */
   int has_code;            /* some -e */
   int safe;                /* --safe: the sandbox */
+  const char *max_memory, *max_seconds;    /* as given, or NULL */
+  double memory;           /* bytes, 0: no limit */
+  long seconds;            /* 0: no limit */
 } options;
+
+static void usage_error(const char *fmt, const char *a, const char *b) {
+  fprintf(stderr, "%s: ", progname);
+  fprintf(stderr, fmt, a, b);
+  fputc('\n', stderr);
+  exit(EXIT_USAGE);
+}
+
+/* The value of option argv[*i], which must be there. */
+static const char *option_value(int argc, char **argv, int *i, const char *what) {
+  if (++*i >= argc) usage_error("'%s' needs an argument (%s)", argv[*i - 1], what);
+  return argv[*i];
+}
+
+/* "64M", "1.5G", "100000", "0": bytes, or -1. */
+static double parse_size(const char *a) {
+  char *end;
+  errno = 0;
+  double x = strtod(a, &end);
+  if (end == a || errno || !(x >= 0) || !isfinite(x) || strchr("+-", a[0])) return -1;
+  const char *units = "KMGT";
+  const char *u = *end ? strchr(units, toupper((unsigned char)*end)) : NULL;
+  if (u) {
+    x *= pow(1024, (double)(u - units + 1));
+    end++;
+    if (strcmp(end, "iB") == 0 || strcmp(end, "B") == 0) end += strlen(end);
+  }
+  return *end ? -1 : x;
+}
+
+/* "3600", "0": whole seconds, or -1. */
+static long parse_seconds(const char *a) {
+  char *end;
+  errno = 0;
+  long n = strtol(a, &end, 10);
+  return end == a || *end || errno || n < 0 || a[0] == '+' ? -1 : n;
+}
+
+/* The limits of --safe: the options or the defaults. */
+static void read_limits(options *o) {
+  if (!o->safe && (o->max_memory || o->max_seconds))
+    usage_error("'%s' is a limit of --safe: give --safe too%s",
+                o->max_memory ? "--max-memory" : "--max-seconds", "");
+  o->memory = o->max_memory ? parse_size(o->max_memory) : DEFAULT_MAX_MEMORY;
+  if (o->memory < 0)
+    usage_error("'--max-memory' expects a size in bytes, or with K, M or G (64M, 1G; 0: no "
+                "limit), got '%s'%s", o->max_memory, "");
+  o->seconds = o->max_seconds ? parse_seconds(o->max_seconds) : DEFAULT_MAX_SECONDS;
+  if (o->seconds < 0)
+    usage_error("'--max-seconds' expects a whole number of seconds of CPU time (0: no "
+                "limit), got '%s'%s", o->max_seconds, "");
+}
 
 /* Check the options before the script; exit on --help, --version or a
    mistake. */
 static options collect(int argc, char **argv) {
-  options o = {0, 0, 0};
+  options o = {0, 0, 0, NULL, NULL, 0, 0};
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
     if (a[0] != '-' || strcmp(a, "-") == 0) {
       o.script = i;
-      return o;
+      break;
     }
     if (strcmp(a, "--") == 0) {
       o.script = i + 1 < argc ? i + 1 : 0;
-      return o;
+      break;
     }
     if (strcmp(a, "-e") == 0) {
       if (++i >= argc) {
@@ -136,6 +221,10 @@ static options collect(int argc, char **argv) {
       o.has_code = 1;
     } else if (strcmp(a, "--safe") == 0) {
       o.safe = 1;
+    } else if (strcmp(a, "--max-memory") == 0) {
+      o.max_memory = option_value(argc, argv, &i, "a size, such as 64M or 1G");
+    } else if (strcmp(a, "--max-seconds") == 0) {
+      o.max_seconds = option_value(argc, argv, &i, "whole seconds of CPU time");
     } else if (strcmp(a, "--traceback") == 0) {
       setenv("DEMON_TRACEBACK", "1", 1);     /* for the programs it starts too */
     } else if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
@@ -150,6 +239,7 @@ static options collect(int argc, char **argv) {
       exit(EXIT_USAGE);
     }
   }
+  if (o.safe || o.max_memory || o.max_seconds) read_limits(&o);
   return o;
 }
 
@@ -187,6 +277,14 @@ static int run_script(lua_State *L, char **argv, int safe) {
   return report(L, status);
 }
 
+/* The script file whose folder require may look in, or NULL (none, or
+   standard input). */
+static const char *script_path(char **argv, int script) {
+  if (!script) return NULL;
+  if (strcmp(argv[script], "-") == 0 && strcmp(argv[script - 1], "--") != 0) return NULL;
+  return argv[script];
+}
+
 /* Everything that touches Lua, in protected mode: the -e chunks in order,
    then the script.  Leaves true on success. */
 static int pmain(lua_State *L) {
@@ -195,7 +293,7 @@ static int pmain(lua_State *L) {
   const options *o = lua_touserdata(L, 3);
   luaL_checkversion(L);
   demon_openlibs(L);
-  if (o->safe) demon_sandbox(L);
+  if (o->safe) demon_sandbox(L, script_path(argv, o->script));
   create_arg(L, argv, argc, o->script);
   lua_gc(L, LUA_GCRESTART);
   lua_gc(L, LUA_GCGEN, 0, 0);
@@ -249,6 +347,19 @@ static int lua_command(int argc, char **argv) {
   return code;
 }
 
+/* The sandbox's limits, before the libraries load (they count too), and
+   a grace that a script catching "interrupted" cannot stop. */
+static int start_limits(lua_State *L, const options *o) {
+  if (o->memory > 0) demon_memory_limit(L, o->memory < (double)SIZE_MAX ? (size_t)o->memory : SIZE_MAX);
+  char err[160];
+  if (o->seconds > 0 && demon_cpu_limit(o->seconds, err, sizeof err) != 0) {
+    message(err);
+    return -1;
+  }
+  demon_grace_sticky(1);
+  return 0;
+}
+
 int main(int argc, char **argv) {
   if (argc < 2) {
     usage(stderr);
@@ -267,6 +378,10 @@ int main(int argc, char **argv) {
     return EXIT_FAILURE;
   }
   lua_gc(L, LUA_GCSTOP);       /* no collection while the libraries load */
+  if (o.safe && start_limits(L, &o) != 0) {
+    lua_close(L);
+    return EXIT_FAILURE;
+  }
   lua_pushcfunction(L, pmain);
   lua_pushinteger(L, argc);
   lua_pushlightuserdata(L, argv);
@@ -276,6 +391,8 @@ int main(int argc, char **argv) {
   report(L, status);
   lua_close(L);                /* closes, and so flushes, every file the script left open */
   if (status == LUA_OK && ok) return EXIT_SUCCESS;
+  if (demon_cpu_limit_hit()) return DEMON_EXIT_CPU;
+  if (memory_stop) return DEMON_EXIT_MEMORY;
   /* A script that a signal stopped ends as the shell expects of one
      killed by it (130 for Ctrl-C, 143 for SIGTERM). */
   return demon_last_signal ? 128 + demon_last_signal : EXIT_FAILURE;

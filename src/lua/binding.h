@@ -63,6 +63,40 @@ int demon_interrupt_error(lua_State *L);
 int demon_defer_interrupts(int on);
 const char *demon_signal_name(int sig);     /* "SIGTERM" */
 
+/* The grace period (interrupt.c): a first signal not acted on within
+   DEMON_GRACE_SECONDS ends the process with 128 + the signal (a fixed
+   message, nothing saved).  demon_signal_acted_on(sig) stops the alarm
+   (whoever raises the signal's error calls it), unless the grace is
+   sticky (--safe: a script that catches "interrupted" still ends).
+   demon_grace_hold(1) holds the alarm while a checkpoint is written, 0
+   gives a whole grace again; returns the previous setting. */
+#define DEMON_GRACE_SECONDS 3
+#define DEMON_GRACE_TEXT "3"                 /* the same, for fixed messages */
+void demon_signal_acted_on(int sig);
+int demon_grace_hold(int on);
+void demon_grace_sticky(int on);
+
+/* The limits of --safe.  Exit statuses of the demon command when one
+   stops a script (docs/lua-api.md). */
+#define DEMON_EXIT_MEMORY 3
+#define DEMON_EXIT_CPU 4
+/* CPU time (interrupt.c): RLIMIT_CPU of `seconds`; at the limit the
+   running Lua code or engine stops with "stopped: the script used more
+   than N s of CPU time ...", or after the grace the process exits with
+   DEMON_EXIT_CPU.  Returns -1 with a message in err if it cannot be set. */
+int demon_cpu_limit(long seconds, char *err, size_t errlen);
+int demon_cpu_limit_hit(void);
+/* Memory (limits.c): from now on L's allocations and the engine's memory
+   behind its sims count against `bytes`.  demon_memory_limit_of says the
+   cap (0: none); demon_memory_refusal(L, msg) returns the reason when
+   msg is the error of a demon.new or sim:add refused by the cap (an
+   allocation Lua itself was refused ends with LUA_ERRMEM instead).
+   demon_memory_size formats bytes ("64 MiB"). */
+void demon_memory_limit(lua_State *L, size_t bytes);
+size_t demon_memory_limit_of(lua_State *L);
+const char *demon_memory_refusal(lua_State *L, const char *msg);
+const char *demon_memory_size(char buf[32], double bytes);
+
 /* The watchdog (above).  poll returns NULL to let the code go on, or the
    message of the error that stops it. */
 typedef const char *(*demon_watchdog_poll)(lua_State *L, void *ud);
@@ -81,8 +115,9 @@ int demon_msghandler(lua_State *L);
 /* The sandbox of `demon --safe` (safe.c): call after demon_openlibs.
    Removes io, os (but os.clock and os.time), debug, dofile, loadfile,
    binary chunks and C modules, and makes every demon function that reads
-   or writes a file refuse. */
-void demon_sandbox(lua_State *L);
+   or writes a file refuse; require finds the built-in modules and Lua
+   files beside `script` (the script's path; NULL: none). */
+void demon_sandbox(lua_State *L, const char *script);
 /* Is L sandboxed?  For binding code that touches files. */
 int demon_sandboxed(lua_State *L);
 

@@ -34,8 +34,10 @@ int dl_add(lua_State *L) {
   int compartment = dl_optcompartment(L, 2, "compartment", &p, s);
   double T = dl_optnumber(L, 2, "temperature", &p, DL_NONNEG, -1);
   if (count > 0) {
+    dl_memory_check(L, &p, count);
     dm_status st = dm_add(s, species, count, compartment, T);
     if (st != DM_OK) return dl_engine_error(L, &p, dm_error(s), st);
+    dl_memory_charge(L, luaL_checkudata(L, 1, DEMON_SIM), &p);
   }
   lua_pushinteger(L, count);
   return 1;

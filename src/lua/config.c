@@ -263,6 +263,13 @@ static void read_rest(lua_State *L, int t, const dl_place *p, dm_config *cfg, do
   cfg->gravity = dl_optnumber(L, t, "gravity", p, DL_NONNEG, 0);
 }
 
+static long total_count(const dm_config *cfg) {
+  long n = 0;
+  for (int k = 0; k < cfg->nspecies; k++)
+    n = cfg->species[k].count > LONG_MAX - n ? LONG_MAX : n + cfg->species[k].count;
+  return n;
+}
+
 int dl_new(lua_State *L) {
   dl_place p = dl_place_of("demon.new");
   dm_config cfg;
@@ -280,16 +287,19 @@ int dl_new(lua_State *L) {
   }
   double tc = dl_optnumber(L, 1, "tc", &p, DL_NONNEG, 0);
 
+  dl_memory_check(L, &p, total_count(&cfg));
   dl_box *box = dl_newbox(L);
   char err[DM_ERR_MAX] = "";
   box->sim = dm_new(&cfg, err, sizeof err);
   if (box->sim == NULL) return dl_error(L, &p, "%s", err[0] ? err : "the engine refused");
+  dl_memory_charge(L, box, &p);
   dl_account(L, box->sim);
   if (dl_field(L, 1, "flux") != LUA_TNIL) {
     dl_place q = dl_key(&p, "flux");
     if (!lua_isboolean(L, -1)) return dl_expected(L, &q, -1, "true or false");
     if (lua_toboolean(L, -1) && dm_flux_enable(box->sim, 1) != DM_OK)
       return dl_engine_error(L, &q, dm_error(box->sim), DM_ENOMEM);
+    dl_memory_charge(L, box, &q);                /* the tallies */
   }
   lua_pop(L, 1);
   if (tc > 0) {

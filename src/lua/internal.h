@@ -106,6 +106,7 @@ int dl_optcompartment(lua_State *L, int t, const char *key, const dl_place *p,
 
 typedef struct {
   dm_sim *sim;               /* NULL once closed */
+  size_t charged;            /* the engine's bytes counted against --max-memory */
 } dl_box;
 
 dl_box *dl_newbox(lua_State *L);          /* push a closed box */
@@ -116,6 +117,16 @@ void dl_account(lua_State *L, const dm_sim *s);
 /* Raise the engine's message msg (or, if empty, st's name), prefixed by
    p unless msg names p's key already. */
 int dl_engine_error(lua_State *L, const dl_place *p, const char *msg, dm_status st);
+
+/* ** The memory cap (limits.c) ******************************************
+** No-ops without one.  dl_memory_check raises, in p's words, if
+** `particles` more would not fit; dl_memory_charge counts the engine's
+** memory behind box->sim now (after it grew or shrank) and, if that is
+** over the cap, frees the sim and raises; dl_memory_release uncounts it
+** (the sim is being freed). */
+void dl_memory_check(lua_State *L, const dl_place *p, long particles);
+void dl_memory_charge(lua_State *L, dl_box *box, const dl_place *p);
+void dl_memory_release(lua_State *L, dl_box *box);
 
 /* ** Configuration (config.c) ******************************************* */
 

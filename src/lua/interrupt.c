@@ -17,9 +17,33 @@
 ** There is one hook function for both uses, so the watchdog and a signal
 ** never undo each other: the signal makes the hook fire at once, and once
 ** the signal is dealt with the watchdog's hook is put back.
+**
+** The grace period.  A hook fires only between Lua instructions, and the
+** engine looks at the flag only between events: time spent inside one
+** call of C code (string.find with a pathological pattern, a sort of a
+** huge table) escapes both.  So the first signal also starts an alarm of
+** DEMON_GRACE_SECONDS; if it rings before the signal was acted on, the
+** handler writes a fixed message and _exits with 128 + the signal — only
+** async-signal-safe calls, no checkpoint (the state may be halfway
+** through an update; the last checkpoint on disk stays whole).  Acting on
+** the signal (the hook's error, a checkpointed run's stop) stops the
+** alarm, except under --safe, where a script that catches "interrupted"
+** still ends when the grace runs out.  Saving a checkpoint holds the
+** alarm until the file is in place (demon_grace_hold).
+**
+** The CPU limit of --safe --max-seconds: RLIMIT_CPU, whose soft limit
+** sends SIGXCPU, which is handled like a signal (the flag, the hook, the
+** error "... CPU time ..." and a grace of its own, CPU_GRACE_SECONDS),
+** except that nothing stops its alarm; the hard limit, a second later
+** than the grace, is the kernel's SIGKILL should even that fail.
 */
 #include <signal.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/resource.h>
 #include <time.h>
+#include <unistd.h>
+#include <errno.h>
 #include <lauxlib.h>
 #include "binding.h"
 
@@ -27,7 +51,17 @@ volatile sig_atomic_t demon_interrupted = 0;
 volatile sig_atomic_t demon_last_signal = 0;
 static volatile sig_atomic_t deferred = 0;
 
-static lua_State *watched;            /* the state a signal's hook goes into */
+static lua_State *volatile watched;   /* the state a signal's hook goes into */
+static volatile sig_atomic_t catching = 0;    /* demon_sigint_catch is in force */
+
+/* The grace period: what to say and the exit status when it runs out. */
+static volatile sig_atomic_t grace_status = 0;  /* 0: no grace is running */
+static volatile sig_atomic_t grace_held = 0;
+static volatile sig_atomic_t grace_sticky = 0;  /* --safe: acting on it stops no alarm */
+static const char *volatile grace_message = "";
+static char cpu_message[160];             /* the error of the CPU limit */
+static char cpu_exit_message[200];        /* written when even the grace ran out */
+static volatile sig_atomic_t cpu_hit = 0;
 
 /* The watchdog (one at a time). */
 static struct {
@@ -64,6 +98,48 @@ static void check_watchdog(lua_State *L) {
   luaL_error(L, "stopped by the watchdog: the Lua code ran for more than %f s", (lua_Number)seconds);
 }
 
+/* ** The grace period ************************************************** */
+
+static const char sigint_message[] =
+  "demon: interrupted, and still busy " DEMON_GRACE_TEXT " s later (inside one long call of C "
+  "code?): stopped at once, nothing saved\n";
+static const char sigterm_message[] =
+  "demon: SIGTERM, and still busy " DEMON_GRACE_TEXT " s later (inside one long call of C "
+  "code?): stopped at once, nothing saved\n";
+
+static void on_alarm(int sig) {
+  (void)sig;
+  if (grace_held || !grace_status) return;
+  ssize_t w = write(STDERR_FILENO, grace_message, strlen(grace_message));
+  (void)w;
+  _exit(grace_status);
+}
+
+/* In a signal handler: start the grace, once. */
+static void start_grace(int status, const char *msg, unsigned seconds) {
+  if (grace_status) return;
+  grace_message = msg;
+  grace_status = status;
+  if (!grace_held) alarm(seconds);
+}
+
+/* The signal was acted on: stop the alarm, unless nothing may stop it. */
+void demon_signal_acted_on(int sig) {
+  if (sig == SIGXCPU || grace_sticky || grace_held) return;
+  alarm(0);
+  grace_status = 0;
+}
+
+int demon_grace_hold(int on) {
+  int was = grace_held;
+  grace_held = on;
+  if (on) alarm(0);
+  else if (grace_status) alarm(DEMON_GRACE_SECONDS);   /* a whole grace after the save */
+  return was;
+}
+
+void demon_grace_sticky(int on) { grace_sticky = on; }
+
 static void hook(lua_State *L, lua_Debug *ar) {
   (void)ar;
   if (demon_interrupted && !deferred) demon_interrupt_error(L);
@@ -74,6 +150,8 @@ int demon_interrupt_error(lua_State *L) {
   int sig = demon_interrupted;
   demon_interrupted = 0;
   settle_hook(L);
+  demon_signal_acted_on(sig);
+  if (sig == SIGXCPU) return luaL_error(L, "%s", cpu_message);
   /* Ctrl-C is the usual case and says "interrupted", as lua.c does; a
      flag set by other code (the terminal view's keys) is not a signal. */
   if (sig != SIGTERM) return luaL_error(L, "interrupted");
@@ -93,6 +171,7 @@ const char *demon_signal_name(int sig) {
 static void on_signal(int sig) {
   demon_interrupted = sig;
   demon_last_signal = sig;
+  start_grace(128 + sig, sig == SIGINT ? sigint_message : sigterm_message, DEMON_GRACE_SECONDS);
   if (!deferred)
     lua_sethook(watched, hook, LUA_MASKCALL | LUA_MASKRET | LUA_MASKLINE | LUA_MASKCOUNT, 1);
 }
@@ -107,14 +186,58 @@ static void set_handler(int sig, void (*handler)(int), int flags) {
 
 void demon_sigint_catch(lua_State *L) {
   watched = L;
+  set_handler(SIGALRM, on_alarm, 0);        /* stays: a grace outlives the call */
   set_handler(SIGINT, on_signal, SA_RESETHAND);
   set_handler(SIGTERM, on_signal, SA_RESETHAND);
+  catching = 1;
 }
 
 void demon_sigint_release(void) {
+  catching = 0;
   set_handler(SIGINT, SIG_DFL, 0);
   set_handler(SIGTERM, SIG_DFL, 0);
 }
+
+/* ** The CPU limit ***************************************************** */
+
+/* Enough for the hook or the engine to unwind; none of it is for saving
+   (nothing is saved under --safe). */
+#define CPU_GRACE_SECONDS 1
+
+/* Again every second past the soft limit: only the first one counts.
+   Outside demon_sigint_catch (lua_close running a finalizer) there is no
+   hook to set, only the grace. */
+static void on_cpu_limit(int sig) {
+  if (cpu_hit) return;
+  cpu_hit = 1;
+  start_grace(DEMON_EXIT_CPU, cpu_exit_message, CPU_GRACE_SECONDS);
+  if (!catching) return;
+  demon_interrupted = sig;
+  if (!deferred)
+    lua_sethook(watched, hook, LUA_MASKCALL | LUA_MASKRET | LUA_MASKLINE | LUA_MASKCOUNT, 1);
+}
+
+int demon_cpu_limit(long seconds, char *err, size_t errlen) {
+  snprintf(cpu_message, sizeof cpu_message,
+           "stopped: the script used more than %ld s of CPU time (demon --max-seconds %ld)",
+           seconds, seconds);
+  snprintf(cpu_exit_message, sizeof cpu_exit_message, "demon: %s\n", cpu_message);
+  struct rlimit r;
+  if (getrlimit(RLIMIT_CPU, &r) != 0) r.rlim_max = RLIM_INFINITY;
+  rlim_t hard = (rlim_t)seconds + CPU_GRACE_SECONDS + 1;
+  if (r.rlim_max != RLIM_INFINITY && r.rlim_max < hard) hard = r.rlim_max;
+  r.rlim_cur = (rlim_t)seconds < hard ? (rlim_t)seconds : hard;
+  r.rlim_max = hard;
+  set_handler(SIGALRM, on_alarm, 0);
+  set_handler(SIGXCPU, on_cpu_limit, 0);
+  if (setrlimit(RLIMIT_CPU, &r) != 0) {
+    snprintf(err, errlen, "cannot limit the CPU time to %ld s: %s", seconds, strerror(errno));
+    return -1;
+  }
+  return 0;
+}
+
+int demon_cpu_limit_hit(void) { return cpu_hit; }
 
 int demon_defer_interrupts(int on) {
   int was = deferred;

@@ -282,9 +282,11 @@ static void save_checkpoint(lua_State *L, keeper *kp, const dm_sim *s) {
   r.previous = r.current;
   r.current = now;
   char err[DM_ERR_MAX + 64] = "";
-  if (dl_record_write(L, kp->record_path, &r, err, sizeof err) != 0)
-    luaL_error(L, "sim:run: checkpoint: %s", err);
-  dm_status st = dm_save(s, kp->path, err, sizeof err);
+  int held = demon_grace_hold(1);       /* a signal's grace waits for the files */
+  int failed = dl_record_write(L, kp->record_path, &r, err, sizeof err) != 0;
+  dm_status st = failed ? DM_OK : dm_save(s, kp->path, err, sizeof err);
+  demon_grace_hold(held);
+  if (failed) luaL_error(L, "sim:run: checkpoint: %s", err);
   if (st != DM_OK) luaL_error(L, "sim:run: checkpoint: %s", err[0] ? err : dm_status_string(st));
   kp->rec = r;
   kp->saved = 1;
@@ -304,6 +306,7 @@ static int stop(lua_State *L, keeper *kp, const dm_sim *s) {
   save_checkpoint(L, kp, s);
   int sig = demon_interrupted;
   demon_interrupted = 0;
+  demon_signal_acted_on(sig);
   const char *by = sig == SIGTERM ? " by SIGTERM" : "";
   return luaL_error(L, "interrupted%s; the run is saved in %s (t = %f, %I collisions): run the "
                        "script again, with resume = true, to go on",
@@ -339,6 +342,8 @@ static void swap_in(lua_State *L, dm_sim *t) {
   box->sim = t;
   if (f) dm_fields_attach(t, f);
   dl_account(L, t);
+  dl_place p = dl_place_of("sim:run");
+  dl_memory_charge(L, box, &p);
 }
 
 /* resume = true: continue from the checkpoint, if this run wrote one. */

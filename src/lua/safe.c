@@ -8,13 +8,17 @@
 ** binary chunks through load (a malformed one can crash the Lua VM); C
 ** modules through require (native code); and the demon functions that
 ** read or write files (sim:save, demon.load, sim:run's checkpoints).
-** What it keeps: everything else, including require of Lua modules — in
-** text form only — and the modules built into demon.
+** What it keeps: everything else, including require of the modules
+** built into demon and of Lua files beside the script (in text form
+** only: NAME.lua in the script's folder, whatever package.path says, so
+** that require cannot read a file from anywhere else).
 **
 ** Each library is removed from package.loaded as well as from the
-** globals, so that require "io" cannot bring it back.  What is not
-** limited: memory and time (Ctrl-C stops a script that loops).
+** globals, so that require "io" cannot bring it back.  Memory and CPU
+** time are limited by limits.c and interrupt.c.
 */
+#include <ctype.h>
+#include <string.h>
 #include <lauxlib.h>
 #include <lualib.h>
 #include "internal.h"
@@ -40,18 +44,62 @@ static int text_load(lua_State *L) {
   return lua_gettop(L);
 }
 
-/* A package.searchers entry for Lua files on package.path, loaded as
-   text only.  Upvalue 1: the package table. */
-static int text_searcher(lua_State *L) {
+/* The folder of the script file (nil if none): "." for "x.lua". */
+static void push_folder(lua_State *L, const char *script) {
+  if (script == NULL) {
+    lua_pushnil(L);
+    return;
+  }
+  const char *slash = strrchr(script, '/');
+  if (slash == NULL) lua_pushliteral(L, ".");
+  else if (slash == script) lua_pushliteral(L, "/");
+  else lua_pushlstring(L, script, (size_t)(slash - script));
+}
+
+/* Is name a module name made of words (letters, digits, _) joined by
+   dots?  Nothing else can climb out of the script's folder. */
+static int plain_module_name(const char *name) {
+  int word = 0;
+  for (const char *c = name; *c; c++) {
+    if (isalnum((unsigned char)*c) || *c == '_') word++;
+    else if (*c == '.' && word > 0) word = 0;
+    else return 0;
+  }
+  return word > 0;
+}
+
+/* A package.searchers entry for Lua files beside the script, loaded as
+   text only: NAME as FOLDER/NAME.lua, a.b as FOLDER/a/b.lua.  It reads
+   neither package.path nor package.searchpath, which the script may
+   change.  Upvalue 1: the script's folder, or nil when there is no
+   script file (-e, standard input). */
+static int beside_searcher(lua_State *L) {
   const char *name = luaL_checkstring(L, 1);
-  lua_getfield(L, lua_upvalueindex(1), "searchpath");
-  lua_pushvalue(L, 1);
-  lua_getfield(L, lua_upvalueindex(1), "path");
-  if (lua_type(L, -1) != LUA_TSTRING) return luaL_error(L, "'package.path' must be a string");
-  lua_call(L, 2, 2);
-  if (lua_isnil(L, -2)) return 1;                /* the message of where it looked */
-  const char *file = lua_tostring(L, -2);
-  if (luaL_loadfilex(L, file, "t") != LUA_OK)
+  if (lua_isnil(L, lua_upvalueindex(1))) {
+    lua_pushliteral(L, "no Lua file is looked for: demon --safe runs no script file here, so "
+                       "require finds only the modules built into demon");
+    return 1;
+  }
+  const char *folder = lua_tostring(L, lua_upvalueindex(1));
+  if (!plain_module_name(name)) {
+    lua_pushliteral(L, "demon --safe looks beside the script only for names of letters, "
+                       "digits and _ (dots for subfolders)");
+    return 1;
+  }
+  luaL_Buffer b;
+  luaL_buffinit(L, &b);
+  luaL_addstring(&b, folder);
+  luaL_addchar(&b, '/');
+  for (const char *c = name; *c; c++) luaL_addchar(&b, *c == '.' ? '/' : *c);
+  luaL_addstring(&b, ".lua");
+  luaL_pushresult(&b);
+  const char *file = lua_tostring(L, -1);
+  int status = luaL_loadfilex(L, file, "t");
+  if (status == LUA_ERRFILE) {                   /* not there (or not readable) */
+    lua_pushfstring(L, "no file '%s' beside the script (demon --safe looks nowhere else)", file);
+    return 1;
+  }
+  if (status != LUA_OK)          /* a file the script may run anyway: its own error */
     return luaL_error(L, "error loading module '%s' from file '%s':\n\t%s", name, file,
                       lua_tostring(L, -1));
   lua_pushstring(L, file);
@@ -79,28 +127,34 @@ static void restrict_os(lua_State *L, int loaded) {
   lua_pop(L, 1);
 }
 
-/* package.searchers = { the preload searcher, text_searcher }; no
-   package.loadlib, no package.cpath. */
-static void restrict_require(lua_State *L) {
+/* package.searchers = { the preload searcher, beside_searcher }; no
+   package.loadlib or package.searchpath (it would tell which files
+   exist anywhere), and package.path and package.cpath empty, since
+   nothing reads them. */
+static void restrict_require(lua_State *L, const char *script) {
   lua_getglobal(L, "package");
   int package = lua_gettop(L);
   lua_getfield(L, package, "searchers");
   lua_createtable(L, 2, 0);
   lua_rawgeti(L, -2, 1);                        /* package.preload: the built-in modules */
   lua_rawseti(L, -2, 1);
-  lua_pushvalue(L, package);
-  lua_pushcclosure(L, text_searcher, 1);
+  push_folder(L, script);
+  lua_pushcclosure(L, beside_searcher, 1);
   lua_rawseti(L, -2, 2);
   lua_setfield(L, package, "searchers");
   lua_pop(L, 1);
   lua_pushnil(L);
   lua_setfield(L, package, "loadlib");
+  lua_pushnil(L);
+  lua_setfield(L, package, "searchpath");
+  lua_pushliteral(L, "");
+  lua_setfield(L, package, "path");
   lua_pushliteral(L, "");
   lua_setfield(L, package, "cpath");
   lua_pop(L, 1);
 }
 
-void demon_sandbox(lua_State *L) {
+void demon_sandbox(lua_State *L, const char *script) {
   luaL_getsubtable(L, LUA_REGISTRYINDEX, LUA_LOADED_TABLE);
   int loaded = lua_gettop(L);
   drop(L, loaded, "io");
@@ -114,7 +168,7 @@ void demon_sandbox(lua_State *L) {
   lua_getglobal(L, "load");
   lua_pushcclosure(L, text_load, 1);
   lua_setglobal(L, "load");
-  restrict_require(L);
+  restrict_require(L, script);
   lua_pushboolean(L, 1);
   lua_rawsetp(L, LUA_REGISTRYINDEX, &sandbox_key);
 }

@@ -3,6 +3,9 @@
 # chunks (through load, require or as the script itself), no C modules,
 # no demon function that reads or writes files — each refused with a
 # clear message — while everything else works, and Ctrl-C still stops it.
+# require finds the built-in modules and Lua files beside the script, and
+# nothing else: not through package.path, package.searchpath or a name
+# that climbs out, and its errors never quote a file from elsewhere.
 # Without --safe, the same names are all there (so the test can fail).
 # Usage: bash safe.sh path/to/demon
 demon=${1:?usage: bash safe.sh path/to/demon}
@@ -50,9 +53,47 @@ printf 'return { answer = 42 }\n' >textmod.lua
 "$demon" -e 'local f = io.open("binmod.lua", "wb"); f:write(string.dump(function() return {} end)); f:close()
              f = io.open("binscript.lua", "wb"); f:write(string.dump(function() print("ran") end)); f:close()'
 printf 'junk' >cmod.so
-expect "a Lua module in text" 0 "^42$" --safe -e 'package.path = "./?.lua"; print(require("textmod").answer)'
-expect "a Lua module in binary" 1 "^	attempt to load a binary chunk \(mode is 't'\)" \
-  --safe -e 'package.path = "./?.lua"; require "binmod"'
+printf 'print(require("textmod").answer)\n' >usetext.lua
+printf 'require "binmod"\n' >usebin.lua
+expect "a Lua module in text, beside the script" 0 "^42$" --safe usetext.lua
+expect "a Lua module in binary" 1 "^	attempt to load a binary chunk \(mode is 't'\)" --safe usebin.lua
+mkdir -p sub elsewhere
+printf 'return { where = "sub" }\n' >sub/mod.lua
+printf 'print(require("sub.mod").where, require("demon.output") ~= nil)\n' >usesub.lua
+expect "a module in a subfolder, and a built-in one" 0 "^sub	true$" --safe usesub.lua
+expect "a built-in module with no script" 0 "^true$" --safe -e 'print(require("demon.output") ~= nil)'
+printf 'x = = 1\n' >broken.lua
+printf 'require "broken"\n' >usebroken.lua
+expect "(a module beside the script with a mistake says where)" 1 "broken.lua:1: .*near" \
+  --safe usebroken.lua
+
+# A file elsewhere (outside the script's folder shared/), Lua or not, is out
+# of reach however require is asked.
+printf 'secret = "hunter2"\nreturn { secret = secret }\n' >elsewhere/secret.lua
+cp elsewhere/secret.lua elsewhere/secret.txt
+printf 'one two three\n' >elsewhere/priv.txt
+tricks='package.path = "'"$tmp"'/elsewhere/?.txt;'"$tmp"'/elsewhere/?.lua"
+        print("searchpath", package.searchpath == nil)
+        for _, name in ipairs { "secret", "priv", "elsewhere.secret", "../elsewhere/secret",
+                                "./elsewhere/secret", "'"$tmp"'/elsewhere/secret" } do
+          print(name, pcall(require, name))
+        end
+        print("searcher", package.searchers[2]("secret"))
+        package.searchers[3] = package.searchers[2]
+        print("twice", pcall(require, "priv"))
+        print("global", secret)'
+mkdir -p shared
+printf '%s\n' "$tricks" >shared/tricks.lua
+expect "require reaches no file elsewhere" 0 "^global	nil$" --safe shared/tricks.lua
+grep -q "^searchpath	true$" out && passed=$((passed + 1)) ||
+  { failed=$((failed + 1)); echo "FAIL: package.searchpath is there: $(cat out)"; }
+grep -q "hunter2\|one two\|\.txt" out err &&
+  { failed=$((failed + 1)); echo "FAIL: an error quotes a file elsewhere: $(cat out err)"; }
+grep -c "	false	module '.*' not found" out | grep -qx 7 && passed=$((passed + 1)) ||
+  { failed=$((failed + 1)); echo "FAIL: every trick is 'not found': $(cat out)"; }
+"$demon" -e "$tricks" >out 2>&1
+grep -q "^global	hunter2$" out && passed=$((passed + 1)) ||
+  { failed=$((failed + 1)); echo "FAIL: without --safe, package.path reaches the file: $(cat out)"; }
 expect "a C module" 1 "module 'cmod' not found" --safe -e 'package.cpath = "./?.so"; require "cmod"'
 expect "a binary script" 1 "attempt to load a binary chunk" --safe binscript.lua
 expect "(a binary script without --safe runs)" 0 "^ran$" binscript.lua

@@ -1,0 +1,139 @@
+/*
+** limits.c — the memory cap of `demon --safe --max-memory`.
+**
+** The cap counts two kinds of memory against one budget:
+**   - every block the Lua state allocates, through an allocator that
+**     refuses to grow past the budget (Lua then collects and retries,
+**     and when that is not enough raises "not enough memory",
+**     LUA_ERRMEM, which the demon command reports as the limit);
+**   - the engine's memory behind each open sim, which the engine
+**     allocates itself (huge pages, mmap): the binding refuses a
+**     demon.new or sim:add whose particles would not fit — before the
+**     engine allocates anything, from the particle count and a per
+**     particle estimate — and then charges the engine's own count
+**     (dm_bytes_per_particle times the particles) until sim:close or
+**     the collector frees the sim.
+** Smaller allocations of the binding (a histogram's bins, a field's
+** grid) are not counted.  CPU time is limited in interrupt.c.
+*/
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <lauxlib.h>
+#include "internal.h"
+
+/* What demon.new and sim:add assume before the engine says:
+   docs/performance.md measures about 150 bytes a particle.  The exact
+   count charged afterwards may be a little more (a dense gas's cells). */
+#define ESTIMATED_BYTES_PER_PARTICLE 150
+
+typedef struct {
+  size_t limit;              /* bytes */
+  size_t used;               /* Lua's blocks and the engine's charges */
+  int engine_refused;        /* demon.new or sim:add was refused */
+  char why[200];             /* the message of the refusal */
+} memory_cap;
+
+static memory_cap cap;       /* one Lua state per demon command */
+
+static void *capped_alloc(void *ud, void *ptr, size_t osize, size_t nsize) {
+  memory_cap *c = ud;
+  if (ptr == NULL) osize = 0;                    /* then osize is the kind of object */
+  if (nsize == 0) {
+    free(ptr);
+    c->used -= osize;
+    return NULL;
+  }
+  if (nsize > osize && nsize - osize > (c->used < c->limit ? c->limit - c->used : 0))
+    return NULL;
+  void *p = realloc(ptr, nsize);
+  if (p != NULL) c->used = c->used - osize + nsize;
+  return p;
+}
+
+static memory_cap *cap_of(lua_State *L) {
+  void *ud;
+  return lua_getallocf(L, &ud) == capped_alloc ? ud : NULL;
+}
+
+void demon_memory_limit(lua_State *L, size_t bytes) {
+  cap.limit = bytes;
+  /* Lua's own count of what it holds now, so that frees balance */
+  cap.used = (size_t)lua_gc(L, LUA_GCCOUNT) * 1024 + (size_t)lua_gc(L, LUA_GCCOUNTB);
+  cap.engine_refused = 0;
+  cap.why[0] = '\0';
+  lua_setallocf(L, capped_alloc, &cap);
+}
+
+size_t demon_memory_limit_of(lua_State *L) {
+  memory_cap *c = cap_of(L);
+  return c ? c->limit : 0;
+}
+
+const char *demon_memory_refusal(lua_State *L, const char *msg) {
+  memory_cap *c = cap_of(L);
+  if (c == NULL || !c->engine_refused || msg == NULL) return NULL;
+  return strstr(msg, c->why) ? c->why : NULL;
+}
+
+/* "64 MiB", "1.5 GiB": a size for a message. */
+const char *demon_memory_size(char buf[32], double bytes) {
+  static const char *const units[] = {"bytes", "KiB", "MiB", "GiB", "TiB", "PiB"};
+  int u = 0;
+  while (bytes >= 1024 && u < 5) bytes /= 1024, u++;
+  snprintf(buf, 32, u == 0 ? "%.0f %s" : "%.4g %s", bytes, units[u]);
+  return buf;
+}
+
+static size_t engine_bytes(const dm_sim *s) {
+  return s ? dm_bytes_per_particle(s) * (size_t)dm_count(s) : 0;
+}
+
+/* Refuse, in p's words: the message is also what demon_memory_refusal
+   looks for. */
+static int refuse(lua_State *L, memory_cap *c, const dl_place *p, long particles, double need) {
+  char a[32], b[32], left[32];
+  double room = c->used < c->limit ? (double)(c->limit - c->used) : 0;
+  snprintf(c->why, sizeof c->why,
+           "%ld particles need about %s, more than the memory limit leaves (%s of "
+           "--max-memory %s)",
+           particles, demon_memory_size(a, need), demon_memory_size(left, room),
+           demon_memory_size(b, (double)c->limit));
+  c->engine_refused = 1;
+  return dl_error(L, p, "%s", c->why);
+}
+
+void dl_memory_check(lua_State *L, const dl_place *p, long particles) {
+  memory_cap *c = cap_of(L);
+  if (c == NULL || particles <= 0) return;
+  double need = (double)particles * ESTIMATED_BYTES_PER_PARTICLE;
+  double room = c->used < c->limit ? (double)(c->limit - c->used) : 0;
+  if (need > room) refuse(L, c, p, particles, need);
+}
+
+void dl_memory_charge(lua_State *L, dl_box *box, const dl_place *p) {
+  memory_cap *c = cap_of(L);
+  size_t now = engine_bytes(box->sim);
+  if (c == NULL) {
+    box->charged = now;
+    return;
+  }
+  c->used -= box->charged;
+  box->charged = 0;
+  if (now <= c->limit && c->used <= c->limit - now) {
+    c->used += now;
+    box->charged = now;
+    return;
+  }
+  long n = dm_count(box->sim);
+  dm_fields_attach(box->sim, NULL);
+  dm_free(box->sim);                             /* a sim over the budget is no sim */
+  box->sim = NULL;
+  refuse(L, c, p, n, (double)now);
+}
+
+void dl_memory_release(lua_State *L, dl_box *box) {
+  memory_cap *c = cap_of(L);
+  if (c) c->used -= box->charged;
+  box->charged = 0;
+}
