@@ -15,7 +15,10 @@
 ** yield to let the simulation go on and be resumed later —
 ** coroutine.yield(n) waits n collisions per particle, coroutine.yield()
 ** one frame; a string yielded or returned is shown as the key's message.
-** Pressing the key again stops it.
+** Pressing the key again stops it.  Each resumption runs under the
+** binding's watchdog: a key whose Lua code runs for more than
+** KEY_SECONDS without yielding (a loop that never ends) is stopped with
+** an error in the message pane, and the view goes on.
 */
 #include <ctype.h>
 #include <math.h>
@@ -29,6 +32,12 @@
 #include "tui.h"
 
 #define WATCH_REG "demon.watch"       /* the registry table the seed hook reads */
+
+/* How long a key's function may run before it yields or returns: far
+   more than any key needs between frames, short enough that a class
+   does not wait long for a frozen view. */
+#define KEY_SECONDS 2.0
+#define KEY_HOOK_INSTRUCTIONS 10000   /* how often the watchdog looks */
 
 /* Keys of the view itself: a scenario may not take them. */
 static const char builtin_keys[] = " .+=-aAh[]<>rRsvq?";
@@ -435,7 +444,9 @@ static void resume(wt_state *w, int nargs) {
   uint64_t before = adv_fingerprint(w->sim);
   int nres = 0;
   term_lua(co);
+  demon_watchdog_arm(co, KEY_HOOK_INSTRUCTIONS, KEY_SECONDS, NULL, NULL);
   int status = lua_resume(co, w->L, nargs, &nres);
+  demon_watchdog_disarm(co);
   term_lua(w->L);
   if (status == LUA_YIELD) {
     read_yield(w, co, nres, k);
