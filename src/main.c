@@ -356,7 +356,7 @@ static int start_limits(lua_State *L, const options *o) {
     message(err);
     return -1;
   }
-  demon_grace_sticky(1);
+  demon_grace_mode(DEMON_GRACE_STICKY);
   return 0;
 }
 
@@ -378,6 +378,7 @@ int main(int argc, char **argv) {
     return EXIT_FAILURE;
   }
   lua_gc(L, LUA_GCSTOP);       /* no collection while the libraries load */
+  demon_grace_mode(DEMON_GRACE_ON);
   if (o.safe && start_limits(L, &o) != 0) {
     lua_close(L);
     return EXIT_FAILURE;

@@ -63,18 +63,22 @@ int demon_interrupt_error(lua_State *L);
 int demon_defer_interrupts(int on);
 const char *demon_signal_name(int sig);     /* "SIGTERM" */
 
-/* The grace period (interrupt.c): a first signal not acted on within
-   DEMON_GRACE_SECONDS ends the process with 128 + the signal (a fixed
-   message, nothing saved).  demon_signal_acted_on(sig) stops the alarm
-   (whoever raises the signal's error calls it), unless the grace is
-   sticky (--safe: a script that catches "interrupted" still ends).
+/* The grace period (interrupt.c): with demon_grace_mode(DEMON_GRACE_ON),
+   a first signal not acted on within DEMON_GRACE_SECONDS ends the process
+   with 128 + the signal (a fixed message, nothing saved).
+   demon_signal_acted_on(sig) stops the alarm (whoever raises the
+   signal's error calls it), unless the grace is DEMON_GRACE_STICKY
+   (--safe: a script that catches "interrupted" still ends).  Off by
+   default: demon sweep waits for its runs inside os.execute, and must
+   hear how they ended.
    demon_grace_hold(1) holds the alarm while a checkpoint is written, 0
    gives a whole grace again; returns the previous setting. */
 #define DEMON_GRACE_SECONDS 3
 #define DEMON_GRACE_TEXT "3"                 /* the same, for fixed messages */
 void demon_signal_acted_on(int sig);
 int demon_grace_hold(int on);
-void demon_grace_sticky(int on);
+enum { DEMON_GRACE_OFF, DEMON_GRACE_ON, DEMON_GRACE_STICKY };
+void demon_grace_mode(int mode);
 
 /* The limits of --safe.  Exit statuses of the demon command when one
    stops a script (docs/lua-api.md). */

@@ -57,7 +57,7 @@ static volatile sig_atomic_t catching = 0;    /* demon_sigint_catch is in force 
 /* The grace period: what to say and the exit status when it runs out. */
 static volatile sig_atomic_t grace_status = 0;  /* 0: no grace is running */
 static volatile sig_atomic_t grace_held = 0;
-static volatile sig_atomic_t grace_sticky = 0;  /* --safe: acting on it stops no alarm */
+static volatile sig_atomic_t grace_mode = DEMON_GRACE_OFF;
 static const char *volatile grace_message = "";
 static char cpu_message[160];             /* the error of the CPU limit */
 static char cpu_exit_message[200];        /* written when even the grace ran out */
@@ -125,7 +125,7 @@ static void start_grace(int status, const char *msg, unsigned seconds) {
 
 /* The signal was acted on: stop the alarm, unless nothing may stop it. */
 void demon_signal_acted_on(int sig) {
-  if (sig == SIGXCPU || grace_sticky || grace_held) return;
+  if (sig == SIGXCPU || grace_mode == DEMON_GRACE_STICKY || grace_held) return;
   alarm(0);
   grace_status = 0;
 }
@@ -138,7 +138,7 @@ int demon_grace_hold(int on) {
   return was;
 }
 
-void demon_grace_sticky(int on) { grace_sticky = on; }
+void demon_grace_mode(int mode) { grace_mode = mode; }
 
 static void hook(lua_State *L, lua_Debug *ar) {
   (void)ar;
@@ -171,7 +171,8 @@ const char *demon_signal_name(int sig) {
 static void on_signal(int sig) {
   demon_interrupted = sig;
   demon_last_signal = sig;
-  start_grace(128 + sig, sig == SIGINT ? sigint_message : sigterm_message, DEMON_GRACE_SECONDS);
+  if (grace_mode != DEMON_GRACE_OFF)
+    start_grace(128 + sig, sig == SIGINT ? sigint_message : sigterm_message, DEMON_GRACE_SECONDS);
   if (!deferred)
     lua_sethook(watched, hook, LUA_MASKCALL | LUA_MASKRET | LUA_MASKLINE | LUA_MASKCOUNT, 1);
 }

@@ -7,7 +7,8 @@
 #     refused, and so is a sim:add past the cap;
 #   - under --safe --max-seconds, Lua code that loops (even catching the
 #     error) and a pathological pattern stuck inside one call of
-#     string.find end with the CPU message and exit status 4;
+#     string.find end with the CPU message and exit status 4 (the last
+#     within 2.5 s of CPU time);
 #   - one SIGTERM ends a script stuck in string.find, with or without
 #     --safe, with 143 after the grace period (3 s), and one that loops
 #     in Lua at once; under --safe a script that catches "interrupted"
@@ -21,12 +22,13 @@ cd "$tmp" || exit 1
 passed=0 failed=0
 fail() { failed=$((failed + 1)); echo "FAIL: $*"; }
 
-# expect NAME STATUS PATTERN ARGS...: run demon (at most 20 s), check the
+# expect NAME STATUS PATTERN ARGS...: run demon (at most 60 s: a loaded
+# machine, a sanitizer build), check the
 # exit status and that stderr matches (PATTERN "-": that it is empty).
 expect() {
   local name=$1 want=$2 pattern=$3
   shift 3
-  timeout -k 1 20 "$demon" "$@" >out 2>err </dev/null
+  timeout -k 1 60 "$demon" "$@" >out 2>err </dev/null
   local got=$?
   local said=0
   if [ "$pattern" = - ]; then [ -s err ] || said=1; else grep -qE -- "$pattern" err && said=1; fi
@@ -63,8 +65,8 @@ expect "sims closed free their share" 0 - --safe --max-memory 32M \
   -e "for i = 1, 6 do $(disks 100000); s:close() end"
 expect "sims left open keep theirs" 3 "demon.new: 100000 particles need about 14.31 MiB" \
   --safe --max-memory 32M -e "local all = {} for i = 1, 6 do $(disks 100000); all[i] = s end"
-expect "a string of 128 MiB in 64 MiB" 3 "out of memory" --safe --max-memory 64M -e 'local s = string.rep("x", 2^27)'
-expect "no cap: 0" 0 - --safe --max-memory 0 -e 'local s = string.rep("x", 2^27)'
+expect "a string of 32 MiB in 16 MiB" 3 "out of memory" --safe --max-memory 16M -e 'local s = string.rep("x", 2^25)'
+expect "no cap: 0" 0 - --safe --max-memory 0 -e 'local s = string.rep("x", 2^25)'
 
 
 # ** CPU time ***************************************************************
@@ -72,12 +74,15 @@ expect "a Lua loop" 4 "stopped: the script used more than 1 s of CPU time \(demo
   --safe --max-seconds 1 -e 'while true do end'
 expect "a Lua loop that catches the error" 4 "the script used more than 1 s of CPU time" \
   --safe --max-seconds 1 -e 'while true do pcall(function() while true do end end) end'
-start=$(date +%s%N)
-expect "a pattern stuck in string.find" 4 "the script used more than 1 s of CPU time" \
-  --safe --max-seconds 1 -e 'string.find(string.rep("a", 3000), ".-.-.-.-b")'
-ms=$((($(date +%s%N) - start) / 1000000))
-# 1 s of CPU, then a grace of 1 s; the rest is for a machine shared with others
-[ "$ms" -lt 10000 ] && passed=$((passed + 1)) || fail "string.find took $ms ms (under 10 s expected)"
+/usr/bin/time -f "%U %S" -o cpu timeout -k 1 60 "$demon" --safe --max-seconds 1 \
+  -e 'string.find(string.rep("a", 3000), ".-.-.-.-b")' >out 2>err
+got=$?
+cpu=$(tail -1 cpu | awk '{ print $1 + $2 }')
+# 1 s of CPU, then at most the 1 s of the grace (wall time, so CPU time too)
+if [ "$got" -eq 4 ] && grep -q "the script used more than 1 s of CPU time" err &&
+   awk -v c="$cpu" 'BEGIN { exit !(c <= 2.5) }'; then passed=$((passed + 1))
+else fail "a pattern stuck in string.find: exit $got (expected 4) after $cpu s of CPU (2.5 at most); $(cat err)"
+fi
 
 # ** One SIGTERM ************************************************************
 # signal_ends NAME STATUS MIN_MS MAX_MS ARGS...: start demon, SIGTERM it once
