@@ -73,13 +73,17 @@ same "environment variables (page vs sources)" "$tmp/page-env" "$tmp/source-env"
 version=$("$demon" --version | awk '{ print $2 }')
 grep -qE "^\.TH DEMON 1 [0-9-]+ \"demon $version\"" "$page" && ok || fail "the .TH line does not say demon $version"
 
-# The exit statuses seen: 0, 1 (a Lua error), 2 (a bad command line),
-# 128 + N (a signal); each has an entry.
+# The exit statuses seen: 0, 1 (a Lua error), 2 (a bad command line), 3
+# (--safe's memory limit), and 128 + N (a signal); each has an entry.
 status_documented() { awk -F'\t' -v t="$1" '$1 == "exit" && $2 == t { f = 1 } END { exit !f }' "$tmp/entries"; }
-for run in "0:-e x=1" "1:-e error('x')" "2:--no-such-option" "2:bench --repeats 0"; do
+for run in "0:-e x=1" "1:-e error('x')" "2:--no-such-option" "2:bench --repeats 0" \
+           "3:--safe --max-memory 4M -e local t = {} for i = 1, 1e7 do t[i] = i end"; do
   want=${run%%:*}
-  # shellcheck disable=SC2086
-  "$demon" ${run#*:} >/dev/null 2>&1
+  args=${run#*:}
+  case $args in   # a chunk after -e is one argument
+    *" -e "*) timeout 60 "$demon" ${args%% -e *} -e "${args#* -e }" >/dev/null 2>&1 ;;
+    *) timeout 60 "$demon" $args >/dev/null 2>&1 ;;
+  esac
   got=$?
   [ "$got" -eq "$want" ] && status_documented "$got" && ok || fail "exit status $got of demon ${run#*:}: expected $want, documented"
 done
