@@ -46,13 +46,17 @@ enum { DM_LEFT = 0, DM_RIGHT = 1, DM_BOTTOM = 2, DM_TOP = 3, DM_NSIDES = 4 };
 typedef enum {
   DM_WALL_ELASTIC = 0,  /* specular reflection */
   DM_WALL_PERIODIC,     /* wraps to the opposite side (both must be so) */
-  DM_WALL_SAWTOOTH      /* vibrating at zero amplitude with speed v0:
+  DM_WALL_SAWTOOTH,     /* vibrating at zero amplitude with speed v0:
                            bottom v_y' = 2 v0 - v_y, top v_y' = -2 v0 - v_y */
+  DM_WALL_THERMAL       /* at temperature T: a disk of mass m leaves with a
+                           fresh velocity, normal speed Rayleigh and
+                           tangential Gaussian of scale sqrt(T/m) */
 } dm_wall_kind;
 
 typedef struct {
   dm_wall_kind kind;
   double v0;            /* saw-tooth speed (>= 0); ignored otherwise */
+  double T;             /* thermal wall temperature (> 0); ignored otherwise */
 } dm_wall;
 
 /* A vertical wall of zero thickness at x, spanning [y_from, y_to]
@@ -101,12 +105,15 @@ typedef struct {
   uint64_t stale;                 /* events found out of date */
   uint64_t gate_crossings;        /* passages from one compartment to another */
   uint64_t hits[DM_NHITS];        /* wall events by kind */
-  double energy_in;               /* injected by vibrating walls */
+  double energy_in;               /* given by the saw-tooth and thermal walls */
   double energy_lost;             /* dissipated in collisions */
   double wall_impulse[DM_NSIDES][2]; /* momentum given to each side */
   double virial[2][2];            /* sum over collisions of r_ij (x) dp_j,
                                      r_ij = r_j - r_i, dp_j = m_j dv_j */
   double kinetic_integral[2][2];  /* exact time integral of sum m v (x) v */
+  double wall_energy[DM_NSIDES];  /* energy given by each side (energy_in is
+                                     their sum, kept apart; counted from
+                                     checkpoint format 3 on) */
 } dm_totals;
 
 /* When a run stops.  Zero or infinity means "no limit" for that field;

@@ -12,11 +12,15 @@
 **   elastic side        v_n' = -v_n
 **   saw-tooth side      v_n' = 2 u - v_n, u = v0 along the inward normal;
 **                       the energy given is u . dp exactly (paper, sec. II)
+**   thermal side        a new velocity from the flux-weighted Maxwellian
+**                       at the wall's T; the energy given is the kinetic
+**                       energy gained
 **   separator face      v_x' = -v_x
 **   tip                 specular reflection about the line from the tip to
 **                       the centre
 */
 #include <float.h>
+#include <gsl/gsl_randist.h>
 #include <stdlib.h>
 #include <string.h>
 #include "sim.h"
@@ -300,18 +304,42 @@ double geo_wall_time(const dm_sim *s, const body *b, int *wall) {
   return b->t + best;
 }
 
-/* A side of the box: reflect, or reflect off a wall moving at u along
-   the inward normal.  `normal` is +1 for left/bottom, -1 for right/top. */
-static void hit_side(dm_sim *s, int side, double *v, double m) {
+/* A thermal wall forgets the disk's velocity and sends it back with one
+   drawn from the flux-weighted Maxwellian at the wall's temperature T:
+   the velocities of the disks that cross a plane in a gas at rest at T,
+   so that a gas at T next to the wall stays at T.  Normal speed of density
+   (m/T) v exp(-m v^2/2T), a Rayleigh law; tangential velocity Gaussian of
+   variance T/m.  Drawn from the simulation's generator, normal first. */
+static void thermal_draw(dm_sim *s, double T, double m, double normal, double *vn, double *vt) {
+  double scale = sqrt(T / m);
+  *vn = normal * gsl_ran_rayleigh(s->rng, scale);
+  *vt = gsl_ran_gaussian(s->rng, scale);
+}
+
+/* A side of the box: reflect, reflect off a wall moving at u along the
+   inward normal, or leave a thermal wall afresh.  `normal` is +1 for
+   left/bottom, -1 for right/top.  The energy given is u . dp for the
+   moving wall (exactly the kinetic energy gained), the kinetic energy
+   gained for the thermal one. */
+static void hit_side(dm_sim *s, int side, body *b, double m) {
   const dm_wall *w = &s->walls[side];
   double normal = (side == DM_LEFT || side == DM_BOTTOM) ? 1 : -1;
-  double u = w->kind == DM_WALL_SAWTOOTH ? normal * w->v0 : 0;
-  double before = *v;
-  *v = 2 * u - before;
-  double dp = m * (*v - before);              /* momentum the disk gains */
   int axis = side == DM_LEFT || side == DM_RIGHT ? 0 : 1;
-  s->tot.wall_impulse[side][axis] -= dp;
-  s->tot.energy_in += u * dp;
+  double *vn = axis == 0 ? &b->vx : &b->vy, *vt = axis == 0 ? &b->vy : &b->vx;
+  double before = *vn, given;
+  if (w->kind == DM_WALL_THERMAL) {
+    double vt_before = *vt;
+    thermal_draw(s, w->T, m, normal, vn, vt);
+    s->tot.wall_impulse[side][1 - axis] -= m * (*vt - vt_before);
+    given = 0.5 * m * ((*vn * *vn - before * before) + (*vt * *vt - vt_before * vt_before));
+  } else {
+    double u = w->kind == DM_WALL_SAWTOOTH ? normal * w->v0 : 0;
+    *vn = 2 * u - before;
+    given = u * (m * (*vn - before));
+  }
+  s->tot.wall_impulse[side][axis] -= m * (*vn - before);   /* the momentum the disk gains */
+  s->tot.energy_in += given;
+  s->tot.wall_energy[side] += given;
   s->tot.hits[DM_HIT_LEFT + side]++;
 }
 
@@ -343,7 +371,7 @@ void geo_wall_hit(dm_sim *s, int32_t i, int wall) {
   double m = s->species[b->species].mass;
   kin_add(s, i, -1);
   if (wall < DM_NSIDES) {
-    hit_side(s, wall, wall == DM_LEFT || wall == DM_RIGHT ? &b->vx : &b->vy, m);
+    hit_side(s, wall, b, m);
   } else if (wall < DM_NSIDES + 2 * s->nsep) {
     int k = (wall - DM_NSIDES) / 2, right = (wall - DM_NSIDES) % 2;
     separator *sp = &s->sep[k];
@@ -502,15 +530,23 @@ dm_status geo_set_separators(dm_sim *s, int n, const dm_separator *seps) {
   return DM_OK;
 }
 
+/* What is wrong with one wall on its own, or NULL (also the checkpoint
+   reader's test). */
+const char *geo_wall_invalid(const dm_wall *w) {
+  if (w->kind < DM_WALL_ELASTIC || w->kind > DM_WALL_THERMAL) return "unknown kind of wall";
+  if (w->kind == DM_WALL_SAWTOOTH && !(w->v0 >= 0 && isfinite(w->v0)))
+    return "saw-tooth speed must be a finite number >= 0";
+  if (w->kind == DM_WALL_THERMAL && !(w->T > 0 && isfinite(w->T)))
+    return "thermal wall temperature must be a finite number > 0";
+  return NULL;
+}
+
 /* Check a set of walls against the box and the particles. */
 dm_status geo_check_walls(dm_sim *s, const dm_wall w[DM_NSIDES]) {
   static const char *names[DM_NSIDES] = {"left", "right", "bottom", "top"};
   for (int side = 0; side < DM_NSIDES; side++) {
-    if (w[side].kind == DM_WALL_SAWTOOTH && !(w[side].v0 >= 0 && isfinite(w[side].v0)))
-      return sim_fail(s, DM_EINVAL, "walls.%s: saw-tooth speed must be a finite number >= 0",
-                      names[side]);
-    if (w[side].kind < DM_WALL_ELASTIC || w[side].kind > DM_WALL_SAWTOOTH)
-      return sim_fail(s, DM_EINVAL, "walls.%s: unknown kind of wall", names[side]);
+    const char *why = geo_wall_invalid(&w[side]);
+    if (why) return sim_fail(s, DM_EINVAL, "walls.%s: %s", names[side], why);
   }
   for (int side = 0; side < DM_NSIDES; side += 2) {
     int a = w[side].kind == DM_WALL_PERIODIC, b = w[side + 1].kind == DM_WALL_PERIODIC;

@@ -297,6 +297,7 @@ int geo_blocks_contact(const dm_sim *s, double xa, double ya, double xb, double 
 double geo_wall_overlap(const dm_sim *s, double x, double y, double r);
 dm_status geo_set_separators(dm_sim *s, int n, const dm_separator *seps);
 dm_status geo_check_walls(dm_sim *s, const dm_wall w[DM_NSIDES]);
+const char *geo_wall_invalid(const dm_wall *w);
 void geo_min_image(const dm_sim *s, double *dx, double *dy);
 
 /* collide.c */

@@ -11,7 +11,10 @@
 **
 ** Format 2 writes each field by name, not the engine's structs, so the
 ** in-memory layout can change without changing the file; format 1 (the
-** structs of demon 0.1 as they were) is still read.
+** structs of demon 0.1 as they were) is still read.  Format 3 adds the
+** thermal wall's temperature and the energy given by each side; walls and
+** totals are written by name too, and formats 1 and 2 are read with their
+** walls and totals as they were (kind, padding, v0; no energy per side).
 **
 ** The file: a 64-byte header, then the payload.
 **   magic "DEMONSIM", format version (u32), byte-order mark (u32),
@@ -32,7 +35,7 @@
 #include "sim.h"
 
 #define MAGIC "DEMONSIM"
-#define FORMAT_VERSION 2u
+#define FORMAT_VERSION 3u
 #define BYTE_ORDER_MARK 0x01020304u
 #define HEADER_SIZE 64
 
@@ -114,13 +117,38 @@ static void put_particles(writer *w, const dm_sim *s) {
   free(order);
 }
 
+/* The four sides: kind, saw-tooth speed, thermal temperature. */
+static void put_walls(writer *w, const dm_sim *s) {
+  for (int k = 0; k < DM_NSIDES; k++) {
+    int32_t kind = (int32_t)s->walls[k].kind;
+    PUT(w, kind);
+    PUT(w, s->walls[k].v0);
+    PUT(w, s->walls[k].T);
+  }
+}
+
+/* The running totals, field by field; formats 1 and 2 stop before
+   wall_energy (their struct had no padding, so these are its bytes). */
+#define TOTALS_FIELDS(IO, f, t)                                               \
+  do {                                                                        \
+    IO(f, (t)->time); IO(f, (t)->events); IO(f, (t)->collisions);             \
+    IO(f, (t)->cell_crossings); IO(f, (t)->stale); IO(f, (t)->gate_crossings); \
+    IO(f, (t)->hits); IO(f, (t)->energy_in); IO(f, (t)->energy_lost);         \
+    IO(f, (t)->wall_impulse); IO(f, (t)->virial); IO(f, (t)->kinetic_integral); \
+  } while (0)
+
+static void put_totals(writer *w, const dm_totals *t) {
+  TOTALS_FIELDS(PUT, w, t);
+  PUT(w, t->wall_energy);
+}
+
 static void put_state(writer *w, const dm_sim *s) {
   PUT(w, s->nspecies);
   put(w, s->species, (size_t)s->nspecies * sizeof *s->species);
   put(w, s->alpha, (size_t)s->nspecies * s->nspecies * sizeof *s->alpha);
   PUT(w, s->width);
   PUT(w, s->height);
-  put(w, s->walls, sizeof s->walls);
+  put_walls(w, s);
   PUT(w, s->nsep);
   put(w, s->sep, (size_t)s->nsep * sizeof *s->sep);
   PUT(w, s->cell_size_request);
@@ -139,7 +167,7 @@ static void put_state(writer *w, const dm_sim *s) {
   put(w, s->kin, sizeof s->kin);
   put(w, s->mom, sizeof s->mom);
   PUT(w, s->mass);
-  PUT(w, s->tot);
+  put_totals(w, &s->tot);
   PUT(w, s->guard.window);
   PUT(w, s->guard.min_fraction);
   PUT(w, s->guard.automatic);
@@ -272,7 +300,7 @@ static dm_status check_header(const unsigned char *d, size_t len, const char *pa
     return fail(err, errlen, DM_EFORMAT, "%s: %s", path,
                 "written on a machine of the other byte order");
   *format = version;
-  if (version != FORMAT_VERSION && version != 1) {
+  if (version < 1 || version > FORMAT_VERSION) {
     char why[96];
     snprintf(why, sizeof why, "format version %u, but this demon reads versions 1 to %u%s",
              version, FORMAT_VERSION, version > FORMAT_VERSION ? " (written by a newer demon)" : "");
@@ -305,9 +333,7 @@ static const char *check_state(const dm_sim *s) {
       !isfinite(s->cell_size_request) || s->rebase_every == 0)
     return "the clock is invalid";
   for (int k = 0; k < DM_NSIDES; k++)
-    if (s->walls[k].kind < DM_WALL_ELASTIC || s->walls[k].kind > DM_WALL_SAWTOOTH ||
-        !(s->walls[k].v0 >= 0 && isfinite(s->walls[k].v0)))
-      return "a wall is invalid";
+    if (geo_wall_invalid(&s->walls[k])) return "a wall is invalid";
   for (int k = 0; k < s->nsep; k++)
     if (!(s->sep[k].x > 0 && s->sep[k].x < s->width && s->sep[k].y_from >= 0 &&
           s->sep[k].y_from < s->sep[k].y_to && s->sep[k].y_to <= s->height))
@@ -453,6 +479,26 @@ static const char *get_particles_v1(reader *r, dm_sim *s, size_t ncell) {
   return why;
 }
 
+/* Formats 1 and 2 saved the struct of their day: a 4-byte kind, 4 bytes
+   of padding, the saw-tooth speed. */
+static void get_walls(reader *r, dm_sim *s, uint32_t version) {
+  for (int k = 0; k < DM_NSIDES; k++) {
+    int32_t kind, padding;
+    GET(r, kind);
+    if (version < 3) GET(r, padding);
+    GET(r, s->walls[k].v0);
+    s->walls[k].T = 0;
+    if (version >= 3) GET(r, s->walls[k].T);
+    s->walls[k].kind = (dm_wall_kind)kind;
+  }
+}
+
+static void get_totals(reader *r, dm_totals *t, uint32_t version) {
+  TOTALS_FIELDS(GET, r, t);
+  memset(t->wall_energy, 0, sizeof t->wall_energy);   /* not kept before format 3 */
+  if (version >= 3) GET(r, t->wall_energy);
+}
+
 static const char *get_state(reader *r, dm_sim *s, uint32_t version) {
   if (!GET(r, s->nspecies) || s->nspecies < 1 || s->nspecies > 1 << 12) return "bad species count";
   size_t ns = (size_t)s->nspecies;
@@ -465,7 +511,9 @@ static const char *get_state(reader *r, dm_sim *s, uint32_t version) {
   get(r, s->alpha, ns * ns * sizeof *s->alpha);
   GET(r, s->width);
   GET(r, s->height);
-  get(r, s->walls, sizeof s->walls);
+  get_walls(r, s, version);
+  for (int k = 0; k < DM_NSIDES; k++)            /* before anything uses them */
+    if (geo_wall_invalid(&s->walls[k])) return "a wall is invalid";
   if (!GET(r, s->nsep) || s->nsep < 0 || s->nsep > 1 << 16) return "bad separator count";
   if (s->nsep && !(s->sep = calloc((size_t)s->nsep, sizeof *s->sep))) return "out of memory";
   get(r, s->sep, (size_t)s->nsep * sizeof *s->sep);
@@ -499,7 +547,7 @@ static const char *get_state(reader *r, dm_sim *s, uint32_t version) {
   get(r, s->kin, sizeof s->kin);
   get(r, s->mom, sizeof s->mom);
   GET(r, s->mass);
-  GET(r, s->tot);
+  get_totals(r, &s->tot, version);
   if (version == 1) {                /* windows began at each run then */
     GET(r, s->guard.window);
     GET(r, s->guard.min_fraction);

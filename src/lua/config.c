@@ -155,11 +155,34 @@ void dl_restitution(lua_State *L, int idx, const dl_place *p, int n, double *mat
 /* ** Walls ************************************************************** */
 
 static const char *const side_keys[] = {"left", "right", "bottom", "top", NULL};
-static const char *const sawtooth_keys[] = {"sawtooth", NULL};
+static const char *const moving_keys[] = {"sawtooth", "thermal", NULL};
+
+/* { sawtooth = v0 } or { thermal = T }: one of the two. */
+static dm_wall read_moving(lua_State *L, int idx, const dl_place *p) {
+  dm_wall w = {DM_WALL_SAWTOOTH, 0, 0};
+  dl_checkkeys(L, idx, p, moving_keys);
+  int sawtooth = has(L, idx, "sawtooth"), thermal = has(L, idx, "thermal");
+  if (sawtooth && thermal)
+    dl_error(L, p, "give either sawtooth = v0 or thermal = T, not both");
+  if (!sawtooth && !thermal)
+    dl_error(L, p, "expected { sawtooth = v0 } or { thermal = T }, got an empty table");
+  const char *key = thermal ? "thermal" : "sawtooth";
+  dl_place q = dl_key(p, key);
+  dl_field(L, idx, key);
+  if (thermal) {
+    w.kind = DM_WALL_THERMAL;
+    w.T = dl_number(L, -1, &q, DL_POSITIVE);
+  } else {
+    w.v0 = dl_number(L, -1, &q, DL_NONNEG);
+  }
+  lua_pop(L, 1);
+  return w;
+}
 
 static dm_wall read_side(lua_State *L, int idx, const dl_place *p) {
-  static const char *const what = "\"elastic\", \"periodic\" or { sawtooth = v0 }";
-  dm_wall w = {DM_WALL_ELASTIC, 0};
+  static const char *const what =
+    "\"elastic\", \"periodic\", { sawtooth = v0 } or { thermal = T }";
+  dm_wall w = {DM_WALL_ELASTIC, 0, 0};
   if (lua_type(L, idx) == LUA_TSTRING) {
     const char *kind = lua_tostring(L, idx);
     if (strcmp(kind, "elastic") == 0) return w;
@@ -168,13 +191,7 @@ static dm_wall read_side(lua_State *L, int idx, const dl_place *p) {
       return w;
     }
   } else if (lua_type(L, idx) == LUA_TTABLE) {
-    dl_checkkeys(L, idx, p, sawtooth_keys);
-    dl_place q = dl_key(p, "sawtooth");
-    dl_field(L, idx, "sawtooth");
-    w.kind = DM_WALL_SAWTOOTH;
-    w.v0 = dl_number(L, -1, &q, DL_NONNEG);
-    lua_pop(L, 1);
-    return w;
+    return read_moving(L, lua_absindex(L, idx), p);
   }
   dl_expected(L, p, idx, what);
   return w;
@@ -251,7 +268,7 @@ static void read_rest(lua_State *L, int t, const dl_place *p, dm_config *cfg, do
   }
   lua_pop(L, 1);
   cfg->restitution = matrix;
-  for (int side = 0; side < DM_NSIDES; side++) cfg->walls[side] = (dm_wall){DM_WALL_ELASTIC, 0};
+  for (int side = 0; side < DM_NSIDES; side++) cfg->walls[side] = (dm_wall){DM_WALL_ELASTIC, 0, 0};
   if (dl_field(L, t, "walls") != LUA_TNIL) {
     dl_place q = dl_key(p, "walls");
     dl_walls(L, -1, &q, cfg->walls);

@@ -97,7 +97,7 @@ int dl_totals(lua_State *L) {
   static const char *const hit_names[DM_NHITS] = {"left", "right", "bottom", "top", "face", "tip"};
   dm_sim *s = check_sim(L, 1);
   const dm_totals *t = dm_totals_get(s);
-  lua_createtable(L, 0, 13);
+  lua_createtable(L, 0, 14);
   set_number(L, "time", t->time);
   set_integer(L, "events", t->events);
   set_integer(L, "collisions", t->collisions);
@@ -116,6 +116,9 @@ int dl_totals(lua_State *L) {
     lua_setfield(L, -2, dl_side_names[side]);
   }
   lua_setfield(L, -2, "wall_impulse");
+  lua_createtable(L, 0, DM_NSIDES);
+  for (int side = 0; side < DM_NSIDES; side++) set_number(L, dl_side_names[side], t->wall_energy[side]);
+  lua_setfield(L, -2, "wall_energy");
   dl_pushtensor(L, t->virial);
   lua_setfield(L, -2, "virial");
   dl_pushtensor(L, t->kinetic_integral);
@@ -293,9 +296,10 @@ int dl_walls_get(lua_State *L) {
   lua_createtable(L, 0, DM_NSIDES);
   for (int side = 0; side < DM_NSIDES; side++) {
     dm_wall w = dm_wall_get(s, side);
-    if (w.kind == DM_WALL_SAWTOOTH) {
+    if (w.kind == DM_WALL_SAWTOOTH || w.kind == DM_WALL_THERMAL) {
       lua_createtable(L, 0, 1);
-      set_number(L, "sawtooth", w.v0);
+      if (w.kind == DM_WALL_SAWTOOTH) set_number(L, "sawtooth", w.v0);
+      else set_number(L, "thermal", w.T);
     } else {
       lua_pushstring(L, w.kind == DM_WALL_PERIODIC ? "periodic" : "elastic");
     }

@@ -120,10 +120,10 @@ cp run.lua foreign.demon
 refused "a foreign file" foreign.demon "not a demon checkpoint \(wrong magic number\)"
 make magic.demon "'DEMONSIX' .. d:sub(9)"
 refused "wrong magic" magic.demon "wrong magic number"
-make future.demon "u32(d, 9, 3)"
-refused "a future version" future.demon "format version 3, but this demon reads versions 1 to 2 \(written by a newer demon\)"
+make future.demon "u32(d, 9, 4)"
+refused "a future version" future.demon "format version 4, but this demon reads versions 1 to 3 \(written by a newer demon\)"
 make ancient.demon "u32(d, 9, 0)"
-refused "version 0" ancient.demon "format version 0, but this demon reads versions 1 to 2\$"
+refused "version 0" ancient.demon "format version 0, but this demon reads versions 1 to 3\$"
 make endian.demon "u32(d, 13, 0x04030201)"
 refused "the other byte order" endian.demon "other byte order"
 for n in 64 65 100 $((size / 2)) $((size - 9)) $((size - 1)); do
@@ -149,8 +149,9 @@ refused "a flipped byte in the length" fliplen.demon "truncated|trailing bytes"
 
 # A checkpoint of format 1 written by an earlier build (tests/data/) loads to
 # exactly the state it held.  Format 1 was the engine's structs as they
-# were; format 2 writes each field by name, and the reader keeps reading
-# format 1 (state.c: get_particles_v1), so this file must always load.
+# were; format 2 writes each field by name, format 3 adds the thermal walls,
+# and the reader keeps reading formats 1 and 2 (state.c: get_particles_v1,
+# get_walls, get_totals), so these files must always load.
 cat >golden.lua <<'EOF2'
 local s = demon.load(arg[1])
 local p, t = s:particles(), s:totals()
@@ -164,6 +165,34 @@ data=$(cd "$(dirname "$0")/../data" && pwd)
 "$demon" golden.lua "$data/checkpoint-format1.demon" >golden.txt 2>golden.err &&
   cmp -s golden.txt "$data/checkpoint-format1.state" && ok ||
   fail "the format-1 checkpoint of tests/data does not load to its state: $(cat golden.err)"
+
+# The same for format 2 (demon 0.1.0 before thermal walls: walls saved as
+# kind, padding, v0, and no energy per side), written with saw-tooth floor
+# and right side, gravity and a separator.  Its state holds the walls and
+# their impulses too, and the state after 2000 more collisions: the walls
+# must be read back as they were for the run to go on as it did.
+cat >golden2.lua <<'EOF2'
+local s = demon.load(arg[1])
+local function state()
+  local p, t = s:particles(), s:totals()
+  local v = { t.time, t.energy_in, t.energy_lost, t.kinetic_integral.xx, t.virial.xy, s:tc(), s:gravity() }
+  for _, side in ipairs { "left", "right", "bottom", "top" } do
+    local w = s:walls()[side]
+    v[#v + 1] = type(w) == "table" and w.sawtooth or -1
+    v[#v + 1] = t.wall_impulse[side].x
+    v[#v + 1] = t.wall_impulse[side].y
+  end
+  for i = 1, #p.x do v[#v + 1] = p.x[i]; v[#v + 1] = p.y[i]; v[#v + 1] = p.vx[i]; v[#v + 1] = p.vy[i] end
+  for i = 1, #v do v[i] = string.format("%a", v[i]) end
+  io.write(string.format("%d %d %d ", s:count(), t.collisions, t.events) .. table.concat(v, " ") .. "\n")
+end
+state()
+assert(s:run { collisions = 2000 }.collisions == 2000 and s:overlaps() == 0)
+state()
+EOF2
+"$demon" golden2.lua "$data/checkpoint-format2.demon" >golden2.txt 2>golden2.err &&
+  cmp -s golden2.txt "$data/checkpoint-format2.state" && ok ||
+  fail "the format-2 checkpoint of tests/data does not load to its state: $(cat golden2.err)"
 
 # ** 3. The same through resume ***********************************************
 

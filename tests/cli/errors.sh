@@ -129,10 +129,26 @@ lua "periodic on one side" "walls: left is periodic, so right must be too" \
   'demon.new(ok { walls = { left = "periodic" } })'
 lua "periodic on the other side" "walls: top is periodic, so bottom must be too" \
   'demon.new(ok { walls = { top = "periodic" } })'
-lua "unknown wall kind" "walls.top: expected \"elastic\", \"periodic\" or \{ sawtooth = v0 \}, got string 'sticky'" \
+lua "unknown wall kind" "walls.top: expected \"elastic\", \"periodic\", \{ sawtooth = v0 \} or \{ thermal = T \}, got string 'sticky'" \
   'demon.new(ok { walls = { top = "sticky" } })'
 lua "negative saw-tooth" "walls.bottom.sawtooth: expected a number >= 0, got -1" \
   'demon.new(ok { walls = { bottom = { sawtooth = -1 } } })'
+lua "negative thermal wall" "walls.bottom.thermal: expected a number > 0, got -1" \
+  'demon.new(ok { walls = { bottom = { thermal = -1 } } })'
+lua "zero thermal wall" "walls.left.thermal: expected a number > 0, got 0" \
+  'demon.new(ok { walls = { left = { thermal = 0 } } })'
+lua "thermal wall not a number" "walls.top.thermal: expected a number > 0, got string 'hot'" \
+  'demon.new(ok { walls = { top = { thermal = "hot" } } })'
+lua "thermal wall not finite" "walls.right.thermal: expected a number > 0, got inf" \
+  'demon.new(ok { walls = { right = { thermal = math.huge } } })'
+lua "thermal and saw-tooth" "walls.bottom: give either sawtooth = v0 or thermal = T, not both" \
+  'demon.new(ok { walls = { bottom = { thermal = 1, sawtooth = 1 } } })'
+lua "empty wall table" "walls.bottom: expected \{ sawtooth = v0 \} or \{ thermal = T \}, got an empty table" \
+  'demon.new(ok { walls = { bottom = {} } })'
+lua "unknown key beside thermal" "walls.top: unknown key 'temperature'" \
+  'demon.new(ok { walls = { top = { temperature = 1 } } })'
+lua "bad thermal wall in set" "sim:set: walls.bottom.thermal: expected a number > 0, got -2" \
+  'S:set { walls = { bottom = { thermal = -2 } } }'
 lua "separator outside the box" "separators\[1\]\.x: expected a number in \(0, 1\), got 1.5" \
   'demon.new(ok { separators = { { x = 1.5 } } })'
 lua "separator on the wall" "separators\[1\]\.x: expected a number in \(0, 1\), got 0" \

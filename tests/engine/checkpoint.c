@@ -2,7 +2,8 @@
 ** checkpoint.c — a saved and loaded simulation continues bit for bit:
 ** running A then B equals running A, saving, loading and running B — at
 ** several points of a run, after adding and removing particles, after a
-** change of restitution, and after a change of separators.  And a damaged
+** change of restitution, after a change of separators, and with thermal
+** walls (with and without gravity).  And a damaged
 ** checkpoint is refused with a message, never half loaded.
 */
 #include <math.h>
@@ -62,6 +63,20 @@ static void separators(dm_sim *s) {
   dm_box(s, &w, &h);
   dm_separator sp = {0.5 * w, 0.5 * h, h};
   CHECK(dm_set_separators(s, 1, &sp) == DM_OK, "separators: %s", dm_error(s));
+}
+
+/* Thermal walls draw from the generator at every hit, so a restart is
+   exact only if their temperatures and the generator's state are saved. */
+static void thermal_walls(dm_sim *s) {
+  dm_wall w[DM_NSIDES] = {{DM_WALL_THERMAL, 0, 0.75}, {DM_WALL_ELASTIC, 0, 0},
+                          {DM_WALL_THERMAL, 0, 2.5}, {DM_WALL_THERMAL, 0, 0.5}};
+  CHECK(dm_set_walls(s, w) == DM_OK, "thermal walls: %s", dm_error(s));
+}
+static void thermal_floor_gravity(dm_sim *s) {
+  dm_wall w[DM_NSIDES] = {{DM_WALL_ELASTIC, 0, 0}, {DM_WALL_ELASTIC, 0, 0},
+                          {DM_WALL_THERMAL, 0, 1.5}, {DM_WALL_ELASTIC, 0, 0}};
+  CHECK(dm_set_walls(s, w) == DM_OK, "thermal floor: %s", dm_error(s));
+  CHECK(dm_set_gravity(s, 0.01) == DM_OK, "gravity: %s", dm_error(s));
 }
 
 static void restart_at(uint64_t a, uint64_t b, change_fn change, const char *what) {
@@ -162,6 +177,8 @@ int main(void) {
   restart_at(5000, 20000, add_remove, "after add and remove");
   restart_at(5000, 20000, restitution, "after a change of restitution");
   restart_at(5000, 20000, separators, "after a change of separators");
+  restart_at(5000, 30000, thermal_walls, "with thermal walls");
+  restart_at(5000, 30000, thermal_floor_gravity, "with a thermal floor under gravity");
   damaged_files();
   unlink(path);
   return check_done();
