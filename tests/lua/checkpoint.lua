@@ -7,7 +7,8 @@
 -- virial, kinetic integral, separator tallies) and the configuration.
 -- Checked at several points: after a run, just after adding or removing
 -- particles, after changing the restitution, the TC model, the walls or
--- the separators, under gravity, with periodic sides, with the flux
+-- the separators, under gravity, with periodic sides, with thermal walls
+-- (with and without gravity), with the flux
 -- tallies on, and for a file loaded, run and saved again; and the random
 -- generator's state, by adding particles after the restart.
 --
@@ -120,6 +121,20 @@ restart("under gravity", mixture { gravity = 0.05, separators = {} }, function(s
 restart("periodic sides", mixture { walls = { left = "periodic", right = "periodic" }, separators = {} },
         function(s) s:run { collisions = 900 } end, { collisions = 3000 })
 restart("a fresh sim", mixture(), nothing, { collisions = 1500 })
+-- thermal walls draw from the generator at every hit; their temperatures
+-- and the energy each side gave are part of the state
+restart("thermal walls", mixture { walls = { bottom = { thermal = 1.3 }, top = { thermal = 0.45 },
+                                             left = { thermal = 0.7 } } },
+        function(s) s:run { collisions = 900 } end, { collisions = 3000 })
+restart("a thermal floor under gravity", mixture { gravity = 0.05, walls = { bottom = { thermal = 1.3 } } },
+        function(s) s:run { collisions = 900 } end, { time = 3 })
+do                                   -- sim:walls() is the form demon.new takes
+  local s = mixture { walls = { bottom = { thermal = 1.3 }, top = { sawtooth = 0.5 } } }
+  local w = s:walls()
+  assert(w.bottom.thermal == 1.3 and w.bottom.sawtooth == nil and w.top.sawtooth == 0.5, "sim:walls()")
+  s:set { walls = w }
+  same(s, mixture { walls = w }, "walls = sim:walls() round-trips")
+end
 
 -- ** sim:run's checkpoints *************************************************
 
