@@ -38,7 +38,7 @@ static inline int32_t current_list(const calendar *c) {
 }
 
 DM_INLINE void list_push(calendar *c, int32_t list, int32_t id) {
-  cal_node *e = &c->node[id];
+  plan *e = &c->node[id];
   int32_t h = c->head[list];
   e->next = h;
   e->prev = -1;
@@ -49,7 +49,7 @@ DM_INLINE void list_push(calendar *c, int32_t list, int32_t id) {
 }
 
 DM_INLINE void list_remove(calendar *c, int32_t id) {
-  const cal_node *e = &c->node[id];
+  const plan *e = &c->node[id];
   int32_t nx = e->next, pv = e->prev;
   if (pv >= 0) c->node[pv].next = nx;
   else c->head[e->where] = nx;
@@ -89,26 +89,35 @@ DM_INLINE void unfile(calendar *c, int32_t id) {
 
 /* ** Life cycle ********************************************************* */
 
+/* A calendar for ids 0 .. cap - 1 with entries of its own (cap may be 0:
+   then cal_share gives it the sim's). */
 int cal_init(calendar *c, long cap) {
   *c = (calendar){0};
   c->top = TOP_UNKNOWN;
-  return cal_reserve(c, cap);
+  if (cap > 0) {
+    c->node = big_alloc((size_t)cap * sizeof *c->node);
+    if (!c->node) return -1;
+    c->owned = 1;
+  }
+  c->cap = cap;
+  for (long i = 0; i < cap; i++) c->node[i].where = UNFILED;
+  return 0;
+}
+
+/* Use the particles' plans as the entries, ids 0 .. cap - 1 (after they
+   were allocated or moved); those from `from` on are not filed. */
+void cal_share(calendar *c, plan *entries, long from, long cap) {
+  if (c->owned) free(c->node);
+  c->owned = 0;
+  c->node = entries;
+  c->cap = cap;
+  for (long i = from; i < cap; i++) c->node[i].where = UNFILED;
 }
 
 void cal_free(calendar *c) {
-  free(c->node);
+  if (c->owned) free(c->node);
   free(c->head);
   *c = (calendar){0};
-}
-
-int cal_reserve(calendar *c, long cap) {
-  if (cap <= c->cap) return 0;
-  cal_node *grown = big_grow(c->node, (size_t)c->cap * sizeof *grown, (size_t)cap * sizeof *grown);
-  if (!grown) return -1;
-  c->node = grown;
-  for (long i = c->cap; i < cap; i++) c->node[i].where = UNFILED;
-  c->cap = cap;
-  return 0;
 }
 
 /* Empty the calendar and size its buckets for n particles whose events
@@ -138,7 +147,7 @@ int cal_rebuild(calendar *c, long n, double horizon) {
 /* Give particle id the key `key`, filing it if it is not filed yet.  An
    entry that stays in its bucket only changes its key. */
 void cal_set(calendar *c, int32_t id, double key) {
-  cal_node *e = &c->node[id];
+  plan *e = &c->node[id];
   if (e->where != UNFILED) {
     if (e->where == current_list(c) && bucket_of(c, key) <= c->current) {
       e->key = key;                                /* stays in the current bucket */

@@ -111,34 +111,32 @@ int cell_of(const cellgrid *g, double x, double y) {
   return clamp_index(y, g->wy, g->ny) * g->nx + clamp_index(x, g->wx, g->nx);
 }
 
-static inline void link_first(dm_sim *s, int32_t i, int cell) {
+static inline void link_first(dm_sim *s, int32_t i, int cx, int cy) {
   cellgrid *g = &s->cells;
+  int cell = cy * g->nx + cx;
   int32_t h = g->head[cell];
   s->b[i].cell_next = h;
   s->b[i].cell_prev = -1;
   if (h >= 0) s->b[h].cell_prev = i;
   g->head[cell] = i;
-  s->p[i].cell = cell;
+  s->p[i].cx = (uint16_t)cx;
+  s->p[i].cy = (uint16_t)cy;
 }
 
 void cell_insert(dm_sim *s, int32_t i, int cell) {
-  link_first(s, i, cell);
-  s->p[i].cx = (uint16_t)(cell % s->cells.nx);
-  s->p[i].cy = (uint16_t)(cell / s->cells.nx);
+  link_first(s, i, cell % s->cells.nx, cell / s->cells.nx);
 }
 
 /* From its cell into cell (cx, cy), which the caller knows: a crossing. */
 void cell_move(dm_sim *s, int32_t i, int cx, int cy) {
   cell_unlink(s, i);
-  link_first(s, i, cy * s->cells.nx + cx);
-  s->p[i].cx = (uint16_t)cx;
-  s->p[i].cy = (uint16_t)cy;
+  link_first(s, i, cx, cy);
 }
 
 void cell_unlink(dm_sim *s, int32_t i) {
   int32_t nx = s->b[i].cell_next, pv = s->b[i].cell_prev;
   if (pv >= 0) s->b[pv].cell_next = nx;
-  else s->cells.head[s->p[i].cell] = nx;
+  else s->cells.head[plan_cell(&s->cells, &s->p[i])] = nx;
   if (nx >= 0) s->b[nx].cell_prev = pv;
 }
 
@@ -168,7 +166,7 @@ void cell_restore(dm_sim *s, const int32_t *order) {
   cellgrid *g = &s->cells;
   long ncell = (long)g->nx * g->ny;
   for (long c = 0; c < ncell; c++) g->head[c] = -1;
-  for (long k = s->n - 1; k >= 0; k--) cell_insert(s, order[k], s->p[order[k]].cell);
+  for (long k = s->n - 1; k >= 0; k--) cell_insert(s, order[k], plan_cell(g, &s->p[order[k]]));
 }
 
 /* One axis of cell_exit_time: when does coordinate q, moving at v, leave

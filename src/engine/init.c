@@ -174,7 +174,7 @@ static long random_fill(dm_sim *s, long first, long count, int compartment, int 
       if (!random_spot(s, k, compartment, &x, &y)) {
         *stuck = k;
         for (long j = first; j < first + count; j++)
-          if (s->p[j].cell >= 0) cell_unlink(s, (int32_t)j);
+          if (s->p[j].cx != CELL_UNFILED) cell_unlink(s, (int32_t)j);
         return placed;
       }
       put(s, i, x, y);
@@ -187,12 +187,12 @@ static long random_fill(dm_sim *s, long first, long count, int compartment, int 
 /* Place particles first .. first+count-1, whose species are set; the
    particles before `first` are in place and filed in the cells. */
 dm_status init_place(dm_sim *s, long first, long count, int compartment) {
-  for (long i = first; i < first + count; i++) s->p[i].cell = -1;
+  for (long i = first; i < first + count; i++) s->p[i].cx = CELL_UNFILED;
   int fresh = first == 0, stuck = 0;
   if (!fresh || packing_of(s) <= RANDOM_UP_TO) {
     long placed = random_fill(s, first, count, compartment, &stuck);
     if (placed == count) return DM_OK;
-    for (long i = first; i < first + count; i++) s->p[i].cell = -1;
+    for (long i = first; i < first + count; i++) s->p[i].cx = CELL_UNFILED;
     if (!fresh)
       return sim_fail(s, DM_EPLACE,
                       "could not find room for the disks of '%s' after %d random tries each: "

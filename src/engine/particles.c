@@ -49,7 +49,7 @@ dm_status body_reserve(dm_sim *s, long n) {
   plan *p = big_grow(s->p, (size_t)s->n * sizeof *p, (size_t)cap * sizeof *p);
   if (!p) return DM_ENOMEM;
   s->p = p;
-  if (cal_reserve(&s->cal, cap)) return DM_ENOMEM;
+  cal_share(&s->cal, p, s->n, cap);
   s->cap = cap;
   return DM_OK;
 }

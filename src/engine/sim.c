@@ -193,7 +193,7 @@ static dm_status build(dm_sim *s, const dm_config *cfg) {
 
   long n = 0;
   for (int k = 0; k < cfg->nspecies; k++) n += cfg->species[k].count;
-  if (cal_init(&s->cal, 16) || body_reserve(s, n > 0 ? n : 1))
+  if (cal_init(&s->cal, 0) || body_reserve(s, n > 0 ? n : 1))
     return sim_fail(s, DM_ENOMEM, "out of memory");
   for (int k = 0; k < cfg->nspecies; k++)
     for (long c = 0; c < cfg->species[k].count; c++) {
@@ -409,10 +409,10 @@ int dm_species_find(const dm_sim *s, const char *name) {
   return -1;
 }
 
-/* Memory held per particle: its records, its calendar entry and its share
-   of the cell grid. */
+/* Memory held per particle: its records (the plan holds its calendar
+   entry) and its share of the cell grid and of the calendar's buckets. */
 size_t dm_bytes_per_particle(const dm_sim *s) {
-  size_t per = sizeof(body) + sizeof(plan) + sizeof(cal_node);
+  size_t per = sizeof(body) + sizeof(plan);
   size_t grid = ((size_t)s->cells.nx * s->cells.ny + (size_t)s->cal.nbucket) * sizeof(int32_t);
   if (s->flux_on)                            /* the flux tallies */
     grid += (size_t)dm_ncompartments(s) * (1 + (size_t)s->nspecies) * (size_t)(s->flux_nmax + 1) *

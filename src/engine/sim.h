@@ -48,36 +48,39 @@ typedef struct {
   int32_t cell_next, cell_prev; /* its cell's list, threaded through */
 } body;
 
-/* What a particle expects next.  The calendar key is the soonest of the
-   three times. */
+/* What a particle expects next, and its entry in the calendar: one cache
+   line (64 bytes), so that an event reads two lines of its particle (this
+   and the body), not three.  The calendar key is the soonest of the three
+   times. */
 enum { WALL_NONE = -1 };
 /* Which way it leaves its cell, or through a gate (an opening, gates.c). */
 enum { CROSS_XM = 0, CROSS_XP, CROSS_YM, CROSS_YP, CROSS_GATE };
+/* cx of a particle not filed in any cell (while particles are placed). */
+#define CELL_UNFILED UINT16_MAX
 typedef struct {
   double t_coll;        /* soonest predicted collision, or NEVER */
   double t_wall;        /* soonest wall, separator face or tip */
   double t_cross;       /* next crossing: of its cell's boundary, or a gate */
+  double key;           /* calendar: the time of its soonest event */
   int32_t partner;      /* the collision partner */
   uint32_t partner_ncoll; /* the partner's counter when predicted */
-  int32_t cell;         /* the cell it is filed in */
+  int32_t next, prev;   /* calendar: its bucket list */
+  int32_t where;        /* calendar: the list it is in, or unfiled */
   int16_t wall;         /* which wall (see geometry.c), or WALL_NONE */
-  int8_t cross;         /* CROSS_* */
-  int8_t spare;
   int16_t comp;         /* the compartment it is in */
-  uint16_t cx, cy;      /* the cell's column and row: cell = cy nx + cx, kept
-                           so that no event divides by nx */
+  uint16_t cx, cy;      /* its cell's column and row (cell = cy nx + cx) */
+  int8_t cross;         /* CROSS_* */
+  int8_t spare[3];
 } plan;
+_Static_assert(sizeof(plan) == 64, "a plan and its calendar entry fill one cache line");
 
 /* ** The event calendar (calendar.c): a bucket queue ******************** */
 
+/* The calendar's entries are the particles' plans (only key, next, prev
+   and where are its own); standing alone (tests), it owns its array. */
 typedef struct {
-  double key;           /* the time of the particle's soonest event */
-  int32_t next, prev;   /* its bucket list */
-  int32_t where;        /* the list it is in, or unfiled */
-} cal_node;
-
-typedef struct {
-  cal_node *node;       /* one per particle */
+  plan *node;           /* one per particle */
+  int owned;            /* node allocated by cal_init (else the sim's) */
   int32_t *head;        /* nbucket lists, then the overflow list */
   long count, cap, nbucket;
   long nlisted;         /* entries in the bucket lists (not the overflow) */
@@ -241,8 +244,8 @@ static inline void kin_add(dm_sim *s, long i, double sign) {
 
 /* calendar.c */
 int cal_init(calendar *c, long cap);
+void cal_share(calendar *c, plan *entries, long from, long cap);
 void cal_free(calendar *c);
-int cal_reserve(calendar *c, long cap);
 int cal_rebuild(calendar *c, long n, double horizon);
 void cal_set(calendar *c, int32_t id, double key);
 void cal_remove(calendar *c, int32_t id);
@@ -256,6 +259,7 @@ int cell_of(const cellgrid *g, double x, double y);
 void cell_insert(dm_sim *s, int32_t i, int cell);
 void cell_move(dm_sim *s, int32_t i, int cx, int cy);
 void cell_unlink(dm_sim *s, int32_t i);
+static inline int plan_cell(const cellgrid *g, const plan *p) { return p->cy * g->nx + p->cx; }
 void cell_rebuild(dm_sim *s);
 void cell_order(const dm_sim *s, int32_t *order);
 void cell_restore(dm_sim *s, const int32_t *order);

@@ -101,7 +101,8 @@ static void put_particles(writer *w, const dm_sim *s) {
     PUT(w, b->x); PUT(w, b->y); PUT(w, b->vx); PUT(w, b->vy);
     PUT(w, b->t); PUT(w, b->t_last); PUT(w, b->ncoll); PUT(w, b->species);
     PUT(w, p->t_coll); PUT(w, p->t_wall); PUT(w, p->t_cross);
-    PUT(w, p->partner); PUT(w, p->partner_ncoll); PUT(w, p->cell);
+    int32_t cell = plan_cell(&s->cells, p);
+    PUT(w, p->partner); PUT(w, p->partner_ncoll); PUT(w, cell);
     PUT(w, p->wall); PUT(w, p->cross); PUT(w, p->comp);
   }
   int32_t *order = malloc((size_t)(s->n > 0 ? s->n : 1) * sizeof *order);
@@ -326,7 +327,7 @@ static const char *check_state(const dm_sim *s) {
     if (b->species >= s->nspecies || b->cell_next < -1 || b->cell_next >= s->n ||
         b->cell_prev < -1 || b->cell_prev >= s->n)
       return "a particle is invalid";
-    if (p->cell < 0 || p->cell >= ncell || p->partner < -1 || p->partner >= s->n ||
+    if (p->cx >= s->cells.nx || p->cy >= s->cells.ny || p->partner < -1 || p->partner >= s->n ||
         p->wall < WALL_NONE || p->wall >= geo_nwalls(s) || p->cross < 0 || p->cross > CROSS_GATE)
       return "a particle's plan is invalid";
     if (p->partner < 0 && isfinite(p->t_coll)) return "a particle's plan is invalid";
@@ -350,7 +351,8 @@ static const char *restore_cells(dm_sim *s, const int32_t *order) {
   const char *why = NULL;
   for (long k = 0; k < s->n && !why; k++) {
     int32_t j = order[k];
-    if (j < 0 || j >= s->n || seen[j] || (k > 0 && s->p[j].cell < s->p[order[k - 1]].cell))
+    if (j < 0 || j >= s->n || seen[j] ||
+        (k > 0 && plan_cell(&s->cells, &s->p[j]) < plan_cell(&s->cells, &s->p[order[k - 1]])))
       why = "a cell list is broken";
     else seen[j] = 1;
   }
@@ -374,9 +376,12 @@ static const char *get_particles(reader *r, dm_sim *s, size_t ncell) {
     GET(r, b->x); GET(r, b->y); GET(r, b->vx); GET(r, b->vy);
     GET(r, b->t); GET(r, b->t_last); GET(r, b->ncoll); GET(r, b->species);
     GET(r, p->t_coll); GET(r, p->t_wall); GET(r, p->t_cross);
-    GET(r, p->partner); GET(r, p->partner_ncoll); GET(r, p->cell);
+    int32_t cell = -1;
+    GET(r, p->partner); GET(r, p->partner_ncoll); GET(r, cell);
     GET(r, p->wall); GET(r, p->cross); GET(r, p->comp);
-    if (p->cell < 0 || (size_t)p->cell >= ncell) return "a particle's plan is invalid";
+    if (cell < 0 || (size_t)cell >= ncell) return "a particle's plan is invalid";
+    p->cx = (uint16_t)(cell % s->cells.nx);
+    p->cy = (uint16_t)(cell / s->cells.nx);
   }
   int32_t *order = malloc((size_t)(n > 0 ? n : 1) * sizeof *order);
   if (!order) return "out of memory";
@@ -431,9 +436,12 @@ static const char *get_particles_v1(reader *r, dm_sim *s, size_t ncell) {
                        .t_last = b[i].t_last, .ncoll = b[i].ncoll, .species = b[i].species};
       s->p[i] = (plan){.t_coll = p[i].t_coll, .t_wall = p[i].t_wall, .t_cross = p[i].t_cross,
                        .partner = p[i].partner, .partner_ncoll = p[i].partner_ncoll,
-                       .cell = p[i].cell, .wall = p[i].wall, .cross = p[i].cross,
-                       .comp = p[i].comp};
+                       .wall = p[i].wall, .cross = p[i].cross, .comp = p[i].comp};
       if (p[i].cell < 0 || (size_t)p[i].cell >= ncell) why = "a particle's plan is invalid";
+      else {
+        s->p[i].cx = (uint16_t)(p[i].cell % s->cells.nx);
+        s->p[i].cy = (uint16_t)(p[i].cell / s->cells.nx);
+      }
     }
     /* The lists, walked from their heads: at most n steps in all, so a
        forged cycle ends as a broken list. */
@@ -566,7 +574,7 @@ dm_sim *dm_load(const char *path, char *err, size_t errlen) {
   }
   dm_sim *s = calloc(1, sizeof *s);
   const char *why = s ? NULL : "out of memory";
-  if (s && cal_init(&s->cal, 16)) why = "out of memory";
+  if (s && cal_init(&s->cal, 0)) why = "out of memory";
   if (!why) {
     reader r = {data + HEADER_SIZE, len - HEADER_SIZE, 0, 0};
     why = get_state(&r, s, format);
