@@ -87,8 +87,25 @@ void cell_choose(dm_sim *s) {
   g->wy = s->height / g->ny;
 }
 
+/* The union of the neighbourhoods of a's cell and of b's, (dx, dy) from
+   it, row by row: what a joint search of both visits (events.c). */
+static void pair_cells_for(pair_cells *pc, int nx, int dx, int dy) {
+  pc->n = 0;
+  for (int y = (dy < 0 ? dy : 0) - 1; y <= (dy > 0 ? dy : 0) + 1; y++)
+    for (int x = (dx < 0 ? dx : 0) - 1; x <= (dx > 0 ? dx : 0) + 1; x++) {
+      int near = (abs(x) <= 1 && abs(y) <= 1 ? NEAR_A : 0) |
+                 (abs(x - dx) <= 1 && abs(y - dy) <= 1 ? NEAR_B : 0);
+      if (!near) continue;                   /* a corner of the box, near neither */
+      pc->offset[pc->n] = y * nx + x;
+      pc->near[pc->n] = (uint8_t)near;
+      pc->n++;
+    }
+}
+
 int cell_alloc(dm_sim *s) {
   cellgrid *g = &s->cells;
+  for (int dy = -1; dy <= 1; dy++)
+    for (int dx = -1; dx <= 1; dx++) pair_cells_for(&g->pair[(dy + 1) * 3 + dx + 1], g->nx, dx, dy);
   free(g->head);
   g->head = big_alloc((size_t)g->nx * (size_t)g->ny * sizeof *g->head);
   return g->head ? 0 : -1;

@@ -266,16 +266,16 @@ static void predict_pair(dm_sim *s, int32_t a, int32_t b) {
   plan_alone(s, a);
   plan_alone(s, b);
   probe pa = probe_start(s, a), pb = probe_start(s, b);
-  int x0 = (ax < bx ? ax : bx) - 1, x1 = (ax > bx ? ax : bx) + 1;
-  int y0 = (ay < by ? ay : by) - 1, y1 = (ay > by ? ay : by) + 1;
-  for (int y = y0; y <= y1; y++)           /* row by row, as each one's own search */
-    for (int x = x0; x <= x1; x++) {
-      int near_a = abs(x - ax) <= 1 && abs(y - ay) <= 1, near_b = abs(x - bx) <= 1 && abs(y - by) <= 1;
-      int cell = y * g->nx + x;
-      if (near_a && near_b) probe_cell_both(s, a, &pa, b, &pb, cell);
-      else if (near_a) probe_cell(s, a, &pa, cell, 0, 0, 0, 0);
-      else if (near_b) probe_cell(s, b, &pb, cell, 0, 0, 0, 0);
+  const pair_cells *pc = &g->pair[(by - ay + 1) * 3 + bx - ax + 1];
+  int home = ay * g->nx + ax;
+  for (int k = 0; k < pc->n; k++) {
+    int cell = home + pc->offset[k];
+    switch (pc->near[k]) {
+    case NEAR_BOTH: probe_cell_both(s, a, &pa, b, &pb, cell); break;
+    case NEAR_A: probe_cell(s, a, &pa, cell, 0, 0, 0, 0); break;
+    default: probe_cell(s, b, &pb, cell, 0, 0, 0, 0); break;
     }
+  }
   probe_done(s, a, &pa);
   probe_done(s, b, &pb);
   ev_schedule(s, a);

@@ -91,8 +91,20 @@ typedef struct {
 
 /* ** The cell grid (cells.c) ******************************************** */
 
+/* The cells two partners of a collision search, when b's cell is one
+   of the eight around a's (or a's own): the union of their two
+   neighbourhoods, row by row, each cell as an offset from a's cell and
+   whose neighbour it is. */
+enum { NEAR_A = 1, NEAR_B = 2, NEAR_BOTH = 3 };
+typedef struct {
+  int n;
+  int32_t offset[16];
+  uint8_t near[16];
+} pair_cells;
+
 typedef struct {
   int nx, ny;           /* cells per side */
+  pair_cells pair[9];   /* by (dy + 1) 3 + dx + 1, b's cell less a's */
   double wx, wy;        /* cell size */
   int periodic_x, periodic_y;
   int32_t *head;        /* first particle of each cell, -1 if empty */
