@@ -14,10 +14,9 @@
 -- `# key = value` per parameter (demon's version always among them), and
 -- last the column names `# a b c`.  gnuplot and numpy.loadtxt read the
 -- files as they are.  Files are written to PATH.part and renamed over PATH
--- when complete (whole files through demon.output.atomic_write), so a file
--- that exists is whole.
-
-local output = require "demon.output"
+-- when complete (whole files through demon.atomic, as
+-- demon.output.atomic_write), so a file that exists is whole; a write that
+-- fails is an error naming PATH and leaves what PATH held.
 
 local M = {}
 
@@ -85,33 +84,59 @@ writer.__index = writer
 
 -- Open PATH for writing (into PATH.part); header = { title, params, names,
 -- formats }.  formats[i] is an optional string.format pattern for column i.
+-- A write that fails (a full disk, the file size limit) removes PATH.part
+-- and raises "columns: cannot write PATH: why": no partial file ever
+-- takes PATH's place, and what PATH held is left as it was.
+local function cannot_write(self, err, level)
+  if self.f then self.f:close() end
+  self.f = nil
+  os.remove(self.part)
+  error(string.format("columns: cannot write %s: %s", self.path, tostring(err)), level + 1)
+end
+
+local function put(self, ...)
+  local ok, err = self.f:write(...)
+  if not ok then cannot_write(self, err, 3) end
+end
+
 function M.open(path, header)
   assert(type(header) == "table" and type(header.names) == "table", "columns.open: header.names required")
   local part = path .. ".part"
   local f, err = io.open(part, "w")
-  if not f then error("columns.open: " .. err, 2) end
-  f:write(M.header(header))
-  return setmetatable({ f = f, path = path, part = part, n = #header.names,
-                        formats = header.formats, rows = 0 }, writer)
+  if not f then
+    local why = err:sub(1, #part + 2) == part .. ": " and err:sub(#part + 3) or err
+    error(string.format("columns.open: cannot write %s: %s", path, why), 2)
+  end
+  local w = setmetatable({ f = f, path = path, part = part, n = #header.names,
+                           formats = header.formats, rows = 0 }, writer)
+  put(w, M.header(header))
+  return w
 end
 
 function writer:row(values)
-  self.f:write(format_row(values, self.formats, self.n), "\n")
+  put(self, format_row(values, self.formats, self.n), "\n")
   self.rows = self.rows + 1
 end
 
 -- A blank line (gnuplot: a break between curves of one block).
-function writer:blank() self.f:write("\n") end
+function writer:blank() put(self, "\n") end
 
-function writer:flush() self.f:flush() end
+function writer:flush()
+  local ok, err = self.f:flush()
+  if not ok then cannot_write(self, err, 2) end
+end
 
 -- Finish the file: flush, close and rename PATH.part over PATH.
 function writer:close()
   if not self.f then return end
-  self.f:close()
+  local ok, err = self.f:close()
   self.f = nil
-  local ok, err = os.rename(self.part, self.path)
-  if not ok then error("columns: cannot rename " .. self.part .. ": " .. tostring(err), 2) end
+  if not ok then cannot_write(self, err, 2) end
+  ok, err = os.rename(self.part, self.path)
+  if not ok then
+    os.remove(self.part)
+    error("columns: cannot rename " .. self.part .. ": " .. tostring(err), 2)
+  end
 end
 
 -- Give up: remove PATH.part.
@@ -124,7 +149,7 @@ writer.__close = function(self, e) if e then self:abandon() else self:close() en
 
 -- Write a whole file: header fields as in open, plus rows (a list of
 -- lists) or columns (a list of equally long lists, one per name).  The
--- text goes to disk at once through demon.output.atomic_write.
+-- text goes to disk at once through demon.atomic (lua/output.lua).
 function M.write(path, t)
   local parts = { (M.header(t):gsub("\n$", "")) }
   local n = #t.names
@@ -137,7 +162,8 @@ function M.write(path, t)
       parts[#parts + 1] = format_row(row, t.formats, n)
     end
   end
-  output.atomic_write(path, table.concat(parts, "\n") .. "\n")
+  local ok, err = require("demon.atomic")(path, table.concat(parts, "\n") .. "\n")
+  if not ok then error("columns.write: " .. err, 2) end
   return path
 end
 

@@ -25,24 +25,13 @@ local function check_path(fn, path)
   end
 end
 
--- Write text to path through a temporary file; returns nothing, raises
--- "demon.output.FN: cannot write PATH: why" on failure (leaving path as it was).
--- (The temporary name does not use math.random: that would shift the
--- script's own random numbers.)
-local written = 0
+-- Write text to path through a temporary file (demon.atomic: a name no
+-- other process uses, flushed to disk, renamed over path, removed if
+-- anything fails); returns nothing, raises "demon.output.FN: cannot write
+-- PATH: why" on failure, leaving path as it was.
 local function write_whole(fn, path, text)
-  written = written + 1
-  local tmp = string.format("%s.tmp.%d", path, written)
-  local f, err = io.open(tmp, "wb")
-  if not f then error(string.format("demon.output.%s: cannot write %s: %s", fn, path, err), 3) end
-  local ok, werr = f:write(text)
-  if ok then ok, werr = f:flush() end
-  f:close()
-  if ok then ok, werr = os.rename(tmp, path) end
-  if not ok then
-    os.remove(tmp)
-    error(string.format("demon.output.%s: cannot write %s: %s", fn, path, tostring(werr)), 3)
-  end
+  local ok, err = require("demon.atomic")(path, text)
+  if not ok then error(string.format("demon.output.%s: %s", fn, err), 3) end
 end
 
 function output.atomic_write(path, text)

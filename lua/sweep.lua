@@ -219,9 +219,9 @@ local function check_folder(cfg)
   mkdir(cfg.out .. "/logs")
   local path = cfg.out .. "/sweep.txt"
   local want = describe(cfg)
-  local f = io.open(path, "r")
+  local f, have = io.open(path, "r"), nil
   if f then
-    local have = f:read("a")
+    have = f:read("a")
     f:close()
     local fixed = have:gsub("\n# .*$", ""):gsub("\n+$", "")
     if fixed ~= want then
@@ -229,13 +229,15 @@ local function check_folder(cfg)
             "\nthis one is:\n" .. want .. "\nuse another --out", 0)
     end
   end
-  local tmp = path .. ".part"
-  f = assert(io.open(tmp, "w"))
-  f:write(want, "\n# grid:")
-  for _, g in ipairs(cfg.grid) do f:write(" ", g[1], "=", table.concat(g[2], ",")) end
-  f:write(" seeds=", table.concat(cfg.seeds, ","), "\n")
-  f:close()
-  os.rename(tmp, path)
+  local text = { want, "\n# grid:" }
+  for _, g in ipairs(cfg.grid) do text[#text + 1] = " " .. g[1] .. "=" .. table.concat(g[2], ",") end
+  text[#text + 1] = " seeds=" .. table.concat(cfg.seeds, ",") .. "\n"
+  text = table.concat(text)
+  if text == have then return end     -- nothing to write (the folder may be read-only)
+  -- every task of a sweep run by GNU parallel writes it: each through its
+  -- own temporary file
+  local ok, err = require("demon.atomic")(path, text)
+  if not ok then error("sweep: " .. err, 0) end
 end
 
 -- ** One task, in this process ******************************************************
@@ -288,12 +290,12 @@ local function run_task(cfg, task)
   local line = {}
   for _, kv in ipairs(task.values) do line[#line + 1] = kv[1] .. "=" .. kv[2] end
   line[#line + 1] = "seed=" .. task.seed
-  local part = final .. "." .. token() .. ".part"
-  local g = assert(io.open(part, "w"))
-  g:write("# sweep = ", table.concat(line, " "), "\n", body)
-  g:close()
-  os.rename(part, final)
+  local written, err = require("demon.atomic")(final, "# sweep = " .. table.concat(line, " ") .. "\n" .. body)
   os.remove(tmp)
+  if not written then
+    io.stderr:write("sweep: ", task.name, ": ", err, "\n")
+    return false
+  end
   return true
 end
 

@@ -250,6 +250,11 @@ static int lua_command(int argc, char **argv) {
 }
 
 int main(int argc, char **argv) {
+  /* A file that outgrows the file size limit (ulimit -f) would otherwise
+     kill the process silently with SIGXFSZ, in the middle of a write;
+     ignored, the write fails with EFBIG and is reported, naming the file,
+     and the previous file stays whole (docs/reliability.md). */
+  signal(SIGXFSZ, SIG_IGN);
   if (argc < 2) {
     usage(stderr);
     return EXIT_USAGE;

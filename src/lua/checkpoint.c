@@ -128,6 +128,31 @@ int dl_atomic_write(const char *path, const char *text, size_t len, char *err, s
   return ok ? 0 : -1;
 }
 
+/* require("demon.atomic")(path, text): dl_atomic_write for the Lua library
+   (lua/output.lua, lua/sweep.lua), so that every whole file demon writes
+   has a temporary name no other process uses (mkstemp), reaches the disk
+   before its rename (fsync) and leaves no temporary file when it fails.
+   Returns true, or nil and "cannot write PATH: why". */
+static int write_whole(lua_State *L) {
+  dl_refuse_in_sandbox(L, "demon.output");
+  const char *path = luaL_checkstring(L, 1);
+  size_t len;
+  const char *text = luaL_checklstring(L, 2, &len);
+  char err[DM_ERR_MAX] = "";
+  if (dl_atomic_write(path, text, len, err, sizeof err) != 0) {
+    luaL_pushfail(L);
+    lua_pushstring(L, err);
+    return 2;
+  }
+  lua_pushboolean(L, 1);
+  return 1;
+}
+
+int dl_open_atomic(lua_State *L) {
+  lua_pushcfunction(L, write_whole);
+  return 1;
+}
+
 /* ** The run record *******************************************************/
 
 #define RECORD_MAGIC "demon run record 1"

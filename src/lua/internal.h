@@ -186,6 +186,8 @@ int dl_not_checkpoint(const char *path, char *why, size_t len);
 /* Text to path through a temporary file, flushed, fsync'ed and renamed;
    0, or -1 with the reason in err. */
 int dl_atomic_write(const char *path, const char *text, size_t len, char *err, size_t errlen);
+/* The module demon.atomic: a function (path, text) -> true | nil, message. */
+int dl_open_atomic(lua_State *L);
 uint64_t dl_fingerprint(const dm_sim *s);
 
 /* The run record of sim:run's checkpoints (checkpoint.c explains it).

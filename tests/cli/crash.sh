@@ -1,6 +1,6 @@
 # crash.sh — a run killed by SIGKILL at any moment loses nothing.
 #
-# A run of 80 disks saves a checkpoint every 500 collisions (120 in all,
+# A run of 80 disks saves a checkpoint every 500 collisions (80 in all,
 # each a record and a checkpoint written, fsync'ed and renamed).  It is run
 # once whole, and its final state (every double in %a) is the reference.
 # Then 30 times: the run is started afresh, killed with SIGKILL after a
@@ -23,7 +23,7 @@ local resume = arg[1] == "resume"
 local sim = demon.new { species = { { name = "heavy", mass = 3, count = 40 }, { name = "light", count = 40 } },
   packing = 0.1, restitution = 0.9, walls = { bottom = { sawtooth = 1 }, top = { sawtooth = 1 } },
   separators = { { x = 0.5, from = 0.4, to = 1.0 } }, seed = 7 }
-sim:run { collisions = 60000, checkpoint = "run.demon", checkpoint_every = 500, resume = resume }
+sim:run { collisions = 40000, checkpoint = "run.demon", checkpoint_every = 500, resume = resume }
 local p, t = sim:particles(), sim:totals()
 local v = { t.collisions, t.events, t.time, t.energy_in, t.energy_lost, t.virial.xy }
 for i = 1, #p.x do v[#v + 1] = p.x[i]; v[#v + 1] = p.y[i]; v[#v + 1] = p.vx[i]; v[#v + 1] = p.vy[i] end

@@ -64,6 +64,8 @@ expect "checkpoints" 1 "sim:run: checkpoint: not allowed under demon --safe" \
   --safe -e "$sim; s:run { collisions = 10, checkpoint = 'x.demon' }"
 expect "demon.output" 1 "demon.output.atomic_write: not available under demon --safe" \
   --safe -e 'require("demon.output").atomic_write("x.txt", "x")'
+expect "demon.atomic" 1 "demon.output: not allowed under demon --safe" \
+  --safe -e 'require("demon.atomic")("x.txt", "x")'
 [ -e x.demon ] || [ -e x.txt ] && { failed=$((failed + 1)); echo "FAIL: a file was written"; }
 expect "the rest works" 0 "^ok	10	[0-9]" --safe -e "$sim; s:run { collisions = 100 }
   print('ok', s:count(), os.clock(), string.format('%d', os.time()), math.pi, coroutine.running())"

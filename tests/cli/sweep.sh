@@ -55,7 +55,7 @@ if [ "$n1" -ge 3 ] && [ "$n1" -lt 12 ]; then ok; else fail "killed sweep: $n1 re
 "$demon" sweep work.lua "${grid[@]}" --out A --jobs 2 >log2 2>&1 && ok || { fail "resume"; cat log2; }
 grep -q "done already" log2 && ok || fail "resume: no task was skipped"; 
 [ "$(ls A/*.dat | wc -l)" -eq 12 ] && ok || fail "resume: $(ls A/*.dat | wc -l) results, expected 12"
-ls A/*.part A/*.run 2>/dev/null | grep -q . && fail "partial files left in A" || ok
+ls A/*.part A/*.run A/*.tmp.* 2>/dev/null | grep -q . && fail "partial files left in A" || ok
 for f in A/*.dat; do
   head -1 "$f" | grep -q "^# sweep = N=[0-9]* alpha=0\.[89] seed=[12]$" || { fail "$f: no '# sweep =' line"; break; }
   [ "$(grep -vc '^#' "$f")" -eq 2 ] || { fail "$f: not 2 rows"; break; }
