@@ -295,6 +295,24 @@ static int finite_pos(double x) { return isfinite(x) && x > 0; }
 /* A time of a plan: at or after the particle's clock, or NEVER. */
 static int plan_time_ok(double t, double clock) { return t == NEVER || (isfinite(t) && t >= clock); }
 
+/* The neighbour search looks one cell around: a cell is at least the
+   largest diameter, unless the box is too small for that (one cell, or the
+   three a periodic side needs), as cell_choose makes it. */
+static int grid_fits(int n, double w, int periodic, double max_diameter) {
+  if (periodic && n < 3) return 0;
+  return w >= max_diameter || n == (periodic ? 3 : 1);
+}
+
+/* A particle's position at its clock lies in the cell it is filed in (up
+   to round-off: one on a boundary may be filed on either side). */
+static int in_its_cell(const dm_sim *s, long i) {
+  const cellgrid *g = &s->cells;
+  int cx = s->p[i].cell % g->nx, cy = s->p[i].cell / g->nx;
+  double ex = 1e-9 * g->wx, ey = 1e-9 * g->wy, x = s->b[i].x, y = s->b[i].y;
+  return x >= cx * g->wx - ex && x <= (cx + 1) * g->wx + ex && y >= cy * g->wy - ey &&
+         y <= (cy + 1) * g->wy + ey;
+}
+
 static const char *check_state(const dm_sim *s) {
   long ncell = (long)s->cells.nx * s->cells.ny;
   if (!finite_pos(s->width) || !finite_pos(s->height) || !finite_pos(s->cells.wx) ||
@@ -315,9 +333,12 @@ static const char *check_state(const dm_sim *s) {
   for (int k = 0; k < s->nspecies * s->nspecies; k++)
     if (!(s->alpha[k] >= 0 && s->alpha[k] <= 1)) return "the restitution is invalid";
   for (int k = 0; k < s->nspecies; k++)
-    if (!(s->species[k].mass > 0) || !(s->species[k].diameter > 0) ||
+    if (!finite_pos(s->species[k].mass) || !finite_pos(s->species[k].diameter) ||
         memchr(s->species[k].name, 0, DM_NAME_MAX) == NULL)
       return "a species is invalid";
+  if (!grid_fits(s->cells.nx, s->cells.wx, s->cells.periodic_x, s->max_diameter) ||
+      !grid_fits(s->cells.ny, s->cells.wy, s->cells.periodic_y, s->max_diameter))
+    return "the cell grid is finer than the largest disk";
   for (long c = 0; c < ncell; c++)
     if (s->cells.head[c] < -1 || s->cells.head[c] >= s->n) return "a cell list is broken";
   for (long i = 0; i < s->n; i++) {
@@ -337,7 +358,11 @@ static const char *check_state(const dm_sim *s) {
         !plan_time_ok(p->t_cross, s->now))
       return "a particle's plan is invalid";
     if (p->wall == WALL_NONE && isfinite(p->t_wall)) return "a particle's plan is invalid";
+    if (!in_its_cell(s, i)) return "a particle is outside the cell it is filed in";
   }
+  /* Last, as it needs every particle in its cell: disks that overlap each
+     other or a wall are no state the engine makes. */
+  if (dm_overlaps(s) != 0) return "disks overlap (each other or a wall)";
   return NULL;
 }
 
