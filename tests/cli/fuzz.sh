@@ -10,8 +10,10 @@
 # (crashes found once, and seeds), then fuzzes for FUZZ_SECONDS (default
 # 20) from a fixed seed.  DEMON_FUZZ_FORGED=1 also fuzzes checkpoints
 # whose checksum is made right (tests/fuzz/checkpoint.c) and replays
-# tests/fuzz/corpus/checkpoint-forged/: not yet in CI, as the engine's
-# reader does not yet check every field (docs/reliability.md).  Any crash, sanitizer report, leak or hang fails
+# tests/fuzz/corpus/checkpoint-forged/: not yet in CI, as a forged plan
+# can lead a run to a state whose save the reader refuses
+# (docs/reliability.md); tests/lua/forged.lua forges checkpoints
+# systematically in CI.  Any crash, sanitizer report, leak or hang fails
 # the test, and the input that did it is copied to tests/fuzz/found/ to be
 # kept in the corpus as a regression.
 # Usage: bash fuzz.sh path/to/demon
