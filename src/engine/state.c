@@ -336,7 +336,7 @@ static int grid_fits(int n, double w, int periodic, double max_diameter) {
    to round-off: one on a boundary may be filed on either side). */
 static int in_its_cell(const dm_sim *s, long i) {
   const cellgrid *g = &s->cells;
-  int cx = s->p[i].cell % g->nx, cy = s->p[i].cell / g->nx;
+  int cx = s->p[i].cx, cy = s->p[i].cy;
   double ex = 1e-9 * g->wx, ey = 1e-9 * g->wy, x = s->b[i].x, y = s->b[i].y;
   return x >= cx * g->wx - ex && x <= (cx + 1) * g->wx + ex && y >= cy * g->wy - ey &&
          y <= (cy + 1) * g->wy + ey;
