@@ -53,7 +53,11 @@ int adv_point(const wt_state *w, ser_point *p) {
   long *all = left + ns + 1;
   int ok = left_counts(s, left, all, ns);
   if (ok)
-    for (int k = 0; k <= shown; k++) p->eps[k] = eps_of(left[k], all[k]);
+    for (int k = 0; k <= shown; k++) {
+      p->eps[k] = eps_of(left[k], all[k]);
+      p->left[k] = (int)left[k];
+      p->right[k] = (int)(all[k] - left[k]);
+    }
   free(left);
   return ok;
 }

@@ -562,6 +562,154 @@ static void draw_chart(const wt_state *w, rect r) {
   blit(&chart_cv, c.y, c.x, st_bold(), L'*', ns + 1);
 }
 
+/* ** The populations over time ***************************************** */
+
+/* Canvas colours of the populations chart: for series s (0: all grains,
+   1 + k: species k), 1 + 2 s its left compartment, 2 + 2 s its right. */
+static int pop_colour(int s, int right) { return 1 + 2 * s + right; }
+
+static int pop_value(const ser_point *p, int s, int right) { return right ? p->right[s] : p->left[s]; }
+
+/* The series shown: all grains, or each species (n). */
+static void pop_series(const wt_state *w, int *first, int *last) {
+  int ns = dm_nspecies(w->sim);
+  if (ns > WT_MAXSPECIES) ns = WT_MAXSPECIES;
+  *first = *last = 0;
+  if (w->by_species && ns > 1) *first = 1, *last = ns;
+}
+
+/* The smallest and largest population over the points shown, at least
+   four grains apart so that a steady state is not a noisy full height. */
+static void pop_range(const wt_state *w, int npoints, int *lo, int *hi) {
+  int first, last;
+  pop_series(w, &first, &last);
+  *lo = INT32_MAX, *hi = 0;
+  for (int i = 0; i < npoints; i++) {
+    const ser_point *p = ser_get(&w->ring, i);
+    if (p == NULL) break;
+    for (int s = first; s <= last; s++)
+      for (int right = 0; right < 2; right++) {
+        int v = pop_value(p, s, right);
+        if (v < *lo) *lo = v;
+        if (v > *hi) *hi = v;
+      }
+  }
+  if (*lo > *hi) *lo = *hi = 0;
+  if (*hi - *lo < 4) {
+    int mid = (*hi + *lo) / 2;
+    *lo = mid - 2 < 0 ? 0 : mid - 2;
+    *hi = *lo + 4;
+  }
+}
+
+static int pop_row(int v, int lo, int hi, int dh) {
+  int r = (int)lround((double)(hi - v) / (double)(hi - lo) * (dh - 1));
+  return r < 0 ? 0 : r >= dh ? dh - 1 : r;
+}
+
+/* Each compartment's line, the right one dotted when it shares its
+   colour with the left (by species): told apart without a colour. */
+static void plot_populations(const wt_state *w, cv_canvas *cv, int lo, int hi) {
+  int dw = cv->w * cv->sx, dh = cv->h * cv->sy, first, last;
+  pop_series(w, &first, &last);
+  for (int s = last; s >= first; s--)
+    for (int right = 1; right >= 0; right--) {
+      int dotted = right && s > 0, prev = -1;
+      for (int i = 0; i < dw; i++) {
+        const ser_point *p = ser_get(&w->ring, dw - 1 - i);
+        if (p == NULL) {
+          prev = -1;
+          continue;
+        }
+        int row = pop_row(pop_value(p, s, right), lo, hi, dh), colour = pop_colour(s, right);
+        if (dotted) {
+          if (i % 2 == 0) cv_dot(cv, i, row, colour);
+        } else if (prev >= 0) {
+          cv_line(cv, i - 1, prev, i, row, colour);
+        } else {
+          cv_dot(cv, i, row, colour);
+        }
+        prev = row;
+      }
+    }
+}
+
+static void pop_blit(const wt_state *w, const cv_canvas *cv, int y, int x) {
+  for (int cy = 0; cy < cv->h; cy++)
+    for (int cx = 0; cx < cv->w; cx++) {
+      unsigned mask = cv_mask(cv, cx, cy);
+      if (mask == 0) continue;
+      int c = cv_colour(cv, cx, cy) - 1, s = c / 2, right = c % 2;
+      style st = s > 0 ? st_species(s - 1) : right ? st_info() : st_bold();
+      wchar_t ch = s > 0 ? (right ? L'.' : ascii_glyph[(s - 1) % NCOLOURS]) : (right ? L'o' : L'*');
+      if (cv->sx == 2) ch = (wchar_t)(0x2800 + mask);
+      cell(y + cy, x + cx, ch, st);
+    }
+  (void)w;
+}
+
+static void pop_legend(const wt_state *w, int y, int x, int width) {
+  int first, last;
+  pop_series(w, &first, &last);
+  if (first == 0) {
+    int used = put(y, x, width, st_bold(), "N(t)  %s left ", U("━", "*"));
+    put(y, x + used, width - used, st_info(), "%s right", U("━", "o"));
+    return;
+  }
+  int used = put(y, x, width, st_bold(), "N(t) by species:");
+  for (int s = first; s <= last && used < width; s++) {
+    char glyph[2] = {(char)ascii_glyph[(s - 1) % NCOLOURS], '\0'};
+    used += put(y, x + used, width - used, st_species(s - 1), " %s %s", U("━", glyph),
+                dm_species_get(w->sim, s - 1)->name);
+  }
+  const char *tail = caps.utf8 ? "  right ┅" : "  right .";
+  if (used + text_width(tail) <= width) put(y, x + used, width - used, st_dim(), "%s", tail);
+}
+
+/* Under the charts: collisions per particle at the oldest point shown,
+   the middle one and now (the charts are one point a frame, so the
+   scale follows the speed). */
+static void draw_time_axis(const wt_state *w, int y, rect c, int sx) {
+  int dw = c.w * sx, shown = w->ring.count < dw ? w->ring.count : dw;
+  if (shown < 1) return;
+  char row[512];
+  int width = c.w < (int)sizeof row - 1 ? c.w : (int)sizeof row - 1;
+  memset(row, ' ', (size_t)width);
+  row[width] = '\0';
+  char now[48];
+  int n = snprintf(now, sizeof now, "%.0f coll/part", ser_get(&w->ring, 0)->cpp);
+  if (n >= width) return;
+  memcpy(row + width - n, now, (size_t)n);
+  int limit = width - n - 2;                   /* labels must end before it */
+  int at_k[2] = {shown / 2, shown - 1};        /* the middle, then the oldest */
+  for (int i = 0; i < 2; i++) {
+    int k = at_k[i];
+    if (k <= 0 || (i == 1 && k == at_k[0])) continue;
+    char label[24];
+    int m = snprintf(label, sizeof label, "%.0f", ser_get(&w->ring, k)->cpp);
+    int at = (dw - 1 - k) / sx - (i == 0 ? m / 2 : 0);
+    if (at < 0 || at + m > limit) continue;
+    memcpy(row + at, label, (size_t)m);
+    limit = at - 2;
+  }
+  put(y, c.x, c.w, st_dim(), "%s", row);
+}
+
+static void draw_populations(const wt_state *w, rect r) {
+  if (r.h < 2 || dm_ncompartments(w->sim) != 2) return;
+  pop_legend(w, r.y, r.x, r.w);
+  rect c = {r.y + 1, r.x + 4, r.h - 1, r.w - 4};
+  int first, last;
+  pop_series(w, &first, &last);
+  if (cv_resize(&chart_cv, c.w, c.h, caps.utf8, pop_colour(last, 1) + 1) != 0) return;
+  int lo, hi;
+  pop_range(w, c.w * chart_cv.sx, &lo, &hi);
+  put(c.y, r.x, 4, st_dim(), "%3d", hi);
+  if (c.h > 1) put(c.y + c.h - 1, r.x, 4, st_dim(), "%3d", lo);
+  plot_populations(w, &chart_cv, lo, hi);
+  pop_blit(w, &chart_cv, c.y, c.x);
+}
+
 /* ** The histogram of ε ************************************************ */
 
 /* Spread the exact bins (one per n_left) over the columns: each column
@@ -586,10 +734,11 @@ static double column_heights(const ser_hist *h, double *col, int width) {
   return top;
 }
 
-static void draw_hist_bars(const wt_state *w, rect c) {
+/* The bars; returns the tallest column's height (in samples). */
+static double draw_hist_bars(const wt_state *w, rect c) {
   static const wchar_t blocks[9] = {L' ', 0x2581, 0x2582, 0x2583, 0x2584, 0x2585, 0x2586, 0x2587, 0x2588};
   double *col = malloc((size_t)c.w * sizeof *col);
-  if (col == NULL) return;
+  if (col == NULL) return 0;
   double top = column_heights(&w->hist, col, c.w);
   for (int x = 0; x < c.w && top > 0; x++) {
     int units = (int)lround(col[x] / top * c.h * 8);
@@ -601,6 +750,16 @@ static void draw_hist_bars(const wt_state *w, rect c) {
     }
   }
   free(col);
+  return top;
+}
+
+/* The y scale, left of the bars: the tallest column's share of the
+   samples (a column is the mean over the values of N_left it holds, so
+   the share is that of one value of N_left), and 0 at the bottom. */
+static void hist_scale(const wt_state *w, rect c, double top, int x) {
+  double share = 100 * top / (double)w->hist.samples;
+  put(c.y, x, 4, st_dim(), share >= 9.95 ? "%3.0f%%" : "%3.1f%%", share);
+  if (c.h > 1) put(c.y + c.h - 1, x, 4, st_dim(), "  0");
 }
 
 /* The longest caption that fits whole: a caption cut mid-word reads
@@ -627,7 +786,10 @@ static void draw_hist(const wt_state *w, rect r, const ser_point *now) {
   int used = put(r.y, r.x, r.w, st_bold(), "histogram of %s", U("ε", "eps"));
   hist_caption(w, r.y, r.x + used, r.w - used);
   rect c = {r.y + 1, r.x + 4, r.h - 2, r.w - 4};
-  if (w->hist.bins && w->hist.samples > 0) draw_hist_bars(w, c);
+  if (w->hist.bins && w->hist.samples > 0) {
+    double top = draw_hist_bars(w, c);
+    if (top > 0) hist_scale(w, c, top, r.x);
+  }
   int axis = r.y + r.h - 1;
   put(axis, c.x, 4, st_dim(), "%s", U("-½", "-.5"));
   put(axis, c.x + c.w / 2, 2, st_dim(), "0");
@@ -803,7 +965,7 @@ static int bar_keys(const wt_state *w, barkey *b) {
   static const barkey fixed[] = {
     {"Spc", "Pause", 0}, {".", "Step", 4}, {"+-", "Grains", 0}, {"aA", "Alpha", 2}, {"h", "Opening", 0},
     {"[]", "y0", 3}, {"<>", "Speed", 1}, {"r", "Restart", 2}, {"R", "Reset", 2}, {"s", "Save", 3},
-    {"v", "View", 2},
+    {"v", "View", 2}, {"n", "N(t)", 3},
   };
   int n = 0;
   if (w->sim == NULL) {
@@ -905,6 +1067,7 @@ static void draw_help(const wt_state *w) {
     {"R", "reset: all back to the scenario's start (its seed too)"},
     {"s", "save a snapshot here: positions (.dat), checkpoint (.demon)"},
     {"v", "the picture: dots, large grains, density (cycles)"},
+    {"n", "the populations chart: in all / by species"},
     {"?", "this help (any key closes it)"},
     {"q", "quit"},
     {"Ctrl-L", "repaint the screen"},
@@ -1023,6 +1186,19 @@ static void draw_error(const wt_state *w, const layout *l) {
   put(l->pane.y - 1, 2, COLS - 4, st_bold(), "Edit the script and press r to run it again, or q to quit.");
 }
 
+/* ε(t), the populations with the time axis under them, the histogram:
+   at 80 x 24 (11 rows) 4 + 3 + 1 + 3. */
+static void draw_charts(const wt_state *w, rect r, const ser_point *now) {
+  int hist_h = r.h * 3 / 10 < 3 ? 3 : r.h * 3 / 10;
+  int charts = r.h - hist_h - 1;
+  int eps_h = (charts + 1) / 2, pop_h = charts - eps_h;
+  draw_chart(w, (rect){r.y, r.x, eps_h, r.w});
+  draw_populations(w, (rect){r.y + eps_h, r.x, pop_h, r.w});
+  if (pop_h >= 2 && dm_ncompartments(w->sim) == 2)
+    draw_time_axis(w, r.y + eps_h + pop_h, (rect){0, r.x + 4, 1, r.w - 4}, caps.utf8 ? 2 : 1);
+  draw_hist(w, (rect){r.y + charts + 1, r.x, hist_h, r.w}, now);
+}
+
 void dr_screen(wt_state *w) {
   erase();
   if (dr_too_small()) {
@@ -1045,10 +1221,7 @@ void dr_screen(wt_state *w) {
     draw_geometry(w, side.y + used, side.x, side.w);
     draw_legend(w, side.y + used + 1, side.x, side.w);
     used += 2;
-    int rest = side.h - used;
-    int ch = rest * 55 / 100;
-    draw_chart(w, (rect){side.y + used, side.x, ch, side.w});
-    draw_hist(w, (rect){side.y + used + ch, side.x, rest - ch, side.w}, &now);
+    draw_charts(w, (rect){side.y + used, side.x, side.h - used, side.w}, &now);
     draw_status(w, l.status, &now, has_eps);
   }
   draw_pane(w, l.pane, l.latest);

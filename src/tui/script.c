@@ -31,7 +31,7 @@
 #define WATCH_REG "demon.watch"       /* the registry table the seed hook reads */
 
 /* Keys of the view itself: a scenario may not take them. */
-static const char builtin_keys[] = " .+=-aAh[]<>rRsvq?";
+static const char builtin_keys[] = " .+=-aAh[]<>nrRsvq?";
 
 /* ** Output into the pane ********************************************** */
 

@@ -73,6 +73,7 @@ typedef struct {
   double time, cpp;            /* simulated time, collisions per particle */
   long n;
   float eps[WT_MAXSPECIES + 1];   /* [0] all, [1 + k] species k */
+  int left[WT_MAXSPECIES + 1], right[WT_MAXSPECIES + 1];   /* populations, the same way */
   unsigned char mark;          /* something changed just before it */
 } ser_point;
 
@@ -190,6 +191,7 @@ typedef struct wt_state {
   /* controls */
   int paused, speed, help_open;
   int view, view_chosen;       /* the picture; chosen with v (else from the size) */
+  int by_species;              /* the populations chart: a pair of lines a species (n) */
   int speed0;                  /* the speed at the start: R goes back to it */
   double y0;                   /* the opening's height, a fraction of L */
   int closed;                  /* the separators reach the floor */

@@ -38,6 +38,7 @@ static void usage(FILE *f) {
     "keys: space pause, . step, + - grains, a A alpha, h opening, [ ] y0,\n"
     "      < > speed, r restart (new seed, same set-up), R reset (the scenario's\n"
     "      start), s snapshot, v picture (dots, large grains, density),\n"
+    "      n populations by species,"
     "      Ctrl-L repaint, ? help, q quit\n"
     "See docs/watch.md.\n");
 }
@@ -267,6 +268,13 @@ static void key_view(wt_state *w) {
   msg_add(&w->log, MSG_INFO, "%s", said[w->view]);
 }
 
+/* n: the populations chart in all, or a pair of lines a species. */
+static void key_populations(wt_state *w) {
+  w->by_species = !w->by_species;
+  msg_add(&w->log, MSG_INFO, w->by_species ? "n: populations by species, left and right (n: in all)"
+                                           : "n: populations of the two sides in all (n: by species)");
+}
+
 static void key_pause(wt_state *w) {
   if (col_resume(w, 1)) return;                /* after a collapse: on, with TC */
   w->paused = !w->paused;
@@ -292,6 +300,7 @@ static void sim_key(wt_state *w, int ch) {
   case '>': act_speed(w, +1); break;
   case 's': act_snapshot(w); break;
   case 'v': key_view(w); break;
+  case 'n': key_populations(w); break;
   case '?': w->help_open = 1; break;
   default:
     if (!scr_key(w, ch) && ch > 0x20 && ch < 0x7f)
