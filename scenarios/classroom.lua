@@ -49,23 +49,54 @@ local function sides(s)
 end
 
 -- g: a coroutine (watch resumes it as the simulation goes on).  Watch for
--- 400 collisions per particle; if |eps| has not stayed above BROKEN for
--- HOLD of them, add 5% of each species and watch again.
-local function grow(s)
-  while true do
-    local held = 0
-    for _ = 1, 20 do
-      coroutine.yield(20)                        -- let 20 collisions per particle pass
-      local eps = s:asymmetry()
-      held = math.abs(eps) > BROKEN and held + 20 or 0
-      if held >= HOLD then
-        return string.format("symmetry broken at N=%d (eps=%+.2f)\n%s", s:count(), eps, sides(s))
+-- WATCH collisions per particle; if |eps| has not stayed above BROKEN for
+-- HOLD of them, add 5% of each species and watch again.  Each stage says
+-- what it just did and what it waits for, in the message line.
+local WATCH, STEP = 400, 20
+
+local function add_five_percent(s)
+  local added = 0
+  for _, sp in ipairs(s:species()) do
+    local n = math.max(1, math.floor(0.05 * sp.count + 0.5))
+    s:add{ species = sp.name, count = n }
+    added = added + n
+  end
+  return added
+end
+
+-- One stage: WATCH collisions per particle, or until |eps| has held
+-- above BROKEN for HOLD.  Returns eps if the symmetry broke, else nil.
+local function watch_stage(s)
+  local held, note = 0, nil
+  for _ = 1, WATCH // STEP do
+    coroutine.yield(STEP, note)                  -- let STEP collisions per particle pass
+    note = nil
+    local eps = s:asymmetry()
+    if math.abs(eps) > BROKEN then
+      if held == 0 then
+        note = string.format("|ε| = %.2f > %.2f: one side fuller; waiting %d coll/part to be sure",
+          math.abs(eps), BROKEN, HOLD)
       end
+      held = held + STEP
+      if held >= HOLD then return eps end
+    elseif held > 0 then
+      note = string.format("ε back to %+.2f after %d coll/part: symmetric still, watching on", eps, held)
+      held = 0
     end
-    for _, sp in ipairs(s:species()) do
-      s:add{ species = sp.name, count = math.max(1, math.floor(0.05 * sp.count + 0.5)) }
+  end
+end
+
+local function grow(s)
+  coroutine.yield(0, string.format("watching ε for %d coll/part at N=%d: broken if |ε| > %.2f for %d",
+    WATCH, s:count(), BROKEN, HOLD))
+  while true do
+    local eps = watch_stage(s)
+    if eps then
+      return string.format("symmetry broken at N=%d (eps=%+.2f)\n%s", s:count(), eps, sides(s))
     end
-    coroutine.yield(0, string.format("still symmetric: added 5%% of each species, N=%d", s:count()))
+    local added = add_five_percent(s)
+    coroutine.yield(0, string.format("still symmetric: added %d grains (N = %d); watching %d coll/part",
+      added, s:count(), WATCH))
   end
 end
 

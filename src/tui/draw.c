@@ -928,6 +928,15 @@ static int wrap_rows(const char *text, int width, const char **start, int *len) 
   return n;
 }
 
+static void to_ascii(const char *in, char *out, size_t len);
+
+/* A message as the terminal can show it: ε spelt out without UTF-8. */
+static const char *shown(const char *text, char *buf, size_t len) {
+  if (caps.utf8) return text;
+  to_ascii(text, buf, len);
+  return buf;
+}
+
 static void draw_pane(const wt_state *w, rect r, int latest) {
   int skip = 0;                     /* the latest message has a row of its own */
   const msg_line *newest = msg_get(&w->log, 0);
@@ -938,7 +947,8 @@ static void draw_pane(const wt_state *w, rect r, int latest) {
     if (l == NULL) break;
     const char *start[WRAP_MAX];
     int len[WRAP_MAX];
-    int n = wrap_rows(l->text, COLS, start, len);
+    char buf[2 * MSG_LEN];
+    int n = wrap_rows(shown(l->text, buf, sizeof buf), COLS, start, len);
     style st = l->kind == MSG_OUTPUT ? plain : st_kind(l->kind);
     for (int j = n - 1; j >= 0 && bottom >= r.y; j--, bottom--)
       put(bottom, j ? 2 : 0, COLS, st, "%.*s", len[j], start[j]);
@@ -946,7 +956,8 @@ static void draw_pane(const wt_state *w, rect r, int latest) {
   }
   if (w->log.latest.text[0]) {
     int used = put(latest, 0, COLS, st_kind(w->log.latest.kind), "%s ", U("»", ">"));
-    const char *t = w->log.latest.text;
+    char buf[2 * MSG_LEN];
+    const char *t = shown(w->log.latest.text, buf, sizeof buf);
     size_t k = wrap_len(t, COLS - used);
     if (t[k]) k = wrap_len(t, COLS - used - 1);        /* room for the ellipsis */
     used += put(latest, used, COLS - used, st_kind(w->log.latest.kind), "%.*s", (int)k, t);

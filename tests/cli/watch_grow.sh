@@ -1,0 +1,46 @@
+# watch_grow.sh — g (grow, in classroom.lua) says at each stage what it
+# just did and what it waits for (issue 10, "a line for the class"): at
+# once what it watches for, after each addition how many grains it added
+# and the new N, and at the end where the symmetry broke — each message
+# whole in the message line at 80 columns.  At 500 collisions per
+# particle per second: a stage (400) takes 0.8 s, the whole in seconds,
+# and no message scrolls out of the pane before the test has read it.
+# Usage: bash watch_grow.sh path/to/demon
+source "$(dirname "${BASH_SOURCE[0]}")/watch_lib.bash"
+
+# The status message (the row starting with »), without its mark.
+latest() { screen | grep -E '^» ' | sed 's/^» //'; }
+whole() { ! latest | grep -q '…$'; }     # not cut (an ellipsis ends a cut one)
+
+start main -- --speed 500 "$scenarios/classroom.lua"
+wait_for '^N=' 20 || fail "the view draws"
+T resize-window -t main -x 80 -y 24
+wait_until '[ "$(screen | wc -l)" -eq 24 ] && screen | grep -q "^N="' 20 || fail "the view draws at 80x24"
+keys g
+wait_for '^» g: watching ε for 400 coll/part at N=260: broken if \|ε\| > 0\.15 for 200' 10
+check "g says at once what it waits for ($(latest))" \
+  "latest | grep -qE '^g: watching ε for 400 coll/part at N=260: broken if \|ε\| > 0\.15 for 200$'"
+
+# The first addition: 5% of 130 heavy and 130 light is 7 each.
+wait_for 'added [0-9]+ grains' 30 || fail "g adds grains when the system stays symmetric"
+msg=$(screen | grep -oE 'g: still symmetric: added [0-9]+ grains \(N = [0-9]+\); watching 400 coll/part' | head -1)
+check "the first stage says what it did and waits for ($msg)" \
+  "[ \"\$msg\" = 'g: still symmetric: added 14 grains (N = 274); watching 400 coll/part' ]"
+check "the message is whole at 80 columns" whole
+
+# At the end: where it broke, both sides described in the pane.
+wait_for 'symmetry broken at N=' 120 || fail "g ends when the symmetry breaks"
+n_end=$(screen | grep -oE 'symmetry broken at N=[0-9]+' | grep -oE '[0-9]+$')
+check "it ends at the N on the status line ($n_end)" "screen | grep -qE '^N=$n_end '"
+check "and describes the dense side" "screen | grep -qE 'side \(dense\): [0-9]+ grains'"
+stop
+
+# Without UTF-8 the messages spell ε out, as the caption does.
+start ascii -- --ascii "$scenarios/classroom.lua"
+wait_for '^N=' 20 || fail "the view draws in ASCII"
+keys g
+check "in ASCII: 'eps', not a question mark" \
+  "wait_for '^> g: watching eps for 400 coll/part at N=260: broken if \|eps\| > 0\.15 for 200' 10"
+stop
+
+finish
