@@ -2,9 +2,11 @@
 ** advance.c — moving the simulation on between frames, in bounded slices.
 **
 ** A frame asks for speed x N/2 x WT_FRAME collisions (the speed setting
-** is in collisions per particle per second) but never computes for
-** longer than its budget: the number of events it may do is the budget
-** times the event rate measured so far.  On the way it stops at every
+** is in collisions per particle per second) but computes only until its
+** deadline (the frame's end less the time drawing takes), in slices
+** bounded by the event rate measured so far, and stops early for a key.
+** At `speed max` the view thus computes all the time but while drawing:
+** within a few per cent of the engine alone (docs/watch.md).  On the way it stops at every
 ** collision per particle to add a sample to the histogram of ε, so the
 ** histogram is a time average whatever the speed and frame rate.
 */
@@ -148,7 +150,15 @@ static void measure(wt_state *w, uint64_t events, double seconds) {
   w->event_rate = w->event_rate > 0 ? 0.7 * w->event_rate + 0.3 * rate : rate;
 }
 
-int adv_frame(wt_state *w, double budget) {
+/* The events one slice may do: as many as fit in the time left at the
+   rate measured, so that a slice of a large system cannot overrun the
+   frame; a few thousand at least, so that every frame moves on. */
+static uint64_t slice_events(const wt_state *w, uint64_t now, double left) {
+  double rate = w->event_rate > 0 ? w->event_rate : 2e5;
+  return now + (uint64_t)fmax(2000, rate * left);
+}
+
+int adv_frame(wt_state *w, double until) {
   dm_sim *s = w->sim;
   long n = dm_count(s);
   if (n < 2) return 0;                        /* nothing can collide */
@@ -156,17 +166,17 @@ int adv_frame(wt_state *w, double budget) {
   uint64_t c0 = t->collisions, e0 = t->events;
   uint64_t target = frame_target(w, c0, n);
   uint64_t per_sample = (uint64_t)ceil((double)n / 2);
-  double rate = w->event_rate > 0 ? w->event_rate : 2e5;
-  uint64_t ev_limit = e0 + (uint64_t)fmax(2000, rate * budget);
   if (w->next_sample <= c0 || w->next_sample > c0 + per_sample) w->next_sample = c0 + per_sample;
   double start = term_now();
   for (;;) {
     dm_limits lim;
     memset(&lim, 0, sizeof lim);
     lim.collisions = target < w->next_sample ? target : w->next_sample;
-    lim.events = ev_limit;
+    lim.events = slice_events(w, t->events, until - term_now());
     lim.interrupt = &demon_interrupted;
+    double t_run = term_now();
     dm_status st = dm_run(s, &lim);
+    w->cost.compute += term_now() - t_run;
     if (st == DM_EINTERRUPTED) return 0;      /* a signal: the loop will stop */
     if (st == DM_ECOLLAPSE) {
       col_collapsed(w, dm_error(s));
@@ -178,11 +188,13 @@ int adv_frame(wt_state *w, double budget) {
       return -1;
     }
     if (t->collisions >= w->next_sample) {
+      double t_sample = term_now();
       sample(w);
+      w->cost.sample += term_now() - t_sample;
       w->next_sample += per_sample;
     }
-    if (t->collisions >= target || t->events >= ev_limit) break;
-    if (term_now() - start > 1.5 * budget) break;
+    if (t->collisions >= target) break;
+    if (term_now() >= until || term_key_waiting()) break;   /* a key is answered at once */
   }
   measure(w, t->events - e0, term_now() - start);
   return 0;

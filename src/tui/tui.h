@@ -11,6 +11,7 @@
 **         keep.c     what r carries over to its new start
 **         collapse.c the guard against inelastic collapse: TC on when α
 **                    is lowered, a stalled clock noticed, recovery
+**         costs.c    where the frame loop's time goes (--stats)
 **         series.c   ε over time, its histogram, the --record file
 **         canvas.c   a grid of dots drawn as braille or ASCII cells
 **         grid.c     the box in character cells: grains per cell, local
@@ -164,6 +165,15 @@ typedef struct {
 /* The pictures of the box, in the order v cycles through them. */
 enum { WT_DOTS, WT_GRAINS, WT_DENSITY, WT_NVIEWS };
 
+/* Where the frame loop's time goes (costs.c, --stats). */
+typedef struct {
+  double compute, sample, draw, keys;   /* seconds of wall time in each */
+  double wall0, cpu0, runq0;            /* at the start */
+  long frame0;
+  uint64_t coll0;
+  const dm_sim *sim0;                   /* the sim the collisions count on */
+} wt_costs;
+
 typedef struct wt_state {
   /* the command line */
   const char *script;
@@ -171,6 +181,8 @@ typedef struct wt_state {
   char **args;
   long frames_max;             /* 0: run until q */
   const char *record_path;
+  const char *stats_path;      /* --stats: where the time went, written at the end */
+  FILE *stats;
   int force_ascii, force_mono, speed_arg;
   /* the terminal */
   wt_caps caps;
@@ -207,6 +219,8 @@ typedef struct wt_state {
   double coll_rate;            /* collisions per second of wall time, smoothed */
   FILE *record;
   long frame, wall_phase;
+  wt_costs cost;
+  double draw_time;            /* seconds a frame's drawing takes, smoothed */
   /* the collapse guard (collapse.c) */
   double *alpha0;              /* the scenario's restitution matrix, ns x ns */
   int alpha0_n;
@@ -243,10 +257,11 @@ extern const double adv_speeds[];       /* collisions per particle per second */
 extern const int adv_nspeeds;           /* the last one is "as fast as it goes" */
 #define ADV_MAX (adv_nspeeds - 1)
 
-/* Advance one frame's worth at the speed setting, computing for at most
-   `budget` seconds; histogram samples on the way.  Returns 0, or -1 after
+/* Advance one frame's worth at the speed setting, computing until the
+   time `until` (term_now) at most, or a key is waiting; histogram samples
+   on the way.  Returns 0, or -1 after
    an engine error (the view pauses and says why). */
-int adv_frame(wt_state *w, double budget);
+int adv_frame(wt_state *w, double until);
 /* Try again the separators waiting for the way to clear. */
 void adv_pending(wt_state *w);
 /* ε of the current state into p (0 when there are not two compartments). */
@@ -313,6 +328,12 @@ int ser_record_open(wt_state *w);
 void ser_record_header(wt_state *w);
 void ser_record_row(wt_state *w, const ser_point *p);
 
+/* ** costs.c *********************************************************** */
+
+int cost_open(wt_state *w);            /* --stats FILE: 0, or -1 if it cannot be written */
+void cost_begin(wt_state *w);          /* the frame loop starts */
+int cost_write(wt_state *w);           /* into it, closing it (0 if none was asked) */
+
 /* ** draw.c ************************************************************* */
 
 void dr_init(const wt_caps *caps);
@@ -332,5 +353,6 @@ void term_clear_interrupt(void);
 /* Bytes written to stdout or stderr since the last call (non-blocking). */
 size_t term_drain(char *buf, size_t n);
 double term_now(void);              /* seconds, monotonic */
+int term_key_waiting(void);         /* the keyboard has sent something unread */
 
 #endif

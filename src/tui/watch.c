@@ -7,6 +7,7 @@
 ** once.  --frames K stops after K frames (for tests and recordings).
 */
 #include <curses.h>
+#include <errno.h>
 #include <lauxlib.h>
 #include <locale.h>
 #include <math.h>
@@ -17,7 +18,8 @@
 #include "watch.h"
 
 #define EXIT_USAGE 2
-#define BUDGET (0.6 * WT_FRAME)        /* computing, of each frame */
+#define STEP_BUDGET (0.6 * WT_FRAME)   /* computing, for one step (.) */
+#define DRAW_MARGIN 0.002              /* seconds left over for the frame's end */
 #define DEFAULT_SPEED 6                /* adv_speeds[6] = 100 per second */
 
 /* ** The command line *************************************************** */
@@ -31,6 +33,7 @@ static void usage(FILE *f) {
     "options (anywhere before a `--`; the other arguments go to the script):\n"
     "  --frames K     draw K frames, then exit (tests, recordings)\n"
     "  --record FILE  write the eps series shown, one row per frame\n"
+    "  --stats FILE   at the end, where the frame loop's time went\n"
     "  --speed S      start at S collisions per particle per second (or max)\n"
     "  --ascii        no UTF-8 (ASCII pictures), even if the terminal has it\n"
     "  --mono         no colours (as with NO_COLOR set)\n"
@@ -84,6 +87,9 @@ static int parse(wt_state *w, int argc, char **argv) {
     } else if (opt && strcmp(a, "--record") == 0) {
       if (i + 1 >= argc) return bad("--record needs a file name", NULL);
       w->record_path = argv[++i];
+    } else if (opt && strcmp(a, "--stats") == 0) {
+      if (i + 1 >= argc) return bad("--stats needs a file name", NULL);
+      w->stats_path = argv[++i];
     } else if (opt && strcmp(a, "--speed") == 0) {
       if (i + 1 >= argc) return bad("--speed needs a speed", NULL);
       w->speed = speed_level(argv[++i]);
@@ -227,12 +233,13 @@ static void measure_rate(wt_state *w, int running) {
   c_last = c, t_last = now;
 }
 
-/* One frame's worth of simulation, and what the view keeps of it. */
-static void step(wt_state *w) {
+/* One frame's worth of simulation (computing until `until` at most), and
+   what the view keeps of it. */
+static void step(wt_state *w, double until) {
   double t0 = dm_time(w->sim);
   uint64_t c0 = dm_totals_get(w->sim)->collisions;
   col_guard(w);
-  if (adv_frame(w, BUDGET) != 0 || term_signal()) return;
+  if (adv_frame(w, until) != 0 || term_signal()) return;
   col_frame(w, t0, c0);
   scr_tick(w);
   if (w->sim == NULL) return;
@@ -252,7 +259,7 @@ static void key_step(wt_state *w) {
   }
   col_resume(w, 0);                            /* after a collapse: loosen, TC on, stay paused */
   double before = dm_time(w->sim);
-  step(w);
+  step(w, term_now() + STEP_BUDGET);
   if (w->sim) msg_add(&w->log, MSG_INFO, ".: one step: t %.1f -> %.1f", before, dm_time(w->sim));
 }
 
@@ -346,20 +353,34 @@ static void wait_keys(wt_state *w, double deadline) {
   }
 }
 
+/* The screen, and how long it took (the next frame leaves it room). */
+static void draw_frame(wt_state *w) {
+  double t0 = term_now();
+  dr_screen(w);
+  double took = term_now() - t0;
+  w->cost.draw += took;
+  w->draw_time = w->draw_time > 0 ? 0.8 * w->draw_time + 0.2 * took : took;
+}
+
 static void run(wt_state *w) {
+  cost_begin(w);
   while (!w->quit && !term_signal()) {
     double start = term_now();
     int small = dr_too_small();               /* too small: paused until it grows */
     if (w->sim && !small) {
       adv_pending(w);
-      if (!w->paused) step(w);
+      /* compute until the frame's end less the drawing: at speed max
+         the view then computes all but the time it draws */
+      if (!w->paused) step(w, start + WT_FRAME - w->draw_time - DRAW_MARGIN);
     }
     if (w->sim) measure_rate(w, !w->paused && !small);
     drain_output(w);
-    dr_screen(w);
+    draw_frame(w);
     w->frame++;
     if (w->frames_max && w->frame >= w->frames_max) break;
+    double t_keys = term_now();
     wait_keys(w, start + WT_FRAME);
+    w->cost.keys += term_now() - t_keys;
   }
 }
 
@@ -369,6 +390,10 @@ static int finish(wt_state *w) {
   int sig = term_signal();
   term_close();
   int status = sig ? 128 + sig : w->sim ? 0 : 1;
+  if (cost_write(w) != 0) {
+    fprintf(stderr, "demon watch: cannot write the stats file %s\n", w->stats_path);
+    if (status == 0) status = 1;
+  }
   if (w->sim == NULL && w->error[0] && !sig) fprintf(stderr, "demon watch: %s\n", w->error);
   scr_close(w);
   col_free(w);
@@ -401,6 +426,13 @@ int demon_watch(int argc, char **argv) {
   setlocale(LC_NUMERIC, "C");           /* Lua's numbers keep their decimal point */
   if (w->record_path && ser_record_open(w) != 0) {
     fprintf(stderr, "demon watch: cannot write the record file %s\n", w->record_path);
+    free(w->args);
+    free(w);
+    return EXIT_USAGE;
+  }
+  if (cost_open(w) != 0) {
+    fprintf(stderr, "demon watch: cannot write the stats file %s: %s\n", w->stats_path, strerror(errno));
+    if (w->record) fclose(w->record);
     free(w->args);
     free(w);
     return EXIT_USAGE;
