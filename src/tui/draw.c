@@ -976,7 +976,7 @@ static int bar_keys(const wt_state *w, barkey *b) {
   static const barkey fixed[] = {
     {"Spc", "Pause", 0}, {".", "Step", 4}, {"+-", "Grains", 0}, {"aA", "Alpha", 2}, {"h", "Opening", 0},
     {"[]", "y0", 3}, {"<>", "Speed", 1}, {"r", "Restart", 2}, {"R", "Reset", 2}, {"s", "Save", 3},
-    {"v", "View", 2}, {"n", "N(t)", 3},
+    {"v", "View", 2}, {"n", "N(t)", 3}, {"m", "Rec", 3},
   };
   int n = 0;
   if (w->sim == NULL) {
@@ -1079,6 +1079,7 @@ static void draw_help(const wt_state *w) {
     {"s", "save a snapshot here: positions (.dat), checkpoint (.demon)"},
     {"v", "the picture: dots, large grains, density (cycles)"},
     {"n", "the populations chart: in all / by species"},
+    {"m", "record / stop: what the screen shows, for asciinema play"},
     {"?", "this help (any key closes it)"},
     {"q", "quit"},
     {"Ctrl-L", "repaint the screen"},
@@ -1110,8 +1111,10 @@ static void draw_help(const wt_state *w) {
 static void draw_title(const wt_state *w) {
   fill(0, 0, COLS, st_title());
   int used = put(0, 1, COLS - 2, st_title(), "demon watch %s %s", U("·", "-"), w->title);
-  char right[96] = "";
-  if (w->sim && w->task) snprintf(right, sizeof right, "[%c running: %c stops]  ", w->task_key, w->task_key);
+  char right[128] = "";
+  if (cast_recording(w)) snprintf(right, sizeof right, "%s  ", U("● REC", "* REC"));
+  if (w->sim && w->task) snprintf(right + strlen(right), sizeof right - strlen(right), "[%c running: %c stops]  ", w->task_key,
+             w->task_key);
   if (w->sim && !w->paused && w->coll_rate > 0) {
     char rate[32];
     human(rate, sizeof rate, w->coll_rate);
@@ -1214,6 +1217,7 @@ void dr_screen(wt_state *w) {
   erase();
   if (dr_too_small()) {
     draw_too_small();
+    cast_frame(w);
     refresh();
     return;
   }
@@ -1238,6 +1242,7 @@ void dr_screen(wt_state *w) {
   draw_pane(w, l.pane, l.latest);
   draw_keybar(w, l.keys);
   if (w->help_open && w->sim) draw_help(w);
+  cast_frame(w);
   refresh();
 }
 
@@ -1255,5 +1260,6 @@ void dr_loading(wt_state *w) {
   draw_pane(w, (rect){3, 0, pane_h > 1 ? pane_h : 1, COLS}, LINES - 2);
   fill(LINES - 1, 0, COLS, st_label());
   put(LINES - 1, 0, COLS, st_label(), "Ctrl-C stops");
+  cast_frame(w);
   refresh();
 }

@@ -31,7 +31,7 @@
 #define WATCH_REG "demon.watch"       /* the registry table the seed hook reads */
 
 /* Keys of the view itself: a scenario may not take them. */
-static const char builtin_keys[] = " .+=-aAh[]<>nrRsvq?";
+static const char builtin_keys[] = " .+=-aAh[]<>mnrRsvq?";
 
 /* ** Output into the pane ********************************************** */
 
@@ -203,7 +203,7 @@ static int read_key(lua_State *L, wt_state *w) {
   const char *ks = lua_tostring(L, -2);
   unsigned char ch = (unsigned char)ks[0];
   if (ch < 0x21 || ch > 0x7e || strchr(builtin_keys, ch)) {
-    set_error(w, "watch: keys['%s']: that key is one of watch's own (space . + = - a A h [ ] < > r R s v q ?)",
+    set_error(w, "watch: keys['%s']: that key is one of watch's own (space . + = - a A h [ ] < > m n r R s v q ?)",
               ks);
     return -1;
   }

@@ -11,6 +11,7 @@
 **         keep.c     what r carries over to its new start
 **         collapse.c the guard against inelastic collapse: TC on when α
 **                    is lowered, a stalled clock noticed, recovery
+**         cast.c     recording the screen as an asciicast (--cast, c)
 **         costs.c    where the frame loop's time goes (--stats)
 **         series.c   ε over time, its histogram, the --record file
 **         canvas.c   a grid of dots drawn as braille or ASCII cells
@@ -28,6 +29,7 @@
 
 #include <stdint.h>
 #include <stdio.h>
+#include <curses.h>
 #include <lua.h>
 #include "demon.h"
 
@@ -174,6 +176,23 @@ typedef struct {
   const dm_sim *sim0;                   /* the sim the collisions count on */
 } wt_costs;
 
+/* A recording in asciicast v2 (cast.c): the screen as last sent. */
+typedef struct {
+  wchar_t ch;
+  attr_t attr;
+  short pair;
+} wt_cell;
+
+typedef struct {
+  FILE *f;                              /* NULL: not recording */
+  char path[512];
+  int w, h;                             /* the size it records */
+  double t0;
+  wt_cell *cells;                       /* NULL until it began */
+  int full;                             /* the next update sends every cell */
+  int count;                            /* recordings made with c, for the names */
+} wt_cast;
+
 typedef struct wt_state {
   /* the command line */
   const char *script;
@@ -220,6 +239,8 @@ typedef struct wt_state {
   FILE *record;
   long frame, wall_phase;
   wt_costs cost;
+  wt_cast cast;                /* --cast FILE, or c */
+  const char *cast_path;
   double draw_time;            /* seconds a frame's drawing takes, smoothed */
   /* the collapse guard (collapse.c) */
   double *alpha0;              /* the scenario's restitution matrix, ns x ns */
@@ -327,6 +348,14 @@ void act_snapshot(wt_state *w);
 int ser_record_open(wt_state *w);
 void ser_record_header(wt_state *w);
 void ser_record_row(wt_state *w, const ser_point *p);
+
+/* ** cast.c ************************************************************ */
+
+int cast_open(wt_state *w, const char *path);   /* the file; 0, or -1 */
+void cast_begin(wt_state *w);          /* once curses is on: the header */
+int cast_recording(const wt_state *w);
+void cast_frame(wt_state *w);          /* after drawing: what changed */
+double cast_stop(wt_state *w);         /* seconds recorded, -1 if not written whole */
 
 /* ** costs.c *********************************************************** */
 

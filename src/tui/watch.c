@@ -34,6 +34,7 @@ static void usage(FILE *f) {
     "  --frames K     draw K frames, then exit (tests, recordings)\n"
     "  --record FILE  write the eps series shown, one row per frame\n"
     "  --stats FILE   at the end, where the frame loop's time went\n"
+    "  --cast FILE    record what the view shows (asciicast v2: asciinema play FILE)\n"
     "  --speed S      start at S collisions per particle per second (or max)\n"
     "  --ascii        no UTF-8 (ASCII pictures), even if the terminal has it\n"
     "  --mono         no colours (as with NO_COLOR set)\n"
@@ -41,7 +42,7 @@ static void usage(FILE *f) {
     "keys: space pause, . step, + - grains, a A alpha, h opening, [ ] y0,\n"
     "      < > speed, r restart (new seed, same set-up), R reset (the scenario's\n"
     "      start), s snapshot, v picture (dots, large grains, density),\n"
-    "      n populations by species,"
+    "      n populations by species, m record (asciicast),\n"
     "      Ctrl-L repaint, ? help, q quit\n"
     "See docs/watch.md.\n");
 }
@@ -87,6 +88,9 @@ static int parse(wt_state *w, int argc, char **argv) {
     } else if (opt && strcmp(a, "--record") == 0) {
       if (i + 1 >= argc) return bad("--record needs a file name", NULL);
       w->record_path = argv[++i];
+    } else if (opt && strcmp(a, "--cast") == 0) {
+      if (i + 1 >= argc) return bad("--cast needs a file name", NULL);
+      w->cast_path = argv[++i];
     } else if (opt && strcmp(a, "--stats") == 0) {
       if (i + 1 >= argc) return bad("--stats needs a file name", NULL);
       w->stats_path = argv[++i];
@@ -282,6 +286,33 @@ static void key_populations(wt_state *w) {
                                            : "n: populations of the two sides in all (n: by species)");
 }
 
+/* m: start or stop recording (a movie).  The first recording goes to --cast's
+   file if it was given and is not used yet, the others to
+   demon-<n>.cast here, for the first n that overwrites nothing. */
+static void key_cast(wt_state *w) {
+  if (cast_recording(w)) {
+    char path[sizeof w->cast.path];
+    snprintf(path, sizeof path, "%s", w->cast.path);
+    double secs = cast_stop(w);
+    if (secs < 0) msg_add(&w->log, MSG_ERROR, "m: the recording %s could not be written whole", path);
+    else msg_add(&w->log, MSG_INFO, "m: recorded %.1f s to %s (asciinema play %s)", secs, path, path);
+    return;
+  }
+  char path[64];
+  for (int n = 1; n < 10000; n++) {
+    snprintf(path, sizeof path, "demon-%d.cast", n);
+    FILE *f = fopen(path, "r");
+    if (f == NULL) break;
+    fclose(f);
+  }
+  if (cast_open(w, path) != 0) {
+    msg_add(&w->log, MSG_ERROR, "m: cannot write %s here: %s", path, strerror(errno));
+    return;
+  }
+  cast_begin(w);
+  msg_add(&w->log, MSG_INFO, "m: recording to %s (m stops)", path);
+}
+
 static void key_pause(wt_state *w) {
   if (col_resume(w, 1)) return;                /* after a collapse: on, with TC */
   w->paused = !w->paused;
@@ -308,6 +339,7 @@ static void sim_key(wt_state *w, int ch) {
   case 's': act_snapshot(w); break;
   case 'v': key_view(w); break;
   case 'n': key_populations(w); break;
+  case 'm': key_cast(w); break;
   case '?': w->help_open = 1; break;
   default:
     if (!scr_key(w, ch) && ch > 0x20 && ch < 0x7f)
@@ -390,6 +422,14 @@ static int finish(wt_state *w) {
   int sig = term_signal();
   term_close();
   int status = sig ? 128 + sig : w->sim ? 0 : 1;
+  if (cast_recording(w)) {
+    char path[sizeof w->cast.path];
+    snprintf(path, sizeof path, "%s", w->cast.path);
+    double secs = cast_stop(w);
+    if (secs >= 0) fprintf(stderr, "demon watch: recorded %.1f s to %s (asciinema play %s)\n", secs, path, path);
+    else fprintf(stderr, "demon watch: the recording %s could not be written whole\n", path);
+    if (secs < 0 && status == 0) status = 1;
+  }
   if (cost_write(w) != 0) {
     fprintf(stderr, "demon watch: cannot write the stats file %s\n", w->stats_path);
     if (status == 0) status = 1;
@@ -430,6 +470,13 @@ int demon_watch(int argc, char **argv) {
     free(w);
     return EXIT_USAGE;
   }
+  if (w->cast_path && cast_open(w, w->cast_path) != 0) {
+    fprintf(stderr, "demon watch: cannot write the cast file %s: %s\n", w->cast_path, strerror(errno));
+    if (w->record) fclose(w->record);
+    free(w->args);
+    free(w);
+    return EXIT_USAGE;
+  }
   if (cost_open(w) != 0) {
     fprintf(stderr, "demon watch: cannot write the stats file %s: %s\n", w->stats_path, strerror(errno));
     if (w->record) fclose(w->record);
@@ -446,6 +493,7 @@ int demon_watch(int argc, char **argv) {
     return EXIT_USAGE;
   }
   dr_init(&w->caps);
+  cast_begin(w);                        /* --cast: from the first screen on */
   if (load(w, 0, 0))
     msg_add(&w->log, MSG_INFO, "%s: N=%ld; press ? for the keys", w->title, dm_count(w->sim));
   run(w);

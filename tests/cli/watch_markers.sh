@@ -2,15 +2,16 @@
 # (issue 10, point 5): the lesson's "press a ten times" must draw one
 # dotted line, not ten.  Changes less than a second apart share a marker;
 # a change after a pause of more than a second gets its own.
-# ASCII pictures, so that a marker is one column of '.' and the chart's top
-# row (ε = +½, where no run goes) holds nothing but markers.
+# ASCII pictures, so that a marker is one column of '.' (the chart's top
+# row is ε = +½, where the curves seldom go).
 # Usage: bash watch_markers.sh path/to/demon
 source "$(dirname "${BASH_SOURCE[0]}")/watch_lib.bash"
 
-# Non-blank cells of the chart's top row: the line after the legend,
-# right of its "+.5" label.
+# The marker dots ('.') in the chart's top row: the line after the
+# legend, right of its "+.5" label (a run far from symmetric may put a
+# point of its own, '*', '@' or 'o', in that row too: not counted).
 markers() {
-  screen | awk '/eps\(t\)/ { getline; sub(/.*\+\.5/, ""); gsub(/ /, ""); print length($0); exit }'
+  screen | awk '/eps\(t\)/ { getline; sub(/.*\+\.5/, ""); gsub(/[^.]/, ""); print length($0); exit }'
 }
 
 start main -- --ascii "$scenarios/classroom.lua"
