@@ -35,6 +35,7 @@ static void usage(FILE *f) {
     "  --record FILE  write the eps series shown, one row per frame\n"
     "  --stats FILE   at the end, where the frame loop's time went\n"
     "  --cast FILE    record what the view shows (asciicast v2: asciinema play FILE)\n"
+    "  --view V       the picture of the box: dots, grains or density (default: by size)\n"
     "  --speed S      start at S collisions per particle per second (or max)\n"
     "  --ascii        no UTF-8 (ASCII pictures), even if the terminal has it\n"
     "  --mono         no colours (as with NO_COLOR set)\n"
@@ -65,6 +66,14 @@ static int speed_level(const char *s) {
   return best;
 }
 
+/* The picture --view names, or -1. */
+static int view_named(const char *s) {
+  static const char *const names[WT_NVIEWS] = {"dots", "grains", "density"};
+  for (int k = 0; k < WT_NVIEWS; k++)
+    if (strcmp(s, names[k]) == 0) return k;
+  return -1;
+}
+
 /* Known options are taken wherever they are (until `--`); the rest is
    the script and its arguments.  Returns -1 after --help, or the exit
    status of a mistake (> 0), or 0. */
@@ -88,6 +97,11 @@ static int parse(wt_state *w, int argc, char **argv) {
     } else if (opt && strcmp(a, "--record") == 0) {
       if (i + 1 >= argc) return bad("--record needs a file name", NULL);
       w->record_path = argv[++i];
+    } else if (opt && strcmp(a, "--view") == 0) {
+      if (i + 1 >= argc) return bad("--view needs a picture: dots, grains or density", NULL);
+      w->view = view_named(argv[++i]);
+      if (w->view < 0) return bad("--view needs dots, grains or density, got", argv[i]);
+      w->view_chosen = 1;
     } else if (opt && strcmp(a, "--cast") == 0) {
       if (i + 1 >= argc) return bad("--cast needs a file name", NULL);
       w->cast_path = argv[++i];

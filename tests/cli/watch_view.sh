@@ -3,7 +3,8 @@
 # density (cells shaded by local packing); the default is large grains
 # when the box has at least two cells a grain, else density (classroom.lua
 # at 120x36: grains; at 80x24: density); in the large-grains view the
-# glyphs in the box are one per occupied cell; v is one of watch's keys.
+# glyphs in the box are one per occupied cell; v is one of watch's keys;
+# --view dots|grains|density chooses the picture from the start.
 # Usage: bash watch_view.sh path/to/demon
 source "$(dirname "${BASH_SOURCE[0]}")/watch_lib.bash"
 [ -n "$utf8" ] || { echo "FAIL: this test needs a UTF-8 locale"; exit 1; }
@@ -110,5 +111,22 @@ start vkey -- "$tmp/vkey.lua"
 wait_for "one of watch's own" 20
 check "a scenario may not take v" "screen | grep -qE \"one of watch's own.* v\""
 stop
+
+# ** --view: the picture from the start ****************************** #
+# At 100x30 with 260 grains the size would choose large grains.
+start dots -- --view dots "$scenarios/classroom.lua"
+wait_for '^N=260' 20 || fail "the view draws"
+check "--view dots: braille dots from the start ($(braille_in_box) rows, $(grains_in_box) glyphs)" \
+  '[ "$(braille_in_box)" -gt 5 ] && [ "$(grains_in_box)" -eq 0 ] && legend | grep -q "a dot a grain"'
+stop
+start dens -- --view density "$scenarios/classroom.lua"
+wait_for '^N=260' 20 || fail "the view draws"
+check "--view density: shaded cells from the start ($(shades_in_box))" \
+  '[ "$(shades_in_box)" -gt 20 ] && legend | grep -q "packing"'
+stop
+"$demon" watch --view stars "$scenarios/classroom.lua" >"$tmp/out" 2>&1 </dev/null
+st=$?
+check "--view stars: a usage error (2) naming what it takes" \
+  "[ $st = 2 ] && grep -q -- '--view needs dots, grains or density, got: stars' $tmp/out"
 
 finish
