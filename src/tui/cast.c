@@ -15,7 +15,6 @@
 */
 #define _XOPEN_SOURCE 700               /* wcwidth */
 #include <curses.h>
-#include <errno.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -55,17 +54,34 @@ static void buf_printf(buf_t *b, const char *fmt, ...) {
 /* ** JSON *************************************************************** */
 
 /* A JSON string of the UTF-8 bytes s: quotes, backslashes and control
-   characters escaped, the rest as it is (the updates are made here, so
-   they are whole UTF-8 characters). */
+   characters escaped, the rest as it is (the updates are made here, of
+   whole characters encoded by utf8_encode, so the bytes are valid UTF-8
+   and no character is split between two events). */
+/* The length of the UTF-8 character at s (n bytes left), 0 if the bytes
+   are none (a title from a script may hold anything). */
+static size_t utf8_length(const unsigned char *s, size_t n) {
+  size_t len = s[0] >= 0xc2 && s[0] <= 0xdf ? 2 : s[0] >= 0xe0 && s[0] <= 0xef ? 3 : s[0] >= 0xf0 && s[0] <= 0xf4 ? 4 : 0;
+  if (len == 0 || len > n) return 0;
+  for (size_t k = 1; k < len; k++)
+    if ((s[k] & 0xc0) != 0x80) return 0;
+  return len;
+}
+
 static void json_string(FILE *f, const char *s, size_t n) {
+  const unsigned char *u = (const unsigned char *)s;
   fputc('"', f);
   for (size_t i = 0; i < n; i++) {
-    unsigned char c = (unsigned char)s[i];
+    unsigned char c = u[i];
     if (c == '"' || c == '\\') fprintf(f, "\\%c", c);
     else if (c == '\n') fputs("\\n", f);
     else if (c == '\r') fputs("\\r", f);
     else if (c < 0x20 || c == 0x7f) fprintf(f, "\\u%04x", c);
-    else fputc(c, f);
+    else if (c < 0x80) fputc(c, f);
+    else {
+      size_t len = utf8_length(u + i, n - i);
+      if (len == 0) fputc('?', f);            /* not UTF-8: JSON could not hold it */
+      else fwrite(u + i, 1, len, f), i += len - 1;
+    }
   }
   fputc('"', f);
 }
@@ -93,6 +109,26 @@ static void sgr(buf_t *b, attr_t a, short pair) {
     sgr_colour(b, bg, 1);
   }
   buf_add(b, "m", 1);
+}
+
+/* The code point in UTF-8 whatever the locale (a cast is UTF-8 JSON);
+   no character a terminal could show becomes '?'.  The bytes used. */
+static size_t utf8_encode(unsigned long c, char *out) {
+  if (c < 0x80) return out[0] = (char)c, 1;
+  if (c < 0x800) {
+    out[0] = (char)(0xc0 | (c >> 6)), out[1] = (char)(0x80 | (c & 0x3f));
+    return 2;
+  }
+  if (c >= 0xd800 && c < 0xe000) return out[0] = '?', 1;       /* a surrogate is no character */
+  if (c < 0x10000) {
+    out[0] = (char)(0xe0 | (c >> 12)), out[1] = (char)(0x80 | ((c >> 6) & 0x3f));
+    out[2] = (char)(0x80 | (c & 0x3f));
+    return 3;
+  }
+  if (c > 0x10ffff) return out[0] = '?', 1;
+  out[0] = (char)(0xf0 | (c >> 18)), out[1] = (char)(0x80 | ((c >> 12) & 0x3f));
+  out[2] = (char)(0x80 | ((c >> 6) & 0x3f)), out[3] = (char)(0x80 | (c & 0x3f));
+  return 4;
 }
 
 static int same(const wt_cell *a, const wt_cell *b) {
@@ -162,12 +198,8 @@ void cast_frame(wt_state *w) {
       if (cw < 1 || (cw == 2 && x + 1 >= wd)) now.ch = L' ', cw = 1;   /* nothing a terminal could place */
       if (y != cy || x != cx) buf_printf(&b, "\033[%d;%dH", y + 1, x + 1);
       if (now.attr != style.attr || now.pair != style.pair) sgr(&b, now.attr, now.pair), style = now;
-      char mb[MB_LEN_MAX];
-      mbstate_t st;
-      memset(&st, 0, sizeof st);
-      size_t k = wcrtomb(mb, now.ch, &st);
-      if (k == (size_t)-1) mb[0] = '?', k = 1;
-      buf_add(&b, mb, k);
+      char mb[4];
+      buf_add(&b, mb, utf8_encode((unsigned long)now.ch, mb));
       cy = y, cx = x + cw;
       if (cw == 2) x++;                          /* its right half: nothing of its own */
     }

@@ -634,7 +634,7 @@ static void plot_populations(const wt_state *w, cv_canvas *cv, int lo, int hi) {
     }
 }
 
-static void pop_blit(const wt_state *w, const cv_canvas *cv, int y, int x) {
+static void pop_blit(const cv_canvas *cv, int y, int x) {
   for (int cy = 0; cy < cv->h; cy++)
     for (int cx = 0; cx < cv->w; cx++) {
       unsigned mask = cv_mask(cv, cx, cy);
@@ -645,7 +645,6 @@ static void pop_blit(const wt_state *w, const cv_canvas *cv, int y, int x) {
       if (cv->sx == 2) ch = (wchar_t)(0x2800 + mask);
       cell(y + cy, x + cx, ch, st);
     }
-  (void)w;
 }
 
 static void pop_legend(const wt_state *w, int y, int x, int width) {
@@ -707,7 +706,7 @@ static void draw_populations(const wt_state *w, rect r) {
   put(c.y, r.x, 4, st_dim(), "%3d", hi);
   if (c.h > 1) put(c.y + c.h - 1, r.x, 4, st_dim(), "%3d", lo);
   plot_populations(w, &chart_cv, lo, hi);
-  pop_blit(w, &chart_cv, c.y, c.x);
+  pop_blit(&chart_cv, c.y, c.x);
 }
 
 /* ** The histogram of ε ************************************************ */

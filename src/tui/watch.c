@@ -507,9 +507,9 @@ int demon_watch(int argc, char **argv) {
     return EXIT_USAGE;
   }
   dr_init(&w->caps);
-  cast_begin(w);                        /* --cast: from the first screen on */
   if (load(w, 0, 0))
     msg_add(&w->log, MSG_INFO, "%s: N=%ld; press ? for the keys", w->title, dm_count(w->sim));
+  cast_begin(w);                        /* --cast: from the first screen on (the title known) */
   run(w);
   return finish(w);
 }

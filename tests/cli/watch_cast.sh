@@ -83,6 +83,17 @@ wait_exit 10 >/dev/null
 check "q while recording ends the file properly" "[ \"\$(validate $tmp/demon-2.cast 100 30 2>&1 | cut -d' ' -f1)\" = ok ]"
 stop
 
+# A title that is not all UTF-8 (a script may give any bytes): the
+# header still parses, the UTF-8 in it kept, the other bytes a '?'.
+printf 'return { sim = demon.new{ species = { { name = "a", count = 20 } }, width = 20, height = 20 },\n  title = "caf\\xc3\\xa9 \\xff\\xfe!" }\n' >"$tmp/title.lua"
+start title -- --cast "$tmp/title.cast" --frames 8 "$tmp/title.lua"
+wait_exit 30 >/dev/null
+v=$(validate "$tmp/title.cast" 100 30 2>&1)
+t=$(python3 -c 'import json,sys; print(json.loads(open(sys.argv[1]).readline())["title"])' "$tmp/title.cast" 2>&1)
+check "a title with bytes that are not UTF-8: the cast parses ($v), the title kept ($t)" \
+  "[ \"\${v%% *}\" = ok ] && [ \"\$t\" = 'demon watch: café ??!' ]"
+stop
+
 # A file it cannot write: exit 2 at once, the file named.
 msg=$("$demon" watch --cast /nonexistent/x.cast "$scenarios/classroom.lua" 2>&1 </dev/null)
 st=$?
