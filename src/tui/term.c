@@ -26,6 +26,7 @@
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/ioctl.h>
 #include <termios.h>
 #include <time.h>
 #include <unistd.h>
@@ -252,4 +253,14 @@ double term_now(void) {
 int term_key_waiting(void) {
   struct pollfd p = {STDIN_FILENO, POLLIN, 0};
   return poll(&p, 1, 0) > 0 && (p.revents & POLLIN);
+}
+
+/* A resize between curses reading the terminal's size and catching
+   SIGWINCH (the moment a test resizes a terminal it has just started)
+   would go unnoticed, and every frame be drawn for the old size: so the
+   size is compared with the terminal's own once a frame. */
+void term_sync_size(void) {
+  struct winsize ws;
+  if (!T.active || ioctl(T.tty, TIOCGWINSZ, &ws) != 0 || ws.ws_row == 0 || ws.ws_col == 0) return;
+  if (ws.ws_row != LINES || ws.ws_col != COLS) resizeterm(ws.ws_row, ws.ws_col);
 }

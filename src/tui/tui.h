@@ -383,5 +383,6 @@ void term_clear_interrupt(void);
 size_t term_drain(char *buf, size_t n);
 double term_now(void);              /* seconds, monotonic */
 int term_key_waiting(void);         /* the keyboard has sent something unread */
+void term_sync_size(void);          /* curses' size the terminal's (a lost SIGWINCH) */
 
 #endif

@@ -412,6 +412,7 @@ static void run(wt_state *w) {
   cost_begin(w);
   while (!w->quit && !term_signal()) {
     double start = term_now();
+    term_sync_size();
     int small = dr_too_small();               /* too small: paused until it grows */
     if (w->sim && !small) {
       adv_pending(w);
