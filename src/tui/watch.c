@@ -2,9 +2,12 @@
 ** watch.c — `demon watch`: the command line, the frame loop and the keys.
 **
 ** Each frame (WT_FRAME seconds) advances the simulation by the speed
-** setting within a computing budget, draws the screen, then waits for
-** keys until the frame's time is up; a key is acted on and shown at
-** once.  --frames K stops after K frames (for tests and recordings).
+** setting, computing until the frame's end less the time drawing takes
+** (or a key is waiting), draws the screen, then waits for keys until the
+** frame's time is up; a key is acted on and shown at once.  At speed max
+** the wait is nearly nothing: the view computes all but its drawing.
+** --frames K stops after K frames (for tests and recordings), --stats
+** says where the time went, --cast records the screen.
 */
 #include <curses.h>
 #include <errno.h>
