@@ -40,7 +40,7 @@
 #define KEY_HOOK_INSTRUCTIONS 10000   /* how often the watchdog looks */
 
 /* Keys of the view itself: a scenario may not take them. */
-static const char builtin_keys[] = " .+=-aAh[]<>rRsvq?";
+static const char builtin_keys[] = " .+=-aAh[]<>mnrRsvq?";
 
 /* ** Output into the pane ********************************************** */
 
@@ -212,7 +212,7 @@ static int read_key(lua_State *L, wt_state *w) {
   const char *ks = lua_tostring(L, -2);
   unsigned char ch = (unsigned char)ks[0];
   if (ch < 0x21 || ch > 0x7e || strchr(builtin_keys, ch)) {
-    set_error(w, "watch: keys['%s']: that key is one of watch's own (space . + = - a A h [ ] < > r R s v q ?)",
+    set_error(w, "watch: keys['%s']: that key is one of watch's own (space . + = - a A h [ ] < > m n r R s v q ?)",
               ks);
     return -1;
   }
