@@ -282,6 +282,85 @@ static void predict_pair(dm_sim *s, int32_t a, int32_t b) {
   ev_schedule(s, b);
 }
 
+/* ** Checking plans that come from outside (a checkpoint) ***************
+** The event loop trusts every plan: a crossing, a wall or a collision
+** carried out at the wrong time or in the wrong direction files a disk
+** in a cell it is not in, reflects it where there is no wall, or lets it
+** through another disk.  A loaded state's plans are therefore checked
+** against a fresh prediction of each particle, made from where it stands
+** now.  With "full" the sooner of a plan's collision and wall (the events
+** after which a particle predicts everything again), a plan holds if
+**   - its wall, when it comes before its collision, is the fresh one: the
+**     same wall at the same time (full <= the fresh wall in any case);
+**   - its crossing, when it comes first, is the fresh one: the same side
+**     (or gate) at the same time;
+**   - its collision, when it comes before its wall and the partner has not
+**     changed velocity since, brings the two into contact;
+**   - no collision of the fresh search comes before both partners' full.
+** Saved times were reckoned from where a particle stood, fresh ones from
+** where it stands, so they agree to round-off only: SLACK of the time
+** ahead, and of a diameter for a contact. */
+#define SLACK 1e-9
+
+static inline double full_of(const plan *p) { return p->t_coll < p->t_wall ? p->t_coll : p->t_wall; }
+
+static int same_time(double saved, double fresh, double now) {
+  if (!isfinite(fresh) || !isfinite(saved)) return saved == fresh;
+  return fabs(saved - fresh) <= SLACK * (fabs(fresh) + fabs(fresh - now));
+}
+
+static int later_than(double saved, double fresh, double now) {
+  return isfinite(fresh) && saved > fresh + SLACK * (fabs(fresh) + fabs(fresh - now));
+}
+
+/* Does i's predicted collision, unless stale, bring it into contact? */
+static int collision_holds(const dm_sim *s, long i, const plan *p) {
+  const body *a = &s->b[i], *q = &s->b[p->partner];
+  if (q->ncoll != p->partner_ncoll) return 1;  /* stale: it only predicts again */
+  double t = p->t_coll, g = s->gravity;
+  double rx = q->x + q->vx * (t - q->t) - (a->x + a->vx * (t - a->t));
+  double ry = fly_y(q, t - q->t, g) - fly_y(a, t - a->t, g);
+  geo_min_image(s, &rx, &ry);
+  double d = sqrt(s->contact2[a->species * s->nspecies + q->species]);
+  return fabs(sqrt(rx * rx + ry * ry) - d) <= 1e6 * SLACK * d;
+}
+
+/* Is particle i's plan one the engine could have made? */
+static int plan_holds(dm_sim *s, long i) {
+  body held = s->b[i];
+  plan saved = s->p[i];
+  body_move_to(&s->b[i], s->now, s->gravity);     /* on a copy: put back below */
+  predict_plan(s, (int32_t)i);
+  plan fresh = s->p[i];
+  s->b[i] = held;
+  s->p[i] = saved;
+  double now = s->now, full = full_of(&saved);
+  if (later_than(full, fresh.t_wall, now)) return 0;
+  if (saved.t_wall <= saved.t_coll && isfinite(saved.t_wall) &&
+      !(same_time(saved.t_wall, fresh.t_wall, now) && saved.wall == fresh.wall))
+    return 0;
+  /* (a gate on a cell's side is met at the time of the side, and which of
+     the two comes first is round-off: either is carried out, then the
+     other at once) */
+  if (saved.t_cross <= full &&
+      !(same_time(saved.t_cross, fresh.t_cross, now) &&
+        (saved.cross == fresh.cross || saved.cross == CROSS_GATE || fresh.cross == CROSS_GATE)))
+    return 0;
+  if (saved.t_coll < saved.t_wall && isfinite(saved.t_coll) && !collision_holds(s, i, &saved))
+    return 0;
+  if (fresh.partner >= 0 && fresh.t_coll < NEVER) {
+    double other = full_of(&s->p[fresh.partner]);
+    if (later_than(full < other ? full : other, fresh.t_coll, now)) return 0;
+  }
+  return 1;
+}
+
+long ev_first_bad_plan(dm_sim *s) {
+  for (long i = 0; i < s->n; i++)
+    if (!plan_holds(s, i)) return i;
+  return -1;
+}
+
 /* File every particle's plan in a calendar sized for the spread of the
    events ahead.  Fails (-1) only if the calendar must grow and cannot. */
 int ev_schedule_all(dm_sim *s) {

@@ -336,6 +336,7 @@ int ev_predict_all(dm_sim *s);
 int ev_schedule_all(dm_sim *s);
 void ev_sync_all(dm_sim *s);
 void ev_schedule(dm_sim *s, int32_t i);
+long ev_first_bad_plan(dm_sim *s);
 
 /* init.c */
 dm_status init_place(dm_sim *s, long first, long count, int compartment);

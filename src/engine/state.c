@@ -349,7 +349,8 @@ static const char *check_state(const dm_sim *s) {
       fabs(s->cells.wy * s->cells.ny - s->height) > 1e-9 * s->height)
     return "the box or its cell grid is invalid";
   if (!isfinite(s->base) || !isfinite(s->now) || s->now < 0 || !(s->tc >= 0 && isfinite(s->tc)) ||
-      !isfinite(s->cell_size_request) || s->rebase_every == 0)
+      !isfinite(s->cell_size_request) || s->rebase_every == 0 ||
+      s->tot.time != s->base + s->now)      /* the engine keeps them so, exactly */
     return "the clock is invalid";
   for (int k = 0; k < DM_NSIDES; k++)
     if (geo_wall_invalid(&s->walls[k])) return "a wall is invalid";
@@ -656,6 +657,8 @@ dm_sim *dm_load(const char *path, char *err, size_t errlen) {
     derive(s);
     why = check_state(s);
   }
+  if (!why && ev_first_bad_plan(s) >= 0)
+    why = "a particle's predicted events are not those of its path (a forged plan)";
   if (!why) why = ev_schedule_all(s) ? "out of memory" : NULL;
   free(data);
   if (why) {

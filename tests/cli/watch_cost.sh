@@ -3,16 +3,17 @@
 # set-up (maxwell_demon.lua, N = 1000, mass ratio 3, no warm-up).
 #
 # The machine is shared (2 cores, other builds and tests), so rates per
-# second of wall time say more about the load than about the view.  Each
-# run is timed by what it was given: the plain run never waits, so its
-# rate is collisions per CPU second; the view's is collisions per second
-# of the wall time in which it was not waiting for a CPU (wall - runqueue,
-# from /proc/self/schedstat, written by --stats): time the view spends
-# asleep (waiting for keys, idle between frames) counts against it,
-# time another process held the CPU does not.  Five rounds, plain and
-# view interleaved (from round to round the rates vary by 10-20% on a
-# loaded machine: caches and cores shared); the median ratio must be at
-# least 0.90.
+# second of wall time say more about the load than about the view, and
+# so does any count of the time a process waited for a CPU (under
+# ctest -j2 the other core's test slows both by 10-20% at random).  Each
+# run is therefore judged by its CPU time, in two checks whose product is
+# the view's rate on an idle machine:
+#   - the work: collisions per CPU second, the view's (engine, drawing,
+#     keys, sampling: everything it spends) against the plain run's; the
+#     median of five interleaved rounds must be at least 0.90;
+#   - no idling: the share of the view's frame loop spent computing
+#     (--stats: compute / wall) must be at least 0.90 — time asleep
+#     waiting for keys or between frames would show here.
 # Usage: bash watch_cost.sh path/to/demon
 source "$(dirname "${BASH_SOURCE[0]}")/watch_lib.bash"
 
@@ -32,7 +33,7 @@ view_rate() {
   start "cost$k" -- --speed max --frames 15 --stats "$tmp/stats.$k" "$scenario" $N 3 0
   [ "$(wait_exit 60)" = 0 ] || { echo 0; return; }
   stop
-  awk '{ v[$1] = $2 } END { printf "%.0f", v["collisions"] / (v["wall"] - v["runq"]) }' "$tmp/stats.$k"
+  awk '{ v[$1] = $2 } END { printf "%.0f", v["collisions"] / v["cpu"] }' "$tmp/stats.$k"
 }
 
 # A file it cannot write: said at once, status 2, nothing run.
@@ -47,12 +48,19 @@ for k in 1 2 3 4 5; do
   v=$(view_rate $k)
   r=$(awk -v v="$v" -v p="$p" 'BEGIN { printf "%.3f", (p > 0 ? v / p : 0) }')
   ratios+=("$r")
-  echo "round $k: plain $p coll/s (per CPU second), view $v coll/s (per second it had a CPU): ratio $r"
+  echo "round $k: plain $p coll/s, view $v coll/s (per CPU second): ratio $r"
   [ -s "$tmp/stats.$k" ] && sed 's/^/  stats: /' "$tmp/stats.$k" | grep -vE '^  stats: #'
 done
 median=$(printf '%s\n' "${ratios[@]}" | sort -g | sed -n 3p)
 check "at speed max the view computes within 10% of the engine alone (median ratio $median >= 0.90)" \
   "awk -v m=$median 'BEGIN { exit !(m >= 0.90) }'"
+shares=()
+for k in 1 2 3 4 5; do
+  [ -s "$tmp/stats.$k" ] && shares+=("$(awk '{ v[$1] = $2 } END { printf "%.3f", v["compute"] / v["wall"] }' "$tmp/stats.$k")")
+done
+share=$(printf '%s\n' "${shares[@]:-0}" | sort -g | sed -n "$(( (${#shares[@]} + 1) / 2 ))p")
+check "at speed max the view does not idle: computing takes $share of the frame loop (median, >= 0.90)" \
+  "awk -v m=${share:-0} 'BEGIN { exit !(m >= 0.90) }'"
 
 s="$tmp/stats.1"
 if [ -s "$s" ]; then

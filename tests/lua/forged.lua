@@ -15,8 +15,8 @@
 --   * give a sim with no overlap that runs 30 collisions (or stops with a
 --     sim:run error, as a state with no collision left does) and saves;
 --     the saved file loads again (or is refused with a message naming it:
---     a forged plan, an event predicted later than it happens, is not
---     detected and may lead the run astray; such cases are counted).
+--     the few forgeries the reader's check of the plans cannot see may
+--     lead the run astray; such cases are counted).
 -- The case being tried is kept in forged-case.txt (in the folder the test
 -- runs in) while the test runs: after a crash it names the input.
 -- (tests/cli/fuzz.sh fuzzes the same reader at random with libFuzzer; this
@@ -122,10 +122,9 @@ local function try(name, d)
     stopped = stopped + 1
   end
   s:save(forged_path .. ".again")
-  -- A forged plan (an event predicted later than it happens) is not seen
-  -- by the reader: the engine trusts its predictions, and the run lets a
-  -- disk through a wall or a disk, or out of its cell unseen (which the
-  -- reader then refuses).  Counted, not failed (docs/reliability.md).
+  -- The reader checks every plan against a fresh prediction; the few
+  -- forgeries it cannot see (docs/reliability.md, "Not yet kept") lead to
+  -- a state whose next checkpoint the reader refuses.  Counted, not failed.
   local reloaded, again = pcall(demon.load, forged_path .. ".again")
   if s:overlaps() ~= 0 or not reloaded then
     misled = misled + 1
