@@ -325,6 +325,28 @@ static int collision_holds(const dm_sim *s, long i, const plan *p) {
   return fabs(sqrt(rx * rx + ry * ry) - d) <= 1e6 * SLACK * d;
 }
 
+/* A collision of i and j at t that neither will look at before `until`:
+   how deep do they go into each other meanwhile?  Too deep if more than
+   SLACK of a diameter — a pair that touches and approaches only by
+   round-off (as in a collapsing cluster) goes no deeper than round-off,
+   which the engine allows, since it collides such pairs whenever it
+   meets them. */
+static int too_deep(const dm_sim *s, long i, int32_t j, double t, double until) {
+  if (!(until > t)) return 0;
+  const body *a = &s->b[i], *q = &s->b[j];
+  double g = s->gravity;
+  double rx = q->x + q->vx * (t - q->t) - (a->x + a->vx * (t - a->t));
+  double ry = fly_y(q, t - q->t, g) - fly_y(a, t - a->t, g);
+  geo_min_image(s, &rx, &ry);
+  double r = sqrt(rx * rx + ry * ry);
+  if (!(r > 0)) return 0;
+  /* under gravity both fall alike: the relative velocity is constant */
+  double closing = -((q->vx - a->vx) * rx + (fly_vy(q, t - q->t, g) - fly_vy(a, t - a->t, g)) * ry) / r;
+  if (!(closing > 0)) return 0;
+  double d = sqrt(s->contact2[a->species * s->nspecies + q->species]);
+  return closing * (until - t) > SLACK * d;
+}
+
 /* Is particle i's plan one the engine could have made? */
 static int plan_holds(dm_sim *s, long i) {
   body held = s->b[i];
@@ -350,7 +372,7 @@ static int plan_holds(dm_sim *s, long i) {
     return 0;
   if (fresh.partner >= 0 && fresh.t_coll < NEVER) {
     double other = full_of(&s->p[fresh.partner]);
-    if (later_than(full < other ? full : other, fresh.t_coll, now)) return 0;
+    if (too_deep(s, i, fresh.partner, fresh.t_coll, full < other ? full : other)) return 0;
   }
   return 1;
 }
