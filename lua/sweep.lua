@@ -4,6 +4,7 @@
 --   demon sweep SCRIPT --grid N=200:2000:200 --grid ratio=1,2,3,5 --seeds 8 [--out DIR]
 --   demon sweep SCRIPT ... --tasks | parallel -j8        (or parallel --sshlogin ...)
 --   demon sweep SCRIPT ... --task $SLURM_ARRAY_TASK_ID   (sbatch --array=1-TOTAL)
+--   demon sweep SCRIPT ... --slurm [--partition P] [--time T] [--cpus-per-task C]
 --   demon merge DIR [-o FILE]
 --
 -- A task is one (grid point, seed).  It runs SCRIPT with its values as
@@ -118,9 +119,10 @@ local function result_path(cfg, task) return cfg.out .. "/" .. task.name .. ".da
 
 -- ** The command line ***********************************************************
 
-local usage = [[
+local usage = [=[
 usage: demon sweep SCRIPT [--grid KEY=SPEC]... [--seeds SPEC] [--set KEY=VALUE]...
                           [--out DIR] [--jobs K] [--tasks | --task I] [--demon PATH] [--quiet]
+                          [--slurm [--partition P] [--time T] [--cpus-per-task C]]
        demon merge DIR [-o FILE]
 
 Runs SCRIPT once per grid point and seed, each in its own process, K at a
@@ -131,9 +133,12 @@ seed=S and out=FILE as arguments (and as demon.params) and must write its
 result to FILE.  Runs whose result exists are skipped: a killed sweep
 resumes.  --tasks prints one command per task (for GNU parallel or a batch
 system); --task I runs task I alone (1-based, e.g. $SLURM_ARRAY_TASK_ID).
+--slurm submits the missing tasks to Slurm as one job array (array task I
+is task I; sbatch's --partition, --time and --cpus-per-task passed through),
+prints the job id and returns; logs in DIR/logs/slurm-JOB_I.log.
 `demon merge DIR` gathers the results into one table on standard output,
 one block per run, two blank lines apart (gnuplot: `index K` is run K).
-]]
+]=]
 
 local function die(msg) error({ usage_error = msg }, 0) end
 
@@ -182,6 +187,8 @@ function M.parse(args)
       cfg.task = math.tointeger(tonumber(value(a)))
       if not cfg.task then die("--task expects a task number") end
     elseif a == "--demon" then cfg.demon = value(a)
+    elseif a == "--slurm" or a == "--partition" or a == "--time" or a == "--cpus-per-task" then
+      M.parse_slurm(cfg, a, a ~= "--slurm" and value(a))
     elseif a == "--quiet" or a == "-q" then cfg.quiet = true
     elseif a == "--help" or a == "-h" then cfg.help = true
     elseif a:sub(1, 1) == "-" then die("unknown option '" .. a .. "'")
@@ -191,6 +198,7 @@ function M.parse(args)
   end
   if cfg.help then return cfg end
   if not cfg.script then die("no script given") end
+  M.check_slurm(cfg)
   cfg.seeds = cfg.seeds or { 1 }
   cfg.out = cfg.out or ("out/sweep-" .. (cfg.script:match("([^/]+)%.lua$") or "runs"))
   return cfg
@@ -215,6 +223,14 @@ local function describe(cfg)
   return table.concat(lines, "\n")
 end
 
+-- A name part that no other process uses at the same time.
+local function token()
+  local f = io.open("/proc/self/stat", "r")
+  local pid = f and f:read("*n")
+  if f then f:close() end
+  return tostring(pid or math.random(1, 1e9)) .. "-" .. tostring(os.time())
+end
+
 local function check_folder(cfg)
   mkdir(cfg.out .. "/logs")
   local path = cfg.out .. "/sweep.txt"
@@ -229,7 +245,7 @@ local function check_folder(cfg)
             "\nthis one is:\n" .. want .. "\nuse another --out", 0)
     end
   end
-  local tmp = path .. ".part"
+  local tmp = path .. "." .. token() .. ".part"   -- the tasks of a job array write it at once
   f = assert(io.open(tmp, "w"))
   f:write(want, "\n# grid:")
   for _, g in ipairs(cfg.grid) do f:write(" ", g[1], "=", table.concat(g[2], ",")) end
@@ -239,13 +255,6 @@ local function check_folder(cfg)
 end
 
 -- ** One task, in this process ******************************************************
-
-local function token()
-  local f = io.open("/proc/self/stat", "r")
-  local pid = f and f:read("*n")
-  if f then f:close() end
-  return tostring(pid or math.random(1, 1e9)) .. "-" .. tostring(os.time())
-end
 
 local function run_task(cfg, task)
   local final = result_path(cfg, task)
@@ -546,6 +555,54 @@ function M.merge(dir, out)
   return #res, rows
 end
 
+-- ** --slurm: the missing tasks as one Slurm job array (lua/slurm.lua) *******
+
+-- --slurm and the sbatch options it passes through.
+function M.parse_slurm(cfg, opt, v)
+  if opt == "--slurm" then cfg.slurm = true
+  elseif opt == "--partition" then
+    if not v:match("^[%w_.-]+$") then die("--partition expects a partition name, got '" .. v .. "'") end
+    cfg.partition = v
+  elseif opt == "--time" then
+    if not require("demon.slurm").valid_time(v) then
+      die("--time expects a Slurm time limit (MINUTES, HH:MM:SS, DAYS-HH:MM or UNLIMITED), got '" .. v .. "'")
+    end
+    cfg.time = v
+  else
+    cfg.cpus_per_task = math.tointeger(tonumber(v))
+    if not cfg.cpus_per_task or cfg.cpus_per_task < 1 then die("--cpus-per-task expects a whole number >= 1, got '" .. v .. "'") end
+  end
+end
+
+function M.check_slurm(cfg)
+  local passed = cfg.partition and "--partition" or cfg.time and "--time" or cfg.cpus_per_task and "--cpus-per-task"
+  if passed and not cfg.slurm then die(passed .. " is an option of --slurm") end
+  if cfg.slurm and (cfg.list or cfg.task) then die("--slurm submits the tasks: it does not go with --tasks or --task") end
+end
+
+-- Submit the tasks without a result; the job id on standard output.
+function M.submit_slurm(cfg)
+  check_folder(cfg)
+  local tasks, todo = M.tasks(cfg), {}
+  for _, t in ipairs(tasks) do if not exists(result_path(cfg, t)) then todo[#todo + 1] = t end end
+  if #todo == 0 then
+    io.stderr:write(string.format("sweep: %d tasks in %s, all done already: nothing to submit\n", #tasks, cfg.out))
+    return 0
+  end
+  local id, why = require("demon.slurm").submit(cfg, todo, #tasks, M.task_command)
+  if not id then
+    io.stderr:write("demon sweep --slurm: ", why, "\n")
+    return 1
+  end
+  print(id)
+  if not cfg.quiet then
+    io.stderr:write(string.format("sweep: %d tasks in %s, %d done already: %d submitted as Slurm job %s; " ..
+                                  "logs %s/logs/slurm-%s_I.log; once it has ended: demon merge %s\n",
+                                  #tasks, cfg.out, #tasks - #todo, #todo, id, cfg.out, id, cfg.out))
+  end
+  return 0
+end
+
 -- ** Entry points (src/main.c: demon sweep, demon merge) *********************
 
 local function sweep_main(args)
@@ -562,6 +619,7 @@ local function sweep_main(args)
     for i = 1, #M.tasks(cfg) do print(M.task_command(cfg, i)) end
     return 0
   end
+  if cfg.slurm then return M.submit_slurm(cfg) end
   if cfg.task then
     local tasks = M.tasks(cfg)
     if cfg.task < 1 or cfg.task > #tasks then
