@@ -16,9 +16,13 @@ source "$src/tests/cli/slurm_cluster.bash"
 trap 'cluster_stop; rm -rf "$tmp"' EXIT
 cd "$tmp" || exit 1
 
-# Without the daemons on PATH the cluster refuses to start, and says why.
-(PATH=/nonexistent; cluster_start "$tmp/none") >why 2>&1
-[ $? -ne 0 ] && grep -q "'munged' is not on PATH" why && ok || fail "a missing munged: $(cat why)"
+# Without slurmd on PATH the cluster refuses to start, and says why.
+mkdir noslurmd
+for c in munged slurmctld sbatch squeue sinfo scontrol scancel; do
+  command -v $c >/dev/null && ln -s "$(command -v $c)" noslurmd/$c
+done
+(PATH=$tmp/noslurmd; cluster_start "$tmp/none") >why 2>&1
+[ $? -ne 0 ] && grep -q "'slurmd' is not on PATH" why && ok || fail "no slurmd: $(cat why)"
 
 if ! cluster_start "$tmp/cluster" >why 2>&1; then
   echo "FAIL: the Slurm cluster did not start, so --slurm is untested:"
