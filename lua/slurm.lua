@@ -59,15 +59,6 @@ local function batch_script(cfg, todo, total, command)
   return table.concat(lines, "\n") .. "\n"
 end
 
-local function write_whole(path, text)
-  local part = path .. ".part"
-  local f = io.open(part, "w")
-  if not f then return false end
-  f:write(text)
-  f:close()
-  return os.rename(part, path)
-end
-
 local function read_all(path)
   local f = io.open(path, "r")
   if not f then return "" end
@@ -97,9 +88,8 @@ end
 -- and what went wrong (sbatch's own words).
 function M.submit(cfg, todo, total, command)
   local script = cfg.out .. "/logs/sweep.sbatch"
-  if not write_whole(script, batch_script(cfg, todo, total, command(cfg, '"$SLURM_ARRAY_TASK_ID"'))) then
-    return nil, "cannot write the batch script " .. script
-  end
+  local written, why_not = require("demon.atomic")(script, batch_script(cfg, todo, total, command(cfg, '"$SLURM_ARRAY_TASK_ID"')))
+  if not written then return nil, why_not end
   local err = cfg.out .. "/logs/sbatch.err"
   local p = io.popen(sbatch_command(cfg, todo, script) .. " 2>" .. quote(err) .. " </dev/null")
   local out = p and p:read("a") or ""

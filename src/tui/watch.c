@@ -2,11 +2,15 @@
 ** watch.c — `demon watch`: the command line, the frame loop and the keys.
 **
 ** Each frame (WT_FRAME seconds) advances the simulation by the speed
-** setting within a computing budget, draws the screen, then waits for
-** keys until the frame's time is up; a key is acted on and shown at
-** once.  --frames K stops after K frames (for tests and recordings).
+** setting, computing until the frame's end less the time drawing takes
+** (or a key is waiting), draws the screen, then waits for keys until the
+** frame's time is up; a key is acted on and shown at once.  At speed max
+** the wait is nearly nothing: the view computes all but its drawing.
+** --frames K stops after K frames (for tests and recordings), --stats
+** says where the time went, --cast records the screen.
 */
 #include <curses.h>
+#include <errno.h>
 #include <lauxlib.h>
 #include <locale.h>
 #include <math.h>
@@ -17,7 +21,8 @@
 #include "watch.h"
 
 #define EXIT_USAGE 2
-#define BUDGET (0.6 * WT_FRAME)        /* computing, of each frame */
+#define STEP_BUDGET (0.6 * WT_FRAME)   /* computing, for one step (.) */
+#define DRAW_MARGIN 0.002              /* seconds left over for the frame's end */
 #define DEFAULT_SPEED 6                /* adv_speeds[6] = 100 per second */
 
 /* ** The command line *************************************************** */
@@ -31,6 +36,9 @@ static void usage(FILE *f) {
     "options (anywhere before a `--`; the other arguments go to the script):\n"
     "  --frames K     draw K frames, then exit (tests, recordings)\n"
     "  --record FILE  write the eps series shown, one row per frame\n"
+    "  --stats FILE   at the end, where the frame loop's time went\n"
+    "  --cast FILE    record what the view shows (asciicast v2: asciinema play FILE)\n"
+    "  --view V       the picture of the box: dots, grains or density (default: by size)\n"
     "  --speed S      start at S collisions per particle per second (or max)\n"
     "  --ascii        no UTF-8 (ASCII pictures), even if the terminal has it\n"
     "  --mono         no colours (as with NO_COLOR set)\n"
@@ -38,6 +46,7 @@ static void usage(FILE *f) {
     "keys: space pause, . step, + - grains, a A alpha, h opening, [ ] y0,\n"
     "      < > speed, r restart (new seed, same set-up), R reset (the scenario's\n"
     "      start), s snapshot, v picture (dots, large grains, density),\n"
+    "      n populations by species, m record (asciicast),\n"
     "      Ctrl-L repaint, ? help, q quit\n"
     "See docs/watch.md.\n");
 }
@@ -58,6 +67,14 @@ static int speed_level(const char *s) {
   for (int i = 0; i < ADV_MAX; i++)
     if (fabs(log(adv_speeds[i] / v)) < fabs(log(adv_speeds[best] / v))) best = i;
   return best;
+}
+
+/* The picture --view names, or -1. */
+static int view_named(const char *s) {
+  static const char *const names[WT_NVIEWS] = {"dots", "grains", "density"};
+  for (int k = 0; k < WT_NVIEWS; k++)
+    if (strcmp(s, names[k]) == 0) return k;
+  return -1;
 }
 
 /* Known options are taken wherever they are (until `--`); the rest is
@@ -83,6 +100,17 @@ static int parse(wt_state *w, int argc, char **argv) {
     } else if (opt && strcmp(a, "--record") == 0) {
       if (i + 1 >= argc) return bad("--record needs a file name", NULL);
       w->record_path = argv[++i];
+    } else if (opt && strcmp(a, "--view") == 0) {
+      if (i + 1 >= argc) return bad("--view needs a picture: dots, grains or density", NULL);
+      w->view = view_named(argv[++i]);
+      if (w->view < 0) return bad("--view needs dots, grains or density, got", argv[i]);
+      w->view_chosen = 1;
+    } else if (opt && strcmp(a, "--cast") == 0) {
+      if (i + 1 >= argc) return bad("--cast needs a file name", NULL);
+      w->cast_path = argv[++i];
+    } else if (opt && strcmp(a, "--stats") == 0) {
+      if (i + 1 >= argc) return bad("--stats needs a file name", NULL);
+      w->stats_path = argv[++i];
     } else if (opt && strcmp(a, "--speed") == 0) {
       if (i + 1 >= argc) return bad("--speed needs a speed", NULL);
       w->speed = speed_level(argv[++i]);
@@ -226,12 +254,13 @@ static void measure_rate(wt_state *w, int running) {
   c_last = c, t_last = now;
 }
 
-/* One frame's worth of simulation, and what the view keeps of it. */
-static void step(wt_state *w) {
+/* One frame's worth of simulation (computing until `until` at most), and
+   what the view keeps of it. */
+static void step(wt_state *w, double until) {
   double t0 = dm_time(w->sim);
   uint64_t c0 = dm_totals_get(w->sim)->collisions;
   col_guard(w);
-  if (adv_frame(w, BUDGET) != 0 || term_signal()) return;
+  if (adv_frame(w, until) != 0 || term_signal()) return;
   col_frame(w, t0, c0);
   scr_tick(w);
   if (w->sim == NULL) return;
@@ -251,7 +280,7 @@ static void key_step(wt_state *w) {
   }
   col_resume(w, 0);                            /* after a collapse: loosen, TC on, stay paused */
   double before = dm_time(w->sim);
-  step(w);
+  step(w, term_now() + STEP_BUDGET);
   if (w->sim) msg_add(&w->log, MSG_INFO, ".: one step: t %.1f -> %.1f", before, dm_time(w->sim));
 }
 
@@ -265,6 +294,40 @@ static void key_view(wt_state *w) {
   w->view = (w->view + 1) % WT_NVIEWS;
   w->view_chosen = 1;
   msg_add(&w->log, MSG_INFO, "%s", said[w->view]);
+}
+
+/* n: the populations chart in all, or a pair of lines a species. */
+static void key_populations(wt_state *w) {
+  w->by_species = !w->by_species;
+  msg_add(&w->log, MSG_INFO, w->by_species ? "n: populations by species, left and right (n: in all)"
+                                           : "n: populations of the two sides in all (n: by species)");
+}
+
+/* m: start or stop recording (a movie).  The first recording goes to --cast's
+   file if it was given and is not used yet, the others to
+   demon-<n>.cast here, for the first n that overwrites nothing. */
+static void key_cast(wt_state *w) {
+  if (cast_recording(w)) {
+    char path[sizeof w->cast.path];
+    snprintf(path, sizeof path, "%s", w->cast.path);
+    double secs = cast_stop(w);
+    if (secs < 0) msg_add(&w->log, MSG_ERROR, "m: the recording %s could not be written whole", path);
+    else msg_add(&w->log, MSG_INFO, "m: recorded %.1f s to %s (asciinema play %s)", secs, path, path);
+    return;
+  }
+  char path[64];
+  for (int n = 1; n < 10000; n++) {
+    snprintf(path, sizeof path, "demon-%d.cast", n);
+    FILE *f = fopen(path, "r");
+    if (f == NULL) break;
+    fclose(f);
+  }
+  if (cast_open(w, path) != 0) {
+    msg_add(&w->log, MSG_ERROR, "m: cannot write %s here: %s", path, strerror(errno));
+    return;
+  }
+  cast_begin(w);
+  msg_add(&w->log, MSG_INFO, "m: recording to %s (m stops)", path);
 }
 
 static void key_pause(wt_state *w) {
@@ -292,6 +355,8 @@ static void sim_key(wt_state *w, int ch) {
   case '>': act_speed(w, +1); break;
   case 's': act_snapshot(w); break;
   case 'v': key_view(w); break;
+  case 'n': key_populations(w); break;
+  case 'm': key_cast(w); break;
   case '?': w->help_open = 1; break;
   default:
     if (!scr_key(w, ch) && ch > 0x20 && ch < 0x7f)
@@ -337,20 +402,35 @@ static void wait_keys(wt_state *w, double deadline) {
   }
 }
 
+/* The screen, and how long it took (the next frame leaves it room). */
+static void draw_frame(wt_state *w) {
+  double t0 = term_now();
+  dr_screen(w);
+  double took = term_now() - t0;
+  w->cost.draw += took;
+  w->draw_time = w->draw_time > 0 ? 0.8 * w->draw_time + 0.2 * took : took;
+}
+
 static void run(wt_state *w) {
+  cost_begin(w);
   while (!w->quit && !term_signal()) {
     double start = term_now();
+    term_sync_size();
     int small = dr_too_small();               /* too small: paused until it grows */
     if (w->sim && !small) {
       adv_pending(w);
-      if (!w->paused) step(w);
+      /* compute until the frame's end less the drawing: at speed max
+         the view then computes all but the time it draws */
+      if (!w->paused) step(w, start + WT_FRAME - w->draw_time - DRAW_MARGIN);
     }
     if (w->sim) measure_rate(w, !w->paused && !small);
     drain_output(w);
-    dr_screen(w);
+    draw_frame(w);
     w->frame++;
     if (w->frames_max && w->frame >= w->frames_max) break;
+    double t_keys = term_now();
     wait_keys(w, start + WT_FRAME);
+    w->cost.keys += term_now() - t_keys;
   }
 }
 
@@ -360,6 +440,18 @@ static int finish(wt_state *w) {
   int sig = term_signal();
   term_close();
   int status = sig ? 128 + sig : w->sim ? 0 : 1;
+  if (cast_recording(w)) {
+    char path[sizeof w->cast.path];
+    snprintf(path, sizeof path, "%s", w->cast.path);
+    double secs = cast_stop(w);
+    if (secs >= 0) fprintf(stderr, "demon watch: recorded %.1f s to %s (asciinema play %s)\n", secs, path, path);
+    else fprintf(stderr, "demon watch: the recording %s could not be written whole\n", path);
+    if (secs < 0 && status == 0) status = 1;
+  }
+  if (cost_write(w) != 0) {
+    fprintf(stderr, "demon watch: cannot write the stats file %s\n", w->stats_path);
+    if (status == 0) status = 1;
+  }
   if (w->sim == NULL && w->error[0] && !sig) fprintf(stderr, "demon watch: %s\n", w->error);
   scr_close(w);
   col_free(w);
@@ -396,6 +488,20 @@ int demon_watch(int argc, char **argv) {
     free(w);
     return EXIT_USAGE;
   }
+  if (w->cast_path && cast_open(w, w->cast_path) != 0) {
+    fprintf(stderr, "demon watch: cannot write the cast file %s: %s\n", w->cast_path, strerror(errno));
+    if (w->record) fclose(w->record);
+    free(w->args);
+    free(w);
+    return EXIT_USAGE;
+  }
+  if (cost_open(w) != 0) {
+    fprintf(stderr, "demon watch: cannot write the stats file %s: %s\n", w->stats_path, strerror(errno));
+    if (w->record) fclose(w->record);
+    free(w->args);
+    free(w);
+    return EXIT_USAGE;
+  }
   char err[256];
   if (term_open(&w->caps, w->force_ascii, w->force_mono, err, sizeof err) != 0) {
     fprintf(stderr, "demon watch: %s\n", err);
@@ -407,6 +513,7 @@ int demon_watch(int argc, char **argv) {
   dr_init(&w->caps);
   if (load(w, 0, 0))
     msg_add(&w->log, MSG_INFO, "%s: N=%ld; press ? for the keys", w->title, dm_count(w->sim));
+  cast_begin(w);                        /* --cast: from the first screen on (the title known) */
   run(w);
   return finish(w);
 }
