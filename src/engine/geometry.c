@@ -48,8 +48,8 @@ static inline double tip_dot(double rx, double ry, double vx, double vy) {
 }
 
 /* When does the body first touch a fixed point at distance r, its centre
-   being at (rx, ry) from it?  Same algebra as two disks (collide.c), with
-   a partner at rest. */
+   being at (rx, ry) from it?  Same algebra as two disks (consider() in
+   events.c), with a partner at rest. */
 static double point_time(const body *b, double rx, double ry, double r) {
   double bb = tip_dot(rx, ry, b->vx, b->vy);
   if (bb >= 0) return NEVER;                 /* moving away */

@@ -13,8 +13,9 @@
 ** is allocated while running.
 **
 ** Prefixes: dm_ public (demon.h), and one per file for internals:
-**   body_/species_ particles.c   geo_ geometry.c   cal_ calendar.c
-**   cell_ cells.c   coll_ collide.c   ev_ events.c   init_ init.c
+**   body_/big_/kin_/flight_ particles.c   geo_ geometry.c   cal_ calendar.c
+**   cell_ cells.c   coll_ collide.c   ev_/guard_ events.c   init_ init.c
+**   gate(s)_ gates.c   fields_ fields.c   sim_ sim.c   (state.c: dm_ only)
 */
 #ifndef DEMON_SIM_H
 #define DEMON_SIM_H

@@ -11,8 +11,6 @@
 #include <string.h>
 #include "internal.h"
 
-static const double pi = 3.14159265358979323846;
-
 const char *const dl_side_names[DM_NSIDES] = {"left", "right", "bottom", "top"};
 
 /* A scratch array that the garbage collector frees, even on error. */
@@ -94,7 +92,7 @@ static void read_box(lua_State *L, int cfg, const dl_place *p, const dm_species 
     double disks = 0;
     long n = 0;
     for (int k = 0; k < nspecies; k++) {
-      disks += sp[k].count * pi * sp[k].diameter * sp[k].diameter / 4;
+      disks += sp[k].count * DM_PI * sp[k].diameter * sp[k].diameter / 4;
       n += sp[k].count;
     }
     if (n == 0)

@@ -103,12 +103,6 @@ int term_signal(void) { return stop_signal; }
 
 void term_lua(lua_State *L) { lua_target = L; }
 
-void term_clear_interrupt(void) {
-  lua_State *L = lua_target;
-  if (L && !stop_signal) lua_sethook(L, NULL, 0, 0);
-  if (!stop_signal) demon_interrupted = 0;
-}
-
 /* ** Opening and closing ************************************************ */
 
 static void add_reset(const char *cap) {

@@ -202,7 +202,7 @@ typedef struct wt_state {
   const char *record_path;
   const char *stats_path;      /* --stats: where the time went, written at the end */
   FILE *stats;
-  int force_ascii, force_mono, speed_arg;
+  int force_ascii, force_mono;
   /* the terminal */
   wt_caps caps;
   /* the script (script.c) */
@@ -378,7 +378,6 @@ int term_open(wt_caps *caps, int force_ascii, int force_mono, char *err, size_t 
 void term_close(void);              /* idempotent; also at exit */
 int term_signal(void);              /* the signal that asked us to stop, or 0 */
 void term_lua(lua_State *L);        /* where Ctrl-C raises "interrupted" */
-void term_clear_interrupt(void);
 /* Bytes written to stdout or stderr since the last call (non-blocking). */
 size_t term_drain(char *buf, size_t n);
 double term_now(void);              /* seconds, monotonic */
