@@ -313,15 +313,22 @@ static int later_than(double saved, double fresh, double now) {
   return isfinite(fresh) && saved > fresh + SLACK * (fabs(fresh) + fabs(fresh - now));
 }
 
+/* Where q stands from a at (local) time t, the minimum image, and the
+   distance at which the two touch. */
+static double separation_at(const dm_sim *s, const body *a, const body *q, double t, double *rx,
+                            double *ry) {
+  double g = s->gravity;
+  *rx = q->x + q->vx * (t - q->t) - (a->x + a->vx * (t - a->t));
+  *ry = fly_y(q, t - q->t, g) - fly_y(a, t - a->t, g);
+  geo_min_image(s, rx, ry);
+  return sqrt(s->contact2[a->species * s->nspecies + q->species]);
+}
+
 /* Does i's predicted collision, unless stale, bring it into contact? */
 static int collision_holds(const dm_sim *s, long i, const plan *p) {
   const body *a = &s->b[i], *q = &s->b[p->partner];
   if (q->ncoll != p->partner_ncoll) return 1;  /* stale: it only predicts again */
-  double t = p->t_coll, g = s->gravity;
-  double rx = q->x + q->vx * (t - q->t) - (a->x + a->vx * (t - a->t));
-  double ry = fly_y(q, t - q->t, g) - fly_y(a, t - a->t, g);
-  geo_min_image(s, &rx, &ry);
-  double d = sqrt(s->contact2[a->species * s->nspecies + q->species]);
+  double rx, ry, d = separation_at(s, a, q, p->t_coll, &rx, &ry);
   return fabs(sqrt(rx * rx + ry * ry) - d) <= 1e6 * SLACK * d;
 }
 
@@ -334,16 +341,12 @@ static int collision_holds(const dm_sim *s, long i, const plan *p) {
 static int too_deep(const dm_sim *s, long i, int32_t j, double t, double until) {
   if (!(until > t)) return 0;
   const body *a = &s->b[i], *q = &s->b[j];
-  double g = s->gravity;
-  double rx = q->x + q->vx * (t - q->t) - (a->x + a->vx * (t - a->t));
-  double ry = fly_y(q, t - q->t, g) - fly_y(a, t - a->t, g);
-  geo_min_image(s, &rx, &ry);
+  double g = s->gravity, rx, ry, d = separation_at(s, a, q, t, &rx, &ry);
   double r = sqrt(rx * rx + ry * ry);
   if (!(r > 0)) return 0;
   /* under gravity both fall alike: the relative velocity is constant */
   double closing = -((q->vx - a->vx) * rx + (fly_vy(q, t - q->t, g) - fly_vy(a, t - a->t, g)) * ry) / r;
   if (!(closing > 0)) return 0;
-  double d = sqrt(s->contact2[a->species * s->nspecies + q->species]);
   return closing * (until - t) > SLACK * d;
 }
 

@@ -105,10 +105,10 @@ typedef struct {
 
 typedef struct {
   int nx, ny;           /* cells per side */
-  pair_cells pair[9];   /* by (dy + 1) 3 + dx + 1, b's cell less a's */
   double wx, wy;        /* cell size */
   int periodic_x, periodic_y;
   int32_t *head;        /* first particle of each cell, -1 if empty */
+  pair_cells pair[9];   /* by (dy + 1) 3 + dx + 1, b's cell less a's */
 } cellgrid;
 
 /* ** Geometry (geometry.c) ********************************************** */
@@ -273,6 +273,10 @@ void cell_insert(dm_sim *s, int32_t i, int cell);
 void cell_move(dm_sim *s, int32_t i, int cx, int cy);
 void cell_unlink(dm_sim *s, int32_t i);
 static inline int plan_cell(const cellgrid *g, const plan *p) { return p->cy * g->nx + p->cx; }
+static inline void plan_set_cell(const cellgrid *g, plan *p, int cell) {
+  p->cx = (uint16_t)(cell % g->nx);
+  p->cy = (uint16_t)(cell / g->nx);
+}
 void cell_rebuild(dm_sim *s);
 void cell_order(const dm_sim *s, int32_t *order);
 void cell_restore(dm_sim *s, const int32_t *order);

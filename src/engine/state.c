@@ -432,8 +432,7 @@ static const char *get_particles(reader *r, dm_sim *s, size_t ncell) {
     GET(r, p->partner); GET(r, p->partner_ncoll); GET(r, cell);
     GET(r, p->wall); GET(r, p->cross); GET(r, p->comp);
     if (cell < 0 || (size_t)cell >= ncell) return "a particle's plan is invalid";
-    p->cx = (uint16_t)(cell % s->cells.nx);
-    p->cy = (uint16_t)(cell / s->cells.nx);
+    plan_set_cell(&s->cells, p, cell);
   }
   int32_t *order = malloc((size_t)(n > 0 ? n : 1) * sizeof *order);
   if (!order) return "out of memory";
@@ -490,10 +489,7 @@ static const char *get_particles_v1(reader *r, dm_sim *s, size_t ncell) {
                        .partner = p[i].partner, .partner_ncoll = p[i].partner_ncoll,
                        .wall = p[i].wall, .cross = p[i].cross, .comp = p[i].comp};
       if (p[i].cell < 0 || (size_t)p[i].cell >= ncell) why = "a particle's plan is invalid";
-      else {
-        s->p[i].cx = (uint16_t)(p[i].cell % s->cells.nx);
-        s->p[i].cy = (uint16_t)(p[i].cell / s->cells.nx);
-      }
+      else plan_set_cell(&s->cells, &s->p[i], p[i].cell);
     }
     /* The lists, walked from their heads: at most n steps in all, so a
        forged cycle ends as a broken list. */
