@@ -6,12 +6,14 @@
 **   local h = stats.histogram{ lo = -0.5, hi = 0.5, bins = 100 }
 **   h:add(x, w); h:get(i); h:range(i); h:counts(); h:mean(); h:sigma()
 **   stats.mean(x, w), stats.sd(x, w), stats.kde(x, bandwidth, grid, w)
+**   stats.linfit(X, y, w)   weighted linear least squares (GSL multifit)
 **
 ** Lists cross in bulk as Lua arrays (1-based); bins are numbered from 1.
 */
 #include <stdlib.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_histogram.h>
+#include <gsl/gsl_multifit.h>
 #include <gsl/gsl_statistics_double.h>
 #include "internal.h"
 
@@ -279,8 +281,106 @@ static const luaL_Reg hist_methods[] = {
   {"sum", hist_sum},       {"mean", hist_mean}, {"sigma", hist_sigma}, {"reset", hist_reset},
   {"pool", hist_pool},     {"close", hist_close}, {NULL, NULL}};
 
+
+/* ** Linear least squares ************************************************** */
+
+/* The design matrix X of stats.linfit: a list of n rows of p numbers each,
+   into a fresh GSL matrix (freed by the caller; NULL: out of memory). */
+static gsl_matrix *design(lua_State *L, int idx, size_t n, size_t *p) {
+  dl_place pl = dl_place_of("stats.linfit");
+  if (lua_type(L, idx) != LUA_TTABLE) dl_expected(L, &pl, idx, "a list of rows (the design matrix X)");
+  if ((size_t)lua_rawlen(L, idx) != n)
+    luaL_error(L, "stats.linfit: X has %d rows for %d values", (int)lua_rawlen(L, idx), (int)n);
+  gsl_matrix *X = NULL;
+  for (size_t i = 0; i < n; i++) {
+    lua_rawgeti(L, idx, (lua_Integer)i + 1);
+    dl_place q = dl_item(&pl, (lua_Integer)i + 1);
+    if (lua_type(L, -1) != LUA_TTABLE) { gsl_matrix_free(X); dl_expected(L, &q, -1, "a row: a list of numbers"); }
+    size_t m = (size_t)lua_rawlen(L, -1);
+    if (i == 0) {
+      if (m == 0 || m > n) luaL_error(L, "stats.linfit: rows of X need 1 to %d numbers (as many as values), got %d", (int)n, (int)m);
+      *p = m;
+      if (!(X = gsl_matrix_alloc(n, m))) luaL_error(L, "stats.linfit: out of memory");
+    } else if (m != *p) {
+      gsl_matrix_free(X);
+      luaL_error(L, "stats.linfit: row %d of X has %d numbers, row 1 has %d", (int)i + 1, (int)m, (int)*p);
+    }
+    for (size_t j = 0; j < m; j++) {
+      lua_rawgeti(L, -1, (lua_Integer)j + 1);
+      int ok;
+      double v = lua_tonumberx(L, -1, &ok);
+      if (!ok || !isfinite(v)) {
+        gsl_matrix_free(X);
+        luaL_error(L, "stats.linfit: X[%d][%d]: expected a finite number", (int)i + 1, (int)j + 1);
+      }
+      gsl_matrix_set(X, i, j, v);
+      lua_pop(L, 1);
+    }
+    lua_pop(L, 1);
+  }
+  return X;
+}
+
+static void push_vector(lua_State *L, const gsl_vector *v) {
+  lua_createtable(L, (int)v->size, 0);
+  for (size_t i = 0; i < v->size; i++) {
+    lua_pushnumber(L, gsl_vector_get(v, i));
+    lua_rawseti(L, -2, (lua_Integer)i + 1);
+  }
+}
+
+/* stats.linfit(X, y [, w]): the c minimising sum_i w_i (y_i - X_i . c)^2
+   (w = 1 / sigma^2; all 1 when absent), by GSL's SVD-based multifit.
+   Returns { c = {...}, cov = { rows }, chisq =, dof = n - p }: cov is
+   (X^T W X)^-1, the covariance of c when the w are the inverse variances
+   (not rescaled by chisq / dof: the caller judges the fit by chisq). */
+static int stats_linfit(lua_State *L) {
+  size_t n, p = 0;
+  lua_settop(L, 3);
+  double *y = numbers(L, 2, "stats.linfit", "a list of values y", &n);
+  double *w = weights(L, 3, "stats.linfit", n);
+  if (n == 0) return luaL_error(L, "stats.linfit: no values to fit");
+  gsl_matrix *X = design(L, 1, n, &p);
+  gsl_vector *c = gsl_vector_alloc(p), *wv = gsl_vector_alloc(n);
+  gsl_matrix *cov = gsl_matrix_alloc(p, p);
+  gsl_multifit_linear_workspace *ws = gsl_multifit_linear_alloc(n, p);
+  int status = GSL_ENOMEM;
+  double chisq = 0;
+  if (c && wv && cov && ws) {
+    for (size_t i = 0; i < n; i++) gsl_vector_set(wv, i, w ? w[i] : 1.0);
+    gsl_vector_const_view yv = gsl_vector_const_view_array(y, n);
+    gsl_error_handler_t *old = gsl_set_error_handler_off();
+    status = gsl_multifit_wlinear(X, wv, &yv.vector, c, cov, &chisq, ws);
+    gsl_set_error_handler(old);
+  }
+  if (status == GSL_SUCCESS) {
+    lua_createtable(L, 0, 4);
+    push_vector(L, c);
+    lua_setfield(L, -2, "c");
+    lua_createtable(L, (int)p, 0);
+    for (size_t i = 0; i < p; i++) {
+      gsl_vector_view row = gsl_matrix_row(cov, i);
+      push_vector(L, &row.vector);
+      lua_rawseti(L, -2, (lua_Integer)i + 1);
+    }
+    lua_setfield(L, -2, "cov");
+    lua_pushnumber(L, chisq);
+    lua_setfield(L, -2, "chisq");
+    lua_pushinteger(L, (lua_Integer)(n - p));
+    lua_setfield(L, -2, "dof");
+  }
+  gsl_multifit_linear_free(ws);
+  gsl_matrix_free(cov);
+  gsl_vector_free(wv);
+  gsl_vector_free(c);
+  gsl_matrix_free(X);
+  if (status != GSL_SUCCESS) return luaL_error(L, "stats.linfit: %s", gsl_strerror(status));
+  return 1;
+}
+
 static const luaL_Reg functions[] = {
   {"histogram", hist_new}, {"mean", stats_mean}, {"sd", stats_sd}, {"kde", stats_kde},
+  {"linfit", stats_linfit},
   {NULL, NULL}};
 
 int dl_open_stats(lua_State *L) {
