@@ -5,7 +5,8 @@
 --   local paper = require "demon.paper"
 --   local opt = paper.options(arg, { N = 1000, ratio = 3 })   -- [quick|smoke] [OUTDIR] [key=value ...]
 --   local sim = paper.system{ N = 1000, ratio = 3, seed = 1 }
---   paper.gnuplot(opt.out, "fig3.gp", script_text)             -- writes it, renders PNG if it can
+--   local fig = paper.figure(opt)                              -- the figures' style, size=paper|slide
+--   fig:draw("fig3.gp", fig:head("fig3.png", 1500, 480) .. text) -- writes it, renders PNG if it can
 
 local columns = require "demon.columns"
 
@@ -81,7 +82,8 @@ end
 
 -- Parse `[quick|smoke|full] [OUTDIR] [key=value ...]` (any order; a word
 -- with no '=' that is not a mode is the folder).  Returns a table: mode,
--- out (default out/NAME, NAME the script's name), and every key=value,
+-- out (default out/NAME, NAME the script's name), size (of the figures:
+-- paper, the default, or slide; see paper.figure), and every key=value,
 -- values as numbers when they are numbers.  defaults[mode] (a table) and
 -- defaults (plain keys) fill what is not given.
 function M.options(arg, defaults)
@@ -106,6 +108,10 @@ function M.options(arg, defaults)
   end
   fill(defaults[o.mode])
   fill(defaults)
+  o.size = o.size or "paper"
+  if not M.sizes[o.size] then
+    error(string.format("%s: size=%s: expected size=paper (the default) or size=slide", name, tostring(o.size)), 0)
+  end
   o.out = o.out or ("out/" .. name)
   M.mkdir(o.out)
   return o
@@ -134,25 +140,122 @@ end
 
 -- Write the gnuplot script NAME into dir and, when gnuplot is installed,
 -- run it there (the script names its data files relative to dir and
--- writes its PNG there).  Returns true if it rendered.
+-- writes its PNG there).  What gnuplot says goes to NAME's log (fig8.gp:
+-- fig8.log), one per script, so that a folder with two figures keeps
+-- both logs.  Returns true if it rendered.
 function M.gnuplot(dir, name, text)
   local path = dir .. "/" .. name
   local f = assert(io.open(path, "w"))
   f:write(text)
   f:close()
   if not M.have_gnuplot() or os.getenv("DEMON_NO_GNUPLOT") then return false end
-  local ok = os.execute("cd " .. quote(dir) .. " && gnuplot " .. quote(name) .. " 2>gnuplot.log")
-  if not ok then io.stderr:write("gnuplot failed on " .. path .. " (see " .. dir .. "/gnuplot.log)\n") end
+  local log = (name:match("^(.*)%.gp$") or name) .. ".log"
+  local ok = os.execute("cd " .. quote(dir) .. " && gnuplot " .. quote(name) .. " 2>" .. quote(log))
+  if not ok then io.stderr:write("gnuplot failed on " .. path .. " (see " .. dir .. "/" .. log .. ")\n") end
   return ok == true
 end
 
--- The standard beginning of every figure's gnuplot script.
-function M.gnuplot_head(png, width, height)
+-- ** The figures' style ******************************************************
+--
+-- One look for every figure: pngcairo with enhanced text (subscripts
+-- ε_1, superscripts ε^*) in UTF-8 (real ⟨ ⟩), and a size chosen on the
+-- command line (size=paper|slide).  A slide is read from across a room:
+-- the same figure on a 16:9 or 4:3 canvas, fonts twice as large, thicker
+-- lines and bigger points, and short titles.  Its files carry the suffix
+-- _slide, so both sizes can live in one folder.
+M.sizes = {
+  paper = { fontscale = 1, linewidth = 1.5, pointscale = 1, suffix = "" },
+  slide = { fontscale = 2, linewidth = 3, pointscale = 1.8, suffix = "_slide" },
+}
+
+-- Every figure draws a species in the same colour (as the snapshots of
+-- Fig. 5 do): heavy red, light blue, the two together dark grey.
+M.colours = { heavy = "#b2182b", light = "#2166ac", all = "#404040" }
+
+local function size_of(size)
+  local s = M.sizes[size or "paper"]
+  if not s then error("paper: size=" .. tostring(size) .. ": expected size=paper or size=slide", 3) end
+  return s
+end
+
+-- The canvas of a figure drawn width x height pixels on paper: as given;
+-- on a slide, 16:9 for a wide figure (a row of panels), else 4:3.
+local function canvas(size, width, height)
+  width, height = width or 900, height or 600
+  if size ~= "slide" then return width, height end
+  if width >= 1.5 * height then return 1920, 1080 end
+  return 1600, 1200
+end
+
+-- name with the size's suffix before its extension: fig4.png, fig4_slide.png.
+function M.sized_name(name, size)
+  local suffix = size_of(size).suffix
+  local base, ext = name:match("^(.*)(%.[^./]+)$")
+  if not base then return name .. suffix end
+  return base .. suffix .. ext
+end
+
+-- The standard beginning of every figure's gnuplot script: png is the
+-- name on paper (the size's suffix is added), width x height its paper
+-- canvas; size "paper" (the default) or "slide".
+function M.gnuplot_head(png, width, height, size)
+  local s = size_of(size)
+  local w, h = canvas(size, width, height)
   return string.format([[
-set terminal pngcairo size %d,%d font "Sans,10" enhanced
-set output '%s'
 set encoding utf8
-]], width or 900, height or 600, png)
+set terminal pngcairo size %d,%d enhanced font "Sans,10" fontscale %g linewidth %g pointscale %g
+set output '%s'
+set minussign
+]], w, h, s.fontscale, s.linewidth, s.pointscale, M.sized_name(png, size))
+end
+
+-- The figure of a script, in the size of its command line (opt.size):
+--   local fig = paper.figure(opt)
+--   fig:head("fig4.png", 1200, 500)    the script's beginning (as gnuplot_head)
+--   fig:title(long, short)             long on paper, short on a slide
+--   fig:draw("fig4.gp", text)          writes fig4.gp (fig4_slide.gp) and renders it
+--   fig:name("fig4.png")               the file's name in this size
+local Figure = {}
+Figure.__index = Figure
+
+function M.figure(opt)
+  size_of(opt.size)
+  return setmetatable({ size = opt.size or "paper", out = opt.out }, Figure)
+end
+
+function Figure:head(png, width, height) return M.gnuplot_head(png, width, height, self.size) end
+function Figure:title(long, short) if self.size == "slide" then return short or long end return long end
+function Figure:name(file) return M.sized_name(file, self.size) end
+function Figure:draw(gp, text) return M.gnuplot(self.out, self:name(gp), text) end
+
+-- ** Error bars only where errors exist ***************************************
+
+local function finite(v) return type(v) == "number" and v == v and v ~= math.huge and v ~= -math.huge end
+
+-- True when at least one value of the list is a finite number.
+function M.any_finite(list)
+  for _, v in pairs(list) do if finite(v) then return true end end
+  return false
+end
+
+-- The values of column k of a list of rows.
+function M.column(rows, k)
+  local list = {}
+  for i, r in ipairs(rows) do list[i] = r[k] end
+  return list
+end
+
+-- The `using ... with ...` of a curve y(x) with errors in column e:
+-- "u x:y:e w yerrorlines" when errors (the values the curve draws from
+-- column e) hold a finite value, else "u x:y w linespoints" -- one seed
+-- has no error, and a bar symbol in the key for it would say otherwise.
+-- x, y, e: gnuplot columns or expressions; bars = true for yerrorbars
+-- (points when there are no errors).
+function M.errors_using(x, y, e, errors, bars)
+  if M.any_finite(errors) then
+    return string.format("u %s:%s:%s w %s", x, y, e, bars and "yerrorbars" or "yerrorlines")
+  end
+  return string.format("u %s:%s w %s", x, y, bars and "points" or "linespoints")
 end
 
 -- Print a one-line note on standard output and return it.

@@ -55,8 +55,9 @@ for fig in fig1 fig2 fig3 fig4 fig5 fig6 fig7 fig8 flux; do
     continue
   fi
   # gnuplot's errors name a line of the script; its warnings are fine
-  [ -s "$out/gnuplot.log" ] && grep -vi "warning" "$out/gnuplot.log" | grep -qi "error\|line [0-9]*:" &&
-    { fail "$fig: gnuplot complained"; cat "$out/gnuplot.log"; }
+  # (one log per gnuplot script: fig8.log, fig8b.log)
+  cat "$out"/*.log 2>/dev/null | grep -vi "warning" | grep -qi "error\|line [0-9]*:" &&
+    { fail "$fig: gnuplot complained"; cat "$out"/*.log; }
   # every file the script says it wrote
   files=$(sed -n "s/^# $fig ($mode): [0-9]* s; files in [^:]*: //p" "$tmp/$fig.log")
   [ -n "$files" ] && ok || fail "$fig: no closing line naming its files"
