@@ -50,12 +50,15 @@ for i = 0, n - 1 do
   local x0, x1 = i * W / n, (i + 1) * W / n
   top[#top + 1] = string.format("%g %g\n%g %g\n%g %g\n", x0, 1.03 * H, x1, 1.005 * H, x1, 1.03 * H)
 end
-paper.gnuplot(opt.out, "fig1.gp", paper.gnuplot_head("fig1.png", 800, 860) .. string.format([[
+-- a drawing, not a graph: no border, no tics, so no axis labels; S and L
+-- are marked on the box itself
+local fig = paper.figure(opt)
+fig:draw("fig1.gp", fig:head("fig1.png", 800, 860) .. string.format([[
 $bottom << EOD
 %sEOD
 $top << EOD
 %sEOD
-set title "Fig. 1 (demon): the set-up — S × L = %.1f × %.1f σ, N = %d, y_0 = %.2f L, v_0 = %g"
+set title "%s"
 set size ratio -1; unset key; unset xtics; unset ytics; unset border
 set xrange [-0.12*%g:1.12*%g]; set yrange [-0.12*%g:1.12*%g]
 set arrow 1 from 0.5*%g, -0.1*%g to 0.5*%g, -0.04*%g lw 2 lc rgb 'black' filled
@@ -74,8 +77,11 @@ plot 'fig1_grains.dat' u ($5 == 1 ? $1 : 1/0):2 w p pt 1 ps 0.35 lc rgb '#e0a0a0
      '' u ($5 == 2 ? $1 : 1/0):2 w p pt 6 ps 0.3 lc rgb '#a0b8e0', \
      'fig1_geometry.dat' u 1:2:($3-$1):($4-$2):5 w vectors nohead lw 3 lc variable, \
      $bottom w l lc rgb 'black', $top w l lc rgb 'black'
-]], table.concat(teeth, "\n"), table.concat(top, "\n"), W, H, opt.N, sep.from, v0,
+]], table.concat(teeth, "\n"), table.concat(top, "\n"),
+    fig:title(string.format("Fig. 1 (demon): the set-up — S × L = %.1f σ × %.1f σ, N = %d, y_0 = %.2f L, v_0 = %g",
+                            W, H, opt.N, sep.from, v0),
+              string.format("S × L = %.0f σ × %.0f σ, N = %d", W, H, opt.N)),
     W, W, H, H,  W, H, W, H,  W, H, W, H,  W, H,  W, H,
     sep.x * W, W, H,  sep.x * W, W, sep.from * H,  W, H,  W, H,  W, H,  W, H,  W, H,  W, H))
 sim:close()
-paper.finish(opt, t0, { "fig1_geometry.dat", "fig1_grains.dat", "fig1.gp", "fig1.png" })
+paper.finish(opt, t0, { "fig1_geometry.dat", "fig1_grains.dat", fig:name("fig1.gp"), fig:name("fig1.png") })

@@ -90,19 +90,29 @@ local plot_a = {}
 local colours = { "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e" }
 for i, q in ipairs(ratios) do
   local c = colours[(i - 1) % #colours + 1]
+  local block = {}
+  for _, r in ipairs(a) do if r[2] == q then block[#block + 1] = r end end
   plot_a[#plot_a + 1] = string.format(
-    "'fig2a.dat' index %d u 1:6:7 w yerrorlines lc rgb '%s' pt 7 t 'heavy, m_1/m_2=%g', " ..
-    "'' index %d u 1:8:9 w yerrorlines lc rgb '%s' pt 6 dt 2 t 'light', " ..
-    "'' index %d u 1:4 w lp lc rgb '%s' pt 2 dt 3 t 'all'", i - 1, c, q, i - 1, c, i - 1, c)
+    "'fig2a.dat' index %d %s lc rgb '%s' pt 7 t 'heavy |⟨ε_1⟩|, m_1/m_2 = %g', " ..
+    "'' index %d %s lc rgb '%s' pt 6 dt 2 t 'light |⟨ε_2⟩|', " ..
+    "'' index %d u 1:4 w lp lc rgb '%s' pt 2 dt 3 t 'all |⟨ε⟩|'",
+    i - 1, paper.errors_using(1, 6, 7, paper.column(block, 7)), c, q,
+    i - 1, paper.errors_using(1, 8, 9, paper.column(block, 9)), c, i - 1, c)
 end
-paper.gnuplot(opt.out, "fig2.gp", paper.gnuplot_head("fig2.png", 1200, 500) .. string.format([[
-set multiplot layout 1,2 title "Fig. 2 (demon, %s): |<ε>| after %d collisions per particle, α = 0.9, y_0 = 0.4 L"
-set xlabel "N"; set ylabel "|<ε_i>|"; set key top left font ",8"; set yrange [0:*]
+local function curve_b(y, e) return paper.errors_using(2, y, e, paper.column(b, e)) end
+local fig = paper.figure(opt)
+fig:draw("fig2.gp", fig:head("fig2.png", 1200, 500) .. string.format([[
+set multiplot layout 1,2 title "%s"
+set xlabel "N (grains)"; set ylabel "|⟨ε⟩|, |⟨ε_i⟩|"; set key top left font ",8"; set yrange [0:*]
 set title "(a) against N"
 plot %s
 set title "(b) against the mass ratio, N = %d"
 set xlabel "m_1/m_2"
-plot 'fig2b.dat' u 2:6:7 w yerrorlines pt 7 t '|<ε_1>| heavy', '' u 2:8:9 w yerrorlines pt 6 t '|<ε_2>| light', '' u 2:4:5 w yerrorlines pt 2 t '|<ε>| all'
+plot 'fig2b.dat' %s pt 7 lc rgb '%s' t 'heavy |⟨ε_1⟩|', '' %s pt 6 dt 2 lc rgb '%s' t 'light |⟨ε_2⟩|', \
+     '' %s pt 2 dt 3 lc rgb '%s' t 'all |⟨ε⟩|'
 unset multiplot
-]], opt.mode, cpp, table.concat(plot_a, ", \\\n     "), S.Nb))
-paper.finish(opt, t0, { "fig2a.dat", "fig2b.dat", "fig2.gp", "fig2.png" })
+]], fig:title(string.format("Fig. 2 (demon, %s): |⟨ε⟩| after %d collisions per particle, α = 0.9, y_0 = 0.4 L",
+                            opt.mode, cpp), string.format("|⟨ε⟩| after %d collisions per particle", cpp)),
+    table.concat(plot_a, ", \\\n     "), S.Nb,
+    curve_b(6, 7), paper.colours.heavy, curve_b(8, 9), paper.colours.light, curve_b(4, 5), paper.colours.all))
+paper.finish(opt, t0, { "fig2a.dat", "fig2b.dat", fig:name("fig2.gp"), fig:name("fig2.png") })

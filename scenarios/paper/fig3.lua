@@ -161,26 +161,35 @@ for i, f in ipairs(flips) do
     pc[#pc + 1] = string.format("'fig3c.dat' index %d u 2:3 w lp pt 7 ps 0.6 t 'N = %d (mean %.0f)'", i - 1, f[1], f[6])
   end
 end
-if #pc == 0 then pc[1] = "[0:1] 0.5 w l lc rgb 'white' t 'no flips in these runs'" end
+-- no flips (a short run, or below the transition): an empty panel that
+-- says so, on ranges of its own (an autoscaled constant has none)
+local no_flips = #pc == 0
+if no_flips then pc[1] = "0.5 w l lc rgb 'white' notitle" end
 for i, N in ipairs(Nb) do
   pb[#pb + 1] = string.format("'fig3b.dat' index %d u 2:6 w l lw 1.5 t 'N = %d'", i - 1, N)
 end
-paper.gnuplot(opt.out, "fig3.gp", paper.gnuplot_head("fig3.png", 1500, 480) .. string.format([[
-set multiplot layout 1,3 title "Fig. 3 (demon, %s): m_1/m_2 = %g, α = 0.9"
-set title "(a) light grains on the left, minus N_2/2"
-set xlabel "collisions per particle"; set ylabel "N_2^{left} - N_2/2"; set key top right font ",8"
+local fig = paper.figure(opt)
+fig:draw("fig3.gp", fig:head("fig3.png", 1500, 480) .. string.format([[
+set multiplot layout 1,3 title "%s"
+set title "(a) %s"
+set xlabel "t (collisions per particle)"; set ylabel "N_2^{left} − N_2/2 (grains)"; set key top right font ",8"
 set arrow 1 from graph 0, first 0 to graph 1, first 0 nohead dt 2
 plot %s
 unset arrow 1
-set title "(b) pdf of ε (pooled over seeds; kernel estimate, width 1/(4√N))"
+set title "(b) %s"
 set xlabel "ε"; set ylabel "p(ε)"; set xrange [-0.5:0.5]; set yrange [0:*]
 plot %s
-set title "(c) residence times between flips"
-set autoscale; set xlabel "τ (collisions per particle)"; set ylabel "fraction of residences ≥ τ"; set logscale y
-plot %s
+set title "(c) %s"
+set autoscale; set xlabel "τ (collisions per particle)"; set ylabel "S(τ), fraction of residences ≥ τ"; set logscale y
+%splot %s
 unset multiplot
-]], opt.mode, ratio, table.concat(pa, ", \\\n     "), table.concat(pb, ", \\\n     "),
+]], fig:title(string.format("Fig. 3 (demon, %s): m_1/m_2 = %g, α = 0.9", opt.mode, ratio),
+              string.format("m_1/m_2 = %g", ratio)),
+    fig:title("light grains on the left, minus N_2/2", "light grains on the left"), table.concat(pa, ", \\\n     "),
+    fig:title("pdf of ε (pooled over seeds; kernel estimate, width 1/(4√N))", "pdf of ε"), table.concat(pb, ", \\\n     "),
+    fig:title("residence times between flips", "residence times"),
+    no_flips and "set xrange [0:1]; set yrange [0.01:1]; set label 1 'no flips in these runs' at graph 0.5, 0.5 center\n" or "",
     table.concat(pc, ", \\\n     ")))
-local files = { "fig3b.dat", "fig3c.dat", "fig3_flips.dat", "fig3.gp", "fig3.png" }
+local files = { "fig3b.dat", "fig3c.dat", "fig3_flips.dat", fig:name("fig3.gp"), fig:name("fig3.png") }
 for _, f in ipairs(series_files) do files[#files + 1] = f[2] end
 paper.finish(opt, t0, files)

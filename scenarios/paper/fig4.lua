@@ -80,15 +80,25 @@ local nstar = above and string.format("N* between %s and %d", below and tostring
               or "no transition in this range of N"
 paper.note("# heavy species: %s", nstar)
 
-paper.gnuplot(opt.out, "fig4.gp", paper.gnuplot_head("fig4.png", 1200, 500) .. string.format([[
-set multiplot layout 1,2 title "Fig. 4 (demon, %s): m_1/m_2 = %g, α = 0.9; %s"
-set xlabel "N"; set key top left font ",9"; set yrange [0:*]
-set title "(a) <|ε_i|> and |<ε_i>|"
-plot 'fig4.dat' u 1:12:13 w yerrorlines pt 7 t '<|ε_1|> heavy', '' u 1:10:11 w yerrorlines pt 6 dt 2 t '|<ε_1>| heavy', \
-     '' u 1:19:20 w yerrorlines pt 5 t '<|ε_2|> light', '' u 1:17:18 w yerrorlines pt 4 dt 2 t '|<ε_2>| light'
-set title "(b) most probable ε_i^* and <|ε_i|>"
-plot 'fig4.dat' u 1:14:15 w yerrorlines pt 7 t 'ε_1^* heavy', '' u 1:12 w lp pt 6 dt 2 t '<|ε_1|> heavy', \
-     '' u 1:21:22 w yerrorlines pt 5 t 'ε_2^* light', '' u 1:19 w lp pt 4 dt 2 t '<|ε_2|> light'
+-- the errors exist only with several seeds: bars where they do
+local function curve(y, e) return paper.errors_using(1, y, e, paper.column(rows, e)) end
+local fig = paper.figure(opt)
+local heavy, light = paper.colours.heavy, paper.colours.light
+local nstar_text = nstar:gsub("N%*", "N^*")
+fig:draw("fig4.gp", fig:head("fig4.png", 1200, 500) .. string.format([[
+set multiplot layout 1,2 title "%s"
+set xlabel "N (grains)"; set key top left font ",9"; set yrange [0:*]
+set title "(a) %s"; set ylabel "⟨|ε_i|⟩, |⟨ε_i⟩|"
+plot 'fig4.dat' %s pt 7 lc rgb '%s' t '⟨|ε_1|⟩ heavy', '' %s pt 6 dt 2 lc rgb '%s' t '|⟨ε_1⟩| heavy', \
+     '' %s pt 5 lc rgb '%s' t '⟨|ε_2|⟩ light', '' %s pt 4 dt 2 lc rgb '%s' t '|⟨ε_2⟩| light'
+set title "(b) %s"; set ylabel "ε_i^*, ⟨|ε_i|⟩"
+plot 'fig4.dat' %s pt 7 lc rgb '%s' t 'ε_1^* heavy', '' u 1:12 w lp pt 6 dt 2 lc rgb '%s' t '⟨|ε_1|⟩ heavy', \
+     '' %s pt 5 lc rgb '%s' t 'ε_2^* light', '' u 1:19 w lp pt 4 dt 2 lc rgb '%s' t '⟨|ε_2|⟩ light'
 unset multiplot
-]], opt.mode, ratio, nstar))
-paper.finish(opt, t0, { "fig4.dat", "fig4.gp", "fig4.png" })
+]], fig:title(string.format("Fig. 4 (demon, %s): m_1/m_2 = %g, α = 0.9; %s", opt.mode, ratio, nstar_text),
+              string.format("m_1/m_2 = %g: %s", ratio, nstar_text)),
+    fig:title("mean absolute and absolute mean asymmetry", "⟨|ε_i|⟩ and |⟨ε_i⟩|"),
+    curve(12, 13), heavy, curve(10, 11), heavy, curve(19, 20), light, curve(17, 18), light,
+    fig:title("most probable ε_i^* and ⟨|ε_i|⟩", "ε_i^* and ⟨|ε_i|⟩"),
+    curve(14, 15), heavy, heavy, curve(21, 22), light, light))
+paper.finish(opt, t0, { "fig4.dat", fig:name("fig4.gp"), fig:name("fig4.png") })

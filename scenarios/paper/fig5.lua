@@ -34,19 +34,23 @@ for _, c in ipairs(cases) do
   files[#files + 1] = base .. ".xyz"
   print(string.format("%7d %6g %+6.3f %+7.3f %+7.3f", c[1], c[2], eps, by.heavy, by.light))
   local W, H = sim:box()
+  local title = string.format("N = %d, m_1 = %g m_2: ε = %+.3f, ε_1 = %+.3f, ε_2 = %+.3f", c[1], c[2], eps, by.heavy, by.light)
+  if opt.size == "slide" then title = string.format("N = %d, m_1 = %g m_2: ε = %+.2f", c[1], c[2], eps) end
   panels[#panels + 1] = string.format([[
-set title "N = %d, m_1 = %g m_2: ε = %+.3f, ε_1 = %+.3f, ε_2 = %+.3f"
+set title "%s"
 set xrange [0:%g]; set yrange [0:%g]
 set object 1 rect from %g, %g to %g, %g fs solid fc rgb 'black' lw 0 front
 plot '%s.dat' u ($5 == 1 ? $1 : 1/0):2 w p pt 1 ps 0.5 lc rgb '#b2182b' t 'heavy', \
      '' u ($5 == 2 ? $1 : 1/0):2 w p pt 6 ps 0.4 lc rgb '#2166ac' t 'light'
-]], c[1], c[2], eps, by.heavy, by.light, W, H, W / 2 - 0.2, 0.4 * H, W / 2 + 0.2, H, base)
+]], title:gsub("%-", "−"), W, H, W / 2 - 0.2, 0.4 * H, W / 2 + 0.2, H, base)
   sim:close()
 end
-paper.gnuplot(opt.out, "fig5.gp", paper.gnuplot_head("fig5.png", 1000, 1000) .. string.format([[
-set multiplot layout 2,2 title "Fig. 5 (demon, %s): snapshots after %d collisions per particle (+ heavy, o light)"
-set size ratio -1; unset key; set xtics format ""; set ytics format ""
-]], opt.mode, opt.length) .. table.concat(panels) .. "unset multiplot\n")
-files[#files + 1] = "fig5.gp"
-files[#files + 1] = "fig5.png"
+local fig = paper.figure(opt)
+fig:draw("fig5.gp", fig:head("fig5.png", 1000, 1000) .. string.format([[
+set multiplot layout 2,2 title "%s"
+set size ratio -1; unset key; set xlabel "x/σ"; set ylabel "y/σ"
+]], fig:title(string.format("Fig. 5 (demon, %s): snapshots after %d collisions per particle (+ heavy, o light)",
+                            opt.mode, opt.length), "+ heavy, o light")) .. table.concat(panels) .. "unset multiplot\n")
+files[#files + 1] = fig:name("fig5.gp")
+files[#files + 1] = fig:name("fig5.png")
 paper.finish(opt, t0, files)

@@ -89,18 +89,26 @@ for _, sp in ipairs { "heavy", "light" } do
   print(string.format("# %-6s %10.3f %10.3f %8.4f %8.4f", sp, strip_mean(sp, "eta_l") / eta0,
                       strip_mean(sp, "eta_r") / eta0, strip_mean(sp, "T_l"), strip_mean(sp, "T_r")))
 end
-paper.gnuplot(opt.out, "fig6.gp", paper.gnuplot_head("fig6.png", 1200, 500) .. string.format([[
-set multiplot layout 1,2 title "Fig. 6 (demon, %s): N = %d, m_1 = %g m_2; dense compartment on the left; separator for y > 0.4 L"
+local fig = paper.figure(opt)
+local heavy, light = paper.colours.heavy, paper.colours.light
+local function curves(left, right)        -- columns of heavy left, right; light 8 columns on
+  return string.format("'fig6.dat' u 1:%d w lp pt 7 lc rgb '%s' t 'heavy, left', '' u 1:%d w lp pt 6 lc rgb '%s' dt 2 t 'heavy, right', \\\n" ..
+                       "     '' u 1:%d w lp pt 5 lc rgb '%s' t 'light, left', '' u 1:%d w lp pt 4 lc rgb '%s' dt 2 t 'light, right'",
+                       left, heavy, right, heavy, left + 8, light, right + 8, light)
+end
+fig:draw("fig6.gp", fig:head("fig6.png", 1200, 500) .. string.format([[
+set multiplot layout 1,2 title "%s"
 set xlabel "y/L"; set key top left font ",9"
 set arrow 1 from 0.4, graph 0 to 0.4, graph 1 nohead dt 3
-set title "(a) η_i(y)/η_0"; set ylabel "η_i/η_0"
-plot 'fig6.dat' u 1:2 w lp pt 7 lc rgb '#b2182b' t 'heavy, left', '' u 1:3 w lp pt 6 lc rgb '#b2182b' dt 2 t 'heavy, right', \
-     '' u 1:10 w lp pt 5 lc rgb '#2166ac' t 'light, left', '' u 1:11 w lp pt 4 lc rgb '#2166ac' dt 2 t 'light, right'
-set title "(b) T_i(y)"; set ylabel "T_i / (m_2 v_0^2)"
-plot 'fig6.dat' u 1:4 w lp pt 7 lc rgb '#b2182b' t 'heavy, left', '' u 1:5 w lp pt 6 lc rgb '#b2182b' dt 2 t 'heavy, right', \
-     '' u 1:12 w lp pt 5 lc rgb '#2166ac' t 'light, left', '' u 1:13 w lp pt 4 lc rgb '#2166ac' dt 2 t 'light, right'
+set title "(a) %s"; set ylabel "η_i/η_0"
+plot %s
+set title "(b) %s"; set ylabel "T_i / (m_2 v_0^2)"
+plot %s
 unset multiplot
-]], opt.mode, opt.N, opt.ratio))
+]], fig:title(string.format("Fig. 6 (demon, %s): N = %d, m_1 = %g m_2; dense compartment on the left; separator for y > 0.4 L",
+                            opt.mode, opt.N, opt.ratio), string.format("N = %d, m_1 = %g m_2; dense side on the left", opt.N, opt.ratio)),
+    fig:title("packing fraction η_i(y)/η_0, η_0 = " .. eta0, "packing fraction"), curves(2, 3),
+    fig:title("temperature T_i(y)", "temperature"), curves(4, 5)))
 print(string.format("# final populations: left %d (heavy %d), right %d (heavy %d)", c[1].total, c[1].heavy,
                     c[2].total, c[2].heavy))
-paper.finish(opt, t0, { "fig6.dat", "fig6.gp", "fig6.png" })
+paper.finish(opt, t0, { "fig6.dat", fig:name("fig6.gp"), fig:name("fig6.png") })

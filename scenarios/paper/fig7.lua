@@ -60,13 +60,16 @@ set title "N = %d%s"
 plot '%s' u 1:2:3 w image notitle
 ]], N, info_of[N].aligned and " (dense side on the left)" or "", files[i])
 end
-paper.gnuplot(opt.out, "fig7.gp", paper.gnuplot_head("fig7.png", 1200, 520) .. string.format([[
-set multiplot layout 1,2 title "Fig. 7 (demon, %s): packing fraction η_2(x, y) of the light grains, m_1 = %g m_2"
+local fig = paper.figure(opt)
+fig:draw("fig7.gp", fig:head("fig7.png", 1200, 520) .. string.format([[
+set multiplot layout 1,2 title "%s"
 set size ratio 1; set xlabel "x/S"; set ylabel "y/L"
 set palette rgbformulae 33,13,10; set cblabel "η_2"
 set xrange [0:1]; set yrange [0:1]
 set arrow 1 from 0.5, 0.4 to 0.5, 1 nohead lw 3 lc rgb 'white' front
-]], opt.mode, opt.ratio) .. table.concat(panels) .. "unset multiplot\n")
-files[#files + 1] = "fig7.gp"
-files[#files + 1] = "fig7.png"
+]], fig:title(string.format("Fig. 7 (demon, %s): packing fraction η_2(x, y) of the light grains, m_1 = %g m_2",
+                            opt.mode, opt.ratio), string.format("light grains' packing fraction η_2, m_1 = %g m_2", opt.ratio)))
+  .. table.concat(panels) .. "unset multiplot\n")
+files[#files + 1] = fig:name("fig7.gp")
+files[#files + 1] = fig:name("fig7.png")
 paper.finish(opt, t0, files)

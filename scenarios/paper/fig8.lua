@@ -167,49 +167,71 @@ for _, b in ipairs(balance) do
                       b[6] == b[6] and string.format("%+.4f", b[6]) or ""))
 end
 
-local head = string.format([[
+local fig = paper.figure(opt)
+local head = [[
 set size ratio 1; set xlabel "x/S"; set ylabel "y/L"
 set palette rgbformulae 22,13,-31; set xrange [0:1]; set yrange [0:1]
 set arrow 1 from 0.5, 0.4 to 0.5, 1 nohead lw 3 lc rgb 'white' front
-]])
+]]
+local unit = "(m_2 v_0^2/σ^2)"
 local p4 = {}
 for i, N in ipairs(Ns) do
   p4[#p4 + 1] = string.format([[
-set title "P_{xx} (eq. eos, χ = 1), N = %d"
+set title "%s, N = %d"; set cblabel "P_{xx} %s"
 plot '%s' u 1:2:3 w image notitle
-set title "P_{yy} (eq. eos, χ = 1), N = %d"
+set title "%s, N = %d"; set cblabel "P_{yy} %s"
 plot '%s' u 1:2:4 w image notitle
-]], N, files[i], N, files[i])
+]], fig:title("P_{xx} (eq. eos, χ = 1)", "P_{xx}"), N, unit, files[i],
+    fig:title("P_{yy} (eq. eos, χ = 1)", "P_{yy}"), N, unit, files[i])
 end
-paper.gnuplot(opt.out, "fig8.gp", paper.gnuplot_head("fig8.png", 1100, 1000) .. string.format([[
-set multiplot layout 2,2 title "Fig. 8 (demon, %s): pressure tensor from the equation of state, m_1/m_2 = %g, α = 0.9%s"
-]], opt.mode, opt.ratio, info_of[Ns[2]].aligned and string.format("; N = %d: dense side on the left", Ns[2]) or "") .. head ..
+fig:draw("fig8.gp", fig:head("fig8.png", 1100, 1000) .. string.format([[
+set multiplot layout 2,2 title "%s"
+]], fig:title(string.format("Fig. 8 (demon, %s): pressure tensor from the equation of state, m_1/m_2 = %g, α = 0.9%s",
+                            opt.mode, opt.ratio, info_of[Ns[2]].aligned and
+                            string.format("; N = %d: dense side on the left", Ns[2]) or ""),
+              string.format("pressure from the equation of state, m_1/m_2 = %g", opt.ratio))) .. head ..
   table.concat(p4) .. "unset multiplot\n")
 local N2 = Ns[2]
-paper.gnuplot(opt.out, "fig8b.gp", paper.gnuplot_head("fig8b.png", 1500, 1000) .. string.format([[
-set multiplot layout 2,3 title "Fig. 8, beyond the paper (demon, %s): N = %d, m_1/m_2 = %g: measured tensor, equation of state, divergence"
-]], opt.mode, N2, opt.ratio) .. head .. string.format([[
-set title "P_{xx} measured (kinetic + collisional)"
+local function profiles(block, xx_or_yy, ideal)   -- eos, measured (and ideal) left and right
+  local eos, meas, id = table.unpack(xx_or_yy)
+  local list = string.format("'fig8_profiles.dat' index %d u 2:%d w lp pt 7 ps 0.5 t 'eos χ = 1, left', " ..
+                             "'' index %d u 2:%d w lp pt 6 ps 0.5 t 'eos χ = 1, right', \\\n" ..
+                             "     '' index %d u 2:%d w l lw 2 t 'measured, left', '' index %d u 2:%d w l lw 2 t 'measured, right'",
+                             block, eos, block, eos + 1, block, meas, block, meas + 1)
+  if ideal then
+    list = list .. string.format(", \\\n     '' index %d u 2:%d w l dt 2 t 'ideal, left', '' index %d u 2:%d w l dt 2 t 'ideal, right'",
+                                 block, id, block, id + 1)
+  end
+  return list
+end
+fig:draw("fig8b.gp", fig:head("fig8b.png", 1500, 1000) .. string.format([[
+set multiplot layout 2,3 title "%s"
+]], fig:title(string.format("Fig. 8, beyond the paper (demon, %s): N = %d, m_1/m_2 = %g: measured tensor, equation of state, divergence",
+                            opt.mode, N2, opt.ratio), string.format("measured pressure, N = %d, m_1/m_2 = %g", N2, opt.ratio)))
+  .. head .. string.format([[
+set title "%s"; set cblabel "P_{xx} %s"
 plot '%s' u 1:2:9 w image notitle
-set title "P_{yy} measured"
+set title "P_{yy} measured"; set cblabel "P_{yy} %s"
 plot '%s' u 1:2:10 w image notitle
-set title "∂_x P_{xx} + ∂_y P_{yy} (eq. eos, χ = 1)"
+set title "%s"; set cblabel "%s"
 plot '%s' u 1:2:12 w image notitle
-unset arrow 1; set size noratio; set autoscale; set key top right font ",8"
-set title "P_{xx}(y), x-averaged in each compartment"; set xlabel "y/L"; set ylabel "P_{xx}"
-plot 'fig8_profiles.dat' index 1 u 2:3 w lp pt 7 ps 0.5 t 'eos χ=1, left', '' index 1 u 2:4 w lp pt 6 ps 0.5 t 'eos χ=1, right', \
-     '' index 1 u 2:15 w l lw 2 t 'measured, left', '' index 1 u 2:16 w l lw 2 t 'measured, right', \
-     '' index 1 u 2:11 w l dt 2 t 'ideal, left', '' index 1 u 2:12 w l dt 2 t 'ideal, right'
-set title "P_{yy}(y), x-averaged in each compartment"; set ylabel "P_{yy}"
-plot 'fig8_profiles.dat' index 1 u 2:5 w lp pt 7 ps 0.5 t 'eos χ=1, left', '' index 1 u 2:6 w lp pt 6 ps 0.5 t 'eos χ=1, right', \
-     '' index 1 u 2:17 w l lw 2 t 'measured, left', '' index 1 u 2:18 w l lw 2 t 'measured, right', \
-     '' index 1 u 2:13 w l dt 2 t 'ideal, left', '' index 1 u 2:14 w l dt 2 t 'ideal, right'
+unset arrow 1; set size noratio; set autoscale; set xtics 0.2; set key top right font ",8"
+set offsets 0, 0, graph 0.6, 0            # room for the key above the curves
+set title "%s"; set xlabel "y/L"; set ylabel "P_{xx} %s"
+plot %s
+set title "%s"; set ylabel "P_{yy} %s"
+plot %s
 set title "P_{yy}(y), N = %d"
-plot 'fig8_profiles.dat' index 0 u 2:5 w lp pt 7 ps 0.5 t 'eos χ=1, left', '' index 0 u 2:6 w lp pt 6 ps 0.5 t 'eos χ=1, right', \
-     '' index 0 u 2:17 w l lw 2 t 'measured, left', '' index 0 u 2:18 w l lw 2 t 'measured, right'
+plot %s
 unset multiplot
-]], files[2], files[2], files[2], Ns[1]))
-for _, f in ipairs { "fig8_profiles.dat", "fig8_divergence.dat", "fig8_balance.dat", "fig8.gp", "fig8.png", "fig8b.gp", "fig8b.png" } do
+]], fig:title("P_{xx} measured (kinetic + collisional)", "P_{xx} measured"), unit, files[2], unit, files[2],
+    fig:title("∂_x P_{xx} + ∂_y P_{yy} (eq. eos, χ = 1)", "∂_xP_{xx} + ∂_yP_{yy} (eos)"),
+    fig:title("∂_xP_{xx} + ∂_yP_{yy} (m_2 v_0^2/σ^3)", "m_2 v_0^2/σ^3"), files[2],
+    fig:title("P_{xx}(y), x-averaged in each compartment", "P_{xx}(y)"), unit, profiles(1, { 3, 15, 11 }, true),
+    fig:title("P_{yy}(y), x-averaged in each compartment", "P_{yy}(y)"), unit, profiles(1, { 5, 17, 13 }, true),
+    Ns[1], profiles(0, { 5, 17 }, false)))
+for _, f in ipairs { "fig8_profiles.dat", "fig8_divergence.dat", "fig8_balance.dat", fig:name("fig8.gp"), fig:name("fig8.png"),
+                     fig:name("fig8b.gp"), fig:name("fig8b.png") } do
   files[#files + 1] = f
 end
 paper.finish(opt, t0, files)

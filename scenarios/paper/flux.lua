@@ -223,27 +223,42 @@ local k = 0
 for _, q in ipairs(S.ratios) do
   k = k + 1
   local c = colours[(k - 1) % #colours + 1]
-  pd[#pd + 1] = string.format("'flux_bifurcation.dat' u ($1 == %g ? $2 : 1/0):5 w lp pt 7 lc rgb '%s' t 'flux balance, m_1/m_2 = %g', " ..
-                              "'' u ($1 == %g ? $2 : 1/0):6:7 w yerrorlines pt 6 dt 2 lc rgb '%s' t 'ε^* of the pdf'", q, c, q, q, c)
+  local errs = {}                                -- eps* errors of this ratio: bars only if any exists
+  for _, r in ipairs(bif) do if r[1] == q then errs[#errs + 1] = r[7] end end
+  local x = string.format("($1 == %g ? $2 : 1/0)", q)
+  pd[#pd + 1] = string.format("'flux_bifurcation.dat' u %s:5 w lp pt 7 lc rgb '%s' t 'flux balance, m_1/m_2 = %g', " ..
+                              "'' %s pt 6 dt 2 lc rgb '%s' t 'ε^* of the pdf'", x, c, q, paper.errors_using(x, 6, 7, errs), c)
 end
-paper.gnuplot(opt.out, "flux.gp", paper.gnuplot_head("flux.png", 1300, 1000) .. string.format([[
-set multiplot layout 2,2 title "The flux function (demon, %s): grains leaving a compartment of n grains, α = 0.9"
+-- (d) from 0 up; when every ε is 0 (no transition in reach) the range is
+-- given, as an autoscaled constant has none
+local eps_max = 0
+for _, r in ipairs(bif) do eps_max = math.max(eps_max, r[5], r[6]) end
+local d_range = eps_max > 0 and "[0:*]" or "[0:0.5]"
+local fig = paper.figure(opt)
+fig:draw("flux.gp", fig:head("flux.png", 1300, 1000) .. string.format([[
+set multiplot layout 2,2 title "%s"
 set key top left font ",8"
-set title "(a) F(n), m_1/m_2 = %g: one curve per N (effusion would give a single F)"
+set title "(a) %s"
 set xlabel "n (grains in the compartment)"; set ylabel "F (v_0/σ)"
 plot %s
-set title "(b) drift D = F(N-n) - F(n) of the left population"
-set xlabel "ε = (N - 2n)/(2N)"; set ylabel "D (v_0/σ)"; set xrange [-0.5:0.5]
+set title "(b) %s"
+set xlabel "ε = (N − 2n)/(2N)"; set ylabel "D (v_0/σ)"; set xrange [-0.5:0.5]
 set arrow 1 from -0.5, 0 to 0.5, 0 nohead dt 2
 plot %s
 unset arrow 1
-set title "(c) the measured pdf of ε (symmetrised, smoothed like F), same runs"
+set title "(c) %s"
 set ylabel "p(ε)"
 plot %s
-set title "(d) bifurcation: stable zero of D (flux) and ε^* of the pdf"
-set xrange [*:*]; set xlabel "N"; set ylabel "ε"; set yrange [0:*]
+set title "(d) %s"
+set xrange [*:*]; set xlabel "N (grains)"; set ylabel "ε_{flux}, ε^*"; set yrange %s
 plot %s
 unset multiplot
-]], opt.mode, main, table.concat(pa, ", \\\n     "), table.concat(pb, ", \\\n     "),
-    table.concat(pc, ", \\\n     "), table.concat(pd, ", \\\n     ")))
-paper.finish(opt, t0, { "flux_F.dat", "flux_bifurcation.dat", "flux.gp", "flux.png" })
+]], fig:title(string.format("The flux function (demon, %s): grains leaving a compartment of n grains, α = 0.9", opt.mode),
+              "the flux function"),
+    fig:title(string.format("F(n), m_1/m_2 = %g: one curve per N (effusion would give a single F)", main),
+              string.format("F(n), m_1/m_2 = %g", main)), table.concat(pa, ", \\\n     "),
+    fig:title("drift D = F(N−n) − F(n) of the left population", "drift D = F(N−n) − F(n)"), table.concat(pb, ", \\\n     "),
+    fig:title("the measured pdf of ε (symmetrised, smoothed like F), same runs", "pdf of ε"), table.concat(pc, ", \\\n     "),
+    fig:title("bifurcation: stable zero ε_{flux} of D and ε^* of the pdf", "bifurcation"), d_range,
+    table.concat(pd, ", \\\n     ")))
+paper.finish(opt, t0, { "flux_F.dat", "flux_bifurcation.dat", fig:name("flux.gp"), fig:name("flux.png") })
