@@ -1,0 +1,205 @@
+-- figures_check.lua — what a referee checks in a figure, read from its
+-- gnuplot script: run as `demon tests/cli/figures_check.lua DIR...`, it
+-- reads every .gp of each DIR and fails (exit 1, one line per fault,
+-- naming the script and its line) when
+--   * a plot is drawn without an x label or a y label in force (gnuplot's
+--     labels carry from one panel of a multiplot to the next, so the rule
+--     is: at every `plot`, the current xlabel and ylabel are non-empty);
+--     a drawing with `unset border` (the set-up of Fig. 1) has no axes and
+--     is exempt;
+--   * a map (`with image`) is drawn without a colour-box label;
+--   * a curve is drawn with error bars (`with yerror...`) from a column
+--     that holds no finite value in the data it reads (the whole file, or
+--     the block of its `index`) — one seed has no error, and a bar symbol
+--     in the key for it says otherwise.  The column must be a plain
+--     number, $N or ($N); an expression there is not judged.
+
+local faults = 0
+local function fault(fmt, ...)
+  faults = faults + 1
+  print("FAIL: " .. string.format(fmt, ...))
+end
+
+-- The first place from `at` where stop(c) holds for a character c that
+-- stands outside quotes and brackets (nil: nowhere).
+local function find_top(s, at, stop)
+  local depth, quote = 0, nil
+  for i = at, #s do
+    local c = s:sub(i, i)
+    if quote then
+      if c == quote then quote = nil end
+    elseif c == "'" or c == '"' then quote = c
+    elseif c:match("[%(%[{]") then depth = depth + 1
+    elseif c:match("[%)%]}]") then depth = depth - 1
+    elseif depth == 0 and stop(c) then return i end
+  end
+end
+
+-- Split s at the character sep where it stands outside quotes and brackets.
+local function split_top(s, sep)
+  local parts, start = {}, 1
+  while true do
+    local i = find_top(s, start, function(c) return c == sep end)
+    if not i then
+      parts[#parts + 1] = s:sub(start)
+      return parts
+    end
+    parts[#parts + 1] = s:sub(start, i - 1)
+    start = i + 1
+  end
+end
+
+-- The logical lines of a script (continuations joined, inline data
+-- blocks `$name << EOD ... EOD` left out), with their first line number.
+local function script_lines(path)
+  local list, pending, first, heredoc = {}, nil, nil, nil
+  local n = 0
+  for line in io.lines(path) do
+    n = n + 1
+    if heredoc then
+      if line == heredoc then heredoc = nil end
+    else
+      local tag = line:match("^%s*%$[%w_]+%s*<<%s*(%w+)")
+      if tag then
+        heredoc = tag
+      else
+        if not pending then pending, first = "", n end
+        if line:match("\\%s*$") then
+          pending = pending .. line:gsub("\\%s*$", "") .. " "
+        else
+          list[#list + 1] = { text = pending .. line, line = first }
+          pending = nil
+        end
+      end
+    end
+  end
+  return list
+end
+
+-- The values of column k of a data file, from block `index` (every block
+-- when nil); blocks are separated by two blank lines, as gnuplot counts.
+local function column_values(path, index, k)
+  local f = io.open(path, "r")
+  if not f then return nil end
+  local values, block, blanks, seen = {}, 0, 0, false
+  for line in f:lines() do
+    if line:match("^%s*$") then
+      blanks = blanks + 1
+    elseif not line:match("^%s*#") then
+      if seen and blanks >= 2 then block = block + 1 end
+      blanks, seen = 0, true
+      if index == nil or block == index then
+        local i = 0
+        for word in line:gmatch("%S+") do
+          i = i + 1
+          if i == k then values[#values + 1] = tonumber(word) or 0 / 0 end
+        end
+      end
+    end
+  end
+  f:close()
+  return values
+end
+
+local function any_finite(list)
+  for _, v in ipairs(list) do if v == v and v ~= math.huge and v ~= -math.huge then return true end end
+  return false
+end
+
+-- Read one token of an element: up to white space outside brackets.
+local function token(s, at)
+  at = s:find("%S", at)
+  if not at then return nil, #s + 1 end
+  local i = find_top(s, at, function(c) return c:match("%s") ~= nil end)
+  if not i then return s:sub(at), #s + 1 end
+  return s:sub(at, i - 1), i
+end
+
+-- One element of a plot command: its file ('' for the previous one),
+-- index, using and with.
+local function element(text)
+  local e, at = {}, 1
+  local words = {}
+  while true do
+    local t
+    t, at = token(text, at)
+    if not t then break end
+    words[#words + 1] = t
+  end
+  local i = 1
+  while words[i] and words[i]:match("^%[") do i = i + 1 end      -- ranges
+  local first = words[i]
+  if first and first:match("^['\"]") then e.file = first:sub(2, -2) end
+  i = i + 1
+  while words[i] do
+    local w = words[i]
+    if w == "index" or w == "i" then e.index = tonumber(words[i + 1]); i = i + 1
+    elseif w == "using" or w == "u" then e.using = words[i + 1]; i = i + 1
+    elseif w == "with" or w == "w" then e.with = words[i + 1]; i = i + 1 end
+    i = i + 1
+  end
+  return e
+end
+
+local function label_text(cmd)
+  local s = cmd:match("^%s*set%s+%a+label%s+(['\"].-['\"])")
+  if not s then return nil end
+  s = s:sub(2, -2)
+  return s ~= "" and s or nil
+end
+
+local function check_script(dir, name)
+  local where = dir .. "/" .. name
+  local state = { xlabel = nil, ylabel = nil, cblabel = nil, border = true }
+  local previous_file
+  for _, l in ipairs(script_lines(where)) do
+    for _, cmd in ipairs(split_top(l.text, ";")) do
+      local which = cmd:match("^%s*set%s+(%a-)label%f[%s]")
+      local unset = cmd:match("^%s*unset%s+(%a-)label%f[%s%z]")
+      if which == "x" or which == "y" or which == "cb" then state[which .. "label"] = label_text(cmd)
+      elseif unset == "x" or unset == "y" or unset == "cb" then state[unset .. "label"] = nil
+      elseif cmd:match("^%s*unset%s+border") then state.border = false
+      elseif cmd:match("^%s*set%s+border") then state.border = true
+      elseif cmd:match("^%s*s?plot%f[%s]") then
+        local args = cmd:gsub("^%s*s?plot%s*", "")
+        if state.border and not state.xlabel then fault("%s line %d: a plot with no x label", where, l.line) end
+        if state.border and not state.ylabel then fault("%s line %d: a plot with no y label", where, l.line) end
+        for _, part in ipairs(split_top(args, ",")) do
+          local e = element(part)
+          if e.file == "" then e.file = previous_file elseif e.file then previous_file = e.file end
+          local style = e.with or ""
+          if style:match("^ima") and not state.cblabel then
+            fault("%s line %d: a map with no colour-box label", where, l.line)
+          end
+          if style:match("^yerr") and e.using and e.file then
+            local cols = split_top(e.using, ":")
+            local k = cols[3] and tonumber(cols[3]:match("^%(?%$?(%d+)%)?$"))
+            if k then
+              local values = column_values(dir .. "/" .. e.file, e.index, k)
+              if not values then
+                fault("%s line %d: %s is not there", where, l.line, e.file)
+              elseif not any_finite(values) then
+                fault("%s line %d: %s from column %d of %s%s, which holds no finite value", where, l.line, style, k,
+                      e.file, e.index and (" index " .. e.index) or "")
+              end
+            end
+          end
+        end
+      end
+    end
+  end
+end
+
+local checked = 0
+for _, dir in ipairs(arg) do
+  local p = io.popen("ls " .. "'" .. dir:gsub("'", "'\\''") .. "'")
+  for name in p:lines() do
+    if name:match("%.gp$") then
+      check_script(dir, name)
+      checked = checked + 1
+    end
+  end
+  p:close()
+end
+print(string.format("figures_check: %d gnuplot scripts, %d faults", checked, faults))
+if checked == 0 or faults > 0 then os.exit(1) end
