@@ -95,10 +95,25 @@ void act_alpha(wt_state *w, double step) {
 ** separators (y0).  Closing it, or lowering y0, may find grains in the
 ** way: then the change waits, and is tried again every frame. */
 
-/* The sim's separators with their lower ends at from (absolute). */
+/* As many separators as the sim has, whatever their number: moving
+   only some would change the system behind the class's back. */
+int act_reserve_target(wt_state *w, int n) {
+  if (n <= w->target_cap) return 0;
+  dm_separator *t = realloc(w->target, (size_t)n * sizeof *t);
+  if (t == NULL) {
+    msg_add(&w->log, MSG_ERROR, "not enough memory to move %d separators", n);
+    return -1;
+  }
+  w->target = t;
+  w->target_cap = n;
+  return 0;
+}
+
+/* The sim's separators with their lower ends at from (absolute); -1
+   without the memory for them. */
 static int set_lower_ends(wt_state *w, double from) {
   int n = dm_nseparators(w->sim);
-  if (n > WT_MAXSEP) n = WT_MAXSEP;
+  if (act_reserve_target(w, n) != 0) return -1;
   for (int k = 0; k < n; k++) {
     dm_separator sp = dm_separator_get(w->sim, k);
     if (from < sp.y_to) sp.y_from = from;     /* a window above y0 stays as it is */
@@ -142,7 +157,10 @@ void act_opening(wt_state *w) {
     return;
   }
   w->closed = !w->closed;
-  set_lower_ends(w, w->closed ? 0 : w->y0 * height);
+  if (set_lower_ends(w, w->closed ? 0 : w->y0 * height) < 0) {
+    w->closed = !w->closed;
+    return;
+  }
   int r = apply_target(w);
   if (r < 0) w->closed = !w->closed;
   else if (r == 0) msg_add(&w->log, MSG_INFO, "h: closing the opening when the way is clear...");
@@ -165,7 +183,10 @@ void act_y0(wt_state *w, double step) {
     msg_add(&w->log, MSG_INFO, "%s: y0 = %.2f L (the opening is closed: h opens it)", key, y0);
     return;
   }
-  set_lower_ends(w, y0 * height);
+  if (set_lower_ends(w, y0 * height) < 0) {
+    w->y0 = old;
+    return;
+  }
   int r = apply_target(w);
   if (r < 0) w->y0 = old;
   else if (r == 0) msg_add(&w->log, MSG_INFO, "%s: lowering the separator to y0 = %.2f L when the way is clear...",

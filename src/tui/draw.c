@@ -971,31 +971,23 @@ typedef struct {
   int prio;
 } barkey;
 
+/* The view's keys from the table (keys.c), the scenario's before the
+   last ones; without a sim, only those that act then. */
 static int bar_keys(const wt_state *w, barkey *b) {
-  static const barkey fixed[] = {
-    {"Spc", "Pause", 0}, {".", "Step", 4}, {"+-", "Grains", 0}, {"aA", "Alpha", 2}, {"h", "Opening", 0},
-    {"[]", "y0", 3}, {"<>", "Speed", 1}, {"r", "Restart", 2}, {"R", "Reset", 2}, {"s", "Save", 3},
-    {"v", "View", 2}, {"n", "N(t)", 3}, {"m", "Rec", 3},
-  };
   int n = 0;
-  if (w->sim == NULL) {
-    b[n++] = (barkey){"r", "Run again", 0};
-    b[n++] = (barkey){"q", "Quit", 0};
-    return n;
+  for (int i = 0; i < keys_count; i++) {
+    const wt_command *c = &keys_table[i];
+    if (c->bar == NULL || (w->sim == NULL && !(c->flags & KEY_BAR_WITHOUT_SIM))) continue;
+    if (w->sim && (c->flags & KEY_BAR_LAST) && !(i > 0 && (keys_table[i - 1].flags & KEY_BAR_LAST)))
+      for (int k = 0; k < w->nkeys; k++) {
+        b[n].key[0] = (char)w->keys[k].ch, b[n].key[1] = '\0';
+        snprintf(b[n].label, sizeof b[n].label, "%s", w->keys[k].label);
+        b[n++].prio = 1;
+      }
+    snprintf(b[n].key, sizeof b[n].key, "%s", c->bar);
+    snprintf(b[n].label, sizeof b[n].label, "%s", keys_label(c, w));
+    b[n++].prio = w->sim ? c->prio : 0;
   }
-  for (size_t i = 0; i < sizeof fixed / sizeof *fixed; i++) {
-    b[n] = fixed[i];
-    if (i == 0 && w->paused) snprintf(b[n].label, sizeof b[n].label, "Run");
-    if (i == 3) snprintf(b[n].label, sizeof b[n].label, "%s", U("α", "Alpha"));
-    n++;
-  }
-  for (int i = 0; i < w->nkeys; i++) {
-    b[n].key[0] = (char)w->keys[i].ch, b[n].key[1] = '\0';
-    snprintf(b[n].label, sizeof b[n].label, "%s", w->keys[i].label);
-    b[n++].prio = 1;
-  }
-  b[n++] = (barkey){"?", "Help", 0};
-  b[n++] = (barkey){"q", "Quit", 0};
   return n;
 }
 
@@ -1064,26 +1056,7 @@ static void frame(int y0, int x0, int h, int w) {
 }
 
 static void draw_help(const wt_state *w) {
-  /* At most 60 columns each: the width of the help at 80 columns. */
-  static const char *const lines[][2] = {
-    {"space", "pause / run (after grains stuck: loosen them, TC on)"},
-    {".", "one step (a frame's worth) while paused"},
-    {"+ -", "add / remove grains: 10% of each species (= adds too)"},
-    {"a A", "lower / raise the restitution α by 0.01 (TC below start)"},
-    {"h", "close / open the opening under the separator"},
-    {"[ ]", "lower / raise the separator's lower end y0 by 0.05 L"},
-    {"< >", "slower / faster (collisions per particle per second)"},
-    {"r", "restart: a new seed, the same N, α, opening and speed"},
-    {"R", "reset: all back to the scenario's start (its seed too)"},
-    {"s", "save a snapshot here: positions (.dat), checkpoint (.demon)"},
-    {"v", "the picture: dots, large grains, density (cycles)"},
-    {"n", "the populations chart: in all / by species"},
-    {"m", "record / stop: what the screen shows, for asciinema play"},
-    {"?", "this help (any key closes it)"},
-    {"q", "quit"},
-    {"Ctrl-L", "repaint the screen"},
-  };
-  int nl = (int)(sizeof lines / sizeof *lines);
+  int nl = keys_count;
   int h = nl + w->nkeys + 7, wd = COLS - 8 < 76 ? COLS - 8 : 76;
   if (h > LINES - 2) h = LINES - 2;
   int y0 = (LINES - h) / 2, x0 = (COLS - wd) / 2;
@@ -1092,8 +1065,8 @@ static void draw_help(const wt_state *w) {
   put(y0, x0 + 2, wd - 4, st_title(), " demon watch: keys ");
   int y = y0 + 2;
   for (int i = 0; i < nl && y < y0 + h - 1; i++, y++) {
-    put(y, x0 + 2, 7, st_key(), "%s", lines[i][0]);
-    put(y, x0 + 10, wd - 12, plain, "%s", lines[i][1]);
+    put(y, x0 + 2, 7, st_key(), "%s", keys_table[i].name);
+    put(y, x0 + 10, wd - 12, plain, "%s", keys_table[i].help);
   }
   if (w->nkeys > 0 && y < y0 + h - 1) put(y++, x0 + 2, wd - 4, st_bold(), "this scenario:");
   for (int i = 0; i < w->nkeys && y < y0 + h - 1; i++, y++) {

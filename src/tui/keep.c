@@ -18,6 +18,7 @@ void kp_free(wt_kept *k) {
   free(k->count);
   free(k->alpha);
   free(k->names);
+  free(k->sep);
   memset(k, 0, sizeof *k);
 }
 
@@ -42,7 +43,11 @@ int kp_save(const wt_state *w, wt_kept *k) {
   }
   /* The separators as asked: a closing that waits is still the class's. */
   k->nsep = w->pending ? w->ntarget : dm_nseparators(s);
-  if (k->nsep > WT_MAXSEP) k->nsep = WT_MAXSEP;
+  k->sep = malloc((size_t)(k->nsep > 0 ? k->nsep : 1) * sizeof *k->sep);
+  if (k->sep == NULL) {
+    kp_free(k);
+    return 0;
+  }
   for (int i = 0; i < k->nsep; i++) k->sep[i] = w->pending ? w->target[i] : dm_separator_get(s, i);
   k->closed = w->closed;
   k->y0 = w->y0;
@@ -68,7 +73,7 @@ static void note(char *buf, size_t len, const char *what) {
    is clear.  Blocked, it waits as a closing by h does. */
 static void put_separators(wt_state *w, const wt_kept *k, char *said, size_t len) {
   int n = dm_nseparators(w->sim);
-  if (n != k->nsep) return;
+  if (n != k->nsep || act_reserve_target(w, n) != 0) return;
   int differs = w->closed != k->closed || fabs(w->y0 - k->y0) > 1e-9;
   for (int i = 0; i < n; i++) {
     dm_separator now = dm_separator_get(w->sim, i);

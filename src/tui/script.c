@@ -39,9 +39,6 @@
 #define KEY_SECONDS 2.0
 #define KEY_HOOK_INSTRUCTIONS 10000   /* how often the watchdog looks */
 
-/* Keys of the view itself: a scenario may not take them. */
-static const char builtin_keys[] = " .+=-aAh[]<>mnrRsvq?";
-
 /* ** Output into the pane ********************************************** */
 
 static wt_state *state_of(lua_State *L) {
@@ -211,9 +208,8 @@ static int read_key(lua_State *L, wt_state *w) {
   }
   const char *ks = lua_tostring(L, -2);
   unsigned char ch = (unsigned char)ks[0];
-  if (ch < 0x21 || ch > 0x7e || strchr(builtin_keys, ch)) {
-    set_error(w, "watch: keys['%s']: that key is one of watch's own (space . + = - a A h [ ] < > m n r R s v q ?)",
-              ks);
+  if (ch < 0x21 || ch > 0x7e || strchr(keys_chars(), ch)) {
+    set_error(w, "watch: keys['%s']: that key is one of watch's own (%s)", ks, keys_written());
     return -1;
   }
   if (w->nkeys >= WT_MAXKEYS) {

@@ -1,7 +1,9 @@
 /*
 ** tui.h — what the files of the terminal view share among themselves.
 **
-** Files:  watch.c    the command line, the frame loop, the keys
+** Files:  watch.c    the command line, the frame loop
+**         keys.c     the keys: one table, read by the switch, the key bar,
+**                    the help and the usage (a key is added there only)
 **         term.c     the terminal: curses on and off, signals, capturing
 **                    stray output, UTF-8 and colour detection
 **         script.c   the Lua state: running the script, print into the
@@ -17,7 +19,12 @@
 **         canvas.c   a grid of dots drawn as braille or ASCII cells
 **         grid.c     the box in character cells: grains per cell, local
 **                    packing (the projector pictures)
-**         draw.c     the screen: box, panels, charts, bars, help
+**         draw.c     the screen: the layout, the message pane, whole screens
+**         text.c     styles, the glyph table (UTF-8 or ASCII), text in cells
+**         box.c      the picture of the box: dots, large grains, density
+**         panels.c   the side panel: compartments, geometry, charts, histogram
+**         bars.c     the title bar, the status line, the key bar
+**         help.c     the help (?)
 **         msglog.c   the message pane
 **
 ** The view reads and changes the engine through demon.h only, on the
@@ -34,7 +41,6 @@
 #include "demon.h"
 
 #define WT_MAXSPECIES 8        /* species with a colour and ε of their own */
-#define WT_MAXSEP 16           /* separators the view can move */
 #define WT_MAXKEYS 32          /* keys a scenario may add */
 #define WT_FRAME 0.1           /* seconds per frame */
 
@@ -227,8 +233,8 @@ typedef struct wt_state {
   double y0;                   /* the opening's height, a fraction of L */
   int closed;                  /* the separators reach the floor */
   int pending;                 /* separators wait for the way to clear */
-  dm_separator target[WT_MAXSEP];
-  int ntarget;
+  dm_separator *target;        /* where the separators go (ntarget of them) */
+  int ntarget, target_cap;
   int snapshots;
   /* measurement (advance.c, series.c) */
   ser_ring ring;
@@ -256,6 +262,52 @@ typedef struct wt_state {
   msg_log log;
   int quit, status;
 } wt_state;
+
+/* ** The keys (keys.c) *************************************************
+** A key is added in one place: the table keys_table in keys.c. */
+
+/* What a key's handler leaves to draw again. */
+typedef enum {
+  WT_DRAW_NOTHING,             /* nothing shown changed (or the view quits) */
+  WT_DRAW_SCREEN,              /* the screen: curses sends what changed */
+  WT_DRAW_REPAINT,             /* every cell sent again: the terminal lost them */
+} wt_redraw;
+
+enum {
+  KEY_ANY_TIME = 1,            /* acts even on a too small terminal, or with the help open */
+  KEY_WITHOUT_SIM = 2,         /* acts when the script gave no simulation */
+  KEY_BAR_WITHOUT_SIM = 4,     /* on the key bar then */
+  KEY_BAR_LAST = 8,            /* on the key bar after the scenario's keys */
+};
+
+typedef struct wt_command {
+  const char *chars;           /* the characters that press it: "+=-" */
+  const char *name;            /* as the help and the usage write it: "+ -" */
+  const char *bar;             /* as the key bar writes it: "+-" (NULL: not on the bar) */
+  const char *label;           /* its label on the key bar */
+  const char *(*label_now)(const wt_state *w);   /* or this, when it follows the state */
+  int prio;                    /* dropped from the key bar first: the highest */
+  const char *usage;           /* its words in `demon watch --help` */
+  const char *help;            /* its line in the help: at most 60 columns */
+  int flags;                   /* KEY_... */
+  wt_redraw (*act)(wt_state *w, int ch);
+} wt_command;
+
+extern const wt_command keys_table[];
+extern const int keys_count;
+
+/* Act on a key pressed (KEY_RESIZE too): the switch of the view. */
+wt_redraw keys_press(wt_state *w, int ch);
+const wt_command *keys_find(int ch);                      /* NULL: not the view's */
+const char *keys_label(const wt_command *c, const wt_state *w);   /* on the key bar now */
+const char *keys_chars(void);           /* every character of the view's keys */
+const char *keys_written(void);   /* the printable ones as words: "space . + = ..." */
+void keys_usage(FILE *f, int width);    /* "keys: space pause, . step, ..." */
+
+/* watch.c: what the keys do to the frame loop. */
+void wt_step(wt_state *w, double until);   /* one frame's worth, computing until `until` */
+void wt_restart(wt_state *w);              /* r */
+void wt_reset(wt_state *w);                /* R */
 
 /* ** script.c *********************************************************** */
 
@@ -323,7 +375,7 @@ typedef struct {
   long *count;                 /* per species */
   double *alpha;               /* ns x ns */
   char *names;                 /* ns x DM_NAME_MAX: the same species? */
-  dm_separator sep[WT_MAXSEP];
+  dm_separator *sep;           /* nsep of them */
   int nsep, closed;
   double y0, tc;               /* tc: the one the view set, 0: none */
 } wt_kept;
@@ -343,6 +395,8 @@ void act_opening(wt_state *w);
 void act_y0(wt_state *w, double step);
 void act_speed(wt_state *w, int step);
 void act_snapshot(wt_state *w);
+/* Room for n separators in w->target: 0, or -1 (and said so) without memory. */
+int act_reserve_target(wt_state *w, int n);
 
 /* series.c: the --record file (w->record_path). */
 int ser_record_open(wt_state *w);

@@ -1,5 +1,6 @@
 /*
-** watch.c — `demon watch`: the command line, the frame loop and the keys.
+** watch.c — `demon watch`: the command line and the frame loop (the
+** keys are keys.c's).
 **
 ** Each frame (WT_FRAME seconds) advances the simulation by the speed
 ** setting, computing until the frame's end less the time drawing takes
@@ -21,9 +22,9 @@
 #include "watch.h"
 
 #define EXIT_USAGE 2
-#define STEP_BUDGET (0.6 * WT_FRAME)   /* computing, for one step (.) */
 #define DRAW_MARGIN 0.002              /* seconds left over for the frame's end */
 #define DEFAULT_SPEED 6                /* adv_speeds[6] = 100 per second */
+#define USAGE_WIDTH 76                 /* columns of the usage's lines */
 
 /* ** The command line *************************************************** */
 
@@ -42,13 +43,9 @@ static void usage(FILE *f) {
     "  --speed S      start at S collisions per particle per second (or max)\n"
     "  --ascii        no UTF-8 (ASCII pictures), even if the terminal has it\n"
     "  --mono         no colours (as with NO_COLOR set)\n"
-    "  --help         this text\n"
-    "keys: space pause, . step, + - grains, a A alpha, h opening, [ ] y0,\n"
-    "      < > speed, r restart (new seed, same set-up), R reset (the scenario's\n"
-    "      start), s snapshot, v picture (dots, large grains, density),\n"
-    "      n populations by species, m record (asciicast),\n"
-    "      Ctrl-L repaint, ? help, q quit\n"
-    "See docs/watch.md.\n");
+    "  --help         this text\n");
+  keys_usage(f, USAGE_WIDTH);
+  fprintf(f, "See docs/watch.md.\n");
 }
 
 static int bad(const char *msg, const char *arg) {
@@ -190,7 +187,7 @@ static const char *speed_name(int level, char *buf, size_t len) {
 
 /* r: the next seed, and what the class changed put back (keep.c).
    After an error: the script again as it is. */
-static void restart(wt_state *w) {
+void wt_restart(wt_state *w) {
   if (w->sim == NULL) {
     msg_add(&w->log, MSG_INFO, "r: running %s again ...", w->script);
     if (load(w, 0, 0)) msg_add(&w->log, MSG_INFO, "r: %s: N=%ld", w->title, dm_count(w->sim));
@@ -213,7 +210,7 @@ static void restart(wt_state *w) {
 
 /* R: everything as when the view started — the script as written (its
    own seed), the speed of the command line. */
-static void reset(wt_state *w) {
+void wt_reset(wt_state *w) {
   char sp[16];
   msg_add(&w->log, MSG_INFO, "R: back to the scenario's start ...");
   w->speed = w->speed0;
@@ -256,7 +253,7 @@ static void measure_rate(wt_state *w, int running) {
 
 /* One frame's worth of simulation (computing until `until` at most), and
    what the view keeps of it. */
-static void step(wt_state *w, double until) {
+void wt_step(wt_state *w, double until) {
   double t0 = dm_time(w->sim);
   uint64_t c0 = dm_totals_get(w->sim)->collisions;
   col_guard(w);
@@ -273,117 +270,6 @@ static void step(wt_state *w, double until) {
 
 /* ** Keys *************************************************************** */
 
-static void key_step(wt_state *w) {
-  if (!w->paused) {
-    msg_add(&w->log, MSG_INFO, ".: steps one frame while paused (space pauses)");
-    return;
-  }
-  col_resume(w, 0);                            /* after a collapse: loosen, TC on, stay paused */
-  double before = dm_time(w->sim);
-  step(w, term_now() + STEP_BUDGET);
-  if (w->sim) msg_add(&w->log, MSG_INFO, ".: one step: t %.1f -> %.1f", before, dm_time(w->sim));
-}
-
-/* v: the next picture; from then on the class's choice, not the size's. */
-static void key_view(wt_state *w) {
-  static const char *const said[WT_NVIEWS] = {
-    "v: dots, a braille dot a grain (v: large grains)",
-    "v: large grains, one character a grain (v: density)",
-    "v: density, each cell shaded by the packing around it (v: dots)",
-  };
-  w->view = (w->view + 1) % WT_NVIEWS;
-  w->view_chosen = 1;
-  msg_add(&w->log, MSG_INFO, "%s", said[w->view]);
-}
-
-/* n: the populations chart in all, or a pair of lines a species. */
-static void key_populations(wt_state *w) {
-  w->by_species = !w->by_species;
-  msg_add(&w->log, MSG_INFO, w->by_species ? "n: populations by species, left and right (n: in all)"
-                                           : "n: populations of the two sides in all (n: by species)");
-}
-
-/* m: start or stop recording (a movie).  The first recording goes to --cast's
-   file if it was given and is not used yet, the others to
-   demon-<n>.cast here, for the first n that overwrites nothing. */
-static void key_cast(wt_state *w) {
-  if (cast_recording(w)) {
-    char path[sizeof w->cast.path];
-    snprintf(path, sizeof path, "%s", w->cast.path);
-    double secs = cast_stop(w);
-    if (secs < 0) msg_add(&w->log, MSG_ERROR, "m: the recording %s could not be written whole", path);
-    else msg_add(&w->log, MSG_INFO, "m: recorded %.1f s to %s (asciinema play %s)", secs, path, path);
-    return;
-  }
-  char path[64];
-  for (int n = 1; n < 10000; n++) {
-    snprintf(path, sizeof path, "demon-%d.cast", n);
-    FILE *f = fopen(path, "r");
-    if (f == NULL) break;
-    fclose(f);
-  }
-  if (cast_open(w, path) != 0) {
-    msg_add(&w->log, MSG_ERROR, "m: cannot write %s here: %s", path, strerror(errno));
-    return;
-  }
-  cast_begin(w);
-  msg_add(&w->log, MSG_INFO, "m: recording to %s (m stops)", path);
-}
-
-static void key_pause(wt_state *w) {
-  if (col_resume(w, 1)) return;                /* after a collapse: on, with TC */
-  w->paused = !w->paused;
-  msg_add(&w->log, MSG_INFO, w->paused ? "paused (space runs, . steps)" : "running");
-}
-
-/* Keys that act on a running simulation. */
-static void sim_key(wt_state *w, int ch) {
-  switch (ch) {
-  case ' ': key_pause(w); break;
-  case '.': key_step(w); break;
-  case '+': case '=': act_grains(w, 1); break;
-  case '-': act_grains(w, 0); break;
-  case 'a': act_alpha(w, -0.01); break;
-  case 'A':
-    act_alpha(w, +0.01);
-    col_resume(w, 1);                          /* after a collapse: raising α goes on */
-    break;
-  case 'h': act_opening(w); break;
-  case '[': act_y0(w, -0.05); break;
-  case ']': act_y0(w, +0.05); break;
-  case '<': act_speed(w, -1); break;
-  case '>': act_speed(w, +1); break;
-  case 's': act_snapshot(w); break;
-  case 'v': key_view(w); break;
-  case 'n': key_populations(w); break;
-  case 'm': key_cast(w); break;
-  case '?': w->help_open = 1; break;
-  default:
-    if (!scr_key(w, ch) && ch > 0x20 && ch < 0x7f)
-      msg_add(&w->log, MSG_INFO, "%c: not a key here (? lists them)", ch);
-  }
-}
-
-static void handle_key(wt_state *w, int ch) {
-  if (ch == KEY_RESIZE) return;                 /* the redraw does it */
-  if (ch == 12) {                               /* Ctrl-L: repaint everything */
-    clearok(curscr, TRUE);
-    return;
-  }
-  if (ch == 'q') {
-    w->quit = 1;
-    return;
-  }
-  if (dr_too_small()) return;                   /* nobody sees what a key would do */
-  if (w->help_open) {
-    w->help_open = 0;
-    return;
-  }
-  if (ch == 'r') restart(w);
-  else if (ch == 'R') reset(w);
-  else if (w->sim) sim_key(w, ch);
-}
-
 /* Keys until the frame's time is up, each shown at once. */
 static void wait_keys(wt_state *w, double deadline) {
   for (;;) {
@@ -395,10 +281,11 @@ static void wait_keys(wt_state *w, double deadline) {
       if (left <= 0 || deadline - term_now() <= 0) return;
       continue;
     }
-    handle_key(w, ch);
+    wt_redraw redraw = keys_press(w, ch);
     if (w->quit) return;
     drain_output(w);
-    dr_screen(w);
+    if (redraw == WT_DRAW_REPAINT) clearok(curscr, TRUE);
+    if (redraw != WT_DRAW_NOTHING) dr_screen(w);
   }
 }
 
@@ -421,7 +308,7 @@ static void run(wt_state *w) {
       adv_pending(w);
       /* compute until the frame's end less the drawing: at speed max
          the view then computes all but the time it draws */
-      if (!w->paused) step(w, start + WT_FRAME - w->draw_time - DRAW_MARGIN);
+      if (!w->paused) wt_step(w, start + WT_FRAME - w->draw_time - DRAW_MARGIN);
     }
     if (w->sim) measure_rate(w, !w->paused && !small);
     drain_output(w);
@@ -457,6 +344,7 @@ static int finish(wt_state *w) {
   col_free(w);
   if (w->record) fclose(w->record);
   ser_hist_free(&w->hist);
+  free(w->target);
   free(w->args);
   free(w);
   return status;
