@@ -417,7 +417,7 @@ int cost_open(wt_state *w);            /* --stats FILE: 0, or -1 if it cannot be
 void cost_begin(wt_state *w);          /* the frame loop starts */
 int cost_write(wt_state *w);           /* into it, closing it (0 if none was asked) */
 
-/* ** draw.c ************************************************************* */
+/* ** draw.c (and the files of draw.h) ************************************ */
 
 void dr_init(const wt_caps *caps);
 void dr_screen(wt_state *w);        /* the whole screen, then refresh */
