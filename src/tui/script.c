@@ -10,6 +10,8 @@
 ** keys = {...} } (caption: a line for the class, under the title) where
 ** keys maps a character to { help = "...", fn = function(sim) end }
 ** (or just a function), optionally with a short `label` for the key bar.
+** What a scenario may return, and the seed hook, are checked and written
+** in Lua: lua/watch.lua (require "demon.watch"), run in the script's state.
 **
 ** A key's function runs as a coroutine: it may return at once, or
 ** yield to let the simulation go on and be resumed later —
@@ -20,7 +22,6 @@
 ** KEY_SECONDS without yielding (a loop that never ends) is stopped with
 ** an error in the message pane, and the view goes on.
 */
-#include <ctype.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -31,7 +32,8 @@
 #include "binding.h"
 #include "tui.h"
 
-#define WATCH_REG "demon.watch"       /* the registry table the seed hook reads */
+#define WATCH_MODULE "demon.watch"    /* lua/watch.lua, also in the registry */
+#define WATCH_REG "demon.watch.seed"  /* the registry table: the seed demon.new used */
 
 /* How long a key's function may run before it yields or returns: far
    more than any key needs between frames, short enough that a class
@@ -92,36 +94,22 @@ static void capture_print(lua_State *L, wt_state *w) {
 }
 
 /* ** The seed of demon.new *********************************************
-** A tail call, so that demon.new's errors still point at the script. */
-
-static const char seed_hook[] =
-  "local new, watch = ...\n"
-  "demon.new = function(t)\n"
-  "  if type(t) == 'table' then\n"
-  "    if watch.seed then\n"
-  "      local c = {}\n"
-  "      for k, v in pairs(t) do c[k] = v end\n"
-  "      c.seed = watch.seed\n"
-  "      t = c\n"
-  "    end\n"
-  "    if t.seed == nil then watch.used = 1 else watch.used = t.seed end\n"
-  "  end\n"
-  "  return new(t)\n"
-  "end\n";
+** lua/watch.lua wraps demon.new (watch.hook_seed); the table it returns
+** says which seed the script's sim got, and is kept in the registry. */
 
 static void install_seed_hook(lua_State *L, int override, unsigned long seed) {
-  if (luaL_loadbuffer(L, seed_hook, sizeof seed_hook - 1, "=(watch)") != LUA_OK) lua_error(L);
-  lua_getglobal(L, "demon");
-  lua_getfield(L, -1, "new");
-  lua_remove(L, -2);
-  lua_newtable(L);
-  if (override) {
-    lua_pushinteger(L, (lua_Integer)seed);
-    lua_setfield(L, -2, "seed");
-  }
+  lua_getglobal(L, "require");
+  lua_pushliteral(L, WATCH_MODULE);
+  lua_call(L, 1, 1);
   lua_pushvalue(L, -1);
+  lua_setfield(L, LUA_REGISTRYINDEX, WATCH_MODULE);
+  lua_getfield(L, -1, "hook_seed");
+  lua_getglobal(L, "demon");
+  if (override) lua_pushinteger(L, (lua_Integer)seed);
+  else lua_pushnil(L);
+  lua_call(L, 2, 1);
   lua_setfield(L, LUA_REGISTRYINDEX, WATCH_REG);
-  lua_call(L, 2, 0);
+  lua_pop(L, 1);
 }
 
 /* ** Calling Lua ******************************************************** */
@@ -179,144 +167,65 @@ static void set_error(wt_state *w, const char *fmt, ...) {
 
 /* ** What the script returned ****************************************** */
 
-/* The first word of the help, capitalised: "isolate the dense side" -> "Isolate". */
-static void default_label(wt_key *k) {
-  size_t n = strcspn(k->help, " ,;:.");
-  if (n >= sizeof k->label) n = sizeof k->label - 1;
-  memcpy(k->label, k->help, n);
-  k->label[n] = '\0';
-  if (n == 0) snprintf(k->label, sizeof k->label, "%s", "Scenario");
-  k->label[0] = (char)toupper((unsigned char)k->label[0]);
-}
-
-static int string_field(lua_State *L, int t, const char *key, char *out, size_t outlen,
-                        wt_state *w, const char *where) {
-  int type = lua_getfield(L, t, key);
-  if (type == LUA_TSTRING) snprintf(out, outlen, "%s", lua_tostring(L, -1));
+/* A string field of the table at t, copied into out ("" if nil). */
+static void copy_string(lua_State *L, int t, const char *key, char *out, size_t outlen) {
+  if (lua_getfield(L, t, key) == LUA_TSTRING) snprintf(out, outlen, "%s", lua_tostring(L, -1));
   lua_pop(L, 1);
-  if (type == LUA_TSTRING || type == LUA_TNIL) return 0;
-  set_error(w, "watch: %s.%s: expected a string", where, key);
-  return -1;
 }
 
-/* keys[ch] at the top of the stack, with ch at -2. */
-static int read_key(lua_State *L, wt_state *w) {
-  if (lua_type(L, -2) != LUA_TSTRING || lua_rawlen(L, -2) != 1) {
-    set_error(w, "watch: keys: each key must be a single character, got '%s'",
-              lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : luaL_typename(L, -2));
-    return -1;
+/* The keys of watch.scenario's answer (at t): checked and sorted there. */
+static void copy_keys(lua_State *L, int t, wt_state *w) {
+  lua_getfield(L, t, "keys");
+  int n = (int)lua_rawlen(L, -1);
+  for (int i = 1; i <= n && w->nkeys < WT_MAXKEYS; i++) {
+    lua_rawgeti(L, -1, i);
+    wt_key *k = &w->keys[w->nkeys++];
+    memset(k, 0, sizeof *k);
+    lua_getfield(L, -1, "char");
+    k->ch = (unsigned char)lua_tostring(L, -1)[0];
+    lua_pop(L, 1);
+    copy_string(L, lua_gettop(L), "help", k->help, sizeof k->help);
+    copy_string(L, lua_gettop(L), "label", k->label, sizeof k->label);
+    lua_pop(L, 1);
   }
-  const char *ks = lua_tostring(L, -2);
-  unsigned char ch = (unsigned char)ks[0];
-  if (ch < 0x21 || ch > 0x7e || strchr(keys_chars(), ch)) {
-    set_error(w, "watch: keys['%s']: that key is one of watch's own (%s)", ks, keys_written());
-    return -1;
-  }
-  if (w->nkeys >= WT_MAXKEYS) {
-    set_error(w, "watch: keys: at most %d keys", WT_MAXKEYS);
-    return -1;
-  }
-  wt_key *k = &w->keys[w->nkeys];
-  memset(k, 0, sizeof *k);
-  k->ch = ch;
-  if (lua_isfunction(L, -1)) {
-    snprintf(k->help, sizeof k->help, "the scenario's key %c", ch);
-    snprintf(k->label, sizeof k->label, "%c", ch);
-    w->nkeys++;
-    return 0;
-  }
-  char where[32];
-  snprintf(where, sizeof where, "keys['%s']", ks);
-  if (!lua_istable(L, -1)) {
-    set_error(w, "watch: %s: expected a function or a table { help = '...', fn = function(sim) ... end }",
-              where);
-    return -1;
-  }
-  for (lua_pushnil(L); lua_next(L, -2); lua_pop(L, 1)) {
-    const char *f = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : "?";
-    if (strcmp(f, "help") && strcmp(f, "fn") && strcmp(f, "label")) {
-      lua_pop(L, 2);
-      set_error(w, "watch: %s: unknown key '%s' (expected help, fn, label)", where, f);
-      return -1;
-    }
-  }
-  lua_getfield(L, -1, "fn");
-  int isfn = lua_isfunction(L, -1);
-  lua_pop(L, 1);
-  if (!isfn) {
-    set_error(w, "watch: %s.fn: expected a function (called as fn(sim))", where);
-    return -1;
-  }
-  if (string_field(L, lua_gettop(L), "help", k->help, sizeof k->help, w, where) ||
-      string_field(L, lua_gettop(L), "label", k->label, sizeof k->label, w, where))
-    return -1;
-  if (k->label[0] == '\0') default_label(k);
-  w->nkeys++;
-  return 0;
-}
-
-static int by_char(const void *a, const void *b) {
-  return ((const wt_key *)a)->ch - ((const wt_key *)b)->ch;
-}
-
-/* The keys table at the top of the stack. */
-static int read_keys(lua_State *L, wt_state *w) {
-  if (!lua_istable(L, -1)) {
-    set_error(w, "watch: keys: expected a table like { i = { help = '...', fn = function(sim) ... end } }");
-    return -1;
-  }
-  for (lua_pushnil(L); lua_next(L, -2); lua_pop(L, 1))
-    if (read_key(L, w) != 0) {
-      lua_pop(L, 2);
-      return -1;
-    }
-  qsort(w->keys, (size_t)w->nkeys, sizeof *w->keys, by_char);
-  lua_pushvalue(L, -1);
   w->keys_ref = luaL_ref(L, LUA_REGISTRYINDEX);
-  return 0;
 }
 
-/* A returned table: { sim = ..., title = ..., caption = ..., keys = ... },
-   nothing else. */
-static int read_table(lua_State *L, wt_state *w) {
-  int t = lua_gettop(L);
-  for (lua_pushnil(L); lua_next(L, t); lua_pop(L, 1)) {
-    const char *f = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : "?";
-    if (strcmp(f, "sim") && strcmp(f, "title") && strcmp(f, "caption") && strcmp(f, "keys")) {
-      lua_pop(L, 2);
-      set_error(w, "watch: the script's table has an unknown key '%s' (expected sim, title, caption, keys)", f);
-      return -1;
-    }
-  }
-  lua_getfield(L, t, "sim");
-  if (demon_tosim(L, -1) == NULL) {
-    set_error(w, "watch: the script's table needs sim = a demon.sim (an open one), got %s",
-              luaL_typename(L, -1));
-    return -1;
-  }
-  w->sim_ref = luaL_ref(L, LUA_REGISTRYINDEX);
-  if (string_field(L, t, "title", w->title, sizeof w->title, w, "the script's table") ||
-      string_field(L, t, "caption", w->caption, sizeof w->caption, w, "the script's table"))
-    return -1;
-  if (lua_getfield(L, t, "keys") != LUA_TNIL && read_keys(L, w) != 0) return -1;
-  lua_pop(L, 1);
-  return 0;
+static int l_is_sim(lua_State *L) {
+  lua_pushboolean(L, demon_tosim(L, 1) != NULL);
+  return 1;
 }
 
-/* The script's result at the top of the stack. */
+/* The script's result at the top of the stack, read through
+   watch.scenario (lua/watch.lua): the checks of what a scenario may
+   return live there, with the view's own keys (keys.c) given to it. */
 static int read_result(lua_State *L, wt_state *w) {
-  if (demon_tosim(L, -1)) {
-    lua_pushvalue(L, -1);
-    w->sim_ref = luaL_ref(L, LUA_REGISTRYINDEX);
-  } else if (lua_istable(L, -1)) {
-    if (read_table(L, w) != 0) return -1;
-  } else {
-    set_error(w, "watch: the script returned %s: it must end with `return sim` "
-                 "(a demon.sim) or `return { sim = sim, title = ..., keys = ... }`",
-              lua_isnil(L, -1) ? "nothing" : luaL_typename(L, -1));
+  lua_pushvalue(L, -1);
+  w->value_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+  lua_getfield(L, LUA_REGISTRYINDEX, WATCH_MODULE);
+  lua_getfield(L, -1, "scenario");
+  lua_remove(L, -2);
+  lua_insert(L, -2);
+  lua_createtable(L, 0, 3);
+  lua_pushstring(L, keys_chars());
+  lua_setfield(L, -2, "chars");
+  lua_pushstring(L, keys_written());
+  lua_setfield(L, -2, "written");
+  lua_pushinteger(L, WT_MAXKEYS);
+  lua_setfield(L, -2, "max");
+  lua_pushcfunction(L, l_is_sim);
+  if (lua_pcall(L, 3, 1, 0) != LUA_OK) {           /* its words, without a traceback */
+    const char *msg = lua_tostring(L, -1);
+    set_error(w, "%s", msg ? msg : "watch: the script's result could not be read");
     return -1;
   }
-  w->value_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+  int t = lua_gettop(L);
+  lua_getfield(L, t, "sim");
+  w->sim_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+  copy_string(L, t, "title", w->title, sizeof w->title);
+  copy_string(L, t, "caption", w->caption, sizeof w->caption);
+  copy_keys(L, t, w);
+  lua_pop(L, 1);
   return 0;
 }
 
@@ -477,10 +386,9 @@ int scr_key(wt_state *w, int ch) {
   w->task_ref = luaL_ref(L, LUA_REGISTRYINDEX);
   w->task = co;
   w->task_key = ch;
-  lua_rawgeti(L, LUA_REGISTRYINDEX, w->keys_ref);
-  char ks[2] = {(char)ch, '\0'};
-  if (lua_getfield(L, -1, ks) == LUA_TTABLE) lua_getfield(L, -1, "fn");
-  else lua_pushvalue(L, -1);
+  lua_rawgeti(L, LUA_REGISTRYINDEX, w->keys_ref);   /* as w->keys: { char, help, label, fn } */
+  lua_rawgeti(L, -1, (lua_Integer)(k - w->keys) + 1);
+  lua_getfield(L, -1, "fn");
   lua_xmove(L, co, 1);
   lua_settop(L, 0);
   lua_rawgeti(L, LUA_REGISTRYINDEX, w->sim_ref);
