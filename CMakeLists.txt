@@ -54,6 +54,13 @@ if(DEMON_SANITIZE)
   target_compile_options(demon_engine PRIVATE -fno-sanitize=nonnull-attribute)
 endif()
 
+# The analysis numerics (src/analysis/): pure C and GSL like the engine,
+# for the theory beside the simulation (the Markov-chain solver).
+file(GLOB ANALYSIS_SOURCES CONFIGURE_DEPENDS src/analysis/*.c)
+add_library(demon_analysis STATIC ${ANALYSIS_SOURCES})
+target_include_directories(demon_analysis PUBLIC src/analysis)
+target_link_libraries(demon_analysis PUBLIC GSL::gsl m)
+
 # The Lua-side library (lua/*.lua), embedded in the binary as C strings.
 file(GLOB LUA_LIBRARY CONFIGURE_DEPENDS lua/*.lua)
 set(EMBEDDED_C ${CMAKE_BINARY_DIR}/embedded_lua.c)
@@ -79,7 +86,7 @@ file(GLOB TUI_SOURCES CONFIGURE_DEPENDS src/tui/*.c)
 add_executable(demon src/main.c src/bench.c src/bench_against.c ${BINDING_SOURCES} ${TUI_SOURCES} ${EMBEDDED_C} ${COMMIT_C})
 add_dependencies(demon demon_commit)
 target_include_directories(demon PRIVATE src src/lua src/tui ${LUA_INCLUDE_DIR} ${CURSES_INCLUDE_DIRS})
-target_link_libraries(demon PRIVATE demon_engine ${LUA_LIBRARIES} ${CURSES_LIBRARIES})
+target_link_libraries(demon PRIVATE demon_engine demon_analysis ${LUA_LIBRARIES} ${CURSES_LIBRARIES})
 target_compile_definitions(demon PRIVATE _POSIX_C_SOURCE=200809L _XOPEN_SOURCE_EXTENDED
                            DEMON_VERSION="${PROJECT_VERSION}")
 

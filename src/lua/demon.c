@@ -48,6 +48,8 @@ void demon_openlibs(lua_State *L) {
   lua_setfield(L, -2, "demon");
   lua_pushcfunction(L, dl_open_stats);
   lua_setfield(L, -2, "demon.stats");
+  lua_pushcfunction(L, dl_open_chain);
+  lua_setfield(L, -2, "demon.chain");
   lua_pushcfunction(L, dl_open_atomic);
   lua_setfield(L, -2, "demon.atomic");
   lua_pop(L, 1);

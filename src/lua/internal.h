@@ -15,6 +15,7 @@
 **         interrupt.c SIGINT and SIGTERM, the flag, the hook, the watchdog
 **         fields.c coarse-grained fields (demon.fields) and the flux function
 **         stats.c  demon.stats: GSL histograms, means, kernel densities
+**         chain.c  demon.chain: birth-death chains on a 2-D lattice
 **         report.c how an error that no pcall caught is shown
 **
 ** Argument checking is done here and only here: the engine trusts its
@@ -221,6 +222,8 @@ int dl_record_write(lua_State *L, const char *path, const dl_record *r, char *er
 
 /* stats.c: the module demon.stats (preloaded by demon_openlibs) */
 int dl_open_stats(lua_State *L);
+/* chain.c: the module demon.chain (src/analysis/chain.h in Lua) */
+int dl_open_chain(lua_State *L);
 
 /* embedded.c */
 void dl_preload_embedded(lua_State *L);
