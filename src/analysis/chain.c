@@ -56,6 +56,9 @@ static int leaves_lattice(const mc_spec *sp, int k, int i, int j) {
   }
 }
 
+/* A number for a message: "nan" rather than the C library's "-nan". */
+static double shown(double x) { return isnan(x) ? NAN : x; }
+
 static mc_status check_rates(const mc_spec *sp, char *err, size_t errlen) {
   const double *rates[4] = {sp->up1, sp->down1, sp->up2, sp->down2};
   for (int k = 0; k < 4; k++) {
@@ -67,7 +70,7 @@ static mc_status check_rates(const mc_spec *sp, char *err, size_t errlen) {
         if (!isfinite(r) || r < 0)
           return mc_fail(MC_EINVAL, err, errlen,
                          "%s[%ld], state (%d, %d): expected a finite rate >= 0, got %g",
-                         rate_names[k], at + 1, i, j, r);
+                         rate_names[k], at + 1, i, j, shown(r));
         if (r != 0 && leaves_lattice(sp, k, i, j))
           return mc_fail(MC_EINVAL, err, errlen,
                          "%s[%ld], state (%d, %d): the jump leaves the lattice, so its rate "
@@ -119,9 +122,9 @@ static void copy_rates(mc_chain *c, const mc_spec *sp) {
 
 mc_chain *mc_new(const mc_spec *sp, mc_status *st, char *err, size_t errlen) {
   if (sp->n1 < 0 || sp->n2 < 0 || sp->n1 > 100000 || sp->n2 > 100000 ||
-      (double)(sp->n1 + 1) * (sp->n2 + 1) > 1e8) {
+      (double)(sp->n1 + 1) * (sp->n2 + 1) > 1e7) {
     *st = mc_fail(MC_EINVAL, err, errlen, "n1 = %d, n2 = %d: expected 0..100000 each and at "
-                  "most 1e8 states", sp->n1, sp->n2);
+                  "most 1e7 states", sp->n1, sp->n2);
     return NULL;
   }
   if ((*st = check_windows(sp, err, errlen)) || (*st = check_rates(sp, err, errlen))) return NULL;
@@ -540,7 +543,7 @@ static mc_status window_law(const mc_chain *c, const double *from, double *mu, c
       double p = from[mc_lattice_index(c, i, (int)j)];
       if (!isfinite(p) || p < 0)
         return mc_fail(MC_EINVAL, err, errlen, "the starting law at state (%d, %d): expected a "
-                       "finite weight >= 0, got %g", i, (int)j, p);
+                       "finite weight >= 0, got %g", i, (int)j, shown(p));
       total += mu[s] = p;
     }
   if (!(total > 0)) return mc_fail(MC_EINVAL, err, errlen, "the starting law has no weight in the windows");

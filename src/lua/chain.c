@@ -144,7 +144,8 @@ static int chain_new(lua_State *L) {
   int n1 = (int)dl_integer(L, -1, &q, 0, 100000);
   lua_pop(L, 1);
   int n2 = (int)dl_optinteger(L, 1, "n2", &p, 0, 100000, 0);
-  if ((double)(n1 + 1) * (n2 + 1) > 1e8) return dl_error(L, &p, "more than 1e8 states");
+  double states = (double)(n1 + 1) * (n2 + 1);
+  if (states > 1e7) return dl_error(L, &p, "(n1+1)(n2+1) = %f: more than 1e7 states", states);
   long n = (long)(n1 + 1) * (n2 + 1);
   double *x[4];
   for (int k = 0; k < 4; k++) x[k] = scratch(L, (size_t)n, sizeof(double));
