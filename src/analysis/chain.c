@@ -584,7 +584,7 @@ static double l1_distance(const double *a, const double *b, long n) {
 
 /* Alternate the entrances into A and into B until the law of the
    entrances into A stops changing (the entrance chain forgets its start
-   geometrically; 10000 rounds without settling to 1e-13 is an error).
+   geometrically; 1000 rounds without settling to 1e-13 is an error).
    scratch holds two laws. */
 static mc_status alternate(const factors *fa, const factors *fb, double *nu_a, double *nu_b,
                            double *scratch, int *rounds, char *err, size_t errlen) {
@@ -595,7 +595,7 @@ static mc_status alternate(const factors *fa, const factors *fb, double *nu_a, d
   for (long s = 0; s < c->nstates; s++) nb += fb->target[s];
   for (long s = 0; s < c->nstates; s++) nu_b[s] = fb->target[s] ? 1.0 / (double)nb : 0;
   memset(nu_a, 0, bytes);
-  for (*rounds = 1; *rounds <= 10000; ++*rounds) {
+  for (*rounds = 1; *rounds <= 1000; ++*rounds) {
     memcpy(previous, nu_a, bytes);
     memcpy(start, nu_b, bytes);
     entrance_of(fa, start, nu_a, NULL);
@@ -603,7 +603,7 @@ static mc_status alternate(const factors *fa, const factors *fb, double *nu_a, d
     entrance_of(fb, start, nu_b, NULL);
     if (l1_distance(nu_a, previous, c->nstates) < 1e-13) return MC_OK;
   }
-  return mc_fail(MC_ENUMERIC, err, errlen, "the entrance laws did not settle in 10000 rounds");
+  return mc_fail(MC_ENUMERIC, err, errlen, "the entrance laws did not settle in 1000 rounds");
 }
 
 static double mean_over(const double *law, const double *x, long n) {

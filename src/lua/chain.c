@@ -339,13 +339,27 @@ static int chain_residence(lua_State *L) {
   return 1;
 }
 
-/* The walk's common keys: start, seed, max_jumps. */
-static mc_walk walk_arg(lua_State *L, int t, const mc_chain *c, const dl_place *p) {
+/* The table of a walk (argument 2, keys the allowed ones) and its common
+   keys: start, seed, max_jumps. */
+static mc_walk walk_arg(lua_State *L, const mc_chain *c, const dl_place *p,
+                        const char *const keys[], const char *example) {
+  dl_checktable(L, 2, p, example);
+  dl_checkkeys(L, 2, p, keys);
+  lua_settop(L, 2);
   mc_walk w = {0, 0, 0, 1e10, &demon_interrupted};
-  state_arg(L, t, "start", c, p, &w.i, &w.j);
-  w.seed = (unsigned long)dl_optinteger(L, t, "seed", p, 0, 4294967295LL, 1);
-  w.max_jumps = dl_optnumber(L, t, "max_jumps", p, DL_POSITIVE, 1e10);
+  state_arg(L, 2, "start", c, p, &w.i, &w.j);
+  w.seed = (unsigned long)dl_optinteger(L, 2, "seed", p, 0, 4294967295LL, 1);
+  w.max_jumps = dl_optnumber(L, 2, "max_jumps", p, DL_POSITIVE, 1e10);
   return w;
+}
+
+/* t[key], a number > 0 that must be there. */
+static double positive_number(lua_State *L, int t, const char *key, const dl_place *p) {
+  dl_field(L, t, key);
+  dl_place q = dl_key(p, key);
+  double x = dl_number(L, -1, &q, DL_POSITIVE);
+  lua_pop(L, 1);
+  return x;
 }
 
 /* c:sample{ start = { i, j }, time =, step =, seed = 1, max_jumps = 1e10 }
@@ -354,18 +368,8 @@ static int chain_sample(lua_State *L) {
   mc_chain *c = check_chain(L, 1);
   dl_place p = dl_place_of("chain:sample");
   static const char *const keys[] = {"start", "time", "step", "seed", "max_jumps", NULL};
-  dl_checktable(L, 2, &p, "a table like { start = { 0, 0 }, time = 1e4, step = 1, seed = 1 }");
-  dl_checkkeys(L, 2, &p, keys);
-  lua_settop(L, 2);
-  mc_walk w = walk_arg(L, 2, c, &p);
-  dl_field(L, 2, "time");
-  dl_place qt = dl_key(&p, "time");
-  double time = dl_number(L, -1, &qt, DL_POSITIVE);
-  lua_pop(L, 1);
-  dl_field(L, 2, "step");
-  dl_place qs = dl_key(&p, "step");
-  double step = dl_number(L, -1, &qs, DL_POSITIVE);
-  lua_pop(L, 1);
+  mc_walk w = walk_arg(L, c, &p, keys, "a table like { start = { 0, 0 }, time = 1e4, step = 1, seed = 1 }");
+  double time = positive_number(L, 2, "time", &p), step = positive_number(L, 2, "step", &p);
   if (time / step > 1e8) return dl_error(L, &p, "time/step = %f: more than 1e8 samples", time / step);
   long ns = (long)floor(time / step) + 1, n = mc_lattice_size(c);
   int *si = scratch(L, (size_t)ns, sizeof *si), *sj = scratch(L, (size_t)ns, sizeof *sj);
@@ -397,10 +401,7 @@ static int chain_passage(lua_State *L) {
   mc_chain *c = check_chain(L, 1);
   dl_place p = dl_place_of("chain:passage");
   static const char *const keys[] = {"start", "target", "count", "seed", "max_jumps", NULL};
-  dl_checktable(L, 2, &p, "a table like { start = { 0, 0 }, target = t, count = 1000, seed = 1 }");
-  dl_checkkeys(L, 2, &p, keys);
-  lua_settop(L, 2);
-  mc_walk w = walk_arg(L, 2, c, &p);
+  mc_walk w = walk_arg(L, c, &p, keys, "a table like { start = { 0, 0 }, target = t, count = 1000, seed = 1 }");
   dl_field(L, 2, "count");
   dl_place qc = dl_key(&p, "count");
   long count = (long)dl_integer(L, -1, &qc, 1, 100000000);

@@ -141,5 +141,44 @@ do
   check(zero[1] == 0 and zero[3] == 0, "a walk that starts on the target takes no time")
 end
 
+-- residence times in a 2-D double well (a well of i + j, a valley along
+-- i = j) against the flips of a long run as analysis.flips counts them,
+-- with hysteresis A = {i + j >= 14}, B = {i + j <= 6}.  The residences of
+-- a Markov chain are independent (each flip starts afresh from the
+-- entrance law), so their standard error is sd/sqrt(count); sampling the
+-- run every dt sees each flip up to dt late, a bias of at most dt.
+do
+  local analysis = require "demon.analysis"
+  local n, height, valley = 10, 2, 2
+  local function U(i, j)
+    local x, y = (i + j - n) / (n / 2), (i - j) / n
+    return height * (x * x - 1) ^ 2 + valley * y * y
+  end
+  local function rate(i, j, di, dj)
+    local a, b = i + di, j + dj
+    if a < 0 or a > n or b < 0 or b > n then return 0 end
+    return math.exp(-(U(a, b) - U(i, j)) / 2)
+  end
+  local well = chain.new { n1 = n, n2 = n, rates = function(i, j)
+    return rate(i, j, 1, 0), rate(i, j, -1, 0), rate(i, j, 0, 1), rate(i, j, 0, -1)
+  end }
+  local r = well:residence(function(i, j) return i + j >= 14 end, function(i, j) return i + j <= 6 end)
+  local T, dt = 1e5, 0.25
+  local run = well:sample { start = { 5, 5 }, time = T, step = dt, seed = 3 }
+  local t, v = {}, {}
+  for q = 1, #run.i do t[q], v[q] = (q - 1) * dt, run.i[q] + run.j[q] - n end
+  local f = analysis.flips(t, v, { h = 3.5 })
+  local count, mean, sq = #f.residences, 0, 0
+  for _, d in ipairs(f.residences) do mean = mean + d end
+  mean = mean / count
+  for _, d in ipairs(f.residences) do sq = sq + (d - mean) ^ 2 end
+  local se = math.sqrt(sq / (count - 1) / count)
+  local exact = (r.a + r.b) / 2                   -- residences of both kinds alternate
+  print(string.format("residence in a 2-D double well: %d flips, %.3f +- %.3f, exact %.3f (a %.3f, b %.3f, %d rounds)",
+                      count, mean, se, exact, r.a, r.b, r.rounds))
+  check(count > 500, "enough flips: %d", count)
+  check(math.abs(mean - exact) < 4 * se + dt, "residence: sampled %.4g +- %.2g, exact %.4g", mean, se, exact)
+end
+
 if failures > 0 then error(failures .. " check(s) failed") end
 print("chain_gillespie: all checks passed")
