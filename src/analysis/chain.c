@@ -27,9 +27,10 @@
 ** relative error of a few units of rounding per operation along its way:
 ** pi is as accurate at 1e-250 as at 1e-2 (tests/lua/chain_exact.lua).
 ** The stationary law of layer 0 is GTH's own: the last pivot is an exact
-** zero and the law is read from L.  Layers are rescaled to their largest
-** value as the sweep goes up, and pi's logarithm is available, so that
-** nothing overflows and nothing above the smallest double underflows.
+** zero and the law is read from L.  Layers are scaled by powers of two
+** (exactly) as the sweep goes up and the exponents kept, and pi's
+** logarithm is available, so that nothing overflows and nothing above the
+** smallest double underflows.
 **
 ** A 1-D chain (n2 = 0) has blocks of one state: S_i is then the rate
 ** down1(i) and pi(i+1)/pi(i) = up1(i)/down1(i+1), the product formula.
@@ -41,6 +42,8 @@
 #include <gsl/gsl_blas.h>
 #include <gsl/gsl_matrix.h>
 #include "chain_internal.h"
+
+#define LN2 0.69314718055994530942             /* log 2 */
 
 /* ** The chain ********************************************************** */
 
@@ -451,6 +454,15 @@ static void sweep_columns(const factors *f, double *b, double *x) {
   }
 }
 
+/* MC_OK if x[0..n-1] are all finite (rates near the largest double can
+   make a sum overflow). */
+static mc_status finite_or_fail(const double *x, long n, const char *what, char *err, size_t errlen) {
+  for (long k = 0; k < n; k++)
+    if (!isfinite(x[k]))
+      return mc_fail(MC_ENUMERIC, err, errlen, "the %s left the range of a double: rescale the rates", what);
+  return MC_OK;
+}
+
 static void to_lattice(const mc_chain *c, const double *per_state, double *lattice, double outside) {
   for (long k = 0; k < c->lattice; k++) lattice[k] = outside;
   for (int i = 0; i <= c->n1; i++)
@@ -481,6 +493,7 @@ mc_status mc_mfpt(const mc_chain *c, const unsigned char *target, double *tau, c
   else {
     for (long s = 0; s < c->nstates; s++) b[s] = marks[s] ? 0 : 1;
     sweep_columns(&f, b, x);
+    st = finite_or_fail(x, c->nstates, "passage times", err, errlen);
     to_lattice(c, x, tau, NAN);
   }
   free(b);
@@ -492,9 +505,9 @@ mc_status mc_mfpt(const mc_chain *c, const unsigned char *target, double *tau, c
 
 /* ** Entrance laws ****************************************************** */
 
-/* One step up of the row sweep: w_i+1 = (rho_i+1 + w_i |A_i,i+1|) S_i+1^-1,
-   into w + first[i+1]. */
-static void row_step_up(const factors *f, int i, const double *rho, double *w) {
+/* The right-hand side of one step up of the row sweep, rho_i+1 +
+   w_i |A_i,i+1|, into w + first[i+1]. */
+static void row_rhs_up(const factors *f, int i, const double *rho, double *w) {
   const mc_chain *c = f->c;
   double *next = w + c->first[i + 1];
   memcpy(next, rho + c->first[i + 1], (size_t)mc_layer_size(c, i + 1) * sizeof *next);
@@ -502,7 +515,12 @@ static void row_step_up(const factors *f, int i, const double *rho, double *w) {
     double up = coupling_up(f, s);
     if (up > 0) next[mc_state(c, i + 1, (int)j) - c->first[i + 1]] += w[s] * up;
   }
-  solve_row(f->lu[i + 1], next);
+}
+
+/* One step up: w_i+1 = (rho_i+1 + w_i |A_i,i+1|) S_i+1^-1. */
+static void row_step_up(const factors *f, int i, const double *rho, double *w) {
+  row_rhs_up(f, i, rho, w);
+  solve_row(f->lu[i + 1], w + f->c->first[i + 1]);
 }
 
 /* w A = mu (mu, w per numbered state; mu is overwritten by rho). */
@@ -563,6 +581,7 @@ mc_status mc_entrance(const mc_chain *c, const unsigned char *target, const doub
   if (!st) st = factor_target(c, target, &f, &marks, err, errlen);
   if (!st) {
     entrance_of(&f, mu, w, occ);
+    st = finite_or_fail(occ ? occ : w, c->nstates, "occupation times", err, errlen);
     to_lattice(c, w, into, 0);
     if (occupation) to_lattice(c, occ, occupation, 0);
   }
@@ -635,6 +654,8 @@ mc_status mc_residence_times(const mc_chain *c, const unsigned char *a, const un
     for (long s = 0; s < c->nstates; s++) t1[s] = ma[s] ? 0 : 1;
     sweep_columns(&fa, t1, t2);                 /* t2: time to A */
     r->time_b = mean_over(nu_b, t2, c->nstates);
+    if (!isfinite(r->time_a) || !isfinite(r->time_b))
+      st = mc_fail(MC_ENUMERIC, err, errlen, "the residence times left the range of a double");
     to_lattice(c, nu_a, r->entrance_a, 0);
     to_lattice(c, nu_b, r->entrance_b, 0);
   }
@@ -651,21 +672,26 @@ mc_status mc_residence_times(const mc_chain *c, const unsigned char *a, const un
 
 /* ** The stationary law ************************************************* */
 
-/* Scale v[0..m-1] to its largest value 1; returns log of that value
-   (-inf if v is all zero). */
-static double rescale(double *v, long m) {
+/* Scale v[0..m-1] by the power of two that brings its largest value into
+   [1/2, 1) — exactly, with no rounding — and return that power's exponent
+   (0 if v is all zero). */
+static int rescale(double *v, long m) {
   double top = 0;
   for (long k = 0; k < m; k++)
     if (v[k] > top) top = v[k];
-  if (!(top > 0)) return -INFINITY;
-  for (long k = 0; k < m; k++) v[k] /= top;
-  return log(top);
+  if (!(top > 0) || !isfinite(top)) return 0;
+  int exponent;
+  frexp(top, &exponent);
+  for (long k = 0; k < m; k++) v[k] = ldexp(v[k], -exponent);
+  return exponent;
 }
 
 /* pi A = 0: layer 0 from GTH (L^T pi_0 = e_last), the layers above by
-   the row sweep with rho = 0; each layer scaled, its log-scale in
-   logscale[i]. */
-static mc_status stationary_layers(const factors *f, double *pi, double *logscale, double *zero,
+   the row sweep with rho = 0; each layer scaled by a power of two, its
+   exponent (an integer, exact) in scale[i].  In an irreducible chain no
+   state has pi = 0: a zero, or an overflow, means that a layer's law spans
+   more than the range of a double. */
+static mc_status stationary_layers(const factors *f, double *pi, double *scale, double *zero,
                                    char *err, size_t errlen) {
   const mc_chain *c = f->c;
   long m0 = mc_layer_size(c, 0);
@@ -673,42 +699,53 @@ static mc_status stationary_layers(const factors *f, double *pi, double *logscal
   pi[m0 - 1] = 1;
   gsl_vector_view v = gsl_vector_view_array(pi, (size_t)m0);
   gsl_blas_dtrsv(CblasLower, CblasTrans, CblasUnit, f->lu[0], &v.vector);
-  logscale[0] = rescale(pi, m0);
+  scale[0] = rescale(pi, m0);
   for (int i = 0; i < c->n1; i++) {
-    row_step_up(f, i, zero, pi);
-    logscale[i + 1] = logscale[i] + rescale(pi + c->first[i + 1], mc_layer_size(c, i + 1));
+    /* scaled before the solve as well as after, so that neighbouring
+       layers may differ by more than the range of a double */
+    double *next = pi + c->first[i + 1];
+    long m = mc_layer_size(c, i + 1);
+    row_rhs_up(f, i, zero, pi);
+    int before = rescale(next, m);
+    solve_row(f->lu[i + 1], next);
+    scale[i + 1] = scale[i] + before + rescale(next, m);
   }
-  for (long s = 0; s < c->nstates; s++)
-    if (!isfinite(pi[s]))
-      return mc_fail(MC_ENUMERIC, err, errlen, "the stationary law overflowed inside a layer");
+  for (int i = 0; i <= c->n1; i++)
+    MC_FOR_LAYER(c, i, s, j)
+      if (!isfinite(pi[s]) || !(pi[s] > 0))
+        return mc_fail(MC_ENUMERIC, err, errlen, "the stationary law spans more than the range "
+                       "of a double inside layer i = %d: narrow its window", i);
   return MC_OK;
 }
 
-/* log of the total weight sum_i exp(logscale_i) sum(pi_i). */
-static double log_total(const mc_chain *c, const double *pi, const double *logscale) {
+/* log of the total weight sum_i 2^scale_i sum(pi_i). */
+static double log_total(const mc_chain *c, const double *pi, const double *scale) {
   double top = -INFINITY, sum = 0;
   for (int i = 0; i <= c->n1; i++)
-    if (logscale[i] > top) top = logscale[i];
+    if (scale[i] > top) top = scale[i];
   for (int i = 0; i <= c->n1; i++) {
     double layer = 0;
     MC_FOR_LAYER(c, i, s, j) layer += pi[s];
-    sum += layer * exp(logscale[i] - top);
+    sum += ldexp(layer, (int)(scale[i] - top));
   }
-  return top + log(sum);
+  return top * LN2 + log(sum);
 }
 
-/* The largest relative imbalance of a state, over states with p > 1e-290. */
-static double balance_residual(const mc_chain *c, const double *p) {
+/* The largest relative imbalance |inflow - outflow| / max(inflow, outflow)
+   of a state, from log pi so that no value underflows: the inflow over
+   the outflow is sum_n exp(log pi_n + log rate(n -> s) - log pi_s - log out_s). */
+static double balance_residual(const mc_chain *c, const double *logp) {
   double worst = 0;
   for (long s = 0; s < c->nstates; s++) {
-    if (!(p[s] > 1e-290)) continue;
+    double out = mc_out_rate(c, s);
+    if (!(out > 0) || !isfinite(logp[s])) continue;
     long nb[4];
-    double rate[4], in = 0, out = p[s] * mc_out_rate(c, s);
+    double rate[4], ratio = 0;
     neighbours(c, s, 0, nb, rate);
     for (int k = 0; k < 4; k++)
-      if (nb[k] >= 0) in += p[nb[k]] * rate[k];
-    double scale = in > out ? in : out;
-    if (scale > 0 && fabs(in - out) / scale > worst) worst = fabs(in - out) / scale;
+      if (nb[k] >= 0 && rate[k] > 0) ratio += exp(logp[nb[k]] + log(rate[k]) - logp[s] - log(out));
+    double imbalance = fabs(ratio - 1) / (ratio > 1 ? ratio : 1);
+    if (imbalance > worst) worst = imbalance;
   }
   return worst;
 }
@@ -719,28 +756,32 @@ mc_status mc_stationary(const mc_chain *c, double *pi, double *logpi, double *re
   if (st) return st;
   factors f = {c, NULL, NULL};
   double *p = malloc((size_t)c->nstates * sizeof *p), *zero = calloc((size_t)c->nstates, sizeof *zero);
-  double *logscale = malloc(((size_t)c->n1 + 1) * sizeof *logscale);
+  double *exponents = malloc(((size_t)c->n1 + 1) * sizeof *exponents);
   double *logp = malloc((size_t)c->nstates * sizeof *logp);
-  if (!p || !zero || !logscale || !logp) st = mc_fail(MC_ENOMEM, err, errlen, "out of memory");
+  if (!p || !zero || !exponents || !logp) st = mc_fail(MC_ENOMEM, err, errlen, "out of memory");
   if (!st) st = factor(&f, err, errlen);
-  if (!st) st = stationary_layers(&f, p, logscale, zero, err, errlen);
+  if (!st) st = stationary_layers(&f, p, exponents, zero, err, errlen);
   if (!st) {
-    double lz = log_total(c, p, logscale);
+    double lz = log_total(c, p, exponents);
     for (int i = 0; i <= c->n1; i++)
       MC_FOR_LAYER(c, i, s, j) {
-        double lp = p[s] > 0 ? log(p[s]) + logscale[i] - lz : -INFINITY;
+        double lp = log(p[s]) + exponents[i] * LN2 - lz;
         logp[s] = lp;
         p[s] = exp(lp);
         if (p[s] < DBL_MIN) p[s] = 0;        /* no denormals: tiny values are 0 */
       }
     if (logpi) to_lattice(c, logp, logpi, -INFINITY);
     to_lattice(c, p, pi, 0);
-    *residual = balance_residual(c, p);
+    /* a few hundred roundings at most (see the top); far more means the
+       arithmetic broke down, and the law is not returned as if it held */
+    if ((*residual = balance_residual(c, logp)) > 1e-8)
+      st = mc_fail(MC_ENUMERIC, err, errlen, "the stationary law does not balance: a state's "
+                   "inflow and outflow differ by %.3g of its outflow", *residual);
   }
   factors_free(&f);
   free(p);
   free(zero);
-  free(logscale);
+  free(exponents);
   free(logp);
   return st;
 }

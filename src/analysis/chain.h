@@ -60,8 +60,9 @@ int mc_in_window(const mc_chain *c, int i, int j);
 /* The stationary law pi (lattice-wide, 0 outside the windows), and if
    logpi is not NULL its natural logarithm (-inf outside), which keeps the
    values below the smallest double.  *residual: the largest relative
-   imbalance |inflow - outflow| / outflow of a state over the states with
-   pi > 1e-290.  MC_EREDUCIBLE if the chain is not irreducible. */
+   imbalance |inflow - outflow| / max(inflow, outflow) of a state, from
+   log pi (about 1e-13; above 1e-8, MC_ENUMERIC).  MC_EREDUCIBLE if the
+   chain is not irreducible. */
 mc_status mc_stationary(const mc_chain *c, double *pi, double *logpi, double *residual,
                         char *err, size_t errlen);
 

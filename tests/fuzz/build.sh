@@ -1,6 +1,6 @@
-# build.sh — compile the engine and the Lua binding from the sources, for
-# the programs that tests link against them directly (the fuzz targets,
-# the watchdog's test).  Not a test itself.
+# build.sh — compile the engine, the analysis numerics and the Lua binding
+# from the sources, for the programs that tests link against them directly
+# (the fuzz targets, the watchdog's test).  Not a test itself.
 #
 #   source tests/fuzz/build.sh
 #   build_objects CC "FLAGS" OUTDIR path/to/demon    -> OUTDIR/DIR_NAME.o
@@ -14,7 +14,7 @@ lua_cflags() { pkg-config --cflags lua5.4 2>/dev/null || echo -I/usr/include/lua
 lua_libs() { pkg-config --libs lua5.4 2>/dev/null || echo -llua5.4; }
 
 common_flags() {
-  echo "-std=c11 -D_POSIX_C_SOURCE=200809L -I$fuzz_root/src/engine" \
+  echo "-std=c11 -D_POSIX_C_SOURCE=200809L -I$fuzz_root/src/engine -I$fuzz_root/src/analysis" \
        "-I$fuzz_root/src/lua -I$fuzz_root/src $(lua_cflags)"
 }
 
@@ -25,7 +25,7 @@ build_objects() {
   [ -f "$embedded" ] || { echo "build.sh: no $embedded beside $demon"; return 1; }
   mkdir -p "$out"
   local src
-  for src in "$fuzz_root"/src/engine/*.c "$fuzz_root"/src/lua/*.c "$embedded"; do
+  for src in "$fuzz_root"/src/engine/*.c "$fuzz_root"/src/analysis/*.c "$fuzz_root"/src/lua/*.c "$embedded"; do
     echo "$src"
   done | xargs -P "$(nproc)" -I{} sh -c \
     "$cc $flags $(common_flags) -c {} -o $out/\$(basename \$(dirname {}))_\$(basename {} .c).o" ||

@@ -52,6 +52,16 @@ refused("chain:mfpt: the target holds no state of the windows", c.mfpt, c, funct
 local stuck = line { up1 = { 1, 0, 1, 0 } }             -- (1) cannot go up to (2)
 refused("chain:stationary: the chain is not irreducible on its windows: state (2, 0) cannot be reached from state (0, 0)",
         stuck.stationary, stuck)
+-- neighbouring layers 1e608 apart are fine (log pi holds them); the two
+-- states of one layer 1e608 apart are not
+local steep = chain.new { n1 = 1, rates = function(i) return (1 - i) * 1e308, i * 1e-300 end }
+local logpi = steep:stationary { log = true }
+if math.abs(logpi[1] - (math.log(1e-300) - math.log(1e308))) > 1e-12 * 1400 or logpi[2] ~= 0 then
+  failures = failures + 1
+  print(string.format("FAIL: layers 1e608 apart: log pi = %.17g, %.17g", logpi[1], logpi[2]))
+end
+local flat = chain.new { n1 = 0, n2 = 1, rates = function(i, j) return 0, 0, (1 - j) * 1e308, j * 1e-300 end }
+refused("chain:stationary: the stationary law spans more than the range of a double inside layer i = 0", flat.stationary, flat)
 refused("chain:mfpt: the target cannot be reached from state (0, 0)", stuck.mfpt, stuck, function(i) return i == 3 end)
 refused("chain:residence: the sets A and B share state (1, 0)", c.residence, c,
         function(i) return i >= 1 end, function(i) return i <= 1 end)
