@@ -36,10 +36,10 @@ void coll_pair(dm_sim *s, int32_t i, int32_t j) {
   kin_add(s, j, 1);
 
   s->tot.energy_lost += 0.5 * (1 - alpha * alpha) * mu * gn * gn;
-  s->tot.virial[0][0] += rx * J * nx;
-  s->tot.virial[0][1] += rx * J * ny;
-  s->tot.virial[1][0] += ry * J * nx;
-  s->tot.virial[1][1] += ry * J * ny;
+  double w[2][2] = {{rx * J * nx, rx * J * ny}, {ry * J * nx, ry * J * ny}};
+  for (int u = 0; u < 2; u++)
+    for (int v = 0; v < 2; v++) s->tot.virial[u][v] += w[u][v];
+  if (s->flux_on) share_virial(s, i, j, w);
   if (s->fields) fields_collision(s->fields, a->x, a->y, rx, ry, J * nx, J * ny);
   a->ncoll++;
   b->ncoll++;

@@ -199,6 +199,33 @@ long dm_flux_nmax(const dm_sim *s);              /* -1 when not enabled */
 void dm_flux_get(const dm_sim *s, int c, int k, double *time_at, double *out);
 void dm_flux_reset(dm_sim *s);
 
+/* The joint tallies, kept with the flux when there are at most two
+   species: for compartment c in the state (a, b) — a particles of species
+   0 and b of species 1 (always 0 with one species) — time[a (n2 + 1) + b]
+   is the time c has held exactly (a, b), and out[k (n1 + 1)(n2 + 1) +
+   a (n2 + 1) + b] the particles of species k (0, 1) that left it then;
+   n1, n2 are the species counts at the last change of particles (arrays
+   of (n1 + 1)(n2 + 1) and twice that).  Restarted as the flux tallies are.
+   Memory: 3 (n1 + 1)(n2 + 1) doubles a compartment.  dm_flux_joint gives
+   0 (and n1 = n2 = -1) when they are not kept: flux off, or more than two
+   species. */
+int dm_flux_joint(const dm_sim *s, long *n1, long *n2);
+void dm_flux_joint_get(const dm_sim *s, int c, double *time, double *out);
+
+/* Per compartment c and species k, since the simulation was made (or
+   since the number of compartments last changed, which starts them
+   afresh): the particles that left c through its left boundary (moving
+   to -x) and through its right one; summed over c, k and both ways they
+   are totals.gate_crossings (counted since the same moment). */
+void dm_gate_crossings(const dm_sim *s, int c, int k, uint64_t *left, uint64_t *right);
+/* The same split of totals.kinetic_integral and totals.virial: the exact
+   time integral of sum m v (x) v over the particles of species k in
+   compartment c, and the virial of collisions, each partner's half of
+   r_ij (x) dp_j given to its own compartment and species (docs/model.md).
+   Summed over c and k they are the totals, to round-off. */
+void dm_partial_pressure(const dm_sim *s, int c, int k, double kinetic_integral[2][2],
+                         double virial[2][2]);
+
 /* Particle i at the current time. */
 void dm_particle(const dm_sim *s, long i, double *x, double *y,
                  double *vx, double *vy, int *species);

@@ -510,6 +510,7 @@ static inline void advance_to(dm_sim *s, double t) {
    recomputed to shed accumulated round-off. */
 static void rebase(dm_sim *s) {
   double shift = s->now;
+  shares_rebase(s);
   ev_sync_all(s);
   for (long i = 0; i < s->n; i++) {
     s->b[i].t = 0;

@@ -13,7 +13,16 @@
 **     time_at[c][n]        the time c has held exactly n particles
 **     out[c][k][n]         crossings of species k out of c while it held n
 ** so that F_c(n) = out / time_at is the measured rate at which particles
-** leave a compartment of population n.
+** leave a compartment of population n.  With at most two species it also
+** keeps the joint tallies, by the pair (a, b) of populations of species 1
+** and 2:
+**     joint_time[c][a][b]  the time c has held exactly (a, b)
+**     joint_out[c][k][a][b] crossings of species k out of c while it held (a, b)
+** which give the two-species flux map F_k(a, b) = joint_out / joint_time.
+**
+** Apart from the flux tallies, always kept: per compartment and species
+** (a "share", sim.h), the grains that left through each boundary, the
+** exact time integral of sum m v (x) v and the collisional virial.
 **
 ** Boundaries are the distinct x of the separators, sorted; compartment c
 ** lies between boundary c - 1 and boundary c (the sides closing the
@@ -67,12 +76,52 @@ double gate_time(const dm_sim *s, const body *b, int comp, int *to) {
   return b->t + dt;
 }
 
-/* Close the time accumulator of compartment c at the current time. */
+/* The joint tallies' states per compartment: (N_1 + 1)(N_2 + 1). */
+static size_t joint_states(const dm_sim *s) {
+  return (size_t)(s->joint_n1 + 1) * (size_t)(s->joint_n2 + 1);
+}
+
+/* The index of compartment c's present state (a, b) in its joint table,
+   or -1 without joint tallies. */
+static long joint_index(const dm_sim *s, int c) {
+  if (!s->joint_time) return -1;
+  long a = s->comp_count[c * s->nspecies], b = s->nspecies > 1 ? s->comp_count[c * s->nspecies + 1] : 0;
+  if (a < 0 || a > s->joint_n1 || b < 0 || b > s->joint_n2) return -1;
+  return a * (s->joint_n2 + 1) + b;
+}
+
+/* Close the time accumulators of compartment c at the current time. */
 static void tally_time(dm_sim *s, int c) {
-  long n = s->comp_total[c];
-  if (s->flux_time && n >= 0 && n <= s->flux_nmax) s->flux_time[c * (s->flux_nmax + 1) + n] +=
-      dm_time(s) - s->comp_since[c];
+  long n = s->comp_total[c], q = joint_index(s, c);
+  double held = dm_time(s) - s->comp_since[c];
+  if (s->flux_time && n >= 0 && n <= s->flux_nmax) s->flux_time[c * (s->flux_nmax + 1) + n] += held;
+  if (q >= 0) s->joint_time[c * joint_states(s) + (size_t)q] += held;
   s->comp_since[c] = dm_time(s);
+}
+
+/* A departure of species k from compartment c, in its present state. */
+static void tally_out(dm_sim *s, int c, int k) {
+  long n = s->comp_total[c], q = joint_index(s, c);
+  if (s->flux_out && n <= s->flux_nmax)
+    s->flux_out[((size_t)c * s->nspecies + k) * (s->flux_nmax + 1) + n] += 1;
+  if (q >= 0) s->joint_out[((size_t)c * s->nspecies + k) * joint_states(s) + (size_t)q] += 1;
+}
+
+/* Particle i's kinetic share moves with it from one compartment to
+   another, as its population does. */
+static void move_share(dm_sim *s, int32_t i, int from, int to) {
+  const body *b = &s->b[i];
+  int k = b->species, ns = s->nspecies;
+  double m = s->species[k].mass;
+  share *q_from = &s->shares[from * ns + k], *q_to = &s->shares[to * ns + k];
+  if (s->flux_on) {
+    share_add(q_from, b, -m, s->now, s->gravity);
+    q_from->mass -= m;
+    share_add(q_to, b, m, s->now, s->gravity);
+    q_to->mass += m;
+  }
+  if (b->vx > 0) q_from->right++;
+  else q_from->left++;
 }
 
 /* Particle i goes through its gate now: into the next compartment the way
@@ -81,17 +130,89 @@ void gate_cross(dm_sim *s, int32_t i) {
   plan *p = &s->p[i];
   int to, k = s->b[i].species, ns = s->nspecies, from = p->comp;
   gate_time(s, &s->b[i], from, &to);
-  long n = s->comp_total[from];
-  if (s->flux_out && n <= s->flux_nmax)
-    s->flux_out[((size_t)from * ns + k) * (s->flux_nmax + 1) + n] += 1;
+  tally_out(s, from, k);
   tally_time(s, from);
   tally_time(s, to);
+  move_share(s, i, from, to);
   s->comp_count[from * ns + k]--;
   s->comp_count[to * ns + k]++;
   s->comp_total[from]--;
   s->comp_total[to]++;
   p->comp = (int16_t)to;
   s->tot.gate_crossings++;
+}
+
+/* ** Shares: per compartment and species ********************************* */
+
+void share_kin_add(dm_sim *s, long i, double sign) {
+  share_add(share_of(s, i), &s->b[i], sign * body_mass(s, i), s->now, s->gravity);
+}
+
+/* Every share's kinetic integral brought to now. */
+static void shares_flush(dm_sim *s) {
+  if (!s->flux_on) return;
+  for (int q = 0; q < s->nshares * s->nspecies; q++)
+    share_advance(&s->shares[q], s->now, s->gravity);
+}
+
+/* The present kinetic tensors, momenta and masses of the shares counted
+   from the particles. */
+static void shares_count(dm_sim *s) {
+  for (int q = 0; q < s->nshares * s->nspecies; q++) {
+    share *h = &s->shares[q];
+    memset(h->kin, 0, sizeof h->kin);
+    memset(h->mom, 0, sizeof h->mom);
+    h->mass = 0;
+    h->since = s->now;
+  }
+  for (long i = 0; i < s->n; i++) {
+    double m = body_mass(s, i);
+    share_add(share_of(s, i), &s->b[i], m, s->now, s->gravity);
+    share_of(s, i)->mass += m;
+  }
+}
+
+/* After a change, and at a rebase to shed round-off: the integrals
+   brought to now, the present tensors counted afresh. */
+void shares_recompute(dm_sim *s) {
+  if (!s->flux_on) return;
+  shares_flush(s);
+  shares_count(s);
+}
+
+/* Before the local clock goes back to zero (ev_rebase): integrals to now,
+   and `since` measured from the new origin. */
+void shares_rebase(dm_sim *s) {
+  shares_flush(s);                   /* nothing without the flux: count() sets them */
+  for (int q = 0; q < s->nshares * s->nspecies; q++) s->shares[q].since = 0;
+}
+
+static void gates_release(dm_sim *s);
+
+/* The shares survive a rebuild while the compartments stay as many (a
+   moved separator, particles added or removed); a new number of
+   compartments starts them afresh.  -1: out of memory. */
+static int shares_fit(dm_sim *s, int nc) {
+  if (s->shares && s->nshares == nc) return 0;
+  free(s->shares);
+  s->shares = calloc((size_t)nc * s->nspecies, sizeof *s->shares);
+  s->nshares = s->shares ? nc : 0;
+  for (int q = 0; s->shares && q < nc * s->nspecies; q++) s->shares[q].since = s->now;
+  return s->shares ? 0 : -1;
+}
+
+/* The joint tables, sized from the present species counts; none when
+   flux is off or there are more than two species. */
+static int joint_alloc(dm_sim *s, int nc) {
+  s->joint_time = s->joint_out = NULL;
+  s->joint_n1 = s->joint_n2 = -1;
+  if (!s->flux_on || s->nspecies > 2) return 0;
+  s->joint_n1 = s->species[0].count;
+  s->joint_n2 = s->nspecies > 1 ? s->species[1].count : 0;
+  size_t m = joint_states(s);
+  s->joint_time = calloc((size_t)nc * m, sizeof *s->joint_time);
+  s->joint_out = calloc((size_t)nc * s->nspecies * m, sizeof *s->joint_out);
+  return s->joint_time && s->joint_out ? 0 : -1;
 }
 
 /* After any change of particles or geometry: every particle's compartment
@@ -101,7 +222,7 @@ void gate_cross(dm_sim *s, int32_t i) {
    a compartment out of range (a bad checkpoint). */
 int gates_rebuild(dm_sim *s, int keep_comps) {
   int nc = dm_ncompartments(s), ns = s->nspecies;
-  gates_free(s);
+  gates_release(s);
   s->gate_col = calloc((size_t)s->cells.nx, 1);
   s->gate_x = malloc((size_t)(s->nsep + 1) * sizeof *s->gate_x);
   s->comp_count = calloc((size_t)nc * ns, sizeof *s->comp_count);
@@ -114,7 +235,7 @@ int gates_rebuild(dm_sim *s, int keep_comps) {
     s->flux_out = calloc((size_t)nc * ns * (s->flux_nmax + 1), sizeof *s->flux_out);
   }
   if (!s->gate_col || !s->gate_x || !s->comp_count || !s->comp_total || !s->comp_since ||
-      (s->flux_on && (!s->flux_time || !s->flux_out)))
+      (s->flux_on && (!s->flux_time || !s->flux_out)) || joint_alloc(s, nc) || shares_fit(s, nc))
     return -1;
   s->ngates = bounds(s, s->gate_x);
   s->ncomp = nc;
@@ -138,7 +259,8 @@ int gates_rebuild(dm_sim *s, int keep_comps) {
   return 0;
 }
 
-void gates_free(dm_sim *s) {
+/* Everything a rebuild makes anew (the shares are kept: shares_fit). */
+static void gates_release(dm_sim *s) {
   free(s->gate_col);
   free(s->gate_x);
   free(s->comp_count);
@@ -146,6 +268,16 @@ void gates_free(dm_sim *s) {
   free(s->comp_since);
   free(s->flux_time);
   free(s->flux_out);
+  free(s->joint_time);
+  free(s->joint_out);
+  s->joint_time = s->joint_out = NULL;
+}
+
+void gates_free(dm_sim *s) {
+  gates_release(s);
+  free(s->shares);
+  s->shares = NULL;
+  s->nshares = 0;
 }
 
 /* ** Public face ********************************************************** */
@@ -158,13 +290,17 @@ long dm_flux_nmax(const dm_sim *s) { return s->flux_nmax; }
 
 dm_status dm_flux_enable(dm_sim *s, int on) {
   int was = s->flux_on;
+  if (was == (on != 0)) return DM_OK;
+  if (was) shares_flush(s);          /* their integrals stop here */
   s->flux_on = on != 0;
-  if (was == s->flux_on) return DM_OK;
   /* the kept counts and every particle's compartment stay as they are */
   if (gates_rebuild(s, 1)) {
     s->flux_on = was;
-    return sim_fail(s, DM_ENOMEM, "out of memory");
+    gates_rebuild(s, 1);             /* as it was (its tables were smaller) */
+    return sim_fail(s, DM_ENOMEM, "out of memory for the flux tallies (%ld particles, "
+                                  "%d compartments)", s->n, dm_ncompartments(s));
   }
+  if (!was) shares_count(s);         /* they go on from now */
   return DM_OK;
 }
 
@@ -188,5 +324,41 @@ void dm_flux_reset(dm_sim *s) {
   int nc = dm_ncompartments(s);
   memset(s->flux_time, 0, (size_t)nc * (s->flux_nmax + 1) * sizeof *s->flux_time);
   memset(s->flux_out, 0, (size_t)nc * s->nspecies * (s->flux_nmax + 1) * sizeof *s->flux_out);
+  if (s->joint_time) {
+    memset(s->joint_time, 0, (size_t)nc * joint_states(s) * sizeof *s->joint_time);
+    memset(s->joint_out, 0, (size_t)nc * s->nspecies * joint_states(s) * sizeof *s->joint_out);
+  }
   for (int c = 0; c < nc; c++) s->comp_since[c] = dm_time(s);
+}
+
+int dm_flux_joint(const dm_sim *s, long *n1, long *n2) {
+  *n1 = s->joint_n1;
+  *n2 = s->joint_n2;
+  return s->joint_time != NULL;
+}
+
+void dm_flux_joint_get(const dm_sim *s, int c, double *time, double *out) {
+  if (!s->joint_time) return;
+  size_t m = joint_states(s);
+  memcpy(time, s->joint_time + (size_t)c * m, m * sizeof *time);
+  long q = joint_index(s, c);       /* the open interval since the last change */
+  if (q >= 0) time[q] += dm_time(s) - s->comp_since[c];
+  memset(out, 0, 2 * m * sizeof *out);
+  memcpy(out, s->joint_out + (size_t)c * s->nspecies * m, s->nspecies * m * sizeof *out);
+}
+
+void dm_gate_crossings(const dm_sim *s, int c, int k, uint64_t *left, uint64_t *right) {
+  const share *q = &s->shares[c * s->nspecies + k];
+  *left = q->left;
+  *right = q->right;
+}
+
+void dm_partial_pressure(const dm_sim *s, int c, int k, double kinetic_integral[2][2],
+                         double virial[2][2]) {
+  share q = s->shares[c * s->nspecies + k];
+  if (s->flux_on) share_advance(&q, s->now, s->gravity);   /* a copy: reading changes nothing */
+  kinetic_integral[0][0] = q.kinetic[0];
+  kinetic_integral[0][1] = kinetic_integral[1][0] = q.kinetic[1];
+  kinetic_integral[1][1] = q.kinetic[2];
+  memcpy(virial, q.virial, sizeof q.virial);
 }

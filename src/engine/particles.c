@@ -91,7 +91,8 @@ void kin_recompute(dm_sim *s) {
   memset(s->mom, 0, sizeof s->mom);
   s->mass = 0;
   for (long i = 0; i < s->n; i++) {
-    kin_add(s, i, 1);
+    kin_add_box(s, i, 1);
     s->mass += body_mass(s, i);
   }
+  shares_recompute(s);
 }

@@ -356,6 +356,7 @@ dm_status dm_set_gravity(dm_sim *s, double g) {
   if (g > 0 && s->walls[DM_BOTTOM].kind == DM_WALL_PERIODIC)
     return sim_fail(s, DM_EINVAL, "gravity needs a floor: bottom and top cannot be periodic");
   ev_sync_all(s);
+  shares_recompute(s);                /* the shares integrated under the old g */
   s->gravity = g;
   return refresh(s);
 }

@@ -136,6 +136,25 @@ typedef struct {
   uint64_t collisions;      /* the collisions when it began */
 } collapse_guard;
 
+/* ** Per compartment and species (gates.c) *****************************
+** What the totals keep for the whole box, split by where and whose:
+** compartment c, species k.  The kinetic tensor of the share is kept
+** current like the box's (kin_add), and integrated lazily: only when it
+** changes, or is read, is the piece since `since` added to the integral
+** (exactly, as advance_to does for the box).  The kinetic tensors and the
+** virials are kept while the flux is tallied (flux_on), the crossings
+** always. */
+
+typedef struct {
+  double kin[3];            /* current sum of m v (x) v: xx, xy, yy */
+  double mom[2];            /* current sum of m v (carried under gravity) */
+  double mass;              /* sum of m */
+  double since;             /* local time up to which `kinetic` is integrated */
+  double kinetic[3];        /* exact time integral of kin: xx, xy, yy */
+  double virial[2][2];      /* each partner's half of r_ij (x) dp_j */
+  uint64_t left, right;     /* grains that left through the left / right boundary */
+} share;
+
 /* ** The simulation ***************************************************** */
 
 struct dm_sim {
@@ -191,6 +210,13 @@ struct dm_sim {
   long flux_nmax;           /* populations 0 .. flux_nmax are tallied */
   double *flux_time;        /* [c][n] */
   double *flux_out;         /* [c][k][n] */
+  /* the joint tallies, with flux on and at most two species: states
+     (n1, n2) = (a, b) of compartment c at index a (joint_n2 + 1) + b */
+  long joint_n1, joint_n2;  /* N_1 and N_2 at the last rebuild; -1: none */
+  double *joint_time;       /* [c][a][b] */
+  double *joint_out;        /* [c][k][a][b] */
+  share *shares;            /* [c * nspecies + k] */
+  int nshares;              /* compartments the shares were made for */
 
   char err[DM_ERR_MAX];
 };
@@ -244,7 +270,53 @@ static inline void body_move_to(body *b, double t, double g) {
    so that the exact time integral of the first is a product at each event
    (a polynomial under gravity, events.c).  kin_add(s, i, -1) before a
    particle's velocity changes, kin_add(s, i, +1) after. */
-static inline void kin_add(dm_sim *s, long i, double sign) {
+/* The integral of a share's kinetic tensor from its `since` to local
+   time t, exact as advance_to's (a polynomial under gravity), with the
+   tensor and the momentum carried forward to t. */
+static inline void share_advance(share *q, double t, double g) {
+  double dt = t - q->since;
+  q->kinetic[0] += q->kin[0] * dt;
+  if (g == 0) {
+    q->kinetic[1] += q->kin[1] * dt;
+    q->kinetic[2] += q->kin[2] * dt;
+  } else {
+    double px = q->mom[0], py = q->mom[1], m = q->mass;
+    q->kinetic[1] += (q->kin[1] - 0.5 * g * px * dt) * dt;
+    q->kinetic[2] += (q->kin[2] - g * py * dt + g * g * m * dt * dt / 3) * dt;
+    q->kin[1] -= g * px * dt;
+    q->kin[2] += (-2 * g * py + g * g * m * dt) * dt;
+    q->mom[1] -= g * m * dt;
+  }
+  q->since = t;
+}
+
+/* Particle i's m v (x) v and m v, added (sign +1) or taken (-1) from the
+   share of its compartment and species, brought to now first. */
+static inline void share_add(share *q, const body *b, double m, double now, double g) {
+  share_advance(q, now, g);
+  q->kin[0] += m * b->vx * b->vx;
+  q->kin[1] += m * b->vx * b->vy;
+  q->kin[2] += m * b->vy * b->vy;
+  q->mom[0] += m * b->vx;
+  q->mom[1] += m * b->vy;
+}
+
+static inline share *share_of(dm_sim *s, long i) {
+  return &s->shares[s->p[i].comp * s->nspecies + s->b[i].species];
+}
+
+/* A collision's virial w = r_ij (x) dp_j: half to the share of each
+   partner (its compartment and species). */
+static inline void share_virial(dm_sim *s, long i, long j, const double w[2][2]) {
+  share *qi = share_of(s, i), *qj = share_of(s, j);
+  for (int a = 0; a < 2; a++)
+    for (int b = 0; b < 2; b++) {
+      qi->virial[a][b] += 0.5 * w[a][b];
+      qj->virial[a][b] += 0.5 * w[a][b];
+    }
+}
+
+static inline void kin_add_box(dm_sim *s, long i, double sign) {
   const body *b = &s->b[i];
   double m = sign * s->species[b->species].mass;
   s->kin[0][0] += m * b->vx * b->vx;
@@ -253,6 +325,15 @@ static inline void kin_add(dm_sim *s, long i, double sign) {
   s->kin[1][0] = s->kin[0][1];
   s->mom[0] += m * b->vx;
   s->mom[1] += m * b->vy;
+}
+
+/* The shares' kinetic tensors and virials are kept only while the flux
+   is tallied: kept always they cost 6% of a collision (instructions).
+   Out of line (gates.c), so that kin_add stays as small as it was. */
+void share_kin_add(dm_sim *s, long i, double sign);
+static inline void kin_add(dm_sim *s, long i, double sign) {
+  kin_add_box(s, i, sign);
+  if (s->flux_on) share_kin_add(s, i, sign);
 }
 
 /* calendar.c */
@@ -333,6 +414,8 @@ double gate_time(const dm_sim *s, const body *b, int comp, int *to);
 void gate_cross(dm_sim *s, int32_t i);
 int gates_rebuild(dm_sim *s, int keep_comps);
 void gates_free(dm_sim *s);
+void shares_recompute(dm_sim *s);
+void shares_rebase(dm_sim *s);
 
 /* events.c */
 void guard_size(dm_sim *s);

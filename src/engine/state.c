@@ -15,6 +15,10 @@
 ** thermal wall's temperature and the energy given by each side; walls and
 ** totals are written by name too, and formats 1 and 2 are read with their
 ** walls and totals as they were (kind, padding, v0; no energy per side).
+** Format 4 adds the joint flux tallies (sparse: only the states visited
+** or departed from) and the shares per compartment and species; an older
+** file loads with the shares counted afresh from its particles and their
+** integrals and counters, like its joint tallies, starting at zero.
 **
 ** The file: a 64-byte header, then the payload.
 **   magic "DEMONSIM", format version (u32), byte-order mark (u32),
@@ -35,7 +39,7 @@
 #include "sim.h"
 
 #define MAGIC "DEMONSIM"
-#define FORMAT_VERSION 3u
+#define FORMAT_VERSION 4u
 #define BYTE_ORDER_MARK 0x01020304u
 #define HEADER_SIZE 64
 
@@ -96,6 +100,13 @@ static uint64_t fnv1a(const unsigned char *p, size_t n) {
 
 /* ** Writing **************************************************************/
 
+/* Has joint state q any time or departure? */
+static int joint_used(const double *time, const double *out, int ns, uint64_t m, uint64_t q) {
+  int used = time[q] != 0;
+  for (int k = 0; k < ns; k++) used |= out[k * m + q] != 0;
+  return used;
+}
+
 /* Every particle's state and plan, field by field, then the cell order. */
 static void put_particles(writer *w, const dm_sim *s) {
   for (long i = 0; i < s->n; i++) {
@@ -143,6 +154,40 @@ static void put_totals(writer *w, const dm_totals *t) {
   PUT(w, t->wall_energy);
 }
 
+/* The joint tallies, compartment by compartment: how many states have a
+   time or a departure, then each one's index, time and departures per
+   species.  (At N = 1600 the full tables are 15 MB a compartment, the
+   states a run visits a small part of them.) */
+static void put_joint(writer *w, const dm_sim *s) {
+  PUT(w, s->joint_n1);
+  PUT(w, s->joint_n2);
+  if (!s->joint_time) return;
+  uint64_t m = (uint64_t)(s->joint_n1 + 1) * (uint64_t)(s->joint_n2 + 1);
+  for (int c = 0; c < s->ncomp; c++) {
+    const double *time = s->joint_time + c * m, *out = s->joint_out + c * s->nspecies * m;
+    uint64_t used = 0;
+    for (uint64_t q = 0; q < m; q++) used += joint_used(time, out, s->nspecies, m, q);
+    PUT(w, used);
+    for (uint64_t q = 0; q < m; q++) {
+      if (!joint_used(time, out, s->nspecies, m, q)) continue;
+      PUT(w, q);
+      PUT(w, time[q]);
+      for (int k = 0; k < s->nspecies; k++) PUT(w, out[k * m + q]);
+    }
+  }
+}
+
+/* The shares, field by field (SHARE_FIELDS: the same list to read). */
+#define SHARE_FIELDS(IO, f, q)                                                 \
+  do {                                                                         \
+    IO(f, (q)->kin); IO(f, (q)->mom); IO(f, (q)->mass); IO(f, (q)->since);     \
+    IO(f, (q)->kinetic); IO(f, (q)->virial); IO(f, (q)->left); IO(f, (q)->right); \
+  } while (0)
+
+static void put_shares(writer *w, const dm_sim *s) {
+  for (int q = 0; q < s->nshares * s->nspecies; q++) SHARE_FIELDS(PUT, w, &s->shares[q]);
+}
+
 static void put_state(writer *w, const dm_sim *s) {
   PUT(w, s->nspecies);
   put(w, s->species, (size_t)s->nspecies * sizeof *s->species);
@@ -182,6 +227,8 @@ static void put_state(writer *w, const dm_sim *s) {
     put(w, s->flux_time, (size_t)nc * (s->flux_nmax + 1) * sizeof *s->flux_time);
     put(w, s->flux_out, (size_t)nc * s->nspecies * (s->flux_nmax + 1) * sizeof *s->flux_out);
   }
+  put_joint(w, s);
+  put_shares(w, s);
   uint64_t rng_size = gsl_rng_size(s->rng);
   PUT(w, rng_size);
   put(w, gsl_rng_state(s->rng), rng_size);
@@ -529,6 +576,46 @@ static void get_totals(reader *r, dm_totals *t, uint32_t version) {
   if (version >= 3) GET(r, t->wall_energy);
 }
 
+/* The joint tallies as put_joint wrote them, into the tables
+   gates_rebuild made for the same species counts. */
+static const char *get_joint(reader *r, dm_sim *s) {
+  long n1, n2;
+  GET(r, n1);
+  GET(r, n2);
+  if (r->failed) return "truncated";
+  if (n1 != s->joint_n1 || n2 != s->joint_n2) return "bad joint flux tallies";
+  if (!s->joint_time) return NULL;
+  uint64_t m = (uint64_t)(n1 + 1) * (uint64_t)(n2 + 1);
+  for (int c = 0; c < s->ncomp; c++) {
+    double *time = s->joint_time + c * m, *out = s->joint_out + c * s->nspecies * m;
+    uint64_t used;
+    if (!GET(r, used)) return "truncated";
+    if (used > m) return "bad joint flux tallies";
+    if (used * (16 + 8 * (uint64_t)s->nspecies) > r->len - r->pos) return "truncated";
+    uint64_t last = 0;
+    for (uint64_t u = 0; u < used; u++) {
+      uint64_t q;
+      GET(r, q);
+      if (q >= m || (u > 0 && q <= last)) return "bad joint flux tallies";
+      last = q;
+      GET(r, time[q]);
+      for (int k = 0; k < s->nspecies; k++) GET(r, out[k * m + q]);
+      if (!(time[q] >= 0)) return "bad joint flux tallies";
+    }
+  }
+  return r->failed ? "truncated" : NULL;
+}
+
+static const char *get_shares(reader *r, dm_sim *s) {
+  for (int q = 0; q < s->nshares * s->nspecies; q++) {
+    share *h = &s->shares[q];
+    SHARE_FIELDS(GET, r, h);
+    if (r->failed) return "truncated";
+    if (!(isfinite(h->since) && h->since <= s->now) || !isfinite(h->mass)) return "bad per-compartment tallies";
+  }
+  return NULL;
+}
+
 static const char *get_state(reader *r, dm_sim *s, uint32_t version) {
   if (!GET(r, s->nspecies) || s->nspecies < 1 || s->nspecies > 1 << 12) return "bad species count";
   size_t ns = (size_t)s->nspecies;
@@ -606,6 +693,13 @@ static const char *get_state(reader *r, dm_sim *s, uint32_t version) {
     if ((size_t)nc * (1 + s->nspecies) * m * sizeof(double) > r->len - r->pos) return "truncated";
     get(r, s->flux_time, (size_t)nc * m * sizeof *s->flux_time);
     get(r, s->flux_out, (size_t)nc * s->nspecies * m * sizeof *s->flux_out);
+  }
+  if (version >= 4) {
+    const char *why_tallies = get_joint(r, s);
+    if (!why_tallies) why_tallies = get_shares(r, s);
+    if (why_tallies) return why_tallies;
+  } else {
+    shares_recompute(s);           /* not kept before format 4 */
   }
   uint64_t rng_size;
   GET(r, rng_size);
