@@ -167,6 +167,10 @@ int dl_fields_new(lua_State *L);
 void dl_fields_createmeta(lua_State *L);
 int dl_flux(lua_State *L);
 int dl_flux_reset(lua_State *L);
+/* tallies.c */
+int dl_flux_joint(lua_State *L);
+int dl_gate_crossings(lua_State *L);
+int dl_partial_pressure(lua_State *L);
 int dl_gravity(lua_State *L);
 int dl_potential_energy(lua_State *L);
 int dl_compartment_of(lua_State *L);

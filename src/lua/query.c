@@ -97,12 +97,13 @@ int dl_totals(lua_State *L) {
   static const char *const hit_names[DM_NHITS] = {"left", "right", "bottom", "top", "face", "tip"};
   dm_sim *s = check_sim(L, 1);
   const dm_totals *t = dm_totals_get(s);
-  lua_createtable(L, 0, 14);
+  lua_createtable(L, 0, 15);
   set_number(L, "time", t->time);
   set_integer(L, "events", t->events);
   set_integer(L, "collisions", t->collisions);
   set_integer(L, "cell_crossings", t->cell_crossings);
   set_integer(L, "stale", t->stale);
+  set_integer(L, "gate_crossings", t->gate_crossings);
   lua_createtable(L, 0, DM_NHITS);
   for (int k = 0; k < DM_NHITS; k++) set_integer(L, hit_names[k], t->hits[k]);
   lua_setfield(L, -2, "hits");

@@ -9,7 +9,8 @@
 -- particles, after changing the restitution, the TC model, the walls or
 -- the separators, under gravity, with periodic sides, with thermal walls
 -- (with and without gravity), with the flux
--- tallies on, and for a file loaded, run and saved again; and the random
+-- tallies on (the joint tallies, crossings and partial pressures per
+-- compartment and species are part of the state compared), and for a file loaded, run and saved again; and the random
 -- generator's state, by adding particles after the restart.
 --
 -- Then sim:run's own checkpoints: a run that saves as it goes is the same
@@ -48,9 +49,24 @@ local function dump(v, out)
   return out
 end
 
+-- The tallies per compartment and species: crossings each way, partial
+-- pressures, and the joint flux tallies when kept.
+local function tallies(sim)
+  local t = {}
+  for c = 1, #sim:counts() do
+    for _, sp in ipairs(sim:species()) do
+      t[#t + 1] = { sim:gate_crossings { compartment = c, species = sp.name } }
+      t[#t + 1] = sim:partial_pressure { compartment = c, species = sp.name }
+    end
+    local ok, joint = pcall(sim.flux_joint, sim, { compartment = c })
+    t[#t + 1] = ok and joint or "no joint tallies"
+  end
+  return t
+end
+
 local function state(sim)
   local s = { sim:particles(), sim:totals(), sim:species(), sim:walls(), sim:separators(),
-              sim:restitution(), sim:tc(), sim:gravity(), sim:counts() }
+              sim:restitution(), sim:tc(), sim:gravity(), sim:counts(), tallies(sim) }
   return table.concat(dump(s, {}), " ")
 end
 
@@ -116,6 +132,9 @@ restart("just after changing walls and separators", sim, function(s)
 end, { collisions = 2000 })
 restart("mid-way in time", sim, function(s) s:run { time = 0.37 } end, { time = 1.25 })
 restart("with the flux tallies", sim, function(s) s:set { flux = true } end, { collisions = 2000 })
+restart("the joint tallies and partial pressures under gravity",
+        mixture { flux = true, gravity = 0.05, separators = { { x = 0.5, from = 0.2 } } },
+        function(s) s:run { collisions = 3000 } end, { time = 3 })
 restart("under gravity", mixture { gravity = 0.05, separators = {} }, function(s) s:run { collisions = 900 } end,
         { time = 3 })
 restart("periodic sides", mixture { walls = { left = "periodic", right = "periodic" }, separators = {} },
