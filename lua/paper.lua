@@ -334,4 +334,20 @@ end
 M.write = columns.write
 M.read = columns.read
 
+-- The joint tallies of a run of scenarios/paper/point.lua: the side file
+-- named by the `joint` parameter of its result file (beside it), read with
+-- columns.read: columns n1, n2, time, out_left_1, out_left_2, out_right_1,
+-- out_right_2 (species 1 heavy, 2 light; the state is the left
+-- compartment's).
+function M.point_joint(result_path)
+  local main = columns.read(result_path)
+  local name = main.params.joint
+  if type(name) ~= "string" then
+    error(string.format("paper.point_joint: %s: no 'joint' parameter in its header " ..
+                        "(not a result of point.lua, or from before the joint tallies)", result_path), 2)
+  end
+  local dir = result_path:match("^(.*/)") or ""
+  return columns.read(dir .. name)
+end
+
 return M

@@ -22,7 +22,18 @@
 --                   compartment while the left held n.
 -- Rates through the opening as functions of N_left: left -> right is
 -- out_left/time, right -> left is out_right/time.  The header holds every
--- parameter and the run's summary (<eps>, <|eps|>, per species, its speed).
+-- parameter and the run's summary (<eps>, <|eps|>, per species, its speed),
+-- and `joint = NAME`, the side file of the joint tallies beside it: `out`
+-- with .dat replaced by .joint (so `demon.sweep` reads only the main file),
+-- written first (a main file never stands without its side file).  One
+-- row per state (n1 heavy, n2 light) of the left compartment (the right
+-- holds N_heavy - n1, N_light - n2) that was held or departed from:
+--   n1, n2, time    the exact time the left compartment held (n1, n2),
+--   out_left_1, out_left_2    heavy and light grains that left the left
+--                   compartment while it held (n1, n2),
+--   out_right_1, out_right_2  heavy and light grains that left the right
+--                   compartment then.
+-- paper.point_joint(out) reads it back.
 -- Cost: N/2 x (warm + cpp) collisions at about 4e5 per second: N = 1000 at
 -- the defaults takes about 25 s.
 
@@ -95,6 +106,48 @@ local m, ma = summary(samples, N)
 local mh, mah = summary(sh, n1)
 local ml, mal = summary(sl, n2)
 
+-- The joint tallies of the left compartment's state: each row's right
+-- compartment counts are those of the complementary state.
+local function joint_rows()
+  local left, right = sim:flux_joint { compartment = 1 }, sim:flux_joint { compartment = 2 }
+  local heavy = left.species[1] == "heavy" and 1 or 2        -- the paper's species 1
+  local light = 3 - heavy
+  local N1, N2 = left["N" .. heavy], left["N" .. light]
+  local rows, order = {}, {}
+  local function row(t, i, complement)
+    local a, b = t["n" .. heavy][i], t["n" .. light][i]
+    if complement then a, b = N1 - a, N2 - b end
+    local key = a * (N2 + 1) + b
+    if not rows[key] then
+      rows[key] = { a, b, 0, 0, 0, 0, 0 }
+      order[#order + 1] = key
+    end
+    return rows[key]
+  end
+  for i = 1, #left.time do
+    local r = row(left, i, false)
+    r[3], r[4], r[5] = left.time[i], left["out" .. heavy][i], left["out" .. light][i]
+  end
+  for i = 1, #right.time do
+    local r = row(right, i, true)
+    r[6], r[7] = right["out" .. heavy][i], right["out" .. light][i]
+  end
+  table.sort(order)
+  local list = {}
+  for _, key in ipairs(order) do list[#list + 1] = rows[key] end
+  return list
+end
+
+local joint = out:gsub("%.dat$", "") .. ".joint"
+local joint_name = joint:match("([^/]*)$")
+columns.write(joint, {
+  title = "demon: one run of the Maxwell demon (scenarios/paper/point.lua)\n" ..
+          "joint tallies of the left compartment's state (n1 heavy, n2 light), exact",
+  params = paper.params(sys, { { "warm", warm }, { "cpp", cpp }, { "main", out:match("([^/]*)$") } }),
+  names = { "n1", "n2", "time", "out_left_1", "out_left_2", "out_right_1", "out_right_2" },
+  rows = joint_rows(),
+})
+
 local w <close> = columns.open(out, {
   title = "demon: one run of the Maxwell demon (scenarios/paper/point.lua)\n" ..
           "populations of the left compartment, exact flux tallies",
@@ -103,6 +156,7 @@ local w <close> = columns.open(out, {
     { "collisions", stats.collisions }, { "sim_time", stats.time }, { "cpu_seconds", seconds },
     { "mean_eps", m }, { "mean_abs_eps", ma }, { "mean_eps_heavy", mh },
     { "mean_abs_eps_heavy", mah }, { "mean_eps_light", ml }, { "mean_abs_eps_light", mal },
+    { "joint", joint_name },
   }),
   names = { "n", "eps", "time", "samples", "samples_heavy", "samples_light",
             "out_left", "out_left_heavy", "out_left_light",

@@ -73,6 +73,21 @@ head -2 "$(ls "$tmp"/fig5/*.xyz | head -1)" | tail -1 | grep -q '^Lattice="' && 
   fail "point.lua"
 well_formed "$tmp/point.dat" && ok || fail "point.lua: result not well formed"
 [ "$(grep -vc '^#' "$tmp/point.dat")" -eq 41 ] && ok || fail "point.lua: 41 rows (n = 0..40)"
+# its side file of joint tallies: well formed, named in the main header,
+# and adding up to the main file's columns (times to the %.10g they are
+# printed with, departures exactly)
+well_formed "$tmp/point.joint" && ok || fail "point.lua: joint tallies not well formed"
+cat >"$tmp/joint.lua" <<'EOF'
+local paper, columns = require "demon.paper", require "demon.columns"
+local main, joint = columns.read(arg[1]), paper.point_joint(arg[1])
+local function sum(t) local s = 0 for _, v in ipairs(t) do s = s + v end return s end
+local m, j = main.columns, joint.columns
+assert(joint.params.N_heavy + joint.params.N_light == main.params.N, "N")
+assert(math.abs(sum(j.time) - sum(m.time)) <= 1e-9 * sum(m.time), "time")
+assert(sum(j.out_left_1) == sum(m.out_left_heavy) and sum(j.out_left_2) == sum(m.out_left_light), "left")
+assert(sum(j.out_right_1) == sum(m.out_right_heavy) and sum(j.out_right_2) == sum(m.out_right_light), "right")
+EOF
+"$demon" "$tmp/joint.lua" "$tmp/point.dat" && ok || fail "point.lua: joint tallies do not add up to the main file's"
 
 # the cascade, short
 "$demon" "$src/scenarios/cascade.lua" quick N=120 stages=2 warm=20 length=40 out="$tmp/cascade" >"$tmp/cascade.log" 2>&1 &&
