@@ -115,9 +115,9 @@ static void move_share(dm_sim *s, int32_t i, int from, int to) {
   double m = s->species[k].mass;
   share *q_from = &s->shares[from * ns + k], *q_to = &s->shares[to * ns + k];
   if (s->flux_on) {
-    share_add(q_from, b, -m, s->now, s->gravity);
+    share_add(q_from, b->vx, b->vy, -m, s->now, s->gravity);
     q_from->mass -= m;
-    share_add(q_to, b, m, s->now, s->gravity);
+    share_add(q_to, b->vx, b->vy, m, s->now, s->gravity);
     q_to->mass += m;
   }
   if (b->vx > 0) q_from->right++;
@@ -144,8 +144,9 @@ void gate_cross(dm_sim *s, int32_t i) {
 
 /* ** Shares: per compartment and species ********************************* */
 
+/* Particle i, standing at the current time (kin_add). */
 void share_kin_add(dm_sim *s, long i, double sign) {
-  share_add(share_of(s, i), &s->b[i], sign * body_mass(s, i), s->now, s->gravity);
+  share_add(share_of(s, i), s->b[i].vx, s->b[i].vy, sign * body_mass(s, i), s->now, s->gravity);
 }
 
 /* Every share's kinetic integral brought to now. */
@@ -156,7 +157,7 @@ static void shares_flush(dm_sim *s) {
 }
 
 /* The present kinetic tensors, momenta and masses of the shares counted
-   from the particles. */
+   from the particles (which need not stand at the current time). */
 static void shares_count(dm_sim *s) {
   for (int q = 0; q < s->nshares * s->nspecies; q++) {
     share *h = &s->shares[q];
@@ -165,9 +166,10 @@ static void shares_count(dm_sim *s) {
     h->mass = 0;
     h->since = s->now;
   }
-  for (long i = 0; i < s->n; i++) {
-    double m = body_mass(s, i);
-    share_add(share_of(s, i), &s->b[i], m, s->now, s->gravity);
+  for (long i = 0; i < s->n; i++) {          /* each at its own clock: its vy now */
+    const body *b = &s->b[i];
+    double m = body_mass(s, i), vy = fly_vy(b, s->now - b->t, s->gravity);
+    share_add(share_of(s, i), b->vx, vy, m, s->now, s->gravity);
     share_of(s, i)->mass += m;
   }
 }

@@ -290,15 +290,16 @@ static inline void share_advance(share *q, double t, double g) {
   q->since = t;
 }
 
-/* Particle i's m v (x) v and m v, added (sign +1) or taken (-1) from the
-   share of its compartment and species, brought to now first. */
-static inline void share_add(share *q, const body *b, double m, double now, double g) {
+/* A particle's m v (x) v and m v (v its velocity now), added (m > 0) or
+   taken (m < 0) from the share of its compartment and species, brought to
+   now first. */
+static inline void share_add(share *q, double vx, double vy, double m, double now, double g) {
   share_advance(q, now, g);
-  q->kin[0] += m * b->vx * b->vx;
-  q->kin[1] += m * b->vx * b->vy;
-  q->kin[2] += m * b->vy * b->vy;
-  q->mom[0] += m * b->vx;
-  q->mom[1] += m * b->vy;
+  q->kin[0] += m * vx * vx;
+  q->kin[1] += m * vx * vy;
+  q->kin[2] += m * vy * vy;
+  q->mom[0] += m * vx;
+  q->mom[1] += m * vy;
 }
 
 static inline share *share_of(dm_sim *s, long i) {
