@@ -290,6 +290,13 @@ void dm_counts(const dm_sim *s, long *counts) {
 
 long dm_flux_nmax(const dm_sim *s) { return s->flux_nmax; }
 
+/* What the joint tallies would take, in MB (at most two species). */
+static double joint_megabytes(const dm_sim *s) {
+  if (s->nspecies > 2) return 0;
+  double n1 = (double)s->species[0].count, n2 = s->nspecies > 1 ? (double)s->species[1].count : 0;
+  return 3.0 * 8 * (n1 + 1) * (n2 + 1) * dm_ncompartments(s) / 1e6;
+}
+
 dm_status dm_flux_enable(dm_sim *s, int on) {
   int was = s->flux_on;
   if (was == (on != 0)) return DM_OK;
@@ -299,8 +306,9 @@ dm_status dm_flux_enable(dm_sim *s, int on) {
   if (gates_rebuild(s, 1)) {
     s->flux_on = was;
     gates_rebuild(s, 1);             /* as it was (its tables were smaller) */
-    return sim_fail(s, DM_ENOMEM, "out of memory for the flux tallies (%ld particles, "
-                                  "%d compartments)", s->n, dm_ncompartments(s));
+    return sim_fail(s, DM_ENOMEM, "out of memory for the flux tallies (%ld particles, %d "
+                    "compartments; with two species the joint tallies take %.3g MB)", s->n,
+                    dm_ncompartments(s), joint_megabytes(s));
   }
   if (!was) shares_count(s);         /* they go on from now */
   return DM_OK;

@@ -576,6 +576,20 @@ static void get_totals(reader *r, dm_totals *t, uint32_t version) {
   if (version >= 3) GET(r, t->wall_energy);
 }
 
+/* The count of each species is that of its particles. */
+static const char *species_counts_ok(const dm_sim *s) {
+  long *n = calloc((size_t)s->nspecies, sizeof *n);
+  if (!n) return "out of memory";
+  const char *why = NULL;
+  for (long i = 0; i < s->n && !why; i++)
+    if (s->b[i].species >= s->nspecies) why = "a particle is invalid";
+    else n[s->b[i].species]++;
+  for (int k = 0; k < s->nspecies && !why; k++)
+    if (s->species[k].count != n[k]) why = "a species count does not match its particles";
+  free(n);
+  return why;
+}
+
 /* The joint tallies as put_joint wrote them, into the tables
    gates_rebuild made for the same species counts. */
 static const char *get_joint(reader *r, dm_sim *s) {
@@ -684,6 +698,8 @@ static const char *get_state(reader *r, dm_sim *s, uint32_t version) {
   /* compartments: rebuilt from the positions, then each particle's own
      compartment from its plan, and the flux tallies from the file */
   if (!GET(r, s->flux_on) || (s->flux_on != 0 && s->flux_on != 1)) return "bad flux tallies";
+  const char *why_counts = species_counts_ok(s);   /* they size the joint tallies */
+  if (why_counts) return why_counts;
   int bad = gates_rebuild(s, 1);
   if (bad) return bad == -1 ? "out of memory" : "a particle's compartment is invalid";
   int nc = dm_ncompartments(s);
