@@ -39,11 +39,18 @@ set(CURSES_NEED_WIDE TRUE)
 set(CURSES_NEED_NCURSES TRUE)
 find_package(Curses REQUIRED)
 
+# The shared helpers (src/util/): plain C that any layer may use — the
+# atomic file write, the hash, the clock.  lua_call.c, the one that knows
+# Lua, goes into the program instead.
+add_library(demon_util STATIC src/util/atomic.c src/util/clock.c)
+target_include_directories(demon_util PUBLIC src)
+target_compile_definitions(demon_util PRIVATE _POSIX_C_SOURCE=200809L)
+
 # The engine: pure C physics, a library of its own so tests can link it alone.
 file(GLOB ENGINE_SOURCES CONFIGURE_DEPENDS src/engine/*.c)
 add_library(demon_engine STATIC ${ENGINE_SOURCES})
 target_include_directories(demon_engine PUBLIC src/engine)
-target_link_libraries(demon_engine PUBLIC GSL::gsl m)
+target_link_libraries(demon_engine PUBLIC demon_util GSL::gsl m)
 target_compile_definitions(demon_engine PRIVATE _POSIX_C_SOURCE=200809L)
 # The engine never reads errno, so sqrt can be the bare instruction.
 target_compile_options(demon_engine PRIVATE -fno-math-errno)
@@ -76,7 +83,7 @@ add_custom_target(demon_commit
 
 file(GLOB BINDING_SOURCES CONFIGURE_DEPENDS src/lua/*.c)
 file(GLOB TUI_SOURCES CONFIGURE_DEPENDS src/tui/*.c)
-add_executable(demon src/main.c src/bench.c src/bench_against.c ${BINDING_SOURCES} ${TUI_SOURCES} ${EMBEDDED_C} ${COMMIT_C})
+add_executable(demon src/main.c src/bench.c src/bench_against.c src/util/lua_call.c ${BINDING_SOURCES} ${TUI_SOURCES} ${EMBEDDED_C} ${COMMIT_C})
 add_dependencies(demon demon_commit)
 target_include_directories(demon PRIVATE src src/lua src/tui ${LUA_INCLUDE_DIR} ${CURSES_INCLUDE_DIRS})
 target_link_libraries(demon PRIVATE demon_engine ${LUA_LIBRARIES} ${CURSES_LIBRARIES})

@@ -30,6 +30,7 @@
 #include "binding.h"
 #include "bench.h"
 #include "watch.h"
+#include "util/lua_call.h"
 
 #ifndef DEMON_VERSION
 #define DEMON_VERSION DM_VERSION
@@ -126,14 +127,10 @@ static int report(lua_State *L, int status) {
 
 /* Call the function below its narg arguments, catching Ctrl-C meanwhile;
    demon_msghandler decides whether the message gets a traceback. */
-static int docall(lua_State *L, int narg) {
-  int base = lua_gettop(L) - narg;
-  lua_pushcfunction(L, demon_msghandler);
-  lua_insert(L, base);
+static int docall(lua_State *L, int narg, int nres) {
   demon_sigint_catch(L);
-  int status = lua_pcall(L, narg, 0, base);
+  int status = util_pcall(L, narg, nres, demon_msghandler);
   demon_sigint_release();
-  lua_remove(L, base);
   return status;
 }
 
@@ -258,7 +255,7 @@ static void create_arg(lua_State *L, char **argv, int argc, int script) {
 
 static int run_code(lua_State *L, const char *code) {
   int status = luaL_loadbufferx(L, code, strlen(code), "=(command line)", "t");
-  if (status == LUA_OK) status = docall(L, 0);
+  if (status == LUA_OK) status = docall(L, 0, 0);
   return report(L, status);
 }
 
@@ -273,7 +270,7 @@ static int run_script(lua_State *L, char **argv, int safe) {
     while (argv[n + 1]) n++;
     luaL_checkstack(L, n, "too many arguments to the script");
     for (int i = 1; i <= n; i++) lua_pushstring(L, argv[i]);
-    status = docall(L, n);
+    status = docall(L, n, 0);
   }
   return report(L, status);
 }
@@ -321,13 +318,7 @@ static int pcommand(lua_State *L) {
   lua_call(L, 1, 1);
   lua_getfield(L, -1, "main");
   for (int i = 0; i < argc; i++) lua_pushstring(L, argv[i]);
-  int base = lua_gettop(L) - argc;
-  lua_pushcfunction(L, demon_msghandler);
-  lua_insert(L, base);
-  demon_sigint_catch(L);
-  int status = lua_pcall(L, argc, 1, base);
-  demon_sigint_release();
-  if (status != LUA_OK) return lua_error(L);
+  if (docall(L, argc, 1) != LUA_OK) return lua_error(L);
   return 1;
 }
 

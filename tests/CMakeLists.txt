@@ -1,5 +1,6 @@
 # Every test is found by its place, so adding a file adds a test:
 #   tests/engine/*.c  C programs linked against the engine alone (exit 0 = pass)
+#   tests/util/*.c    C programs for the shared helpers (src/util/)
 #   tests/lua/*.lua   scripts run by the demon command (an error = fail)
 #   tests/cli/*.sh    shell scripts given the demon binary as $1
 file(GLOB ENGINE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/engine/*.c)
@@ -9,6 +10,17 @@ foreach(src IN LISTS ENGINE_TESTS)
   target_include_directories(test_${name} PRIVATE ${CMAKE_SOURCE_DIR}/src/engine ${CMAKE_CURRENT_SOURCE_DIR}/engine)
   target_link_libraries(test_${name} PRIVATE demon_engine)
   add_test(NAME engine.${name} COMMAND test_${name})
+endforeach()
+
+# tests/util/*.c: the shared helpers of src/util/, given the data folder.
+file(GLOB UTIL_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/util/*.c)
+foreach(src IN LISTS UTIL_TESTS)
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(test_util_${name} ${src})
+  target_include_directories(test_util_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/engine)
+  target_link_libraries(test_util_${name} PRIVATE demon_engine)
+  add_test(NAME util.${name} COMMAND test_util_${name} ${CMAKE_CURRENT_SOURCE_DIR}/data
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()
 
 file(GLOB LUA_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lua/*.lua)

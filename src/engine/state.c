@@ -25,14 +25,14 @@
 ** file in the same folder, flushes it to disk and renames it over the old
 ** one, so a crash while saving never destroys the previous checkpoint.
 */
-#define _POSIX_C_SOURCE 200809L  /* mkstemp, fdopen, fsync */
 #include <errno.h>
 #include <gsl/gsl_rng.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 #include "sim.h"
+#include "util/atomic.h"
+#include "util/hash.h"
 
 #define MAGIC "DEMONSIM"
 #define FORMAT_VERSION 3u
@@ -85,13 +85,9 @@ static int get(reader *r, void *p, size_t n) {
 #define PUT(w, x) put((w), &(x), sizeof(x))
 #define GET(r, x) get((r), &(x), sizeof(x))
 
-static uint64_t fnv1a(const unsigned char *p, size_t n) {
-  uint64_t h = 1469598103934665603ull;
-  for (size_t i = 0; i < n; i++) {
-    h ^= p[i];
-    h *= 1099511628211ull;
-  }
-  return h;
+/* The checksum of a payload (src/util/hash.h: FNV-1a from demon's start). */
+static uint64_t checksum(const unsigned char *p, size_t n) {
+  return util_fnv1a(UTIL_FNV1A_DEMON_START, p, n);
 }
 
 /* ** Writing **************************************************************/
@@ -205,35 +201,19 @@ static dm_status fail(char *err, size_t errlen, dm_status st, const char *fmt, c
   return st;
 }
 
-/* Write `len` bytes to a new temporary file beside `path`, flush it to
-   disk, and rename it over `path`. */
+/* The header and the payload through src/util/atomic.c: a temporary file
+   beside `path`, flushed to disk and renamed over it. */
 static dm_status write_atomically(const char *path, const unsigned char *head,
                                   const unsigned char *data, size_t len, char *err,
                                   size_t errlen) {
-  size_t plen = strlen(path);
-  char *tmp = malloc(plen + 16);
-  if (!tmp) return fail(err, errlen, DM_ENOMEM, "%s: %s", path, "out of memory");
-  snprintf(tmp, plen + 16, "%s.tmp.XXXXXX", path);
-  int fd = mkstemp(tmp);
-  if (fd < 0) {
-    dm_status st = fail(err, errlen, DM_EIO, "cannot write %s: %s", path, strerror(errno));
-    free(tmp);
-    return st;
+  util_atomic a;
+  int why = util_atomic_open(&a, path, err, errlen);
+  if (!why) {
+    util_atomic_put(&a, head, HEADER_SIZE, NULL, 0);    /* a failure waits for commit */
+    util_atomic_put(&a, data, len, NULL, 0);
+    why = util_atomic_commit(&a, err, errlen);
   }
-  FILE *f = fdopen(fd, "wb");
-  int ok = f && fwrite(head, 1, HEADER_SIZE, f) == HEADER_SIZE &&
-           fwrite(data, 1, len, f) == len && fflush(f) == 0 && fsync(fd) == 0;
-  int saved_errno = errno;
-  if (f) ok = (fclose(f) == 0) && ok;
-  else close(fd);
-  if (!ok || rename(tmp, path) != 0) {
-    if (ok) saved_errno = errno;
-    unlink(tmp);
-    free(tmp);
-    return fail(err, errlen, DM_EIO, "cannot write %s: %s", path, strerror(saved_errno));
-  }
-  free(tmp);
-  return DM_OK;
+  return why == 0 ? DM_OK : why == ENOMEM ? DM_ENOMEM : DM_EIO;
 }
 
 dm_status dm_save(const dm_sim *s, const char *path, char *err, size_t errlen) {
@@ -244,7 +224,7 @@ dm_status dm_save(const dm_sim *s, const char *path, char *err, size_t errlen) {
     return fail(err, errlen, DM_ENOMEM, "%s: %s", path, "out of memory");
   }
   unsigned char head[HEADER_SIZE];
-  put_header(head, w.len, fnv1a(w.data, w.len));
+  put_header(head, w.len, checksum(w.data, w.len));
   dm_status st = write_atomically(path, head, w.data, w.len, err, errlen);
   free(w.data);
   return st;
@@ -311,7 +291,7 @@ static dm_status check_header(const unsigned char *d, size_t len, const char *pa
     return fail(err, errlen, DM_EFORMAT, "%s: %s", path,
                 plen > len - HEADER_SIZE ? "truncated (shorter than its header says)"
                                          : "has trailing bytes after its data");
-  if (fnv1a(d + HEADER_SIZE, (size_t)plen) != sum)
+  if (checksum(d + HEADER_SIZE, (size_t)plen) != sum)
     return fail(err, errlen, DM_EFORMAT, "%s: %s", path, "corrupt (checksum does not match)");
   return DM_OK;
 }

@@ -56,6 +56,15 @@ dm_sim *demon_tosim(lua_State *L, int i);
    default actions. */
 void demon_sigint_catch(lua_State *L);
 void demon_sigint_release(void);
+/* The interrupt target: the Lua state whose running code a signal stops
+   (demon_sigint_catch sets it; a program with signal handlers of its own,
+   the terminal view, points it at the code it is about to run; NULL:
+   none).  demon_interrupt_by(sig), async-signal-safe, is what a signal
+   does to it: demon_interrupted and demon_last_signal to sig, and the
+   hook that raises "interrupted" at its next instruction (unless
+   deferred).  One place for both the demon command and the view. */
+void demon_interrupt_target(lua_State *L);
+void demon_interrupt_by(int sig);
 /* Raise the "interrupted" error in L, clearing the flag and the hook. */
 int demon_interrupt_error(lua_State *L);
 /* While on, a signal sets only the flag, and whoever turned it on must

@@ -22,6 +22,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include "internal.h"
+#include "util/atomic.h"
+#include "util/hash.h"
 
 void dl_refuse_in_sandbox(lua_State *L, const char *fn) {
   if (demon_sandboxed(L))
@@ -63,94 +65,23 @@ int dl_load(lua_State *L) {
 
 /* ** Fingerprints ********************************************************/
 
-static uint64_t fnv(uint64_t h, const void *data, size_t n) {
-  const unsigned char *p = data;
-  for (size_t i = 0; i < n; i++) {
-    h ^= p[i];
-    h *= 1099511628211ull;
-  }
-  return h;
-}
-
 /* Two states with the same fingerprint are the same state, bit for bit,
    as far as anything a script can see (and so, being made by the same
    deterministic engine from the same history, in the rest too). */
 uint64_t dl_fingerprint(const dm_sim *s) {
-  uint64_t h = 1469598103934665603ull;
+  uint64_t h = UTIL_FNV1A_DEMON_START;     /* as run records have always had it */
   long n = dm_count(s);
   const dm_totals *t = dm_totals_get(s);
-  h = fnv(h, &n, sizeof n);
-  h = fnv(h, t, sizeof *t);
+  h = util_fnv1a(h, &n, sizeof n);
+  h = util_fnv1a(h, t, sizeof *t);
   for (long i = 0; i < n; i++) {
     double v[4];
     int k;
     dm_particle(s, i, &v[0], &v[1], &v[2], &v[3], &k);
-    h = fnv(h, v, sizeof v);
-    h = fnv(h, &k, sizeof k);
+    h = util_fnv1a(h, v, sizeof v);
+    h = util_fnv1a(h, &k, sizeof k);
   }
   return h;
-}
-
-/* ** Writing a small file safely ******************************************/
-
-/* Write text to a temporary file beside path, flush it to disk and rename
-   it over path: path holds either the old text or the new, never half. */
-int dl_atomic_write(const char *path, const char *text, size_t len, char *err, size_t errlen) {
-  size_t plen = strlen(path);
-  char *tmp = malloc(plen + 16);
-  if (!tmp) {
-    snprintf(err, errlen, "%s: out of memory", path);
-    return -1;
-  }
-  snprintf(tmp, plen + 16, "%s.tmp.XXXXXX", path);
-  int fd = mkstemp(tmp);
-  if (fd < 0) {
-    snprintf(err, errlen, "cannot write %s: %s", path, strerror(errno));
-    free(tmp);
-    return -1;
-  }
-  /* mkstemp makes the file private (0600); give it the mode any new
-     file would have. */
-  mode_t mask = umask(0);
-  umask(mask);
-  fchmod(fd, 0666 & ~mask);
-  FILE *f = fdopen(fd, "wb");
-  int ok = f && fwrite(text, 1, len, f) == len && fflush(f) == 0 && fsync(fd) == 0;
-  int why = errno;
-  if (f) ok = fclose(f) == 0 && ok;
-  else close(fd);
-  if (ok && rename(tmp, path) != 0) ok = 0, why = errno;
-  if (!ok) {
-    unlink(tmp);
-    snprintf(err, errlen, "cannot write %s: %s", path, strerror(why));
-  }
-  free(tmp);
-  return ok ? 0 : -1;
-}
-
-/* require("demon.atomic")(path, text): dl_atomic_write for the Lua library
-   (lua/output.lua, lua/sweep.lua), so that every whole file demon writes
-   has a temporary name no other process uses (mkstemp), reaches the disk
-   before its rename (fsync) and leaves no temporary file when it fails.
-   Returns true, or nil and "cannot write PATH: why". */
-static int write_whole(lua_State *L) {
-  dl_refuse_in_sandbox(L, "demon.output");
-  const char *path = luaL_checkstring(L, 1);
-  size_t len;
-  const char *text = luaL_checklstring(L, 2, &len);
-  char err[DM_ERR_MAX] = "";
-  if (dl_atomic_write(path, text, len, err, sizeof err) != 0) {
-    luaL_pushfail(L);
-    lua_pushstring(L, err);
-    return 2;
-  }
-  lua_pushboolean(L, 1);
-  return 1;
-}
-
-int dl_open_atomic(lua_State *L) {
-  lua_pushcfunction(L, write_whole);
-  return 1;
 }
 
 /* ** The run record *******************************************************/
@@ -182,7 +113,7 @@ int dl_record_write(lua_State *L, const char *path, const dl_record *r, char *er
   luaL_pushresult(&b);
   size_t len;
   const char *text = lua_tolstring(L, -1, &len);
-  int rc = dl_atomic_write(path, text, len, err, errlen);
+  int rc = util_atomic_write(path, text, len, err, errlen) == 0 ? 0 : -1;
   lua_pop(L, 1);
   return rc;
 }

@@ -194,11 +194,6 @@ int dl_file_exists(const char *path);
    not a demon checkpoint"); 0 if it is not there or starts as a
    checkpoint does. */
 int dl_not_checkpoint(const char *path, char *why, size_t len);
-/* Text to path through a temporary file, flushed, fsync'ed and renamed;
-   0, or -1 with the reason in err. */
-int dl_atomic_write(const char *path, const char *text, size_t len, char *err, size_t errlen);
-/* The module demon.atomic: a function (path, text) -> true | nil, message. */
-int dl_open_atomic(lua_State *L);
 uint64_t dl_fingerprint(const dm_sim *s);
 
 /* The run record of sim:run's checkpoints (checkpoint.c explains it).
@@ -221,6 +216,10 @@ int dl_record_write(lua_State *L, const char *path, const dl_record *r, char *er
 
 /* stats.c: the module demon.stats (preloaded by demon_openlibs) */
 int dl_open_stats(lua_State *L);
+/* atomic.c: the module demon.atomic (whole files, src/util/atomic.c) */
+int dl_open_atomic(lua_State *L);
+/* sys.c: the module demon.sys (folders, processes, cores) */
+int dl_open_sys(lua_State *L);
 
 /* embedded.c */
 void dl_preload_embedded(lua_State *L);

@@ -41,17 +41,17 @@
 #include <stdio.h>
 #include <string.h>
 #include <sys/resource.h>
-#include <time.h>
 #include <unistd.h>
 #include <errno.h>
 #include <lauxlib.h>
 #include "binding.h"
+#include "util/clock.h"
 
 volatile sig_atomic_t demon_interrupted = 0;
 volatile sig_atomic_t demon_last_signal = 0;
 static volatile sig_atomic_t deferred = 0;
 
-static lua_State *volatile watched;   /* the state a signal's hook goes into */
+static lua_State *volatile watched;   /* the state a signal's hook goes into (the target) */
 static volatile sig_atomic_t catching = 0;    /* demon_sigint_catch is in force */
 
 /* The grace period: what to say and the exit status when it runs out. */
@@ -73,12 +73,6 @@ static struct {
   void *ud;
 } dog;
 
-static double monotonic(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 static void hook(lua_State *L, lua_Debug *ar);
 
 /* The hook as it should be when no signal is pending.  A hook that is
@@ -91,7 +85,7 @@ static void settle_hook(lua_State *L) {
 static void check_watchdog(lua_State *L) {
   const char *why = dog.poll ? dog.poll(L, dog.ud) : NULL;
   double seconds = dog.seconds;
-  int late = !why && dog.deadline > 0 && monotonic() > dog.deadline;
+  int late = !why && dog.deadline > 0 && util_monotonic_seconds() > dog.deadline;
   if (!why && !late) return;
   demon_watchdog_disarm(L);          /* one trip, one error */
   if (why) luaL_error(L, "%s", why);
@@ -146,6 +140,21 @@ static void hook(lua_State *L, lua_Debug *ar) {
   if (dog.armed) check_watchdog(L);
 }
 
+/* The hook at the next instruction of the target, unless the signal is
+   deferred (or there is no Lua code to stop). */
+static void raise_soon(void) {
+  lua_State *L = watched;
+  if (!deferred && L) lua_sethook(L, hook, LUA_MASKCALL | LUA_MASKRET | LUA_MASKLINE | LUA_MASKCOUNT, 1);
+}
+
+void demon_interrupt_target(lua_State *L) { watched = L; }
+
+void demon_interrupt_by(int sig) {
+  demon_interrupted = sig;
+  demon_last_signal = sig;
+  raise_soon();
+}
+
 int demon_interrupt_error(lua_State *L) {
   int sig = demon_interrupted;
   demon_interrupted = 0;
@@ -169,12 +178,9 @@ const char *demon_signal_name(int sig) {
 /* SA_RESETHAND has already put back the default action, so a second
    signal kills the process if this one goes unheard. */
 static void on_signal(int sig) {
-  demon_interrupted = sig;
-  demon_last_signal = sig;
   if (grace_mode != DEMON_GRACE_OFF)
     start_grace(128 + sig, sig == SIGINT ? sigint_message : sigterm_message, DEMON_GRACE_SECONDS);
-  if (!deferred)
-    lua_sethook(watched, hook, LUA_MASKCALL | LUA_MASKRET | LUA_MASKLINE | LUA_MASKCOUNT, 1);
+  demon_interrupt_by(sig);
 }
 
 static void set_handler(int sig, void (*handler)(int), int flags) {
@@ -214,8 +220,7 @@ static void on_cpu_limit(int sig) {
   start_grace(DEMON_EXIT_CPU, cpu_exit_message, CPU_GRACE_SECONDS);
   if (!catching) return;
   demon_interrupted = sig;
-  if (!deferred)
-    lua_sethook(watched, hook, LUA_MASKCALL | LUA_MASKRET | LUA_MASKLINE | LUA_MASKCOUNT, 1);
+  raise_soon();
 }
 
 int demon_cpu_limit(long seconds, char *err, size_t errlen) {
@@ -243,8 +248,7 @@ int demon_cpu_limit_hit(void) { return cpu_hit; }
 int demon_defer_interrupts(int on) {
   int was = deferred;
   deferred = on;
-  if (!on && demon_interrupted && watched)    /* a signal nobody dealt with: raise it now */
-    lua_sethook(watched, hook, LUA_MASKCALL | LUA_MASKRET | LUA_MASKLINE | LUA_MASKCOUNT, 1);
+  if (!on && demon_interrupted) raise_soon();    /* a signal nobody dealt with: raise it now */
   return was;
 }
 
@@ -254,7 +258,7 @@ void demon_watchdog_arm(lua_State *L, int instructions, double seconds, demon_wa
                         void *ud) {
   dog.instructions = instructions > 0 ? instructions : 10000;
   dog.seconds = seconds;
-  dog.deadline = seconds > 0 ? monotonic() + seconds : 0;
+  dog.deadline = seconds > 0 ? util_monotonic_seconds() + seconds : 0;
   dog.poll = poll;
   dog.ud = ud;
   dog.armed = 1;

@@ -23,6 +23,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "internal.h"
+#include "util/lua_call.h"
 
 #define ERROR_KEY "demon.report.error"     /* the base library's error */
 #define ASSERT_KEY "demon.report.assert"   /* and assert */
@@ -84,11 +85,8 @@ static int wants_traceback(lua_State *L, const char *msg) {
 }
 
 int demon_msghandler(lua_State *L) {
-  const char *msg = lua_tostring(L, 1);
-  if (msg == NULL) {
-    if (luaL_callmeta(L, 1, "__tostring") && lua_type(L, -1) == LUA_TSTRING) return 1;
-    msg = lua_pushfstring(L, "(error object is a %s value)", luaL_typename(L, 1));
-  }
+  const char *msg;
+  if (util_error_text(L, &msg)) return 1;
   if (wants_traceback(L, msg)) luaL_traceback(L, L, msg, 1);
   else lua_pushstring(L, msg);
   return 1;

@@ -15,6 +15,7 @@
 #include <string.h>
 #include "binding.h"
 #include "tui.h"
+#include "util/hash.h"
 
 const double adv_speeds[] = {1, 2, 5, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000, 10000, HUGE_VAL};
 const int adv_nspeeds = (int)(sizeof adv_speeds / sizeof *adv_speeds);
@@ -77,13 +78,10 @@ static void sample(wt_state *w) {
 
 /* FNV-1a over what a change can touch: counts, restitution, walls,
    separators.  Equal before and after a scenario's key: nothing changed. */
-static void mix(uint64_t *h, const void *data, size_t n) {
-  const unsigned char *b = data;
-  for (size_t i = 0; i < n; i++) *h = (*h ^ b[i]) * 1099511628211ULL;
-}
+static void mix(uint64_t *h, const void *data, size_t n) { *h = util_fnv1a(*h, data, n); }
 
 uint64_t adv_fingerprint(const dm_sim *s) {
-  uint64_t h = 1469598103934665603ULL;
+  uint64_t h = UTIL_FNV1A_BASIS;
   if (s == NULL) return h;
   int ns = dm_nspecies(s);
   for (int a = 0; a < ns; a++) {

@@ -30,6 +30,7 @@
 #include <lualib.h>
 #include "binding.h"
 #include "tui.h"
+#include "util/lua_call.h"
 
 #define WATCH_REG "demon.watch"       /* the registry table the seed hook reads */
 
@@ -129,24 +130,11 @@ static void install_seed_hook(lua_State *L, int override, unsigned long seed) {
 
 /* ** Calling Lua ******************************************************** */
 
-static int msghandler(lua_State *L) {
-  const char *msg = lua_tostring(L, 1);
-  if (msg == NULL) {
-    if (luaL_callmeta(L, 1, "__tostring") && lua_type(L, -1) == LUA_TSTRING) return 1;
-    msg = lua_pushfstring(L, "(error object is a %s value)", luaL_typename(L, 1));
-  }
-  luaL_traceback(L, L, msg, 1);
-  return 1;
-}
-
+/* With a traceback always (src/util/lua_call.c), into L's running code
+   the interrupts of the terminal (term.c). */
 static int docall(lua_State *L, int narg, int nres) {
-  int base = lua_gettop(L) - narg;
-  lua_pushcfunction(L, msghandler);
-  lua_insert(L, base);
   term_lua(L);
-  int status = lua_pcall(L, narg, nres, base);
-  lua_remove(L, base);
-  return status;
+  return util_pcall(L, narg, nres, util_traceback_handler);
 }
 
 /* Everything before the script, in protected mode. */

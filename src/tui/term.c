@@ -8,10 +8,11 @@
 ** write over the screen: the view drains the pipe into its message pane.
 **
 ** Signals.  SIGINT, SIGTERM, SIGHUP and SIGQUIT ask the view to stop: the
-** handler records the signal, sets demon_interrupted (every dm_run
-** watches it) and a hook that raises "interrupted" in the Lua code that
-** runs, and the frame loop then restores the terminal and exits with
-** 128 + the signal.  A second one while the first is pending, or a crash
+** handler records the signal and hands it to the binding's interrupt
+** (demon_interrupt_by: demon_interrupted, which every dm_run watches, set
+** to the signal's number, and a hook that raises "interrupted" in the Lua
+** code that runs), and the frame loop then restores the terminal and
+** exits with 128 + the signal.  A second one while the first is pending, or a crash
 ** (SIGSEGV, SIGABRT, ...), puts the terminal back with async-signal-safe
 ** calls only — the saved termios and the terminal's own reset strings —
 ** and dies of the signal.  term_close also runs at exit, for os.exit.
@@ -22,16 +23,15 @@
 #include <fcntl.h>
 #include <langinfo.h>
 #include <poll.h>
-#include <lauxlib.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/ioctl.h>
 #include <termios.h>
-#include <time.h>
 #include <unistd.h>
 #include "binding.h"
 #include "tui.h"
+#include "util/clock.h"
 
 static struct {
   int active;                  /* curses is on and the output captured */
@@ -48,7 +48,6 @@ static struct {
 } T = {0, NULL, NULL, -1, -1, -1, -1, {0}, 0, {0}, 0, 0};
 
 static volatile sig_atomic_t stop_signal = 0;
-static lua_State *volatile lua_target = NULL;
 
 /* ** Signals ************************************************************ */
 
@@ -71,18 +70,12 @@ static void die_of(int sig) {
   _exit(128 + sig);
 }
 
-static void stop_hook(lua_State *L, lua_Debug *ar) {
-  (void)ar;
-  lua_sethook(L, NULL, 0, 0);
-  luaL_error(L, "interrupted");
-}
-
+/* The binding's interrupt (binding.h) stops the engine and the Lua code
+   that runs, as under the demon command. */
 static void on_stop(int sig) {
   if (stop_signal) die_of(sig);        /* the first one went unheard */
   stop_signal = sig;
-  demon_interrupted = 1;
-  lua_State *L = lua_target;
-  if (L) lua_sethook(L, stop_hook, LUA_MASKCALL | LUA_MASKRET | LUA_MASKLINE | LUA_MASKCOUNT, 1);
+  demon_interrupt_by(sig);
 }
 
 static void on_crash(int sig) { die_of(sig); }
@@ -101,7 +94,7 @@ static void catch_signals(void (*stop)(int), void (*crash)(int)) {
 
 int term_signal(void) { return stop_signal; }
 
-void term_lua(lua_State *L) { lua_target = L; }
+void term_lua(lua_State *L) { demon_interrupt_target(L); }
 
 /* ** Opening and closing ************************************************ */
 
@@ -226,7 +219,7 @@ void term_close(void) {
   fclose(T.out);
   T.screen = NULL;
   T.out = NULL;
-  lua_target = NULL;
+  demon_interrupt_target(NULL);
   catch_signals(SIG_DFL, SIG_DFL);
 }
 
@@ -238,11 +231,7 @@ size_t term_drain(char *buf, size_t n) {
   return got > 0 ? (size_t)got : 0;
 }
 
-double term_now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+double term_now(void) { return util_monotonic_seconds(); }
 
 int term_key_waiting(void) {
   struct pollfd p = {STDIN_FILENO, POLLIN, 0};

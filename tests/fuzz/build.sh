@@ -25,7 +25,7 @@ build_objects() {
   [ -f "$embedded" ] || { echo "build.sh: no $embedded beside $demon"; return 1; }
   mkdir -p "$out"
   local src
-  for src in "$fuzz_root"/src/engine/*.c "$fuzz_root"/src/lua/*.c "$embedded"; do
+  for src in "$fuzz_root"/src/engine/*.c "$fuzz_root"/src/util/*.c "$fuzz_root"/src/lua/*.c "$embedded"; do
     echo "$src"
   done | xargs -P "$(nproc)" -I{} sh -c \
     "$cc $flags $(common_flags) -c {} -o $out/\$(basename \$(dirname {}))_\$(basename {} .c).o" ||
