@@ -13,10 +13,12 @@
 -- The header (LAMMPS `fix ave/time` style): a title line, one line
 -- `# key = value` per parameter (demon's version always among them), and
 -- last the column names `# a b c`.  gnuplot and numpy.loadtxt read the
--- files as they are.  Files are written to PATH.part and renamed over PATH
--- when complete (whole files through demon.atomic, as
+-- files as they are.  Every file goes through demon.atomic (a temporary
+-- file beside PATH, renamed over it when complete, as
 -- demon.output.atomic_write), so a file that exists is whole; a write that
 -- fails is an error naming PATH and leaves what PATH held.
+
+local atomic = require "demon.atomic"
 
 local M = {}
 
@@ -82,16 +84,16 @@ end
 local writer = {}
 writer.__index = writer
 
--- Open PATH for writing (into PATH.part); header = { title, params, names,
--- formats }.  formats[i] is an optional string.format pattern for column i.
--- A write that fails (a full disk, the file size limit) removes PATH.part
--- and raises "columns: cannot write PATH: why": no partial file ever
+-- Open PATH for writing (through demon.atomic: a temporary file beside
+-- it until close); header = { title, params, names, formats }.
+-- formats[i] is an optional string.format pattern for column i.  A write
+-- that fails (a full disk, the file size limit) removes the temporary
+-- file and raises "columns: cannot write PATH: why": no partial file ever
 -- takes PATH's place, and what PATH held is left as it was.
 local function cannot_write(self, err, level)
-  if self.f then self.f:close() end
+  if self.f then self.f:abandon() end
   self.f = nil
-  os.remove(self.part)
-  error(string.format("columns: cannot write %s: %s", self.path, tostring(err)), level + 1)
+  error("columns: " .. err, level + 1)
 end
 
 local function put(self, ...)
@@ -101,14 +103,9 @@ end
 
 function M.open(path, header)
   assert(type(header) == "table" and type(header.names) == "table", "columns.open: header.names required")
-  local part = path .. ".part"
-  local f, err = io.open(part, "w")
-  if not f then
-    local why = err:sub(1, #part + 2) == part .. ": " and err:sub(#part + 3) or err
-    error(string.format("columns.open: cannot write %s: %s", path, why), 2)
-  end
-  local w = setmetatable({ f = f, path = path, part = part, n = #header.names,
-                           formats = header.formats, rows = 0 }, writer)
+  local f, err = atomic.open(path)
+  if not f then error("columns.open: " .. err, 2) end
+  local w = setmetatable({ f = f, path = path, n = #header.names, formats = header.formats, rows = 0 }, writer)
   put(w, M.header(header))
   return w
 end
@@ -126,23 +123,18 @@ function writer:flush()
   if not ok then cannot_write(self, err, 2) end
 end
 
--- Finish the file: flush, close and rename PATH.part over PATH.
+-- Finish the file: on disk, and renamed over PATH.
 function writer:close()
   if not self.f then return end
-  local ok, err = self.f:close()
+  local f = self.f
   self.f = nil
-  if not ok then cannot_write(self, err, 2) end
-  ok, err = os.rename(self.part, self.path)
-  if not ok then
-    os.remove(self.part)
-    error("columns: cannot rename " .. self.part .. ": " .. tostring(err), 2)
-  end
+  local ok, err = f:close()
+  if not ok then error("columns: " .. err, 2) end
 end
 
--- Give up: remove PATH.part.
+-- Give up: PATH stays as it was.
 function writer:abandon()
-  if self.f then self.f:close(); self.f = nil end
-  os.remove(self.part)
+  if self.f then self.f:abandon(); self.f = nil end
 end
 
 writer.__close = function(self, e) if e then self:abandon() else self:close() end end
@@ -162,7 +154,7 @@ function M.write(path, t)
       parts[#parts + 1] = format_row(row, t.formats, n)
     end
   end
-  local ok, err = require("demon.atomic")(path, table.concat(parts, "\n") .. "\n")
+  local ok, err = atomic.write(path, table.concat(parts, "\n") .. "\n")
   if not ok then error("columns.write: " .. err, 2) end
   return path
 end

@@ -387,7 +387,8 @@ local trajectory = {}
 trajectory.__index = trajectory
 
 -- An extended-XYZ trajectory (OVITO, ASE): traj:frame(sim) appends one
--- frame, traj:close() finishes the file (written to PATH.part until then).
+-- frame, traj:close() finishes the file (demon.atomic: a temporary file
+-- beside PATH until then, so a trajectory that exists is whole).
 -- Each frame: N, then Lattice="S 0 0 0 L 0 0 0 1"
 -- Properties=species:S:1:pos:R:3:velo:R:3:radius:R:1:masses:R:1:name:S:1
 -- Time=t pbc="F F F", then one line per particle (z = 0).  The species
@@ -400,7 +401,8 @@ local element = { "H", "He", "Li", "Be", "B", "C", "N", "O", "F", "Ne", "Na", "M
                   "Cu", "Zn", "Ga", "Ge", "As", "Se", "Br", "Kr" }
 
 function M.trajectory(path)
-  local f = assert(io.open(path .. ".part", "w"))
+  local f, err = require("demon.atomic").open(path)
+  if not f then error("measure.trajectory: " .. err, 2) end
   return setmetatable({ f = f, path = path, frames = 0 }, trajectory)
 end
 
@@ -413,6 +415,10 @@ local function species_columns(sim)
   return by
 end
 
+local function written(ok, err)
+  if not ok then error("measure.trajectory: " .. err, 3) end
+end
+
 function trajectory:frame(sim)
   local p = sim:particles()
   local W, H = sim:box()
@@ -421,23 +427,23 @@ function trajectory:frame(sim)
   local pbc = string.format('pbc="%s %s F"', walls.left == "periodic" and "T" or "F",
                             walls.bottom == "periodic" and "T" or "F")
   local f = self.f
-  f:write(#p.x, "\n")
-  f:write(string.format('Lattice="%.10g 0 0 0 %.10g 0 0 0 1" ' ..
+  written(f:write(#p.x, "\n"))
+  written(f:write(string.format('Lattice="%.10g 0 0 0 %.10g 0 0 0 1" ' ..
                         'Properties=species:S:1:pos:R:3:velo:R:3:radius:R:1:masses:R:1:name:S:1 Time=%.10g %s\n',
-                        W, H, sim:time(), pbc))
+                        W, H, sim:time(), pbc)))
   for i = 1, #p.x do
     local sp = by[p.species[i]]
-    f:write(string.format("%s %.10g %.10g 0 %.10g %.10g 0 %.10g %.10g %s\n", sp.element, p.x[i], p.y[i],
-                          p.vx[i], p.vy[i], sp.radius, sp.mass, p.species[i]))
+    written(f:write(string.format("%s %.10g %.10g 0 %.10g %.10g 0 %.10g %.10g %s\n", sp.element, p.x[i],
+                                  p.y[i], p.vx[i], p.vy[i], sp.radius, sp.mass, p.species[i])))
   end
   self.frames = self.frames + 1
 end
 
 function trajectory:close()
   if not self.f then return end
-  self.f:close()
+  local f = self.f
   self.f = nil
-  assert(os.rename(self.path .. ".part", self.path))
+  written(f:close())
 end
 
 -- One frame as its own file.

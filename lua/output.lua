@@ -30,7 +30,7 @@ end
 -- anything fails); returns nothing, raises "demon.output.FN: cannot write
 -- PATH: why" on failure, leaving path as it was.
 local function write_whole(fn, path, text)
-  local ok, err = require("demon.atomic")(path, text)
+  local ok, err = require("demon.atomic").write(path, text)
   if not ok then error(string.format("demon.output.%s: %s", fn, err), 3) end
 end
 

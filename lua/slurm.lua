@@ -88,7 +88,7 @@ end
 -- and what went wrong (sbatch's own words).
 function M.submit(cfg, todo, total, command)
   local script = cfg.out .. "/logs/sweep.sbatch"
-  local written, why_not = require("demon.atomic")(script, batch_script(cfg, todo, total, command(cfg, '"$SLURM_ARRAY_TASK_ID"')))
+  local written, why_not = require("demon.atomic").write(script, batch_script(cfg, todo, total, command(cfg, '"$SLURM_ARRAY_TASK_ID"')))
   if not written then return nil, why_not end
   local err = cfg.out .. "/logs/sbatch.err"
   local p = io.popen(sbatch_command(cfg, todo, script) .. " 2>" .. quote(err) .. " </dev/null")
