@@ -23,7 +23,9 @@
 --              set = { cpp = 2000 }, out = DIR, jobs = 2 }   -- runs the missing tasks
 --   sweep.results(DIR)  --> list of { values = { N =, ..., seed = }, path = }
 
+local atomic = require "demon.atomic"
 local columns = require "demon.columns"
+local sys = require "demon.sys"
 
 local M = {}
 
@@ -35,16 +37,9 @@ local function exists(path)
   return false
 end
 
-local function shell_line(cmd)
-  local p = io.popen(cmd)
-  if not p then return nil end
-  local line = p:read("*l")
-  p:close()
-  return line
-end
-
 local function mkdir(path)
-  if not os.execute("mkdir -p " .. quote(path)) then error("sweep: cannot make the folder " .. path, 0) end
+  local ok, err = sys.mkdir(path)
+  if not ok then error("sweep: " .. err, 0) end
 end
 
 -- ** Grids and tasks *********************************************************
@@ -204,14 +199,35 @@ function M.parse(args)
   return cfg
 end
 
--- The exact command of task i (for --tasks and for the job manager).
+-- The words of task i's command, each { text, plain }: a plain word goes
+-- into a shell command as it is (options, numbers, and i itself, which
+-- may be a shell expression such as "$SLURM_ARRAY_TASK_ID"), any other
+-- quoted.
+local function task_words(cfg, i)
+  local words = { { cfg.demon or demon.executable or "demon" }, { "sweep", true }, { cfg.script } }
+  local function add(option, value, plain)
+    words[#words + 1] = { option, true }
+    words[#words + 1] = { value, plain }
+  end
+  for _, g in ipairs(cfg.grid) do add("--grid", g[1] .. "=" .. table.concat(g[2], ",")) end
+  add("--seeds", table.concat(cfg.seeds, ","), true)
+  for _, kv in ipairs(cfg.set) do add("--set", kv[1] .. "=" .. kv[2]) end
+  add("--out", cfg.out)
+  add("--task", tostring(i), true)
+  return words
+end
+
+-- The program and arguments of task i, for the job manager.
+function M.task_argv(cfg, i)
+  local argv = {}
+  for k, w in ipairs(task_words(cfg, i)) do argv[k] = w[1] end
+  return argv
+end
+
+-- The same as one shell command (for --tasks and the Slurm script).
 function M.task_command(cfg, i)
-  local parts = { quote(cfg.demon or demon.executable or "demon"), "sweep", quote(cfg.script) }
-  for _, g in ipairs(cfg.grid) do parts[#parts + 1] = "--grid " .. quote(g[1] .. "=" .. table.concat(g[2], ",")) end
-  parts[#parts + 1] = "--seeds " .. table.concat(cfg.seeds, ",")
-  for _, kv in ipairs(cfg.set) do parts[#parts + 1] = "--set " .. quote(kv[1] .. "=" .. kv[2]) end
-  parts[#parts + 1] = "--out " .. quote(cfg.out)
-  parts[#parts + 1] = "--task " .. i
+  local parts = {}
+  for k, w in ipairs(task_words(cfg, i)) do parts[k] = w[2] and w[1] or quote(w[1]) end
   return table.concat(parts, " ")
 end
 
@@ -244,7 +260,7 @@ local function check_folder(cfg)
   if text == have then return end     -- nothing to write (the folder may be read-only)
   -- every task of a sweep run by GNU parallel writes it: each through its
   -- own temporary file
-  local ok, err = require("demon.atomic")(path, text)
+  local ok, err = atomic.write(path, text)
   if not ok then error("sweep: " .. err, 0) end
 end
 
@@ -298,7 +314,7 @@ local function run_task(cfg, task)
   local line = {}
   for _, kv in ipairs(task.values) do line[#line + 1] = kv[1] .. "=" .. kv[2] end
   line[#line + 1] = "seed=" .. task.seed
-  local written, err = require("demon.atomic")(final, "# sweep = " .. table.concat(line, " ") .. "\n" .. body)
+  local written, err = atomic.write(final, "# sweep = " .. table.concat(line, " ") .. "\n" .. body)
   os.remove(tmp)
   if not written then
     io.stderr:write("sweep: ", task.name, ": ", err, "\n")
@@ -309,28 +325,13 @@ end
 
 -- ** The job manager ************************************************************
 
-local function cores()
-  return math.tointeger(tonumber(shell_line("nproc 2>/dev/null") or "")) or 1
-end
-
-local have_setsid
-local function launch(cmd, log, status)
-  if have_setsid == nil then have_setsid = os.execute("command -v setsid >/dev/null 2>&1") == true end
-  os.remove(status)
-  local inner = string.format("%s >%s 2>&1 </dev/null; echo $? >%s", cmd, quote(log), quote(status))
-  -- setsid: each run is its own process group, so it can be stopped whole
-  local line = shell_line((have_setsid and "setsid " or "") .. "sh -c " .. quote(inner) ..
-                          " >/dev/null 2>&1 </dev/null & echo $!")
-  return math.tointeger(tonumber(line or ""))
-end
-
--- Stop a run: its whole process group (dash's kill takes -PGID, not "--").
-local function stop(pid)
-  if pid then os.execute("kill -TERM -" .. pid .. " 2>/dev/null || kill -TERM " .. pid .. " 2>/dev/null") end
-end
-
-local function alive(pid)
-  return pid ~= nil and os.execute("kill -0 " .. pid .. " 2>/dev/null") == true
+-- Start task t, its output into its log; it leads a process group of
+-- its own (demon.sys), so that stopping it stops whatever it started.
+local function launch(cfg, t)
+  local log = cfg.out .. "/logs/" .. t.name .. ".log"
+  local pid, err = sys.spawn(M.task_argv(cfg, t.index), { log = log })
+  if not pid then error("sweep: " .. t.name .. ": " .. err, 0) end
+  return { task = t, pid = pid, log = log }
 end
 
 -- Why a run failed, from its log: the first line of the error it reported.
@@ -377,7 +378,7 @@ function M.run(given)
   local tasks = M.tasks(cfg)
   local todo = {}
   for _, t in ipairs(tasks) do if not exists(result_path(cfg, t)) then todo[#todo + 1] = t end end
-  local jobs = cfg.jobs or cores()
+  local jobs = cfg.jobs or sys.cores()
   local total, skipped = #tasks, #tasks - #todo
   local tty = os.execute("test -t 2") == true
   local function say(s, always)
@@ -401,43 +402,38 @@ function M.run(given)
                       skipped + done, total, skipped, failed, #running, rate * 60,
                       done == #todo and "0 s" or duration(left)))
   end
+  -- running[k] ended with code (128 + the signal if a signal killed it)
+  local function ended(k, code, signal)
+    local r = table.remove(running, k)
+    done = done + 1
+    if code == 0 and exists(result_path(cfg, r.task)) then return end
+    failed = failed + 1
+    local why = reason(r.log, r.task.name)
+    say(string.format("sweep: %s failed (%s)%s; see %s\n", r.task.name,
+                      signal and ("killed by " .. signal) or ("exit " .. code), why and (": " .. why) or "",
+                      r.log), true)
+  end
   local ok, err = pcall(function()
     while next_task <= #todo or #running > 0 do
       while #running < jobs and next_task <= #todo do
-        local t = todo[next_task]
+        running[#running + 1] = launch(cfg, todo[next_task])
         next_task = next_task + 1
-        local base = cfg.out .. "/logs/" .. t.name
-        local pid = launch(M.task_command(cfg, t.index), base .. ".log", base .. ".status")
-        running[#running + 1] = { task = t, pid = pid, status = base .. ".status", log = base .. ".log" }
       end
       progress()
-      os.execute("sleep 0.2")
-      for k = #running, 1, -1 do
-        local r = running[k]
-        local f = io.open(r.status, "r")
-        if not f and not alive(r.pid) then
-          f = io.open(r.status, "r")            -- it may have just finished
-          if not f then f = { read = function() return "killed" end, close = function() end } end
-        end
-        if f then
-          local code = f:read("*n")
-          f:close()
-          if code == 0 and exists(result_path(cfg, r.task)) then
-            os.remove(r.status)
-          else
-            failed = failed + 1
-            local why = reason(r.log, r.task.name)
-            say(string.format("sweep: %s failed (exit %s)%s; see %s\n", r.task.name, tostring(code),
-                              why and (": " .. why) or "", r.log), true)
-          end
-          done = done + 1
-          table.remove(running, k)
-        end
+      local pids = {}
+      for k, r in ipairs(running) do pids[k] = r.pid end
+      -- asleep until a run ends (on a terminal at most a second, for the
+      -- progress line's clock); Ctrl-C and SIGTERM raise "interrupted"
+      local pid, code, signal = sys.wait(pids, tty and 1 or nil)
+      if pid then
+        for k, r in ipairs(running) do if r.pid == pid then ended(k, code, signal) break end end
+      elseif code then
+        error("sweep: " .. code, 0)
       end
     end
   end)
   if not ok then
-    for _, r in ipairs(running) do stop(r.pid) end
+    for _, r in ipairs(running) do sys.kill(r.pid, "TERM") end
     if tty then io.stderr:write("\n") end
     error(err, 0)
   end
@@ -450,8 +446,7 @@ end
 -- string, ..., seed = n } }, from each file's `# sweep =` line.
 function M.results(dir)
   local list = {}
-  local p = io.popen("ls -1 " .. quote(dir) .. " 2>/dev/null")
-  for name in p:lines() do
+  for _, name in ipairs(sys.list(dir) or {}) do
     if name:match("%.dat$") then
       local path = dir .. "/" .. name
       local f = io.open(path, "r")
@@ -468,7 +463,6 @@ function M.results(dir)
       end
     end
   end
-  p:close()
   return list
 end
 
@@ -479,8 +473,8 @@ end
 -- (run) in the order of the values; the header keeps the parameters
 -- common to all files.
 function M.merge(dir, out)
-  if not os.execute("test -d " .. quote(dir)) then
-    if os.execute("test -e " .. quote(dir)) then error("merge: " .. dir .. " is not a folder", 0) end
+  if not exists(dir .. "/.") then                 -- DIR/. opens only in a folder
+    if exists(dir) then error("merge: " .. dir .. " is not a folder", 0) end
     error("merge: no such folder: " .. dir, 0)
   end
   local res = M.results(dir)

@@ -50,6 +50,8 @@ void demon_openlibs(lua_State *L) {
   lua_setfield(L, -2, "demon.stats");
   lua_pushcfunction(L, dl_open_atomic);
   lua_setfield(L, -2, "demon.atomic");
+  lua_pushcfunction(L, dl_open_sys);
+  lua_setfield(L, -2, "demon.sys");
   lua_pop(L, 1);
   dl_preload_embedded(L);
   lua_getglobal(L, "require");

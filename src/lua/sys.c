@@ -1,0 +1,395 @@
+/*
+** sys.c — the module demon.sys: the few things the Lua library needs of
+** the system (folders, processes, cores), without a shell in between.
+**
+**   local sys = require "demon.sys"
+**   sys.mkdir(path)                  --> true | nil, message   (as mkdir -p)
+**   sys.list(path)                   --> { names, sorted } | nil, message
+**   sys.cores()                      --> the cores this process may use
+**   sys.spawn(argv [, { log = FILE }])  --> pid | nil, message
+**   sys.wait(pid or { pids } [, seconds])  --> pid, code, signal | nil (time out)
+**   sys.kill(pid [, "TERM"])         --> true | nil, message
+**
+** A spawned process leads a session and process group of its own (as
+** setsid(1) makes it), reads /dev/null, and writes both its outputs to
+** FILE when given: a Ctrl-C at the terminal reaches only this process,
+** which decides what to stop, and sys.kill reaches the whole group.
+** sys.wait reaps only the processes it is given — never a child of
+** io.popen — and sleeps until one of them ends (SIGCHLD), a signal
+** interrupts it ("interrupted", as everywhere), or `seconds` pass.
+**
+** Mistakes in the arguments raise; what the system refuses comes back as
+** nil and a message naming the file or process and the reason
+** ("cannot make the folder out/x: Permission denied").  Refused under
+** demon --safe, but sys.cores.
+*/
+#define _GNU_SOURCE              /* sched_getaffinity, CPU_COUNT */
+#include <dirent.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <sched.h>
+#include <signal.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/select.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+#include <lauxlib.h>
+#include "internal.h"
+#include "util/clock.h"
+
+static int fail_errno(lua_State *L, const char *what, const char *name, int why) {
+  luaL_pushfail(L);
+  lua_pushfstring(L, "%s %s: %s", what, name, strerror(why));
+  return 2;
+}
+
+/* ** Folders ************************************************************/
+
+/* One folder of the path: made, or there already as a folder. */
+static int make_one(const char *path) {
+  if (mkdir(path, 0777) == 0) return 0;
+  int why = errno;
+  struct stat st;
+  if (why == EEXIST) return stat(path, &st) == 0 && S_ISDIR(st.st_mode) ? 0 : ENOTDIR;
+  return why;
+}
+
+static int sys_mkdir(lua_State *L) {
+  dl_refuse_in_sandbox(L, "demon.sys.mkdir");
+  size_t len;
+  const char *path = luaL_checklstring(L, 1, &len);
+  if (len == 0) return luaL_argerror(L, 1, "expected a folder name, got an empty string");
+  char *prefix = lua_newuserdatauv(L, len + 1, 0);
+  memcpy(prefix, path, len + 1);
+  for (size_t i = 1; i <= len; i++) {         /* each folder on the way, then the last */
+    if (prefix[i] != '/' && prefix[i] != '\0') continue;
+    if (prefix[i - 1] == '/') continue;         /* "a//b", a trailing "/" */
+    char c = prefix[i];
+    prefix[i] = '\0';
+    int why = make_one(prefix);
+    prefix[i] = c;
+    if (why) return fail_errno(L, "cannot make the folder", path, why);
+  }
+  lua_pushboolean(L, 1);
+  return 1;
+}
+
+static int by_name(const void *a, const void *b) {
+  return strcmp(*(const char *const *)a, *(const char *const *)b);
+}
+
+/* The names, sorted byte by byte (the same order everywhere). */
+static int sys_list(lua_State *L) {
+  dl_refuse_in_sandbox(L, "demon.sys.list");
+  const char *path = luaL_checkstring(L, 1);
+  DIR *d = opendir(path);
+  if (!d) return fail_errno(L, "cannot list", path, errno);
+  lua_newtable(L);
+  int n = 0;
+  struct dirent *e;
+  errno = 0;
+  while ((e = readdir(d)) != NULL) {
+    if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0) continue;
+    lua_pushstring(L, e->d_name);
+    lua_rawseti(L, -2, ++n);
+  }
+  int why = errno;
+  closedir(d);
+  if (why) return fail_errno(L, "cannot list", path, why);
+  const char **names = lua_newuserdatauv(L, (size_t)(n > 0 ? n : 1) * sizeof *names, 0);
+  for (int i = 0; i < n; i++) {
+    lua_rawgeti(L, -2, i + 1);
+    names[i] = lua_tostring(L, -1);            /* anchored by the table */
+    lua_pop(L, 1);
+  }
+  qsort(names, (size_t)n, sizeof *names, by_name);
+  lua_createtable(L, n, 0);
+  for (int i = 0; i < n; i++) {
+    lua_pushstring(L, names[i]);
+    lua_rawseti(L, -2, i + 1);
+  }
+  return 1;
+}
+
+/* ** Cores **************************************************************/
+
+/* As nproc counts them: the processors this process may run on (a batch
+   system's affinity mask), else those online. */
+static int sys_cores(lua_State *L) {
+  long n = 0;
+  cpu_set_t set;
+  if (sched_getaffinity(0, sizeof set, &set) == 0) n = CPU_COUNT(&set);
+  if (n < 1) n = sysconf(_SC_NPROCESSORS_ONLN);
+  lua_pushinteger(L, n > 0 ? n : 1);
+  return 1;
+}
+
+/* ** Signals by name ****************************************************/
+
+static const struct {
+  const char *name;
+  int sig;
+} signals[] = {{"TERM", SIGTERM}, {"INT", SIGINT},   {"KILL", SIGKILL}, {"HUP", SIGHUP},
+               {"QUIT", SIGQUIT}, {"USR1", SIGUSR1}, {"USR2", SIGUSR2}, {"STOP", SIGSTOP},
+               {"CONT", SIGCONT}, {"SEGV", SIGSEGV}, {"ABRT", SIGABRT}, {"BUS", SIGBUS},
+               {"FPE", SIGFPE},   {"ILL", SIGILL},   {"PIPE", SIGPIPE}, {"XCPU", SIGXCPU},
+               {"XFSZ", SIGXFSZ}, {"ALRM", SIGALRM}};
+#define NSIGNALS (sizeof signals / sizeof *signals)
+
+static void push_signal_name(lua_State *L, int sig) {
+  for (size_t i = 0; i < NSIGNALS; i++)
+    if (signals[i].sig == sig) {
+      lua_pushfstring(L, "SIG%s", signals[i].name);
+      return;
+    }
+  lua_pushfstring(L, "signal %d", sig);
+}
+
+static int check_signal(lua_State *L, int idx) {
+  const char *name = luaL_optstring(L, idx, "TERM");
+  if (strncmp(name, "SIG", 3) == 0) name += 3;
+  for (size_t i = 0; i < NSIGNALS; i++)
+    if (strcmp(signals[i].name, name) == 0) return signals[i].sig;
+  return luaL_argerror(L, idx, lua_pushfstring(L, "unknown signal '%s' (TERM, INT, KILL, HUP, ...)",
+                                               lua_tostring(L, idx)));
+}
+
+static pid_t check_pid(lua_State *L, int idx) {
+  lua_Integer pid = luaL_checkinteger(L, idx);
+  if (pid < 1 || (lua_Integer)(pid_t)pid != pid) luaL_argerror(L, idx, "expected a process id (> 0)");
+  return (pid_t)pid;
+}
+
+/* ** Processes **********************************************************/
+
+/* What the child tells the parent through the pipe when it cannot start:
+   which step failed and errno.  Nothing comes when exec succeeds (the
+   pipe closes on exec). */
+typedef struct {
+  int step;                      /* 0: the log file, 1: exec */
+  int why;
+} start_failure;
+
+/* In the child: only async-signal-safe calls from fork to exec. */
+static void become(char *const argv[], const char *log, int report) {
+  sigset_t none;
+  sigemptyset(&none);
+  sigprocmask(SIG_SETMASK, &none, NULL);
+  setsid();
+  start_failure f = {0, 0};
+  int in = open("/dev/null", O_RDONLY);
+  if (in >= 0 && in != STDIN_FILENO) {
+    dup2(in, STDIN_FILENO);
+    close(in);
+  }
+  if (log) {
+    int out = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+    if (out < 0) {
+      f.why = errno;
+      goto failed;
+    }
+    dup2(out, STDOUT_FILENO);
+    dup2(out, STDERR_FILENO);
+    if (out > STDERR_FILENO) close(out);
+  }
+  execvp(argv[0], argv);
+  f.step = 1;
+  f.why = errno;
+failed:
+  if (write(report, &f, sizeof f) < 0) f.why = 0;
+  _exit(127);
+}
+
+/* The list at idx as argv: its strings stay on the stack (above it, n
+   of them, then the array) so that nothing collects them meanwhile. */
+static char **check_argv(lua_State *L, int idx) {
+  luaL_checktype(L, idx, LUA_TTABLE);
+  lua_Integer n = luaL_len(L, idx);
+  if (n < 1) luaL_argerror(L, idx, "expected a list { program, arguments... }, got an empty list");
+  if (n > 100000) luaL_argerror(L, idx, "too many arguments");
+  luaL_checkstack(L, (int)n + 2, "too many arguments to spawn");
+  for (lua_Integer i = 1; i <= n; i++) {
+    int t = lua_rawgeti(L, idx, i);
+    if (t != LUA_TSTRING && t != LUA_TNUMBER)
+      luaL_argerror(L, idx, lua_pushfstring(L, "item %d: expected a string, got %s", (int)i,
+                                            luaL_typename(L, -1)));
+    lua_tostring(L, -1);                       /* a number becomes its text, in place */
+  }
+  char **argv = lua_newuserdatauv(L, (size_t)(n + 1) * sizeof *argv, 0);
+  for (lua_Integer i = 0; i < n; i++) argv[i] = (char *)lua_tostring(L, -1 - (int)n + (int)i);
+  argv[n] = NULL;
+  return argv;
+}
+
+static const char *check_log(lua_State *L, int idx) {
+  if (lua_isnoneornil(L, idx)) return NULL;
+  luaL_checktype(L, idx, LUA_TTABLE);
+  lua_pushnil(L);
+  while (lua_next(L, idx)) {
+    lua_pop(L, 1);
+    if (lua_type(L, -1) != LUA_TSTRING || strcmp(lua_tostring(L, -1), "log") != 0)
+      luaL_argerror(L, idx, lua_pushfstring(L, "unknown option '%s' (the option is log)",
+                                            luaL_tolstring(L, -1, NULL)));
+  }
+  lua_getfield(L, idx, "log");
+  const char *log = lua_tostring(L, -1);
+  if (!lua_isnil(L, -1) && (lua_type(L, -1) != LUA_TSTRING || *log == '\0'))
+    luaL_argerror(L, idx, "log: expected a file name");
+  lua_pop(L, 1);                               /* still in the table */
+  return log;
+}
+
+static int sys_spawn(lua_State *L) {
+  dl_refuse_in_sandbox(L, "demon.sys.spawn");
+  const char *log = check_log(L, 2);
+  char **argv = check_argv(L, 1);
+  int report[2];
+  if (pipe(report) != 0) return fail_errno(L, "cannot run", argv[0], errno);
+  fcntl(report[0], F_SETFD, FD_CLOEXEC);
+  fcntl(report[1], F_SETFD, FD_CLOEXEC);
+  pid_t pid = fork();
+  if (pid == 0) become(argv, log, report[1]);
+  int why = errno;
+  close(report[1]);
+  if (pid < 0) {
+    close(report[0]);
+    return fail_errno(L, "cannot run", argv[0], why);
+  }
+  start_failure f;
+  ssize_t got;
+  do got = read(report[0], &f, sizeof f);
+  while (got < 0 && errno == EINTR);
+  close(report[0]);
+  if (got == (ssize_t)sizeof f) {              /* it never started: reap it */
+    while (waitpid(pid, NULL, 0) < 0 && errno == EINTR) {}
+    if (f.step == 0) return fail_errno(L, "cannot write", log, f.why);
+    return fail_errno(L, "cannot run", argv[0], f.why);
+  }
+  lua_pushinteger(L, pid);
+  return 1;
+}
+
+/* The processes to wait for, from a pid or a list of them. */
+static pid_t *check_pids(lua_State *L, int idx, int *n) {
+  if (lua_type(L, idx) != LUA_TTABLE) {
+    pid_t *one = lua_newuserdatauv(L, sizeof *one, 0);
+    *one = check_pid(L, idx);
+    *n = 1;
+    return one;
+  }
+  lua_Integer len = luaL_len(L, idx);
+  if (len < 1 || len > 1000000) luaL_argerror(L, idx, "expected a process id or a list of them, got an empty list");
+  pid_t *pids = lua_newuserdatauv(L, (size_t)len * sizeof *pids, 0);
+  for (lua_Integer i = 1; i <= len; i++) {
+    lua_rawgeti(L, idx, i);
+    lua_Integer pid = lua_tointeger(L, -1);
+    if (!lua_isinteger(L, -1) || pid < 1 || (lua_Integer)(pid_t)pid != pid)
+      luaL_argerror(L, idx, lua_pushfstring(L, "item %d: expected a process id (> 0)", (int)i));
+    lua_pop(L, 1);
+    pids[i - 1] = (pid_t)pid;
+  }
+  *n = (int)len;
+  return pids;
+}
+
+static void on_child(int sig) { (void)sig; }
+
+/* Has one of them ended?  Its pid (and *status), 0 if none, -1 (errno)
+   if one is no child of ours. */
+static pid_t reap_one(const pid_t *pids, int n, int *status, pid_t *bad) {
+  for (int i = 0; i < n; i++) {
+    pid_t r = waitpid(pids[i], status, WNOHANG);
+    if (r == pids[i]) return r;
+    if (r < 0 && errno != EINTR) {
+      *bad = pids[i];
+      return -1;
+    }
+  }
+  return 0;
+}
+
+static int push_ended(lua_State *L, pid_t pid, int status) {
+  lua_pushinteger(L, pid);
+  if (WIFSIGNALED(status)) {
+    lua_pushinteger(L, 128 + WTERMSIG(status));      /* as the shell reports it */
+    push_signal_name(L, WTERMSIG(status));
+    return 3;
+  }
+  lua_pushinteger(L, WEXITSTATUS(status));
+  return 2;
+}
+
+/* Signals stay blocked while we look, and are let in only inside
+   pselect: one that comes between the look and the sleep is not lost. */
+static int sys_wait(lua_State *L) {
+  dl_refuse_in_sandbox(L, "demon.sys.wait");
+  double seconds = luaL_optnumber(L, 2, -1);
+  if (!lua_isnoneornil(L, 2) && !(seconds >= 0)) luaL_argerror(L, 2, "expected seconds >= 0");
+  lua_settop(L, 2);
+  int n;
+  const pid_t *pids = check_pids(L, 1, &n);
+  struct sigaction child, old_child;
+  memset(&child, 0, sizeof child);
+  child.sa_handler = on_child;
+  sigemptyset(&child.sa_mask);
+  child.sa_flags = SA_NOCLDSTOP | SA_RESTART;
+  sigaction(SIGCHLD, &child, &old_child);
+  sigset_t block, old_mask;
+  sigemptyset(&block);
+  sigaddset(&block, SIGCHLD);
+  sigaddset(&block, SIGINT);
+  sigaddset(&block, SIGTERM);
+  sigaddset(&block, SIGXCPU);
+  sigprocmask(SIG_BLOCK, &block, &old_mask);
+  double deadline = seconds >= 0 ? util_monotonic_seconds() + seconds : INFINITY;
+  int status = 0;
+  pid_t bad = 0, ended;
+  for (;;) {
+    ended = reap_one(pids, n, &status, &bad);
+    if (ended != 0 || demon_interrupted) break;
+    double left = deadline - util_monotonic_seconds();
+    if (left <= 0) break;
+    struct timespec ts = {(time_t)left, (long)((left - floor(left)) * 1e9)};
+    pselect(0, NULL, NULL, NULL, isfinite(left) ? &ts : NULL, &old_mask);
+  }
+  int why = errno;
+  sigprocmask(SIG_SETMASK, &old_mask, NULL);
+  sigaction(SIGCHLD, &old_child, NULL);
+  if (ended > 0) return push_ended(L, ended, status);
+  if (ended < 0) {
+    char name[32];
+    snprintf(name, sizeof name, "%ld", (long)bad);
+    return fail_errno(L, "cannot wait for process", name, why);
+  }
+  if (demon_interrupted) return demon_interrupt_error(L);
+  luaL_pushfail(L);                            /* the time ran out */
+  return 1;
+}
+
+/* The process group the pid leads (every spawned process leads one), or
+   the process alone if it leads none. */
+static int sys_kill(lua_State *L) {
+  dl_refuse_in_sandbox(L, "demon.sys.kill");
+  pid_t pid = check_pid(L, 1);
+  int sig = check_signal(L, 2);
+  if (kill(-pid, sig) == 0 || (errno == ESRCH && kill(pid, sig) == 0)) {
+    lua_pushboolean(L, 1);
+    return 1;
+  }
+  char name[32];
+  snprintf(name, sizeof name, "%ld", (long)pid);
+  return fail_errno(L, "cannot signal process", name, errno);
+}
+
+static const luaL_Reg functions[] = {
+  {"mkdir", sys_mkdir}, {"list", sys_list}, {"cores", sys_cores}, {"spawn", sys_spawn},
+  {"wait", sys_wait},   {"kill", sys_kill}, {NULL, NULL}};
+
+int dl_open_sys(lua_State *L) {
+  luaL_newlib(L, functions);
+  return 1;
+}
