@@ -218,7 +218,7 @@ local function task_words(cfg, i)
 end
 
 -- The program and arguments of task i, for the job manager.
-function M.task_argv(cfg, i)
+local function task_argv(cfg, i)
   local argv = {}
   for k, w in ipairs(task_words(cfg, i)) do argv[k] = w[1] end
   return argv
@@ -329,7 +329,7 @@ end
 -- its own (demon.sys), so that stopping it stops whatever it started.
 local function launch(cfg, t)
   local log = cfg.out .. "/logs/" .. t.name .. ".log"
-  local pid, err = sys.spawn(M.task_argv(cfg, t.index), { log = log })
+  local pid, err = sys.spawn(task_argv(cfg, t.index), { log = log })
   if not pid then error("sweep: " .. t.name .. ": " .. err, 0) end
   return { task = t, pid = pid, log = log }
 end

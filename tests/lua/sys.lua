@@ -19,10 +19,8 @@ local base = os.tmpname()
 os.remove(base)
 
 local function slurp(path)
-  local f = assert(io.open(path, "rb"))
-  local text = f:read("a")
-  f:close()
-  return text
+  local f <close> = assert(io.open(path, "rb"))
+  return f:read("a")
 end
 
 local function expect_error(pattern, f, ...)
