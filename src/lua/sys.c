@@ -174,7 +174,8 @@ typedef struct {
   int why;
 } start_failure;
 
-/* In the child: only async-signal-safe calls from fork to exec. */
+/* In the child, which never returns to Lua: exec, or _exit after saying
+   why not (demon has one thread, so any call is safe after fork). */
 static void become(char *const argv[], const char *log, int report) {
   sigset_t none;
   sigemptyset(&none);
@@ -186,21 +187,21 @@ static void become(char *const argv[], const char *log, int report) {
     dup2(in, STDIN_FILENO);
     close(in);
   }
-  if (log) {
-    int out = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0666);
-    if (out < 0) {
-      f.why = errno;
-      goto failed;
+  int out = log ? open(log, O_WRONLY | O_CREAT | O_TRUNC, 0666) : -1;
+  if (log && out < 0) {
+    f.why = errno;
+  } else {
+    if (log) {
+      dup2(out, STDOUT_FILENO);
+      dup2(out, STDERR_FILENO);
+      if (out > STDERR_FILENO) close(out);
     }
-    dup2(out, STDOUT_FILENO);
-    dup2(out, STDERR_FILENO);
-    if (out > STDERR_FILENO) close(out);
+    execvp(argv[0], argv);
+    f.step = 1;
+    f.why = errno;
   }
-  execvp(argv[0], argv);
-  f.step = 1;
-  f.why = errno;
-failed:
-  if (write(report, &f, sizeof f) < 0) f.why = 0;
+  ssize_t w = write(report, &f, sizeof f);
+  (void)w;                                     /* nobody to tell if it fails */
   _exit(127);
 }
 
@@ -243,10 +244,23 @@ static const char *check_log(lua_State *L, int idx) {
   return log;
 }
 
+/* A SIGCHLD ignored (inherited so) or SA_NOCLDWAIT would let the kernel
+   reap children at once, and sys.wait find none: the default keeps them
+   to be waited for. */
+static void allow_waiting(void) {
+  struct sigaction sa;
+  if (sigaction(SIGCHLD, NULL, &sa) == 0 && (sa.sa_handler == SIG_IGN || (sa.sa_flags & SA_NOCLDWAIT))) {
+    sa.sa_handler = SIG_DFL;
+    sa.sa_flags &= ~SA_NOCLDWAIT;
+    sigaction(SIGCHLD, &sa, NULL);
+  }
+}
+
 static int sys_spawn(lua_State *L) {
   dl_refuse_in_sandbox(L, "demon.sys.spawn");
   const char *log = check_log(L, 2);
   char **argv = check_argv(L, 1);
+  allow_waiting();
   int report[2];
   if (pipe(report) != 0) return fail_errno(L, "cannot run", argv[0], errno);
   fcntl(report[0], F_SETFD, FD_CLOEXEC);
@@ -353,7 +367,8 @@ static int sys_wait(lua_State *L) {
     if (ended != 0 || demon_interrupted) break;
     double left = deadline - util_monotonic_seconds();
     if (left <= 0) break;
-    struct timespec ts = {(time_t)left, (long)((left - floor(left)) * 1e9)};
+    struct timespec ts = {0, 0};
+    if (isfinite(left)) ts = (struct timespec){(time_t)left, (long)((left - floor(left)) * 1e9)};
     pselect(0, NULL, NULL, NULL, isfinite(left) ? &ts : NULL, &old_mask);
   }
   int why = errno;

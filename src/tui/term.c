@@ -12,10 +12,10 @@
 ** (demon_interrupt_by: demon_interrupted, which every dm_run watches, set
 ** to the signal's number, and a hook that raises "interrupted" in the Lua
 ** code that runs), and the frame loop then restores the terminal and
-** exits with 128 + the signal.  A second one while the first is pending, or a crash
-** (SIGSEGV, SIGABRT, ...), puts the terminal back with async-signal-safe
-** calls only — the saved termios and the terminal's own reset strings —
-** and dies of the signal.  term_close also runs at exit, for os.exit.
+** exits with 128 + the signal.  A second one while the first is pending,
+** or a crash (SIGSEGV, SIGABRT, ...), puts the terminal back with
+** async-signal-safe calls only — the saved termios and the terminal's own
+** reset strings — and dies of the signal.  term_close also runs at exit, for os.exit.
 */
 #include <curses.h>
 #include <term.h>
