@@ -118,17 +118,26 @@ end
 -- P a polynomial of total degree `degree` (default 3), s = opts.scale
 -- (default: half the largest a + b of the map).  The factor n_k makes
 -- F_k(0, .) = 0 exact; P is the log of the rate per grain, smooth in the
--- state.  Fitted by weighted least squares on log(out_k / (n_k time)) with
--- weights out_k (the inverse variance of a Poisson log), over states with
--- at least opts.min_count (default 10) departures.
+-- state.  Fitted by maximum likelihood with the departures of each state
+-- Poisson of mean F_k time (a Poisson regression with log link and offset
+-- log(n_k time), solved by iteratively reweighted least squares on GSL's
+-- multifit): every state with time > 0 counts, those with few or no
+-- departures too, without the bias a fit of log(out) would have.
+-- opts.min_count (default 0): states with fewer departures are left out.
+-- Beyond the region of the states fitted (a in f.box[1..2]; at each a,
+-- the band of b the fitted states span) P is held at its value on the
+-- region's edge.
 -- Returns { k, degree, scale, c, cov, rate(a, b), grad(a, b) -> dF/da,
 -- dF/db, chisq = the Pearson chi-square of the departures sum (O - E)^2 / E
--- over the states fitted, dof, states = how many, terms = #c }.
+-- over the states fitted that expect E >= 5, dof = their number less the
+-- terms, states = how many were fitted, terms = #c, iterations }.
+-- cov is the inverse Fisher information (the covariance of c if the
+-- departures are Poisson; chisq / dof > 1 says by how much they are not).
 function M.fit(map, k, opts)
   opts = opts or {}
   assert(k == 1 or k == 2, "flux.fit: species 1 or 2")
   local degree = opts.degree or 3
-  local min_count = opts.min_count or 10
+  local min_count = opts.min_count or 0
   local scale = opts.scale
   if not scale then
     scale = 0
@@ -137,7 +146,8 @@ function M.fit(map, k, opts)
   end
   local terms = monomials(degree)
   local out = k == 1 and map.out1 or map.out2
-  local X, y, w, used = {}, {}, {}, {}
+  local X, O, offset, used = {}, {}, {}, {}
+  local total = 0
   for i = 1, #map.a do
     local n = k == 1 and map.a[i] or map.b[i]
     if n > 0 and map.time[i] > 0 and out[i] >= min_count then
@@ -145,29 +155,88 @@ function M.fit(map, k, opts)
       local row = {}
       for j, t in ipairs(terms) do row[j] = u ^ t[1] * v ^ t[2] end
       X[#X + 1] = row
-      y[#y + 1] = math.log(out[i] / (n * map.time[i]))
-      w[#w + 1] = out[i]
+      O[#O + 1] = out[i]
+      offset[#offset + 1] = math.log(n * map.time[i])
       used[#used + 1] = i
+      total = total + out[i]
     end
   end
-  if #X <= #terms then
-    error(string.format("flux.fit: %d states with >= %d departures of species %d, need more than %d terms",
-                        #X, min_count, k, #terms), 2)
+  if #X <= #terms or total == 0 then
+    error(string.format("flux.fit: %d states with departures of species %d (%d in all), need more than %d terms",
+                        #X, k, total, #terms), 2)
   end
-  local lf = stats.linfit(X, y, w)
+  -- IRLS from the constant rate that fits the total
+  local eta, mu = {}, {}
+  local sum_off = 0
+  for q = 1, #X do sum_off = sum_off + math.exp(offset[q]) end
+  local c0 = math.log(total / sum_off)
+  for q = 1, #X do eta[q] = c0 + offset[q] end
+  local lf, iterations, last = nil, 0, math.huge
+  for it = 1, 50 do
+    local z, w = {}, {}
+    for q = 1, #X do
+      mu[q] = math.exp(eta[q])
+      w[q] = mu[q]
+      z[q] = eta[q] - offset[q] + (O[q] - mu[q]) / mu[q]
+    end
+    lf = stats.linfit(X, z, w)
+    local dev = 0
+    for q = 1, #X do
+      local e = offset[q]
+      for j = 1, #terms do e = e + X[q][j] * lf.c[j] end
+      eta[q] = e
+      local m = math.exp(e)
+      dev = dev + 2 * ((O[q] > 0 and O[q] * math.log(O[q] / m) or 0) - (O[q] - m))
+    end
+    iterations = it
+    if math.abs(last - dev) <= 1e-10 * (1 + dev) then break end
+    last = dev
+  end
   local c = lf.c
-  local f = { k = k, degree = degree, scale = scale, c = c, cov = lf.cov, terms = #terms,
-              states = #X, chisq_log = lf.chisq }
-  -- P and its derivatives in a and b
-  local function poly(a, b)
-    local u, v = a / scale, b / scale
-    local P, Pu, Pv = 0, 0, 0
-    for j, t in ipairs(terms) do
-      local p, q = t[1], t[2]
-      P = P + c[j] * u ^ p * v ^ q
-      if p > 0 then Pu = Pu + c[j] * p * u ^ (p - 1) * v ^ q end
-      if q > 0 then Pv = Pv + c[j] * q * u ^ p * v ^ (q - 1) end
+  -- the region of the states fitted: a from alo to ahi, and at each
+  -- integer a the band of b from bmin[a] to bmax[a] (a column with no state
+  -- fitted takes its nearest neighbour's)
+  local alo, ahi, blo, bhi = math.huge, -math.huge, math.huge, -math.huge
+  local bmin, bmax = {}, {}
+  for _, i in ipairs(used) do
+    local a, b = map.a[i], map.b[i]
+    alo, ahi = math.min(alo, a), math.max(ahi, a)
+    blo, bhi = math.min(blo, b), math.max(bhi, b)
+    bmin[a], bmax[a] = math.min(bmin[a] or b, b), math.max(bmax[a] or b, b)
+  end
+  for a = alo, ahi do
+    if not bmin[a] then
+      local d = 1
+      while not bmin[a - d] and not bmin[a + d] do d = d + 1 end
+      local n = bmin[a - d] and a - d or a + d
+      bmin[a], bmax[a] = bmin[n], bmax[n]
     end
+  end
+  local f = { k = k, degree = degree, scale = scale, c = c, cov = lf.cov, terms = #terms,
+              states = #X, iterations = iterations, box = { alo, ahi, blo, bhi } }
+  -- P and its derivatives in a and b.  Beyond the region of the states
+  -- fitted, P is held at its value on the region's edge (a polynomial
+  -- extrapolated far runs off to any value; a rate per grain that stays
+  -- what it was at the last state measured is the mildest guess, and the
+  -- chain spends next to no time there).
+  local up, vp = {}, {}                    -- powers of u and v, reused
+  local function poly(a, b)
+    local ca = math.max(alo, math.min(ahi, a))
+    local col = math.floor(ca + 0.5)
+    local cb = math.max(bmin[col], math.min(bmax[col], b))
+    local u, v = ca / scale, cb / scale
+    up[0], vp[0] = 1, 1
+    for d = 1, degree do up[d], vp[d] = up[d - 1] * u, vp[d - 1] * v end
+    local P, Pu, Pv = 0, 0, 0
+    for j = 1, #terms do
+      local t = terms[j]
+      local p, q = t[1], t[2]
+      P = P + c[j] * up[p] * vp[q]
+      if p > 0 then Pu = Pu + c[j] * p * up[p - 1] * vp[q] end
+      if q > 0 then Pv = Pv + c[j] * q * up[p] * vp[q - 1] end
+    end
+    if ca ~= a then Pu = 0 end
+    if cb ~= b then Pv = 0 end
     return P, Pu / scale, Pv / scale
   end
   function f.rate(a, b)
@@ -183,12 +252,14 @@ function M.fit(map, k, opts)
     if k == 1 then Fa = Fa + g else Fb = Fb + g end
     return Fa, Fb
   end
-  local chisq = 0
+  -- Pearson's chi-square over the states expecting at least 5 departures
+  -- (below, (O - E)^2 / E is too skewed to add up to a chi-square)
+  local chisq, cells = 0, 0
   for _, i in ipairs(used) do
     local E = f.rate(map.a[i], map.b[i]) * map.time[i]
-    chisq = chisq + (out[i] - E) ^ 2 / E
+    if E >= 5 then chisq, cells = chisq + (out[i] - E) ^ 2 / E, cells + 1 end
   end
-  f.chisq, f.dof = chisq, #X - #terms
+  f.chisq, f.dof = chisq, math.max(cells - #terms, 1)
   return f
 end
 
@@ -255,8 +326,8 @@ function M.balance(F1, F2, N1, N2, opts)
   -- sorted by eps1; the symmetric point is not in the list (see B.symmetric).
   function B.fixed_points()
     local found = {}
-    for e1 = 0.02, 0.49, 0.03 do
-      for e2 = -0.1, 0.49, 0.03 do
+    for e1 = 0.02, 0.49, 0.06 do
+      for e2 = -0.1, 0.49, 0.06 do
         local a, b = newton(N1 * (0.5 - e1), N2 * (0.5 - e2))
         if a and trusted(a, b) then
           local eps1 = (N1 - 2 * a) / (2 * N1)
@@ -292,16 +363,22 @@ end
 -- i = 0..N1, j = 0..N2, as flat lists indexed i * (N2 + 1) + j + 1 (the
 -- form demon.chain takes): up1 = F1 of the right compartment (a heavy
 -- grain comes in), down1 = F1 of the left (one leaves), and likewise for
--- species 2.
-function M.rates(F1, F2, N1, N2)
-  local r = { n1 = N1, n2 = N2, up1 = {}, down1 = {}, up2 = {}, down2 = {} }
+-- species 2.  With windows jlo, jhi (lists of N1 + 1 bounds, as
+-- demon.chain takes them) the rates are computed only in them (0
+-- elsewhere, where the chain does not go) and the windows are set in the
+-- result.
+function M.rates(F1, F2, N1, N2, jlo, jhi)
+  local r = { n1 = N1, n2 = N2, up1 = {}, down1 = {}, up2 = {}, down2 = {}, jlo = jlo, jhi = jhi }
+  local size = (N1 + 1) * (N2 + 1)
+  for s = 1, size do r.up1[s], r.down1[s], r.up2[s], r.down2[s] = 0, 0, 0, 0 end
   for i = 0, N1 do
-    for j = 0, N2 do
+    local lo, hi = jlo and jlo[i + 1] or 0, jhi and jhi[i + 1] or N2
+    for j = lo, hi do
       local s = i * (N2 + 1) + j + 1
-      r.up1[s] = i < N1 and F1.rate(N1 - i, N2 - j) or 0
-      r.down1[s] = i > 0 and F1.rate(i, j) or 0
-      r.up2[s] = j < N2 and F2.rate(N1 - i, N2 - j) or 0
-      r.down2[s] = j > 0 and F2.rate(i, j) or 0
+      if i < N1 then r.up1[s] = F1.rate(N1 - i, N2 - j) end
+      if i > 0 then r.down1[s] = F1.rate(i, j) end
+      if j < N2 then r.up2[s] = F2.rate(N1 - i, N2 - j) end
+      if j > 0 then r.down2[s] = F2.rate(i, j) end
     end
   end
   return r

@@ -437,20 +437,27 @@ end
 M.write = columns.write
 M.read = columns.read
 
--- The joint tallies of a run of scenarios/paper/point.lua: the side file
--- named by the `joint` parameter of its result file (beside it), read with
--- columns.read: columns n1, n2, time, out_left_1, out_left_2, out_right_1,
--- out_right_2 (species 1 heavy, 2 light; the state is the left
--- compartment's).
-function M.point_joint(result_path)
+-- The side files of a run of scenarios/paper/point.lua, beside its result
+-- (path with .dat replaced by .EXT), read with columns.read.  Results from
+-- before the side files (no `side_files` in the header) are refused with
+-- a message that says so.
+local function point_side(result_path, ext, fn)
   local main = columns.read(result_path)
-  local name = main.params.joint
-  if type(name) ~= "string" then
-    error(string.format("paper.point_joint: %s: no 'joint' parameter in its header " ..
-                        "(not a result of point.lua, or from before the joint tallies)", result_path), 2)
+  local list = " " .. tostring(main.params.side_files or "") .. " "
+  if not list:find(" " .. ext .. " ", 1, true) then
+    error(string.format("paper.%s: %s has no .%s side file (not a result of point.lua, or from " ..
+                        "before its side files: run it again)", fn, result_path, ext), 3)
   end
-  local dir = result_path:match("^(.*/)") or ""
-  return columns.read(dir .. name)
+  return columns.read((result_path:gsub("%.dat$", "")) .. "." .. ext)
 end
+
+-- The joint tallies: columns n1, n2, time, out_left_1, out_left_2,
+-- out_right_1, out_right_2 (species 1 heavy, 2 light; the state is the
+-- left compartment's).
+function M.point_joint(result_path) return point_side(result_path, "joint", "point_joint") end
+
+-- The series of the left compartment's populations: columns cpp
+-- (collisions per particle since the warm-up), n1 (heavy), n2 (light).
+function M.point_series(result_path) return point_side(result_path, "series", "point_series") end
 
 return M

@@ -11,7 +11,8 @@
 -- arguments `KEY=VALUE` (also in the table demon.params), `seed=S` and
 -- `out=FILE`; the script writes its result to FILE.  The task then stores
 -- it as DIR/KEY=VALUE_..._seed=S.dat, atomically (a file that exists is
--- whole), with a first header line `# sweep = KEY=VALUE ... seed=S`.  A
+-- whole), with a first header line `# sweep = KEY=VALUE ... seed=S`; side
+-- files the script wrote as FILE.EXT become DIR/KEY=..._seed=S.EXT.  A
 -- task whose file exists is skipped, so a sweep that was killed resumes
 -- where it stopped, whichever way it was run.  DIR/sweep.txt records the
 -- script and the fixed parameters (--set); a folder holding another sweep
@@ -273,6 +274,34 @@ local function token()
   return tostring(pid or math.random(1, 1e9)) .. "-" .. tostring(os.time())
 end
 
+-- A script may write side files beside its result: out .. "." .. EXT
+-- (EXT letters, digits, underscores), e.g. point.lua's .joint and
+-- .series.  They become DIR/NAME.EXT, renamed before the result is
+-- stored, so that a result never stands without its side files (a task
+-- whose result is missing runs again, and writes them again).
+local function side_files(tmp)
+  local dir, base = tmp:match("^(.*)/([^/]*)$")
+  local list = {}
+  for _, name in ipairs(sys.list(dir) or {}) do
+    local ext = name:sub(1, #base + 1) == base .. "." and name:sub(#base + 2)
+    if ext and ext:match("^[%w_]+$") then list[#list + 1] = { path = dir .. "/" .. name, ext = ext } end
+  end
+  return list
+end
+
+local function move_side_files(cfg, task, tmp)
+  for _, f in ipairs(side_files(tmp)) do
+    local dest = cfg.out .. "/" .. task.name .. "." .. f.ext
+    local ok, err = os.rename(f.path, dest)
+    if not ok then return false, "cannot store the side file " .. dest .. ": " .. tostring(err) end
+  end
+  return true
+end
+
+local function remove_side_files(tmp)
+  for _, f in ipairs(side_files(tmp)) do os.remove(f.path) end
+end
+
 local function run_task(cfg, task)
   local final = result_path(cfg, task)
   if exists(final) then
@@ -301,6 +330,7 @@ local function run_task(cfg, task)
   collectgarbage()
   if not ok then
     os.remove(tmp)
+    remove_side_files(tmp)
     io.stderr:write("sweep: ", task.name, ": ", tostring(err), "\n")
     return false
   end
@@ -311,6 +341,12 @@ local function run_task(cfg, task)
   end
   local body = f:read("a")
   f:close()
+  local moved, why = move_side_files(cfg, task, tmp)
+  if not moved then
+    os.remove(tmp)
+    io.stderr:write("sweep: ", task.name, ": ", why, "\n")
+    return false
+  end
   local line = {}
   for _, kv in ipairs(task.values) do line[#line + 1] = kv[1] .. "=" .. kv[2] end
   line[#line + 1] = "seed=" .. task.seed

@@ -23,9 +23,13 @@
 -- Rates through the opening as functions of N_left: left -> right is
 -- out_left/time, right -> left is out_right/time.  The header holds every
 -- parameter and the run's summary (<eps>, <|eps|>, per species, its speed),
--- and `joint = NAME`, the side file of the joint tallies beside it: `out`
--- with .dat replaced by .joint (so `demon.sweep` reads only the main file),
--- written first (a main file never stands without its side file).  One
+-- and `side_files = joint series`: two side files beside it, `out` with
+-- .dat replaced by .joint and .series (so `demon.sweep` reads only the main
+-- file, and stores them beside its result as NAME.joint, NAME.series),
+-- written first (a main file never stands without its side files).
+-- The .series holds the left compartment's populations at every sample:
+--   cpp (collisions per particle since the warm-up), n1 (heavy), n2 (light).
+-- The .joint holds the joint tallies: one
 -- row per state (n1 heavy, n2 light) of the left compartment (the right
 -- holds N_heavy - n1, N_light - n2) that was held or departed from:
 --   n1, n2, time    the exact time the left compartment held (n1, n2),
@@ -33,7 +37,7 @@
 --                   compartment while it held (n1, n2),
 --   out_right_1, out_right_2  heavy and light grains that left the right
 --                   compartment then.
--- paper.point_joint(out) reads it back.
+-- paper.point_joint(out) and paper.point_series(out) read them back.
 -- Cost: N/2 x (warm + cpp) collisions at about 4e5 per second: N = 1000 at
 -- the defaults takes about 25 s.
 
@@ -83,11 +87,15 @@ sim:flux_reset()
 
 local samples, sh, sl = {}, {}, {}
 for n = 1, N + 1 do samples[n], sh[n], sl[n] = 0, 0, 0 end
+local series = { cpp = {}, n1 = {}, n2 = {} }
+local cpp0 = sim:per_particle()
 local stats = sim:run { per_particle = cpp, every = every, call = function(s)
   local c = s:counts()[1]
   samples[c.total + 1] = samples[c.total + 1] + 1
   sh[c.heavy + 1] = sh[c.heavy + 1] + 1
   sl[c.light + 1] = sl[c.light + 1] + 1
+  local k = #series.cpp + 1
+  series.cpp[k], series.n1[k], series.n2[k] = s:per_particle() - cpp0, c.heavy, c.light
 end }
 local seconds = os.clock() - t0
 
@@ -139,13 +147,23 @@ local function joint_rows()
 end
 
 local joint = out:gsub("%.dat$", "") .. ".joint"
-local joint_name = joint:match("([^/]*)$")
 columns.write(joint, {
   title = "demon: one run of the Maxwell demon (scenarios/paper/point.lua)\n" ..
           "joint tallies of the left compartment's state (n1 heavy, n2 light), exact",
   params = paper.params(sys, { { "warm", warm }, { "cpp", cpp }, { "main", out:match("([^/]*)$") } }),
   names = { "n1", "n2", "time", "out_left_1", "out_left_2", "out_right_1", "out_right_2" },
   rows = joint_rows(),
+})
+
+-- The series of the left compartment's populations, for the flips
+-- (scenarios/paper/theory.lua): a second side file, .series.
+local series_path = out:gsub("%.dat$", "") .. ".series"
+columns.write(series_path, {
+  title = "demon: one run of the Maxwell demon (scenarios/paper/point.lua)\n" ..
+          "populations of the left compartment at every sample (cpp: collisions per particle since the warm-up)",
+  params = paper.params(sys, { { "warm", warm }, { "cpp", cpp }, { "every", every }, { "main", out:match("([^/]*)$") } }),
+  names = { "cpp", "n1", "n2" },
+  columns = { series.cpp, series.n1, series.n2 },
 })
 
 local w <close> = columns.open(out, {
@@ -156,7 +174,7 @@ local w <close> = columns.open(out, {
     { "collisions", stats.collisions }, { "sim_time", stats.time }, { "cpu_seconds", seconds },
     { "mean_eps", m }, { "mean_abs_eps", ma }, { "mean_eps_heavy", mh },
     { "mean_abs_eps_heavy", mah }, { "mean_eps_light", ml }, { "mean_abs_eps_light", mal },
-    { "joint", joint_name },
+    { "side_files", "joint series" },
   }),
   names = { "n", "eps", "time", "samples", "samples_heavy", "samples_light",
             "out_left", "out_left_heavy", "out_left_light",

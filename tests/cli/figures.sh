@@ -25,7 +25,7 @@ gnuplot -e 'set terminal pngcairo' >/dev/null 2>&1 && render=1
 [ $render -eq 1 ] || { echo "note: no gnuplot with pngcairo here: the scripts are checked, not rendered"; export DEMON_NO_GNUPLOT=1; }
 
 start=$(date +%s)
-for fig in fig1 fig2 fig3 fig4 fig5 fig6 fig7 fig8 flux; do
+for fig in fig1 fig2 fig3 fig4 fig5 fig6 fig7 fig8 flux theory; do
   out=$tmp/$fig
   for size in paper slide; do
     if "$demon" "$src/scenarios/paper/$fig.lua" smoke "$out" runs="$tmp/runs" size=$size >"$tmp/$fig.$size.out" 2>&1; then

@@ -1,4 +1,4 @@
-# paper_quick.sh — every figure script of scenarios/paper/, the flux
+# paper_quick.sh — every figure script of scenarios/paper/ (theory.lua too), the flux
 # function, point.lua and scenarios/cascade.lua run and write their files,
 # well formed: every .dat has a `#` header with the demon version and a
 # last comment line naming as many columns as every data row has; the
@@ -45,7 +45,7 @@ check_dir() {     # check_dir NAME DIR FILE...: every FILE exists in DIR, .dat w
 
 runs=$tmp/runs
 start=$(date +%s)
-for fig in fig1 fig2 fig3 fig4 fig5 fig6 fig7 fig8 flux; do
+for fig in fig1 fig2 fig3 fig4 fig5 fig6 fig7 fig8 flux theory; do
   out=$tmp/$fig
   if timeout 600 "$demon" "$src/scenarios/paper/$fig.lua" "$mode" "$out" runs="$runs" >"$tmp/$fig.log" 2>&1; then
     ok

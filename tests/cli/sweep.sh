@@ -90,6 +90,30 @@ SWEEP_FAIL=1 "$demon" sweep work.lua --grid N=60 --grid alpha=0.5,0.9 --set cpp=
 [ $? -eq 1 ] && grep -q "failed" out && [ "$(ls D/*.dat | wc -l)" -eq 1 ] && grep -q "a run that fails" D/logs/*alpha=0.5*.log && ok ||
   { fail "a failing run"; cat out; }
 
+# Side files: a script's FILE.EXT beside its result FILE becomes the
+# result's NAME.EXT; a failing run leaves none behind.
+cat >side.lua <<'EOF2'
+local P = demon.params
+if P.N == 2 and os.getenv("SWEEP_FAIL") then
+  local f = assert(io.open(P.out .. ".extra", "w")); f:write("half\n"); f:close()
+  error("a run that fails after its side file")
+end
+for _, ext in ipairs { "joint", "series" } do
+  local f = assert(io.open(P.out .. "." .. ext, "w")); f:write(ext, " of N=", P.N, "\n"); f:close()
+end
+local f = assert(io.open(P.out, "w")); f:write("# result\n1\n"); f:close()
+EOF2
+"$demon" sweep side.lua --grid N=1,3 --out E --jobs 2 >out 2>&1 && ok || { fail "side files: sweep"; cat out; }
+for n in 1 3; do
+  for ext in joint series; do
+    grep -qx "$ext of N=$n" "E/N=${n}_seed=1.$ext" 2>/dev/null && ok || fail "side file E/N=${n}_seed=1.$ext"
+  done
+done
+[ -z "$(ls E/logs | grep -v '\.log$')" ] && ok || fail "side files left in E/logs: $(ls E/logs)"
+SWEEP_FAIL=1 "$demon" sweep side.lua --grid N=2 --out E2 >out 2>&1; [ $? -eq 1 ] && ok || fail "side files: a failing run"
+[ -z "$(ls E2 E2/logs | grep -v '\.log$' | grep -v ':$' | grep -v '^logs$' | grep -v '^sweep.txt$' | grep -v '^$')" ] && ok ||
+  fail "a failing run left files: $(ls -R E2)"
+
 # merge: one table, the sweep's values first
 "$demon" merge A >merged 2>err && ok || { fail "merge"; cat err; }
 grep -q "^# N alpha seed k T collisions$" merged && ok || fail "merge: column names"

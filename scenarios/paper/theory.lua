@@ -1,0 +1,458 @@
+-- theory.lua — beyond the paper: predicting the demon from its flux map.
+--
+-- In Eggers' picture, extended to two species, a compartment holding a
+-- heavy and b light grains loses grains of species k through the opening
+-- at a rate F_k(a, b) of its own state only.  From that map alone follow
+--   * the flux balance da/dt = F_1(N1-a, N2-b) - F_1(a, b) (and likewise
+--     for b): its stable fixed points against N are a predicted
+--     bifurcation diagram, eps_1*(N), eps_2*(N), and N*;
+--   * the birth-death chain on (a, b) with these rates: its stationary law
+--     predicts the pdf of eps and eps_i, and its first-passage times the
+--     mean residence in an asymmetric state.
+-- The map is measured from the engine's exact joint tallies (sim:flux_joint)
+-- of the runs of Figs. 2-4 (point.lua), two ways:
+--   pooled: one map from every N (the picture's hypothesis: F depends on
+--           the compartment's state only) — a genuine prediction;
+--   local:  one map per N, from that N's runs — how far the Markov picture
+--           goes when the map is right by construction (its stationary law
+--           reproduces the measured pdf up to the smoothing of the fit; its
+--           residence times test the absence of memory).
+-- Each is set against what the same runs measure.
+--
+--   demon scenarios/paper/theory.lua [quick|smoke] [OUTDIR] [runs=DIR] [jobs=K] [seeds=S]
+--         [ratio=3] [degree=4] [size=slide]
+--
+--   full : point.lua runs N = 200..1600 (those of fig2 when runs= is the same folder), 4 seeds,
+--          and 8 more seeds at N = 750, 800 for the flips; 2e4 collisions per particle each.
+--   quick: N = 200..1200 step 200, 1 seed, 2000 coll./particle: under two minutes.
+--   smoke: seconds.
+-- Writes theory_fits.dat, theory_bifurcation.dat, theory_points.dat,
+-- theory_pdf.dat, theory_flips.dat, theory.gp, theory.png.
+
+local paper = require "demon.paper"
+local analysis = require "demon.analysis"
+local columns = require "demon.columns"
+local flux = require "demon.flux"
+local chain = require "demon.chain"
+local sweep = require "demon.sweep"
+
+local t0 = paper.clock()
+local opt = paper.options(arg, { full = { seeds = 4 }, quick = { seeds = 1 }, smoke = { seeds = 1 } })
+local runs = opt.runs or (opt.out .. "/runs")
+local ratio = opt.ratio or 3
+local degree = opt.degree or (opt.mode == "smoke" and 1 or 4)
+local sets = {
+  full  = { Ns = { 200, 400, 600, 700, 750, 800, 900, 1000, 1200, 1400, 1600 }, flips = { 750, 800 },
+            flip_seeds = 12, pdfs = { 600, 750, 800, 1000 }, Nstep = 10, window = 301 },
+  quick = { Ns = { 200, 400, 600, 800, 1000, 1200 }, flips = { 800 }, flip_seeds = 2, pdfs = { 600, 800, 1000 },
+            chains = { 400, 600, 800, 1000 }, Nstep = 40, window = 151 },
+  smoke = { Ns = { 40, 80 }, flips = { 80 }, flip_seeds = 2, pdfs = { 80 }, Nstep = 40, window = 41 },
+}
+local S = sets[opt.mode]
+paper.sweep_points(opt, runs, S.Ns, { ratio }, opt.seeds, arg)
+paper.sweep_points(opt, runs, S.flips, { ratio }, math.max(opt.seeds, S.flip_seeds), arg)
+
+-- ** The runs: joint tallies, samples, series ********************************
+
+local wanted = {}
+for _, N in ipairs(S.Ns) do wanted[N] = true end
+for _, N in ipairs(S.flips) do wanted[N] = true end
+local byN = {}          -- N -> { records = {}, results = {}, series = {} }
+for _, r in ipairs(sweep.results(runs)) do
+  local v = r.values
+  local seeds = math.max(opt.seeds, 0)
+  for _, N in ipairs(S.flips) do if v.N == N then seeds = math.max(opt.seeds, S.flip_seeds) end end
+  if v.ratio == ratio and wanted[v.N] and v.seed <= seeds then
+    local ok, jt = pcall(paper.point_joint, r.path)
+    if not ok then error("theory.lua: " .. tostring(jt), 0) end
+    local g = byN[v.N]
+    if not g then g = { N = v.N, records = {}, results = {}, series = {}, runs = {} }; byN[v.N] = g end
+    local res = columns.read(r.path)
+    g.records[#g.records + 1] = flux.record(jt)
+    g.results[#g.results + 1] = res
+    if v.seed <= opt.seeds then g.runs[#g.runs + 1] = res end
+    g.series[#g.series + 1] = paper.point_series(r.path)
+  end
+end
+local Ns = {}
+for N in pairs(byN) do Ns[#Ns + 1] = N end
+table.sort(Ns)
+if #Ns == 0 then error("theory.lua: no runs of point.lua with ratio=" .. ratio .. " in " .. runs, 0) end
+
+-- ** The maps and their fits *************************************************
+
+local all = {}
+for _, N in ipairs(Ns) do for _, rec in ipairs(byN[N].records) do all[#all + 1] = rec end end
+local pooled = { map = flux.map(all) }
+local function fit_both(m)
+  local f = { map = m }
+  local ok, e = pcall(function()
+    f.F1 = flux.fit(m, 1, { degree = degree })
+    f.F2 = flux.fit(m, 2, { degree = degree })
+  end)
+  if not ok then f.error = e; io.stderr:write("theory.lua: ", tostring(e), "\n") end
+  return f
+end
+pooled = fit_both(pooled.map)
+local locals = {}
+for _, N in ipairs(Ns) do locals[N] = fit_both(flux.map(byN[N].records)) end
+
+local fit_rows = {}
+local function fit_row(label_N, f)
+  if f.error then return end
+  fit_rows[#fit_rows + 1] = { label_N, f.F1.states, f.F1.chisq / f.F1.dof, f.F2.states, f.F2.chisq / f.F2.dof }
+end
+fit_row(0, pooled)
+for _, N in ipairs(Ns) do fit_row(N, locals[N]) end
+paper.write(opt.out .. "/theory_fits.dat", {
+  title = "Fits of the flux map F_k(a, b) = n_k exp P(a/s, b/s), P of total degree " .. degree ..
+          ", m1/m2 = " .. ratio .. "\n" ..
+          "N = 0: the pooled map (every N); chi2_dof: Pearson chi-square of the departures per degree of freedom\n" ..
+          "(1 if departures were Poisson about the fit; over the states expecting >= 5 departures)",
+  params = paper.common_params { { "mass_ratio", ratio }, { "degree", degree }, { "runs", runs } },
+  names = { "N", "states_heavy", "chi2_dof_heavy", "states_light", "chi2_dof_light" }, rows = fit_rows })
+
+-- Where a map may be trusted: states it has data for (to the nearest
+-- integer state).
+local function inside_of(m)
+  return function(a, b) return flux.visited(m, math.floor(a + 0.5), math.floor(b + 0.5)) end
+end
+
+-- ** The deterministic prediction: the bifurcation diagram *********************
+
+local N1_of = function(N) return paper.split(N, nil) end
+local bif = {}
+local Nstar_pooled = 0 / 0
+if not pooled.error then
+  local last
+  for N = 100, 2000, S.Nstep do
+    local N1, N2 = N1_of(N)
+    local bal = flux.balance(pooled.F1, pooled.F2, N1, N2, { inside = inside_of(pooled.map) })
+    local sym = bal.symmetric()
+    local best
+    for _, f in ipairs(bal.fixed_points()) do if f.stable and (not best or f.eps1 > best.eps1) then best = f end end
+    bif[#bif + 1] = { N, sym.growth, best and best.eps1 or 0 / 0, best and best.eps2 or 0 / 0,
+                      best and best.eps or 0 / 0 }
+    if last and last.growth < 0 and sym.growth >= 0 and Nstar_pooled ~= Nstar_pooled then
+      Nstar_pooled = last.N + S.Nstep * (-last.growth) / (sym.growth - last.growth)
+    end
+    last = { N = N, growth = sym.growth }
+  end
+end
+paper.write(opt.out .. "/theory_bifurcation.dat", {
+  title = "The flux balance of the pooled map, m1/m2 = " .. ratio .. ": growth rate of the symmetric state\n" ..
+          "(largest real part of the Jacobian's eigenvalues; > 0: unstable) and the stable asymmetric fixed point\n" ..
+          "(eps_i = (N_i - 2 n_i^L)/(2 N_i); nan: none where the map has data). N* = " ..
+          string.format("%.0f", Nstar_pooled),
+  params = paper.common_params { { "mass_ratio", ratio }, { "degree", degree }, { "N_star", Nstar_pooled } },
+  names = { "N", "growth_sym", "eps1", "eps2", "eps" }, rows = bif })
+
+-- ** The stochastic prediction: the chain's stationary law ************************
+
+-- Distributions of eps, eps_1, eps_2 from a law P(i, j) on the left
+-- compartment's state (flat, index i (N2 + 1) + j + 1).
+local function marginals(P, N1, N2)
+  local tot, w1, w2 = {}, {}, {}
+  for n = 0, N1 + N2 do tot[n + 1] = 0 end
+  for i = 0, N1 do w1[i + 1] = 0 end
+  for j = 0, N2 do w2[j + 1] = 0 end
+  for i = 0, N1 do
+    for j = 0, N2 do
+      local p = P[i * (N2 + 1) + j + 1] or 0
+      tot[i + j + 1] = tot[i + j + 1] + p
+      w1[i + 1] = w1[i + 1] + p
+      w2[j + 1] = w2[j + 1] + p
+    end
+  end
+  return { total = analysis.lattice(tot, N1 + N2), heavy = analysis.lattice(w1, N1), light = analysis.lattice(w2, N2) }
+end
+
+-- The measured law: the exact time at each left state, pooled over runs.
+local function measured_law(records, N1, N2)
+  local P = {}
+  for _, r in ipairs(records) do
+    for q = 1, #r.n1 do
+      local s = r.n1[q] * (N2 + 1) + r.n2[q] + 1
+      P[s] = (P[s] or 0) + r.time[q]
+    end
+  end
+  return P
+end
+
+-- Total variation distance between two lattice distributions of eps.
+local function tv(d1, d2)
+  local a, b, s1, s2 = {}, {}, 0, 0
+  for i, x in ipairs(d1.x) do a[x] = d1.w[i]; s1 = s1 + d1.w[i] end
+  for i, x in ipairs(d2.x) do b[x] = d2.w[i]; s2 = s2 + d2.w[i] end
+  local d = 0
+  for x, w in pairs(a) do d = d + math.abs(w / s1 - (b[x] or 0) / s2) end
+  for x, w in pairs(b) do if not a[x] then d = d + w / s2 end end
+  return d / 2
+end
+
+-- The chain's windows: in each layer i (heavy grains on the left), the
+-- light populations j the runs visited at i or next to it, widened by
+-- 2 sqrt(N2) each way; a layer never visited takes its nearest visited
+-- neighbour's.  Beyond them the measured law is nil and the predicted one
+-- negligible (theory_points.dat's edge column says how much is there).
+local function windows(records, N1, N2, pad)
+  local lo, hi = {}, {}
+  for _, r in ipairs(records) do
+    for q = 1, #r.n1 do
+      if r.time[q] > 0 then
+        local i, j = r.n1[q], r.n2[q]
+        for di = -1, 1 do
+          local k = i + di
+          if k >= 0 and k <= N1 then
+            lo[k] = math.min(lo[k] or j, j)
+            hi[k] = math.max(hi[k] or j, j)
+          end
+        end
+      end
+    end
+  end
+  local jlo, jhi = {}, {}
+  for i = 0, N1 do
+    local k, d = nil, 0
+    while not k do
+      if lo[i - d] then k = i - d elseif lo[i + d] then k = i + d end
+      d = d + 1
+    end
+    jlo[i + 1] = math.max(0, lo[k] - pad)
+    jhi[i + 1] = math.min(N2, hi[k] + pad)
+  end
+  return jlo, jhi
+end
+
+local function chain_of(f, N1, N2, jlo, jhi)
+  return chain.new(flux.rates(f.F1, f.F2, N1, N2, jlo, jhi))
+end
+
+-- The probability a law puts on the edges of the windows (how much the
+-- windows cut off).
+local function edge_mass(P, N2, jlo, jhi)
+  local m = 0
+  for i = 0, #jlo - 1 do
+    local a, b = jlo[i + 1], jhi[i + 1]
+    if a > 0 then m = m + (P[i * (N2 + 1) + a + 1] or 0) end
+    if b < N2 and b > a then m = m + (P[i * (N2 + 1) + b + 1] or 0) end
+  end
+  return m
+end
+
+-- The chain of a map at N1, N2 and its stationary law, on windows wide
+-- enough: from the runs' own (padded by 2 sqrt(N2)), doubled while the law
+-- puts more than 1e-6 on their edges, up to windows of MAX_WINDOW states
+-- a layer (the cost grows as its cube).  Returns the chain, the law and
+-- what the law leaves on the windows' edges.
+local MAX_WINDOW = opt.max_window or S.window
+local function solve(f, records, N1, N2)
+  local pad = math.ceil(2 * math.sqrt(N2))
+  while true do
+    local jlo, jhi = windows(records, N1, N2, pad)
+    local c = chain_of(f, N1, N2, jlo, jhi)
+    local P = c:stationary()
+    local edge = edge_mass(P, N2, jlo, jhi)
+    local widest = 0
+    for i = 1, #jlo do widest = math.max(widest, jhi[i] - jlo[i] + 1) end
+    if edge <= 1e-6 or widest >= math.min(N2 + 1, MAX_WINDOW) then return c, P, edge end
+    pad = 2 * pad
+  end
+end
+
+local point_rows, pdf_blocks = {}, {}
+local pdf_wanted = {}
+for _, N in ipairs(S.pdfs) do pdf_wanted[N] = true end
+local laws = {}
+for _, N in ipairs(Ns) do
+  local g = byN[N]
+  local N1, N2 = g.records[1].N1, g.records[1].N2
+  local meas = marginals(measured_law(g.records, N1, N2), N1, N2)
+  local s = paper.point_summary({ N = N, ratio = ratio, runs = g.results })
+  local row = { N, s.heavy.star, s.heavy.star_err, s.light.star, s.light.star_err, s.total.star }
+  local L = locals[N]
+  -- deterministic, local map
+  local det = { 0 / 0, 0 / 0, 0 / 0 }
+  if not L.error then
+    local bal = flux.balance(L.F1, L.F2, N1, N2, { inside = inside_of(L.map) })
+    local best
+    for _, f in ipairs(bal.fixed_points()) do if f.stable and (not best or f.eps1 > best.eps1) then best = f end end
+    det = { bal.symmetric().growth, best and best.eps1 or 0, best and best.eps2 or 0 }
+  end
+  for _, v in ipairs(det) do row[#row + 1] = v end
+  laws[N] = { measured = meas }
+  local want_chain = not S.chains
+  for _, M in ipairs(S.chains or {}) do if M == N then want_chain = true end end
+  for _, which in ipairs { "local", "pooled" } do
+    local f = which == "local" and L or pooled
+    local d1, d2, dt, dist, edge = 0 / 0, 0 / 0, 0 / 0, 0 / 0, 0 / 0
+    if not f.error and want_chain then
+      local c, P
+      c, P, edge = solve(f, g.records, N1, N2)
+      local m = marginals(P, N1, N2)
+      laws[N][which] = { law = m, chain = c, P = P }
+      d1, d2, dt = analysis.most_probable(m.heavy), analysis.most_probable(m.light), analysis.most_probable(m.total)
+      dist = tv(m.total, meas.total)
+    end
+    for _, v in ipairs { d1, d2, dt, dist, edge } do row[#row + 1] = v end
+  end
+  point_rows[#point_rows + 1] = row
+  if pdf_wanted[N] then pdf_blocks[#pdf_blocks + 1] = N end
+end
+paper.write(opt.out .. "/theory_points.dat", {
+  title = "Measured and predicted order parameters, m1/m2 = " .. ratio .. ", one row per N\n" ..
+          "meas: eps_i* of the pooled pdf of the runs (+- jackknife over seeds); det_local: the flux balance of that N's\n" ..
+          "own map (growth of the symmetric state, stable eps_1, eps_2; 0: the symmetric state is the stable one);\n" ..
+          "chain_local / chain_pooled: eps_i* of the birth-death chain's stationary law, with that N's map or the\n" ..
+          "pooled one; tv_*: total variation distance between the chain's pdf of eps and the measured one;\n" ..
+          "edge_*: the chain's probability on the edges of its windows (what the windows may cut off)",
+  params = paper.common_params { { "mass_ratio", ratio }, { "degree", degree }, { "runs", runs } },
+  names = { "N", "meas_eps1", "meas_eps1_err", "meas_eps2", "meas_eps2_err", "meas_eps",
+            "det_local_growth", "det_local_eps1", "det_local_eps2",
+            "chain_local_eps1", "chain_local_eps2", "chain_local_eps", "tv_local", "edge_local",
+            "chain_pooled_eps1", "chain_pooled_eps2", "chain_pooled_eps", "tv_pooled", "edge_pooled" },
+  rows = point_rows })
+
+-- The pdfs of eps at a few N: one block each (gnuplot index).
+do
+  local w <close> = columns.open(opt.out .. "/theory_pdf.dat", {
+    title = "pdf of eps = (N - 2 N_left)/(2N): measured (exact times, pooled over runs) and the chain's stationary\n" ..
+            "law with that N's map (local) and with the pooled map; one block per N: " ..
+            table.concat(pdf_blocks, ", "),
+    params = paper.common_params { { "mass_ratio", ratio }, { "degree", degree } },
+    names = { "N", "eps", "measured", "chain_local", "chain_pooled" } })
+  for bi, N in ipairs(pdf_blocks) do
+    if bi > 1 then w:blank() end
+    local L = laws[N]
+    local function density(d)
+      local out, sum = {}, 0
+      if not d then return out end
+      for i = 1, #d.w do sum = sum + d.w[i] end
+      for i, x in ipairs(d.x) do out[string.format("%.9f", x + 0.0)] = d.w[i] / sum * N end
+      return out
+    end
+    local pm = density(L.measured.total)
+    local pl = density(L["local"] and L["local"].law.total)
+    local pp = density(L.pooled and L.pooled.law.total)
+    for n = 0, N do
+      local x = analysis.eps(n, N)
+      local k = string.format("%.9f", x + 0.0)
+      w:row { N, x, pm[k] or 0, pl[k] or 0, pp[k] or 0 }
+    end
+  end
+end
+
+-- ** Residence times ****************************************************************
+
+-- Collisions per particle per unit time in a group's runs (to turn the
+-- chain's times into the measured unit).
+local function cpp_per_time(g)
+  local c, t = 0, 0
+  for _, res in ipairs(g.results) do c, t = c + res.params.collisions, t + res.params.sim_time end
+  return 2 * c / (g.N * t)
+end
+
+local flip_rows = {}
+for _, N in ipairs(S.flips) do
+  local g = byN[N]
+  if g then
+    local N1, N2 = g.records[1].N1, g.records[1].N2
+    local star = analysis.most_probable(laws[N].measured.total)
+    local h = star / 2
+    local list = {}
+    if star == 0 then g.series = {} end        -- no asymmetric state: no flips to count
+    for i, sr in ipairs(g.series) do
+      local eps = {}
+      for q = 1, #sr.columns.cpp do eps[q] = analysis.eps(sr.columns.n1[q] + sr.columns.n2[q], N) end
+      list[i] = analysis.flips(sr.columns.cpp, eps, { h = h })
+    end
+    local fl = analysis.pool_flips(list)
+    local rate = cpp_per_time(g)
+    local row = { N, star, h, fl.nflips, fl.time, fl.mean, fl.nflips > 0 and fl.mean / math.sqrt(fl.nflips) or 0 / 0 }
+    for _, which in ipairs { "local", "pooled" } do
+      local law = laws[N][which]
+      local tau = 0 / 0
+      if law and h > 0 then
+        local target = function(i, j) return analysis.eps(i + j, N) <= -h end
+        local inA = function(i, j) return analysis.eps(i + j, N) >= h end
+        tau = law.chain:residence(inA, target).a * rate
+      end
+      row[#row + 1] = tau
+    end
+    flip_rows[#flip_rows + 1] = row
+  end
+end
+paper.write(opt.out .. "/theory_flips.dat", {
+  title = "Mean residence in an asymmetric state (collisions per particle), m1/m2 = " .. ratio .. "\n" ..
+          "measured: flips of eps in the runs' series with hysteresis +-h, h = eps*/2, mean = total length / flips\n" ..
+          "(error: mean / sqrt(flips), exponential residences); chain_local / chain_pooled: mean first passage of the\n" ..
+          "chain from its entrances into eps >= h to eps <= -h, in collisions per particle at the runs' collision rate",
+  params = paper.common_params { { "mass_ratio", ratio }, { "degree", degree } },
+  names = { "N", "eps_star", "h", "flips", "length", "meas_mean", "meas_err", "chain_local", "chain_pooled" },
+  rows = flip_rows })
+
+-- ** The figure ********************************************************************
+
+local fig = paper.figure(opt)
+local heavy, light = paper.colours.heavy, paper.colours.light
+local pdf_plots = {}
+for bi, N in ipairs(pdf_blocks) do
+  pdf_plots[#pdf_plots + 1] = string.format(
+    "'theory_pdf.dat' index %d u 2:3 w p pt 7 ps 0.6 lc %d t 'N = %d measured', " ..
+    "'' index %d u 2:4 w l lc %d t 'chain, own map', '' index %d u 2:5 w l dt 2 lc %d t 'chain, pooled map'",
+    bi - 1, bi, N, bi - 1, bi, bi - 1, bi)
+end
+local function col(rows, k) return paper.column(rows, k) end
+local flip_plot = "-1 notitle\nunset label 1"
+local flip_range = "unset logscale y; set yrange [0:1]; set label 1 'no flips in these runs' at graph 0.5, 0.5 center"
+if #flip_rows > 0 and paper.any_finite(col(flip_rows, 6)) then
+  flip_plot = "'theory_flips.dat' " .. paper.errors_using(1, 6, 7, col(flip_rows, 7), "yerrorbars") ..
+              " pt 7 lc rgb '#333333' t 'measured', '' u 1:8 w p pt 6 ps 1.5 lc rgb '" .. heavy ..
+              "' t 'chain, own map', '' u 1:9 w p pt 4 ps 1.5 lc rgb '" .. light .. "' t 'chain, pooled map'"
+  flip_range = "set logscale y; set yrange [*:*]"
+end
+fig:draw("theory.gp", fig:head("theory.png", 1500, 500) .. string.format([[
+set multiplot layout 1,3 title "%s"
+set title "(a) %s"
+set xlabel "N (grains)"; set ylabel "ε_i^*"; set key top left font ",9"; set yrange [0:0.5]
+plot 'theory_bifurcation.dat' u 1:3 w l lc rgb '%s' t 'ε_1^*, flux balance, pooled map', \
+     '' u 1:4 w l lc rgb '%s' t 'ε_2^*, flux balance, pooled map', \
+     'theory_points.dat' %s pt 7 lc rgb '%s' t 'ε_1^* measured', \
+     '' %s pt 5 lc rgb '%s' t 'ε_2^* measured', \
+     '' u 1:8 w p pt 6 ps 1.5 lc rgb '%s' t 'ε_1^*, flux balance, own map', \
+     '' u 1:9 w p pt 4 ps 1.5 lc rgb '%s' t 'ε_2^*, flux balance, own map'
+set title "(b) %s"
+set xlabel "ε"; set ylabel "pdf of ε"; set yrange [0:*]; set key top right font ",8"
+plot %s
+set title "(c) %s"
+set xlabel "N (grains)"; set ylabel "mean residence (collisions per particle)"
+%s; set key top left font ",9"
+plot %s
+unset multiplot
+]], fig:title(string.format("Predicting the demon from its flux map (demon, %s): m_1/m_2 = %g, α = 0.9", opt.mode, ratio),
+              string.format("the flux map's predictions, m_1/m_2 = %g", ratio)),
+    fig:title("bifurcation diagram: measured and predicted ε_i^*", "ε_i^* against N"),
+    heavy, light,
+    paper.errors_using(1, 2, 3, col(point_rows, 3), "yerrorbars"), heavy,
+    paper.errors_using(1, 4, 5, col(point_rows, 5), "yerrorbars"), light,
+    heavy, light,
+    fig:title("pdf of ε: measured and the chain's stationary law", "pdf of ε"),
+    table.concat(pdf_plots, ", \\\n     "),
+    fig:title("mean residence in an asymmetric state", "residence times"),
+    flip_range, flip_plot))
+
+-- ** Summary on standard output ******************************************************
+
+paper.note("# theory (%s): m1/m2 = %g, map degree %d; N* of the pooled map's flux balance = %.0f",
+           opt.mode, ratio, degree, Nstar_pooled)
+paper.note("#    N   eps1* meas  det(own)  chain(own) chain(pooled) | eps2* meas  det(own)  chain(own) chain(pooled)")
+for _, r in ipairs(point_rows) do
+  paper.note("%6d   %8.3f  %8.3f  %8.3f  %8.3f      | %8.3f  %8.3f  %8.3f  %8.3f", r[1], r[2], r[8], r[10], r[15],
+             r[4], r[9], r[11], r[16])
+end
+for _, r in ipairs(flip_rows) do
+  paper.note("# N = %d: residence measured %.3g +- %.2g (%d flips), chain own map %.3g, pooled map %.3g",
+             r[1], r[6], r[7], r[4], r[8], r[9])
+end
+paper.finish(opt, t0, { "theory_fits.dat", "theory_bifurcation.dat", "theory_points.dat", "theory_pdf.dat",
+                        "theory_flips.dat", fig:name("theory.gp"), fig:name("theory.png") })
