@@ -97,10 +97,26 @@ pooled = fit_both(pooled.map)
 local locals = {}
 for _, N in ipairs(Ns) do locals[N] = fit_both(flux.map(byN[N].records)) end
 
+-- Pearson's chi-square per state of a map's departures against a fit
+-- (states expecting >= 5): about 1 if the fit is the map's law.  Against
+-- the pooled fit, an N's own map tells whether the rates depend on the
+-- compartment's state only (the picture's hypothesis) or on N as well.
+local function pearson(m, F, k)
+  local out = k == 1 and m.out1 or m.out2
+  local chi, cells = 0, 0
+  for i = 1, #m.a do
+    local E = F.rate(m.a[i], m.b[i]) * m.time[i]
+    if E >= 5 then chi, cells = chi + (out[i] - E) ^ 2 / E, cells + 1 end
+  end
+  return cells > 0 and chi / cells or 0 / 0
+end
+
 local fit_rows = {}
 local function fit_row(label_N, f)
   if f.error then return end
-  fit_rows[#fit_rows + 1] = { label_N, f.F1.states, f.F1.chisq / f.F1.dof, f.F2.states, f.F2.chisq / f.F2.dof }
+  local p1, p2 = 0 / 0, 0 / 0
+  if label_N > 0 and not pooled.error then p1, p2 = pearson(f.map, pooled.F1, 1), pearson(f.map, pooled.F2, 2) end
+  fit_rows[#fit_rows + 1] = { label_N, f.F1.states, f.F1.chisq / f.F1.dof, f.F2.states, f.F2.chisq / f.F2.dof, p1, p2 }
 end
 fit_row(0, pooled)
 for _, N in ipairs(Ns) do fit_row(N, locals[N]) end
@@ -108,9 +124,12 @@ paper.write(opt.out .. "/theory_fits.dat", {
   title = "Fits of the flux map F_k(a, b) = n_k exp P(a/s, b/s), P of total degree " .. degree ..
           ", m1/m2 = " .. ratio .. "\n" ..
           "N = 0: the pooled map (every N); chi2_dof: Pearson chi-square of the departures per degree of freedom\n" ..
-          "(1 if departures were Poisson about the fit; over the states expecting >= 5 departures)",
+          "(1 if departures were Poisson about the fit; over the states expecting >= 5 departures);\n" ..
+          "chi2_pooled: that N's departures against the pooled fit, per state (1 if the rates depended on the\n" ..
+          "compartment's own state only)",
   params = paper.common_params { { "mass_ratio", ratio }, { "degree", degree }, { "runs", runs } },
-  names = { "N", "states_heavy", "chi2_dof_heavy", "states_light", "chi2_dof_light" }, rows = fit_rows })
+  names = { "N", "states_heavy", "chi2_dof_heavy", "states_light", "chi2_dof_light",
+            "chi2_pooled_heavy", "chi2_pooled_light" }, rows = fit_rows })
 
 -- Where a map may be trusted: states it has data for (to the nearest
 -- integer state).
@@ -270,6 +289,14 @@ for _, N in ipairs(Ns) do
   local meas = marginals(measured_law(g.records, N1, N2), N1, N2)
   local s = paper.point_summary({ N = N, ratio = ratio, runs = g.results })
   local row = { N, s.heavy.star, s.heavy.star_err, s.light.star, s.light.star_err, s.total.star }
+  -- the opening against the mean free path 1/(2 sqrt 2 n sigma) in the
+  -- dense and the dilute compartment at eps*
+  local p = g.results[1].params
+  local area = N * math.pi / 4 / p.packing
+  local height = math.sqrt(area / p.aspect)
+  local n_dense = N * (0.5 + s.total.star) / (area / 2)
+  local n_dilute = N * (0.5 - s.total.star) / (area / 2)
+  local knudsen = { p.y0 * height, 1 / (2 * math.sqrt(2) * n_dense), 1 / (2 * math.sqrt(2) * n_dilute) }
   local L = locals[N]
   -- deterministic, local map
   local det = { 0 / 0, 0 / 0, 0 / 0 }
@@ -296,6 +323,7 @@ for _, N in ipairs(Ns) do
     end
     for _, v in ipairs { d1, d2, dt, dist, edge } do row[#row + 1] = v end
   end
+  for _, v in ipairs(knudsen) do row[#row + 1] = v end
   point_rows[#point_rows + 1] = row
   if pdf_wanted[N] then pdf_blocks[#pdf_blocks + 1] = N end
 end
@@ -305,12 +333,15 @@ paper.write(opt.out .. "/theory_points.dat", {
           "own map (growth of the symmetric state, stable eps_1, eps_2; 0: the symmetric state is the stable one);\n" ..
           "chain_local / chain_pooled: eps_i* of the birth-death chain's stationary law, with that N's map or the\n" ..
           "pooled one; tv_*: total variation distance between the chain's pdf of eps and the measured one;\n" ..
-          "edge_*: the chain's probability on the edges of its windows (what the windows may cut off)",
+          "edge_*: the chain's probability on the edges of its windows (what the windows may cut off);\n" ..
+          "opening: its height y0 L (sigma); mfp_*: the mean free path 1/(2 sqrt(2) n sigma) in the dense and dilute\n" ..
+          "compartment at eps* (sigma)",
   params = paper.common_params { { "mass_ratio", ratio }, { "degree", degree }, { "runs", runs } },
   names = { "N", "meas_eps1", "meas_eps1_err", "meas_eps2", "meas_eps2_err", "meas_eps",
             "det_local_growth", "det_local_eps1", "det_local_eps2",
             "chain_local_eps1", "chain_local_eps2", "chain_local_eps", "tv_local", "edge_local",
-            "chain_pooled_eps1", "chain_pooled_eps2", "chain_pooled_eps", "tv_pooled", "edge_pooled" },
+            "chain_pooled_eps1", "chain_pooled_eps2", "chain_pooled_eps", "tv_pooled", "edge_pooled",
+            "opening", "mfp_dense", "mfp_dilute" },
   rows = point_rows })
 
 -- The pdfs of eps at a few N: one block each (gnuplot index).
