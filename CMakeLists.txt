@@ -44,7 +44,9 @@ file(GLOB ENGINE_SOURCES CONFIGURE_DEPENDS src/engine/*.c)
 add_library(demon_engine STATIC ${ENGINE_SOURCES})
 target_include_directories(demon_engine PUBLIC src/engine)
 target_link_libraries(demon_engine PUBLIC GSL::gsl m)
-target_compile_definitions(demon_engine PRIVATE _POSIX_C_SOURCE=200809L)
+# The version lives here only, in project(); the engine tells it (dm_version).
+target_compile_definitions(demon_engine PRIVATE _POSIX_C_SOURCE=200809L
+                           DEMON_VERSION="${PROJECT_VERSION}")
 # The engine never reads errno, so sqrt can be the bare instruction.
 target_compile_options(demon_engine PRIVATE -fno-math-errno)
 # Workaround, to remove once state.c skips empty copies: dm_save/dm_load
@@ -87,8 +89,7 @@ add_executable(demon src/main.c src/bench.c src/bench_against.c ${BINDING_SOURCE
 add_dependencies(demon demon_commit)
 target_include_directories(demon PRIVATE src src/lua src/tui ${LUA_INCLUDE_DIR} ${CURSES_INCLUDE_DIRS})
 target_link_libraries(demon PRIVATE demon_engine demon_analysis ${LUA_LIBRARIES} ${CURSES_LIBRARIES})
-target_compile_definitions(demon PRIVATE _POSIX_C_SOURCE=200809L _XOPEN_SOURCE_EXTENDED
-                           DEMON_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(demon PRIVATE _POSIX_C_SOURCE=200809L _XOPEN_SOURCE_EXTENDED)
 
 enable_testing()
 add_subdirectory(tests)

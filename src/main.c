@@ -31,10 +31,6 @@
 #include "bench.h"
 #include "watch.h"
 
-#ifndef DEMON_VERSION
-#define DEMON_VERSION DM_VERSION
-#endif
-
 #define EXIT_USAGE 2
 
 /* The limits of --safe when no option says otherwise (docs/lua-api.md). */
@@ -232,7 +228,7 @@ static options collect(int argc, char **argv) {
       usage(stdout);
       exit(EXIT_SUCCESS);
     } else if (strcmp(a, "--version") == 0 || strcmp(a, "-v") == 0) {
-      printf("demon %s (commit %s, %s)\n", DEMON_VERSION, demon_commit, LUA_RELEASE);
+      printf("demon %s (commit %s, %s)\n", dm_version(), demon_commit, LUA_RELEASE);
       exit(EXIT_SUCCESS);
     } else {
       fprintf(stderr, "%s: unknown option '%s'\n", progname, a);

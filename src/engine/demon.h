@@ -23,7 +23,6 @@
 #include <stdint.h>
 #include <signal.h>
 
-#define DM_VERSION "0.1.0"
 #define DM_NAME_MAX 32        /* longest species name, with its NUL */
 #define DM_ERR_MAX 256        /* longest error message, with its NUL */
 #define DM_PI 3.14159265358979323846
@@ -160,6 +159,12 @@ void dm_set_collapse_guard(dm_sim *s, uint64_t events, double min_fraction);
 /* ** Reading the state (none of these changes the trajectory) ************ */
 
 long dm_count(const dm_sim *s);
+/* Collisions per particle: each collision is one for each of its two
+   partners, so C collisions among N particles are 2 C / N per particle
+   (0 without particles).  dm_collisions_for is the inverse, N x / 2
+   collisions for x per particle, not rounded. */
+double dm_per_particle(uint64_t collisions, long n);
+double dm_collisions_for(double per_particle, long n);
 void dm_box(const dm_sim *s, double *width, double *height);
 const dm_totals *dm_totals_get(const dm_sim *s);
 double dm_time(const dm_sim *s);
@@ -187,6 +192,15 @@ int dm_compartment_of(const dm_sim *s, double x);
    Kept exact at every instant: a particle changes compartment only through
    an opening, and that passage is an event (a "gate", gates.c). */
 void dm_counts(const dm_sim *s, long *counts);
+/* The asymmetry of two compartments: eps = (N - 2 N_left) / (2 N) of the
+   N particles of species k (-1: all), N_left of them in compartment 0.
+   0 when both hold as many, +1/2 when all are on the right, -1/2 when all
+   are on the left, 0 when there are none.  DM_EINVAL, *eps untouched,
+   unless there are exactly two compartments.  dm_asymmetry_of is the
+   formula itself, for populations counted elsewhere (a histogram of
+   N_left). */
+dm_status dm_asymmetry(const dm_sim *s, int species, double *eps);
+double dm_asymmetry_of(long n, long n_left);
 
 /* The flux function, tallied only when enabled (it costs memory of order
    compartments x species x N): for compartment c, time_at[n] is the time it has held
@@ -308,6 +322,7 @@ dm_sim *dm_load(const char *path, char *err, size_t errlen);
 /* ** Helpers ************************************************************ */
 
 const char *dm_status_string(dm_status st);
+const char *dm_version(void);   /* "0.1.0": CMake's project() version */
 size_t dm_bytes_per_particle(const dm_sim *s);
 
 #endif

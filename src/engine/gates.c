@@ -33,14 +33,6 @@
 #include <string.h>
 #include "sim.h"
 
-/* The distinct separator positions: bounds[0 .. nb-1]. */
-static int bounds(const dm_sim *s, double *out) {
-  int n = 0;
-  for (int k = 0; k < s->nsep; k++)
-    if (k == 0 || s->sep[k].x != s->sep[k - 1].x) out[n++] = s->sep[k].x;
-  return n;
-}
-
 static int ring(const dm_sim *s) { return s->walls[DM_LEFT].kind == DM_WALL_PERIODIC; }
 
 /* Is height y at boundary x open (no separator there)? */
@@ -239,7 +231,7 @@ int gates_rebuild(dm_sim *s, int keep_comps) {
   if (!s->gate_col || !s->gate_x || !s->comp_count || !s->comp_total || !s->comp_since ||
       (s->flux_on && (!s->flux_time || !s->flux_out)) || joint_alloc(s, nc) || shares_fit(s, nc))
     return -1;
-  s->ngates = bounds(s, s->gate_x);
+  s->ngates = geo_boundaries(s, s->gate_x);
   s->ncomp = nc;
   /* A gate can only be crossed from a column the boundary runs through
      (or touches: a boundary on a cell edge marks both columns). */

@@ -389,27 +389,29 @@ void geo_wall_hit(dm_sim *s, int32_t i, int wall) {
 
 /* ** Compartments ******************************************************* */
 
-/* The compartment boundaries are the distinct x of the separators (a wall
-   with a window is two separators at one x).  With periodic sides the
-   strips form a ring, and the last strip joins the first. */
-static int nbounds(const dm_sim *s) {
+/* The compartment boundaries, the distinct x of the separators in
+   increasing order, into x[0 ..] (unless x is NULL); returns how many.
+   With periodic sides the strips form a ring, and the last strip joins
+   the first. */
+int geo_boundaries(const dm_sim *s, double *x) {
   int n = 0;
   for (int k = 0; k < s->nsep; k++)
-    if (k == 0 || s->sep[k].x != s->sep[k - 1].x) n++;
+    if (geo_first_at_x(s, k)) {
+      if (x) x[n] = s->sep[k].x;
+      n++;
+    }
   return n;
 }
 
 int dm_ncompartments(const dm_sim *s) {
-  int n = nbounds(s);
+  int n = geo_boundaries(s, NULL);
   return s->walls[DM_LEFT].kind == DM_WALL_PERIODIC && n > 0 ? n : n + 1;
 }
 
 int geo_compartment(const dm_sim *s, double x) {
   int c = 0;
-  for (int k = 0; k < s->nsep; k++) {
-    if (k > 0 && s->sep[k].x == s->sep[k - 1].x) continue;
-    if (x > s->sep[k].x) c++;
-  }
+  for (int k = 0; k < s->nsep; k++)
+    if (geo_first_at_x(s, k) && x > s->sep[k].x) c++;
   if (c == dm_ncompartments(s)) c = 0;       /* the ring closes */
   return c;
 }
@@ -479,6 +481,12 @@ static int by_x(const void *a, const void *b) {
   return p->y_from < q->y_from ? -1 : p->y_from > q->y_from;
 }
 
+/* Does a separator from (x, y_from) to (x, y_to) stand inside the box,
+   upright (y_from < y_to)?  Also the checkpoint reader's test. */
+int geo_separator_fits(const dm_sim *s, double x, double y_from, double y_to) {
+  return x > 0 && x < s->width && y_from >= 0 && y_from < y_to && y_to <= s->height;
+}
+
 /* Check and install a set of separators (absolute units).  Particles must
    be at the current time.  Fails, changing nothing, if one is outside the
    box, if two overlap, or if one would cut through a disk. */
@@ -490,8 +498,7 @@ dm_status geo_set_separators(dm_sim *s, int n, const dm_separator *seps) {
   if (n && !sep) return sim_fail(s, DM_ENOMEM, "out of memory");
   for (int k = 0; k < n; k++) {
     const dm_separator *d = &seps[k];
-    if (!(d->x > 0 && d->x < s->width && d->y_from >= 0 && d->y_from < d->y_to &&
-          d->y_to <= s->height)) {
+    if (!geo_separator_fits(s, d->x, d->y_from, d->y_to)) {
       free(sep);
       return sim_fail(s, DM_EINVAL,
                       "separator %d (x = %g, from %g to %g) is not inside the %g x %g box "

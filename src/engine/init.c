@@ -31,7 +31,7 @@ static void region_x(const dm_sim *s, int compartment, double *x0, double *x1) {
   int c = 0;
   double lo = 0;
   for (int k = 0; k <= s->nsep; k++) {
-    if (k < s->nsep && k > 0 && s->sep[k].x == s->sep[k - 1].x) continue;
+    if (k < s->nsep && !geo_first_at_x(s, k)) continue;
     double hi = k < s->nsep ? s->sep[k].x : s->width;
     if (c == compartment) {
       *x0 = lo;

@@ -71,6 +71,30 @@ long dm_temperature(const dm_sim *s, int species, int compartment, double *T, do
   return n;
 }
 
+/* ** Counting in the words of the model ********************************* */
+
+double dm_per_particle(uint64_t collisions, long n) {
+  return n > 0 ? 2.0 * (double)collisions / (double)n : 0;
+}
+
+double dm_collisions_for(double per_particle, long n) { return per_particle * (double)n / 2; }
+
+double dm_asymmetry_of(long n, long n_left) {
+  return n > 0 ? (double)(n - 2 * n_left) / (2.0 * (double)n) : 0;
+}
+
+dm_status dm_asymmetry(const dm_sim *s, int species, double *eps) {
+  if (dm_ncompartments(s) != 2 || species >= s->nspecies) return DM_EINVAL;
+  int ns = s->nspecies, from = species < 0 ? 0 : species, to = species < 0 ? ns : species + 1;
+  long n = 0, left = 0;
+  for (int k = from; k < to; k++) {
+    left += s->comp_count[k];
+    n += s->comp_count[k] + s->comp_count[ns + k];
+  }
+  *eps = dm_asymmetry_of(n, left);
+  return DM_OK;
+}
+
 /* Overlaps deeper than this fraction of the contact distance count: a
    pair at contact is a hair apart or a hair inside by round-off. */
 #define OVERLAP_TOLERANCE 1e-9

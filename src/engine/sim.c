@@ -21,6 +21,12 @@ dm_status sim_fail(dm_sim *s, dm_status st, const char *fmt, ...) {
   return st;
 }
 
+#ifndef DEMON_VERSION
+#error "DEMON_VERSION is defined by the build from CMakeLists.txt's project()"
+#endif
+
+const char *dm_version(void) { return DEMON_VERSION; }
+
 const char *dm_error(const dm_sim *s) { return s->err; }
 
 const char *dm_status_string(dm_status st) {
@@ -212,7 +218,7 @@ static dm_status build(dm_sim *s, const dm_config *cfg) {
     reset_particle(s, i);
     s->species[s->b[i].species].count++;
   }
-  dm_set_collapse_guard(s, DM_GUARD_AUTO, DM_GUARD_FRACTION);
+  dm_set_collapse_guard(s, DM_GUARD_AUTO, 0);   /* the defaults */
   return refresh(s);
 }
 

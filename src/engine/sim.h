@@ -390,8 +390,17 @@ static inline int cell_neighbour(const cellgrid *g, int cx, int cy, int dx, int 
   return cell_neighbour_shift(g, cx, cy, dx, dy, &sx, &sy);
 }
 
-
 /* geometry.c */
+
+/* Is separator k (sorted by x) the first at its x?  The compartment
+   boundaries are the distinct x of the separators: a wall with a window
+   is two separators at one x, one boundary. */
+static inline int geo_first_at_x(const dm_sim *s, int k) {
+  return k == 0 || s->sep[k].x != s->sep[k - 1].x;
+}
+
+int geo_boundaries(const dm_sim *s, double *x);
+int geo_separator_fits(const dm_sim *s, double x, double y_from, double y_to);
 int geo_nwalls(const dm_sim *s);
 double geo_wall_time(const dm_sim *s, const body *b, int *wall);
 void geo_wall_hit(dm_sim *s, int32_t i, int wall);

@@ -241,7 +241,7 @@ static void put_header(unsigned char *h, size_t payload_len, uint64_t sum) {
   memcpy(h, MAGIC, 8);
   memcpy(h + 8, &version, 4);
   memcpy(h + 12, &bom, 4);
-  strncpy((char *)h + 16, DM_VERSION, 15);
+  strncpy((char *)h + 16, dm_version(), 15);
   memcpy(h + 32, &len, 8);
   memcpy(h + 40, &sum, 8);
 }
@@ -402,8 +402,7 @@ static const char *check_state(const dm_sim *s) {
   for (int k = 0; k < DM_NSIDES; k++)
     if (geo_wall_invalid(&s->walls[k])) return "a wall is invalid";
   for (int k = 0; k < s->nsep; k++)
-    if (!(s->sep[k].x > 0 && s->sep[k].x < s->width && s->sep[k].y_from >= 0 &&
-          s->sep[k].y_from < s->sep[k].y_to && s->sep[k].y_to <= s->height))
+    if (!geo_separator_fits(s, s->sep[k].x, s->sep[k].y_from, s->sep[k].y_to))
       return "a separator is invalid";
   for (int k = 0; k < s->nspecies * s->nspecies; k++)
     if (!(s->alpha[k] >= 0 && s->alpha[k] <= 1)) return "the restitution is invalid";
@@ -649,8 +648,7 @@ static const char *get_state(reader *r, dm_sim *s, uint32_t version) {
   if (s->nsep && !(s->sep = calloc((size_t)s->nsep, sizeof *s->sep))) return "out of memory";
   get(r, s->sep, (size_t)s->nsep * sizeof *s->sep);
   for (int k = 0; k < s->nsep; k++)            /* before anything uses them */
-    if (!(s->sep[k].x > 0 && s->sep[k].x < s->width && s->sep[k].y_from >= 0 &&
-          s->sep[k].y_from < s->sep[k].y_to && s->sep[k].y_to <= s->height))
+    if (!geo_separator_fits(s, s->sep[k].x, s->sep[k].y_from, s->sep[k].y_to))
       return "a separator is invalid";
   GET(r, s->cell_size_request);
   GET(r, s->cells.nx);

@@ -144,8 +144,8 @@ static int read_guard(lua_State *L, int t, const dl_place *p, uint64_t *events,
   dl_place q = dl_key(p, "collapse_guard");
   int type = dl_field(L, t, "collapse_guard");
   int v = lua_gettop(L);
-  *events = DM_GUARD_AUTO;                   /* the engine's default */
-  *fraction = DM_GUARD_FRACTION;
+  *events = DM_GUARD_AUTO;                   /* the engine's defaults */
+  *fraction = 0;
   if (type == LUA_TBOOLEAN && !lua_toboolean(L, v)) *events = 0;
   else if (type == LUA_TTABLE) {
     static const char *const keys[] = {"events", "fraction", NULL};

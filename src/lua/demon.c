@@ -28,7 +28,7 @@ int luaopen_demon(lua_State *L) {
   dl_createmeta(L);
   dl_fields_createmeta(L);
   luaL_newlib(L, functions);
-  lua_pushliteral(L, DEMON_VERSION);
+  lua_pushstring(L, dm_version());
   lua_setfield(L, -2, "version");
   push_executable(L);
   lua_setfield(L, -2, "executable");

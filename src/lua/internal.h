@@ -31,10 +31,6 @@
 #include "demon.h"
 #include "binding.h"
 
-#ifndef DEMON_VERSION
-#define DEMON_VERSION DM_VERSION
-#endif
-
 /* ** Places and messages (check.c) ************************************** */
 
 #define DL_PATHMAX 96
@@ -175,7 +171,6 @@ int dl_partial_pressure(lua_State *L);
 int dl_gravity(lua_State *L);
 int dl_potential_energy(lua_State *L);
 int dl_compartment_of(lua_State *L);
-double dl_per_particle_of(uint64_t collisions, long n);
 void dl_pushtensor(lua_State *L, const double t[2][2]);
 
 /* change.c */

@@ -8,10 +8,6 @@
 #include <string.h>
 #include "internal.h"
 
-double dl_per_particle_of(uint64_t collisions, long n) {
-  return n > 0 ? 2.0 * (double)collisions / (double)n : 0;
-}
-
 /* ** Totals ************************************************************* */
 
 int dl_count(lua_State *L) {
@@ -39,7 +35,7 @@ int dl_collisions(lua_State *L) {
 
 int dl_per_particle(lua_State *L) {
   dm_sim *s = check_sim(L, 1);
-  lua_pushnumber(L, dl_per_particle_of(dm_totals_get(s)->collisions, dm_count(s)));
+  lua_pushnumber(L, dm_per_particle(dm_totals_get(s)->collisions, dm_count(s)));
   return 1;
 }
 
@@ -152,29 +148,22 @@ int dl_counts(lua_State *L) {
   return 1;
 }
 
-static double asym(long n, long left) {
-  return n > 0 ? (double)(n - 2 * left) / (2.0 * (double)n) : 0;
-}
-
-/* eps = (N - 2 N_left) / (2 N): 0 when even, +1/2 when all are right. */
+/* eps = (N - 2 N_left) / (2 N), all and by species (dm_asymmetry). */
 int dl_asymmetry(lua_State *L) {
   dm_sim *s = check_sim(L, 1);
   int nc = dm_ncompartments(s), ns = dm_nspecies(s);
   if (nc != 2)
     return luaL_error(L, "sim:asymmetry: needs exactly 2 compartments (one separator, or one "
                          "wall with windows), but there %s %d", nc == 1 ? "is" : "are", nc);
-  long *counts = lua_newuserdatauv(L, 2 * (size_t)ns * sizeof *counts, 0);
-  dm_counts(s, counts);
-  long n = 0, left = 0;
+  double eps;
   lua_createtable(L, 0, ns);
   for (int k = 0; k < ns; k++) {
-    long nk = counts[k] + counts[ns + k];
-    n += nk;
-    left += counts[k];
-    lua_pushnumber(L, asym(nk, counts[k]));
+    dm_asymmetry(s, k, &eps);
+    lua_pushnumber(L, eps);
     lua_setfield(L, -2, dm_species_get(s, k)->name);
   }
-  lua_pushnumber(L, asym(n, left));
+  dm_asymmetry(s, -1, &eps);
+  lua_pushnumber(L, eps);
   lua_insert(L, -2);
   return 2;
 }

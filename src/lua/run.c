@@ -136,10 +136,10 @@ static plan read_plan(lua_State *L, const dl_place *p, const dm_sim *s) {
   const dm_totals *t = dm_totals_get(s);
   pl.start = pl.by_time ? t->time : (double)t->collisions;
   if (pl.unit == BY_PER_PARTICLE) {
-    double half = (double)dm_count(s) / 2;
-    amount = ceil_tol(amount * half);
-    every *= half;
-    save_every *= half;
+    long n = dm_count(s);
+    amount = ceil_tol(dm_collisions_for(amount, n));
+    every = dm_collisions_for(every, n);
+    save_every = dm_collisions_for(save_every, n);
   }
   if (!pl.by_time && amount + pl.start > MAX_EXACT)
     dl_error(L, p, "%s: too many collisions", unit_names[pl.unit]);
@@ -201,7 +201,7 @@ static void push_stats(lua_State *L, const dm_sim *s, const dm_totals *t0) {
   lua_setfield(L, -2, "events");
   lua_pushnumber(L, dt);
   lua_setfield(L, -2, "time");
-  lua_pushnumber(L, dl_per_particle_of(collisions, dm_count(s)));
+  lua_pushnumber(L, dm_per_particle(collisions, dm_count(s)));
   lua_setfield(L, -2, "per_particle");
   lua_pushnumber(L, t1->energy_in - t0->energy_in);
   lua_setfield(L, -2, "energy_in");

@@ -216,7 +216,7 @@ static void write_header(FILE *f, const wt_state *w) {
   const dm_sim *s = w->sim;
   double width, height;
   dm_box(s, &width, &height);
-  fprintf(f, "# demon %s watch snapshot: %s (%s)\n", DM_VERSION, w->title, w->script);
+  fprintf(f, "# demon %s watch snapshot: %s (%s)\n", dm_version(), w->title, w->script);
   if (w->seed_known) fprintf(f, "# seed %lu\n", w->seed);
   fprintf(f, "# t = %.10g, collisions = %llu, N = %ld, box %.6g x %.6g\n", dm_time(s),
           (unsigned long long)dm_totals_get(s)->collisions, dm_count(s), width, height);

@@ -38,16 +38,12 @@ static int left_counts(const dm_sim *s, long *left, long *all, int ns) {
   return 1;
 }
 
-static float eps_of(long left, long all) {
-  return all > 0 ? (float)((double)(all - 2 * left) / (2.0 * (double)all)) : 0.0f;
-}
-
 int adv_point(const wt_state *w, ser_point *p) {
   const dm_sim *s = w->sim;
   memset(p, 0, sizeof *p);
   p->time = dm_time(s);
   p->n = dm_count(s);
-  p->cpp = p->n > 0 ? 2.0 * (double)dm_totals_get(s)->collisions / (double)p->n : 0;
+  p->cpp = dm_per_particle(dm_totals_get(s)->collisions, p->n);
   int ns = dm_nspecies(s);
   int shown = ns < WT_MAXSPECIES ? ns : WT_MAXSPECIES;
   long *left = malloc(2 * (size_t)(ns + 1) * sizeof *left);
@@ -56,7 +52,7 @@ int adv_point(const wt_state *w, ser_point *p) {
   int ok = left_counts(s, left, all, ns);
   if (ok)
     for (int k = 0; k <= shown; k++) {
-      p->eps[k] = eps_of(left[k], all[k]);
+      p->eps[k] = (float)dm_asymmetry_of(all[k], left[k]);
       p->left[k] = (int)left[k];
       p->right[k] = (int)(all[k] - left[k]);
     }
@@ -140,7 +136,7 @@ void adv_pending(wt_state *w) {
 static uint64_t frame_target(const wt_state *w, uint64_t now, long n) {
   double speed = adv_speeds[w->speed];
   if (!isfinite(speed)) return UINT64_MAX;
-  double want = ceil(speed * (double)n / 2 * WT_FRAME);
+  double want = ceil(dm_collisions_for(speed, n) * WT_FRAME);
   return now + (uint64_t)(want < 1 ? 1 : want);
 }
 
@@ -165,7 +161,7 @@ int adv_frame(wt_state *w, double until) {
   const dm_totals *t = dm_totals_get(s);
   uint64_t c0 = t->collisions, e0 = t->events;
   uint64_t target = frame_target(w, c0, n);
-  uint64_t per_sample = (uint64_t)ceil((double)n / 2);
+  uint64_t per_sample = (uint64_t)ceil(dm_collisions_for(1, n));
   if (w->next_sample <= c0 || w->next_sample > c0 + per_sample) w->next_sample = c0 + per_sample;
   double start = term_now();
   for (;;) {

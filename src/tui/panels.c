@@ -319,7 +319,7 @@ static double column_heights(const ser_hist *h, double *col, int width) {
   if (nvals == NULL) return 0;
   for (int c = 0; c < width; c++) col[c] = 0;
   for (long nl = 0; nl <= h->n; nl++) {
-    double eps = (double)(h->n - 2 * nl) / (2.0 * (double)h->n);
+    double eps = dm_asymmetry_of(h->n, nl);
     int c = (int)floor((eps + 0.5) * width);
     if (c >= width) c = width - 1;
     col[c] += (double)h->bins[nl];

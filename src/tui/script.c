@@ -337,8 +337,8 @@ static void read_yield(wt_state *w, lua_State *co, int nres, const wt_key *k) {
   lua_pop(co, nres);
   w->task_wake = 0;
   if (w->sim && wait > 0 && isfinite(wait)) {
-    double n = (double)dm_count(w->sim);
-    w->task_wake = dm_totals_get(w->sim)->collisions + (uint64_t)ceil(wait * n / 2);
+    long n = dm_count(w->sim);
+    w->task_wake = dm_totals_get(w->sim)->collisions + (uint64_t)ceil(dm_collisions_for(wait, n));
   }
 }
 

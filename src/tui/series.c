@@ -88,7 +88,7 @@ void ser_record_header(wt_state *w) {
   strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%S", localtime(&now));
   double width, height;
   dm_box(w->sim, &width, &height);
-  fprintf(f, "# demon %s watch: %s (%s), started %s\n", DM_VERSION, w->title, w->script, when);
+  fprintf(f, "# demon %s watch: %s (%s), started %s\n", dm_version(), w->title, w->script, when);
   if (w->seed_known) fprintf(f, "# seed %lu\n", w->seed);
   else fprintf(f, "# seed unknown (the script did not make its sim with demon.new)\n");
   fprintf(f, "# box %.6g x %.6g, N = %ld, species:", width, height, dm_count(w->sim));

@@ -20,15 +20,17 @@ common_flags() {
 
 build_objects() {
   local cc=$1 flags=$2 out=$3 demon=$4
-  local embedded
+  local embedded version
   embedded=$(dirname "$demon")/embedded_lua.c
+  # The version as CMake passes it to the engine, from project().
+  version=$(sed -n 's/^project(demon VERSION \([0-9.]*\).*/\1/p' "$fuzz_root/CMakeLists.txt")
   [ -f "$embedded" ] || { echo "build.sh: no $embedded beside $demon"; return 1; }
   mkdir -p "$out"
   local src
   for src in "$fuzz_root"/src/engine/*.c "$fuzz_root"/src/analysis/*.c "$fuzz_root"/src/lua/*.c "$embedded"; do
     echo "$src"
   done | xargs -P "$(nproc)" -I{} sh -c \
-    "$cc $flags $(common_flags) -c {} -o $out/\$(basename \$(dirname {}))_\$(basename {} .c).o" ||
+    "$cc $flags $(common_flags) -DDEMON_VERSION=\\\"$version\\\" -c {} -o $out/\$(basename \$(dirname {}))_\$(basename {} .c).o" ||
     return 1
 }
 
