@@ -135,6 +135,24 @@ dm_sim *dm_new(const dm_config *cfg, char *err, size_t errlen);
 void dm_free(dm_sim *s);
 const char *dm_error(const dm_sim *s);   /* the last error message */
 
+/* ** A configuration in the model's words (config.c) ********************
+** The papers' way of giving a system: N disks at a mean packing fraction
+** eta = sum_k N_k pi d_k^2 / 4 / (S L) in a box of aspect ratio L/S, and
+** separators in fractions of the box. */
+
+/* Set cfg->width and cfg->height from cfg's species, the packing
+   fraction (0 < eta < 1) and the aspect ratio L/S (> 0):
+   S = sqrt(sum N pi d^2/4 / eta / aspect), L = aspect S.  DM_EINVAL, with
+   why in err, for no particles or an impossible box. */
+dm_status dm_box_from_packing(dm_config *cfg, double packing, double aspect, char *err,
+                              size_t errlen);
+/* A separator at x of the width, from `from` to `to` of the height, in
+   the absolute units of a width x height box; and separator k of s in
+   those fractions. */
+dm_separator dm_separator_from_fractions(double width, double height, double x, double from,
+                                         double to);
+void dm_separator_fractions(const dm_sim *s, int k, double *x, double *from, double *to);
+
 /* ** Running ************************************************************ */
 
 dm_status dm_run(dm_sim *s, const dm_limits *lim);

@@ -78,37 +78,25 @@ static int has(lua_State *L, int t, const char *key) {
   return present;
 }
 
-/* The box from the mean packing fraction eta = sum N pi d^2/4 / (S L)
-   and the aspect ratio L/S, or from width and height given directly. */
-static void read_box(lua_State *L, int cfg, const dl_place *p, const dm_species *sp,
-                     int nspecies, double *width, double *height) {
-  int packing = has(L, cfg, "packing"), aspect = has(L, cfg, "aspect");
-  int w = has(L, cfg, "width"), h = has(L, cfg, "height");
+/* The box from the mean packing fraction and the aspect ratio (the
+   engine's dm_box_from_packing), or from width and height given directly. */
+static void read_box(lua_State *L, int t, const dl_place *p, dm_config *cfg) {
+  int packing = has(L, t, "packing"), aspect = has(L, t, "aspect");
+  int w = has(L, t, "width"), h = has(L, t, "height");
   if (packing && (w || h))
     dl_error(L, p, "give either packing (and aspect) or width and height, not both");
   if (packing) {
-    double eta = dl_optnumber(L, cfg, "packing", p, ((dl_range){0, 0.9, 1, 1}), 0);
-    double ratio = dl_optnumber(L, cfg, "aspect", p, DL_POSITIVE, 1);
-    double disks = 0;
-    long n = 0;
-    for (int k = 0; k < nspecies; k++) {
-      disks += sp[k].count * DM_PI * sp[k].diameter * sp[k].diameter / 4;
-      n += sp[k].count;
-    }
-    if (n == 0)
-      dl_error(L, p, "packing: there are no particles (every count is 0), so the box "
-                     "cannot follow from the packing fraction; give width and height");
-    *width = sqrt(disks / eta / ratio);
-    *height = ratio * *width;
-    if (!isfinite(*width) || !isfinite(*height) || *width <= 0 || *height <= 0)
-      dl_error(L, p, "packing and aspect give an impossible box (%f x %f)", *width, *height);
+    double eta = dl_optnumber(L, t, "packing", p, ((dl_range){0, 0.9, 1, 1}), 0);
+    double ratio = dl_optnumber(L, t, "aspect", p, DL_POSITIVE, 1);
+    char err[DM_ERR_MAX];
+    if (dm_box_from_packing(cfg, eta, ratio, err, sizeof err) != DM_OK) dl_error(L, p, "%s", err);
     return;
   }
   if (aspect) dl_error(L, p, "aspect goes with packing (with width and height, the box is given)");
   if (!w && !h) dl_error(L, p, "the box is missing: give packing (and aspect), or width and height");
   if (!w || !h) dl_error(L, p, "width and height go together (got only %s)", w ? "width" : "height");
-  *width = dl_optnumber(L, cfg, "width", p, DL_POSITIVE, 0);
-  *height = dl_optnumber(L, cfg, "height", p, DL_POSITIVE, 0);
+  cfg->width = dl_optnumber(L, t, "width", p, DL_POSITIVE, 0);
+  cfg->height = dl_optnumber(L, t, "height", p, DL_POSITIVE, 0);
 }
 
 /* ** Restitution ******************************************************** */
@@ -229,8 +217,7 @@ static dm_separator read_separator(lua_State *L, int t, const dl_place *p, doubl
   double from = dl_optnumber(L, t, "from", p, ((dl_range){0, 1, 0, 1}), 0);
   double to = dl_optnumber(L, t, "to", p, ((dl_range){0, 1, 1, 0}), 1);
   if (!(from < to)) dl_error(L, p, "from (%f) must be below to (%f)", from, to);
-  dm_separator sep = {x * width, from * height, to * height};
-  return sep;
+  return dm_separator_from_fractions(width, height, x, from, to);
 }
 
 dm_separator *dl_separators(lua_State *L, int idx, const dl_place *p, double width,
@@ -293,7 +280,7 @@ int dl_new(lua_State *L) {
   lua_settop(L, 1);
   dl_checkkeys(L, 1, &p, new_keys);
   cfg.species = read_species(L, 1, &p, &cfg.nspecies);
-  read_box(L, 1, &p, cfg.species, cfg.nspecies, &cfg.width, &cfg.height);
+  read_box(L, 1, &p, &cfg);
   double *matrix = scratch(L, (size_t)cfg.nspecies * (size_t)cfg.nspecies, sizeof *matrix);
   read_rest(L, 1, &p, &cfg, matrix);
   if (dl_field(L, 1, "separators") != LUA_TNIL) {

@@ -300,16 +300,15 @@ int dl_walls_get(lua_State *L) {
 
 int dl_separators_get(lua_State *L) {
   dm_sim *s = check_sim(L, 1);
-  double w, h;
-  dm_box(s, &w, &h);
   int n = dm_nseparators(s);
   lua_createtable(L, n, 0);
   for (int k = 0; k < n; k++) {
-    dm_separator sep = dm_separator_get(s, k);
+    double x, from, to;
+    dm_separator_fractions(s, k, &x, &from, &to);
     lua_createtable(L, 0, 3);
-    set_number(L, "x", sep.x / w);
-    set_number(L, "from", sep.y_from / h);
-    set_number(L, "to", sep.y_to / h);
+    set_number(L, "x", x);
+    set_number(L, "from", from);
+    set_number(L, "to", to);
     lua_rawseti(L, -2, k + 1);
   }
   return 1;
