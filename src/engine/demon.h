@@ -299,6 +299,35 @@ double dm_gravity(const dm_sim *s);
 /* Multiply every velocity by factor (> 0). */
 dm_status dm_scale_velocities(dm_sim *s, double factor);
 
+/* Several changes at once, all or nothing (change.c).  A change set names
+   in `what` the fields it gives (DM_CHANGE_* bits); the others are not
+   read.  dm_set applies them in an order that works (separators and
+   gravity before the floor and ceiling turn periodic, after they stop
+   being so), the collapse guard last.  If one is refused it returns that
+   status with its bit in *refused and why in dm_error, and puts the
+   simulation back as it was, bit for bit: it takes an image of the state
+   first, as a checkpoint would (about the memory of the particles again),
+   and restores it.  DM_ENOMEM with *refused = 0 when there is no memory
+   for the image (nothing changed) or, after a refusal, for putting it
+   back (then the state is that of the changes up to the refused one). */
+enum {
+  DM_CHANGE_SEPARATORS = 1 << 0, DM_CHANGE_WALLS = 1 << 1, DM_CHANGE_RESTITUTION = 1 << 2,
+  DM_CHANGE_TC = 1 << 3, DM_CHANGE_GRAVITY = 1 << 4, DM_CHANGE_FLUX = 1 << 5,
+  DM_CHANGE_GUARD = 1 << 6, DM_NCHANGES = 7
+};
+typedef struct {
+  unsigned what;                  /* which of the fields below to apply */
+  int nseparators;
+  const dm_separator *separators;
+  dm_wall walls[DM_NSIDES];
+  const double *restitution;      /* nspecies x nspecies */
+  double tc, gravity;
+  int flux;                       /* dm_flux_enable */
+  uint64_t guard_events;          /* dm_set_collapse_guard */
+  double guard_fraction;
+} dm_change;
+dm_status dm_set(dm_sim *s, const dm_change *c, unsigned *refused);
+
 /* ** Coarse-grained fields (fields.c) *************************************
 ** An accumulator of time averages on an nx x ny grid of equal bins over
 ** the box.  Snapshots give densities, temperatures and the kinetic

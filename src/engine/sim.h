@@ -15,7 +15,8 @@
 ** Prefixes: dm_ public (demon.h), and one per file for internals:
 **   body_/big_/kin_/flight_ particles.c   geo_ geometry.c   cal_ calendar.c
 **   cell_ cells.c   coll_ collide.c   ev_/guard_ events.c   init_ init.c
-**   gate(s)_ gates.c   fields_ fields.c   sim_ sim.c   (state.c: dm_ only)
+**   gate(s)_ gates.c   fields_ fields.c   sim_ sim.c   state_ state.c
+**   (config.c and change.c: dm_ only)
 */
 #ifndef DEMON_SIM_H
 #define DEMON_SIM_H
@@ -234,6 +235,11 @@ static inline double fly_vy(const body *b, double dt, double g) { return b->vy -
 
 double flight_down_to(double y, double vy, double g, double Y);
 double flight_up_to(double y, double vy, double g, double Y);
+
+/* state.c: the state as a checkpoint's payload in memory, and back
+   (NULL: out of memory) */
+void *state_image(const dm_sim *s, size_t *len);
+dm_sim *state_from_image(const void *image, size_t len);
 
 /* errors (sim.c) */
 dm_status sim_fail(dm_sim *s, dm_status st, const char *fmt, ...)

@@ -741,6 +741,31 @@ static void derive(dm_sim *s) {
     }
 }
 
+/* A simulation from a payload of the given format, every field checked;
+   NULL and *why when it cannot be. */
+static dm_sim *from_payload(const unsigned char *data, size_t len, uint32_t format,
+                            const char **why) {
+  dm_sim *s = calloc(1, sizeof *s);
+  *why = s ? NULL : "out of memory";
+  if (s && cal_init(&s->cal, 0)) *why = "out of memory";
+  if (!*why) {
+    reader r = {data, len, 0, 0};
+    *why = get_state(&r, s, format);
+  }
+  if (!*why) {
+    derive(s);
+    *why = check_state(s);
+  }
+  if (!*why && ev_first_bad_plan(s) >= 0)
+    *why = "a particle's predicted events are not those of its path (a forged plan)";
+  if (!*why) *why = ev_schedule_all(s) ? "out of memory" : NULL;
+  if (*why) {
+    dm_free(s);
+    return NULL;
+  }
+  return s;
+}
+
 dm_sim *dm_load(const char *path, char *err, size_t errlen) {
   size_t len;
   unsigned char *data = slurp(path, &len, err, errlen);
@@ -750,25 +775,30 @@ dm_sim *dm_load(const char *path, char *err, size_t errlen) {
     free(data);
     return NULL;
   }
-  dm_sim *s = calloc(1, sizeof *s);
-  const char *why = s ? NULL : "out of memory";
-  if (s && cal_init(&s->cal, 0)) why = "out of memory";
-  if (!why) {
-    reader r = {data + HEADER_SIZE, len - HEADER_SIZE, 0, 0};
-    why = get_state(&r, s, format);
-  }
-  if (!why) {
-    derive(s);
-    why = check_state(s);
-  }
-  if (!why && ev_first_bad_plan(s) >= 0)
-    why = "a particle's predicted events are not those of its path (a forged plan)";
-  if (!why) why = ev_schedule_all(s) ? "out of memory" : NULL;
+  const char *why;
+  dm_sim *s = from_payload(data + HEADER_SIZE, len - HEADER_SIZE, format, &why);
   free(data);
-  if (why) {
-    fail(err, errlen, DM_EFORMAT, "%s: %s", path, why);
-    dm_free(s);
+  if (!s) fail(err, errlen, DM_EFORMAT, "%s: %s", path, why);
+  return s;
+}
+
+/* ** An image in memory ****************************************************
+** The payload of a checkpoint without the file: what dm_set puts back
+** when a change fails, so that the simulation goes on as if it had never
+** been touched (the checkpoint's own guarantee). */
+
+void *state_image(const dm_sim *s, size_t *len) {
+  writer w = {0};
+  put_state(&w, s);
+  if (w.failed) {
+    free(w.data);
     return NULL;
   }
-  return s;
+  *len = w.len;
+  return w.data ? w.data : malloc(1);
+}
+
+dm_sim *state_from_image(const void *image, size_t len) {
+  const char *why;
+  return from_payload(image, len, FORMAT_VERSION, &why);
 }

@@ -2,11 +2,10 @@
 ** change.c — the methods that change a sim between runs: sim:add,
 ** sim:remove and sim:set.
 **
-** Each engine setter changes nothing when it fails.  sim:set may change
-** several things at once; it checks all of them first, then applies them
-** one by one and, if the engine refuses one (a separator that would cut a
-** particle, say), puts back those already applied, so that sim:set too
-** is all or nothing.
+** sim:set may change several things at once; it checks every key first,
+** then hands them to the engine as one change set (dm_set), which applies
+** all or nothing: if it refuses one (a separator that would cut a
+** particle, say), the simulation is put back as it was, bit for bit.
 */
 #include <limits.h>
 #include <stdio.h>
@@ -63,100 +62,81 @@ int dl_remove(lua_State *L) {
 
 /* ** sim:set ************************************************************ */
 
-/* One configuration: what sim:set may change, as the engine takes it. */
-typedef struct {
-  double *restitution;
-  dm_wall walls[DM_NSIDES];
-  int nseparators;
-  dm_separator *separators;
-  double tc;
-  double gravity;
-  int flux;
-} settings;
-
-enum { SET_SEPARATORS, SET_WALLS, SET_RESTITUTION, SET_TC, SET_GRAVITY, SET_FLUX, NSET };
-/* collapse_guard comes after the NSET keys: it cannot fail, so it is set
-   last, once the others are in. */
+/* The keys of sim:set, in the order of the engine's DM_CHANGE_* bits. */
 static const char *const set_keys[] = {"separators", "walls", "restitution", "tc", "gravity",
                                        "flux", "collapse_guard", NULL};
 
-/* The current configuration; arrays are scratch userdata on the stack. */
-static void current(lua_State *L, const dm_sim *s, settings *now) {
-  int ns = dm_nspecies(s);
-  now->restitution = lua_newuserdatauv(L, (size_t)ns * (size_t)ns * sizeof(double), 0);
-  for (int a = 0; a < ns; a++)
-    for (int b = 0; b < ns; b++) now->restitution[a * ns + b] = dm_restitution(s, a, b);
-  for (int side = 0; side < DM_NSIDES; side++) now->walls[side] = dm_wall_get(s, side);
-  now->nseparators = dm_nseparators(s);
-  now->separators = lua_newuserdatauv(L, (size_t)now->nseparators * sizeof(dm_separator) + 1, 0);
-  for (int k = 0; k < now->nseparators; k++) now->separators[k] = dm_separator_get(s, k);
-  now->tc = dm_tc(s);
-  now->gravity = dm_gravity(s);
-  now->flux = dm_flux_nmax(s) >= 0;
+/* collapse_guard = false | true | { events = n, fraction = f }: the
+   engine's inelastic-collapse guard, off, the default, or tuned. */
+static void read_guard(lua_State *L, int v, const dl_place *q, dm_change *c) {
+  int type = lua_type(L, v);
+  c->guard_events = DM_GUARD_AUTO;           /* the engine's defaults */
+  c->guard_fraction = 0;
+  if (type == LUA_TBOOLEAN && !lua_toboolean(L, v)) c->guard_events = 0;
+  else if (type == LUA_TTABLE) {
+    static const char *const keys[] = {"events", "fraction", NULL};
+    dl_checkkeys(L, v, q, keys);
+    lua_Integer e = dl_optinteger(L, v, "events", q, 1, LUA_MAXINTEGER, 0);
+    if (e > 0) c->guard_events = (uint64_t)e;
+    c->guard_fraction = dl_optnumber(L, v, "fraction", q, DL_POSITIVE, 0);
+  } else if (type != LUA_TBOOLEAN)
+    dl_expected(L, q, v, "false, true or a table like { events = 1e6, fraction = 1e-6 }");
 }
 
-/* Read the keys of the table at t over a copy of the current settings;
-   given[] says which were there. */
-static void read_settings(lua_State *L, int t, const dl_place *p, const dm_sim *s,
-                          settings *want, int given[NSET]) {
+/* The value of key i (at v) into the change set; arrays are scratch
+   userdata left on the stack below v. */
+static void read_one(lua_State *L, int i, int v, const dl_place *q, const dm_sim *s,
+                     dm_change *c) {
   int ns = dm_nspecies(s);
   double w, h;
   dm_box(s, &w, &h);
-  for (int i = 0; i < NSET; i++) {
-    given[i] = dl_field(L, t, set_keys[i]) != LUA_TNIL;
+  unsigned bit = 1u << i;
+  if (bit == DM_CHANGE_SEPARATORS) {
+    c->separators = dl_separators(L, v, q, w, h, &c->nseparators);
+  } else if (bit == DM_CHANGE_WALLS) {
+    dl_walls(L, v, q, c->walls);               /* over the current walls */
+  } else if (bit == DM_CHANGE_RESTITUTION) {
+    double *matrix = lua_newuserdatauv(L, (size_t)ns * (size_t)ns * sizeof(double), 0);
+    dl_restitution(L, v, q, ns, matrix);
+    c->restitution = matrix;
+  } else if (bit == DM_CHANGE_TC) {
+    c->tc = dl_number(L, v, q, DL_NONNEG);
+  } else if (bit == DM_CHANGE_GRAVITY) {
+    c->gravity = dl_number(L, v, q, DL_NONNEG);
+  } else if (bit == DM_CHANGE_FLUX) {
+    if (!lua_isboolean(L, v)) dl_expected(L, q, v, "true or false");
+    c->flux = lua_toboolean(L, v);
+  } else {
+    read_guard(L, v, q, c);
+  }
+}
+
+/* The table at t as a change set: every key checked before the engine
+   sees any. */
+static void read_change(lua_State *L, int t, const dl_place *p, const dm_sim *s, dm_change *c) {
+  memset(c, 0, sizeof *c);
+  for (int side = 0; side < DM_NSIDES; side++) c->walls[side] = dm_wall_get(s, side);
+  for (int i = 0; set_keys[i]; i++) {
+    if (dl_field(L, t, set_keys[i]) == LUA_TNIL) {
+      lua_pop(L, 1);
+      continue;
+    }
     int v = lua_gettop(L);
     dl_place q = dl_key(p, set_keys[i]);
-    if (given[i] && i == SET_SEPARATORS)
-      want->separators = dl_separators(L, v, &q, w, h, &want->nseparators);
-    else if (given[i] && i == SET_WALLS)
-      dl_walls(L, v, &q, want->walls);
-    else if (given[i] && i == SET_RESTITUTION) {
-      want->restitution = lua_newuserdatauv(L, (size_t)ns * (size_t)ns * sizeof(double), 0);
-      dl_restitution(L, v, &q, ns, want->restitution);
-    } else if (given[i] && i == SET_TC)
-      want->tc = dl_number(L, v, &q, DL_NONNEG);
-    else if (given[i] && i == SET_GRAVITY)
-      want->gravity = dl_number(L, v, &q, DL_NONNEG);
-    else if (given[i] && i == SET_FLUX) {
-      if (!lua_isboolean(L, v)) dl_expected(L, &q, v, "true or false");
-      want->flux = lua_toboolean(L, v);
-    }
+    c->what |= 1u << i;
+    read_one(L, i, v, &q, s, c);
     lua_remove(L, v);         /* keep the scratch arrays, drop the value */
   }
 }
 
-static dm_status apply(dm_sim *s, int what, const settings *c) {
-  switch (what) {
-  case SET_SEPARATORS: return dm_set_separators(s, c->nseparators, c->separators);
-  case SET_WALLS: return dm_set_walls(s, c->walls);
-  case SET_RESTITUTION: return dm_set_restitution(s, c->restitution);
-  case SET_GRAVITY: return dm_set_gravity(s, c->gravity);
-  case SET_FLUX: return dm_flux_enable(s, c->flux);
-  default: return dm_set_tc(s, c->tc);
+/* The key of a DM_CHANGE_* bit. */
+static const char *key_of(unsigned bit) {
+  int i = 0;
+  while (bit > 1u) {
+    bit >>= 1;
+    i++;
   }
-}
-
-/* collapse_guard = false | true | { events = n, fraction = f }: the
-   engine's inelastic-collapse guard, off, the default, or tuned.  Returns
-   whether it was given. */
-static int read_guard(lua_State *L, int t, const dl_place *p, uint64_t *events,
-                      double *fraction) {
-  dl_place q = dl_key(p, "collapse_guard");
-  int type = dl_field(L, t, "collapse_guard");
-  int v = lua_gettop(L);
-  *events = DM_GUARD_AUTO;                   /* the engine's defaults */
-  *fraction = 0;
-  if (type == LUA_TBOOLEAN && !lua_toboolean(L, v)) *events = 0;
-  else if (type == LUA_TTABLE) {
-    static const char *const keys[] = {"events", "fraction", NULL};
-    dl_checkkeys(L, v, &q, keys);
-    lua_Integer e = dl_optinteger(L, v, "events", &q, 1, LUA_MAXINTEGER, 0);
-    if (e > 0) *events = (uint64_t)e;
-    *fraction = dl_optnumber(L, v, "fraction", &q, DL_POSITIVE, *fraction);
-  } else if (type != LUA_TNIL && type != LUA_TBOOLEAN)
-    dl_expected(L, &q, v, "false, true or a table like { events = 1e6, fraction = 1e-6 }");
-  lua_pop(L, 1);
-  return type != LUA_TNIL;
+  return set_keys[i];
 }
 
 int dl_set(lua_State *L) {
@@ -165,35 +145,13 @@ int dl_set(lua_State *L) {
   dl_checktable(L, 2, &p, "a table like { restitution = 0.8 }");
   lua_settop(L, 2);
   dl_checkkeys(L, 2, &p, set_keys);
-  settings old, want;
-  int given[NSET];
-  current(L, s, &old);
-  want = old;
-  read_settings(L, 2, &p, s, &want, given);
-  uint64_t guard_events;
-  double guard_fraction;
-  int guard = read_guard(L, 2, &p, &guard_events, &guard_fraction);
-  /* Separators and gravity need a bottom and top that are not periodic,
-     and periodic ones need neither: change first whichever makes room. */
-  int order[NSET] = {SET_WALLS, SET_SEPARATORS, SET_GRAVITY, SET_RESTITUTION, SET_TC, SET_FLUX};
-  if (want.walls[DM_BOTTOM].kind == DM_WALL_PERIODIC) {
-    order[0] = SET_SEPARATORS;
-    order[1] = SET_GRAVITY;
-    order[2] = SET_WALLS;
+  dm_change c;
+  read_change(L, 2, &p, s, &c);
+  unsigned refused;
+  dm_status st = dm_set(s, &c, &refused);
+  if (st != DM_OK) {
+    dl_place q = refused ? dl_key(&p, key_of(refused)) : p;
+    return dl_engine_error(L, &q, dm_error(s), st);
   }
-  for (int i = 0; i < NSET; i++) {
-    int what = order[i];
-    if (!given[what]) continue;
-    dm_status st = apply(s, what, &want);
-    if (st != DM_OK) {
-      char msg[DM_ERR_MAX];
-      snprintf(msg, sizeof msg, "%s", dm_error(s));
-      while (--i >= 0)        /* put back what was applied; it was valid */
-        if (given[order[i]]) apply(s, order[i], &old);
-      dl_place q = dl_key(&p, set_keys[what]);
-      return dl_engine_error(L, &q, msg, st);
-    }
-  }
-  if (guard) dm_set_collapse_guard(s, guard_events, guard_fraction);
   return 0;
 }

@@ -1,0 +1,87 @@
+/*
+** transactional_set.c — dm_set applies a change set all or nothing.
+**
+** Two copies of the paper's box from the same seed are the same run, bit
+** for bit (tests/engine/determinism.c).  On one, a change set whose last
+** change is refused (a separator through the grains); a good restitution
+** and walls come before it.  Refused, the set must leave no trace at
+** all: the two copies then run on to the same totals and the same
+** particles, compared bit for bit, not to a tolerance.
+*/
+#include <math.h>
+#include "check.h"
+
+static int same_particles(const dm_sim *a, const dm_sim *b) {
+  if (dm_count(a) != dm_count(b)) return 0;
+  for (long i = 0; i < dm_count(a); i++) {
+    double pa[4], pb[4];
+    int ka, kb;
+    dm_particle(a, i, &pa[0], &pa[1], &pa[2], &pa[3], &ka);
+    dm_particle(b, i, &pb[0], &pb[1], &pb[2], &pb[3], &kb);
+    if (memcmp(pa, pb, sizeof pa) != 0 || ka != kb) return 0;
+  }
+  return 1;
+}
+
+static int same_totals(const dm_sim *a, const dm_sim *b) {
+  return memcmp(dm_totals_get(a), dm_totals_get(b), sizeof(dm_totals)) == 0;
+}
+
+/* Restitution 0.8 everywhere, thermal ceiling, and a separator across
+   the whole height through the centre of grain 0: refused. */
+static dm_change refused_set(const dm_sim *s, double *alpha, dm_separator *sep) {
+  double w, h;
+  dm_box(s, &w, &h);
+  dm_change c;
+  memset(&c, 0, sizeof c);
+  for (int i = 0; i < 4; i++) alpha[i] = 0.8;
+  c.restitution = alpha;
+  for (int side = 0; side < DM_NSIDES; side++) c.walls[side] = dm_wall_get(s, side);
+  c.walls[DM_TOP] = (dm_wall){DM_WALL_THERMAL, 0, 2};
+  double x, y, vx, vy;
+  int k;
+  dm_particle(s, 0, &x, &y, &vx, &vy, &k);
+  *sep = (dm_separator){x, 0, h};
+  c.nseparators = 1;
+  c.separators = sep;
+  c.what = DM_CHANGE_RESTITUTION | DM_CHANGE_WALLS | DM_CHANGE_SEPARATORS | DM_CHANGE_GUARD;
+  c.guard_events = 0;
+  return c;
+}
+
+int main(void) {
+  check_setup u;
+  check_setup_paper(&u, 400, 3, 0.9, 11);
+  dm_sim *a = check_make(&u), *b = check_make(&u);
+  if (!a || !b) return 1;
+  CHECK(check_run_collisions(a, 20000) == DM_OK && check_run_collisions(b, 20000) == DM_OK,
+        "both copies run");
+  double alpha[4];
+  dm_separator sep;
+  dm_change c = refused_set(a, alpha, &sep);
+  unsigned refused = 99;
+  dm_status st = dm_set(a, &c, &refused);
+  CHECK(st == DM_EBLOCKED && refused == DM_CHANGE_SEPARATORS,
+        "the separator through the grains is refused (%s, bit %u): %s", dm_status_string(st),
+        refused, dm_error(a));
+  CHECK(dm_restitution(a, 0, 1) == 0.9 && dm_wall_get(a, DM_TOP).kind == DM_WALL_SAWTOOTH &&
+        dm_nseparators(a) == 1, "the restitution and the walls applied before it are put back");
+  CHECK(same_totals(a, b) && same_particles(a, b), "refused: the state is as it was");
+  CHECK(check_run_collisions(a, 30000) == DM_OK && check_run_collisions(b, 30000) == DM_OK,
+        "both run on");
+  CHECK(same_totals(a, b) && same_particles(a, b),
+        "and stay one run, bit for bit (%.17g vs %.17g)", dm_time(a), dm_time(b));
+
+  /* Without the separator the same set goes through, as the setters one
+     by one would have done it. */
+  c.what &= ~(unsigned)DM_CHANGE_SEPARATORS;
+  CHECK(dm_set(a, &c, &refused) == DM_OK && refused == 0, "accepted: %s", dm_error(a));
+  CHECK(dm_set_restitution(b, alpha) == DM_OK && dm_set_walls(b, c.walls) == DM_OK, "one by one");
+  dm_set_collapse_guard(b, 0, 0);
+  CHECK(check_run_collisions(a, 30000) == DM_OK && check_run_collisions(b, 30000) == DM_OK,
+        "both run on after the change");
+  CHECK(same_totals(a, b) && same_particles(a, b), "dm_set is the setters in its order");
+  dm_free(a);
+  dm_free(b);
+  return check_done();
+}
