@@ -157,6 +157,19 @@ void dm_separator_fractions(const dm_sim *s, int k, double *x, double *from, dou
 
 dm_status dm_run(dm_sim *s, const dm_limits *lim);
 
+/* What a stretch of run did: the differences of the totals since t0 (a
+   copy of dm_totals_get taken at its start), and the pressure tensor
+   averaged over it, P = (int sum m v (x) v dt + sum r_ij (x) dp_j) /
+   (time x area) (virial theorem, docs/model.md), symmetrised: P[0][1] =
+   P[1][0] is the mean of the two.  P = 0 when no time passed. */
+typedef struct {
+  uint64_t collisions, events;
+  double time, per_particle;      /* per_particle of the particles now */
+  double energy_in, energy_lost;
+  double pressure[2][2];
+} dm_run_stats;
+void dm_run_stats_since(const dm_sim *s, const dm_totals *t0, dm_run_stats *out);
+
 /* Inelastic collapse detection: a run fails with DM_ECOLLAPSE when a
    window of `events` events advances the time by less than
    `min_fraction` of the time a disk at the rms speed takes to cross its

@@ -95,6 +95,25 @@ dm_status dm_asymmetry(const dm_sim *s, int species, double *eps) {
   return DM_OK;
 }
 
+void dm_run_stats_since(const dm_sim *s, const dm_totals *t0, dm_run_stats *out) {
+  const dm_totals *t1 = &s->tot;
+  out->collisions = t1->collisions - t0->collisions;
+  out->events = t1->events - t0->events;
+  out->time = t1->time - t0->time;
+  out->per_particle = dm_per_particle(out->collisions, s->n);
+  out->energy_in = t1->energy_in - t0->energy_in;
+  out->energy_lost = t1->energy_lost - t0->energy_lost;
+  double p[2][2] = {{0, 0}, {0, 0}}, dt = out->time;
+  if (dt > 0)
+    for (int a = 0; a < 2; a++)
+      for (int b = 0; b < 2; b++)
+        p[a][b] = (t1->kinetic_integral[a][b] - t0->kinetic_integral[a][b] +
+                   t1->virial[a][b] - t0->virial[a][b]) / (dt * s->width * s->height);
+  out->pressure[0][0] = p[0][0];
+  out->pressure[1][1] = p[1][1];
+  out->pressure[0][1] = out->pressure[1][0] = (p[0][1] + p[1][0]) / 2;
+}
+
 /* Overlaps deeper than this fraction of the contact distance count: a
    pair at contact is a hair apart or a hair inside by round-off. */
 #define OVERLAP_TOLERANCE 1e-9

@@ -188,38 +188,29 @@ static int run_to(lua_State *L, dm_sim *s, const plan *pl, double target, int de
   return 1;
 }
 
-/* The stats of a run: differences of the totals. */
+/* The stats of a run (dm_run_stats_since) as a table. */
 static void push_stats(lua_State *L, const dm_sim *s, const dm_totals *t0) {
-  const dm_totals *t1 = dm_totals_get(s);
-  uint64_t collisions = t1->collisions - t0->collisions;
-  double dt = t1->time - t0->time, w, h;
-  dm_box(s, &w, &h);
+  dm_run_stats r;
+  dm_run_stats_since(s, t0, &r);
   lua_createtable(L, 0, 7);
-  lua_pushinteger(L, (lua_Integer)collisions);
+  lua_pushinteger(L, (lua_Integer)r.collisions);
   lua_setfield(L, -2, "collisions");
-  lua_pushinteger(L, (lua_Integer)(t1->events - t0->events));
+  lua_pushinteger(L, (lua_Integer)r.events);
   lua_setfield(L, -2, "events");
-  lua_pushnumber(L, dt);
+  lua_pushnumber(L, r.time);
   lua_setfield(L, -2, "time");
-  lua_pushnumber(L, dm_per_particle(collisions, dm_count(s)));
+  lua_pushnumber(L, r.per_particle);
   lua_setfield(L, -2, "per_particle");
-  lua_pushnumber(L, t1->energy_in - t0->energy_in);
+  lua_pushnumber(L, r.energy_in);
   lua_setfield(L, -2, "energy_in");
-  lua_pushnumber(L, t1->energy_lost - t0->energy_lost);
+  lua_pushnumber(L, r.energy_lost);
   lua_setfield(L, -2, "energy_lost");
-  /* P = (time integral of sum m v v + sum r_ij dp_j) / (time * area) */
-  double p[2][2] = {{0, 0}, {0, 0}};
-  if (dt > 0)
-    for (int a = 0; a < 2; a++)
-      for (int b = 0; b < 2; b++)
-        p[a][b] = (t1->kinetic_integral[a][b] - t0->kinetic_integral[a][b] +
-                   t1->virial[a][b] - t0->virial[a][b]) / (dt * w * h);
   lua_createtable(L, 0, 3);
-  lua_pushnumber(L, p[0][0]);
+  lua_pushnumber(L, r.pressure[0][0]);
   lua_setfield(L, -2, "xx");
-  lua_pushnumber(L, p[1][1]);
+  lua_pushnumber(L, r.pressure[1][1]);
   lua_setfield(L, -2, "yy");
-  lua_pushnumber(L, (p[0][1] + p[1][0]) / 2);
+  lua_pushnumber(L, r.pressure[0][1]);
   lua_setfield(L, -2, "xy");
   lua_setfield(L, -2, "pressure");
 }
