@@ -23,7 +23,6 @@
 #include <stdint.h>
 #include <signal.h>
 
-#define DM_VERSION "0.1.0"
 #define DM_NAME_MAX 32        /* longest species name, with its NUL */
 #define DM_ERR_MAX 256        /* longest error message, with its NUL */
 #define DM_PI 3.14159265358979323846
@@ -136,9 +135,40 @@ dm_sim *dm_new(const dm_config *cfg, char *err, size_t errlen);
 void dm_free(dm_sim *s);
 const char *dm_error(const dm_sim *s);   /* the last error message */
 
+/* ** A configuration in the model's words (config.c) ********************
+** The papers' way of giving a system: N disks at a mean packing fraction
+** eta = sum_k N_k pi d_k^2 / 4 / (S L) in a box of aspect ratio L/S, and
+** separators in fractions of the box. */
+
+/* Set cfg->width and cfg->height from cfg's species, the packing
+   fraction (0 < eta < 1) and the aspect ratio L/S (> 0):
+   S = sqrt(sum N pi d^2/4 / eta / aspect), L = aspect S.  DM_EINVAL, with
+   why in err, for no particles or an impossible box. */
+dm_status dm_box_from_packing(dm_config *cfg, double packing, double aspect, char *err,
+                              size_t errlen);
+/* A separator at x of the width, from `from` to `to` of the height, in
+   the absolute units of a width x height box; and separator k of s in
+   those fractions. */
+dm_separator dm_separator_from_fractions(double width, double height, double x, double from,
+                                         double to);
+void dm_separator_fractions(const dm_sim *s, int k, double *x, double *from, double *to);
+
 /* ** Running ************************************************************ */
 
 dm_status dm_run(dm_sim *s, const dm_limits *lim);
+
+/* What a stretch of run did: the differences of the totals since t0 (a
+   copy of dm_totals_get taken at its start), and the pressure tensor
+   averaged over it, P = (int sum m v (x) v dt + sum r_ij (x) dp_j) /
+   (time x area) (virial theorem, docs/model.md), symmetrised: P[0][1] =
+   P[1][0] is the mean of the two.  P = 0 when no time passed. */
+typedef struct {
+  uint64_t collisions, events;
+  double time, per_particle;      /* per_particle of the particles now */
+  double energy_in, energy_lost;
+  double pressure[2][2];
+} dm_run_stats;
+void dm_run_stats_since(const dm_sim *s, const dm_totals *t0, dm_run_stats *out);
 
 /* Inelastic collapse detection: a run fails with DM_ECOLLAPSE when a
    window of `events` events advances the time by less than
@@ -160,6 +190,12 @@ void dm_set_collapse_guard(dm_sim *s, uint64_t events, double min_fraction);
 /* ** Reading the state (none of these changes the trajectory) ************ */
 
 long dm_count(const dm_sim *s);
+/* Collisions per particle: each collision is one for each of its two
+   partners, so C collisions among N particles are 2 C / N per particle
+   (0 without particles).  dm_collisions_for is the inverse, N x / 2
+   collisions for x per particle, not rounded. */
+double dm_per_particle(uint64_t collisions, long n);
+double dm_collisions_for(double per_particle, long n);
 void dm_box(const dm_sim *s, double *width, double *height);
 const dm_totals *dm_totals_get(const dm_sim *s);
 double dm_time(const dm_sim *s);
@@ -187,6 +223,15 @@ int dm_compartment_of(const dm_sim *s, double x);
    Kept exact at every instant: a particle changes compartment only through
    an opening, and that passage is an event (a "gate", gates.c). */
 void dm_counts(const dm_sim *s, long *counts);
+/* The asymmetry of two compartments: eps = (N - 2 N_left) / (2 N) of the
+   N particles of species k (-1: all), N_left of them in compartment 0.
+   0 when both hold as many, +1/2 when all are on the right, -1/2 when all
+   are on the left, 0 when there are none.  DM_EINVAL, *eps untouched,
+   unless there are exactly two compartments.  dm_asymmetry_of is the
+   formula itself, for populations counted elsewhere (a histogram of
+   N_left). */
+dm_status dm_asymmetry(const dm_sim *s, int species, double *eps);
+double dm_asymmetry_of(long n, long n_left);
 
 /* The flux function, tallied only when enabled (it costs memory of order
    compartments x species x N): for compartment c, time_at[n] is the time it has held
@@ -267,6 +312,35 @@ double dm_gravity(const dm_sim *s);
 /* Multiply every velocity by factor (> 0). */
 dm_status dm_scale_velocities(dm_sim *s, double factor);
 
+/* Several changes at once, all or nothing (change.c).  A change set names
+   in `what` the fields it gives (DM_CHANGE_* bits); the others are not
+   read.  dm_set applies them in an order that works (separators and
+   gravity before the floor and ceiling turn periodic, after they stop
+   being so), the collapse guard last.  If one is refused it returns that
+   status with its bit in *refused and why in dm_error, and puts the
+   simulation back as it was, bit for bit: it takes an image of the state
+   first, as a checkpoint would (about the memory of the particles again),
+   and restores it.  DM_ENOMEM with *refused = 0 when there is no memory
+   for the image (nothing changed) or, after a refusal, for putting it
+   back (then the state is that of the changes up to the refused one). */
+enum {
+  DM_CHANGE_SEPARATORS = 1 << 0, DM_CHANGE_WALLS = 1 << 1, DM_CHANGE_RESTITUTION = 1 << 2,
+  DM_CHANGE_TC = 1 << 3, DM_CHANGE_GRAVITY = 1 << 4, DM_CHANGE_FLUX = 1 << 5,
+  DM_CHANGE_GUARD = 1 << 6, DM_NCHANGES = 7
+};
+typedef struct {
+  unsigned what;                  /* which of the fields below to apply */
+  int nseparators;
+  const dm_separator *separators;
+  dm_wall walls[DM_NSIDES];
+  const double *restitution;      /* nspecies x nspecies */
+  double tc, gravity;
+  int flux;                       /* dm_flux_enable */
+  uint64_t guard_events;          /* dm_set_collapse_guard */
+  double guard_fraction;
+} dm_change;
+dm_status dm_set(dm_sim *s, const dm_change *c, unsigned *refused);
+
 /* ** Coarse-grained fields (fields.c) *************************************
 ** An accumulator of time averages on an nx x ny grid of equal bins over
 ** the box.  Snapshots give densities, temperatures and the kinetic
@@ -308,6 +382,7 @@ dm_sim *dm_load(const char *path, char *err, size_t errlen);
 /* ** Helpers ************************************************************ */
 
 const char *dm_status_string(dm_status st);
+const char *dm_version(void);   /* "0.1.0": CMake's project() version */
 size_t dm_bytes_per_particle(const dm_sim *s);
 
 #endif

@@ -15,7 +15,8 @@
 ** Prefixes: dm_ public (demon.h), and one per file for internals:
 **   body_/big_/kin_/flight_ particles.c   geo_ geometry.c   cal_ calendar.c
 **   cell_ cells.c   coll_ collide.c   ev_/guard_ events.c   init_ init.c
-**   gate(s)_ gates.c   fields_ fields.c   sim_ sim.c   (state.c: dm_ only)
+**   gate(s)_ gates.c   fields_ fields.c   sim_ sim.c   state_ state.c
+**   (config.c and change.c: dm_ only)
 */
 #ifndef DEMON_SIM_H
 #define DEMON_SIM_H
@@ -235,6 +236,11 @@ static inline double fly_vy(const body *b, double dt, double g) { return b->vy -
 double flight_down_to(double y, double vy, double g, double Y);
 double flight_up_to(double y, double vy, double g, double Y);
 
+/* state.c: the state as a checkpoint's payload in memory, and back
+   (NULL: out of memory) */
+void *state_image(const dm_sim *s, size_t *len);
+dm_sim *state_from_image(const void *image, size_t len);
+
 /* errors (sim.c) */
 dm_status sim_fail(dm_sim *s, dm_status st, const char *fmt, ...)
 #if defined(__GNUC__)
@@ -390,8 +396,17 @@ static inline int cell_neighbour(const cellgrid *g, int cx, int cy, int dx, int 
   return cell_neighbour_shift(g, cx, cy, dx, dy, &sx, &sy);
 }
 
-
 /* geometry.c */
+
+/* Is separator k (sorted by x) the first at its x?  The compartment
+   boundaries are the distinct x of the separators: a wall with a window
+   is two separators at one x, one boundary. */
+static inline int geo_first_at_x(const dm_sim *s, int k) {
+  return k == 0 || s->sep[k].x != s->sep[k - 1].x;
+}
+
+int geo_boundaries(const dm_sim *s, double *x);
+int geo_separator_fits(const dm_sim *s, double x, double y_from, double y_to);
 int geo_nwalls(const dm_sim *s);
 double geo_wall_time(const dm_sim *s, const body *b, int *wall);
 void geo_wall_hit(dm_sim *s, int32_t i, int wall);

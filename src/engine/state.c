@@ -237,7 +237,7 @@ static void put_header(unsigned char *h, size_t payload_len, uint64_t sum) {
   memcpy(h, MAGIC, 8);
   memcpy(h + 8, &version, 4);
   memcpy(h + 12, &bom, 4);
-  strncpy((char *)h + 16, DM_VERSION, 15);
+  strncpy((char *)h + 16, dm_version(), 15);
   memcpy(h + 32, &len, 8);
   memcpy(h + 40, &sum, 8);
 }
@@ -382,8 +382,7 @@ static const char *check_state(const dm_sim *s) {
   for (int k = 0; k < DM_NSIDES; k++)
     if (geo_wall_invalid(&s->walls[k])) return "a wall is invalid";
   for (int k = 0; k < s->nsep; k++)
-    if (!(s->sep[k].x > 0 && s->sep[k].x < s->width && s->sep[k].y_from >= 0 &&
-          s->sep[k].y_from < s->sep[k].y_to && s->sep[k].y_to <= s->height))
+    if (!geo_separator_fits(s, s->sep[k].x, s->sep[k].y_from, s->sep[k].y_to))
       return "a separator is invalid";
   for (int k = 0; k < s->nspecies * s->nspecies; k++)
     if (!(s->alpha[k] >= 0 && s->alpha[k] <= 1)) return "the restitution is invalid";
@@ -629,8 +628,7 @@ static const char *get_state(reader *r, dm_sim *s, uint32_t version) {
   if (s->nsep && !(s->sep = calloc((size_t)s->nsep, sizeof *s->sep))) return "out of memory";
   get(r, s->sep, (size_t)s->nsep * sizeof *s->sep);
   for (int k = 0; k < s->nsep; k++)            /* before anything uses them */
-    if (!(s->sep[k].x > 0 && s->sep[k].x < s->width && s->sep[k].y_from >= 0 &&
-          s->sep[k].y_from < s->sep[k].y_to && s->sep[k].y_to <= s->height))
+    if (!geo_separator_fits(s, s->sep[k].x, s->sep[k].y_from, s->sep[k].y_to))
       return "a separator is invalid";
   GET(r, s->cell_size_request);
   GET(r, s->cells.nx);
@@ -723,6 +721,31 @@ static void derive(dm_sim *s) {
     }
 }
 
+/* A simulation from a payload of the given format, every field checked;
+   NULL and *why when it cannot be. */
+static dm_sim *from_payload(const unsigned char *data, size_t len, uint32_t format,
+                            const char **why) {
+  dm_sim *s = calloc(1, sizeof *s);
+  *why = s ? NULL : "out of memory";
+  if (s && cal_init(&s->cal, 0)) *why = "out of memory";
+  if (!*why) {
+    reader r = {data, len, 0, 0};
+    *why = get_state(&r, s, format);
+  }
+  if (!*why) {
+    derive(s);
+    *why = check_state(s);
+  }
+  if (!*why && ev_first_bad_plan(s) >= 0)
+    *why = "a particle's predicted events are not those of its path (a forged plan)";
+  if (!*why) *why = ev_schedule_all(s) ? "out of memory" : NULL;
+  if (*why) {
+    dm_free(s);
+    return NULL;
+  }
+  return s;
+}
+
 dm_sim *dm_load(const char *path, char *err, size_t errlen) {
   size_t len;
   unsigned char *data = slurp(path, &len, err, errlen);
@@ -732,25 +755,30 @@ dm_sim *dm_load(const char *path, char *err, size_t errlen) {
     free(data);
     return NULL;
   }
-  dm_sim *s = calloc(1, sizeof *s);
-  const char *why = s ? NULL : "out of memory";
-  if (s && cal_init(&s->cal, 0)) why = "out of memory";
-  if (!why) {
-    reader r = {data + HEADER_SIZE, len - HEADER_SIZE, 0, 0};
-    why = get_state(&r, s, format);
-  }
-  if (!why) {
-    derive(s);
-    why = check_state(s);
-  }
-  if (!why && ev_first_bad_plan(s) >= 0)
-    why = "a particle's predicted events are not those of its path (a forged plan)";
-  if (!why) why = ev_schedule_all(s) ? "out of memory" : NULL;
+  const char *why;
+  dm_sim *s = from_payload(data + HEADER_SIZE, len - HEADER_SIZE, format, &why);
   free(data);
-  if (why) {
-    fail(err, errlen, DM_EFORMAT, "%s: %s", path, why);
-    dm_free(s);
+  if (!s) fail(err, errlen, DM_EFORMAT, "%s: %s", path, why);
+  return s;
+}
+
+/* ** An image in memory ****************************************************
+** The payload of a checkpoint without the file: what dm_set puts back
+** when a change fails, so that the simulation goes on as if it had never
+** been touched (the checkpoint's own guarantee). */
+
+void *state_image(const dm_sim *s, size_t *len) {
+  writer w = {0};
+  put_state(&w, s);
+  if (w.failed) {
+    free(w.data);
     return NULL;
   }
-  return s;
+  *len = w.len;
+  return w.data ? w.data : malloc(1);
+}
+
+dm_sim *state_from_image(const void *image, size_t len) {
+  const char *why;
+  return from_payload(image, len, FORMAT_VERSION, &why);
 }
