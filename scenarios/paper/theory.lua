@@ -240,6 +240,11 @@ local function windows(records, N1, N2, pad)
     jlo[i + 1] = math.max(0, lo[k] - pad)
     jhi[i + 1] = math.min(N2, hi[k] + pad)
   end
+  -- neighbouring layers must share a state, or the chain falls apart
+  for i = 2, N1 + 1 do
+    if jlo[i] > jhi[i - 1] then jlo[i] = jhi[i - 1] end
+    if jhi[i] < jlo[i - 1] then jhi[i] = jlo[i - 1] end
+  end
   return jlo, jhi
 end
 
