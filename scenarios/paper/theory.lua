@@ -186,13 +186,18 @@ local function marginals(P, N1, N2)
   return { total = analysis.lattice(tot, N1 + N2), heavy = analysis.lattice(w1, N1), light = analysis.lattice(w2, N2) }
 end
 
--- The measured law: the exact time at each left state, pooled over runs.
+-- The measured law: the exact time at each left state, pooled over runs
+-- and symmetrised ((i, j) and (N1 - i, N2 - j) alike), as the chain's
+-- stationary law is: above the transition a run of 2e4 collisions per
+-- particle stays in one of the two asymmetric states.
 local function measured_law(records, N1, N2)
   local P = {}
   for _, r in ipairs(records) do
     for q = 1, #r.n1 do
       local s = r.n1[q] * (N2 + 1) + r.n2[q] + 1
-      P[s] = (P[s] or 0) + r.time[q]
+      local m = (N1 - r.n1[q]) * (N2 + 1) + (N2 - r.n2[q]) + 1
+      P[s] = (P[s] or 0) + r.time[q] / 2
+      P[m] = (P[m] or 0) + r.time[q] / 2
     end
   end
   return P
@@ -210,7 +215,8 @@ local function tv(d1, d2)
 end
 
 -- The chain's windows: in each layer i (heavy grains on the left), the
--- light populations j the runs visited at i or next to it, widened by
+-- light populations j the runs visited at i or next to it (or their mirror
+-- images: the chain's law is symmetric), widened by
 -- 2 sqrt(N2) each way; a layer never visited takes its nearest visited
 -- neighbour's.  Beyond them the measured law is nil and the predicted one
 -- negligible (theory_points.dat's edge column says how much is there).
@@ -219,12 +225,15 @@ local function windows(records, N1, N2, pad)
   for _, r in ipairs(records) do
     for q = 1, #r.n1 do
       if r.time[q] > 0 then
-        local i, j = r.n1[q], r.n2[q]
-        for di = -1, 1 do
-          local k = i + di
-          if k >= 0 and k <= N1 then
-            lo[k] = math.min(lo[k] or j, j)
-            hi[k] = math.max(hi[k] or j, j)
+        -- the state and its mirror image (the other asymmetric state)
+        for _, st in ipairs { { r.n1[q], r.n2[q] }, { N1 - r.n1[q], N2 - r.n2[q] } } do
+          local i, j = st[1], st[2]
+          for di = -1, 1 do
+            local k = i + di
+            if k >= 0 and k <= N1 then
+              lo[k] = math.min(lo[k] or j, j)
+              hi[k] = math.max(hi[k] or j, j)
+            end
           end
         end
       end
@@ -352,7 +361,7 @@ paper.write(opt.out .. "/theory_points.dat", {
 -- The pdfs of eps at a few N: one block each (gnuplot index).
 do
   local w <close> = columns.open(opt.out .. "/theory_pdf.dat", {
-    title = "pdf of eps = (N - 2 N_left)/(2N): measured (exact times, pooled over runs) and the chain's stationary\n" ..
+    title = "pdf of eps = (N - 2 N_left)/(2N): measured (exact times, pooled over runs, symmetrised) and the chain's stationary\n" ..
             "law with that N's map (local) and with the pooled map; one block per N: " ..
             table.concat(pdf_blocks, ", "),
     params = paper.common_params { { "mass_ratio", ratio }, { "degree", degree } },
