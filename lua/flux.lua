@@ -252,15 +252,25 @@ function M.fit(map, k, opts)
     if k == 1 then Fa = Fa + g else Fb = Fb + g end
     return Fa, Fb
   end
-  -- Pearson's chi-square over the states expecting at least 5 departures
-  -- (below, (O - E)^2 / E is too skewed to add up to a chi-square)
-  local chisq, cells = 0, 0
-  for _, i in ipairs(used) do
-    local E = f.rate(map.a[i], map.b[i]) * map.time[i]
-    if E >= 5 then chisq, cells = chisq + (out[i] - E) ^ 2 / E, cells + 1 end
-  end
+  local chisq, cells = M.pearson(map, f, k, used)
   f.chisq, f.dof = chisq, math.max(cells - #terms, 1)
   return f
+end
+
+-- Pearson's chi-square of a map's departures of species k against a fit
+-- F (anything with rate(a, b)), over its states expecting at least 5
+-- departures (below, (O - E)^2 / E is too skewed to add up to a
+-- chi-square); rows, when given, limits it to those rows of the map.
+-- Returns the chi-square and the number of states in it.
+function M.pearson(map, F, k, rows)
+  local out = k == 1 and map.out1 or map.out2
+  local chisq, cells = 0, 0
+  for q = 1, rows and #rows or #map.a do
+    local i = rows and rows[q] or q
+    local E = F.rate(map.a[i], map.b[i]) * map.time[i]
+    if E >= 5 then chisq, cells = chisq + (out[i] - E) ^ 2 / E, cells + 1 end
+  end
+  return chisq, cells
 end
 
 -- ** The flux balance ******************************************************
@@ -348,6 +358,14 @@ function M.balance(F1, F2, N1, N2, opts)
     end
     table.sort(found, function(x, y) return x.eps1 < y.eps1 end)
     return found
+  end
+  -- The stable fixed point of largest eps1, or nil.
+  function B.stable_branch()
+    local best
+    for _, f in ipairs(B.fixed_points()) do
+      if f.stable and (not best or f.eps1 > best.eps1) then best = f end
+    end
+    return best
   end
   -- The symmetric point and its stability.
   function B.symmetric()

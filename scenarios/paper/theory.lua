@@ -102,12 +102,7 @@ for _, N in ipairs(Ns) do locals[N] = fit_both(flux.map(byN[N].records)) end
 -- the pooled fit, an N's own map tells whether the rates depend on the
 -- compartment's state only (the picture's hypothesis) or on N as well.
 local function pearson(m, F, k)
-  local out = k == 1 and m.out1 or m.out2
-  local chi, cells = 0, 0
-  for i = 1, #m.a do
-    local E = F.rate(m.a[i], m.b[i]) * m.time[i]
-    if E >= 5 then chi, cells = chi + (out[i] - E) ^ 2 / E, cells + 1 end
-  end
+  local chi, cells = flux.pearson(m, F, k)
   return cells > 0 and chi / cells or 0 / 0
 end
 
@@ -139,17 +134,15 @@ end
 
 -- ** The deterministic prediction: the bifurcation diagram *********************
 
-local N1_of = function(N) return paper.split(N, nil) end
 local bif = {}
 local Nstar_pooled = 0 / 0
 if not pooled.error then
   local last
   for N = 100, 2000, S.Nstep do
-    local N1, N2 = N1_of(N)
+    local N1, N2 = paper.split(N)
     local bal = flux.balance(pooled.F1, pooled.F2, N1, N2, { inside = inside_of(pooled.map) })
     local sym = bal.symmetric()
-    local best
-    for _, f in ipairs(bal.fixed_points()) do if f.stable and (not best or f.eps1 > best.eps1) then best = f end end
+    local best = bal.stable_branch()
     bif[#bif + 1] = { N, sym.growth, best and best.eps1 or 0 / 0, best and best.eps2 or 0 / 0,
                       best and best.eps or 0 / 0 }
     if last and last.growth < 0 and sym.growth >= 0 and Nstar_pooled ~= Nstar_pooled then
@@ -257,10 +250,6 @@ local function windows(records, N1, N2, pad)
   return jlo, jhi
 end
 
-local function chain_of(f, N1, N2, jlo, jhi)
-  return chain.new(flux.rates(f.F1, f.F2, N1, N2, jlo, jhi))
-end
-
 -- The probability a law puts on the edges of the windows (how much the
 -- windows cut off).
 local function edge_mass(P, N2, jlo, jhi)
@@ -283,7 +272,7 @@ local function solve(f, records, N1, N2)
   local pad = math.ceil(2 * math.sqrt(N2))
   while true do
     local jlo, jhi = windows(records, N1, N2, pad)
-    local c = chain_of(f, N1, N2, jlo, jhi)
+    local c = chain.new(flux.rates(f.F1, f.F2, N1, N2, jlo, jhi))
     local P = c:stationary()
     local edge = edge_mass(P, N2, jlo, jhi)
     local widest = 0
@@ -316,8 +305,7 @@ for _, N in ipairs(Ns) do
   local det = { 0 / 0, 0 / 0, 0 / 0 }
   if not L.error then
     local bal = flux.balance(L.F1, L.F2, N1, N2, { inside = inside_of(L.map) })
-    local best
-    for _, f in ipairs(bal.fixed_points()) do if f.stable and (not best or f.eps1 > best.eps1) then best = f end end
+    local best = bal.stable_branch()
     det = { bal.symmetric().growth, best and best.eps1 or 0, best and best.eps2 or 0 }
   end
   for _, v in ipairs(det) do row[#row + 1] = v end
