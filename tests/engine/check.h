@@ -5,7 +5,9 @@
 */
 #ifndef DEMON_CHECK_H
 #define DEMON_CHECK_H
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include "demon.h"
 
@@ -66,9 +68,7 @@ static inline dm_status check_run_collisions(dm_sim *s, uint64_t more) {
   return dm_run(s, &lim);
 }
 
-/* ** Statistics helpers (appended for the physics tests) ****************** */
-#include <math.h>
-#include <stdlib.h>
+/* ** Statistics helpers ***************************************************** */
 
 /* The standard error of the mean of x[0..n-1], correlated samples, by
    blocking (Flyvbjerg & Petersen, J. Chem. Phys. 91, 461 (1989)): average
@@ -104,11 +104,23 @@ static inline double check_mean(const double *x, long n) {
   return n ? m / (double)n : 0;
 }
 
-/* The paper's box (Barrat & Trizac 2003): an equimolar binary mixture of
-   n disks of diameter 1, masses mass_ratio and 1 ("heavy", "light"), all
-   restitutions alpha, packing 0.015 in a square box, saw-tooth floor and
-   ceiling with v0 = 1, elastic sides, and a separator at x = S/2 from
+/* The paper's box (Barrat & Trizac 2003) around whatever gas u holds:
+   all restitutions alpha, saw-tooth floor and ceiling with v0 = 1, the
+   sides as check_setup_gas left them, and a separator at x = S/2 from
    0.4 L up to the ceiling. */
+static inline void check_setup_paper_box(check_setup *u, double alpha) {
+  for (int k = 0; k < 4; k++) u->alpha[k] = alpha;
+  u->c.walls[DM_BOTTOM].kind = u->c.walls[DM_TOP].kind = DM_WALL_SAWTOOTH;
+  u->c.walls[DM_BOTTOM].v0 = u->c.walls[DM_TOP].v0 = 1;
+  u->sep[0].x = 0.5 * u->c.width;
+  u->sep[0].y_from = 0.4 * u->c.height;
+  u->sep[0].y_to = u->c.height;
+  u->c.nseparators = 1;
+}
+
+/* The paper's system: an equimolar binary mixture of n disks of diameter
+   1, masses mass_ratio and 1 ("heavy", "light"), packing 0.015 in a
+   square box with elastic sides, in the paper's box above. */
 static inline void check_setup_paper(check_setup *u, long n, double mass_ratio, double alpha,
                                      unsigned long seed) {
   check_setup_gas(u, n, 0.015, 0);
@@ -120,13 +132,7 @@ static inline void check_setup_paper(check_setup *u, long n, double mass_ratio, 
   u->sp[1].mass = 1;
   u->sp[1].diameter = 1;
   u->sp[1].count = n - n / 2;
-  for (int k = 0; k < 4; k++) u->alpha[k] = alpha;
-  u->c.walls[DM_BOTTOM].kind = u->c.walls[DM_TOP].kind = DM_WALL_SAWTOOTH;
-  u->c.walls[DM_BOTTOM].v0 = u->c.walls[DM_TOP].v0 = 1;
-  u->sep[0].x = 0.5 * u->c.width;
-  u->sep[0].y_from = 0.4 * u->c.height;
-  u->sep[0].y_to = u->c.height;
-  u->c.nseparators = 1;
+  check_setup_paper_box(u, alpha);
   u->c.seed = seed;
 }
 #endif

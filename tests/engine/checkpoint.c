@@ -14,25 +14,6 @@
 
 static const char *path = "checkpoint_test.demon";
 
-static void paper_setup(check_setup *u, long n) {
-  check_setup_gas(u, n, 0.015, 0);
-  u->c.nspecies = 2;
-  snprintf(u->sp[0].name, DM_NAME_MAX, "heavy");
-  u->sp[0].mass = 3;
-  u->sp[0].count = n / 2;
-  snprintf(u->sp[1].name, DM_NAME_MAX, "light");
-  u->sp[1].mass = 1;
-  u->sp[1].diameter = 1;
-  u->sp[1].count = n - n / 2;
-  for (int k = 0; k < 4; k++) u->alpha[k] = 0.9;
-  u->c.walls[DM_BOTTOM].kind = u->c.walls[DM_TOP].kind = DM_WALL_SAWTOOTH;
-  u->c.walls[DM_BOTTOM].v0 = u->c.walls[DM_TOP].v0 = 1;
-  u->sep[0].x = 0.5 * u->c.width;
-  u->sep[0].y_from = 0.4 * u->c.height;
-  u->sep[0].y_to = u->c.height;
-  u->c.nseparators = 1;
-}
-
 /* Same state, exactly: every particle, every total. */
 static int same(const dm_sim *a, const dm_sim *b) {
   if (dm_count(a) != dm_count(b)) return 0;
@@ -81,7 +62,7 @@ static void thermal_floor_gravity(dm_sim *s) {
 
 static void restart_at(uint64_t a, uint64_t b, change_fn change, const char *what) {
   check_setup u;
-  paper_setup(&u, 400);
+  check_setup_paper(&u, 400, 3, 0.9, 1);
   dm_sim *ref = check_make(&u), *s = check_make(&u);
   if (!ref || !s) return;
   CHECK(check_run_collisions(ref, a) == DM_OK && check_run_collisions(s, a) == DM_OK, "run A");
@@ -121,7 +102,7 @@ static void refused(const char *what, const char *needle) {
 
 static void damaged_files(void) {
   check_setup u;
-  paper_setup(&u, 200);
+  check_setup_paper(&u, 200, 3, 0.9, 1);
   dm_sim *s = check_make(&u);
   check_run_collisions(s, 5000);
   char err[DM_ERR_MAX];

@@ -42,14 +42,8 @@ static long count_mismatches(const dm_sim *s) {
 
 static void two_compartments(void) {
   check_setup u;
-  check_setup_gas(&u, 600, 0.015, 0);
-  for (int k = 0; k < 4; k++) u.alpha[k] = 0.9;
-  u.c.walls[DM_BOTTOM].kind = u.c.walls[DM_TOP].kind = DM_WALL_SAWTOOTH;
-  u.c.walls[DM_BOTTOM].v0 = u.c.walls[DM_TOP].v0 = 1;
-  u.sep[0].x = 0.5 * u.c.width;
-  u.sep[0].y_from = 0.4 * u.c.height;
-  u.sep[0].y_to = u.c.height;
-  u.c.nseparators = 1;
+  check_setup_gas(&u, 600, 0.015, 0);          /* one species, in the paper's box */
+  check_setup_paper_box(&u, 0.9);
   dm_sim *s = check_make(&u);
   CHECK(dm_flux_nmax(s) == -1, "the flux tallies are off by default");
   CHECK(dm_flux_enable(s, 1) == DM_OK && dm_flux_nmax(s) == 600, "flux tallies on");

@@ -342,22 +342,8 @@ static void refusals(void) {
 static void long_run(void) {
   const long n = 500;
   check_setup u;
-  check_setup_gas(&u, n, 0.015, 0);
-  u.c.nspecies = 2;
-  u.sp[0].mass = 3;
-  u.sp[0].count = n / 2;
-  snprintf(u.sp[0].name, DM_NAME_MAX, "heavy");
-  snprintf(u.sp[1].name, DM_NAME_MAX, "light");
-  u.sp[1].mass = 1;
-  u.sp[1].diameter = 1;
-  u.sp[1].count = n - n / 2;
-  for (int k = 0; k < 4; k++) u.alpha[k] = 0.9;
-  u.c.walls[DM_BOTTOM].kind = u.c.walls[DM_TOP].kind = DM_WALL_SAWTOOTH;
-  u.c.walls[DM_BOTTOM].v0 = u.c.walls[DM_TOP].v0 = 1;
-  const double L = u.c.height, xs = 0.5 * u.c.width, y0 = 0.4 * L;
-  u.sep[0] = (dm_separator){xs, y0, L};
-  u.c.nseparators = 1;
-  u.c.seed = 2024;
+  check_setup_paper(&u, n, 3, 0.9, 2024);
+  const double L = u.sep[0].y_to, xs = u.sep[0].x, y0 = u.sep[0].y_from;
   dm_sim *s = check_make(&u);
   CHECK(s != NULL, "make the paper's system");
   if (!s) return;

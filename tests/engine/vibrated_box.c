@@ -8,31 +8,10 @@
 #include <math.h>
 #include "check.h"
 
-static dm_sim *paper(long n, double alpha, unsigned long seed) {
-  check_setup u;
-  check_setup_gas(&u, n, 0.015, 0);
-  u.c.nspecies = 2;
-  u.sp[0].mass = 3;
-  u.sp[0].count = n / 2;
-  snprintf(u.sp[0].name, DM_NAME_MAX, "heavy");
-  snprintf(u.sp[1].name, DM_NAME_MAX, "light");
-  u.sp[1].mass = 1;
-  u.sp[1].diameter = 1;
-  u.sp[1].count = n - n / 2;
-  for (int k = 0; k < 4; k++) u.alpha[k] = alpha;
-  u.c.walls[DM_BOTTOM].kind = u.c.walls[DM_TOP].kind = DM_WALL_SAWTOOTH;
-  u.c.walls[DM_BOTTOM].v0 = u.c.walls[DM_TOP].v0 = 1;
-  double L = u.c.height;
-  u.sep[0].x = 0.5 * u.c.width;
-  u.sep[0].y_from = 0.4 * L;
-  u.sep[0].y_to = L;
-  u.c.nseparators = 1;
-  u.c.seed = seed;
-  return check_make(&u);
-}
-
 int main(void) {
-  dm_sim *s = paper(1000, 0.9, 7);
+  check_setup u;
+  check_setup_paper(&u, 1000, 3, 0.9, 7);
+  dm_sim *s = check_make(&u);
   CHECK(s != NULL, "make");
   if (!s) return check_done();
   double e0 = dm_kinetic_energy(s), px0, py0;
