@@ -7,16 +7,8 @@
 local A = require "demon.analysis"
 local stats = require "demon.stats"
 
-local failures = 0
-local function check(cond, fmt, ...)
-  if not cond then
-    failures = failures + 1
-    print("FAIL: " .. string.format(fmt, ...))
-  end
-end
-local function near(a, b, tol, what)
-  check(math.abs(a - b) <= tol, "%s: got %.6g, expected %.6g +- %.2g", what, a, b, tol)
-end
+local test = require "testlib"
+local check, near = test.check, test.near
 
 -- Reproducible Gaussian numbers (Box-Muller on Lua's generator).
 local function gauss()
@@ -249,5 +241,4 @@ do
   near(S[k], math.exp(-2), 0.03, "telegraph: S(2/rate)")
 end
 
-if failures > 0 then error(failures .. " check(s) failed") end
-print("analysis estimators: all checks passed")
+test.done()

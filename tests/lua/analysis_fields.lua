@@ -13,13 +13,8 @@
 local measure = require "demon.measure"
 local columns = require "demon.columns"
 
-local failures = 0
-local function check(cond, fmt, ...)
-  if not cond then
-    failures = failures + 1
-    print("FAIL: " .. string.format(fmt, ...))
-  end
-end
+local test = require "testlib"
+local check = test.check
 
 local function mean_sd(list)
   local s, s2 = 0, 0
@@ -176,5 +171,4 @@ do
   sim:close()
 end
 
-if failures > 0 then error(failures .. " check(s) failed") end
-print("analysis fields: all checks passed")
+test.done()

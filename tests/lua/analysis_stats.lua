@@ -3,14 +3,8 @@
 
 local stats = require "demon.stats"
 
-local failures = 0
-local function check(cond, fmt, ...)
-  if not cond then
-    failures = failures + 1
-    print("FAIL: " .. string.format(fmt, ...))
-  end
-end
-local function near(a, b, tol, what) check(math.abs(a - b) <= tol, "%s: got %.17g, expected %.17g", what, a, b) end
+local test = require "testlib"
+local check, near = test.check, test.near
 
 -- uniform bins
 local h <close> = stats.histogram { lo = 0, hi = 1, bins = 4 }
@@ -69,5 +63,4 @@ for i = 1, #f do integral = integral + f[i] * 0.01 end
 near(integral, 1, 1e-6, "kde integrates to 1")
 check(not pcall(stats.kde, { 0 }, 0, { 0 }), "bandwidth must be > 0")
 
-if failures > 0 then error(failures .. " check(s) failed") end
-print("analysis stats: all checks passed")
+test.done()

@@ -2,15 +2,8 @@
 -- sim:run when call(sim) changes or runs the sim between chunks.
 -- A refused change must leave the sim exactly as it was.
 
-local function eq(a, b, what)
-  assert(a == b, string.format("%s: got %s, expected %s", what, tostring(a), tostring(b)))
-end
-
-local function fails(pattern, f, ...)
-  local ok, err = pcall(f, ...)
-  assert(not ok, "expected an error matching '" .. pattern .. "'")
-  assert(tostring(err):match(pattern), "error '" .. tostring(err) .. "' does not match '" .. pattern .. "'")
-end
+local test = require "testlib"
+local eq, fails = test.eq, test.fails
 
 local function dense(seed)
   return demon.new {
@@ -120,4 +113,4 @@ for i = 1, 50 do
   demon.new { species = { { name = "a", count = 2000 } }, packing = 0.1, seed = i }
 end
 
-print("api_changes: ok")
+test.done()

@@ -4,16 +4,8 @@
 
 local demon = require "demon"
 
-local function near(a, b, what, tol)
-  tol = tol or 1e-9
-  assert(type(a) == "number" and type(b) == "number", what .. ": not numbers")
-  assert(math.abs(a - b) <= tol * math.max(1, math.abs(a), math.abs(b)),
-         string.format("%s: %.17g is not %.17g", what, a, b))
-end
-
-local function eq(a, b, what)
-  assert(a == b, string.format("%s: got %s, expected %s", what, tostring(a), tostring(b)))
-end
+local test = require "testlib"
+local eq = test.eq
 
 -- ** The module ***********************************************************
 
@@ -41,8 +33,8 @@ local N = N1 + N2
 
 eq(sim:count(), N, "count")
 local w, h = sim:box()
-near(h / w, 1.5, "aspect = height / width")
-near((N1 * math.pi / 4 + N2 * math.pi * 0.64 / 4) / (w * h), 0.05, "packing fraction")
+test.near_relative(h / w, 1.5, 1e-9, "aspect = height / width")
+test.near_relative((N1 * math.pi / 4 + N2 * math.pi * 0.64 / 4) / (w * h), 0.05, 1e-9, "packing fraction")
 assert(tostring(sim):match("^demon%.sim: N=80, 2 species, box [%d.]+ x [%d.]+, t=0$"),
        "tostring: " .. tostring(sim))
 eq(sim:time(), 0, "time at the start")
@@ -67,9 +59,9 @@ eq(walls.top.sawtooth, 0.5, "saw-tooth speed read back")
 
 local seps = sim:separators()
 eq(#seps, 1, "one separator")
-near(seps[1].x, 0.5, "separator x as a fraction")
-near(seps[1].from, 0.4, "separator from as a fraction")
-near(seps[1].to, 1, "separator to as a fraction")
+test.near_relative(seps[1].x, 0.5, 1e-9, "separator x as a fraction")
+test.near_relative(seps[1].from, 0.4, 1e-9, "separator from as a fraction")
+test.near_relative(seps[1].to, 1, 1e-9, "separator to as a fraction")
 
 local alpha = sim:restitution()
 eq(alpha[1][1], 0.9, "restitution[1][1]")
@@ -125,24 +117,24 @@ local function check_particles(what)
       mvx2, mvy2, nheavy = mvx2 + m * p.vx[i] ^ 2, mvy2 + m * p.vy[i] ^ 2, nheavy + 1
     end
   end
-  near(sim:energy(), e, what .. ": energy = sum m v^2 / 2")
+  test.near_relative(sim:energy(), e, 1e-9, what .. ": energy = sum m v^2 / 2")
   local mx, my = sim:momentum()
-  near(mx, px, what .. ": momentum x", 1e-9 * (1 + e))
-  near(my, py, what .. ": momentum y", 1e-9 * (1 + e))
+  test.near_relative(mx, px, 1e-9 * (1 + e), what .. ": momentum x")
+  test.near_relative(my, py, 1e-9 * (1 + e), what .. ": momentum y")
   for c, row in ipairs(sim:counts()) do
     eq(in_comp[c] or 0, row.total, what .. ": particles().compartment agrees with counts")
   end
   local T, Tx, Ty, nT = sim:temperature { species = "heavy" }
   eq(nT, nheavy, what .. ": temperature counts the heavy ones")
-  near(Tx, mvx2 / nheavy, what .. ": Tx = <m vx^2>")
-  near(Ty, mvy2 / nheavy, what .. ": Ty = <m vy^2>")
-  near(T, (Tx + Ty) / 2, what .. ": T = (Tx + Ty) / 2")
+  test.near_relative(Tx, mvx2 / nheavy, 1e-9, what .. ": Tx = <m vx^2>")
+  test.near_relative(Ty, mvy2 / nheavy, 1e-9, what .. ": Ty = <m vy^2>")
+  test.near_relative(T, (Tx + Ty) / 2, 1e-9, what .. ": T = (Tx + Ty) / 2")
 end
 
 check_particles("start")
 local T, Tx, Ty, n = sim:temperature()
 eq(n, N, "temperature{} averages over all")
-near(T, (Tx + Ty) / 2, "T = (Tx + Ty)/2")
+test.near_relative(T, (Tx + Ty) / 2, 1e-9, "T = (Tx + Ty)/2")
 local _, _, _, n1 = sim:temperature { compartment = 1 }
 eq(n1, counts[1].total, "temperature{compartment = 1} averages over compartment 1")
 local T12, _, _, n12 = sim:temperature { species = "light", compartment = 2 }
@@ -191,8 +183,8 @@ eq(stats.time, sim:time(), "time() after the first run")
 eq(stats.energy_in, d.energy_in, "stats.energy_in")
 eq(stats.energy_lost, d.energy_lost, "stats.energy_lost")
 assert(stats.time > 0 and stats.energy_lost > 0, "the run did something")
-near(stats.pressure.xx, (d.kxx + d.vxx) / (d.time * w * h), "pressure.xx")
-near(stats.pressure.yy, (d.kyy + d.vyy) / (d.time * w * h), "pressure.yy")
+test.near_relative(stats.pressure.xx, (d.kxx + d.vxx) / (d.time * w * h), 1e-9, "pressure.xx")
+test.near_relative(stats.pressure.yy, (d.kyy + d.vyy) / (d.time * w * h), 1e-9, "pressure.yy")
 eq(type(stats.pressure.xy), "number", "pressure.xy")
 assert(stats.pressure.xx > 0 and stats.pressure.yy > 0, "pressures are positive")
 eq(sim:overlaps(), 0, "no overlaps after a run")
@@ -206,8 +198,8 @@ eq(sim:collisions(), c0 + 100, "collisions are relative")
 
 local time0 = sim:time()
 stats = sim:run { time = 2.5 }
-near(stats.time, 2.5, "time = 2.5 runs 2.5 more")
-near(sim:time(), time0 + 2.5, "time is relative")
+test.near_relative(stats.time, 2.5, 1e-9, "time = 2.5 runs 2.5 more")
+test.near_relative(sim:time(), time0 + 2.5, 1e-9, "time is relative")
 
 stats = sim:run { per_particle = 0 }
 eq(stats.collisions, 0, "an empty run")
@@ -223,10 +215,10 @@ stats = sim:run { time = 1, every = 0.3, call = function(s)
   seen[calls] = s:time() - time0
 end }
 eq(calls, 4, "time = 1, every = 0.3: four chunks")
-near(seen[1], 0.3, "first chunk")
-near(seen[3], 0.9, "third chunk")
-near(seen[4], 1, "last chunk ends the run")
-near(stats.time, 1, "the chunks add up")
+test.near_relative(seen[1], 0.3, 1e-9, "first chunk")
+test.near_relative(seen[3], 0.9, 1e-9, "third chunk")
+test.near_relative(seen[4], 1, 1e-9, "last chunk ends the run")
+test.near_relative(stats.time, 1, 1e-9, "the chunks add up")
 
 calls, c0 = 0, sim:collisions()
 stats = sim:run { collisions = 10, every = 3, call = function(s)
@@ -306,8 +298,8 @@ do
   local e = box:energy()
   box:run { collisions = 200 }
   local qx, qy = box:momentum()
-  near(qx, px, "momentum is conserved with periodic sides", 1e-9 * (1 + e))
-  near(qy, py, "momentum is conserved with periodic sides", 1e-9 * (1 + e))
+  test.near_relative(qx, px, 1e-9 * (1 + e), "momentum is conserved with periodic sides")
+  test.near_relative(qy, py, 1e-9 * (1 + e), "momentum is conserved with periodic sides")
   eq(box:add { count = 3 }, 3, "add needs no species when there is one")
   local ok, err = pcall(box.asymmetry, box)
   assert(not ok and err:match("2 compartments"), "asymmetry needs two compartments: " .. tostring(err))
@@ -319,4 +311,4 @@ local ok, err = pcall(sim.count, sim)
 assert(not ok and err:match("closed"), "a closed sim refuses methods: " .. tostring(err))
 sim:close()   -- closing twice is harmless
 
-print("api_contract: ok")
+test.done()

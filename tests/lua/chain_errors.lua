@@ -3,14 +3,8 @@
 
 local chain = require "demon.chain"
 
-local failures = 0
-local function refused(pattern, f, ...)
-  local ok, msg = pcall(f, ...)
-  if ok or not tostring(msg):find(pattern, 1, true) then
-    failures = failures + 1
-    print(string.format("FAIL: expected an error with %q, got %s", pattern, ok and "success" or tostring(msg)))
-  end
-end
+local test = require "testlib"
+local refused = test.fails_plain
 
 -- a 1-D chain of 4 states and a 2-D one of 2 x 3
 local function ones(n) local t = {} for k = 1, n do t[k] = 1 end return t end
@@ -56,10 +50,8 @@ refused("chain:stationary: the chain is not irreducible on its windows: state (2
 -- states of one layer 1e608 apart are not
 local steep = chain.new { n1 = 1, rates = function(i) return (1 - i) * 1e308, i * 1e-300 end }
 local logpi = steep:stationary { log = true }
-if math.abs(logpi[1] - (math.log(1e-300) - math.log(1e308))) > 1e-12 * 1400 or logpi[2] ~= 0 then
-  failures = failures + 1
-  print(string.format("FAIL: layers 1e608 apart: log pi = %.17g, %.17g", logpi[1], logpi[2]))
-end
+test.near(logpi[1], math.log(1e-300) - math.log(1e308), 1e-12 * 1400, "layers 1e608 apart: log pi[1]")
+test.eq(logpi[2], 0, "layers 1e608 apart: log pi[2]")
 local flat = chain.new { n1 = 0, n2 = 1, rates = function(i, j) return 0, 0, (1 - j) * 1e308, j * 1e-300 end }
 refused("chain:stationary: the stationary law spans more than the range of a double inside layer i = 0", flat.stationary, flat)
 refused("chain:mfpt: the target cannot be reached from state (0, 0)", stuck.mfpt, stuck, function(i) return i == 3 end)
@@ -83,5 +75,4 @@ refused("chain:sample: start: (0, 2) is outside the windows jlo..jhi", windowed.
 c:close()
 refused("attempt to use a closed demon.chain", c.stationary, c)
 
-if failures > 0 then error(failures .. " check(s) failed") end
-print("chain_errors: all checks passed")
+test.done()

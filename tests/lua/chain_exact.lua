@@ -18,13 +18,8 @@
 
 local chain = require "demon.chain"
 
-local failures = 0
-local function check(cond, fmt, ...)
-  if not cond then
-    failures = failures + 1
-    print("FAIL: " .. string.format(fmt, ...))
-  end
-end
+local test = require "testlib"
+local check = test.check
 local function measured(what, x) print(string.format("%-58s %.3g", what, x)) return x end
 local function relative(a, b) return math.abs(a - b) / math.abs(b) end
 
@@ -242,5 +237,4 @@ do
         "2-D residence times %.17g, %.17g against the 1-D %.17g, %.17g", r.a, r.b, tau_down(hi, lo), tau_up(lo, hi))
 end
 
-if failures > 0 then error(failures .. " check(s) failed") end
-print("chain_exact: all checks passed")
+test.done()

@@ -11,13 +11,8 @@
 
 local chain = require "demon.chain"
 
-local failures = 0
-local function check(cond, fmt, ...)
-  if not cond then
-    failures = failures + 1
-    print("FAIL: " .. string.format(fmt, ...))
-  end
-end
+local test = require "testlib"
+local check = test.check
 
 -- A 3 x 3 lattice: 9 states, so the occupancy has 8 free components (an
 -- even number, for the closed form of the chi^2 tail below).
@@ -180,5 +175,4 @@ do
   check(math.abs(mean - exact) < 4 * se + dt, "residence: sampled %.4g +- %.2g, exact %.4g", mean, se, exact)
 end
 
-if failures > 0 then error(failures .. " check(s) failed") end
-print("chain_gillespie: all checks passed")
+test.done()

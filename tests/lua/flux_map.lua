@@ -11,13 +11,8 @@
 
 local flux = require "demon.flux"
 
-local failures = 0
-local function check(cond, fmt, ...)
-  if not cond then
-    failures = failures + 1
-    print("FAIL: " .. string.format(fmt, ...))
-  end
-end
+local test = require "testlib"
+local check = test.check
 
 -- ** A synthetic run with known rates ***************************************
 
@@ -153,5 +148,4 @@ check(#r.up1 == 12 and r.up1[3 * 3 + 0 + 1] == 0 and r.down1[0 * 3 + 1 + 1] == 0
 check(math.abs(r.down1[2 * 3 + 1 + 1] - E1.rate(2, 1)) < 1e-15 and
       math.abs(r.up2[2 * 3 + 1 + 1] - E2.rate(1, 1)) < 1e-15, "rates: the wrong compartment's flux")
 
-if failures > 0 then error(failures .. " failures", 0) end
-print("flux_map: all checks passed")
+test.done()

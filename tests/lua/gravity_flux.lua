@@ -16,9 +16,8 @@
 local walls = require "demon.gravity_walls"
 local flux = require "demon.gravity_flux"
 
-local function check(cond, fmt, ...)
-  if not cond then error(string.format(fmt, ...), 2) end
-end
+local test = require "testlib"
+local check = test.check
 
 -- ** The fit ******************************************************************
 
@@ -147,4 +146,4 @@ do
   check(math.abs(de - want) < 1e-10 * (e0 + t.energy_in), "balance with the guard: %.12g vs %.12g", de, want)
 end
 
-print("gravity_flux: ok")
+test.done()

@@ -21,15 +21,8 @@
 local walls = require "demon.gravity_walls"
 local flux = require "demon.gravity_flux"
 
-local function check(cond, fmt, ...)
-  if not cond then error(string.format(fmt, ...), 2) end
-end
-
-local function fails(pattern, f, ...)
-  local ok, err = pcall(f, ...)
-  check(not ok, "expected an error matching '%s'", pattern)
-  check(tostring(err):match(pattern), "error '%s' does not match '%s'", tostring(err), pattern)
-end
+local test = require "testlib"
+local check, fails = test.check, test.fails
 
 local function same_list(got, want, what)
   check(#got == #want, "%s: %d separators, expected %d", what, #got, #want)
@@ -228,4 +221,4 @@ do
   check(sim:overlaps() == 0, "no overlaps in the ring")
 end
 
-print("gravity_windows: ok")
+test.done()

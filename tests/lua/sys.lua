@@ -23,15 +23,14 @@ local function slurp(path)
   return f:read("a")
 end
 
-local function expect_error(pattern, f, ...)
-  local ok, err = pcall(f, ...)
-  assert(not ok and tostring(err):find(pattern), "expected an error /" .. pattern .. "/, got " .. tostring(err))
-end
+local test = require "testlib"
+local expect_error = test.fails
 
+-- A refusal of the system: nil and a message matching the pattern.
 local function expect_fail(pattern, ...)
   local v, err = ...
-  assert(v == nil and type(err) == "string" and err:find(pattern),
-         "expected nil and /" .. pattern .. "/, got " .. tostring(v) .. ", " .. tostring(err))
+  test.check(v == nil and type(err) == "string" and err:find(pattern), "expected nil and /%s/, got %s, %s",
+          pattern, tostring(v), tostring(err))
 end
 
 -- ** Folders ****************************************************************
@@ -138,4 +137,4 @@ assert(math.tointeger(pp:read("n")) == nproc, "cores under --safe")
 pp:close()
 
 os.execute("rm -rf '" .. base .. "'")
-print("sys: all checks passed")
+test.done()

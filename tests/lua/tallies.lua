@@ -20,15 +20,11 @@
 -- addition rounds once); for the tensors' off-diagonal parts, of either
 -- sign, relative to the diagonal's size.
 
+local test = require "testlib"
 local EPS = 2.0 ^ -52
 
-local function near(a, b, terms, scale, what)
-  local tol = 4 * terms * EPS * scale
-  if not (math.abs(a - b) <= tol) then
-    error(string.format("%s: %.17g vs %.17g (differ by %.3g, tolerance %.3g)", what, a, b,
-                        math.abs(a - b), tol), 2)
-  end
-end
+-- a and b, sums of `terms` doubles of size up to `scale`, agree to round-off
+local function near(a, b, terms, scale, what) test.near(a, b, 4 * terms * EPS * scale, what) end
 
 local function mixture(extra)
   local c = {
@@ -140,7 +136,8 @@ for i = 1, #j.n1 do near(j.time[i], f.time[j.n1[i] + 1], 1, 0, "one species: joi
 -- No joint tallies without the flux, nor with three species.
 local function refused(f, pattern, what)
   local ok, err = pcall(f)
-  assert(not ok and tostring(err):find(pattern), what .. ": " .. tostring(err))
+  test.check(not ok and tostring(err):find(pattern), "%s: expected an error with /%s/, got %s", what,
+          pattern, ok and "success" or tostring(err))
 end
 local off = mixture { flux = false }
 off:run { collisions = 500 }
@@ -153,4 +150,4 @@ local three = demon.new { species = { { name = "a", count = 20 }, { name = "b", 
 three:run { collisions = 500 }
 refused(function() three:flux_joint {} end, "one or two species only %(there are 3%)", "three species")
 assert(#three:flux { compartment = 1 }.time == 61, "three species: the 1-D tallies as ever")
-print("tallies: all identities hold")
+test.done()

@@ -7,9 +7,8 @@
 
 local watch = require "demon.watch"
 
-local function eq(a, b, what)
-  assert(a == b, string.format("%s: got %s, expected %s", what, tostring(a), tostring(b)))
-end
+local test = require "testlib"
+local eq = test.eq
 
 -- ** The seed hook, on a stand-in demon whose new returns its table ******
 
@@ -56,10 +55,8 @@ eq(s.keys[3].label, "Zoom", "the default label: the help's first word, capitalis
 eq(s.keys[3].fn, print, "the function is the scenario's")
 
 local function refused(v, words)
-  local ok, err = pcall(scenario, v)
-  assert(not ok, "accepted, but should say: " .. words)
-  assert(err:sub(1, 7) == "watch: ", "the error starts with 'watch: ', got " .. err)
-  assert(err:find(words, 1, true), string.format("the error %q does not say %q", err, words))
+  local err = test.fails_plain(words, scenario, v)
+  test.check(err == nil or err:sub(1, 7) == "watch: ", "the error starts with 'watch: ', got %s", err)
 end
 
 refused(nil, "the script returned nothing")
@@ -81,4 +78,4 @@ refused({ sim = SIM, keys = { i = { fn = print, help = 1 } } }, "keys['i'].help:
 refused({ sim = SIM, keys = { i = { fn = print, label = 1 } } }, "keys['i'].label: expected a string")
 refused({ sim = SIM, keys = { b = print, c = print, d = print, e = print } }, "keys: at most 3 keys")
 
-print("watch_scenario: ok")
+test.done()

@@ -1,0 +1,115 @@
+-- testlib.lua — the preamble the scripts of tests/lua share:
+--
+--   local test = require "testlib"
+--   test.check(cond, fmt, ...)          a law holds (the message names it, with the values)
+--   test.near(a, b, tol, what)          |a - b| <= tol, an absolute tolerance
+--   test.near_relative(a, b, rel, what) |a - b| <= rel max(1, |a|, |b|)
+--   test.eq(a, b, what)                 a == b
+--   test.fails(pattern, f, ...)         f(...) raises an error matching the Lua pattern
+--   test.fails_plain(text, f, ...)      f(...) raises an error containing the text
+--   test.done()                         at the end: an error if any check failed, else a tally
+--
+-- Each returns whether its check held (fails and fails_plain: the error).
+--
+-- A failed check does not stop the script: it prints one line
+-- "FAIL: file:line: message" and the script goes on, so one run shows every
+-- law that broke.  test.done() then raises, and the demon command exits
+-- non-zero.  A script that forgets test.done() still fails: tests/CMakeLists.txt
+-- fails a test whose output has a line starting "FAIL: ".
+--
+-- Found by require through LUA_PATH, which tests/CMakeLists.txt sets to this
+-- folder; by hand: LUA_PATH='tests/lua/lib/?.lua;;' demon tests/lua/NAME.lua
+
+local M = {}
+local checks, failures = 0, 0
+
+-- The place in the test script that asked, `level` frames above the
+-- caller, with the lines of the script that led there: "x.lua:30 < x.lua:88"
+-- when a helper of the script (line 30) was called at line 88.
+local function place(level)
+  local info = debug.getinfo(level + 1, "Sl")
+  if not info then return "?" end
+  local script, lines = info.short_src, {}
+  for up = level + 1, level + 8 do
+    local frame = debug.getinfo(up, "Sl")
+    if not frame or frame.short_src ~= script then break end
+    lines[#lines + 1] = string.format("%s:%d", script:match("[^/]*$"), frame.currentline)
+  end
+  return table.concat(lines, " < ")
+end
+
+-- One check: counted, and reported when it fails (the message is made
+-- only then: a passing check may have arguments %g cannot print).  `level`
+-- is how many frames lie between record and the test script's line, so the
+-- functions below keep their frames: no tail calls (`return f(x)` would
+-- drop one).
+local function record(cond, level, fmt, ...)
+  checks = checks + 1
+  if not cond then
+    failures = failures + 1
+    print(string.format("FAIL: %s: %s", place(level + 1), string.format(fmt, ...)))
+  end
+  return cond
+end
+
+function M.check(cond, fmt, ...)
+  local ok = record(cond, 2, fmt, ...)
+  return ok
+end
+
+local function numbers(a, b, what)
+  if type(a) == "number" and type(b) == "number" then return true end
+  record(false, 3, "%s: not numbers: %s, %s", what, tostring(a), tostring(b))
+  return false
+end
+
+function M.near(a, b, tol, what)
+  if not numbers(a, b, what) then return false end
+  local ok = record(math.abs(a - b) <= tol, 2, "%s: got %.17g, expected %.17g +- %.3g (off by %.3g)",
+                    what, a, b, tol, math.abs(a - b))
+  return ok
+end
+
+function M.near_relative(a, b, rel, what)
+  if not numbers(a, b, what) then return false end
+  local tol = rel * math.max(1, math.abs(a), math.abs(b))
+  local ok = record(math.abs(a - b) <= tol, 2,
+                    "%s: got %.17g, expected %.17g to %.3g relative (off by %.3g)", what, a, b, rel,
+                    math.abs(a - b))
+  return ok
+end
+
+function M.eq(a, b, what)
+  local ok = record(a == b, 2, "%s: got %s, expected %s", what, tostring(a), tostring(b))
+  return ok
+end
+
+-- f(...) must raise an error that `matches`; returns the error (nil if none).
+local function raises(matches, wanted, f, ...)
+  local ok, err = pcall(f, ...)
+  if ok then
+    record(false, 3, "expected an error with %s, got success", wanted)
+    return nil
+  end
+  record(matches(tostring(err)), 3, "expected an error with %s, got '%s'", wanted, tostring(err))
+  return err
+end
+
+function M.fails(pattern, f, ...)
+  local err = raises(function(e) return e:match(pattern) ~= nil end,
+                     string.format("/%s/", pattern), f, ...)
+  return err
+end
+
+function M.fails_plain(text, f, ...)
+  local err = raises(function(e) return e:find(text, 1, true) ~= nil end,
+                     string.format("%q", text), f, ...)
+  return err
+end
+
+function M.done()
+  if failures > 0 then error(string.format("%d of %d checks failed", failures, checks), 0) end
+  print(string.format("%s: all %d checks passed", place(1), checks))
+end
+
+return M
