@@ -16,13 +16,7 @@
 #  3. The same through sim:run{ resume = true }, and a bad run record
 #     (named with its line).
 # Usage: bash checkpoint.sh path/to/demon
-demon=${1:?usage: bash checkpoint.sh path/to/demon}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-cd "$tmp" || exit 1
-passed=0 failed=0
-ok() { passed=$((passed + 1)); }
-fail() { failed=$((failed + 1)); echo "FAIL: $*"; }
+source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.bash"
 
 # ** 1. Signals ***************************************************************
 
@@ -228,5 +222,4 @@ got=$?
 [ "$got" -eq 1 ] && grep -q "r3.demon has no run record r3.demon.run" err.txt && ok ||
   fail "resume without a record: exit $got: $(cat err.txt)"
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish checkpoint

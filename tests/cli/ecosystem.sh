@@ -10,10 +10,7 @@
 # `demon merge`'s table (one block per run), `demon watch --record`, and
 # measure.xyz / measure.trajectory.
 # Usage: bash ecosystem.sh path/to/demon
-demon=${1:?usage: bash ecosystem.sh path/to/demon}
-case $demon in /*) ;; *) demon=$PWD/$demon ;; esac
-source "$(dirname "${BASH_SOURCE[0]}")/checks.bash"
-cd "$tmp" || exit 1
+source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.bash"
 
 # Debian's python3 (the one with python3-numpy and python3-ase), else the PATH's.
 python=

@@ -10,15 +10,7 @@
 # Without gnuplot (or without its pngcairo terminal) the scripts are still
 # written and checked, not rendered.
 # Usage: bash figures.sh path/to/demon
-demon=${1:?usage: bash figures.sh path/to/demon}
-case $demon in /*) ;; *) demon=$PWD/$demon ;; esac
-here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-src=$(cd "$here/../.." && pwd)
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-passed=0 failed=0
-ok() { passed=$((passed + 1)); }
-fail() { failed=$((failed + 1)); echo "FAIL: $*"; }
+source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.bash"
 
 render=0
 gnuplot -e 'set terminal pngcairo' >/dev/null 2>&1 && render=1
@@ -51,7 +43,7 @@ for fig in fig1 fig2 fig3 fig4 fig5 fig6 fig7 fig8 flux theory; do
       ok
     fi
   fi
-  "$demon" "$here/figures_check.lua" "$out" >"$tmp/$fig.check" 2>&1 && ok || { fail "$fig: figures_check"; cat "$tmp/$fig.check"; }
+  "$demon" "$src/tests/cli/figures_check.lua" "$out" >"$tmp/$fig.check" 2>&1 && ok || { fail "$fig: figures_check"; cat "$tmp/$fig.check"; }
 done
 
 # a size that does not exist: refused with the key's name, before any run
@@ -62,5 +54,4 @@ else
 fi
 [ ! -e "$tmp/bad/fig1.gp" ] && ok || fail "size=poster: fig1.gp written all the same"
 
-echo "figures: $passed passed, $failed failed in $(( $(date +%s) - start )) s"
-[ "$failed" -eq 0 ]
+finish "figures (in $(( $(date +%s) - start )) s)"

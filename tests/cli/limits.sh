@@ -15,12 +15,7 @@
 #     still ends within the grace;
 #   - bad values of the options are refused (exit 2, naming the option).
 # Usage: bash limits.sh path/to/demon
-demon=${1:?usage: bash limits.sh path/to/demon}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-cd "$tmp" || exit 1
-passed=0 failed=0
-fail() { failed=$((failed + 1)); echo "FAIL: $*"; }
+source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.bash"
 
 # expect NAME STATUS PATTERN ARGS...: run demon (at most 60 s: a loaded
 # machine, a sanitizer build), check the
@@ -129,5 +124,4 @@ expect "--max-seconds with no value" 2 "'--max-seconds' needs an argument" --saf
 expect "a limit without --safe" 2 "'--max-memory' is a limit of --safe: give --safe too" \
   --max-memory 1G -e 'print(1)'
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish limits

@@ -7,8 +7,7 @@
 # statuses seen here are documented; and groff reads the page without a
 # warning.
 # Usage: bash manpage.sh path/to/demon
-demon=${1:?usage: bash manpage.sh path/to/demon}
-source "$(dirname "${BASH_SOURCE[0]}")/checks.bash"
+source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.bash"
 page=$src/docs/demon.1
 
 # same WHAT A B: the two files of words (one a line) hold the same set.

@@ -8,9 +8,7 @@
 # relative to its own prefix, with the same output as the build's; dpkg
 # then removes it, leaving no file behind.
 # Usage: bash package.sh path/to/demon   (the demon of a configured build folder)
-demon=${1:?usage: bash package.sh path/to/demon}
-case $demon in /*) ;; *) demon=$PWD/$demon ;; esac
-source "$(dirname "${BASH_SOURCE[0]}")/checks.bash"
+source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.bash"
 build=$(dirname "$demon")
 [ -f "$build/CPackConfig.cmake" ] || { echo "FAIL: $build is not a configured build folder"; exit 1; }
 

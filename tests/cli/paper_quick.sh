@@ -7,15 +7,8 @@
 # same outputs from tiny systems); DEMON_PAPER_MODE=quick runs the quick
 # mode instead (about 3 minutes on 2 cores).
 # Usage: bash paper_quick.sh path/to/demon
-demon=${1:?usage: bash paper_quick.sh path/to/demon}
-case $demon in /*) ;; *) demon=$PWD/$demon ;; esac
-src=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.bash"
 mode=${DEMON_PAPER_MODE:-smoke}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-passed=0 failed=0
-ok() { passed=$((passed + 1)); }
-fail() { failed=$((failed + 1)); echo "FAIL: $*"; }
 have_gnuplot=0
 command -v gnuplot >/dev/null && have_gnuplot=1
 
@@ -97,5 +90,4 @@ well_formed "$tmp/cascade/cascade.dat" && [ "$(grep -vc '^#' "$tmp/cascade/casca
   fail "cascade.dat: 2 stages"
 grep -q "^# stage" "$tmp/cascade.log" && ok || fail "cascade prints its table"
 
-echo "paper ($mode): $passed passed, $failed failed in $(( $(date +%s) - start )) s"
-[ "$failed" -eq 0 ]
+finish "paper ($mode, in $(( $(date +%s) - start )) s)"

@@ -4,7 +4,7 @@
 # goes through sudo; then it builds and runs the flagship scenario.  The
 # packages it installs are those .ci/run installs.
 # Usage: bash readme.sh path/to/demon   (the binary is not used)
-source "$(dirname "${BASH_SOURCE[0]}")/checks.bash"
+source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.bash"
 
 # The first command of the README's set-up section.
 cmd=$(awk '/^## Set up and run/ { s = 1 } s && /^```sh/ { getline; print; exit }' "$src/README.md")

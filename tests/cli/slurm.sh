@@ -9,12 +9,9 @@
 # cluster cannot start, the test fails and says why: it never passes
 # without having run the sweep on Slurm.
 # Usage: bash slurm.sh path/to/demon
-demon=${1:?usage: bash slurm.sh path/to/demon}
-case $demon in /*) ;; *) demon=$PWD/$demon ;; esac
-source "$(dirname "${BASH_SOURCE[0]}")/checks.bash"
+source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.bash"
 source "$src/tests/cli/slurm_cluster.bash"
-trap 'cluster_stop; rm -rf "$tmp"' EXIT
-cd "$tmp" || exit 1
+cleanup_hook() { cluster_stop; }
 
 # Without slurmd on PATH the cluster refuses to start, and says why.
 mkdir noslurmd

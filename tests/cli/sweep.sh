@@ -4,14 +4,7 @@
 # task alone (as under a Slurm array); a folder of another sweep refused;
 # a failing run reported; merge of the results into one table.
 # Usage: bash sweep.sh path/to/demon
-demon=${1:?usage: bash sweep.sh path/to/demon}
-case $demon in /*) ;; *) demon=$PWD/$demon ;; esac
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-cd "$tmp" || exit 1
-passed=0 failed=0
-ok() { passed=$((passed + 1)); }
-fail() { failed=$((failed + 1)); echo "FAIL: $*"; }
+source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.bash"
 
 # A worker: the grid values arrive as KEY=VALUE arguments and in demon.params.
 cat >work.lua <<'EOF'
@@ -124,5 +117,4 @@ grep -q "^60 0.8 1 1 " merged && ok || fail "merge: sorted by the values"
 "$demon" merge A -o merged.dat 2>/dev/null && cmp -s merged merged.dat && ok || fail "merge -o FILE"
 "$demon" merge nonexistent >/dev/null 2>&1; [ $? -ne 0 ] && ok || fail "merge of nothing fails"
 
-echo "sweep: $passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish sweep

@@ -5,7 +5,7 @@
 # with neither ("unknown").
 # Usage: bash version.sh path/to/demon
 demon=${1:?usage: bash version.sh path/to/demon}
-source "$(dirname "${BASH_SOURCE[0]}")/checks.bash"
+source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.bash"
 git() { command git -c safe.directory='*' "$@"; }
 
 # commit_of DIR: what cmake/commit.cmake finds for the sources in DIR.
