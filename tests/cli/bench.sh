@@ -3,11 +3,7 @@
 # path that is no demon) and its mistakes.  No timing is ever checked:
 # the machine may be busy; only that the figures are there and parse.
 # Usage: bash bench.sh path/to/demon
-demon=${1:?usage: bash bench.sh path/to/demon}
-case $demon in /*) ;; *) demon=$PWD/$demon ;; esac   # --against needs a path that stays valid
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-passed=0 failed=0
+source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.bash"
 num='[0-9][0-9.e+-]*'
 
 # check NAME FILE PATTERN: FILE has a line matching the extended regex.
@@ -123,5 +119,4 @@ bench --help
 check "--help documents --against" "$tmp/out" "^  --against OTHER"
 check "--help documents --scaling" "$tmp/out" "^  --scaling"
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish bench

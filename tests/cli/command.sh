@@ -1,10 +1,7 @@
 # command.sh — the demon command: options, the arg table and `...` as lua
 # sets them, standard input, exit statuses, subcommands and Ctrl-C.
 # Usage: bash command.sh path/to/demon
-demon=${1:?usage: bash command.sh path/to/demon}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-passed=0 failed=0
+source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.bash"
 
 # expect NAME STATUS STDOUT-PATTERN ARGS...: exit status and stdout.
 expect() {
@@ -81,5 +78,4 @@ interrupt "Ctrl-C in a call between chunks" \
   'local s = demon.new { species = { { name = "a", count = 50 } }, packing = 0.2 }
    s:run { per_particle = 1e9, every = 1, call = function() for i = 1, 1e6 do end end }'
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish command

@@ -1,10 +1,7 @@
 # errors.sh — every kind of bad input is refused with the right exit status
 # and a message that names the key and what was expected.
 # Usage: bash errors.sh path/to/demon
-demon=${1:?usage: bash errors.sh path/to/demon}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-passed=0 failed=0
+source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.bash"
 
 # expect NAME STATUS PATTERN ARGS...: run demon ARGS; the exit status must
 # be STATUS and stderr must match the extended regular expression PATTERN.
@@ -243,5 +240,4 @@ expect "unknown long option" 2 "unknown option '--frobnicate'" --frobnicate
 expect "-e without code" 2 "'-e' needs an argument" -e
 expect "error object not a string" 1 "error object is a table value" -e 'error({})'
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish errors

@@ -6,13 +6,7 @@
 # called so; merge separates runs for gnuplot's `index`; .gitignore covers
 # the snapshots of demon watch.
 # Usage: bash messages.sh path/to/demon
-demon=${1:?usage: bash messages.sh path/to/demon}
-case $demon in /*) ;; *) demon=$PWD/$demon ;; esac
-src=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-cd "$tmp" || exit 1
-passed=0 failed=0
+source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.bash"
 
 # run ARGS...: run demon ARGS (environment as given) with stdout in out,
 # stderr in err, the exit status in $status.
@@ -192,5 +186,4 @@ if git -C "$src" rev-parse --is-inside-work-tree >/dev/null 2>&1; then
   done
 fi
 
-echo "messages: $passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish messages

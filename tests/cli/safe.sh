@@ -8,11 +8,7 @@
 # that climbs out, and its errors never quote a file from elsewhere.
 # Without --safe, the same names are all there (so the test can fail).
 # Usage: bash safe.sh path/to/demon
-demon=${1:?usage: bash safe.sh path/to/demon}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-cd "$tmp" || exit 1
-passed=0 failed=0
+source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.bash"
 
 # expect NAME STATUS PATTERN ARGS...
 expect() {
@@ -126,5 +122,4 @@ else
     { failed=$((failed + 1)); echo "FAIL: Ctrl-C under --safe: exit $got, $(cat err)"; }
 fi
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish safe

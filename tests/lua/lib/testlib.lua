@@ -109,7 +109,8 @@ end
 
 function M.done()
   if failures > 0 then error(string.format("%d of %d checks failed", failures, checks), 0) end
-  print(string.format("%s: all %d checks passed", place(1), checks))
+  print(string.format("%s: all %d checks passed", debug.getinfo(2, "S").short_src:match("[^/]*$"),
+                      checks))
 end
 
 return M
