@@ -170,6 +170,71 @@ typedef struct {
 } dm_run_stats;
 void dm_run_stats_since(const dm_sim *s, const dm_totals *t0, dm_run_stats *out);
 
+/* ** Driving a run (driver.c) *********************************************
+** What a front end asks for when it runs a simulation for a while: an
+** amount in one of three units, a callback after every chunk of it,
+** checkpoints to a file, resume from them, interruption.  Every chunk is
+** one dm_run to an absolute target, so a callback that runs or changes the
+** sim does not shift the end, and a chunked run is one long run, bit for
+** bit.  With a checkpoint PATH the state is saved every checkpoint_every,
+** at the end, and when *interrupt is set (then at the next boundary:
+** after the callback running, never halfway), and a small run record
+** PATH.run beside it says which run it belongs to and which boundaries are
+** still due; with resume, a run whose checkpoint is there goes on from it
+** exactly as if it had never stopped (docs/reliability.md).  Saves and
+** calls are boundaries fixed when the run starts; at one that is both,
+** the call comes first. */
+typedef enum {
+  DM_RUN_PER_PARTICLE = 0,   /* collisions per particle: ceil(x N / 2) collisions */
+  DM_RUN_COLLISIONS,         /* disk-disk collisions (whole numbers) */
+  DM_RUN_TIME,               /* simulated time */
+  DM_NUNITS
+} dm_run_unit;
+const char *dm_run_unit_name(dm_run_unit u);   /* "per_particle", "collisions", "time" */
+
+typedef struct {
+  dm_run_unit unit;
+  double amount;             /* how much more to run, >= 0, in unit */
+  double every;              /* call `call` after each stretch of this (> 0, needs
+                                call); 0: one chunk, no calls */
+  /* After each chunk, with the sim as it is; DM_OK goes on, another status
+     stops the run with it.  It may run or change the sim (the driver
+     reads *sim again after it) and may also not return (a Lua error):
+     the driver holds no memory or file while it runs. */
+  dm_status (*call)(dm_sim *s, void *ud);
+  const char *checkpoint;    /* the file to save to; NULL: no checkpoints */
+  double checkpoint_every;   /* > 0, in unit; 0: at the end (and on interrupt) only */
+  int resume;                /* go on from checkpoint if this run saved it */
+  volatile sig_atomic_t *interrupt;  /* set by a signal: stop (NULL: never) */
+  /* Optional hooks of the front end: resumed after the loaded sim has
+     replaced *sim (the old one is freed, its fields accumulator moved
+     over); saving(1, ud) before a checkpoint's files are written and
+     saving(what it returned, ud) after (the binding holds its signal's
+     grace period then). */
+  void (*resumed)(void *ud);
+  int (*saving)(int on, void *ud);
+  void *ud;
+  /* The names messages use for this run and for loading a checkpoint
+     (NULL: "dm_drive", "dm_load"). */
+  const char *run_name, *load_name;
+} dm_drive_spec;
+
+/* Run *sim as spec says; *sim may be replaced by resume.  On success the
+   run's statistics, from the state the call began with to the end, go to
+   *stats (if not NULL).  Otherwise a status and why in err, in the words
+   of spec's fields ("every is too small: ...", "checkpoint: cannot write
+   ...", "resume: F belongs to another run: ..."): DM_EINVAL for a spec
+   that cannot be run (nothing ran), DM_EINTERRUPTED when *interrupt
+   stopped it (with a checkpoint: saved, at a boundary), DM_EIO or
+   DM_EFORMAT for the files, and what dm_run returned, with dm_error's
+   message, when the engine failed. */
+dm_status dm_drive(dm_sim **sim, const dm_drive_spec *spec, dm_run_stats *stats, char *err,
+                   size_t errlen);
+
+/* Two states with the same fingerprint (a hash of the totals and of every
+   particle's position, velocity and species, bit for bit) are the same. */
+uint64_t dm_fingerprint(const dm_sim *s);
+
 /* Inelastic collapse detection: a run fails with DM_ECOLLAPSE when a
    window of `events` events advances the time by less than
    `min_fraction` of the time a disk at the rms speed takes to cross its
@@ -196,6 +261,10 @@ long dm_count(const dm_sim *s);
    collisions for x per particle, not rounded. */
 double dm_per_particle(uint64_t collisions, long n);
 double dm_collisions_for(double per_particle, long n);
+/* The whole collisions that make at least x per particle, ceil(N x / 2),
+   forgiving round-off (0.3 x 10 / 2 is 3, not 4): how dm_drive and the
+   view turn collisions per particle into a target (driver.c). */
+double dm_collisions_at_least(double per_particle, long n);
 void dm_box(const dm_sim *s, double *width, double *height);
 const dm_totals *dm_totals_get(const dm_sim *s);
 double dm_time(const dm_sim *s);

@@ -7,8 +7,8 @@
 **         sim.c    the demon.sim userdata: metatable, life cycle, tostring
 **         query.c  the methods that read a sim
 **         change.c sim:add, sim:remove, sim:set
-**         run.c    sim:run
-**         checkpoint.c  sim:save, demon.load, sim:run's run record
+**         run.c    sim:run (the engine's dm_drive)
+**         checkpoint.c  sim:save, demon.load
 **         safe.c   the sandbox of demon --safe
 **         demon.c  the module table and demon_openlibs
 **         embedded.c  the Lua modules of lua/, built into the binary
@@ -188,31 +188,6 @@ int dl_load(lua_State *L);
 void dl_refuse_in_sandbox(lua_State *L, const char *fn);
 /* The file name at idx: a non-empty string without zero bytes. */
 const char *dl_check_path(lua_State *L, int idx, const dl_place *p);
-int dl_file_exists(const char *path);
-/* Is path there but no demon checkpoint?  1 (a folder, another kind of
-   file, unreadable) or 2 (empty), with what it is in why ("F is a folder,
-   not a demon checkpoint"); 0 if it is not there or starts as a
-   checkpoint does. */
-int dl_not_checkpoint(const char *path, char *why, size_t len);
-uint64_t dl_fingerprint(const dm_sim *s);
-
-/* The run record of sim:run's checkpoints (checkpoint.c explains it).
-   A mark is a checkpoint: its state's fingerprint and the 1-based
-   indices of the next callback and the next save of its run. */
-typedef struct {
-  int valid;
-  uint64_t fp;
-  long long next_call, next_save;
-} dl_mark;
-typedef struct {
-  char unit[16];                    /* "per_particle", "collisions", "time" */
-  double start, amount, every, save_every;  /* collisions (or time) */
-  uint64_t origin;                  /* the state the run started from */
-  dl_mark previous, current;
-} dl_record;
-/* 0 read, 1 no such file, -1 unreadable or malformed (err says why). */
-int dl_record_read(const char *path, dl_record *r, char *err, size_t errlen);
-int dl_record_write(lua_State *L, const char *path, const dl_record *r, char *err, size_t errlen);
 
 /* stats.c: the module demon.stats (preloaded by demon_openlibs) */
 int dl_open_stats(lua_State *L);
