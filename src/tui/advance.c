@@ -134,7 +134,7 @@ void adv_pending(wt_state *w) {
 static uint64_t frame_target(const wt_state *w, uint64_t now, long n) {
   double speed = adv_speeds[w->speed];
   if (!isfinite(speed)) return UINT64_MAX;
-  double want = ceil(dm_collisions_for(speed, n) * WT_FRAME);
+  double want = dm_collisions_at_least(speed * WT_FRAME, n);   /* as sim:run converts */
   return now + (uint64_t)(want < 1 ? 1 : want);
 }
 
@@ -159,7 +159,7 @@ int adv_frame(wt_state *w, double until) {
   const dm_totals *t = dm_totals_get(s);
   uint64_t c0 = t->collisions, e0 = t->events;
   uint64_t target = frame_target(w, c0, n);
-  uint64_t per_sample = (uint64_t)ceil(dm_collisions_for(1, n));
+  uint64_t per_sample = (uint64_t)dm_collisions_at_least(1, n);
   if (w->next_sample <= c0 || w->next_sample > c0 + per_sample) w->next_sample = c0 + per_sample;
   double start = term_now();
   for (;;) {
