@@ -102,18 +102,37 @@ static void pair_cells_for(pair_cells *pc, int nx, int dx, int dy) {
     }
 }
 
+/* The n + 1 edges of n cells of width w along a side of `length`
+   (see cellgrid). */
+static double *edges_along(int n, double w, double length, int periodic) {
+  double *e = malloc((size_t)(n + 1) * sizeof *e);
+  if (!e) return NULL;
+  for (int k = 0; k < n; k++) e[k] = k * w;
+  e[n] = length;
+  if (!periodic) {
+    e[0] = -INFINITY;
+    e[n] = INFINITY;
+  }
+  return e;
+}
+
 int cell_alloc(dm_sim *s) {
   cellgrid *g = &s->cells;
   for (int dy = -1; dy <= 1; dy++)
     for (int dx = -1; dx <= 1; dx++) pair_cells_for(&g->pair[(dy + 1) * 3 + dx + 1], g->nx, dx, dy);
-  free(g->head);
+  cell_free(g);
   g->head = big_alloc((size_t)g->nx * (size_t)g->ny * sizeof *g->head);
-  return g->head ? 0 : -1;
+  g->xedge = edges_along(g->nx, g->wx, s->width, g->periodic_x);
+  g->yedge = edges_along(g->ny, g->wy, s->height, g->periodic_y);
+  return g->head && g->xedge && g->yedge ? 0 : -1;
 }
 
 void cell_free(cellgrid *g) {
   free(g->head);
+  free(g->xedge);
+  free(g->yedge);
   g->head = NULL;
+  g->xedge = g->yedge = NULL;
 }
 
 static int clamp_index(double q, double w, int n) {
@@ -187,22 +206,13 @@ void cell_restore(dm_sim *s, const int32_t *order) {
 }
 
 /* One axis of cell_exit_time: when does coordinate q, moving at v, leave
-   cell index k of width w out of nk?  The far side of the last cell is
-   `length` exactly, so periodic wrapping meets it without round-off. */
-DM_INLINE double exit_along(double q, double v, int k, int nk, double w,
-                         double length, int periodic) {
-  if (v > 0) {
-    if (k == nk - 1 && !periodic) return NEVER;
-    double edge = k == nk - 1 ? length : (k + 1) * w;
-    double dt = (edge - q) / v;
-    return dt > 0 ? dt : 0;
-  }
-  if (v < 0) {
-    if (k == 0 && !periodic) return NEVER;
-    double dt = (k * w - q) / v;
-    return dt > 0 ? dt : 0;
-  }
-  return NEVER;
+   cell k, whose sides are edge[k] and edge[k + 1]?  The far side of the
+   last cell is the box's side exactly, so periodic wrapping meets it
+   without round-off; a side that is not periodic is infinitely far. */
+DM_INLINE double exit_along(double q, double v, int k, const double *edge) {
+  if (v == 0) return NEVER;
+  double dt = (edge[k + (v > 0)] - q) / v;
+  return dt > 0 ? dt : 0;
 }
 
 /* Under gravity: up through the top of row cy if the flight gets there,
@@ -221,9 +231,9 @@ static double exit_vertical_gravity(const body *b, int cy, int ny, double wy, do
 double cell_exit_time(const dm_sim *s, const body *b, int cx, int cy, int *dir) {
   const cellgrid *g = &s->cells;
   int up = b->vy > 0;
-  double tx = exit_along(b->x, b->vx, cx, g->nx, g->wx, s->width, g->periodic_x);
+  double tx = exit_along(b->x, b->vx, cx, g->xedge);
   double ty = s->gravity == 0
-                  ? exit_along(b->y, b->vy, cy, g->ny, g->wy, s->height, g->periodic_y)
+                  ? exit_along(b->y, b->vy, cy, g->yedge)
                   : exit_vertical_gravity(b, cy, g->ny, g->wy, s->height, s->gravity, &up);
   if (tx <= ty) {
     *dir = b->vx > 0 ? CROSS_XP : CROSS_XM;

@@ -60,39 +60,20 @@ static inline int interior(const cellgrid *g, int cx, int cy) {
   return cx > 0 && cx < g->nx - 1 && cy > 0 && cy < g->ny - 1;
 }
 
-/* The nine cells around `cell`, itself included, row by row.  Away from
-   the sides of the box no cell wraps round and no shift is needed. */
+/* The nine cells around (cx, cy), itself included, row by row, with the
+   shifts of those across a periodic side (scan_neighbourhood's general
+   case: by a side of the box, or under gravity). */
 static void neighbourhood(const cellgrid *g, int cx, int cy, cell_set *cs) {
-  int nx = g->nx, cell = cy * nx + cx;
   cs->n = 0;
-  if (interior(g, cx, cy)) {
-    for (int dy = -1; dy <= 1; dy++)
-      for (int dx = -1; dx <= 1; dx++) {
-        cs->cell[cs->n] = cell + dy * nx + dx;
-        cs->sx[cs->n] = cs->sy[cs->n] = 0;
-        cs->n++;
-      }
-    return;
-  }
   for (int dy = -1; dy <= 1; dy++)
     for (int dx = -1; dx <= 1; dx++) cells_add(cs, g, cx, cy, dx, dy);
 }
 
 /* The three cells that come into reach when a particle moves from its
    cell into (cx, cy) one step along (ddx, ddy): the row or column one step
-   further the way it went. */
+   further the way it went (scan_new_neighbours's general case). */
 static void new_neighbours(const cellgrid *g, int cx, int cy, int ddx, int ddy, cell_set *cs) {
-  int nx = g->nx, fx = cx + ddx, fy = cy + ddy;
   cs->n = 0;
-  if (interior(g, fx, fy)) {
-    int centre = fy * nx + fx, step = ddx ? nx : 1;
-    for (int k = -1; k <= 1; k++) {
-      cs->cell[cs->n] = centre + k * step;
-      cs->sx[cs->n] = cs->sy[cs->n] = 0;
-      cs->n++;
-    }
-    return;
-  }
   for (int k = -1; k <= 1; k++) {
     if (ddx) cells_add(cs, g, cx, cy, ddx, k);
     else cells_add(cs, g, cx, cy, k, ddy);
@@ -112,12 +93,12 @@ DM_INLINE void consider(const dm_sim *s, int32_t i, probe *pr, int32_t j, const 
     dt = 0;                                      /* touching, approaching */
   } else {
     double v2 = vx * vx + vy * vy;
+    double disc = rv * rv - v2 * c;
+    if (disc < 0) return;                        /* they miss */
     /* Cheap rejection before the square root: if at the bound (before
        the closest approach, bound v2 < -rv) the gap is still open, they
        meet later. */
     if (bound * v2 < -rv && (v2 * bound + 2 * rv) * bound + c > 0) return;
-    double disc = rv * rv - v2 * c;
-    if (disc < 0) return;                        /* they miss */
     dt = c / (-rv + sqrt(disc));
   }
   if (dt < bound && !(s->nsep > 0 && blocked(s, &s->b[i], q, sx, sy, dt))) {
@@ -198,6 +179,45 @@ static void scan_cells(dm_sim *s, int32_t i, const cell_set *cs) {
   probe_done(s, i, &pr);
 }
 
+/* i's search over the nine cells around its own (cx, cy), itself
+   included, row by row.  Away from the sides of the box and without
+   gravity the cells are a plain 3 x 3 block and the search runs over it
+   directly, with no list of cells and shifts to build. */
+static void scan_neighbourhood(dm_sim *s, int32_t i, int cx, int cy) {
+  const cellgrid *g = &s->cells;
+  if (s->gravity == 0 && interior(g, cx, cy)) {
+    probe pr = probe_start(s, i);
+    int nx = g->nx, cell = cy * nx + cx;
+    for (int dy = -1; dy <= 1; dy++)
+      for (int dx = -1; dx <= 1; dx++) probe_cell(s, i, &pr, cell + dy * nx + dx, 0, 0, 0, 0);
+    probe_done(s, i, &pr);
+    return;
+  }
+  cell_set cs;
+  neighbourhood(g, cx, cy, &cs);
+  scan_cells(s, i, &cs);
+}
+
+/* The same over the three cells that come into reach when i moves into
+   (cx, cy) one step along (ddx, ddy): away from the sides and without
+   gravity, three cells of a row or a column. */
+static void scan_new_neighbours(dm_sim *s, int32_t i, int cx, int cy, int ddx, int ddy) {
+  const cellgrid *g = &s->cells;
+  int fx = cx + ddx, fy = cy + ddy;
+  if (s->gravity == 0 && interior(g, fx, fy)) {
+    probe pr = probe_start(s, i);
+    int centre = fy * g->nx + fx, step = ddx ? g->nx : 1;
+    probe_cell(s, i, &pr, centre - step, 0, 0, 0, 0);
+    probe_cell(s, i, &pr, centre, 0, 0, 0, 0);
+    probe_cell(s, i, &pr, centre + step, 0, 0, 0, 0);
+    probe_done(s, i, &pr);
+    return;
+  }
+  cell_set cs;
+  new_neighbours(g, cx, cy, ddx, ddy, &cs);
+  scan_cells(s, i, &cs);
+}
+
 static inline double plan_key(const plan *p) {
   double t = p->t_coll < p->t_wall ? p->t_coll : p->t_wall;
   return p->t_cross < t ? p->t_cross : t;
@@ -238,9 +258,7 @@ static void plan_alone(dm_sim *s, int32_t i) {
 static void predict_plan(dm_sim *s, int32_t i) {
   plan *pi = &s->p[i];
   plan_alone(s, i);
-  cell_set cs;
-  neighbourhood(&s->cells, pi->cx, pi->cy, &cs);
-  scan_cells(s, i, &cs);
+  scan_neighbourhood(s, i, pi->cx, pi->cy);
 }
 
 void ev_predict(dm_sim *s, int32_t i) {
@@ -444,9 +462,7 @@ static void do_crossing(dm_sim *s, int32_t i) {
     }
   }
   s->tot.cell_crossings++;
-  cell_set cs;
-  new_neighbours(g, cx, cy, ddx, ddy, &cs);
-  scan_cells(s, i, &cs);
+  scan_new_neighbours(s, i, cx, cy, ddx, ddy);
   next_crossing(s, i);
   ev_schedule(s, i);
 }

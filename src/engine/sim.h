@@ -109,6 +109,12 @@ typedef struct {
   double wx, wy;        /* cell size */
   int periodic_x, periodic_y;
   int32_t *head;        /* first particle of each cell, -1 if empty */
+  /* The cells' edges along each axis, edge[k] the low side of cell k and
+     edge[n] the box's far side exactly; a side of the box that is not
+     periodic is at -inf (edge[0]) or +inf (edge[n]), so that a particle
+     never leaves through it: the exit time needs no test of where its
+     cell is.  (nx + 1 and ny + 1 entries.) */
+  double *xedge, *yedge;
   pair_cells pair[9];   /* by (dy + 1) 3 + dx + 1, b's cell less a's */
 } cellgrid;
 
