@@ -608,28 +608,73 @@ static dm_status check_guard(dm_sim *s, const dm_limits *lim) {
   return DM_OK;
 }
 
+/* How many events the loop may carry out before it must look at anything
+   but the calendar: a rebase, the interrupt flag (every 4096 events), the
+   end of a collapse-guard window, the event limit.  Counted once, so that
+   an event costs the loop one test of the collision limit and one of the
+   time. */
+static uint64_t events_to_next_check(const dm_sim *s, const dm_limits *lim) {
+  uint64_t n = s->events_since_rebase < s->rebase_every
+                   ? s->rebase_every - s->events_since_rebase : 0;
+  if (lim->interrupt) {
+    uint64_t to_flag = 4096 - (s->tot.events & 4095);
+    if (to_flag < n) n = to_flag;
+  }
+  if (s->guard.window) {
+    uint64_t to_window = s->guard.count < s->guard.window ? s->guard.window - s->guard.count : 0;
+    if (to_window < n) n = to_window;
+  }
+  if (lim->events && lim->events - s->tot.events < n) n = lim->events - s->tot.events;
+  return n;
+}
+
+/* Why a stretch of events stopped before its count. */
+enum { RAN_ALL, RAN_TO_LIMIT, RAN_TO_END, RAN_OUT };
+
+/* Up to n events, each the calendar's soonest, while the collisions stay
+   below `collisions` and the events come no later than t_end (absolute).
+   *done gets how many were carried out. */
+static int run_events(dm_sim *s, uint64_t n, uint64_t collisions, double t_end, uint64_t *done) {
+  uint64_t k = 0;
+  int why = RAN_ALL;
+  for (; k < n; k++) {
+    if (s->tot.collisions >= collisions) { why = RAN_TO_LIMIT; break; }
+    int32_t i = cal_top(&s->cal);
+    double t = i >= 0 ? s->cal.node[i].key : NEVER;
+    if (s->base + t > t_end) { why = RAN_TO_END; break; }   /* t_end is finite here */
+    if (!isfinite(t)) { why = RAN_OUT; break; }
+    do_event(s, i, t);
+  }
+  *done = k;
+  return why;
+}
+
 dm_status dm_run(dm_sim *s, const dm_limits *lim) {
   double t_end = lim->time > 0 ? lim->time : NEVER;
   if (!lim->collisions && !lim->events && !isfinite(t_end))
     return sim_fail(s, DM_EINVAL, "a run needs a limit: collisions, events or time");
   if (t_end < s->base + s->now) return DM_OK;   /* that time is past: nothing to do */
+  uint64_t collisions = lim->collisions ? lim->collisions : UINT64_MAX;
   for (;;) {
-    if (lim->collisions && s->tot.collisions >= lim->collisions) return DM_OK;
+    if (s->tot.collisions >= collisions) return DM_OK;
     if (lim->events && s->tot.events >= lim->events) return DM_OK;
-    int32_t i = cal_top(&s->cal);
-    double t = i >= 0 ? s->cal.node[i].key : NEVER;
-    if (s->base + t > t_end) {               /* t_end is finite here */
+    uint64_t done;
+    int why = run_events(s, events_to_next_check(s, lim), collisions, t_end, &done);
+    s->events_since_rebase += done;
+    if (s->guard.window) s->guard.count += done;
+    if (why == RAN_TO_END) {
       advance_to(s, t_end - s->base);
       return DM_OK;
     }
-    if (!isfinite(t))
+    if (why == RAN_OUT)
       return sim_fail(s, DM_EINVAL, s->n ? "no event will ever happen: every particle is at rest"
                                          : "no event will ever happen: there are no particles");
-    do_event(s, i, t);
-    if (++s->events_since_rebase >= s->rebase_every) rebase(s);
+    if (why == RAN_TO_LIMIT) return DM_OK;
+    /* RAN_ALL: one of the checks is due, in the order of one event's */
+    if (s->events_since_rebase >= s->rebase_every) rebase(s);
     if ((s->tot.events & 4095) == 0 && lim->interrupt && *lim->interrupt)
       return sim_fail(s, DM_EINTERRUPTED, "interrupted");
-    if (s->guard.window && ++s->guard.count >= s->guard.window) {
+    if (s->guard.window && s->guard.count >= s->guard.window) {
       dm_status st = check_guard(s, lim);
       if (st != DM_OK) return st;
     }
