@@ -628,6 +628,32 @@ static uint64_t events_to_next_check(const dm_sim *s, const dm_limits *lim) {
   return n;
 }
 
+/* From this many particles on, the records of the next events are
+   rarely in any cache (a large system's 64-byte body and plan per
+   particle outgrow the last level from about 10^5). */
+#define PREFETCH_FROM 65536
+
+/* While this event (particle i's) is carried out, ask the memory for the
+   records it and the next one will read: its partner's, and those of the
+   entry most likely to come next (the next in i's bucket, or the first
+   of the next bucket).  A hint: it changes nothing but the speed. */
+#if defined(__GNUC__)
+__attribute__((noinline))   /* out of the small system's loop */
+#endif
+static void prefetch_around(const dm_sim *s, int32_t i) {
+  const calendar *c = &s->cal;
+  const plan *p = &c->node[i];
+  if (p->partner >= 0) {
+    DM_PREFETCH(&s->b[p->partner]);
+    DM_PREFETCH(&s->p[p->partner]);
+  }
+  int32_t next = p->next >= 0 ? p->next : c->head[(c->current + 1) & (c->nbucket - 1)];
+  if (next >= 0) {
+    DM_PREFETCH(&s->b[next]);
+    DM_PREFETCH(&s->p[next]);
+  }
+}
+
 /* Why a stretch of events stopped before its count. */
 enum { RAN_ALL, RAN_TO_LIMIT, RAN_TO_END, RAN_OUT };
 
@@ -643,6 +669,7 @@ static int run_events(dm_sim *s, uint64_t n, uint64_t collisions, double t_end, 
     double t = i >= 0 ? s->cal.node[i].key : NEVER;
     if (s->base + t > t_end) { why = RAN_TO_END; break; }   /* t_end is finite here */
     if (!isfinite(t)) { why = RAN_OUT; break; }
+    if (s->n >= PREFETCH_FROM) prefetch_around(s, i);
     do_event(s, i, t);
   }
   *done = k;

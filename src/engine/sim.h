@@ -32,8 +32,10 @@
 /* For the few hot helpers the compiler must not leave out of line. */
 #if defined(__GNUC__)
 #define DM_INLINE static inline __attribute__((always_inline))
+#define DM_PREFETCH(address) __builtin_prefetch(address)
 #else
 #define DM_INLINE static inline
+#define DM_PREFETCH(address) ((void)(address))
 #endif
 
 /* ** Particles ********************************************************** */
