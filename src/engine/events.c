@@ -60,39 +60,20 @@ static inline int interior(const cellgrid *g, int cx, int cy) {
   return cx > 0 && cx < g->nx - 1 && cy > 0 && cy < g->ny - 1;
 }
 
-/* The nine cells around `cell`, itself included, row by row.  Away from
-   the sides of the box no cell wraps round and no shift is needed. */
+/* The nine cells around (cx, cy), itself included, row by row, with the
+   shifts of those across a periodic side (scan_neighbourhood's general
+   case: by a side of the box, or under gravity). */
 static void neighbourhood(const cellgrid *g, int cx, int cy, cell_set *cs) {
-  int nx = g->nx, cell = cy * nx + cx;
   cs->n = 0;
-  if (interior(g, cx, cy)) {
-    for (int dy = -1; dy <= 1; dy++)
-      for (int dx = -1; dx <= 1; dx++) {
-        cs->cell[cs->n] = cell + dy * nx + dx;
-        cs->sx[cs->n] = cs->sy[cs->n] = 0;
-        cs->n++;
-      }
-    return;
-  }
   for (int dy = -1; dy <= 1; dy++)
     for (int dx = -1; dx <= 1; dx++) cells_add(cs, g, cx, cy, dx, dy);
 }
 
 /* The three cells that come into reach when a particle moves from its
    cell into (cx, cy) one step along (ddx, ddy): the row or column one step
-   further the way it went. */
+   further the way it went (scan_new_neighbours's general case). */
 static void new_neighbours(const cellgrid *g, int cx, int cy, int ddx, int ddy, cell_set *cs) {
-  int nx = g->nx, fx = cx + ddx, fy = cy + ddy;
   cs->n = 0;
-  if (interior(g, fx, fy)) {
-    int centre = fy * nx + fx, step = ddx ? nx : 1;
-    for (int k = -1; k <= 1; k++) {
-      cs->cell[cs->n] = centre + k * step;
-      cs->sx[cs->n] = cs->sy[cs->n] = 0;
-      cs->n++;
-    }
-    return;
-  }
   for (int k = -1; k <= 1; k++) {
     if (ddx) cells_add(cs, g, cx, cy, ddx, k);
     else cells_add(cs, g, cx, cy, k, ddy);
@@ -112,12 +93,12 @@ DM_INLINE void consider(const dm_sim *s, int32_t i, probe *pr, int32_t j, const 
     dt = 0;                                      /* touching, approaching */
   } else {
     double v2 = vx * vx + vy * vy;
+    double disc = rv * rv - v2 * c;
+    if (disc < 0) return;                        /* they miss */
     /* Cheap rejection before the square root: if at the bound (before
        the closest approach, bound v2 < -rv) the gap is still open, they
        meet later. */
     if (bound * v2 < -rv && (v2 * bound + 2 * rv) * bound + c > 0) return;
-    double disc = rv * rv - v2 * c;
-    if (disc < 0) return;                        /* they miss */
     dt = c / (-rv + sqrt(disc));
   }
   if (dt < bound && !(s->nsep > 0 && blocked(s, &s->b[i], q, sx, sy, dt))) {
@@ -198,6 +179,45 @@ static void scan_cells(dm_sim *s, int32_t i, const cell_set *cs) {
   probe_done(s, i, &pr);
 }
 
+/* i's search over the nine cells around its own (cx, cy), itself
+   included, row by row.  Away from the sides of the box and without
+   gravity the cells are a plain 3 x 3 block and the search runs over it
+   directly, with no list of cells and shifts to build. */
+static void scan_neighbourhood(dm_sim *s, int32_t i, int cx, int cy) {
+  const cellgrid *g = &s->cells;
+  if (s->gravity == 0 && interior(g, cx, cy)) {
+    probe pr = probe_start(s, i);
+    int nx = g->nx, cell = cy * nx + cx;
+    for (int dy = -1; dy <= 1; dy++)
+      for (int dx = -1; dx <= 1; dx++) probe_cell(s, i, &pr, cell + dy * nx + dx, 0, 0, 0, 0);
+    probe_done(s, i, &pr);
+    return;
+  }
+  cell_set cs;
+  neighbourhood(g, cx, cy, &cs);
+  scan_cells(s, i, &cs);
+}
+
+/* The same over the three cells that come into reach when i moves into
+   (cx, cy) one step along (ddx, ddy): away from the sides and without
+   gravity, three cells of a row or a column. */
+static void scan_new_neighbours(dm_sim *s, int32_t i, int cx, int cy, int ddx, int ddy) {
+  const cellgrid *g = &s->cells;
+  int fx = cx + ddx, fy = cy + ddy;
+  if (s->gravity == 0 && interior(g, fx, fy)) {
+    probe pr = probe_start(s, i);
+    int centre = fy * g->nx + fx, step = ddx ? g->nx : 1;
+    probe_cell(s, i, &pr, centre - step, 0, 0, 0, 0);
+    probe_cell(s, i, &pr, centre, 0, 0, 0, 0);
+    probe_cell(s, i, &pr, centre + step, 0, 0, 0, 0);
+    probe_done(s, i, &pr);
+    return;
+  }
+  cell_set cs;
+  new_neighbours(g, cx, cy, ddx, ddy, &cs);
+  scan_cells(s, i, &cs);
+}
+
 static inline double plan_key(const plan *p) {
   double t = p->t_coll < p->t_wall ? p->t_coll : p->t_wall;
   return p->t_cross < t ? p->t_cross : t;
@@ -238,9 +258,7 @@ static void plan_alone(dm_sim *s, int32_t i) {
 static void predict_plan(dm_sim *s, int32_t i) {
   plan *pi = &s->p[i];
   plan_alone(s, i);
-  cell_set cs;
-  neighbourhood(&s->cells, pi->cx, pi->cy, &cs);
-  scan_cells(s, i, &cs);
+  scan_neighbourhood(s, i, pi->cx, pi->cy);
 }
 
 void ev_predict(dm_sim *s, int32_t i) {
@@ -444,9 +462,7 @@ static void do_crossing(dm_sim *s, int32_t i) {
     }
   }
   s->tot.cell_crossings++;
-  cell_set cs;
-  new_neighbours(g, cx, cy, ddx, ddy, &cs);
-  scan_cells(s, i, &cs);
+  scan_new_neighbours(s, i, cx, cy, ddx, ddy);
   next_crossing(s, i);
   ev_schedule(s, i);
 }
@@ -592,28 +608,100 @@ static dm_status check_guard(dm_sim *s, const dm_limits *lim) {
   return DM_OK;
 }
 
+/* How many events the loop may carry out before it must look at anything
+   but the calendar: a rebase, the interrupt flag (every 4096 events), the
+   end of a collapse-guard window, the event limit.  Counted once, so that
+   an event costs the loop one test of the collision limit and one of the
+   time. */
+static uint64_t events_to_next_check(const dm_sim *s, const dm_limits *lim) {
+  uint64_t n = s->events_since_rebase < s->rebase_every
+                   ? s->rebase_every - s->events_since_rebase : 0;
+  if (lim->interrupt) {
+    uint64_t to_flag = 4096 - (s->tot.events & 4095);
+    if (to_flag < n) n = to_flag;
+  }
+  if (s->guard.window) {
+    uint64_t to_window = s->guard.count < s->guard.window ? s->guard.window - s->guard.count : 0;
+    if (to_window < n) n = to_window;
+  }
+  if (lim->events && lim->events - s->tot.events < n) n = lim->events - s->tot.events;
+  return n;
+}
+
+/* From this many particles on, the records of the next events are
+   rarely in any cache (a large system's 64-byte body and plan per
+   particle outgrow the last level from about 10^5). */
+#define PREFETCH_FROM 65536
+
+/* While this event (particle i's) is carried out, ask the memory for the
+   records it and the next one will read: its partner's, and those of the
+   entry most likely to come next (the next in i's bucket, or the first
+   of the next bucket).  A hint: it changes nothing but the speed. */
+#if defined(__GNUC__)
+__attribute__((noinline))   /* out of the small system's loop */
+#endif
+static void prefetch_around(const dm_sim *s, int32_t i) {
+  const calendar *c = &s->cal;
+  const plan *p = &c->node[i];
+  if (p->partner >= 0) {
+    DM_PREFETCH(&s->b[p->partner]);
+    DM_PREFETCH(&s->p[p->partner]);
+  }
+  int32_t next = p->next >= 0 ? p->next : c->head[(c->current + 1) & (c->nbucket - 1)];
+  if (next >= 0) {
+    DM_PREFETCH(&s->b[next]);
+    DM_PREFETCH(&s->p[next]);
+  }
+}
+
+/* Why a stretch of events stopped before its count. */
+enum { RAN_ALL, RAN_TO_LIMIT, RAN_TO_END, RAN_OUT };
+
+/* Up to n events, each the calendar's soonest, while the collisions stay
+   below `collisions` and the events come no later than t_end (absolute).
+   *done gets how many were carried out. */
+static int run_events(dm_sim *s, uint64_t n, uint64_t collisions, double t_end, uint64_t *done) {
+  uint64_t k = 0;
+  int why = RAN_ALL;
+  for (; k < n; k++) {
+    if (s->tot.collisions >= collisions) { why = RAN_TO_LIMIT; break; }
+    int32_t i = cal_top(&s->cal);
+    double t = i >= 0 ? s->cal.node[i].key : NEVER;
+    if (s->base + t > t_end) { why = RAN_TO_END; break; }   /* t_end is finite here */
+    if (!isfinite(t)) { why = RAN_OUT; break; }
+    if (s->n >= PREFETCH_FROM) prefetch_around(s, i);
+    do_event(s, i, t);
+  }
+  *done = k;
+  return why;
+}
+
 dm_status dm_run(dm_sim *s, const dm_limits *lim) {
   double t_end = lim->time > 0 ? lim->time : NEVER;
   if (!lim->collisions && !lim->events && !isfinite(t_end))
     return sim_fail(s, DM_EINVAL, "a run needs a limit: collisions, events or time");
   if (t_end < s->base + s->now) return DM_OK;   /* that time is past: nothing to do */
+  uint64_t collisions = lim->collisions ? lim->collisions : UINT64_MAX;
   for (;;) {
-    if (lim->collisions && s->tot.collisions >= lim->collisions) return DM_OK;
+    if (s->tot.collisions >= collisions) return DM_OK;
     if (lim->events && s->tot.events >= lim->events) return DM_OK;
-    int32_t i = cal_top(&s->cal);
-    double t = i >= 0 ? s->cal.node[i].key : NEVER;
-    if (s->base + t > t_end) {               /* t_end is finite here */
+    uint64_t done;
+    int why = run_events(s, events_to_next_check(s, lim), collisions, t_end, &done);
+    s->events_since_rebase += done;
+    if (s->guard.window) s->guard.count += done;
+    if (why == RAN_TO_END) {
       advance_to(s, t_end - s->base);
       return DM_OK;
     }
-    if (!isfinite(t))
+    if (why == RAN_OUT)
       return sim_fail(s, DM_EINVAL, s->n ? "no event will ever happen: every particle is at rest"
                                          : "no event will ever happen: there are no particles");
-    do_event(s, i, t);
-    if (++s->events_since_rebase >= s->rebase_every) rebase(s);
+    if (why == RAN_TO_LIMIT) return DM_OK;
+    /* RAN_ALL: one of the checks is due, in the order of one event's */
+    if (s->events_since_rebase >= s->rebase_every) rebase(s);
     if ((s->tot.events & 4095) == 0 && lim->interrupt && *lim->interrupt)
       return sim_fail(s, DM_EINTERRUPTED, "interrupted");
-    if (s->guard.window && ++s->guard.count >= s->guard.window) {
+    if (s->guard.window && s->guard.count >= s->guard.window) {
       dm_status st = check_guard(s, lim);
       if (st != DM_OK) return st;
     }
