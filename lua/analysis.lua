@@ -16,15 +16,14 @@
 -- eps = (N - 2 n)/(2N) for n = 0..N in the left compartment, so a
 -- histogram of n is the exact distribution, with no binning to choose.
 
+local demon = require "demon"
 local stats = require "demon.stats"
 
 local M = {}
 
--- eps of n particles on the left out of N (0 when N = 0).
-function M.eps(n, N)
-  if N == 0 then return 0 end
-  return (N - 2 * n) / (2 * N)
-end
+-- eps of n particles on the left out of N (0 when N = 0): the engine's
+-- formula (demon.asymmetry_of), the one sim:asymmetry() and the view use.
+function M.eps(n, N) return demon.asymmetry_of(N, n) end
 
 -- The distribution of eps from weights[n + 1] for n = 0..N (samples or
 -- times at N_left = n).  Empty entries are dropped.

@@ -1,8 +1,9 @@
 /*
 ** demon.c — the `demon` module (demon.new, demon.load, demon.version,
-** demon.errorhandler),
+** demon.errorhandler, demon.asymmetry_of),
 ** and the one call that gives a Lua state everything (demon_openlibs).
 */
+#include <limits.h>
 #include <unistd.h>
 #include <lauxlib.h>
 #include <lualib.h>
@@ -17,8 +18,20 @@ static void push_executable(lua_State *L) {
   else lua_pushnil(L);
 }
 
+/* demon.asymmetry_of(N, N_left): eps of a population counted elsewhere
+   (a histogram of N_left), by the engine's one formula. */
+static int asymmetry_of(lua_State *L) {
+  lua_Integer n = luaL_checkinteger(L, 1), left = luaL_checkinteger(L, 2);
+  if (n < 0 || n > LONG_MAX) return luaL_argerror(L, 1, "expected a number of particles N >= 0");
+  if (left < 0 || left > n)
+    return luaL_argerror(L, 2, lua_pushfstring(L, "expected 0 <= N_left <= N = %I, got %I", n, left));
+  lua_pushnumber(L, dm_asymmetry_of((long)n, (long)left));
+  return 1;
+}
+
 static const luaL_Reg functions[] = {
   {"new", dl_new},
+  {"asymmetry_of", asymmetry_of},
   {"load", dl_load},
   {"errorhandler", demon_msghandler},
   {NULL, NULL}

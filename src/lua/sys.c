@@ -6,13 +6,15 @@
 **   sys.mkdir(path)                  --> true | nil, message   (as mkdir -p)
 **   sys.list(path)                   --> { names, sorted } | nil, message
 **   sys.cores()                      --> the cores this process may use
-**   sys.spawn(argv [, { log = FILE }])  --> pid | nil, message
+**   sys.isatty(io.stderr)            --> true when that file is a terminal
+**   sys.spawn(argv [, { log = FILE, dir = DIR }])  --> pid | nil, message
 **   sys.wait(pid or { pids } [, seconds])  --> pid, code, signal | nil (time out)
 **   sys.kill(pid [, "TERM"])         --> true | nil, message
 **
 ** A spawned process leads a session and process group of its own (as
 ** setsid(1) makes it), reads /dev/null, and writes both its outputs to
-** FILE when given: a Ctrl-C at the terminal reaches only this process,
+** FILE when given, and runs in the folder DIR when given (FILE is named
+** from where demon runs, before it moves): a Ctrl-C at the terminal reaches only this process,
 ** which decides what to stop, and sys.kill reaches the whole group.
 ** sys.wait reaps only the processes it is given — never a child of
 ** io.popen — and sleeps until one of them ends (SIGCHLD), a signal
@@ -21,7 +23,7 @@
 ** Mistakes in the arguments raise; what the system refuses comes back as
 ** nil and a message naming the file or process and the reason
 ** ("cannot make the folder out/x: Permission denied").  Refused under
-** demon --safe, but sys.cores.
+** demon --safe, but sys.cores and sys.isatty.
 */
 #define _GNU_SOURCE              /* sched_getaffinity, CPU_COUNT */
 #include <dirent.h>
@@ -128,6 +130,18 @@ static int sys_cores(lua_State *L) {
   return 1;
 }
 
+/* ** Terminals **********************************************************/
+
+/* Whether a Lua file (io.stderr, io.stdout, ...) is a terminal: the
+   library draws a progress line in place there, and writes whole lines
+   to a log. */
+static int sys_isatty(lua_State *L) {
+  luaL_Stream *stream = luaL_checkudata(L, 1, LUA_FILEHANDLE);
+  if (stream->closef == NULL) return luaL_argerror(L, 1, "expected an open file, got a closed one");
+  lua_pushboolean(L, isatty(fileno(stream->f)));
+  return 1;
+}
+
 /* ** Signals by name ****************************************************/
 
 static const struct {
@@ -170,13 +184,18 @@ static pid_t check_pid(lua_State *L, int idx) {
    which step failed and errno.  Nothing comes when exec succeeds (the
    pipe closes on exec). */
 typedef struct {
-  int step;                      /* 0: the log file, 1: exec */
+  int step;                      /* 0: the log file, 1: exec, 2: the folder */
   int why;
 } start_failure;
 
+/* The options of sys.spawn: where its outputs go, where it runs. */
+typedef struct {
+  const char *log, *dir;
+} spawn_options;
+
 /* In the child, which never returns to Lua: exec, or _exit after saying
    why not (demon has one thread, so any call is safe after fork). */
-static void become(char *const argv[], const char *log, int report) {
+static void become(char *const argv[], spawn_options o, int report) {
   sigset_t none;
   sigemptyset(&none);
   sigprocmask(SIG_SETMASK, &none, NULL);
@@ -187,11 +206,14 @@ static void become(char *const argv[], const char *log, int report) {
     dup2(in, STDIN_FILENO);
     close(in);
   }
-  int out = log ? open(log, O_WRONLY | O_CREAT | O_TRUNC, 0666) : -1;
-  if (log && out < 0) {
+  int out = o.log ? open(o.log, O_WRONLY | O_CREAT | O_TRUNC, 0666) : -1;
+  if (o.log && out < 0) {
+    f.why = errno;
+  } else if (o.dir && chdir(o.dir) != 0) {
+    f.step = 2;
     f.why = errno;
   } else {
-    if (log) {
+    if (o.log) {
       dup2(out, STDOUT_FILENO);
       dup2(out, STDERR_FILENO);
       if (out > STDERR_FILENO) close(out);
@@ -226,22 +248,31 @@ static char **check_argv(lua_State *L, int idx) {
   return argv;
 }
 
-static const char *check_log(lua_State *L, int idx) {
-  if (lua_isnoneornil(L, idx)) return NULL;
+/* A file or folder name of the options table at idx, or NULL. */
+static const char *optional_name(lua_State *L, int idx, const char *key, const char *expected) {
+  lua_getfield(L, idx, key);
+  const char *name = lua_tostring(L, -1);
+  if (!lua_isnil(L, -1) && (lua_type(L, -1) != LUA_TSTRING || *name == '\0'))
+    luaL_argerror(L, idx, lua_pushfstring(L, "%s: expected %s", key, expected));
+  lua_pop(L, 1);                               /* still in the table */
+  return name;
+}
+
+static spawn_options check_spawn_options(lua_State *L, int idx) {
+  spawn_options o = {NULL, NULL};
+  if (lua_isnoneornil(L, idx)) return o;
   luaL_checktype(L, idx, LUA_TTABLE);
   lua_pushnil(L);
   while (lua_next(L, idx)) {
     lua_pop(L, 1);
-    if (lua_type(L, -1) != LUA_TSTRING || strcmp(lua_tostring(L, -1), "log") != 0)
-      luaL_argerror(L, idx, lua_pushfstring(L, "unknown option '%s' (the option is log)",
+    const char *k = lua_type(L, -1) == LUA_TSTRING ? lua_tostring(L, -1) : "";
+    if (strcmp(k, "log") != 0 && strcmp(k, "dir") != 0)
+      luaL_argerror(L, idx, lua_pushfstring(L, "unknown option '%s' (the options are log, dir)",
                                             luaL_tolstring(L, -1, NULL)));
   }
-  lua_getfield(L, idx, "log");
-  const char *log = lua_tostring(L, -1);
-  if (!lua_isnil(L, -1) && (lua_type(L, -1) != LUA_TSTRING || *log == '\0'))
-    luaL_argerror(L, idx, "log: expected a file name");
-  lua_pop(L, 1);                               /* still in the table */
-  return log;
+  o.log = optional_name(L, idx, "log", "a file name");
+  o.dir = optional_name(L, idx, "dir", "a folder name");
+  return o;
 }
 
 /* A SIGCHLD ignored (inherited so) or SA_NOCLDWAIT would let the kernel
@@ -258,7 +289,7 @@ static void allow_waiting(void) {
 
 static int sys_spawn(lua_State *L) {
   dl_refuse_in_sandbox(L, "demon.sys.spawn");
-  const char *log = check_log(L, 2);
+  spawn_options o = check_spawn_options(L, 2);
   char **argv = check_argv(L, 1);
   allow_waiting();
   int report[2];
@@ -266,7 +297,7 @@ static int sys_spawn(lua_State *L) {
   fcntl(report[0], F_SETFD, FD_CLOEXEC);
   fcntl(report[1], F_SETFD, FD_CLOEXEC);
   pid_t pid = fork();
-  if (pid == 0) become(argv, log, report[1]);
+  if (pid == 0) become(argv, o, report[1]);
   int why = errno;
   close(report[1]);
   if (pid < 0) {
@@ -280,7 +311,8 @@ static int sys_spawn(lua_State *L) {
   close(report[0]);
   if (got == (ssize_t)sizeof f) {              /* it never started: reap it */
     while (waitpid(pid, NULL, 0) < 0 && errno == EINTR) {}
-    if (f.step == 0) return fail_errno(L, "cannot write", log, f.why);
+    if (f.step == 0) return fail_errno(L, "cannot write", o.log, f.why);
+    if (f.step == 2) return fail_errno(L, "cannot run in the folder", o.dir, f.why);
     return fail_errno(L, "cannot run", argv[0], f.why);
   }
   lua_pushinteger(L, pid);
@@ -401,7 +433,8 @@ static int sys_kill(lua_State *L) {
 }
 
 static const luaL_Reg functions[] = {
-  {"mkdir", sys_mkdir}, {"list", sys_list}, {"cores", sys_cores}, {"spawn", sys_spawn},
+  {"mkdir", sys_mkdir}, {"list", sys_list}, {"cores", sys_cores}, {"isatty", sys_isatty},
+  {"spawn", sys_spawn},
   {"wait", sys_wait},   {"kill", sys_kill}, {NULL, NULL}};
 
 int dl_open_sys(lua_State *L) {

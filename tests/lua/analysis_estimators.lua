@@ -39,6 +39,19 @@ local function normal(x, m, s) return math.exp(-0.5 * ((x - m) / s) ^ 2) end
 near(A.eps(0, N), 0.5, 0, "eps(0, N)")
 near(A.eps(N, N), -0.5, 0, "eps(N, N)")
 near(A.eps(N // 2, N), 0, 0, "eps(N/2, N)")
+near(A.eps(0, 0), 0, 0, "eps(0, 0): no particles, no asymmetry")
+for n = 0, 7 do near(A.eps(n, 7), -A.eps(7 - n, 7), 0, "eps(n, N) = -eps(N - n, N)") end
+check(not pcall(A.eps, 4, 3), "eps(4, 3): more on the left than in all is refused")
+do  -- the same rule as the engine's sim:asymmetry(), exactly
+  local sim = demon.new { species = { { name = "a", mass = 1, diameter = 1, count = 37 },
+                                      { name = "b", mass = 2, diameter = 1, count = 12 } },
+                          packing = 0.02, separators = { { x = 0.5, from = 0.4, to = 1 } }, seed = 3 }
+  local counts, eps, by = sim:counts(), sim:asymmetry()
+  check(A.eps(counts[1].total, 49) == eps, "eps of the counts = sim:asymmetry(), got %.17g and %.17g",
+        A.eps(counts[1].total, 49), eps)
+  check(A.eps(counts[1].b, 12) == by.b, "eps of species b's counts = sim:asymmetry()")
+  sim:close()
+end
 do
   local sw, mean, mean_abs, sd = A.moments{ x = { -0.2, 0.1, 0.3 }, w = { 1, 2, 1 } }
   near(sw, 4, 0, "moments: weight")

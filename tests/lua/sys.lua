@@ -114,13 +114,33 @@ assert(not ok and got:find("interrupted"), "Ctrl-C: " .. tostring(got))
 assert(sys.wait(killer) == killer)
 assert(sys.kill(slow, "KILL") and select(3, sys.wait(slow)) == "SIGKILL")
 
+-- dir: the program runs in that folder; the log is named from here
+local pwd_log = base .. "/pwd.log"
+local pwd = assert(sys.spawn({ "pwd" }, { log = pwd_log, dir = base .. "/a/b" }))
+assert(select(2, sys.wait(pwd)) == 0)
+assert(slurp(pwd_log) == base .. "/a/b\n", "spawn in dir: " .. slurp(pwd_log))
+expect_fail("^cannot run in the folder " .. base:gsub("%p", "%%%0") .. "/none: No such file or directory$",
+            sys.spawn({ "true" }, { dir = base .. "/none" }))
+expect_error("dir: expected a folder name", sys.spawn, { "true" }, { dir = "" })
+
+-- isatty: a file or a pipe is no terminal; a closed file is a mistake
+local plain <close> = assert(io.open(base .. "/a/file", "r"))
+assert(sys.isatty(plain) == false, "a file is not a terminal")
+local pipe = io.popen("true")
+assert(sys.isatty(pipe) == false, "a pipe is not a terminal")
+pipe:close()
+expect_error("expected an open file", sys.isatty, pipe)
+expect_error("FILE%* expected", sys.isatty, "stderr")
+local tty = io.open("/dev/tty", "r")       -- only where there is a terminal
+if tty then assert(sys.isatty(tty) == true, "/dev/tty is a terminal") tty:close() end
+
 -- refusals and mistakes
 expect_fail("^cannot run /no/such/program: No such file or directory$", sys.spawn { "/no/such/program" })
 expect_fail("^cannot write /no/such/dir/log: No such file or directory$",
             sys.spawn({ "true" }, { log = "/no/such/dir/log" }))
 expect_error("empty list", sys.spawn, {})
 expect_error("item 2: expected a string, got table", sys.spawn, { "true", {} })
-expect_error("unknown option 'logs'", sys.spawn, { "true" }, { logs = "x" })
+expect_error("unknown option 'logs' %(the options are log, dir%)", sys.spawn, { "true" }, { logs = "x" })
 expect_error("unknown signal 'NOPE'", sys.kill, 12345, "NOPE")
 expect_error("expected a process id", sys.kill, 0)
 expect_error("expected a process id", sys.wait, { 1, "x" })
