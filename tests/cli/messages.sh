@@ -109,7 +109,7 @@ EOF
 run sweep work.lua --grid N=1,2 --seeds 2 --out S --jobs 2 --quiet
 check "a sweep runs" 0 "" 
 run sweep work.lua --grid N=3 --set cpp=10 --out S --quiet
-check "a folder holding another sweep" 1 "^demon: sweep: S holds another sweep" 
+check "a folder holding another sweep" 1 "^demon: demon.sweep.run: S holds another sweep" 
 grep -q "traceback" err && { failed=$((failed + 1)); echo "FAIL: another sweep: a traceback"; sed 's/^/    /' err; } ||
   passed=$((passed + 1))
 run sweep work.lua --grid N=1:x:1 --out T
@@ -123,13 +123,13 @@ run sweep work.lua --seeds x --out T
 check "--seeds not a number" 2 "demon sweep: --seeds x: "
 
 run merge nonexistent
-check "merge of a folder that does not exist" 1 "^demon: merge: no such folder: nonexistent$" one-line
+check "merge of a folder that does not exist" 1 "^demon: demon.sweep.merge: no such folder: nonexistent$" one-line
 : >plain
 run merge plain
-check "merge of a file" 1 "^demon: merge: plain is not a folder$" one-line
+check "merge of a file" 1 "^demon: demon.sweep.merge: plain is not a folder$" one-line
 mkdir empty
 run merge empty
-check "merge of a folder without results" 1 "^demon: merge: no sweep results .* in empty$" one-line
+check "merge of a folder without results" 1 "^demon: demon.sweep.merge: no sweep results .* in empty$" one-line
 
 # point.lua: a grid value that is not a number says which and why.
 run "$src/scenarios/paper/point.lua" N=abc

@@ -1,0 +1,293 @@
+-- sweep_jobs.lua — the running half of `demon sweep` (lua/sweep.lua): the
+-- sweep's folder and its record, one task in this process, and the job
+-- manager that runs the missing tasks K at a time, each its own process.
+--
+--   local jobs = require "demon.sweep_jobs"
+--   jobs.prepare(cfg)             -- DIR and DIR/logs made, DIR/sweep.txt checked and written
+--   jobs.run_task(cfg, task)      --> true | false (the reason on standard error)
+--   jobs.run(cfg)                 --> the number of tasks that failed
+--
+-- run_task is the one place that gives a script the globals a task's
+-- script reads — `arg` and `demon.params` — and it puts back what was
+-- there once the script has run.
+
+local demon = require "demon"
+local atomic = require "demon.atomic"
+local sys = require "demon.sys"
+local plan = require "demon.sweep_plan"
+
+local M = {}
+
+local function exists(path)
+  local f = io.open(path, "r")
+  if f then f:close() return true end
+  return false
+end
+
+local function mkdir(path)
+  local ok, err = sys.mkdir(path)
+  if not ok then error("demon.sweep.run: " .. err, 0) end
+end
+
+-- ** The folder and its record (DIR/sweep.txt) *********************************
+
+local function describe(cfg)
+  local lines = { "script = " .. (cfg.script:match("[^/]+$") or cfg.script) }
+  for _, kv in ipairs(cfg.set) do lines[#lines + 1] = "set " .. kv[1] .. " = " .. kv[2] end
+  return table.concat(lines, "\n")
+end
+
+local function record(cfg)
+  local text = { describe(cfg), "\n# grid:" }
+  for _, g in ipairs(cfg.grid) do text[#text + 1] = " " .. g[1] .. "=" .. table.concat(g[2], ",") end
+  text[#text + 1] = " seeds=" .. table.concat(cfg.seeds, ",") .. "\n"
+  return table.concat(text)
+end
+
+-- Make the folder; refuse one that holds another sweep (another script or
+-- other fixed values), and record this one.
+function M.prepare(cfg)
+  mkdir(cfg.out .. "/logs")
+  local path, want = cfg.out .. "/sweep.txt", describe(cfg)
+  local f, have = io.open(path, "r"), nil
+  if f then
+    have = f:read("a")
+    f:close()
+    local fixed = have:gsub("\n# .*$", ""):gsub("\n+$", "")
+    if fixed ~= want then
+      error("demon.sweep.run: " .. cfg.out .. " holds another sweep (see its sweep.txt):\n" .. fixed ..
+            "\nthis one is:\n" .. want .. "\nuse another --out", 0)
+    end
+  end
+  local text = record(cfg)
+  if text == have then return end     -- nothing to write (the folder may be read-only)
+  -- every task of a sweep run by GNU parallel writes it: each through its
+  -- own temporary file
+  local ok, err = atomic.write(path, text)
+  if not ok then error("demon.sweep.run: " .. err, 0) end
+end
+
+-- ** One task, in this process ******************************************************
+
+local function token()
+  local f = io.open("/proc/self/stat", "r")
+  local pid = f and f:read("*n")
+  if f then f:close() end
+  return tostring(pid or math.random(1, 1e9)) .. "-" .. tostring(os.time())
+end
+
+-- A script may write side files beside its result: out .. "." .. EXT
+-- (EXT letters, digits, underscores), e.g. point.lua's .joint and
+-- .series.  They become DIR/NAME.EXT, renamed before the result is
+-- stored, so that a result never stands without its side files (a task
+-- whose result is missing runs again, and writes them again).
+local function side_files(tmp)
+  local dir, base = tmp:match("^(.*)/([^/]*)$")
+  local list = {}
+  for _, name in ipairs(sys.list(dir) or {}) do
+    local ext = name:sub(1, #base + 1) == base .. "." and name:sub(#base + 2)
+    if ext and ext:match("^[%w_]+$") then list[#list + 1] = { path = dir .. "/" .. name, ext = ext } end
+  end
+  return list
+end
+
+local function move_side_files(cfg, task, tmp)
+  for _, f in ipairs(side_files(tmp)) do
+    local dest = cfg.out .. "/" .. task.name .. "." .. f.ext
+    local ok, err = os.rename(f.path, dest)
+    if not ok then return false, "cannot store the side file " .. dest .. ": " .. tostring(err) end
+  end
+  return true
+end
+
+local function remove_side_files(tmp)
+  for _, f in ipairs(side_files(tmp)) do os.remove(f.path) end
+end
+
+-- The script's arguments KEY=VALUE and the same values in demon.params
+-- (numbers where they are numbers): the fixed ones, the task's, seed, out.
+local function task_arguments(cfg, task, out)
+  local params, args = {}, {}
+  local function put(k, v)
+    params[k] = tonumber(v) or v
+    args[#args + 1] = k .. "=" .. v
+  end
+  for _, kv in ipairs(cfg.set) do put(kv[1], kv[2]) end
+  for _, kv in ipairs(task.values) do put(kv[1], kv[2]) end
+  put("seed", tostring(task.seed))
+  put("out", out)
+  return args, params
+end
+
+-- Run the script as `demon SCRIPT ARGS...` would, with demon.params set
+-- while it runs.  Returns true, or false and the error.
+local function run_script(script, args, params)
+  local saved_arg, saved_params = arg, demon.params
+  demon.params = params
+  arg = { [0] = script }
+  for i, a in ipairs(args) do arg[i] = a end
+  local chunk, err = loadfile(script)
+  local ok = chunk ~= nil
+  if ok then ok, err = xpcall(chunk, demon.errorhandler, table.unpack(args)) end
+  arg, demon.params = saved_arg, saved_params
+  collectgarbage()
+  return ok, err
+end
+
+-- The result the script wrote to tmp, stored as the task's file with its
+-- `# sweep =` line, its side files first.  Returns true, or false and why.
+local function store_result(cfg, task, tmp)
+  local f = io.open(tmp, "r")
+  if not f then return false, "the script wrote no result to out=" .. tmp end
+  local body = f:read("a")
+  f:close()
+  local moved, why = move_side_files(cfg, task, tmp)
+  if not moved then
+    os.remove(tmp)
+    return false, why
+  end
+  local line = {}
+  for _, kv in ipairs(task.values) do line[#line + 1] = kv[1] .. "=" .. kv[2] end
+  line[#line + 1] = "seed=" .. task.seed
+  local written, err = atomic.write(plan.result_path(cfg, task), "# sweep = " .. table.concat(line, " ") .. "\n" .. body)
+  os.remove(tmp)
+  return written, err
+end
+
+-- Run one task here, unless its result exists.  What went wrong goes to
+-- standard error as `sweep: NAME: why` (the job manager reads it back).
+function M.run_task(cfg, task)
+  if exists(plan.result_path(cfg, task)) then
+    if not cfg.quiet then io.stderr:write("sweep: ", task.name, ": done already\n") end
+    return true
+  end
+  mkdir(cfg.out .. "/logs")
+  local tmp = cfg.out .. "/logs/" .. task.name .. "." .. token() .. ".run"
+  local ok, err = run_script(cfg.script, task_arguments(cfg, task, tmp))
+  if ok then
+    ok, err = store_result(cfg, task, tmp)
+  else
+    os.remove(tmp)
+    remove_side_files(tmp)
+  end
+  if not ok then io.stderr:write("sweep: ", task.name, ": ", tostring(err), "\n") end
+  return ok
+end
+
+-- ** The job manager ************************************************************
+
+-- Start task t, its output into its log; it leads a process group of
+-- its own (demon.sys), so that stopping it stops whatever it started.
+local function launch(cfg, t)
+  local log = cfg.out .. "/logs/" .. t.name .. ".log"
+  local pid, err = sys.spawn(plan.task_argv(cfg, t.index), { log = log })
+  if not pid then error("demon.sweep.run: " .. t.name .. ": " .. err, 0) end
+  return { task = t, pid = pid, log = log }
+end
+
+-- Why a run failed, from its log: the first line of the error it reported.
+local function reason(log, name)
+  local f = io.open(log, "r")
+  if not f then return nil end
+  local why
+  for line in f:lines() do
+    why = line:match("^sweep: " .. name:gsub("%p", "%%%0") .. ": (.+)$") or line:match("^demon: (.+)$")
+    if why then break end
+  end
+  f:close()
+  return why
+end
+
+local function duration(s)
+  if s ~= s or s == math.huge then return "?" end
+  if s < 90 then return string.format("%.0f s", s) end
+  if s < 5400 then return string.format("%.0f min", s / 60) end
+  return string.format("%.1f h", s / 3600)
+end
+
+-- What the job manager says on standard error: on a terminal one line
+-- redrawn in place, in a log one line per run done.
+local Report = {}
+Report.__index = Report
+
+local function report(cfg, total, skipped, todo)
+  return setmetatable({ quiet = cfg.quiet, tty = sys.isatty(io.stderr), total = total, skipped = skipped,
+                        todo = todo, done = 0, failed = 0, start = os.time(), shown = -1 }, Report)
+end
+
+function Report:say(s, always)
+  if self.quiet and not always then return end
+  if self.tty then io.stderr:write("\r\27[K", s) else io.stderr:write(s, "\n") end
+  io.stderr:flush()
+end
+
+function Report:progress(running)
+  if not self.tty and self.shown == self.done then return end
+  self.shown = self.done
+  local rate = self.done > 0 and self.done / math.max(os.time() - self.start, 1) or 0
+  local left = rate > 0 and (self.todo - self.done) / rate or math.huge
+  self:say(string.format("sweep: %d/%d done (%d skipped, %d failed), %d running, %.1f runs/min, %s left",
+                         self.skipped + self.done, self.total, self.skipped, self.failed, running, rate * 60,
+                         self.done == self.todo and "0 s" or duration(left)))
+end
+
+-- Run r ended with code (128 + the signal if a signal killed it).
+function Report:ended(cfg, r, code, signal)
+  self.done = self.done + 1
+  if code == 0 and exists(plan.result_path(cfg, r.task)) then return end
+  self.failed = self.failed + 1
+  local why = reason(r.log, r.task.name)
+  self:say(string.format("sweep: %s failed (%s)%s; see %s\n", r.task.name,
+                         signal and ("killed by " .. signal) or ("exit " .. code), why and (": " .. why) or "",
+                         r.log), true)
+end
+
+-- Keep `jobs` tasks of todo running until all have ended.
+local function manage(cfg, todo, jobs, rep, running)
+  local next_task = 1
+  while next_task <= #todo or #running > 0 do
+    while #running < jobs and next_task <= #todo do
+      running[#running + 1] = launch(cfg, todo[next_task])
+      next_task = next_task + 1
+    end
+    rep:progress(#running)
+    local pids = {}
+    for k, r in ipairs(running) do pids[k] = r.pid end
+    -- asleep until a run ends (on a terminal at most a second, for the
+    -- progress line's clock); Ctrl-C and SIGTERM raise "interrupted"
+    local pid, code, signal = sys.wait(pids, rep.tty and 1 or nil)
+    if pid then
+      for k, r in ipairs(running) do
+        if r.pid == pid then rep:ended(cfg, table.remove(running, k), code, signal) break end
+      end
+    elseif code then
+      error("demon.sweep.run: " .. code, 0)
+    end
+  end
+end
+
+-- Run every missing task, cfg.jobs at a time.  Returns the number that
+-- failed.  An error (Ctrl-C included) stops the runs under way.
+function M.run(cfg)
+  M.prepare(cfg)
+  local tasks = plan.tasks(cfg)
+  local todo = plan.missing(cfg, tasks)
+  local jobs = cfg.jobs or sys.cores()
+  local rep = report(cfg, #tasks, #tasks - #todo, #todo)
+  if not cfg.quiet then
+    io.stderr:write(string.format("sweep: %d tasks in %s, %d done already, %d to run, %d at a time\n",
+                                  #tasks, cfg.out, #tasks - #todo, #todo, jobs))
+  end
+  local running = {}
+  local ok, err = pcall(manage, cfg, todo, jobs, rep, running)
+  if not ok then
+    for _, r in ipairs(running) do sys.kill(r.pid, "TERM") end
+    if rep.tty then io.stderr:write("\n") end
+    error(err, 0)
+  end
+  rep:progress(0)
+  if rep.tty and not cfg.quiet then io.stderr:write("\n") end
+  return rep.failed
+end
+
+return M

@@ -1,0 +1,277 @@
+-- sweep_plan.lua — the planning half of `demon sweep` (lua/sweep.lua): the
+-- command line, the grid and its tasks, and the command that runs a task.
+-- Nothing here runs or writes anything.
+--
+--   local plan = require "demon.sweep_plan"
+--   plan.values("200:2000:200")      --> { "200", "400", ... } | nil, why
+--   local cfg = plan.parse(args)     -- raises { usage_error = message }
+--   local cfg = plan.normalise{ script =, grid =, seeds =, set =, out = }
+--   plan.tasks(cfg)                  --> { { index, values, seed, name }, ... }
+--   plan.missing(cfg, tasks)         --> the tasks whose result is not there
+--   plan.task_argv(cfg, i), plan.task_command(cfg, i)
+
+local demon = require "demon"
+
+local M = {}
+
+local function quote(s) return "'" .. tostring(s):gsub("'", "'\\''") .. "'" end
+
+local function exists(path)
+  local f = io.open(path, "r")
+  if f then f:close() return true end
+  return false
+end
+
+-- ** Grids and tasks *********************************************************
+
+-- A number as the text of a file name: whole numbers without a point.
+function M.number_text(v)
+  if math.type(v) == "integer" then return string.format("%d", v) end
+  if v == math.floor(v) and math.abs(v) < 2 ^ 53 then return string.format("%d", math.floor(v)) end
+  return (string.format("%.10g", v))
+end
+
+-- "a:b:step" (inclusive) -> list of strings, or nil and what is wrong.
+local function range(a, b, step)
+  local x, y, s = tonumber(a), tonumber(b), tonumber(step)
+  if not x then return nil, "FROM '" .. a .. "' is not a number (expected FROM:TO:STEP)" end
+  if not y then return nil, "TO '" .. b .. "' is not a number (expected FROM:TO:STEP)" end
+  if not s then return nil, "STEP '" .. step .. "' is not a number (expected FROM:TO:STEP)" end
+  if not (s > 0 and s < math.huge) then return nil, "STEP must be > 0 and finite" end
+  if x > y then return nil, "FROM is above TO, so the range holds no values" end
+  local list = {}
+  local n = math.floor((y - x) / s + 1e-9)
+  for i = 0, n do list[#list + 1] = M.number_text(x + i * s) end
+  return list
+end
+
+-- "a:b:step" (inclusive), "v1,v2,...", or one value -> list of strings;
+-- or nil and what is wrong with spec.
+function M.values(spec)
+  local a, b, step = spec:match("^([^:]*):([^:]*):([^:]*)$")
+  if not a then a, b = spec:match("^([^:]*):([^:]*)$"); step = a and "1" end
+  if a then return range(a, b, step) end
+  local list = {}
+  for v in spec:gmatch("[^,]+") do list[#list + 1] = v end
+  if #list == 0 then return nil, "no values" end
+  return list
+end
+
+-- The task of one grid point (point: { {key, text} ... }) and one seed.
+local function task(point, seed, index)
+  local values, parts = {}, {}
+  for i, kv in ipairs(point) do
+    values[i] = kv
+    parts[i] = kv[1] .. "=" .. kv[2]
+  end
+  parts[#parts + 1] = "seed=" .. seed
+  return { index = index, values = values, seed = seed, name = table.concat(parts, "_") }
+end
+
+-- The tasks of a sweep, in order: every grid point (the last axis varying
+-- fastest), then every seed.  Each is { index, values = { {key, text} ... },
+-- seed, name }.
+function M.tasks(cfg)
+  local tasks, point = {}, {}
+  local function rec(axis)
+    if axis > #cfg.grid then
+      for _, seed in ipairs(cfg.seeds) do tasks[#tasks + 1] = task(point, seed, #tasks + 1) end
+      return
+    end
+    local key, list = cfg.grid[axis][1], cfg.grid[axis][2]
+    for _, v in ipairs(list) do
+      point[axis] = { key, tostring(v) }
+      rec(axis + 1)
+    end
+    point[axis] = nil
+  end
+  rec(1)
+  return tasks
+end
+
+function M.result_path(cfg, t) return cfg.out .. "/" .. t.name .. ".dat" end
+
+-- The tasks of the list whose result is not there yet.
+function M.missing(cfg, tasks)
+  local todo = {}
+  for _, t in ipairs(tasks) do if not exists(M.result_path(cfg, t)) then todo[#todo + 1] = t end end
+  return todo
+end
+
+-- A sweep given from a script, as the command line gives it: values as
+-- text, the fixed values as a list sorted by key.
+function M.normalise(given)
+  local cfg = {}
+  for k, v in pairs(given) do cfg[k] = v end
+  cfg.grid, cfg.seeds, cfg.set = {}, {}, {}
+  for _, g in ipairs(given.grid or {}) do
+    local list = {}
+    for i, v in ipairs(g[2]) do list[i] = type(v) == "number" and M.number_text(v) or tostring(v) end
+    cfg.grid[#cfg.grid + 1] = { g[1], list }
+  end
+  for i, s in ipairs(given.seeds or { 1 }) do cfg.seeds[i] = math.tointeger(s) or s end
+  local set = given.set or {}
+  if set[1] == nil and next(set) then                   -- a plain table of fixed values
+    for k, v in pairs(set) do cfg.set[#cfg.set + 1] = { k, tostring(v) } end
+    table.sort(cfg.set, function(a, b) return a[1] < b[1] end)
+  else
+    for i, kv in ipairs(set) do cfg.set[i] = { kv[1], tostring(kv[2]) } end
+  end
+  return cfg
+end
+
+-- ** The command line ***********************************************************
+
+M.usage = [=[
+usage: demon sweep SCRIPT [--grid KEY=SPEC]... [--seeds SPEC] [--set KEY=VALUE]...
+                          [--out DIR] [--jobs K] [--tasks | --task I] [--demon PATH] [--quiet]
+                          [--slurm [--partition P] [--time T] [--cpus-per-task C]]
+       demon merge DIR [-o FILE]
+
+Runs SCRIPT once per grid point and seed, each in its own process, K at a
+time (default: every core), and keeps each result in DIR (default
+out/sweep-SCRIPTNAME).  SPEC is FROM:TO:STEP (inclusive), a list V1,V2,...
+or one value; --seeds S means seeds 1..S.  The script gets KEY=VALUE,
+seed=S and out=FILE as arguments (and as demon.params) and must write its
+result to FILE.  Runs whose result exists are skipped: a killed sweep
+resumes.  --tasks prints one command per task (for GNU parallel or a batch
+system); --task I runs task I alone (1-based, e.g. $SLURM_ARRAY_TASK_ID).
+--slurm submits the missing tasks to Slurm as one job array (array task I
+is task I; sbatch's --partition, --time and --cpus-per-task passed through),
+prints the job id and returns; logs in DIR/logs/slurm-JOB_I.log.
+`demon merge DIR` gathers the results into one table on standard output,
+one block per run, two blank lines apart (gnuplot: `index K` is run K).
+]=]
+
+-- A mistake on the command line: the caller prints it with the usage.
+local function die(msg) error({ usage_error = msg }, 0) end
+
+local function whole(text, least)
+  local n = math.tointeger(tonumber(text))
+  if n and n >= least then return n end
+end
+
+local function grid_option(cfg, v)
+  local k, spec = v:match("^([%w_]+)=(.+)$")
+  if not k then die("--grid expects KEY=SPEC, got '" .. v .. "'") end
+  if k == "seed" or k == "out" then die("--grid: '" .. k .. "' is set by the sweep (use --seeds)") end
+  local list, why = M.values(spec)
+  if not list then die("--grid " .. k .. "=" .. spec .. ": " .. why) end
+  cfg.grid[#cfg.grid + 1] = { k, list }
+end
+
+local function seeds_option(cfg, s)
+  cfg.seeds = {}
+  if s:match("^%d+$") then
+    for k = 1, tonumber(s) do cfg.seeds[k] = k end
+    if #cfg.seeds == 0 then die("--seeds 0: a sweep needs at least one seed") end
+    return
+  end
+  local list, why = M.values(s)
+  if not list then die("--seeds " .. s .. ": " .. why) end
+  for _, v in ipairs(list) do
+    local seed = whole(v, 0)
+    if not seed then die("--seeds " .. s .. ": '" .. v .. "' is not a seed (a whole number >= 0)") end
+    cfg.seeds[#cfg.seeds + 1] = seed
+  end
+end
+
+local function slurm_time(cfg, v)
+  if not require("demon.slurm").valid_time(v) then
+    die("--time expects a Slurm time limit (MINUTES, HH:MM:SS, DAYS-HH:MM or UNLIMITED), got '" .. v .. "'")
+  end
+  cfg.time = v
+end
+
+-- The options that take a value: option -> function(cfg, value).
+local with_value = {
+  ["--grid"] = grid_option,
+  ["--seeds"] = seeds_option,
+  ["--set"] = function(cfg, v)
+    local k, x = v:match("^([%w_]+)=(.*)$")
+    if not k then die("--set expects KEY=VALUE") end
+    cfg.set[#cfg.set + 1] = { k, x }
+  end,
+  ["--out"] = function(cfg, v) cfg.out = v end,
+  ["--jobs"] = function(cfg, v) cfg.jobs = whole(v, 1) or die("--jobs expects a whole number >= 1") end,
+  ["--task"] = function(cfg, v) cfg.task = math.tointeger(tonumber(v)) or die("--task expects a task number") end,
+  ["--demon"] = function(cfg, v) cfg.demon = v end,
+  ["--partition"] = function(cfg, v)
+    if not v:match("^[%w_.-]+$") then die("--partition expects a partition name, got '" .. v .. "'") end
+    cfg.partition = v
+  end,
+  ["--time"] = slurm_time,
+  ["--cpus-per-task"] = function(cfg, v)
+    cfg.cpus_per_task = whole(v, 1) or die("--cpus-per-task expects a whole number >= 1, got '" .. v .. "'")
+  end,
+}
+local flags = { ["--tasks"] = "list", ["--slurm"] = "slurm", ["--quiet"] = "quiet", ["--help"] = "help" }
+local short = { ["-g"] = "--grid", ["-o"] = "--out", ["-j"] = "--jobs", ["-q"] = "--quiet", ["-h"] = "--help" }
+
+-- Options that go only with others.
+local function check_combinations(cfg)
+  local passed = cfg.partition and "--partition" or cfg.time and "--time" or cfg.cpus_per_task and "--cpus-per-task"
+  if passed and not cfg.slurm then die(passed .. " is an option of --slurm") end
+  if cfg.slurm and (cfg.list or cfg.task) then die("--slurm submits the tasks: it does not go with --tasks or --task") end
+end
+
+-- The command line of `demon sweep` -> cfg; a mistake raises
+-- { usage_error = message }.
+function M.parse(args)
+  local cfg = { grid = {}, set = {}, quiet = false }
+  local i = 1
+  while i <= #args do
+    local a = short[args[i]] or args[i]
+    if with_value[a] then
+      i = i + 1
+      if args[i] == nil then die("'" .. args[i - 1] .. "' needs a value") end
+      with_value[a](cfg, args[i])
+    elseif flags[a] then cfg[flags[a]] = true
+    elseif a:sub(1, 1) == "-" then die("unknown option '" .. a .. "'")
+    elseif not cfg.script then cfg.script = a
+    else die("unexpected argument '" .. a .. "'") end
+    i = i + 1
+  end
+  if cfg.help then return cfg end
+  if not cfg.script then die("no script given") end
+  check_combinations(cfg)
+  cfg.seeds = cfg.seeds or { 1 }
+  cfg.out = cfg.out or ("out/sweep-" .. (cfg.script:match("([^/]+)%.lua$") or "runs"))
+  return cfg
+end
+
+-- ** The command of a task ******************************************************
+
+-- The words of task i's command, each { text, plain }: a plain word goes
+-- into a shell command as it is (options, numbers, and i itself, which
+-- may be a shell expression such as "$SLURM_ARRAY_TASK_ID"), any other
+-- quoted.
+local function task_words(cfg, i)
+  local words = { { cfg.demon or demon.executable or "demon" }, { "sweep", true }, { cfg.script } }
+  local function add(option, value, plain)
+    words[#words + 1] = { option, true }
+    words[#words + 1] = { value, plain }
+  end
+  for _, g in ipairs(cfg.grid) do add("--grid", g[1] .. "=" .. table.concat(g[2], ",")) end
+  add("--seeds", table.concat(cfg.seeds, ","), true)
+  for _, kv in ipairs(cfg.set) do add("--set", kv[1] .. "=" .. kv[2]) end
+  add("--out", cfg.out)
+  add("--task", tostring(i), true)
+  return words
+end
+
+-- The program and arguments of task i, for the job manager.
+function M.task_argv(cfg, i)
+  local argv = {}
+  for k, w in ipairs(task_words(cfg, i)) do argv[k] = w[1] end
+  return argv
+end
+
+-- The same as one shell command (for --tasks and the Slurm script).
+function M.task_command(cfg, i)
+  local parts = {}
+  for k, w in ipairs(task_words(cfg, i)) do parts[k] = w[2] and w[1] or quote(w[1]) end
+  return table.concat(parts, " ")
+end
+
+return M
