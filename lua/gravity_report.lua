@@ -8,6 +8,8 @@
 --   report.folder(opt.outdir)                    -- made if need be
 --   report.figure(opt.outdir, "eggers.gp", script) --> true when the PNGs were drawn
 --
+-- The command line and the figure runner are lua/figure.lua's, shared
+-- with the paper's scripts.
 -- Command line of every scenario:  demon scenarios/NAME.lua [quick|smoke] [seed=N] [OUTDIR]
 -- (OUTDIR defaults to out/NAME), the scenario's own words (`words`) and its
 -- own integer settings key=N (`values`, with their defaults).
@@ -16,34 +18,41 @@
 -- Data files themselves are written with demon.columns (a `#` header with
 -- every parameter, the seed and the version; written whole or not at all).
 
+local figure = require "demon.figure"
+
 local M = {}
 
+-- An integer >= 0 of key=N, or an error naming the argument.
+local function count(key, text)
+  local v = math.tointeger(tonumber(text))
+  if not v or v < 0 then
+    error("demon.gravity_report.options: " .. key .. "=N needs an integer N >= 0, got '" .. key .. "=" .. text .. "'", 3)
+  end
+  return v
+end
+
+-- The command line (demon.figure's grammar) of the scenario `name`:
+-- { quick, smoke, seed, outdir }, its words set to true, its values
+-- (key -> default) read as integers >= 0.
 function M.options(args, name, words, values)
-  local opt = { quick = false, seed = 1, outdir = "out/" .. name }
+  local expected = "quick, smoke, seed=N or an output folder"
+  local cl = figure.command_line(args, { words = words, fn = "demon.gravity_report.options", level = 2,
+                                         expected = expected })
+  local opt = { quick = cl.mode ~= "full", smoke = cl.mode == "smoke" or nil, seed = 1,
+                outdir = cl.out or ("out/" .. name) }
   for k, v in pairs(values or {}) do opt[k] = v end
-  for i = 1, #(args or {}) do
-    local a = args[i]
-    if a == "quick" then opt.quick = true
-    elseif a == "smoke" then opt.quick, opt.smoke = true, true
-    elseif words and words[a] then opt[a] = true
-    elseif a == "full" then opt.quick = false
-    elseif a:match("^seed=") then
-      opt.seed = math.tointeger(tonumber(a:sub(6)))
-      if not opt.seed or opt.seed < 0 then error(name .. ": seed=N needs an integer N >= 0, got '" .. a .. "'", 2) end
-    elseif a:match("^outdir=") then opt.outdir = a:sub(8)
-    elseif values and a:match("^[%w_]+=") and values[a:match("^([%w_]+)=")] ~= nil then
-      local key = a:match("^([%w_]+)=")
-      local v = math.tointeger(tonumber(a:sub(#key + 2)))
-      if not v or v < 0 then error(name .. ": " .. key .. "=N needs an integer N >= 0, got '" .. a .. "'", 2) end
-      opt[key] = v
-    elseif a:match("^%-") or a:match("=") then
-      error(name .. ": unknown argument '" .. a .. "' (expected quick, smoke, seed=N or an output folder)", 2)
-    else opt.outdir = a end
+  for w in pairs(cl.words) do opt[w] = true end
+  for _, kv in ipairs(cl.keys) do
+    local key, v = kv[1], kv[2]
+    if key == "seed" then opt.seed = count(key, v)
+    elseif key == "outdir" then opt.outdir = v
+    elseif values and values[key] ~= nil then opt[key] = count(key, v)
+    else
+      error("demon.gravity_report.options: unknown argument '" .. key .. "=" .. v .. "' (expected " .. expected .. ")", 2)
+    end
   end
   return opt
 end
-
-local function quoted(path) return "'" .. path:gsub("'", "'\\''") .. "'" end
 
 -- Make the folder (and its parents).  Files already there with the names
 -- a scenario writes are replaced; say so rather than do it silently.
@@ -53,30 +62,12 @@ function M.folder(dir)
     probe:close()
     io.stderr:write("# note: " .. dir .. " exists; its data files and figures of this scenario are replaced\n")
   end
-  local ok = os.execute("mkdir -p " .. quoted(dir))
-  if not ok then error("cannot make the folder " .. dir, 2) end
-  return dir
+  return figure.folder(dir, 2)
 end
 
-function M.have_gnuplot()
-  return os.execute("command -v gnuplot >/dev/null 2>&1") == true
-end
-
--- Write the gnuplot script `name` into dir (whole or not at all) and, when
--- gnuplot is there and DEMON_NO_GNUPLOT is not set, run it from dir (the
--- script reads and writes files by their bare names).
-function M.figure(dir, name, script)
-  local path = dir .. "/" .. name
-  require("demon.output").atomic_write(path, script)
-  if os.getenv("DEMON_NO_GNUPLOT") then return false end
-  if not M.have_gnuplot() then
-    io.stderr:write("# gnuplot not found: " .. path .. " is written but not drawn\n")
-    return false
-  end
-  local ok = os.execute("cd " .. quoted(dir) .. " && gnuplot " .. quoted(name))
-  if not ok then io.stderr:write("# gnuplot failed on " .. path .. "\n") end
-  return ok == true
-end
+-- Write the gnuplot script `name` into dir (whole or not at all) and run
+-- it from dir (demon.figure.gnuplot).  True when the figures were drawn.
+M.figure = figure.gnuplot
 
 -- A time-weighted histogram's mode after a 3-point running mean (the
 -- lattice of populations is fine enough that single bins are noisy).

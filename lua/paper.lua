@@ -8,7 +8,9 @@
 --   local fig = paper.figure(opt)                              -- the figures' style, size=paper|slide
 --   fig:draw("fig3.gp", fig:head("fig3.png", 1500, 480) .. text) -- writes it, renders PNG if it can
 
+local demon = require "demon"
 local columns = require "demon.columns"
+local figure = require "demon.figure"
 
 local M = {}
 
@@ -80,28 +82,21 @@ end
 
 -- ** The command line of a figure script **********************************
 
--- Parse `[quick|smoke|full] [OUTDIR] [key=value ...]` (any order; a word
--- with no '=' that is not a mode is the folder).  Returns a table: mode,
--- out (default out/NAME, NAME the script's name), size (of the figures:
--- paper, the default, or slide; see paper.figure), and every key=value,
--- values as numbers when they are numbers.  defaults[mode] (a table) and
--- defaults (plain keys) fill what is not given.
+-- Parse `[quick|smoke|full] [OUTDIR] [key=value ...]` (any order; the
+-- grammar of demon.figure: a word with no '=' that is not a mode is the
+-- folder).  Returns a table: mode, out (default out/NAME, NAME the
+-- script's name), size (of the figures: paper, the default, or slide; see
+-- paper.figure), and every key=value, values as numbers when they are
+-- numbers.  defaults[mode] (a table) and defaults (plain keys) fill what
+-- is not given.  The folder is made.
 function M.options(arg, defaults)
   defaults = defaults or {}
-  local script = (arg and arg[0]) or "figure"
-  local name = script:match("([^/]+)%.lua$") or "figure"
-  local o = { mode = "full", name = name, script = script, given = {} }
-  for i = 1, (arg and #arg or 0) do
-    local a = arg[i]
-    local k, v = a:match("^([%w_]+)=(.*)$")
-    if k then
-      o[k] = tonumber(v) or v
-      o.given[k] = true
-    elseif a == "quick" or a == "smoke" or a == "full" then
-      o.mode = a
-    else
-      o.out = a
-    end
+  local cl = figure.command_line(arg, { fn = "demon.paper.options", level = 2,
+                                        expected = "quick, smoke, full, key=value or an output folder" })
+  local o = { mode = cl.mode, name = cl.name, script = cl.script, out = cl.out, given = {} }
+  for _, kv in ipairs(cl.keys) do
+    o[kv[1]] = tonumber(kv[2]) or kv[2]
+    o.given[kv[1]] = true
   end
   local function fill(t)
     for k, v in pairs(t or {}) do if o[k] == nil and type(v) ~= "table" then o[k] = v end end
@@ -110,10 +105,11 @@ function M.options(arg, defaults)
   fill(defaults)
   o.size = o.size or "paper"
   if not M.sizes[o.size] then
-    error(string.format("%s: size=%s: expected size=paper (the default) or size=slide", name, tostring(o.size)), 0)
+    error(string.format("demon.paper.options: size=%s: expected size=paper (the default) or size=slide",
+                        tostring(o.size)), 2)
   end
-  o.out = o.out or ("out/" .. name)
-  M.mkdir(o.out)
+  o.out = o.out or ("out/" .. o.name)
+  figure.folder(o.out, 2)
   return o
 end
 
@@ -123,37 +119,11 @@ function M.here(arg)
   return s:match("^(.*)/[^/]*$") or "."
 end
 
-local function quote(s) return "'" .. tostring(s):gsub("'", "'\\''") .. "'" end
-M.quote = quote
+-- Make a folder and its parents (demon.figure.folder).
+function M.mkdir(path) return figure.folder(path, 2) end
 
-function M.mkdir(path)
-  local ok = os.execute("mkdir -p " .. quote(path))
-  if not ok then error("cannot make the folder " .. path, 2) end
-end
-
-function M.have_gnuplot()
-  if M._gnuplot == nil then
-    M._gnuplot = os.execute("command -v gnuplot >/dev/null 2>&1") == true
-  end
-  return M._gnuplot
-end
-
--- Write the gnuplot script NAME into dir and, when gnuplot is installed,
--- run it there (the script names its data files relative to dir and
--- writes its PNG there).  What gnuplot says goes to NAME's log (fig8.gp:
--- fig8.log), one per script, so that a folder with two figures keeps
--- both logs.  Returns true if it rendered.
-function M.gnuplot(dir, name, text)
-  local path = dir .. "/" .. name
-  local f = assert(io.open(path, "w"))
-  f:write(text)
-  f:close()
-  if not M.have_gnuplot() or os.getenv("DEMON_NO_GNUPLOT") then return false end
-  local log = (name:match("^(.*)%.gp$") or name) .. ".log"
-  local ok = os.execute("cd " .. quote(dir) .. " && gnuplot " .. quote(name) .. " 2>" .. quote(log))
-  if not ok then io.stderr:write("gnuplot failed on " .. path .. " (see " .. dir .. "/" .. log .. ")\n") end
-  return ok == true
-end
+-- Write the gnuplot script NAME into dir and run it there (demon.figure.gnuplot).
+M.gnuplot = figure.gnuplot
 
 -- ** The figures' style ******************************************************
 --
