@@ -214,7 +214,7 @@ end
 -- number of flips (counting the censored ends; the maximum likelihood
 -- estimate for an exponential law). }
 function M.flips(t, x, opts)
-  local h = assert(opts and opts.h, "analysis.flips: opts.h (the threshold) required")
+  local h = assert(opts and opts.h, "demon.analysis.flips: opts.h (the threshold) required")
   local state, since = 0, nil
   local r = { flips = {}, residences = {}, h = h }
   for i = 1, #x do

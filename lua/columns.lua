@@ -18,6 +18,7 @@
 -- demon.output.atomic_write), so a file that exists is whole; a write that
 -- fails is an error naming PATH and leaves what PATH held.
 
+local demon = require "demon"
 local atomic = require "demon.atomic"
 
 local M = {}
@@ -58,7 +59,7 @@ function M.header(h)
     lines[#lines + 1] = string.format("# %s = %s", kv[1], value_text(kv[2]))
     seen[kv[1]] = true
   end
-  if not seen.demon then lines[#lines + 1] = "# demon = " .. (demon and demon.version or "?") end
+  if not seen.demon then lines[#lines + 1] = "# demon = " .. demon.version end
   lines[#lines + 1] = "# " .. table.concat(h.names, " ")
   return table.concat(lines, "\n") .. "\n"
 end
@@ -67,7 +68,7 @@ local function format_row(row, formats, n)
   local parts = {}
   for i = 1, n do
     local v = row[i]
-    if v == nil then error("columns: row with " .. #row .. " values for " .. n .. " columns", 3) end
+    if v == nil then error("demon.columns.row: row with " .. #row .. " values for " .. n .. " columns", 3) end
     if type(v) == "number" then
       local f = formats and formats[i]
       if f then parts[i] = string.format(f, v)
@@ -88,39 +89,39 @@ writer.__index = writer
 -- it until close); header = { title, params, names, formats }.
 -- formats[i] is an optional string.format pattern for column i.  A write
 -- that fails (a full disk, the file size limit) removes the temporary
--- file and raises "columns: cannot write PATH: why": no partial file ever
+-- file and raises "demon.columns.FN: cannot write PATH: why": no partial file ever
 -- takes PATH's place, and what PATH held is left as it was.
-local function cannot_write(self, err, level)
+local function cannot_write(self, fn, err, level)
   if self.f then self.f:abandon() end
   self.f = nil
-  error("columns: " .. err, level + 1)
+  error("demon.columns." .. fn .. ": " .. err, level + 1)
 end
 
-local function put(self, ...)
+local function put(self, fn, ...)
   local ok, err = self.f:write(...)
-  if not ok then cannot_write(self, err, 3) end
+  if not ok then cannot_write(self, fn, err, 3) end
 end
 
 function M.open(path, header)
-  assert(type(header) == "table" and type(header.names) == "table", "columns.open: header.names required")
+  assert(type(header) == "table" and type(header.names) == "table", "demon.columns.open: header.names required")
   local f, err = atomic.open(path)
-  if not f then error("columns.open: " .. err, 2) end
+  if not f then error("demon.columns.open: " .. err, 2) end
   local w = setmetatable({ f = f, path = path, n = #header.names, formats = header.formats, rows = 0 }, writer)
-  put(w, M.header(header))
+  put(w, "open", M.header(header))
   return w
 end
 
 function writer:row(values)
-  put(self, format_row(values, self.formats, self.n), "\n")
+  put(self, "row", format_row(values, self.formats, self.n), "\n")
   self.rows = self.rows + 1
 end
 
 -- A blank line (gnuplot: a break between curves of one block).
-function writer:blank() put(self, "\n") end
+function writer:blank() put(self, "blank", "\n") end
 
 function writer:flush()
   local ok, err = self.f:flush()
-  if not ok then cannot_write(self, err, 2) end
+  if not ok then cannot_write(self, "flush", err, 2) end
 end
 
 -- Finish the file: on disk, and renamed over PATH.
@@ -129,7 +130,7 @@ function writer:close()
   local f = self.f
   self.f = nil
   local ok, err = f:close()
-  if not ok then error("columns: " .. err, 2) end
+  if not ok then error("demon.columns.close: " .. err, 2) end
 end
 
 -- Give up: PATH stays as it was.
@@ -155,7 +156,7 @@ function M.write(path, t)
     end
   end
   local ok, err = atomic.write(path, table.concat(parts, "\n") .. "\n")
-  if not ok then error("columns.write: " .. err, 2) end
+  if not ok then error("demon.columns.write: " .. err, 2) end
   return path
 end
 
@@ -180,7 +181,7 @@ end
 -- Values read as numbers where they are numbers; "nan" is NaN.
 function M.read(path)
   local f, err = io.open(path, "r")
-  if not f then error("columns.read: " .. err, 2) end
+  if not f then error("demon.columns.read: " .. err, 2) end
   local t = { params = {}, order = {}, names = {}, rows = {}, columns = {} }
   local comments = {}
   for line in f:lines() do

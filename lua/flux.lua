@@ -45,10 +45,10 @@ local function key(a, b) return a * 1048576 + b end
 -- header holds N_heavy and N_light).
 function M.record(t)
   local p, c = t.params, t.columns
-  local N1 = assert(p.N_heavy or p.N1, "flux.record: the header has no N_heavy")
-  local N2 = assert(p.N_light or p.N2, "flux.record: the header has no N_light")
+  local N1 = assert(p.N_heavy or p.N1, "demon.flux.record: the header has no N_heavy")
+  local N2 = assert(p.N_light or p.N2, "demon.flux.record: the header has no N_light")
   for _, k in ipairs { "n1", "n2", "time", "out_left_1", "out_left_2", "out_right_1", "out_right_2" } do
-    if not c[k] then error("flux.record: no column " .. k .. " (expected a .joint file of point.lua)", 2) end
+    if not c[k] then error("demon.flux.record: no column " .. k .. " (expected a .joint file of point.lua)", 2) end
   end
   return { N1 = N1, N2 = N2, n1 = c.n1, n2 = c.n2, time = c.time,
            out_left_1 = c.out_left_1, out_left_2 = c.out_left_2,
@@ -135,7 +135,7 @@ end
 -- departures are Poisson; chisq / dof > 1 says by how much they are not).
 function M.fit(map, k, opts)
   opts = opts or {}
-  assert(k == 1 or k == 2, "flux.fit: species 1 or 2")
+  assert(k == 1 or k == 2, "demon.flux.fit: species 1 or 2")
   local degree = opts.degree or 3
   local min_count = opts.min_count or 0
   local scale = opts.scale
@@ -162,7 +162,7 @@ function M.fit(map, k, opts)
     end
   end
   if #X <= #terms or total == 0 then
-    error(string.format("flux.fit: %d states with departures of species %d (%d in all), need more than %d terms",
+    error(string.format("demon.flux.fit: %d states with departures of species %d (%d in all), need more than %d terms",
                         #X, k, total, #terms), 2)
   end
   -- IRLS from the constant rate that fits the total

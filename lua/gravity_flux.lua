@@ -105,7 +105,7 @@ guard.__index = guard
 
 -- guard(sim, { temperature =, tally =, height = the box height })
 function M.guard(sim, opts)
-  assert(type(opts) == "table" and opts.temperature, "flux.guard: temperature required")
+  assert(type(opts) == "table" and opts.temperature, "demon.gravity_flux.guard: temperature required")
   local mass = {}
   for _, sp in ipairs(sim:species()) do mass[sp.name] = sp.mass end
   local _, H = sim:box()

@@ -19,7 +19,7 @@
 
 local M = {}
 
-local function fail(fn, msg) error("gravity_walls." .. fn .. ": " .. msg, 3) end
+local function fail(fn, msg) error("demon.gravity_walls." .. fn .. ": " .. msg, 3) end
 
 local function number(fn, t, key, lo, hi, default)
   local v = t[key]

@@ -172,7 +172,7 @@ end
 -- as row[NAME].eta_l etc.
 function M.profiles(g)
   local nx, ny = g.nx, g.ny
-  assert(nx % 2 == 0, "measure.profiles: nx must be even (the separator is at S/2)")
+  assert(nx % 2 == 0, "demon.measure.profiles: nx must be even (the separator is at S/2)")
   local half = nx // 2
   local rows = {}
   local sets = { "all" }
@@ -220,7 +220,7 @@ function M.contact(kind)
       return 1 / (1 - eta) + (9 / 16) * eta / (1 - eta) ^ 2 * (si * sj / sij) * (m1 / m2)
     end
   end
-  error("measure.contact: expected 'one', 'henderson' or a function, got " .. tostring(kind), 2)
+  error("demon.measure.contact: expected 'one', 'henderson' or a function, got " .. tostring(kind), 2)
 end
 
 -- The paper's equation of state (eq. eos, d = 2) in every bin:
@@ -402,7 +402,7 @@ local element = { "H", "He", "Li", "Be", "B", "C", "N", "O", "F", "Ne", "Na", "M
 
 function M.trajectory(path)
   local f, err = require("demon.atomic").open(path)
-  if not f then error("measure.trajectory: " .. err, 2) end
+  if not f then error("demon.measure.trajectory: " .. err, 2) end
   return setmetatable({ f = f, path = path, frames = 0 }, trajectory)
 end
 
@@ -416,7 +416,7 @@ local function species_columns(sim)
 end
 
 local function written(ok, err)
-  if not ok then error("measure.trajectory: " .. err, 3) end
+  if not ok then error("demon.measure.trajectory: " .. err, 3) end
 end
 
 function trajectory:frame(sim)

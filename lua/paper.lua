@@ -51,7 +51,7 @@ function M.system(p)
   })
   if ok then return sim end
   -- a value the caller gave that demon.new refuses: the caller's mistake
-  if type(sim) == "string" and sim:match("^demon%.new: ") then error("paper.system: " .. sim, 2) end
+  if type(sim) == "string" and sim:match("^demon%.new: ") then error("demon.paper.system: " .. sim, 2) end
   error(sim, 0)
 end
 
@@ -144,7 +144,7 @@ M.colours = { heavy = "#b2182b", light = "#2166ac", all = "#404040" }
 
 local function size_of(size)
   local s = M.sizes[size or "paper"]
-  if not s then error("paper: size=" .. tostring(size) .. ": expected size=paper or size=slide", 3) end
+  if not s then error("demon.paper.figure: size=" .. tostring(size) .. ": expected size=paper or size=slide", 3) end
   return s
 end
 
@@ -271,7 +271,7 @@ function M.sweep_points(opt, dir, Ns, ratios, seeds, arg)
   local failed = sweep.run { script = M.point_script(arg), grid = { { "N", Ns }, { "ratio", ratios } },
                              seeds = list, set = set, out = dir, jobs = opt.jobs,
                              quiet = opt.quiet == 1 }
-  if failed > 0 then error(failed .. " runs failed; see " .. dir .. "/logs", 0) end
+  if failed > 0 then error("demon.paper.sweep_points: " .. failed .. " runs failed; see " .. dir .. "/logs", 0) end
 end
 
 -- Read every point.lua result in dir, grouped by (N, ratio):
@@ -415,7 +415,7 @@ local function point_side(result_path, ext, fn)
   local main = columns.read(result_path)
   local list = " " .. tostring(main.params.side_files or "") .. " "
   if not list:find(" " .. ext .. " ", 1, true) then
-    error(string.format("paper.%s: %s has no .%s side file (not a result of point.lua, or from " ..
+    error(string.format("demon.paper.%s: %s has no .%s side file (not a result of point.lua, or from " ..
                         "before its side files: run it again)", fn, result_path, ext), 3)
   end
   return columns.read((result_path:gsub("%.dat$", "")) .. "." .. ext)

@@ -9,7 +9,10 @@
 --   --> { sim =, title =, caption =, keys = { { char =, help =, label =, fn = }, ... } }
 --
 -- Errors are strings that start with "watch: " and name the field, raised
--- at level 0 (no position: the field is the place).
+-- at level 0 (no position: the field is the place).  Not the library's
+-- `demon.MODULE.fn: ` style: they are shown in the view's message line,
+-- beside the view's own `watch: ` messages (src/tui/script.c), and the
+-- longest must fit one line of it.
 
 local M = {}
 

@@ -93,7 +93,7 @@ check "an error inside lua/*.lua: a traceback" 1 "^demon: lua/columns\.lua:[0-9]
 run -e 'local c = require "demon.columns"
 c.open("'"$tmp"'/no/such/folder/x.dat", { names = { "a" } })'
 check "a library call's mistake: the caller's line, one line" 1 \
-  "^demon: \(command line\):2: columns\.open: .*no/such/folder" one-line
+  "^demon: \(command line\):2: demon\.columns\.open: .*no/such/folder" one-line
 
 timeout 20 "$demon" --help >out 2>&1
 if grep -q -- "--traceback" out && grep -q "DEMON_TRACEBACK" out; then passed=$((passed + 1))

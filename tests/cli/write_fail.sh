@@ -164,8 +164,8 @@ for how in fsize readonly; do
   "$demon" -e 'assert(demon.load("s/x.demon"):count() == 200)' 2>err && ok ||
     fail "sim:save, $how: the old checkpoint does not load: $(cat err)"
   whole_file_fails "atomic_write, $how" $how "$atomic" s/x.txt old.txt "demon.output.atomic_write"
-  whole_file_fails "columns.write, $how" $how "$columns" s/x.dat old.dat "columns.write"
-  whole_file_fails "columns.open, $how" $how "$stream" s/x.dat old.dat "columns(\.open)?"
+  whole_file_fails "columns.write, $how" $how "$columns" s/x.dat old.dat "demon\.columns\.write"
+  whole_file_fails "columns.open, $how" $how "$stream" s/x.dat old.dat "demon\.columns\.(open|row|close)"
 done
 whole_file_fails "open_series over an old file, read-only" readonly "$series" s/x.dat old.dat "demon.output.open_series"
 (ulimit -f 8; exec "$demon" -e "local P = 's/series.dat'; $series") >/dev/null 2>err
