@@ -11,6 +11,7 @@
 local demon = require "demon"
 local columns = require "demon.columns"
 local figure = require "demon.figure"
+local sys = require "demon.sys"
 
 local M = {}
 
@@ -236,14 +237,9 @@ function M.note(fmt, ...)
   return s
 end
 
--- Seconds since an arbitrary origin (wall clock when date is there).
-function M.clock()
-  local p = io.popen("date +%s.%N 2>/dev/null")
-  local t = p and tonumber(p:read("*l") or "")
-  if p then p:close() end
-  return t or os.time()
-end
-
+-- Seconds since an arbitrary origin, for how long a figure took
+-- (demon.sys's monotonic clock).
+function M.clock() return sys.clock() end
 
 -- ** Runs of scenarios/paper/point.lua ***************************************
 

@@ -18,11 +18,7 @@ local plan = require "demon.sweep_plan"
 
 local M = {}
 
-local function exists(path)
-  local f = io.open(path, "r")
-  if f then f:close() return true end
-  return false
-end
+local exists = plan.exists
 
 local function mkdir(path)
   local ok, err = sys.mkdir(path)

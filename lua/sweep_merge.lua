@@ -7,6 +7,7 @@
 
 local columns = require "demon.columns"
 local sys = require "demon.sys"
+local exists = require("demon.sweep_plan").exists
 
 local M = {}
 
@@ -43,12 +44,6 @@ function M.results(dir)
     end
   end
   return list
-end
-
-local function exists(path)
-  local f = io.open(path, "r")
-  if f then f:close() return true end
-  return false
 end
 
 -- The results' tables, each checked to have the values and columns of the first.

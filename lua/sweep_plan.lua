@@ -16,7 +16,8 @@ local M = {}
 
 local function quote(s) return "'" .. tostring(s):gsub("'", "'\\''") .. "'" end
 
-local function exists(path)
+-- Whether the file (or, as DIR/., the folder) can be opened.
+function M.exists(path)
   local f = io.open(path, "r")
   if f then f:close() return true end
   return false
@@ -94,7 +95,7 @@ function M.result_path(cfg, t) return cfg.out .. "/" .. t.name .. ".dat" end
 -- The tasks of the list whose result is not there yet.
 function M.missing(cfg, tasks)
   local todo = {}
-  for _, t in ipairs(tasks) do if not exists(M.result_path(cfg, t)) then todo[#todo + 1] = t end end
+  for _, t in ipairs(tasks) do if not M.exists(M.result_path(cfg, t)) then todo[#todo + 1] = t end end
   return todo
 end
 

@@ -7,6 +7,7 @@
 **   sys.list(path)                   --> { names, sorted } | nil, message
 **   sys.cores()                      --> the cores this process may use
 **   sys.isatty(io.stderr)            --> true when that file is a terminal
+**   sys.clock()                      --> seconds of the monotonic clock
 **   sys.spawn(argv [, { log = FILE, dir = DIR }])  --> pid | nil, message
 **   sys.wait(pid or { pids } [, seconds])  --> pid, code, signal | nil (time out)
 **   sys.kill(pid [, "TERM"])         --> true | nil, message
@@ -23,7 +24,7 @@
 ** Mistakes in the arguments raise; what the system refuses comes back as
 ** nil and a message naming the file or process and the reason
 ** ("cannot make the folder out/x: Permission denied").  Refused under
-** demon --safe, but sys.cores and sys.isatty.
+** demon --safe, but sys.cores, sys.isatty and sys.clock.
 */
 #define _GNU_SOURCE              /* sched_getaffinity, CPU_COUNT */
 #include <dirent.h>
@@ -139,6 +140,13 @@ static int sys_isatty(lua_State *L) {
   luaL_Stream *stream = luaL_checkudata(L, 1, LUA_FILEHANDLE);
   if (stream->closef == NULL) return luaL_argerror(L, 1, "expected an open file, got a closed one");
   lua_pushboolean(L, isatty(fileno(stream->f)));
+  return 1;
+}
+
+/* The monotonic clock (util/clock.c), for how long something took: it
+   never jumps with the wall clock. */
+static int sys_clock(lua_State *L) {
+  lua_pushnumber(L, util_monotonic_seconds());
   return 1;
 }
 
@@ -433,7 +441,7 @@ static int sys_kill(lua_State *L) {
 }
 
 static const luaL_Reg functions[] = {
-  {"mkdir", sys_mkdir}, {"list", sys_list}, {"cores", sys_cores}, {"isatty", sys_isatty},
+  {"mkdir", sys_mkdir}, {"list", sys_list}, {"cores", sys_cores}, {"isatty", sys_isatty}, {"clock", sys_clock},
   {"spawn", sys_spawn},
   {"wait", sys_wait},   {"kill", sys_kill}, {NULL, NULL}};
 

@@ -134,6 +134,14 @@ expect_error("FILE%* expected", sys.isatty, "stderr")
 local tty = io.open("/dev/tty", "r")       -- only where there is a terminal
 if tty then assert(sys.isatty(tty) == true, "/dev/tty is a terminal") tty:close() end
 
+-- clock: monotonic, in seconds (a sleep of 0.2 s takes at least 0.2 s of it)
+local t0 = sys.clock()
+local nap = assert(sys.spawn { "sleep", "0.2" })
+assert(sys.wait(nap) == nap)
+local t1 = sys.clock()
+assert(t1 - t0 >= 0.2 and t1 - t0 < 30, "clock: sleep 0.2 took " .. (t1 - t0) .. " s")
+assert(sys.clock() >= t1, "clock: never goes back")
+
 -- refusals and mistakes
 expect_fail("^cannot run /no/such/program: No such file or directory$", sys.spawn { "/no/such/program" })
 expect_fail("^cannot write /no/such/dir/log: No such file or directory$",
