@@ -8,7 +8,10 @@
 --   local fig = paper.figure(opt)                              -- the figures' style, size=paper|slide
 --   fig:draw("fig3.gp", fig:head("fig3.png", 1500, 480) .. text) -- writes it, renders PNG if it can
 
+local demon = require "demon"
 local columns = require "demon.columns"
+local figure = require "demon.figure"
+local sys = require "demon.sys"
 
 local M = {}
 
@@ -49,7 +52,7 @@ function M.system(p)
   })
   if ok then return sim end
   -- a value the caller gave that demon.new refuses: the caller's mistake
-  if type(sim) == "string" and sim:match("^demon%.new: ") then error("paper.system: " .. sim, 2) end
+  if type(sim) == "string" and sim:match("^demon%.new: ") then error("demon.paper.system: " .. sim, 2) end
   error(sim, 0)
 end
 
@@ -80,28 +83,21 @@ end
 
 -- ** The command line of a figure script **********************************
 
--- Parse `[quick|smoke|full] [OUTDIR] [key=value ...]` (any order; a word
--- with no '=' that is not a mode is the folder).  Returns a table: mode,
--- out (default out/NAME, NAME the script's name), size (of the figures:
--- paper, the default, or slide; see paper.figure), and every key=value,
--- values as numbers when they are numbers.  defaults[mode] (a table) and
--- defaults (plain keys) fill what is not given.
+-- Parse `[quick|smoke|full] [OUTDIR] [key=value ...]` (any order; the
+-- grammar of demon.figure: a word with no '=' that is not a mode is the
+-- folder).  Returns a table: mode, out (default out/NAME, NAME the
+-- script's name), size (of the figures: paper, the default, or slide; see
+-- paper.figure), and every key=value, values as numbers when they are
+-- numbers.  defaults[mode] (a table) and defaults (plain keys) fill what
+-- is not given.  The folder is made.
 function M.options(arg, defaults)
   defaults = defaults or {}
-  local script = (arg and arg[0]) or "figure"
-  local name = script:match("([^/]+)%.lua$") or "figure"
-  local o = { mode = "full", name = name, script = script, given = {} }
-  for i = 1, (arg and #arg or 0) do
-    local a = arg[i]
-    local k, v = a:match("^([%w_]+)=(.*)$")
-    if k then
-      o[k] = tonumber(v) or v
-      o.given[k] = true
-    elseif a == "quick" or a == "smoke" or a == "full" then
-      o.mode = a
-    else
-      o.out = a
-    end
+  local cl = figure.command_line(arg, { fn = "demon.paper.options", level = 2,
+                                        expected = "quick, smoke, full, key=value or an output folder" })
+  local o = { mode = cl.mode, name = cl.name, script = cl.script, out = cl.out, given = {} }
+  for _, kv in ipairs(cl.keys) do
+    o[kv[1]] = tonumber(kv[2]) or kv[2]
+    o.given[kv[1]] = true
   end
   local function fill(t)
     for k, v in pairs(t or {}) do if o[k] == nil and type(v) ~= "table" then o[k] = v end end
@@ -110,10 +106,11 @@ function M.options(arg, defaults)
   fill(defaults)
   o.size = o.size or "paper"
   if not M.sizes[o.size] then
-    error(string.format("%s: size=%s: expected size=paper (the default) or size=slide", name, tostring(o.size)), 0)
+    error(string.format("demon.paper.options: size=%s: expected size=paper (the default) or size=slide",
+                        tostring(o.size)), 2)
   end
-  o.out = o.out or ("out/" .. name)
-  M.mkdir(o.out)
+  o.out = o.out or ("out/" .. o.name)
+  figure.folder(o.out, 2)
   return o
 end
 
@@ -123,37 +120,11 @@ function M.here(arg)
   return s:match("^(.*)/[^/]*$") or "."
 end
 
-local function quote(s) return "'" .. tostring(s):gsub("'", "'\\''") .. "'" end
-M.quote = quote
+-- Make a folder and its parents (demon.figure.folder).
+function M.mkdir(path) return figure.folder(path, 2) end
 
-function M.mkdir(path)
-  local ok = os.execute("mkdir -p " .. quote(path))
-  if not ok then error("cannot make the folder " .. path, 2) end
-end
-
-function M.have_gnuplot()
-  if M._gnuplot == nil then
-    M._gnuplot = os.execute("command -v gnuplot >/dev/null 2>&1") == true
-  end
-  return M._gnuplot
-end
-
--- Write the gnuplot script NAME into dir and, when gnuplot is installed,
--- run it there (the script names its data files relative to dir and
--- writes its PNG there).  What gnuplot says goes to NAME's log (fig8.gp:
--- fig8.log), one per script, so that a folder with two figures keeps
--- both logs.  Returns true if it rendered.
-function M.gnuplot(dir, name, text)
-  local path = dir .. "/" .. name
-  local f = assert(io.open(path, "w"))
-  f:write(text)
-  f:close()
-  if not M.have_gnuplot() or os.getenv("DEMON_NO_GNUPLOT") then return false end
-  local log = (name:match("^(.*)%.gp$") or name) .. ".log"
-  local ok = os.execute("cd " .. quote(dir) .. " && gnuplot " .. quote(name) .. " 2>" .. quote(log))
-  if not ok then io.stderr:write("gnuplot failed on " .. path .. " (see " .. dir .. "/" .. log .. ")\n") end
-  return ok == true
-end
+-- Write the gnuplot script NAME into dir and run it there (demon.figure.gnuplot).
+M.gnuplot = figure.gnuplot
 
 -- ** The figures' style ******************************************************
 --
@@ -174,7 +145,7 @@ M.colours = { heavy = "#b2182b", light = "#2166ac", all = "#404040" }
 
 local function size_of(size)
   local s = M.sizes[size or "paper"]
-  if not s then error("paper: size=" .. tostring(size) .. ": expected size=paper or size=slide", 3) end
+  if not s then error("demon.paper.figure: size=" .. tostring(size) .. ": expected size=paper or size=slide", 3) end
   return s
 end
 
@@ -266,14 +237,9 @@ function M.note(fmt, ...)
   return s
 end
 
--- Seconds since an arbitrary origin (wall clock when date is there).
-function M.clock()
-  local p = io.popen("date +%s.%N 2>/dev/null")
-  local t = p and tonumber(p:read("*l") or "")
-  if p then p:close() end
-  return t or os.time()
-end
-
+-- Seconds since an arbitrary origin, for how long a figure took
+-- (demon.sys's monotonic clock).
+function M.clock() return sys.clock() end
 
 -- ** Runs of scenarios/paper/point.lua ***************************************
 
@@ -301,7 +267,7 @@ function M.sweep_points(opt, dir, Ns, ratios, seeds, arg)
   local failed = sweep.run { script = M.point_script(arg), grid = { { "N", Ns }, { "ratio", ratios } },
                              seeds = list, set = set, out = dir, jobs = opt.jobs,
                              quiet = opt.quiet == 1 }
-  if failed > 0 then error(failed .. " runs failed; see " .. dir .. "/logs", 0) end
+  if failed > 0 then error("demon.paper.sweep_points: " .. failed .. " runs failed; see " .. dir .. "/logs", 0) end
 end
 
 -- Read every point.lua result in dir, grouped by (N, ratio):
@@ -445,7 +411,7 @@ local function point_side(result_path, ext, fn)
   local main = columns.read(result_path)
   local list = " " .. tostring(main.params.side_files or "") .. " "
   if not list:find(" " .. ext .. " ", 1, true) then
-    error(string.format("paper.%s: %s has no .%s side file (not a result of point.lua, or from " ..
+    error(string.format("demon.paper.%s: %s has no .%s side file (not a result of point.lua, or from " ..
                         "before its side files: run it again)", fn, result_path, ext), 3)
   end
   return columns.read((result_path:gsub("%.dat$", "")) .. "." .. ext)
