@@ -50,7 +50,7 @@ static inline double tip_dot(double rx, double ry, double vx, double vy) {
 /* When does the body first touch a fixed point at distance r, its centre
    being at (rx, ry) from it?  Same algebra as two disks (consider() in
    events.c), with a partner at rest. */
-static double point_time(const body *b, double rx, double ry, double r) {
+DM_INLINE double point_time(const body *b, double rx, double ry, double r) {
   double bb = tip_dot(rx, ry, b->vx, b->vy);
   if (bb >= 0) return NEVER;                 /* moving away */
   double c = rx * rx + ry * ry - r * r;
@@ -61,14 +61,14 @@ static double point_time(const body *b, double rx, double ry, double r) {
   return c / (-bb + sqrt(disc));
 }
 
-static void keep_sooner(double dt, int id, double *best, int *wall) {
+DM_INLINE void keep_sooner(double dt, int id, double *best, int *wall) {
   if (dt < *best) {
     *best = dt;
     *wall = id;
   }
 }
 
-static void sides_time(const dm_sim *s, const body *b, double r, double *best, int *wall) {
+DM_INLINE void sides_time(const dm_sim *s, const body *b, double r, double *best, int *wall) {
   if (s->walls[DM_LEFT].kind != DM_WALL_PERIODIC) {
     if (b->vx < 0) keep_sooner(to_plane(b->x, r, b->vx), DM_LEFT, best, wall);
     else if (b->vx > 0) keep_sooner(to_plane(b->x, s->width - r, b->vx), DM_RIGHT, best, wall);
@@ -90,8 +90,8 @@ static void sides_time(const dm_sim *s, const body *b, double r, double *best, i
    line, level with it, has been pushed there by round-off: it hits at
    once.  With periodic sides a disk beyond the separator meets it again
    after going round, one box width further. */
-static void face_time(const dm_sim *s, const separator *sp, int k, const body *b, double r,
-                      double *best, int *wall) {
+DM_INLINE void face_time(const dm_sim *s, const separator *sp, int k, const body *b, double r,
+                         double *best, int *wall) {
   if (b->vx == 0) return;
   int right = b->vx > 0, periodic = s->cells.periodic_x;
   double d = right ? (sp->x - r) - b->x : b->x - (sp->x + r);   /* to the plane ahead */
@@ -279,8 +279,8 @@ static inline double tip_point_time(const dm_sim *s, const body *b, double rx, d
 /* A tip, and with periodic sides its images one box width either side.
    The centre's offset from each is formed as geo_min_image forms it for
    hit_tip: the same numbers, so the same sign of R.v. */
-static void tip_time(const dm_sim *s, const body *b, double x, double y, double r, int id,
-                     double *best, int *wall) {
+DM_INLINE void tip_time(const dm_sim *s, const body *b, double x, double y, double r, int id,
+                        double *best, int *wall) {
   double rx = b->x - x, ry = b->y - y;
   keep_sooner(tip_point_time(s, b, rx, ry, r, *best), id, best, wall);
   if (s->cells.periodic_x) {
