@@ -481,10 +481,36 @@ static int by_x(const void *a, const void *b) {
   return p->y_from < q->y_from ? -1 : p->y_from > q->y_from;
 }
 
-/* Does a separator from (x, y_from) to (x, y_to) stand inside the box,
-   upright (y_from < y_to)?  Also the checkpoint reader's test. */
-int geo_separator_fits(const dm_sim *s, double x, double y_from, double y_to) {
-  return x > 0 && x < s->width && y_from >= 0 && y_from < y_to && y_to <= s->height;
+/* What is wrong with a set of separators in s's box, or NULL: the one
+   test of a set, for geo_set_separators and the checkpoint reader.  Each
+   stands inside the box, upright (y_from < y_to), its free ends (not on
+   the floor or the ceiling) marked as tips, its counters finite; the set
+   is sorted by x and, at one x, by y, without two touching; and the bottom
+   and top are not periodic.  *which (if not NULL) is the one at fault,
+   left as it was when the fault is the set's. */
+const char *geo_separators_invalid(const dm_sim *s, const separator *sep, int n, int *which) {
+  if (n > 0 && s->walls[DM_BOTTOM].kind == DM_WALL_PERIODIC)
+    return "they need a bottom and a top that are not periodic";
+  for (int k = 0; k < n; k++) {
+    const separator *p = &sep[k], *before = k > 0 ? &sep[k - 1] : NULL;
+    const char *why = NULL;
+    if (!(p->x > 0 && p->x < s->width && p->y_from >= 0 && p->y_from < p->y_to &&
+          p->y_to <= s->height))
+      why = "not inside the box with from < to";
+    else if (p->tip_from != (p->y_from > 0) || p->tip_to != (p->y_to < s->height))
+      why = "its free ends are not its tips";
+    else if (!isfinite(p->impulse[0]) || !isfinite(p->impulse[1]))
+      why = "its impulse is not finite";
+    else if (before && (p->x < before->x || (p->x == before->x && p->y_from < before->y_from)))
+      why = "not sorted by x";
+    else if (before && p->x == before->x && p->y_from <= before->y_to)
+      why = "it overlaps or touches the one before it at that x";
+    if (why) {
+      if (which) *which = k;
+      return why;
+    }
+  }
+  return NULL;
 }
 
 /* Check and install a set of separators (absolute units).  Particles must
@@ -492,18 +518,10 @@ int geo_separator_fits(const dm_sim *s, double x, double y_from, double y_to) {
    box, if two overlap, or if one would cut through a disk. */
 dm_status geo_set_separators(dm_sim *s, int n, const dm_separator *seps) {
   if (n < 0 || n > 1 << 16) return sim_fail(s, DM_EINVAL, "separators: at most 65536");
-  if (n > 0 && (s->walls[DM_BOTTOM].kind == DM_WALL_PERIODIC))
-    return sim_fail(s, DM_EINVAL, "separators need a bottom and a top that are not periodic");
   separator *sep = n ? calloc((size_t)n, sizeof *sep) : NULL;
   if (n && !sep) return sim_fail(s, DM_ENOMEM, "out of memory");
   for (int k = 0; k < n; k++) {
     const dm_separator *d = &seps[k];
-    if (!geo_separator_fits(s, d->x, d->y_from, d->y_to)) {
-      free(sep);
-      return sim_fail(s, DM_EINVAL,
-                      "separator %d (x = %g, from %g to %g) is not inside the %g x %g box "
-                      "with from < to", k + 1, d->x, d->y_from, d->y_to, s->width, s->height);
-    }
     sep[k].x = d->x;
     sep[k].y_from = d->y_from;
     sep[k].y_to = d->y_to;
@@ -511,12 +529,17 @@ dm_status geo_set_separators(dm_sim *s, int n, const dm_separator *seps) {
     sep[k].tip_to = d->y_to < s->height;
   }
   if (n > 1) qsort(sep, (size_t)n, sizeof *sep, by_x);
-  for (int k = 1; k < n; k++)
-    if (sep[k].x == sep[k - 1].x && sep[k].y_from <= sep[k - 1].y_to) {
-      double x = sep[k].x;
-      free(sep);
-      return sim_fail(s, DM_EINVAL, "two separators at x = %g overlap", x);
-    }
+  int bad = -1;
+  const char *why = geo_separators_invalid(s, sep, n, &bad);
+  if (why) {
+    if (bad >= 0)
+      sim_fail(s, DM_EINVAL, "separators: the one at x = %g from %g to %g (in the %g x %g box): %s",
+               sep[bad].x, sep[bad].y_from, sep[bad].y_to, s->width, s->height, why);
+    else
+      sim_fail(s, DM_EINVAL, "separators: %s", why);
+    free(sep);
+    return DM_EINVAL;
+  }
   /* Would the new walls cut a disk?  Test with the new set in place. */
   separator *old = s->sep;
   int oldn = s->nsep;

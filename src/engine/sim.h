@@ -406,7 +406,7 @@ static inline int geo_first_at_x(const dm_sim *s, int k) {
 }
 
 int geo_boundaries(const dm_sim *s, double *x);
-int geo_separator_fits(const dm_sim *s, double x, double y_from, double y_to);
+const char *geo_separators_invalid(const dm_sim *s, const separator *sep, int n, int *which);
 int geo_nwalls(const dm_sim *s);
 double geo_wall_time(const dm_sim *s, const body *b, int *wall);
 void geo_wall_hit(dm_sim *s, int32_t i, int wall);

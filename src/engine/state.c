@@ -10,8 +10,11 @@
 ** plans it pops the same sequence.
 **
 ** Format 2 writes each field by name, not the engine's structs, so the
-** in-memory layout can change without changing the file; format 1 (the
-** structs of demon 0.1 as they were) is still read.  Format 3 adds the
+** in-memory layout can change without changing the file: one list per
+** struct (below, "The fields of the file") drives both the writer and the
+** reader, and fails to compile when a struct or the file's layout changes
+** without it.  Format 1 (the structs of demon 0.1 as they were) is still
+** read.  Format 3 adds the
 ** thermal wall's temperature and the energy given by each side; walls and
 ** totals are written by name too, and formats 1 and 2 are read with their
 ** walls and totals as they were (kind, padding, v0; no energy per side).
@@ -86,13 +89,164 @@ static int get(reader *r, void *p, size_t n) {
   return 1;
 }
 
-#define PUT(w, x) put((w), &(x), sizeof(x))
-#define GET(r, x) get((r), &(x), sizeof(x))
-
 /* The checksum of a payload (src/util/hash.h: FNV-1a from demon's start). */
 static uint64_t checksum(const unsigned char *p, size_t n) {
   return util_fnv1a(UTIL_FNV1A_DEMON_START, p, n);
 }
+
+/* ** The fields of the file ***********************************************
+** One list per struct names every field the file keeps, in the file's
+** order, with its type on disk; put_* and get_* both expand the same list,
+** so the writer and the reader cannot drift apart, and the engine's
+** structs may change layout without changing the file.  An entry is
+**   F(type, field)          one number of that type on disk
+**   A(type, field, count)   an array of count of them (asserted to be the
+**                           struct's array, element for element)
+** Each list also names the struct's fields the file does not keep
+** (*_UNSAVED, with the struct's padding): a field added to a struct, or
+** one whose size changes, fails to compile (LIST_COVERS) until the list
+** says whether it is saved.  And each list's bytes on disk are asserted
+** (LIST_BYTES) to be those of the present format: a saved field added or
+** dropped fails to compile until FORMAT_VERSION is raised and the reader
+** taught the old layout, as get_walls and get_totals are. */
+
+typedef double f64;
+typedef uint64_t u64;
+typedef int64_t i64;
+typedef uint32_t u32;
+typedef int32_t i32;
+typedef uint16_t u16;
+typedef int16_t i16;
+typedef int8_t i8;
+typedef char ch;              /* a species name's bytes */
+
+#define SCALAR_IO(type)                                                        \
+  static void put_##type(writer *w, type v) { put(w, &v, sizeof v); }         \
+  static type get_##type(reader *r) {                                          \
+    type v;                                                                    \
+    get(r, &v, sizeof v);                                                      \
+    return v;                                                                  \
+  }
+SCALAR_IO(f64) SCALAR_IO(u64) SCALAR_IO(i64) SCALAR_IO(u32) SCALAR_IO(i32)
+SCALAR_IO(u16) SCALAR_IO(i16) SCALAR_IO(i8)
+
+/* A run of doubles (the restitution, the flux tables): the prototype
+   checks that they are doubles. */
+static void put_f64s(writer *w, const double *p, size_t n) { put(w, p, n * sizeof *p); }
+static void get_f64s(reader *r, double *p, size_t n) { get(r, p, n * sizeof *p); }
+
+/* The expansions of an entry, on the fields of `o`. */
+#define ARRAY_IS(type, field, count)                                           \
+  _Static_assert(sizeof(o->field) == (count) * sizeof(type) &&                 \
+                 sizeof(o->field[0]) % sizeof(type) == 0,                      \
+                 "the array " #field " is not " #count " " #type " any more");
+#define PUT_F(type, field) put_##type(w, o->field);
+#define PUT_A(type, field, count) ARRAY_IS(type, field, count) put(w, o->field, sizeof o->field);
+#define GET_F(type, field) o->field = get_##type(r);
+#define GET_A(type, field, count) ARRAY_IS(type, field, count) get(r, o->field, sizeof o->field);
+
+/* Compile-time sums over a list: the bytes the struct's fields take in
+   memory (of LIST_T), and the bytes they take in the file. */
+#define MEM_F(type, field) +sizeof(((LIST_T *)0)->field)
+#define MEM_A(type, field, count) MEM_F(type, field)
+#define MEM_U(field) MEM_F(, field)
+#define DISK_F(type, field) +sizeof(type)
+#define DISK_A(type, field, count) +(count) * sizeof(type)
+#define LIST_COVERS(SAVED, UNSAVED, padding)                                   \
+  _Static_assert(0 SAVED(MEM_F, MEM_A) UNSAVED(MEM_U) + (padding) == sizeof(LIST_T), \
+                 "a field of the struct is in neither of its lists: say whether the " \
+                 "checkpoint keeps it (and if so raise FORMAT_VERSION)")
+#define LIST_BYTES(SAVED, bytes)                                               \
+  _Static_assert(0 SAVED(DISK_F, DISK_A) == (bytes),                           \
+                 "the file's layout changed: raise FORMAT_VERSION, read the old one too, " \
+                 "and update the bytes here")
+#define NO_FIELDS(U)
+
+/* A particle: its body, then its plan (the cell is written as one number,
+   plan_cell, between the plan's two parts). */
+#define BODY_SAVED(F, A)                                                       \
+  F(f64, x) F(f64, y) F(f64, vx) F(f64, vy) F(f64, t) F(f64, t_last)           \
+  F(u32, ncoll) F(u16, species)
+#define BODY_UNSAVED(U) U(mark) U(cell_next) U(cell_prev)   /* rebuilt: cell_restore */
+#define PLAN_SAVED_BEFORE_CELL(F, A)                                           \
+  F(f64, t_coll) F(f64, t_wall) F(f64, t_cross) F(i32, partner) F(u32, partner_ncoll)
+#define PLAN_SAVED_AFTER_CELL(F, A) F(i16, wall) F(i8, cross) F(i16, comp)
+#define PLAN_SAVED(F, A) PLAN_SAVED_BEFORE_CELL(F, A) PLAN_SAVED_AFTER_CELL(F, A)
+/* the calendar's own (rebuilt), the cell (written as one number), spare */
+#define PLAN_UNSAVED(U) U(key) U(next) U(prev) U(where) U(cx) U(cy) U(spare)
+#define LIST_T body
+LIST_COVERS(BODY_SAVED, BODY_UNSAVED, 0);
+#undef LIST_T
+#define LIST_T plan
+LIST_COVERS(PLAN_SAVED, PLAN_UNSAVED, 0);
+#undef LIST_T
+/* body, plan, the cell (i32) and the cell order (i32): formats 2 to 4 */
+#define PARTICLE_BYTES (0 BODY_SAVED(DISK_F, DISK_A) PLAN_SAVED(DISK_F, DISK_A) + 2 * sizeof(i32))
+_Static_assert(PARTICLE_BYTES == 99, "the file's particle changed: raise FORMAT_VERSION, "
+                                     "read the old one too, and update the bytes here");
+
+#define SPECIES_SAVED(F, A) A(ch, name, 32) F(f64, mass) F(f64, diameter) F(i64, count)
+#define LIST_T dm_species
+LIST_COVERS(SPECIES_SAVED, NO_FIELDS, 0);
+#undef LIST_T
+LIST_BYTES(SPECIES_SAVED, 56);
+
+#define SEPARATOR_SAVED(F, A)                                                  \
+  F(f64, x) F(f64, y_from) F(f64, y_to) F(i32, tip_from) F(i32, tip_to)        \
+  A(u64, hits_face, 2) A(u64, hits_tip, 2) A(f64, impulse, 2)
+#define LIST_T separator
+LIST_COVERS(SEPARATOR_SAVED, NO_FIELDS, 0);
+#undef LIST_T
+LIST_BYTES(SEPARATOR_SAVED, 80);
+
+/* A side from format 3 on (get_walls reads formats 1 and 2). */
+#define WALL_SAVED(F, A) F(i32, kind) F(f64, v0) F(f64, T)
+#define LIST_T dm_wall
+LIST_COVERS(WALL_SAVED, NO_FIELDS, sizeof(double) - sizeof(dm_wall_kind));   /* after kind */
+#undef LIST_T
+LIST_BYTES(WALL_SAVED, 20);
+
+/* The totals; formats 1 and 2 stop before wall_energy. */
+#define TOTALS_SAVED_SINCE_V1(F, A)                                            \
+  F(f64, time) F(u64, events) F(u64, collisions) F(u64, cell_crossings)        \
+  F(u64, stale) F(u64, gate_crossings) A(u64, hits, DM_NHITS)                  \
+  F(f64, energy_in) F(f64, energy_lost) A(f64, wall_impulse, 2 * DM_NSIDES)    \
+  A(f64, virial, 4) A(f64, kinetic_integral, 4)
+#define TOTALS_SAVED_SINCE_V3(F, A) A(f64, wall_energy, DM_NSIDES)
+#define TOTALS_SAVED(F, A) TOTALS_SAVED_SINCE_V1(F, A) TOTALS_SAVED_SINCE_V3(F, A)
+#define LIST_T dm_totals
+LIST_COVERS(TOTALS_SAVED, NO_FIELDS, 0);
+#undef LIST_T
+LIST_BYTES(TOTALS_SAVED, 272);
+
+/* The collapse guard; format 1 kept its first two fields only. */
+#define GUARD_SAVED_SINCE_V1(F, A) F(u64, window) F(f64, min_fraction)
+#define GUARD_SAVED_SINCE_V2(F, A) F(i32, automatic) F(u64, count) F(f64, start) F(u64, collisions)
+#define GUARD_SAVED(F, A) GUARD_SAVED_SINCE_V1(F, A) GUARD_SAVED_SINCE_V2(F, A)
+#define LIST_T collapse_guard
+LIST_COVERS(GUARD_SAVED, NO_FIELDS, sizeof(uint64_t) - sizeof(int));   /* after automatic */
+#undef LIST_T
+LIST_BYTES(GUARD_SAVED, 44);
+
+/* A share of a compartment and species (format 4). */
+#define SHARE_SAVED(F, A)                                                      \
+  A(f64, kin, 3) A(f64, mom, 2) F(f64, mass) F(f64, since) A(f64, kinetic, 3)  \
+  A(f64, virial, 4) F(u64, left) F(u64, right)
+#define LIST_T share
+LIST_COVERS(SHARE_SAVED, NO_FIELDS, 0);
+#undef LIST_T
+LIST_BYTES(SHARE_SAVED, 128);
+
+/* Of the simulation itself: the box, the cell grid, the clock and sums. */
+#define BOX_SAVED(F, A) F(f64, width) F(f64, height)
+#define GRID_SAVED(F, A)                                                       \
+  F(f64, cell_size_request) F(i32, cells.nx) F(i32, cells.ny) F(f64, cells.wx) F(f64, cells.wy)
+#define CLOCK_SAVED(F, A)                                                      \
+  F(f64, base) F(f64, now) F(u64, rebase_every) F(u64, events_since_rebase)    \
+  F(f64, tc) F(f64, gravity) A(f64, kin, 4) A(f64, mom, 2) F(f64, mass)
+LIST_BYTES(BOX_SAVED, 16);
+LIST_BYTES(GRID_SAVED, 32);
+LIST_BYTES(CLOCK_SAVED, 104);
 
 /* ** Writing **************************************************************/
 
@@ -103,17 +257,20 @@ static int joint_used(const double *time, const double *out, int ns, uint64_t m,
   return used;
 }
 
-/* Every particle's state and plan, field by field, then the cell order. */
+static void put_body(writer *w, const body *o) { BODY_SAVED(PUT_F, PUT_A) }
+
+static void put_plan(writer *w, const cellgrid *g, const plan *o) {
+  PLAN_SAVED_BEFORE_CELL(PUT_F, PUT_A)
+  put_i32(w, plan_cell(g, o));
+  PLAN_SAVED_AFTER_CELL(PUT_F, PUT_A)
+}
+
+/* Every particle's state and plan, then the cell order. */
 static void put_particles(writer *w, const dm_sim *s) {
+  put_i64(w, s->n);
   for (long i = 0; i < s->n; i++) {
-    const body *b = &s->b[i];
-    const plan *p = &s->p[i];
-    PUT(w, b->x); PUT(w, b->y); PUT(w, b->vx); PUT(w, b->vy);
-    PUT(w, b->t); PUT(w, b->t_last); PUT(w, b->ncoll); PUT(w, b->species);
-    PUT(w, p->t_coll); PUT(w, p->t_wall); PUT(w, p->t_cross);
-    int32_t cell = plan_cell(&s->cells, p);
-    PUT(w, p->partner); PUT(w, p->partner_ncoll); PUT(w, cell);
-    PUT(w, p->wall); PUT(w, p->cross); PUT(w, p->comp);
+    put_body(w, &s->b[i]);
+    put_plan(w, &s->cells, &s->p[i]);
   }
   int32_t *order = malloc((size_t)(s->n > 0 ? s->n : 1) * sizeof *order);
   if (!order) {
@@ -125,29 +282,33 @@ static void put_particles(writer *w, const dm_sim *s) {
   free(order);
 }
 
-/* The four sides: kind, saw-tooth speed, thermal temperature. */
-static void put_walls(writer *w, const dm_sim *s) {
-  for (int k = 0; k < DM_NSIDES; k++) {
-    int32_t kind = (int32_t)s->walls[k].kind;
-    PUT(w, kind);
-    PUT(w, s->walls[k].v0);
-    PUT(w, s->walls[k].T);
-  }
+/* A name's bytes past its end are written as zeros: they are whatever the
+   caller's struct held, and the same run must give the same file. */
+static void put_species(writer *w, const dm_species *sp) {
+  dm_species clean = *sp;
+  size_t len = strnlen(clean.name, sizeof clean.name);
+  memset(clean.name + len, 0, sizeof clean.name - len);
+  const dm_species *o = &clean;
+  SPECIES_SAVED(PUT_F, PUT_A)
 }
+static void put_separator(writer *w, const separator *o) { SEPARATOR_SAVED(PUT_F, PUT_A) }
+static void put_wall(writer *w, const dm_wall *o) { WALL_SAVED(PUT_F, PUT_A) }
+static void put_totals(writer *w, const dm_totals *o) { TOTALS_SAVED(PUT_F, PUT_A) }
+static void put_guard(writer *w, const collapse_guard *o) { GUARD_SAVED(PUT_F, PUT_A) }
+static void put_share(writer *w, const share *o) { SHARE_SAVED(PUT_F, PUT_A) }
 
-/* The running totals, field by field; formats 1 and 2 stop before
-   wall_energy (their struct had no padding, so these are its bytes). */
-#define TOTALS_FIELDS(IO, f, t)                                               \
-  do {                                                                        \
-    IO(f, (t)->time); IO(f, (t)->events); IO(f, (t)->collisions);             \
-    IO(f, (t)->cell_crossings); IO(f, (t)->stale); IO(f, (t)->gate_crossings); \
-    IO(f, (t)->hits); IO(f, (t)->energy_in); IO(f, (t)->energy_lost);         \
-    IO(f, (t)->wall_impulse); IO(f, (t)->virial); IO(f, (t)->kinetic_integral); \
-  } while (0)
-
-static void put_totals(writer *w, const dm_totals *t) {
-  TOTALS_FIELDS(PUT, w, t);
-  PUT(w, t->wall_energy);
+/* The species, their restitution, the box, its sides and separators, and
+   the cell grid. */
+static void put_setup(writer *w, const dm_sim *s) {
+  const dm_sim *o = s;
+  put_i32(w, s->nspecies);
+  for (int k = 0; k < s->nspecies; k++) put_species(w, &s->species[k]);
+  put_f64s(w, s->alpha, (size_t)s->nspecies * s->nspecies);
+  BOX_SAVED(PUT_F, PUT_A)
+  for (int k = 0; k < DM_NSIDES; k++) put_wall(w, &s->walls[k]);
+  put_i32(w, s->nsep);
+  for (int k = 0; k < s->nsep; k++) put_separator(w, &s->sep[k]);
+  GRID_SAVED(PUT_F, PUT_A)
 }
 
 /* The joint tallies, compartment by compartment: how many states have a
@@ -155,78 +316,48 @@ static void put_totals(writer *w, const dm_totals *t) {
    species.  (At N = 1600 the full tables are 15 MB a compartment, the
    states a run visits a small part of them.) */
 static void put_joint(writer *w, const dm_sim *s) {
-  PUT(w, s->joint_n1);
-  PUT(w, s->joint_n2);
+  put_i64(w, s->joint_n1);
+  put_i64(w, s->joint_n2);
   if (!s->joint_time) return;
   uint64_t m = (uint64_t)(s->joint_n1 + 1) * (uint64_t)(s->joint_n2 + 1);
   for (int c = 0; c < s->ncomp; c++) {
     const double *time = s->joint_time + c * m, *out = s->joint_out + c * s->nspecies * m;
     uint64_t used = 0;
     for (uint64_t q = 0; q < m; q++) used += joint_used(time, out, s->nspecies, m, q);
-    PUT(w, used);
+    put_u64(w, used);
     for (uint64_t q = 0; q < m; q++) {
       if (!joint_used(time, out, s->nspecies, m, q)) continue;
-      PUT(w, q);
-      PUT(w, time[q]);
-      for (int k = 0; k < s->nspecies; k++) PUT(w, out[k * m + q]);
+      put_u64(w, q);
+      put_f64(w, time[q]);
+      for (int k = 0; k < s->nspecies; k++) put_f64(w, out[k * m + q]);
     }
   }
 }
 
-/* The shares, field by field (SHARE_FIELDS: the same list to read). */
-#define SHARE_FIELDS(IO, f, q)                                                 \
-  do {                                                                         \
-    IO(f, (q)->kin); IO(f, (q)->mom); IO(f, (q)->mass); IO(f, (q)->since);     \
-    IO(f, (q)->kinetic); IO(f, (q)->virial); IO(f, (q)->left); IO(f, (q)->right); \
-  } while (0)
-
-static void put_shares(writer *w, const dm_sim *s) {
-  for (int q = 0; q < s->nshares * s->nspecies; q++) SHARE_FIELDS(PUT, w, &s->shares[q]);
+/* The compartments' tallies: the flux function's, the joint ones, the
+   shares. */
+static void put_tallies(writer *w, const dm_sim *s) {
+  int nc = dm_ncompartments(s);
+  put_i32(w, s->flux_on);
+  put_f64s(w, s->comp_since, (size_t)nc);
+  if (s->flux_on) {
+    put_f64s(w, s->flux_time, (size_t)nc * (s->flux_nmax + 1));
+    put_f64s(w, s->flux_out, (size_t)nc * s->nspecies * (s->flux_nmax + 1));
+  }
+  put_joint(w, s);
+  for (int q = 0; q < s->nshares * s->nspecies; q++) put_share(w, &s->shares[q]);
 }
 
 static void put_state(writer *w, const dm_sim *s) {
-  PUT(w, s->nspecies);
-  put(w, s->species, (size_t)s->nspecies * sizeof *s->species);
-  put(w, s->alpha, (size_t)s->nspecies * s->nspecies * sizeof *s->alpha);
-  PUT(w, s->width);
-  PUT(w, s->height);
-  put_walls(w, s);
-  PUT(w, s->nsep);
-  put(w, s->sep, (size_t)s->nsep * sizeof *s->sep);
-  PUT(w, s->cell_size_request);
-  PUT(w, s->cells.nx);
-  PUT(w, s->cells.ny);
-  PUT(w, s->cells.wx);
-  PUT(w, s->cells.wy);
-  PUT(w, s->n);
+  const dm_sim *o = s;
+  put_setup(w, s);
   put_particles(w, s);
-  PUT(w, s->base);
-  PUT(w, s->now);
-  PUT(w, s->rebase_every);
-  PUT(w, s->events_since_rebase);
-  PUT(w, s->tc);
-  PUT(w, s->gravity);
-  put(w, s->kin, sizeof s->kin);
-  put(w, s->mom, sizeof s->mom);
-  PUT(w, s->mass);
+  CLOCK_SAVED(PUT_F, PUT_A)
   put_totals(w, &s->tot);
-  PUT(w, s->guard.window);
-  PUT(w, s->guard.min_fraction);
-  PUT(w, s->guard.automatic);
-  PUT(w, s->guard.count);
-  PUT(w, s->guard.start);
-  PUT(w, s->guard.collisions);
-  int nc = dm_ncompartments(s);
-  PUT(w, s->flux_on);
-  put(w, s->comp_since, (size_t)nc * sizeof *s->comp_since);
-  if (s->flux_on) {
-    put(w, s->flux_time, (size_t)nc * (s->flux_nmax + 1) * sizeof *s->flux_time);
-    put(w, s->flux_out, (size_t)nc * s->nspecies * (s->flux_nmax + 1) * sizeof *s->flux_out);
-  }
-  put_joint(w, s);
-  put_shares(w, s);
+  put_guard(w, &s->guard);
+  put_tallies(w, s);
   uint64_t rng_size = gsl_rng_size(s->rng);
-  PUT(w, rng_size);
+  put_u64(w, rng_size);
   put(w, gsl_rng_state(s->rng), rng_size);
 }
 
@@ -381,9 +512,7 @@ static const char *check_state(const dm_sim *s) {
     return "the clock is invalid";
   for (int k = 0; k < DM_NSIDES; k++)
     if (geo_wall_invalid(&s->walls[k])) return "a wall is invalid";
-  for (int k = 0; k < s->nsep; k++)
-    if (!geo_separator_fits(s, s->sep[k].x, s->sep[k].y_from, s->sep[k].y_to))
-      return "a separator is invalid";
+  if (geo_separators_invalid(s, s->sep, s->nsep, NULL)) return "a separator is invalid";
   for (int k = 0; k < s->nspecies * s->nspecies; k++)
     if (!(s->alpha[k] >= 0 && s->alpha[k] <= 1)) return "the restitution is invalid";
   for (int k = 0; k < s->nspecies; k++)
@@ -439,10 +568,20 @@ static const char *restore_cells(dm_sim *s, const int32_t *order) {
   return why;
 }
 
+static void get_body(reader *r, body *o) { BODY_SAVED(GET_F, GET_A) }
+
+/* A plan, and the cell it is filed in (-1 if the file is short). */
+static int32_t get_plan(reader *r, plan *o) {
+  PLAN_SAVED_BEFORE_CELL(GET_F, GET_A)
+  int32_t cell = get_i32(r);
+  PLAN_SAVED_AFTER_CELL(GET_F, GET_A)
+  return r->failed ? -1 : cell;
+}
+
 static const char *get_particles(reader *r, dm_sim *s, size_t ncell) {
-  long n;
-  if (!GET(r, n) || n < 0 || n > INT32_MAX / 2) return "bad particle count";
-  if ((size_t)n * 99 > r->len - r->pos) return "truncated";    /* 99 bytes a particle */
+  long n = (long)get_i64(r);
+  if (r->failed || n < 0 || n > INT32_MAX / 2) return "bad particle count";
+  if ((size_t)n * PARTICLE_BYTES > r->len - r->pos) return "truncated";
   if (body_reserve(s, n > 0 ? n : 1)) return "out of memory";
   if (cell_alloc(s)) return "out of memory";
   s->n = n;
@@ -451,12 +590,8 @@ static const char *get_particles(reader *r, dm_sim *s, size_t ncell) {
     plan *p = &s->p[i];
     memset(b, 0, sizeof *b);
     memset(p, 0, sizeof *p);
-    GET(r, b->x); GET(r, b->y); GET(r, b->vx); GET(r, b->vy);
-    GET(r, b->t); GET(r, b->t_last); GET(r, b->ncoll); GET(r, b->species);
-    GET(r, p->t_coll); GET(r, p->t_wall); GET(r, p->t_cross);
-    int32_t cell = -1;
-    GET(r, p->partner); GET(r, p->partner_ncoll); GET(r, cell);
-    GET(r, p->wall); GET(r, p->cross); GET(r, p->comp);
+    get_body(r, b);
+    int32_t cell = get_plan(r, p);
     if (cell < 0 || (size_t)cell >= ncell) return "a particle's plan is invalid";
     plan_set_cell(&s->cells, p, cell);
   }
@@ -485,18 +620,20 @@ typedef struct {
   int8_t cross, spare;
   int16_t comp;
 } plan_v1;
+_Static_assert(sizeof(body_v1) == 64 && sizeof(plan_v1) == 48,
+               "format 1's particle records are the structs of demon 0.1, byte for byte");
 
 static const char *get_particles_v1(reader *r, dm_sim *s, size_t ncell) {
   if (ncell * sizeof(int32_t) > r->len - r->pos) return "truncated";
   int32_t *head = malloc(ncell * sizeof *head);
   if (!head) return "out of memory";
   get(r, head, ncell * sizeof *head);
-  long n;
+  long n = (long)get_i64(r);
   const char *why = NULL;
   body_v1 *b = NULL;
   plan_v1 *p = NULL;
   int32_t *order = NULL;
-  if (!GET(r, n) || n < 0 || n > INT32_MAX / 2) why = "bad particle count";
+  if (r->failed || n < 0 || n > INT32_MAX / 2) why = "bad particle count";
   else if ((size_t)n * (sizeof *b + sizeof *p) > r->len - r->pos) why = "truncated";
   else if (body_reserve(s, n > 0 ? n : 1) ||
            cell_alloc(s) ||
@@ -535,24 +672,41 @@ static const char *get_particles_v1(reader *r, dm_sim *s, size_t ncell) {
   return why;
 }
 
+static void get_wall(reader *r, dm_wall *o) { WALL_SAVED(GET_F, GET_A) }
+
 /* Formats 1 and 2 saved the struct of their day: a 4-byte kind, 4 bytes
    of padding, the saw-tooth speed. */
 static void get_walls(reader *r, dm_sim *s, uint32_t version) {
   for (int k = 0; k < DM_NSIDES; k++) {
-    int32_t kind, padding;
-    GET(r, kind);
-    if (version < 3) GET(r, padding);
-    GET(r, s->walls[k].v0);
-    s->walls[k].T = 0;
-    if (version >= 3) GET(r, s->walls[k].T);
-    s->walls[k].kind = (dm_wall_kind)kind;
+    dm_wall *w = &s->walls[k];
+    if (version >= 3) {
+      get_wall(r, w);
+    } else {
+      w->kind = (dm_wall_kind)get_i32(r);
+      (void)get_i32(r);                           /* the padding */
+      w->v0 = get_f64(r);
+      w->T = 0;
+    }
   }
 }
 
-static void get_totals(reader *r, dm_totals *t, uint32_t version) {
-  TOTALS_FIELDS(GET, r, t);
-  memset(t->wall_energy, 0, sizeof t->wall_energy);   /* not kept before format 3 */
-  if (version >= 3) GET(r, t->wall_energy);
+static void get_totals(reader *r, dm_totals *o, uint32_t version) {
+  TOTALS_SAVED_SINCE_V1(GET_F, GET_A)
+  memset(o->wall_energy, 0, sizeof o->wall_energy);   /* not kept before format 3 */
+  if (version >= 3) {
+    TOTALS_SAVED_SINCE_V3(GET_F, GET_A)
+  }
+}
+
+/* Format 1's windows began at each run. */
+static void get_guard(reader *r, collapse_guard *o, uint32_t version, const dm_totals *t) {
+  GUARD_SAVED_SINCE_V1(GET_F, GET_A)
+  if (version >= 2) {
+    GUARD_SAVED_SINCE_V2(GET_F, GET_A)
+  } else {
+    o->start = t->time;
+    o->collisions = t->collisions;
+  }
 }
 
 /* The count of each species is that of its particles. */
@@ -572,69 +726,70 @@ static const char *species_counts_ok(const dm_sim *s) {
 /* The joint tallies as put_joint wrote them, into the tables
    gates_rebuild made for the same species counts. */
 static const char *get_joint(reader *r, dm_sim *s) {
-  long n1, n2;
-  GET(r, n1);
-  GET(r, n2);
+  long n1 = (long)get_i64(r), n2 = (long)get_i64(r);
   if (r->failed) return "truncated";
   if (n1 != s->joint_n1 || n2 != s->joint_n2) return "bad joint flux tallies";
   if (!s->joint_time) return NULL;
   uint64_t m = (uint64_t)(n1 + 1) * (uint64_t)(n2 + 1);
   for (int c = 0; c < s->ncomp; c++) {
     double *time = s->joint_time + c * m, *out = s->joint_out + c * s->nspecies * m;
-    uint64_t used;
-    if (!GET(r, used)) return "truncated";
+    uint64_t used = get_u64(r);
+    if (r->failed) return "truncated";
     if (used > m) return "bad joint flux tallies";
     if (used * (16 + 8 * (uint64_t)s->nspecies) > r->len - r->pos) return "truncated";
     uint64_t last = 0;
     for (uint64_t u = 0; u < used; u++) {
-      uint64_t q;
-      GET(r, q);
+      uint64_t q = get_u64(r);
       if (q >= m || (u > 0 && q <= last)) return "bad joint flux tallies";
       last = q;
-      GET(r, time[q]);
-      for (int k = 0; k < s->nspecies; k++) GET(r, out[k * m + q]);
+      time[q] = get_f64(r);
+      for (int k = 0; k < s->nspecies; k++) out[k * m + q] = get_f64(r);
       if (!(time[q] >= 0)) return "bad joint flux tallies";
     }
   }
   return r->failed ? "truncated" : NULL;
 }
 
+static void get_share(reader *r, share *o) { SHARE_SAVED(GET_F, GET_A) }
+
 static const char *get_shares(reader *r, dm_sim *s) {
   for (int q = 0; q < s->nshares * s->nspecies; q++) {
     share *h = &s->shares[q];
-    SHARE_FIELDS(GET, r, h);
+    get_share(r, h);
     if (r->failed) return "truncated";
     if (!(isfinite(h->since) && h->since <= s->now) || !isfinite(h->mass)) return "bad per-compartment tallies";
   }
   return NULL;
 }
 
-static const char *get_state(reader *r, dm_sim *s, uint32_t version) {
-  if (!GET(r, s->nspecies) || s->nspecies < 1 || s->nspecies > 1 << 12) return "bad species count";
+static void get_species(reader *r, dm_species *o) { SPECIES_SAVED(GET_F, GET_A) }
+static void get_separator(reader *r, separator *o) { SEPARATOR_SAVED(GET_F, GET_A) }
+
+/* The species, their restitution, the box, its sides and separators, and
+   the cell grid, each checked before anything uses it. */
+static const char *get_setup(reader *r, dm_sim *s, uint32_t version) {
+  dm_sim *o = s;
+  s->nspecies = get_i32(r);
+  if (r->failed || s->nspecies < 1 || s->nspecies > 1 << 12) return "bad species count";
   size_t ns = (size_t)s->nspecies;
   s->species = calloc(ns, sizeof *s->species);
   s->alpha = calloc(ns * ns, sizeof *s->alpha);
   s->contact2 = calloc(ns * ns, sizeof *s->contact2);
   s->half_diameter = calloc(ns, sizeof *s->half_diameter);
   if (!s->species || !s->alpha || !s->contact2 || !s->half_diameter) return "out of memory";
-  get(r, s->species, ns * sizeof *s->species);
-  get(r, s->alpha, ns * ns * sizeof *s->alpha);
-  GET(r, s->width);
-  GET(r, s->height);
+  for (size_t k = 0; k < ns; k++) get_species(r, &s->species[k]);
+  get_f64s(r, s->alpha, ns * ns);
+  BOX_SAVED(GET_F, GET_A)
   get_walls(r, s, version);
-  for (int k = 0; k < DM_NSIDES; k++)            /* before anything uses them */
+  for (int k = 0; k < DM_NSIDES; k++)
     if (geo_wall_invalid(&s->walls[k])) return "a wall is invalid";
-  if (!GET(r, s->nsep) || s->nsep < 0 || s->nsep > 1 << 16) return "bad separator count";
+  s->nsep = get_i32(r);
+  if (r->failed || s->nsep < 0 || s->nsep > 1 << 16) return "bad separator count";
   if (s->nsep && !(s->sep = calloc((size_t)s->nsep, sizeof *s->sep))) return "out of memory";
-  get(r, s->sep, (size_t)s->nsep * sizeof *s->sep);
-  for (int k = 0; k < s->nsep; k++)            /* before anything uses them */
-    if (!geo_separator_fits(s, s->sep[k].x, s->sep[k].y_from, s->sep[k].y_to))
-      return "a separator is invalid";
-  GET(r, s->cell_size_request);
-  GET(r, s->cells.nx);
-  GET(r, s->cells.ny);
-  GET(r, s->cells.wx);
-  GET(r, s->cells.wy);
+  for (int k = 0; k < s->nsep; k++) get_separator(r, &s->sep[k]);
+  if (r->failed) return "truncated";
+  if (geo_separators_invalid(s, s->sep, s->nsep, NULL)) return "a separator is invalid";
+  GRID_SAVED(GET_F, GET_A)
   if (r->failed || s->cells.nx < 1 || s->cells.ny < 1 || s->cells.nx > 1 << 15 ||
       s->cells.ny > 1 << 15 || !finite_pos(s->width) || !finite_pos(s->height) ||
       !finite_pos(s->cells.wx) || !finite_pos(s->cells.wy) ||
@@ -643,60 +798,51 @@ static const char *get_state(reader *r, dm_sim *s, uint32_t version) {
     return "bad cell grid";
   s->cells.periodic_x = s->walls[DM_LEFT].kind == DM_WALL_PERIODIC;
   s->cells.periodic_y = s->walls[DM_BOTTOM].kind == DM_WALL_PERIODIC;
-  size_t ncell = (size_t)s->cells.nx * (size_t)s->cells.ny;
-  const char *why = version == 1 ? get_particles_v1(r, s, ncell) : get_particles(r, s, ncell);
-  if (why) return why;
-  GET(r, s->base);
-  GET(r, s->now);
-  GET(r, s->rebase_every);
-  GET(r, s->events_since_rebase);
-  GET(r, s->tc);
-  GET(r, s->gravity);
-  if (!(s->gravity >= 0 && isfinite(s->gravity))) return "bad gravity";
-  get(r, s->kin, sizeof s->kin);
-  get(r, s->mom, sizeof s->mom);
-  GET(r, s->mass);
-  get_totals(r, &s->tot, version);
-  if (version == 1) {                /* windows began at each run then */
-    GET(r, s->guard.window);
-    GET(r, s->guard.min_fraction);
-    s->guard.start = s->tot.time;
-    s->guard.collisions = s->tot.collisions;
-  } else {
-    GET(r, s->guard.window);
-    GET(r, s->guard.min_fraction);
-    GET(r, s->guard.automatic);
-    GET(r, s->guard.count);
-    GET(r, s->guard.start);
-    GET(r, s->guard.collisions);
-  }
-  if (r->failed || !(s->guard.min_fraction > 0) || !isfinite(s->guard.start) ||
-      (s->guard.automatic != 0 && s->guard.automatic != 1))
-    return "bad collapse guard";
-  /* compartments: rebuilt from the positions, then each particle's own
-     compartment from its plan, and the flux tallies from the file */
-  if (!GET(r, s->flux_on) || (s->flux_on != 0 && s->flux_on != 1)) return "bad flux tallies";
+  return NULL;
+}
+
+/* The compartments' tallies: the compartments rebuilt from the positions,
+   each particle's own from its plan, and the tallies from the file. */
+static const char *get_tallies(reader *r, dm_sim *s, uint32_t version) {
+  s->flux_on = get_i32(r);
+  if (r->failed || (s->flux_on != 0 && s->flux_on != 1)) return "bad flux tallies";
   const char *why_counts = species_counts_ok(s);   /* they size the joint tallies */
   if (why_counts) return why_counts;
   int bad = gates_rebuild(s, 1);
   if (bad) return bad == -1 ? "out of memory" : "a particle's compartment is invalid";
   int nc = dm_ncompartments(s);
-  get(r, s->comp_since, (size_t)nc * sizeof *s->comp_since);
+  get_f64s(r, s->comp_since, (size_t)nc);
   if (s->flux_on) {
     long m = s->flux_nmax + 1;
     if ((size_t)nc * (1 + s->nspecies) * m * sizeof(double) > r->len - r->pos) return "truncated";
-    get(r, s->flux_time, (size_t)nc * m * sizeof *s->flux_time);
-    get(r, s->flux_out, (size_t)nc * s->nspecies * m * sizeof *s->flux_out);
+    get_f64s(r, s->flux_time, (size_t)nc * m);
+    get_f64s(r, s->flux_out, (size_t)nc * s->nspecies * m);
   }
-  if (version >= 4) {
-    const char *why_tallies = get_joint(r, s);
-    if (!why_tallies) why_tallies = get_shares(r, s);
-    if (why_tallies) return why_tallies;
-  } else {
+  if (version < 4) {
     shares_recompute(s);           /* not kept before format 4 */
+    return NULL;
   }
-  uint64_t rng_size;
-  GET(r, rng_size);
+  const char *why = get_joint(r, s);
+  return why ? why : get_shares(r, s);
+}
+
+static const char *get_state(reader *r, dm_sim *s, uint32_t version) {
+  dm_sim *o = s;
+  const char *why = get_setup(r, s, version);
+  if (why) return why;
+  size_t ncell = (size_t)s->cells.nx * (size_t)s->cells.ny;
+  why = version == 1 ? get_particles_v1(r, s, ncell) : get_particles(r, s, ncell);
+  if (why) return why;
+  CLOCK_SAVED(GET_F, GET_A)
+  if (!(s->gravity >= 0 && isfinite(s->gravity))) return "bad gravity";
+  get_totals(r, &s->tot, version);
+  get_guard(r, &s->guard, version, &s->tot);
+  if (r->failed || !(s->guard.min_fraction > 0) || !isfinite(s->guard.start) ||
+      (s->guard.automatic != 0 && s->guard.automatic != 1))
+    return "bad collapse guard";
+  why = get_tallies(r, s, version);
+  if (why) return why;
+  uint64_t rng_size = get_u64(r);
   if (r->failed) return "truncated";
   if (!(s->rng = gsl_rng_alloc(gsl_rng_mt19937))) return "out of memory";
   if (rng_size != gsl_rng_size(s->rng)) return "bad random generator state";

@@ -3,14 +3,17 @@
 ** running A then B equals running A, saving, loading and running B — at
 ** several points of a run, after adding and removing particles, after a
 ** change of restitution, after a change of separators, and with thermal
-** walls (with and without gravity).  And a damaged
-** checkpoint is refused with a message, never half loaded.
+** walls (with and without gravity).  The same run gives the same file,
+** byte for byte, whatever the caller's structs held past a species name.
+** And a damaged checkpoint is refused with a message, never half loaded,
+** as is a forged one (its checksum right) whose separator lies.
 */
 #include <math.h>
 #include <stdlib.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #include "check.h"
+#include "util/hash.h"
 
 static const char *path = "checkpoint_test.demon";
 
@@ -104,6 +107,51 @@ static void restart_at(uint64_t a, uint64_t b, change_fn change, const char *wha
   dm_free(s);
 }
 
+/* The whole of the file at path (NULL if it cannot be read). */
+static unsigned char *read_file(size_t *n) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  fseek(f, 0, SEEK_END);
+  *n = (size_t)ftell(f);
+  rewind(f);
+  unsigned char *d = malloc(*n ? *n : 1);
+  if (d && fread(d, 1, *n, f) != *n) {
+    free(d);
+    d = NULL;
+  }
+  fclose(f);
+  return d;
+}
+
+/* A checkpoint is a function of the run alone: two sims made from
+   configurations that differ only in the bytes after a species name's NUL
+   (garbage a caller need not clear) save the same bytes. */
+static void same_run_same_file(void) {
+  unsigned char *file[2] = {NULL, NULL};
+  size_t n[2] = {0, 0};
+  for (int k = 0; k < 2; k++) {
+    check_setup u;
+    paper_setup(&u, 100);
+    for (int i = 0; i < 2; i++) {
+      char name[DM_NAME_MAX];
+      snprintf(name, sizeof name, "%s", u.sp[i].name);
+      memset(u.sp[i].name, k ? 'y' : 'x', DM_NAME_MAX);
+      memcpy(u.sp[i].name, name, strlen(name) + 1);
+    }
+    dm_sim *s = check_make(&u);
+    if (!s) return;
+    CHECK(check_run_collisions(s, 2000) == DM_OK, "run");
+    char err[DM_ERR_MAX];
+    CHECK(dm_save(s, path, err, sizeof err) == DM_OK, "save: %s", err);
+    dm_free(s);
+    file[k] = read_file(&n[k]);
+  }
+  CHECK(file[0] && file[1] && n[0] == n[1] && memcmp(file[0], file[1], n[0]) == 0,
+        "the same run saves the same bytes, whatever follows a species name");
+  free(file[0]);
+  free(file[1]);
+}
+
 static void write_bytes(const unsigned char *d, size_t n) {
   FILE *f = fopen(path, "wb");
   fwrite(d, 1, n, f);
@@ -170,6 +218,57 @@ static void damaged_files(void) {
   dm_free(s);
 }
 
+/* Where the paper set-up's first separator lies in the payload: after the
+   species count, two species of 56 bytes, the 2 x 2 restitution, the box,
+   four sides of 20 bytes and the separator count; its tip_from is 24
+   bytes in (after x, y_from, y_to). */
+enum { PAPER_SEPARATOR = 4 + 2 * 56 + 4 * 8 + 16 + 4 * 20 + 4, SEPARATOR_TIP_FROM = 24 };
+
+/* A forged file, its length and checksum made right: the reader's own
+   checks must refuse it. */
+static void write_forged(unsigned char *d, size_t n) {
+  uint64_t sum = util_fnv1a(UTIL_FNV1A_DEMON_START, d + 64, n - 64);
+  memcpy(d + 40, &sum, 8);
+  write_bytes(d, n);
+}
+
+/* A separator whose free lower end is said not to be a tip, and one said
+   to lie beyond the box: a state the engine never makes, refused. */
+static void forged_separator(void) {
+  check_setup u;
+  paper_setup(&u, 100);
+  dm_sim *s = check_make(&u);
+  if (!s) return;
+  char err[DM_ERR_MAX];
+  CHECK(dm_save(s, path, err, sizeof err) == DM_OK, "save: %s", err);
+  dm_free(s);
+  size_t n;
+  unsigned char *d = read_file(&n);
+  CHECK(d != NULL, "read back");
+  if (!d) return;
+  unsigned char *sep = d + 64 + PAPER_SEPARATOR;
+  double x;
+  int32_t tip_from;
+  memcpy(&x, sep, 8);
+  memcpy(&tip_from, sep + SEPARATOR_TIP_FROM, 4);
+  CHECK(x == 0.5 * u.c.width && tip_from == 1, "the separator is where the test looks for it");
+  int32_t no_tip = 0;
+  memcpy(sep + SEPARATOR_TIP_FROM, &no_tip, 4);
+  write_forged(d, n);
+  refused("a free end that is not a tip", "separator");
+  memcpy(sep + SEPARATOR_TIP_FROM, &tip_from, 4);
+  double outside = 2 * u.c.width;
+  memcpy(sep, &outside, 8);
+  write_forged(d, n);
+  refused("a separator beyond the box", "separator");
+  memcpy(sep, &x, 8);
+  write_forged(d, n);
+  s = dm_load(path, err, sizeof err);
+  CHECK(s != NULL, "the file put back loads: %s", err);
+  dm_free(s);
+  free(d);
+}
+
 int main(void) {
   restart_at(1, 20000, no_change, "plain");
   restart_at(12345, 30000, no_change, "plain");
@@ -179,7 +278,9 @@ int main(void) {
   restart_at(5000, 20000, separators, "after a change of separators");
   restart_at(5000, 30000, thermal_walls, "with thermal walls");
   restart_at(5000, 30000, thermal_floor_gravity, "with a thermal floor under gravity");
+  same_run_same_file();
   damaged_files();
+  forged_separator();
   unlink(path);
   return check_done();
 }
