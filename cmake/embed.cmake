@@ -1,4 +1,4 @@
-# Writes OUT: a C file holding each Lua file of FILES as a string, and a
+# Writes OUT: a C file holding each Lua file of FILES as bytes, and a
 # table demon_embedded[] of { module name, source, length } ending in NULL.
 # The name is the file name without .lua; the binding registers lua/NAME.lua as
 # require "demon.NAME", and runs lua/prelude.lua when it opens the library.
@@ -11,8 +11,10 @@ foreach(f IN LISTS FILES)
   string(LENGTH "${hex}" hexlen)
   math(EXPR len "${hexlen} / 2")
   string(REGEX REPLACE "([0-9a-f][0-9a-f])" "0x\\1," bytes "${hex}")
-  string(APPEND body "static const char src${i}[] = {${bytes}0};\n")
-  string(APPEND table "  { \"${name}\", src${i}, ${len} },\n")
+  # unsigned char: a byte above 0x7f (UTF-8 in a comment) is in its range,
+  # where as a char it would overflow (-Woverflow, with a signed char)
+  string(APPEND body "static const unsigned char src${i}[] = {${bytes}0};\n")
+  string(APPEND table "  { \"${name}\", (const char *)src${i}, ${len} },\n")
   math(EXPR i "${i} + 1")
 endforeach()
 string(APPEND body "struct demon_embedded { const char *name, *source; size_t length; };\n")

@@ -301,8 +301,9 @@ static int pmain(lua_State *L) {
 
 /* ** Commands written in Lua ******************************************** */
 
-/* require("demon.NAME").main(NAME, ARGS...) for `demon NAME ARGS...`
-   (lua/sweep.lua serves sweep and merge); its result is the exit status. */
+/* require("demon.sweep").main(NAME, ARGS...) for `demon NAME ARGS...`,
+   NAME sweep or merge: lua/sweep.lua serves both; its result is the exit
+   status. */
 static int pcommand(lua_State *L) {
   int argc = (int)lua_tointeger(L, 1);
   char **argv = lua_touserdata(L, 2);

@@ -12,11 +12,12 @@
 ** prediction is stale and is simply redone ("lazy invalidation").  Nothing
 ** is allocated while running.
 **
-** Prefixes: dm_ public (demon.h), and one per file for internals:
-**   body_/big_/kin_/flight_ particles.c   geo_ geometry.c   cal_ calendar.c
-**   cell_ cells.c   coll_ collide.c   ev_/guard_ events.c   init_ init.c
-**   gate(s)_ gates.c   fields_ fields.c   sim_ sim.c   state_ state.c
-**   (config.c and change.c: dm_ only)
+** Prefixes: dm_ public (demon.h), and one per file for internals (the
+** inline helpers of this header carry the prefix of the file they belong to):
+**   body_/big_/kin_/flight_/fly_ particles.c   geo_ geometry.c   cal_ calendar.c
+**   cell_/plan_ cells.c   coll_ collide.c   ev_/guard_ events.c   init_ init.c
+**   gate_/gates_/share_/shares_ gates.c   fields_ fields.c   sim_ sim.c
+**   state_ state.c   (config.c, change.c and observe.c: dm_ only)
 */
 #ifndef DEMON_SIM_H
 #define DEMON_SIM_H

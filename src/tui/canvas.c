@@ -44,12 +44,6 @@ int cv_resize(cv_canvas *c, int w, int h, int braille, int ncolours) {
   return 0;
 }
 
-void cv_free(cv_canvas *c) {
-  free(c->mask);
-  free(c->count);
-  memset(c, 0, sizeof *c);
-}
-
 void cv_clear(cv_canvas *c) {
   size_t cells = (size_t)c->w * (size_t)c->h;
   memset(c->mask, 0, cells);

@@ -42,7 +42,6 @@ static void push(msg_log *g, int kind, const char *s, size_t n) {
   l->kind = kind;
   g->head = (g->head + 1) % MSG_LINES;
   if (g->count < MSG_LINES) g->count++;
-  g->serial++;
 }
 
 /* Each line of text as a line of the pane. */

@@ -62,7 +62,6 @@ typedef struct {
   char partial[MSG_LEN];       /* output not yet ended by a newline */
   size_t plen;
   msg_line latest;             /* the last info or error: the status message */
-  long serial;                 /* bumped on every change, for redraws */
 } msg_log;
 
 /* Add a message (split at newlines); info and error become the latest. */
@@ -124,7 +123,6 @@ typedef struct {
 } cv_canvas;
 
 int cv_resize(cv_canvas *c, int w, int h, int braille, int ncolours);
-void cv_free(cv_canvas *c);
 void cv_clear(cv_canvas *c);
 void cv_dot(cv_canvas *c, int x, int y, int colour);
 void cv_line(cv_canvas *c, int x0, int y0, int x1, int y1, int colour);

@@ -12,9 +12,13 @@
 **         that the fuzzer reaches the payload's reader and its range
 **         checks (a checksum is not a defence against a forged or buggy
 **         file).  Only when DEMON_FUZZ_FORGED is set in the environment:
-**         the engine's reader does not yet check every field it loads
-**         (docs/reliability.md), and the inputs that show it are kept in
-**         tests/fuzz/corpus/checkpoint-forged/.  Otherwise odd is even.
+**         the reader checks every field that could make the engine read
+**         out of bounds, loop or overlap disks, but a forged plan it
+**         cannot tell from a real one can still lead a run into a state
+**         whose save it then refuses, which exercise() counts as a failure
+**         (docs/reliability.md, "Not yet kept"); the inputs that show it
+**         are kept in tests/fuzz/corpus/checkpoint-forged/.  Otherwise odd
+**         is even.
 ** The seeds (tests/cli/fuzz.sh) are real checkpoints in both modes.
 */
 #include <stdint.h>
