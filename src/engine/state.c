@@ -99,7 +99,9 @@ static uint64_t checksum(const unsigned char *p, size_t n) {
 ** order, with its type on disk; put_* and get_* both expand the same list,
 ** so the writer and the reader cannot drift apart, and the engine's
 ** structs may change layout without changing the file.  An entry is
-**   F(type, field)          one number of that type on disk
+**   F(type, field)          one number of that type on disk (asserted to
+**                           be the field's size: a widened field fails to
+**                           compile rather than be cut short in the file)
 **   A(type, field, count)   an array of count of them (asserted to be the
 **                           struct's array, element for element)
 ** Each list also names the struct's fields the file does not keep
@@ -140,9 +142,13 @@ static void get_f64s(reader *r, double *p, size_t n) { get(r, p, n * sizeof *p);
   _Static_assert(sizeof(o->field) == (count) * sizeof(type) &&                 \
                  sizeof(o->field[0]) % sizeof(type) == 0,                      \
                  "the array " #field " is not " #count " " #type " any more");
-#define PUT_F(type, field) put_##type(w, o->field);
+#define FIELD_IS(type, field)                                                  \
+  _Static_assert(sizeof(o->field) == sizeof(type),                             \
+                 "the field " #field " is not a " #type " any more: its type on disk "  \
+                 "stays (convert), or FORMAT_VERSION is raised");
+#define PUT_F(type, field) FIELD_IS(type, field) put_##type(w, o->field);
 #define PUT_A(type, field, count) ARRAY_IS(type, field, count) put(w, o->field, sizeof o->field);
-#define GET_F(type, field) o->field = get_##type(r);
+#define GET_F(type, field) FIELD_IS(type, field) o->field = get_##type(r);
 #define GET_A(type, field, count) ARRAY_IS(type, field, count) get(r, o->field, sizeof o->field);
 
 /* Compile-time sums over a list: the bytes the struct's fields take in
