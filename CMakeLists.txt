@@ -12,7 +12,8 @@ set(CMAKE_C_FLAGS_RELEASE "-O2 -DNDEBUG")
 option(DEMON_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DEMON_NATIVE "Optimise for this machine's processor (-march=native)" OFF)
 
-add_compile_options(-Wall -Wextra)
+# -Wshadow: a name that hides another is a bug waiting for the next edit.
+add_compile_options(-Wall -Wextra -Wshadow)
 # Link-time optimisation in a release build: the event loop's helpers live
 # in the files of their concerns (cells, calendar, geometry) and are
 # inlined across them (5% fewer instructions per collision, paper set-up).
@@ -56,12 +57,6 @@ target_compile_definitions(demon_engine PRIVATE _POSIX_C_SOURCE=200809L
                            DEMON_VERSION="${PROJECT_VERSION}")
 # The engine never reads errno, so sqrt can be the bare instruction.
 target_compile_options(demon_engine PRIVATE -fno-math-errno)
-# Workaround, to remove once state.c skips empty copies: dm_save/dm_load
-# call memcpy(dst, NULL, 0) for an empty array (a sim without separators),
-# which UBSan reports although no byte moves.  Only the engine is exempt.
-if(DEMON_SANITIZE)
-  target_compile_options(demon_engine PRIVATE -fno-sanitize=nonnull-attribute)
-endif()
 
 # The analysis numerics (src/analysis/): pure C and GSL like the engine,
 # for the theory beside the simulation (the Markov-chain solver).

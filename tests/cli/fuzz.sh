@@ -26,13 +26,10 @@ command -v clang >/dev/null || { echo "FAIL: clang is needed (and libclang-rt-14
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
-# nonnull-attribute is left out for now: the engine's state.c calls
-# memcpy(NULL, p, 0) for an empty array (a sim without separators), which
-# is undefined in C but harmless in practice; the fix (return early when
-# n == 0 in state.c's put and get) is the engine's to make.  The input
-# that found it is kept in tests/fuzz/corpus/checkpoint/.
+# Every check of UBSan, nonnull-attribute included: state.c's put and get
+# skip an empty array (a sim without separators) rather than pass memcpy
+# a NULL; the input that found it is kept in tests/fuzz/corpus/checkpoint/.
 flags="-O1 -g -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined"
-flags="$flags -fno-sanitize=nonnull-attribute"
 build_objects clang "$flags" "$tmp/obj" "$demon" >"$tmp/build.log" 2>&1 ||
   { echo "FAIL: building the objects:"; cat "$tmp/build.log"; exit 1; }
 for t in checkpoint config; do

@@ -9,7 +9,7 @@ source "$here/../fuzz/build.sh"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cc=${CC:-cc}
-flags="-O0 -g -Wall -Wextra -fsanitize=address,undefined -fno-sanitize-recover=undefined"
+flags="-O0 -g -Wall -Wextra -Wshadow -fsanitize=address,undefined -fno-sanitize-recover=undefined"
 build_objects "$cc" "$flags" "$tmp/obj" "$demon" >"$tmp/build.log" 2>&1 &&
   link_with "$cc" "$flags" "$tmp/obj" "$fuzz_root/tests/harness/watchdog.c" "$tmp/watchdog" \
     >>"$tmp/build.log" 2>&1 || { echo "FAIL: building the watchdog test:"; cat "$tmp/build.log"; exit 1; }
