@@ -12,11 +12,12 @@
 ** prediction is stale and is simply redone ("lazy invalidation").  Nothing
 ** is allocated while running.
 **
-** Prefixes: dm_ public (demon.h), and one per file for internals:
-**   body_/big_/kin_/flight_ particles.c   geo_ geometry.c   cal_ calendar.c
-**   cell_ cells.c   coll_ collide.c   ev_/guard_ events.c   init_ init.c
-**   gate(s)_ gates.c   fields_ fields.c   sim_ sim.c   state_ state.c
-**   (config.c and change.c: dm_ only)
+** Prefixes: dm_ public (demon.h), and one per file for internals (the
+** inline helpers of this header carry the prefix of the file they belong to):
+**   body_/big_/kin_/flight_/fly_ particles.c   geo_ geometry.c   cal_ calendar.c
+**   cell_/plan_ cells.c   coll_ collide.c   ev_/guard_ events.c   init_ init.c
+**   gate_/gates_/share_/shares_ gates.c   fields_ fields.c   sim_ sim.c
+**   state_ state.c   (config.c, change.c and observe.c: dm_ only)
 */
 #ifndef DEMON_SIM_H
 #define DEMON_SIM_H
@@ -414,7 +415,7 @@ static inline int geo_first_at_x(const dm_sim *s, int k) {
 }
 
 int geo_boundaries(const dm_sim *s, double *x);
-int geo_separator_fits(const dm_sim *s, double x, double y_from, double y_to);
+const char *geo_separators_invalid(const dm_sim *s, const separator *sep, int n, int *which);
 int geo_nwalls(const dm_sim *s);
 double geo_wall_time(const dm_sim *s, const body *b, int *wall);
 void geo_wall_hit(dm_sim *s, int32_t i, int wall);
