@@ -30,8 +30,7 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
-#include "check.h"
-#include "sim.h"
+#include "check_sim.h"
 
 #define EPS DBL_EPSILON / 2          /* 2^-53, the unit round-off */
 #define TOL 32
@@ -74,15 +73,6 @@ static void set_alpha(dm_sim *s, double alpha) {
   CHECK(dm_set_restitution(s, m) == DM_OK, "set restitution %g", alpha);
 }
 
-static void put(dm_sim *s, int32_t i, double x, double y, double vx, double vy) {
-  body *b = &s->b[i];
-  b->x = x;
-  b->y = y;
-  b->vx = vx;
-  b->vy = vy;
-  b->t = s->now;
-}
-
 static double ke(const dm_sim *s, int32_t i) {
   const body *b = &s->b[i];
   return 0.5 * s->species[b->species].mass * (b->vx * b->vx + b->vy * b->vy);
@@ -103,8 +93,8 @@ static void trial(dm_sim *s, int32_t i, int32_t j, double alpha) {
   double si = 1 / sqrt(mi), sj = 1 / sqrt(mj);
   double vix = si * (2 * rnd() - 1), viy = si * (2 * rnd() - 1);
   double vjx = sj * (2 * rnd() - 1), vjy = sj * (2 * rnd() - 1);
-  put(s, i, xi, yi, vix, viy);
-  put(s, j, xj, yj, vjx, vjy);
+  check_put(s, i, xi, yi, vix, viy);
+  check_put(s, j, xj, yj, vjx, vjy);
 
   /* The reference, in long double, from the positions as stored. */
   long double rx = (long double)s->b[j].x - s->b[i].x, ry = (long double)s->b[j].y - s->b[i].y;
@@ -112,8 +102,8 @@ static void trial(dm_sim *s, int32_t i, int32_t j, double alpha) {
   long double gn = ((long double)vix - vjx) * nx + ((long double)viy - vjy) * ny;
   if (gn <= 0) {                               /* receding: reverse both to approach */
     vix = -vix; viy = -viy; vjx = -vjx; vjy = -vjy;
-    put(s, i, xi, yi, vix, viy);
-    put(s, j, xj, yj, vjx, vjy);
+    check_put(s, i, xi, yi, vix, viy);
+    check_put(s, j, xj, yj, vjx, vjy);
     gn = -gn;
   }
   long double M = (long double)mi + mj, mu = (long double)mi * mj / M;
@@ -220,8 +210,8 @@ static void exact_cases(void) {
   int32_t i = first_of(s, 0), j = first_of(s, 1);
   s->now = 0;
   set_alpha(s, 1);
-  put(s, i, 10, 20, 1.5, 0.25);
-  put(s, j, 11, 20, -0.75, -0.5);           /* n = (1, 0) exactly */
+  check_put(s, i, 10, 20, 1.5, 0.25);
+  check_put(s, j, 11, 20, -0.75, -0.5);           /* n = (1, 0) exactly */
   const dm_totals *t = dm_totals_get(s);
   double lost0 = t->energy_lost;
   coll_pair(s, i, j);
@@ -230,14 +220,14 @@ static void exact_cases(void) {
   CHECK(s->b[i].vy == 0.25 && s->b[j].vy == -0.5, "tangential velocities untouched exactly");
   CHECK(t->energy_lost == lost0, "alpha = 1 loses exactly nothing: %.17g", t->energy_lost - lost0);
   /* along y, with a random elastic collision: still exactly nothing lost */
-  put(s, i, 30, 30, 0.1, 0.7);
-  put(s, j, 30.3, 30.5, -0.2, -0.9);
+  check_put(s, i, 30, 30, 0.1, 0.7);
+  check_put(s, j, 30.3, 30.5, -0.2, -0.9);
   coll_pair(s, i, j);
   CHECK(t->energy_lost == lost0, "alpha = 1 at an angle: exactly nothing lost");
   /* alpha = 0, head-on, equal masses: both end with the mean velocity */
   set_alpha(s, 0);
-  put(s, i, 10, 20, 1.5, 0);
-  put(s, j, 11, 20, -0.5, 0);
+  check_put(s, i, 10, 20, 1.5, 0);
+  check_put(s, j, 11, 20, -0.5, 0);
   coll_pair(s, i, j);
   CHECK(s->b[i].vx == 0.5 && s->b[j].vx == 0.5, "alpha = 0: both at the mean velocity, got "
         "%.17g %.17g", s->b[i].vx, s->b[j].vx);
@@ -255,8 +245,8 @@ static void periodic_image(void) {
   double W = s->width;
   s->now = 0;
   set_alpha(s, 1);
-  put(s, i, 0.25, 10, -1, 0.5);             /* i near the left side, moving left */
-  put(s, j, W - 0.75, 10, 1, 0);            /* its image at x = -0.75 touches it */
+  check_put(s, i, 0.25, 10, -1, 0.5);             /* i near the left side, moving left */
+  check_put(s, j, W - 0.75, 10, 1, 0);            /* its image at x = -0.75 touches it */
   coll_pair(s, i, j);
   CHECK(s->b[i].vx == 1 && s->b[j].vx == -1 && s->b[i].vy == 0.5 && s->b[j].vy == 0,
         "periodic head-on: velocities (%.17g %.17g) (%.17g %.17g), expected (1 0.5) (-1 0)",
@@ -275,8 +265,8 @@ static double collide_at(dm_sim *s, int32_t i, int32_t j, double now) {
   const dm_totals *t = dm_totals_get(s);
   double lost0 = t->energy_lost;
   s->now = now;
-  put(s, i, 10, 30, 1, 0);
-  put(s, j, 11, 30, -1, 0);
+  check_put(s, i, 10, 30, 1, 0);
+  check_put(s, j, 11, 30, -1, 0);
   coll_pair(s, i, j);
   return t->energy_lost - lost0;
 }

@@ -45,8 +45,7 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
-#include "check.h"
-#include "sim.h"
+#include "check_sim.h"
 
 #define EPS (DBL_EPSILON / 2)
 
@@ -71,17 +70,11 @@ static dm_sim *make(int window, int periodic, double xs) {
   return check_make(&u);
 }
 
+/* The lone disk, by hand, taken by the engine. */
 static void put(dm_sim *s, double x, double y, double vx, double vy) {
-  body *b = &s->b[0];
-  b->x = x;
-  b->y = y;
-  b->vx = vx;
-  b->vy = vy;
-  b->t = s->now;
-  b->ncoll++;
-  cell_rebuild(s);
-  kin_recompute(s);
-  CHECK(ev_predict_all(s) == 0, "predict");
+  check_put(s, 0, x, y, vx, vy);
+  s->b[0].ncoll++;
+  check_restart(s);
 }
 
 /* ** The exact flight between events ************************************* */

@@ -51,8 +51,7 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
-#include "check.h"
-#include "sim.h"
+#include "check_sim.h"
 
 #define EPS (DBL_EPSILON / 2)
 
@@ -65,22 +64,6 @@ static dm_sim *make_n(long n, double alpha) {
   u.c.width = u.c.height = 40;
   for (int k = 0; k < 16; k++) u.alpha[k] = alpha;
   return check_make(&u);
-}
-
-static void put(dm_sim *s, long i, double x, double y, double vx, double vy) {
-  body *b = &s->b[i];
-  b->x = x;
-  b->y = y;
-  b->vx = vx;
-  b->vy = vy;
-  b->t = s->now;
-}
-
-/* Take a hand-made state: refile, recompute, predict anew. */
-static void restart(dm_sim *s) {
-  cell_rebuild(s);
-  kin_recompute(s);
-  CHECK(ev_predict_all(s) == 0, "predict");
 }
 
 static void get(const dm_sim *s, long i, double *x, double *y, double *vx, double *vy) {
@@ -107,9 +90,9 @@ static void at_contact(double gap, const char *what) {
   CHECK(s != NULL, "make");
   if (!s) return;
   s->now = 0;
-  put(s, 0, 10, 20, 0.5, 0);
-  put(s, 1, 11 + gap, 20, -0.25, 0);
-  restart(s);
+  check_put(s, 0, 10, 20, 0.5, 0);
+  check_put(s, 1, 11 + gap, 20, -0.25, 0);
+  check_restart(s);
   double t0 = dm_time(s);
   const dm_totals *t = dm_totals_get(s);
   CHECK(run_events(s, 1) == DM_OK, "run: %s", dm_error(s));
@@ -134,9 +117,9 @@ static void inside_at_angle(void) {
   if (!s) return;
   s->now = 0;
   double th = 0.3, d = 1 - 1e-14;
-  put(s, 0, 15, 15, 1, 0.2);
-  put(s, 1, 15 + d * cos(th), 15 + d * sin(th), -0.3, 0.1);
-  restart(s);
+  check_put(s, 0, 15, 15, 1, 0.2);
+  check_put(s, 1, 15 + d * cos(th), 15 + d * sin(th), -0.3, 0.1);
+  check_restart(s);
   double t0 = dm_time(s);
   CHECK(run_events(s, 1) == DM_OK && dm_totals_get(s)->collisions == 1 && dm_time(s) == t0,
         "a hair inside, approaching at an angle: collide at once");
@@ -152,9 +135,9 @@ static void grazing(double x, double alpha) {
   if (!s) return;
   s->now = 0;
   const double D = 5, v = 1.5, b = 1 + x;       /* x < 0: hits, x > 0: misses */
-  put(s, 0, 10, 20, v, 0);
-  put(s, 1, 10 + D, 20 + b, 0, 0);
-  restart(s);
+  check_put(s, 0, 10, 20, v, 0);
+  check_put(s, 1, 10 + D, 20 + b, 0, 0);
+  check_restart(s);
   double t0 = dm_time(s);
   const dm_totals *t = dm_totals_get(s);
   dm_limits lim = {0};
@@ -196,9 +179,9 @@ static void wall_and_disk(void) {
   CHECK(s != NULL, "make");
   if (!s) return;
   s->now = 0;
-  put(s, 0, 5, 1.5, 0, -1);                      /* reaches the floor (y = 0.5) at t = 1 */
-  put(s, 1, 8, 0.5, -2, 0);                      /* along the floor, reaches x = 6 at t = 1 */
-  restart(s);
+  check_put(s, 0, 5, 1.5, 0, -1);                      /* reaches the floor (y = 0.5) at t = 1 */
+  check_put(s, 1, 8, 0.5, -2, 0);                      /* along the floor, reaches x = 6 at t = 1 */
+  check_restart(s);
   CHECK(run_for(s, 1.5) == DM_OK, "run: %s", dm_error(s));
   double x0, y0, vx0, vy0, x1, y1, vx1, vy1;
   get(s, 0, &x0, &y0, &vx0, &vy0);
@@ -212,9 +195,9 @@ static void wall_and_disk(void) {
         "floor and disk at once: A at (%.17g, %.17g), B at (%.17g, %.17g)", x0, y0, x1, y1);
   /* a corner: both walls at the same instant */
   s->now = 0;
-  put(s, 0, 1.5, 1.5, -1, -1);
-  put(s, 1, 30, 30, 0, 0);
-  restart(s);
+  check_put(s, 0, 1.5, 1.5, -1, -1);
+  check_put(s, 1, 30, 30, 0, 0);
+  check_restart(s);
   CHECK(run_for(s, 2) == DM_OK, "run: %s", dm_error(s));
   get(s, 0, &x0, &y0, &vx0, &vy0);
   CHECK(vx0 == 1 && vy0 == 1 && x0 == 1.5 && y0 == 1.5 && dm_overlaps(s) == 0,
@@ -228,8 +211,8 @@ static void cradle(long k, double alpha) {
   CHECK(s != NULL, "make");
   if (!s) return;
   s->now = 0;
-  for (long i = 0; i < k; i++) put(s, i, 5 + (double)i, 20, i == 0 ? 1 : 0, 0);
-  restart(s);
+  for (long i = 0; i < k; i++) check_put(s, i, 5 + (double)i, 20, i == 0 ? 1 : 0, 0);
+  check_restart(s);
   CHECK(run_for(s, 10) == DM_OK, "run: %s", dm_error(s));
   const dm_totals *t = dm_totals_get(s);
   double p = 0, e = 0, vprev = -INFINITY, xprev = -INFINITY;
@@ -771,10 +754,10 @@ static void collapse(void) {
   if (!s) return;
   dm_set_collapse_guard(s, 20000, 1e-6);
   s->now = 0;
-  put(s, 0, 10, 20, 1, 0);
-  put(s, 1, 12, 20, 0, 0);
-  put(s, 2, 14, 20, -1, 0);
-  restart(s);
+  check_put(s, 0, 10, 20, 1, 0);
+  check_put(s, 1, 12, 20, 0, 0);
+  check_put(s, 2, 14, 20, -1, 0);
+  check_restart(s);
   dm_limits lim = {0};
   lim.collisions = 100000000;
   dm_status st = dm_run(s, &lim);

@@ -50,8 +50,7 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
-#include "check.h"
-#include "sim.h"
+#include "check_sim.h"
 
 #define EPS (DBL_EPSILON / 2)
 
@@ -69,16 +68,10 @@ static dm_sim *lone_with(double W, double H, dm_separator sep, double d) {
   return check_make(&u);
 }
 
+/* The lone disk, by hand, taken by the engine. */
 static void put(dm_sim *s, double x, double y, double vx, double vy) {
-  body *b = &s->b[0];
-  b->x = x;
-  b->y = y;
-  b->vx = vx;
-  b->vy = vy;
-  b->t = s->now;
-  cell_rebuild(s);
-  kin_recompute(s);
-  CHECK(ev_predict_all(s) == 0, "predict");
+  check_put(s, 0, x, y, vx, vy);
+  check_restart(s);
 }
 
 static uint64_t sep_events(const dm_sim *s) {

@@ -35,8 +35,7 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
-#include "check.h"
-#include "sim.h"
+#include "check_sim.h"
 
 #define EPS (DBL_EPSILON / 2)
 
@@ -60,23 +59,6 @@ static dm_sim *lone(double m, double d, double W, double H, const dm_wall walls[
   return check_make(&u);
 }
 
-static void put(dm_sim *s, double x, double y, double vx, double vy) {
-  body *b = &s->b[0];
-  b->x = x;
-  b->y = y;
-  b->vx = vx;
-  b->vy = vy;
-  b->t = s->now;
-}
-
-/* Make the engine take a hand-made state: refile the cell, recompute the
-   kinetic tensor, predict anew (what refresh does after any change). */
-static void restart(dm_sim *s) {
-  cell_rebuild(s);
-  kin_recompute(s);
-  CHECK(ev_predict_all(s) == 0, "predict");
-}
-
 /* ** 1. The rules ********************************************************* */
 
 static void one_hit(dm_sim *s, int side, double v0, int sawtooth) {
@@ -87,7 +69,7 @@ static void one_hit(dm_sim *s, int side, double v0, int sawtooth) {
   double vt = 4 * rnd() - 2;
   double x = axis == 0 ? (side == DM_LEFT ? r : s->width - r) : s->width * (0.1 + 0.8 * rnd());
   double y = axis == 1 ? (side == DM_BOTTOM ? r : s->height - r) : s->height * (0.1 + 0.8 * rnd());
-  put(s, x, y, axis == 0 ? vn : vt, axis == 0 ? vt : vn);
+  check_put(s, 0, x, y, axis == 0 ? vn : vt, axis == 0 ? vt : vn);
   s->tot.energy_in = 0;
   memset(s->tot.wall_impulse, 0, sizeof s->tot.wall_impulse);
   uint64_t hits = s->tot.hits[side];
@@ -180,7 +162,7 @@ static void wall_times(void) {
     if (k % 7 == 0) vx = 0;                     /* along one axis only */
     if (k % 11 == 0) vy = 0;
     s->now = 5 * rnd();
-    put(s, x, y, vx, vy);
+    check_put(s, 0, x, y, vx, vy);
     int wall;
     double t = geo_wall_time(s, &s->b[0], &wall);
     long double tx = vx > 0 ? ((long double)W - r - x) / vx : vx < 0 ? ((long double)r - x) / vx : INFINITY;
@@ -205,19 +187,19 @@ static void wall_times(void) {
   CHECK(bad == 0, "%ld of 20000 wall times off", bad);
   /* touching a wall and moving in: now; moving out: not that wall */
   s->now = 1;
-  put(s, r, 5, -1, 0);
+  check_put(s, 0, r, 5, -1, 0);
   int wall;
   double t = geo_wall_time(s, &s->b[0], &wall);
   CHECK(t == 1 && wall == DM_LEFT, "touching the left side, moving in: hit now (%g, %d)", t, wall);
-  put(s, r - 1e-14, 5, -1, 0);                   /* a hair beyond by round-off */
+  check_put(s, 0, r - 1e-14, 5, -1, 0);                   /* a hair beyond by round-off */
   t = geo_wall_time(s, &s->b[0], &wall);
   CHECK(t == 1 && wall == DM_LEFT, "a hair beyond the left side, moving in: now (%g, %d)", t,
         wall);
-  put(s, r, 5, 1, 0);
+  check_put(s, 0, r, 5, 1, 0);
   t = geo_wall_time(s, &s->b[0], &wall);
   CHECK(wall == DM_RIGHT && fabs(t - 1 - (W - d)) < 1e-13, "leaving the left side: the right "
         "one next (%g, %d)", t, wall);
-  put(s, 5, 5, 0, 0);
+  check_put(s, 0, 5, 5, 0, 0);
   t = geo_wall_time(s, &s->b[0], &wall);
   CHECK(isinf(t) && wall == WALL_NONE, "at rest: never");
   dm_free(s);
@@ -236,8 +218,8 @@ static void bounce_elastic(double x0, double y0, double vx, double vy, int nhits
   CHECK(s != NULL, "make");
   if (!s) return;
   s->now = 0;
-  put(s, x0, y0, vx, vy);
-  restart(s);
+  check_put(s, 0, x0, y0, vx, vy);
+  check_restart(s);
   long double tx = vx > 0 ? (W - r - (long double)x0) / vx : vx < 0 ? (r - (long double)x0) / vx : INFINITY;
   long double ty = vy > 0 ? (H - r - (long double)y0) / vy : vy < 0 ? (r - (long double)y0) / vy : INFINITY;
   long double Tx = (W - d) / fabsl(vx), Ty = (H - d) / fabsl(vy);
@@ -288,8 +270,8 @@ static void bounce_sawtooth(void) {
   if (!s) return;
   s->now = 0;
   const double y0 = 10, speed0 = 0.5;
-  put(s, 2.5, y0, 0, -speed0);
-  restart(s);
+  check_put(s, 0, 2.5, y0, 0, -speed0);
+  check_restart(s);
   long double when = (y0 - r) / speed0, speed = speed0, ein = 0;
   int bad = 0;
   const dm_totals *t = dm_totals_get(s);
@@ -338,8 +320,8 @@ static void soon_then_far(double W, double gap, double t_end) {
   CHECK(s != NULL, "make");
   if (!s) return;
   s->now = 0;
-  put(s, W - 0.5 - gap, 1.5, 1, 0);
-  restart(s);
+  check_put(s, 0, W - 0.5 - gap, 1.5, 1, 0);
+  check_restart(s);
   dm_limits lim = {0};
   lim.time = t_end;
   CHECK(dm_run(s, &lim) == DM_OK, "run: %s", dm_error(s));
@@ -370,8 +352,8 @@ static void periodic(double S, double L, double x0, double y0, double vx, double
   CHECK(s != NULL, "make periodic");
   if (!s) return;
   s->now = 0;
-  put(s, x0, y0, vx, vy);
-  restart(s);
+  check_put(s, 0, x0, y0, vx, vy);
+  check_restart(s);
   const double T = S / fabs(vx);                 /* one period along x */
   const dm_totals *t = dm_totals_get(s);
   int nx = s->cells.nx, ny = s->cells.ny;
