@@ -25,3 +25,29 @@ finish() {
   echo "${1:+$1: }$passed passed, $failed failed"
   [ "$failed" -eq 0 ]
 }
+
+# expect_run STREAMS SECONDS NAME STATUS PATTERN ARGS...: run demon ARGS
+# with no input (killed after SECONDS), into $tmp/out and $tmp/err; the
+# exit status must be STATUS and STREAMS ("out", "err" or "out err": either)
+# must match the extended regular expression PATTERN ("": anything; "-":
+# STREAMS empty).  On a failure both streams are shown.
+expect_run() {
+  local streams=$1 seconds=$2 name=$3 want=$4 pattern=$5
+  shift 5
+  timeout -k 1 "$seconds" "$demon" "$@" >"$tmp/out" 2>"$tmp/err" </dev/null
+  local got=$? said=0 files=() stream f
+  for stream in $streams; do files+=("$tmp/$stream"); done
+  if [ "$pattern" = - ]; then
+    said=1
+    for f in "${files[@]}"; do [ -s "$f" ] && said=0; done
+  elif [ -z "$pattern" ] || grep -qE -- "$pattern" "${files[@]}"; then said=1
+  fi
+  if [ "$got" -eq "$want" ] && [ $said -eq 1 ]; then passed=$((passed + 1))
+  else
+    failed=$((failed + 1))
+    echo "FAIL: $name: exit status $got (expected $want)"
+    echo "  stdout:"; sed 's/^/    /' "$tmp/out"
+    echo "  stderr:"; sed 's/^/    /' "$tmp/err"
+    echo "  (expected $streams to match: $pattern)"
+  fi
+}

@@ -4,21 +4,7 @@
 source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.bash"
 
 # expect NAME STATUS STDOUT-PATTERN ARGS...: exit status and stdout.
-expect() {
-  local name=$1 want=$2 pattern=$3
-  shift 3
-  timeout 20 "$demon" "$@" >"$tmp/out" 2>"$tmp/err" </dev/null
-  local got=$?
-  if [ "$got" -eq "$want" ] && { [ -z "$pattern" ] || grep -qE -- "$pattern" "$tmp/out"; }; then
-    passed=$((passed + 1))
-  else
-    failed=$((failed + 1))
-    echo "FAIL: $name: exit status $got (expected $want)"
-    echo "  stdout:"; sed 's/^/    /' "$tmp/out"
-    echo "  stderr:"; sed 's/^/    /' "$tmp/err"
-    echo "  (expected stdout to match: $pattern)"
-  fi
-}
+expect() { expect_run out 20 "$@"; }
 
 expect "--version" 0 "^demon [0-9]+\.[0-9]+\.[0-9]+ \(commit ([0-9a-f]+(-dirty)?|unknown), Lua 5\.4" --version
 expect "--help" 0 "^usage: demon SCRIPT\.lua" --help

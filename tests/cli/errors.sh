@@ -5,20 +5,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.bash"
 
 # expect NAME STATUS PATTERN ARGS...: run demon ARGS; the exit status must
 # be STATUS and stderr must match the extended regular expression PATTERN.
-expect() {
-  local name=$1 want=$2 pattern=$3
-  shift 3
-  timeout 20 "$demon" "$@" >"$tmp/out" 2>"$tmp/err" </dev/null
-  local got=$?
-  if [ "$got" -eq "$want" ] && grep -qE -- "$pattern" "$tmp/err"; then
-    passed=$((passed + 1))
-  else
-    failed=$((failed + 1))
-    echo "FAIL: $name: exit status $got (expected $want), stderr:"
-    sed 's/^/    /' "$tmp/err"
-    echo "    (expected stderr to match: $pattern)"
-  fi
-}
+expect() { expect_run err 20 "$@"; }
 
 # lua NAME PATTERN CODE: CODE must fail (exit 1) with PATTERN in stderr.
 # CODE can use ok{...} (a valid configuration with the keys given replaced)

@@ -18,19 +18,9 @@
 source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.bash"
 
 # expect NAME STATUS PATTERN ARGS...: run demon (at most 60 s: a loaded
-# machine, a sanitizer build), check the
-# exit status and that stderr matches (PATTERN "-": that it is empty).
-expect() {
-  local name=$1 want=$2 pattern=$3
-  shift 3
-  timeout -k 1 60 "$demon" "$@" >out 2>err </dev/null
-  local got=$?
-  local said=0
-  if [ "$pattern" = - ]; then [ -s err ] || said=1; else grep -qE -- "$pattern" err && said=1; fi
-  if [ "$got" -eq "$want" ] && [ $said -eq 1 ]; then passed=$((passed + 1))
-  else fail "$name: exit status $got (expected $want); stdout: $(head -c 400 out); stderr: $(head -c 400 err)"
-  fi
-}
+# machine, a sanitizer build), check the exit status and that stderr
+# matches (PATTERN "-": that it is empty).
+expect() { expect_run err 60 "$@"; }
 
 # ** Memory *****************************************************************
 bomb='local t = {} for i = 1, 1e9 do t[i] = i end'

@@ -10,18 +10,8 @@
 # Usage: bash safe.sh path/to/demon
 source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.bash"
 
-# expect NAME STATUS PATTERN ARGS...
-expect() {
-  local name=$1 want=$2 pattern=$3
-  shift 3
-  timeout 20 "$demon" "$@" >out 2>err </dev/null
-  local got=$?
-  if [ "$got" -eq "$want" ] && grep -qE -- "$pattern" out err; then passed=$((passed + 1))
-  else
-    failed=$((failed + 1))
-    echo "FAIL: $name: exit status $got (expected $want); stdout: $(cat out); stderr: $(cat err)"
-  fi
-}
+# expect NAME STATUS PATTERN ARGS...: stdout or stderr matches PATTERN.
+expect() { expect_run "out err" 20 "$@"; }
 
 gone='for _, n in ipairs { "io", "debug", "dofile", "loadfile" } do print(n, _G[n] == nil) end
       print("os", os.clock ~= nil, os.time ~= nil, os.exit == nil, os.execute == nil, os.getenv == nil,
