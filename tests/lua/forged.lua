@@ -30,18 +30,8 @@ if shm then shm:close() end
 local case_log = assert(io.open("forged-case.txt", "w"))
 case_log:setvbuf("no")
 
-local function slurp(path)
-  local f = assert(io.open(path, "rb"))
-  local d = f:read("a")
-  f:close()
-  return d
-end
-
-local function spit(path, d)
-  local f = assert(io.open(path, "wb"))
-  assert(f:write(d))
-  assert(f:close())
-end
+local test = require "testlib"
+local slurp, spit = test.slurp, test.spit
 
 -- FNV-1a 64 as src/engine/state.c computes it (Lua's integers wrap modulo
 -- 2^64, as the C code's uint64_t).  Its offset basis is 1469598103934665603,

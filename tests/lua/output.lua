@@ -13,12 +13,7 @@
 local output = require "demon.output"
 local base = os.tmpname()
 
-local function slurp(path)
-  local f = assert(io.open(path, "rb"))
-  local text = f:read("a")
-  f:close()
-  return text
-end
+local slurp = require("testlib").slurp
 
 local function no_temporaries(path)
   local dir, name = path:match("^(.*)/([^/]*)$")

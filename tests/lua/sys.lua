@@ -18,12 +18,8 @@ local sys = require "demon.sys"
 local base = os.tmpname()
 os.remove(base)
 
-local function slurp(path)
-  local f <close> = assert(io.open(path, "rb"))
-  return f:read("a")
-end
-
 local test = require "testlib"
+local slurp = test.slurp
 local expect_error = test.fails
 
 -- A refusal of the system: nil and a message matching the pattern.

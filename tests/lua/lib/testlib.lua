@@ -10,6 +10,10 @@
 --   test.done()                         at the end: an error if any check failed, else a tally
 --
 -- Each returns whether its check held (fails and fails_plain: the error).
+-- And two plain helpers, which raise at once (a test with no file to read
+-- cannot go on):
+--   test.slurp(path)                    the whole file, bytes as they are
+--   test.spit(path, bytes)              the file holds exactly the bytes
 --
 -- A failed check does not stop the script: it prints one line
 -- "FAIL: file:line: message" and the script goes on, so one run shows every
@@ -105,6 +109,17 @@ function M.fails_plain(text, f, ...)
   local err = raises(function(e) return e:find(text, 1, true) ~= nil end,
                      string.format("%q", text), f, ...)
   return err
+end
+
+function M.slurp(path)
+  local f <close> = assert(io.open(path, "rb"))
+  return f:read("a")
+end
+
+function M.spit(path, bytes)
+  local f = assert(io.open(path, "wb"))
+  assert(f:write(bytes))
+  assert(f:close())                   -- a full disk shows here, at the flush
 end
 
 function M.done()
