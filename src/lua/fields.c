@@ -153,12 +153,9 @@ static int fields_grid(lua_State *L) {
   long samples;
   dm_fields_size(b->f, &nx, &ny, &samples);
   lua_createtable(L, 0, 14);
-  lua_pushinteger(L, nx);
-  lua_setfield(L, -2, "nx");
-  lua_pushinteger(L, ny);
-  lua_setfield(L, -2, "ny");
-  lua_pushinteger(L, samples);
-  lua_setfield(L, -2, "samples");
+  dl_setcount(L, "nx", (uint64_t)nx);
+  dl_setcount(L, "ny", (uint64_t)ny);
+  dl_setcount(L, "samples", (uint64_t)samples);
   int out = lua_gettop(L);
   for (int q = 0; quantities[q]; q++) lua_createtable(L, nx * ny, 0);
   for (int iy = 0; iy < ny; iy++)

@@ -171,7 +171,10 @@ int dl_partial_pressure(lua_State *L);
 int dl_gravity(lua_State *L);
 int dl_potential_energy(lua_State *L);
 int dl_compartment_of(lua_State *L);
-void dl_pushtensor(lua_State *L, const double t[2][2]);
+/* t[key] = value, t the table on the top of the stack */
+void dl_setnumber(lua_State *L, const char *key, double x);
+void dl_setcount(lua_State *L, const char *key, uint64_t n);
+void dl_settensor(lua_State *L, const char *key, const double t[2][2]);   /* { xx =, xy =, yx =, yy = } */
 
 /* change.c */
 int dl_add(lua_State *L);

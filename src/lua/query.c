@@ -44,23 +44,24 @@ int dl_events(lua_State *L) {
   return 1;
 }
 
-static void set_number(lua_State *L, const char *key, double x) {
+void dl_setnumber(lua_State *L, const char *key, double x) {
   lua_pushnumber(L, x);
   lua_setfield(L, -2, key);
 }
 
-static void set_integer(lua_State *L, const char *key, uint64_t n) {
+void dl_setcount(lua_State *L, const char *key, uint64_t n) {
   lua_pushinteger(L, (lua_Integer)n);
   lua_setfield(L, -2, key);
 }
 
-/* { xx =, xy =, yx =, yy = } */
-void dl_pushtensor(lua_State *L, const double t[2][2]) {
+/* key = { xx =, xy =, yx =, yy = } */
+void dl_settensor(lua_State *L, const char *key, const double t[2][2]) {
   lua_createtable(L, 0, 4);
-  set_number(L, "xx", t[0][0]);
-  set_number(L, "xy", t[0][1]);
-  set_number(L, "yx", t[1][0]);
-  set_number(L, "yy", t[1][1]);
+  dl_setnumber(L, "xx", t[0][0]);
+  dl_setnumber(L, "xy", t[0][1]);
+  dl_setnumber(L, "yx", t[1][0]);
+  dl_setnumber(L, "yy", t[1][1]);
+  lua_setfield(L, -2, key);
 }
 
 /* Per separator, in the engine's order (by x):
@@ -74,16 +75,16 @@ static void push_separator_stats(lua_State *L, const dm_sim *s) {
     dm_separator_stats(s, k, faces, tips, impulse);
     lua_createtable(L, 0, 3);
     lua_createtable(L, 0, 2);
-    set_integer(L, "left", faces[0]);
-    set_integer(L, "right", faces[1]);
+    dl_setcount(L, "left", faces[0]);
+    dl_setcount(L, "right", faces[1]);
     lua_setfield(L, -2, "faces");
     lua_createtable(L, 0, 2);
-    set_integer(L, "bottom", tips[0]);
-    set_integer(L, "top", tips[1]);
+    dl_setcount(L, "bottom", tips[0]);
+    dl_setcount(L, "top", tips[1]);
     lua_setfield(L, -2, "tips");
     lua_createtable(L, 0, 2);
-    set_number(L, "x", impulse[0]);
-    set_number(L, "y", impulse[1]);
+    dl_setnumber(L, "x", impulse[0]);
+    dl_setnumber(L, "y", impulse[1]);
     lua_setfield(L, -2, "impulse");
     lua_rawseti(L, -2, k + 1);
   }
@@ -94,32 +95,30 @@ int dl_totals(lua_State *L) {
   dm_sim *s = check_sim(L, 1);
   const dm_totals *t = dm_totals_get(s);
   lua_createtable(L, 0, 15);
-  set_number(L, "time", t->time);
-  set_integer(L, "events", t->events);
-  set_integer(L, "collisions", t->collisions);
-  set_integer(L, "cell_crossings", t->cell_crossings);
-  set_integer(L, "stale", t->stale);
-  set_integer(L, "gate_crossings", t->gate_crossings);
+  dl_setnumber(L, "time", t->time);
+  dl_setcount(L, "events", t->events);
+  dl_setcount(L, "collisions", t->collisions);
+  dl_setcount(L, "cell_crossings", t->cell_crossings);
+  dl_setcount(L, "stale", t->stale);
+  dl_setcount(L, "gate_crossings", t->gate_crossings);
   lua_createtable(L, 0, DM_NHITS);
-  for (int k = 0; k < DM_NHITS; k++) set_integer(L, hit_names[k], t->hits[k]);
+  for (int k = 0; k < DM_NHITS; k++) dl_setcount(L, hit_names[k], t->hits[k]);
   lua_setfield(L, -2, "hits");
-  set_number(L, "energy_in", t->energy_in);
-  set_number(L, "energy_lost", t->energy_lost);
+  dl_setnumber(L, "energy_in", t->energy_in);
+  dl_setnumber(L, "energy_lost", t->energy_lost);
   lua_createtable(L, 0, DM_NSIDES);
   for (int side = 0; side < DM_NSIDES; side++) {
     lua_createtable(L, 0, 2);
-    set_number(L, "x", t->wall_impulse[side][0]);
-    set_number(L, "y", t->wall_impulse[side][1]);
+    dl_setnumber(L, "x", t->wall_impulse[side][0]);
+    dl_setnumber(L, "y", t->wall_impulse[side][1]);
     lua_setfield(L, -2, dl_side_names[side]);
   }
   lua_setfield(L, -2, "wall_impulse");
   lua_createtable(L, 0, DM_NSIDES);
-  for (int side = 0; side < DM_NSIDES; side++) set_number(L, dl_side_names[side], t->wall_energy[side]);
+  for (int side = 0; side < DM_NSIDES; side++) dl_setnumber(L, dl_side_names[side], t->wall_energy[side]);
   lua_setfield(L, -2, "wall_energy");
-  dl_pushtensor(L, t->virial);
-  lua_setfield(L, -2, "virial");
-  dl_pushtensor(L, t->kinetic_integral);
-  lua_setfield(L, -2, "kinetic_integral");
+  dl_settensor(L, "virial", t->virial);
+  dl_settensor(L, "kinetic_integral", t->kinetic_integral);
   push_separator_stats(L, s);
   lua_setfield(L, -2, "separators");
   return 1;
@@ -271,8 +270,8 @@ int dl_species_list(lua_State *L) {
     lua_createtable(L, 0, 4);
     lua_pushstring(L, sp->name);
     lua_setfield(L, -2, "name");
-    set_number(L, "mass", sp->mass);
-    set_number(L, "diameter", sp->diameter);
+    dl_setnumber(L, "mass", sp->mass);
+    dl_setnumber(L, "diameter", sp->diameter);
     lua_pushinteger(L, sp->count);
     lua_setfield(L, -2, "count");
     lua_rawseti(L, -2, k + 1);
@@ -288,8 +287,8 @@ int dl_walls_get(lua_State *L) {
     dm_wall w = dm_wall_get(s, side);
     if (w.kind == DM_WALL_SAWTOOTH || w.kind == DM_WALL_THERMAL) {
       lua_createtable(L, 0, 1);
-      if (w.kind == DM_WALL_SAWTOOTH) set_number(L, "sawtooth", w.v0);
-      else set_number(L, "thermal", w.T);
+      if (w.kind == DM_WALL_SAWTOOTH) dl_setnumber(L, "sawtooth", w.v0);
+      else dl_setnumber(L, "thermal", w.T);
     } else {
       lua_pushstring(L, w.kind == DM_WALL_PERIODIC ? "periodic" : "elastic");
     }
@@ -306,9 +305,9 @@ int dl_separators_get(lua_State *L) {
     double x, from, to;
     dm_separator_fractions(s, k, &x, &from, &to);
     lua_createtable(L, 0, 3);
-    set_number(L, "x", x);
-    set_number(L, "from", from);
-    set_number(L, "to", to);
+    dl_setnumber(L, "x", x);
+    dl_setnumber(L, "from", from);
+    dl_setnumber(L, "to", to);
     lua_rawseti(L, -2, k + 1);
   }
   return 1;

@@ -104,25 +104,16 @@ static void read_plan(lua_State *L, const dl_place *p, dm_drive_spec *d) {
 /* The stats of a run (dm_run_stats) as a table. */
 static void push_stats(lua_State *L, const dm_run_stats *r) {
   lua_createtable(L, 0, 7);
-  lua_pushinteger(L, (lua_Integer)r->collisions);
-  lua_setfield(L, -2, "collisions");
-  lua_pushinteger(L, (lua_Integer)r->events);
-  lua_setfield(L, -2, "events");
-  lua_pushnumber(L, r->time);
-  lua_setfield(L, -2, "time");
-  lua_pushnumber(L, r->per_particle);
-  lua_setfield(L, -2, "per_particle");
-  lua_pushnumber(L, r->energy_in);
-  lua_setfield(L, -2, "energy_in");
-  lua_pushnumber(L, r->energy_lost);
-  lua_setfield(L, -2, "energy_lost");
+  dl_setcount(L, "collisions", r->collisions);
+  dl_setcount(L, "events", r->events);
+  dl_setnumber(L, "time", r->time);
+  dl_setnumber(L, "per_particle", r->per_particle);
+  dl_setnumber(L, "energy_in", r->energy_in);
+  dl_setnumber(L, "energy_lost", r->energy_lost);
   lua_createtable(L, 0, 3);
-  lua_pushnumber(L, r->pressure[0][0]);
-  lua_setfield(L, -2, "xx");
-  lua_pushnumber(L, r->pressure[1][1]);
-  lua_setfield(L, -2, "yy");
-  lua_pushnumber(L, r->pressure[0][1]);
-  lua_setfield(L, -2, "xy");
+  dl_setnumber(L, "xx", r->pressure[0][0]);
+  dl_setnumber(L, "yy", r->pressure[1][1]);
+  dl_setnumber(L, "xy", r->pressure[0][1]);
   lua_setfield(L, -2, "pressure");
 }
 

@@ -86,10 +86,8 @@ int dl_flux_joint(lua_State *L) {
     lua_rawseti(L, -2, j + 1);
   }
   lua_setfield(L, -2, "species");
-  lua_pushinteger(L, n1);
-  lua_setfield(L, -2, "N1");
-  lua_pushinteger(L, n2);
-  lua_setfield(L, -2, "N2");
+  dl_setcount(L, "N1", (uint64_t)n1);
+  dl_setcount(L, "N2", (uint64_t)n2);
   return 1;
 }
 
@@ -135,9 +133,7 @@ int dl_partial_pressure(lua_State *L) {
         }
     }
   lua_createtable(L, 0, 2);
-  dl_pushtensor(L, kin);
-  lua_setfield(L, -2, "kinetic_integral");
-  dl_pushtensor(L, vir);
-  lua_setfield(L, -2, "virial");
+  dl_settensor(L, "kinetic_integral", kin);
+  dl_settensor(L, "virial", vir);
   return 1;
 }
