@@ -90,9 +90,9 @@ end
 -- paper.figure), and every key=value, values as numbers when they are
 -- numbers.  defaults[mode] (a table) and defaults (plain keys) fill what
 -- is not given.  The folder is made.
-function M.options(arg, defaults)
+local function options(arg, defaults, fn, level)
   defaults = defaults or {}
-  local cl = figure.command_line(arg, { fn = "demon.paper.options", level = 2,
+  local cl = figure.command_line(arg, { fn = fn, level = level + 1,
                                         expected = "quick, smoke, full, key=value or an output folder" })
   local o = { mode = cl.mode, name = cl.name, script = cl.script, out = cl.out, given = {} }
   for _, kv in ipairs(cl.keys) do
@@ -106,11 +106,23 @@ function M.options(arg, defaults)
   fill(defaults)
   o.size = o.size or "paper"
   if not M.sizes[o.size] then
-    error(string.format("demon.paper.options: size=%s: expected size=paper (the default) or size=slide",
-                        tostring(o.size)), 2)
+    error(string.format("%s: size=%s: expected size=paper (the default) or size=slide",
+                        fn, tostring(o.size)), level + 1)
   end
   o.out = o.out or ("out/" .. o.name)
-  figure.folder(o.out, 2)
+  figure.folder(o.out, level + 1)
+  return o
+end
+
+function M.options(arg, defaults) return options(arg, defaults, "demon.paper.options", 2) end
+
+-- The command line of a script that reads point.lua's runs (fig2-4, flux,
+-- theory): seeds = 4 in full, 1 in quick and smoke, and runs (the folder of
+-- the runs, runs=DIR) OUT/runs unless given.
+function M.runs_options(arg)
+  local o = options(arg, { full = { seeds = 4 }, quick = { seeds = 1 }, smoke = { seeds = 1 } },
+                    "demon.paper.runs_options", 2)
+  o.runs = o.runs or (o.out .. "/runs")
   return o
 end
 
@@ -385,6 +397,29 @@ end
 -- symmetric system by the sign of eps would make a spurious asymmetry of
 -- order <|eps|>).  Returns the sim, the accumulator (demon.measure), its
 -- grids, and { star, h, aligned, flips }.
+-- The command line of a fields figure (fig7, fig8): warm and length in
+-- collisions per particle by mode, nx x ny bins, seed, ratio.
+function M.field_options(arg)
+  return options(arg, {
+    full = { warm = 2000, length = 30000 }, quick = { warm = 1000, length = 3000 },
+    smoke = { warm = 20, length = 20, nx = 6, ny = 6 },
+    nx = 20, ny = 20, seed = 1, ratio = 3,
+  }, "demon.paper.field_options", 2)
+end
+
+-- The system of field_run for N grains, from field_options' opt.
+function M.field_system(opt, N)
+  return { N = N, ratio = opt.ratio, seed = opt.seed, warm = opt.warm, length = opt.length,
+           nx = opt.nx, ny = opt.ny }
+end
+
+-- The header parameters of a field_run's grids g (info: its fourth result).
+function M.field_params(sys, g, info)
+  return M.params(sys, { { "warm", sys.warm }, { "length", sys.length }, { "nx", sys.nx }, { "ny", sys.ny },
+                         { "samples", g.all.samples }, { "eps_star_warm", info.star },
+                         { "aligned", info.aligned and 1 or 0 }, { "flips", info.flips } })
+end
+
 function M.field_run(p)
   local measure = require "demon.measure"
   local sim = M.system(p)

@@ -20,10 +20,8 @@
 local paper = require "demon.paper"
 local columns = require "demon.columns"
 local t0 = paper.clock()
-local opt = paper.options(arg, {
-  full = { seeds = 4 }, quick = { seeds = 1 }, smoke = { seeds = 1 },
-})
-local runs = opt.runs or (opt.out .. "/runs")
+local opt = paper.runs_options(arg)
+local runs = opt.runs
 local sets = {
   full  = { Ns = { 200, 400, 600, 700, 750, 800, 900, 1000, 1200, 1400, 1600 }, ratios = { 2, 3, 5 },
             Nb = 1000, ratios_b = { 1, 1.5, 2, 2.5, 3, 4, 5 } },

@@ -25,8 +25,8 @@ local measure = require "demon.measure"
 local analysis = require "demon.analysis"
 local columns = require "demon.columns"
 local t0 = paper.clock()
-local opt = paper.options(arg, { full = { seeds = 4 }, quick = { seeds = 1 }, smoke = { seeds = 1 } })
-local runs = opt.runs or (opt.out .. "/runs")
+local opt = paper.runs_options(arg)
+local runs = opt.runs
 local ratio = opt.ratio or 3
 local sets = {
   full  = { series = { 400, 600, 700, 800, 900, 1000 }, length = 30000, every = 2,

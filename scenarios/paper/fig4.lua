@@ -19,8 +19,8 @@
 
 local paper = require "demon.paper"
 local t0 = paper.clock()
-local opt = paper.options(arg, { full = { seeds = 4 }, quick = { seeds = 1 }, smoke = { seeds = 1 } })
-local runs = opt.runs or (opt.out .. "/runs")
+local opt = paper.runs_options(arg)
+local runs = opt.runs
 local ratio = opt.ratio or 5
 local sets = {
   full  = { 200, 400, 600, 700, 750, 800, 900, 1000, 1200, 1400, 1600 },

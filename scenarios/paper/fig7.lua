@@ -18,17 +18,12 @@
 local paper = require "demon.paper"
 local measure = require "demon.measure"
 local t0 = paper.clock()
-local opt = paper.options(arg, {
-  full = { warm = 2000, length = 30000 }, quick = { warm = 1000, length = 3000 },
-  smoke = { warm = 20, length = 20, nx = 6, ny = 6 },
-  nx = 20, ny = 20, seed = 1, ratio = 3,
-})
+local opt = paper.field_options(arg)
 local Ns = opt.mode == "smoke" and { 40, 90 } or { 400, 900 }
 local files, info_of = {}, {}
 print(string.format("# Fig. 7 (%s): m1/m2 = %g, fields on %d x %d bins", opt.mode, opt.ratio, opt.nx, opt.ny))
 for _, N in ipairs(Ns) do
-  local sys = { N = N, ratio = opt.ratio, seed = opt.seed, warm = opt.warm, length = opt.length,
-                nx = opt.nx, ny = opt.ny }
+  local sys = paper.field_system(opt, N)
   local sim, acc, g, info = paper.field_run(sys)
   info_of[N] = info
   local file = string.format("fig7_N=%d.dat", N)
@@ -38,9 +33,7 @@ for _, N in ipairs(Ns) do
     { "T_light", g.light.T }, { "T_heavy", g.heavy.T } }, {
     title = string.format("Fig. 7: time-averaged fields, N = %d, m1/m2 = %g (%s)", N, opt.ratio,
                           info.aligned and "dense compartment kept on the left" or "not mirrored"),
-    params = paper.params(sys, { { "warm", opt.warm }, { "length", opt.length }, { "nx", opt.nx }, { "ny", opt.ny },
-                                 { "samples", g.all.samples }, { "eps_star_warm", info.star },
-                                 { "aligned", info.aligned and 1 or 0 }, { "flips", info.flips } }) })
+    params = paper.field_params(sys, g, info) })
   -- the light grains' packing left and right
   local l, r = 0, 0
   for k = 1, g.nx * g.ny do

@@ -23,11 +23,7 @@ local paper = require "demon.paper"
 local measure = require "demon.measure"
 local columns = require "demon.columns"
 local t0 = paper.clock()
-local opt = paper.options(arg, {
-  full = { warm = 2000, length = 30000 }, quick = { warm = 1000, length = 3000 },
-  smoke = { warm = 20, length = 20, nx = 6, ny = 6 },
-  nx = 20, ny = 20, seed = 1, ratio = 3,
-})
+local opt = paper.field_options(arg)
 local Ns = opt.mode == "smoke" and { 60, 90 } or { 600, 900 }
 local wall = { x = 0.5, from = paper.defaults.y0, to = 1 }
 local files, info_of = {}, {}
@@ -42,8 +38,7 @@ local divrows, balance = {}, {}
 print(string.format("# Fig. 8 (%s): m1/m2 = %g, pressure on %d x %d bins (units m2 v0^2 / sigma^2)", opt.mode,
                     opt.ratio, opt.nx, opt.ny))
 for _, N in ipairs(Ns) do
-  local sys = { N = N, ratio = opt.ratio, seed = opt.seed, warm = opt.warm, length = opt.length,
-                nx = opt.nx, ny = opt.ny }
+  local sys = paper.field_system(opt, N)
   local sim, acc, g, info = paper.field_run(sys)
   info_of[N] = info
   local eos = measure.eos(g)
@@ -65,9 +60,7 @@ for _, N in ipairs(Ns) do
     { "divx_meas", div.meas.x }, { "divy_meas", div.meas.y } }, {
     title = string.format("Fig. 8: pressure tensor, N = %d, m1/m2 = %g (%s)", N, opt.ratio,
                           info.aligned and "dense compartment kept on the left" or "not mirrored"),
-    params = paper.params(sys, { { "warm", opt.warm }, { "length", opt.length }, { "nx", opt.nx }, { "ny", opt.ny },
-                                 { "samples", g.all.samples }, { "eps_star_warm", info.star },
-                                 { "aligned", info.aligned and 1 or 0 }, { "flips", info.flips } }) })
+    params = paper.field_params(sys, g, info) })
   -- x-averages in each compartment
   local half = g.nx // 2
   for iy = 0, g.ny - 1 do

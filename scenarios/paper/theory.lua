@@ -37,8 +37,8 @@ local chain = require "demon.chain"
 local sweep = require "demon.sweep"
 
 local t0 = paper.clock()
-local opt = paper.options(arg, { full = { seeds = 4 }, quick = { seeds = 1 }, smoke = { seeds = 1 } })
-local runs = opt.runs or (opt.out .. "/runs")
+local opt = paper.runs_options(arg)
+local runs = opt.runs
 local ratio = opt.ratio or 3
 local degree = opt.degree or (opt.mode == "smoke" and 1 or 4)
 local sets = {
