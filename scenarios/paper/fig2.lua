@@ -21,7 +21,6 @@ local paper = require "demon.paper"
 local columns = require "demon.columns"
 local t0 = paper.clock()
 local opt = paper.runs_options(arg)
-local runs = opt.runs
 local sets = {
   full  = { Ns = { 200, 400, 600, 700, 750, 800, 900, 1000, 1200, 1400, 1600 }, ratios = { 2, 3, 5 },
             Nb = 1000, ratios_b = { 1, 1.5, 2, 2.5, 3, 4, 5 } },
@@ -30,13 +29,13 @@ local sets = {
   smoke = { Ns = { 40, 80 }, ratios = { 2, 5 }, Nb = 80, ratios_b = { 1, 2, 5 } },
 }
 local S = sets[opt.mode]
-paper.sweep_points(opt, runs, S.Ns, S.ratios, opt.seeds, arg)
-paper.sweep_points(opt, runs, { S.Nb }, S.ratios_b, opt.seeds, arg)
+paper.sweep_points(opt, opt.runs, S.Ns, S.ratios, opt.seeds, arg)
+paper.sweep_points(opt, opt.runs, { S.Nb }, S.ratios_b, opt.seeds, arg)
 
 local len = paper.run_length[opt.mode]
 local cpp = opt.cpp or len.cpp
 local function wanted(list, v) for _, x in ipairs(list) do if x == v then return true end end end
-local groups = paper.point_runs(runs, function(v) return v.seed <= opt.seeds end)
+local groups = paper.point_runs(opt.runs, function(v) return v.seed <= opt.seeds end)
 
 local names = { "N", "ratio", "runs",
   "abs_mean", "abs_mean_err", "abs_mean_heavy", "abs_mean_heavy_err", "abs_mean_light", "abs_mean_light_err",
@@ -48,7 +47,7 @@ local function row(s)
     s.total.mean_abs, s.heavy.mean_abs, s.light.mean_abs, s.total.star, s.heavy.star, s.light.star }
 end
 local params = paper.common_params { { "cpp", cpp }, { "warm", opt.warm or len.warm },
-                                     { "seeds", opt.seeds }, { "mode", opt.mode }, { "runs", runs } }
+                                     { "seeds", opt.seeds }, { "mode", opt.mode }, { "runs", opt.runs } }
 
 local a, b = {}, {}
 local by_ratio = {}

@@ -26,7 +26,6 @@ local analysis = require "demon.analysis"
 local columns = require "demon.columns"
 local t0 = paper.clock()
 local opt = paper.runs_options(arg)
-local runs = opt.runs
 local ratio = opt.ratio or 3
 local sets = {
   full  = { series = { 400, 600, 700, 800, 900, 1000 }, length = 30000, every = 2,
@@ -39,13 +38,13 @@ local S = sets[opt.mode]
 local length = opt.length or S.length
 
 -- (b) first: the pooled pdfs give eps* for the flip thresholds of (a)
-paper.sweep_points(opt, runs, S.Ns, { ratio }, opt.seeds, arg)
-local groups = paper.point_runs(runs, function(v) return v.ratio == ratio and v.seed <= opt.seeds end)
+paper.sweep_points(opt, opt.runs, S.Ns, { ratio }, opt.seeds, arg)
+local groups = paper.point_runs(opt.runs, function(v) return v.ratio == ratio and v.seed <= opt.seeds end)
 local star_of = {}
 local pdf = columns.open(opt.out .. "/fig3b.dat", {
   title = "Fig. 3b: pdf of eps pooled over the runs and seeds, m1/m2 = " .. ratio ..
           " (one block per N)\npdf_sym = (p(eps) + p(-eps))/2; kde = the kernel estimate of the symmetrised pdf used for eps*",
-  params = paper.common_params { { "mass_ratio", ratio }, { "seeds", opt.seeds }, { "runs", runs } },
+  params = paper.common_params { { "mass_ratio", ratio }, { "seeds", opt.seeds }, { "runs", opt.runs } },
   names = { "N", "eps", "pdf", "pdf_sym", "kde_eps", "kde" } })
 local Nb = {}
 for _, g in ipairs(groups) do

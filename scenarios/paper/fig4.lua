@@ -20,7 +20,6 @@
 local paper = require "demon.paper"
 local t0 = paper.clock()
 local opt = paper.runs_options(arg)
-local runs = opt.runs
 local ratio = opt.ratio or 5
 local sets = {
   full  = { 200, 400, 600, 700, 750, 800, 900, 1000, 1200, 1400, 1600 },
@@ -32,10 +31,10 @@ if type(opt.Ns) == "string" or type(opt.Ns) == "number" then
   Ns = {}
   for v in tostring(opt.Ns):gmatch("[^,]+") do Ns[#Ns + 1] = math.tointeger(tonumber(v)) end
 end
-paper.sweep_points(opt, runs, Ns, { ratio }, opt.seeds, arg)
+paper.sweep_points(opt, opt.runs, Ns, { ratio }, opt.seeds, arg)
 local want = {}
 for _, N in ipairs(Ns) do want[N] = true end
-local groups = paper.point_runs(runs, function(v) return v.ratio == ratio and v.seed <= opt.seeds and want[v.N] end)
+local groups = paper.point_runs(opt.runs, function(v) return v.ratio == ratio and v.seed <= opt.seeds and want[v.N] end)
 
 local rows = {}
 for _, g in ipairs(groups) do
@@ -59,7 +58,7 @@ paper.write(opt.out .. "/fig4.dat", {
   title = "Fig. 4: order parameters against N, m1/m2 = " .. ratio .. "\n" ..
           "abs_mean = |<eps>| per run (mean over runs +- error), mean_abs = <|eps|>, star = eps* of the pooled pdf " ..
           "(+- jackknife over runs), dip = 1 - f(0)/f(eps*) of its kernel estimate",
-  params = paper.common_params { { "mass_ratio", ratio }, { "seeds", opt.seeds }, { "runs", runs },
+  params = paper.common_params { { "mass_ratio", ratio }, { "seeds", opt.seeds }, { "runs", opt.runs },
                                  { "cpp", opt.cpp or paper.run_length[opt.mode].cpp } },
   names = names, rows = rows })
 

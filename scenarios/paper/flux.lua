@@ -32,18 +32,17 @@ local analysis = require "demon.analysis"
 local columns = require "demon.columns"
 local t0 = paper.clock()
 local opt = paper.runs_options(arg)
-local runs = opt.runs
 local sets = {
   full  = { Ns = { 200, 400, 600, 700, 750, 800, 900, 1000, 1200, 1400, 1600 }, ratios = { 2, 3, 5 } },
   quick = { Ns = { 200, 400, 600, 800, 1000, 1200 }, ratios = { 3 } },
   smoke = { Ns = { 40, 80 }, ratios = { 3 } },
 }
 local S = sets[opt.mode]
-paper.sweep_points(opt, runs, S.Ns, S.ratios, opt.seeds, arg)
+paper.sweep_points(opt, opt.runs, S.Ns, S.ratios, opt.seeds, arg)
 local wantN, wantR = {}, {}
 for _, N in ipairs(S.Ns) do wantN[N] = true end
 for _, r in ipairs(S.ratios) do wantR[r] = true end
-local groups = paper.point_runs(runs, function(v) return wantN[v.N] and wantR[v.ratio] and v.seed <= opt.seeds end)
+local groups = paper.point_runs(opt.runs, function(v) return wantN[v.N] and wantR[v.ratio] and v.seed <= opt.seeds end)
 
 -- Tallies of one compartment of population n = 0..N, pooled over both
 -- compartments and over the runs in list: time[n], out[n], heavy[n], light[n].
@@ -123,7 +122,7 @@ local out = columns.open(opt.out .. "/flux_F.dat", {
           "compartments and the seeds), one block per (mass ratio, N); F in units of v0/sigma.\n" ..
           "F_smooth: smoothed over populations (Gaussian of width sqrt(N)/4); D = F(N-n) - F(n) (smoothed): the drift of n;\n" ..
           "pdf_sym: the pdf of eps from the samples, symmetrised; pdf_smooth: from the exact times, smoothed like F",
-  params = paper.common_params { { "seeds", opt.seeds }, { "runs", runs } },
+  params = paper.common_params { { "seeds", opt.seeds }, { "runs", opt.runs } },
   names = { "ratio", "N", "n", "eps", "time_share", "F", "F_smooth", "F_heavy", "F_light", "D", "pdf_sym", "pdf_smooth" } })
 local bif = {}
 local blocks = {}
@@ -179,7 +178,7 @@ paper.write(opt.out .. "/flux_bifurcation.dat", {
   title = "The bifurcation from the flux balance next to the pdf\n" ..
           "rel_slope = (N/F) dF/dn at n = N/2 (the symmetric state is unstable when < 0, Eggers' criterion); " ..
           "eps_flux = the most visited stable zero of D = F(N-n) - F(n) with eps > 0 (0: none); eps_star = eps* of the pooled pdf",
-  params = paper.common_params { { "seeds", opt.seeds }, { "runs", runs } },
+  params = paper.common_params { { "seeds", opt.seeds }, { "runs", opt.runs } },
   names = { "ratio", "N", "rel_slope", "rel_slope_err", "eps_flux", "eps_star", "eps_star_err", "eps_star_heavy" },
   rows = bif })
 

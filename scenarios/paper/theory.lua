@@ -38,7 +38,6 @@ local sweep = require "demon.sweep"
 
 local t0 = paper.clock()
 local opt = paper.runs_options(arg)
-local runs = opt.runs
 local ratio = opt.ratio or 3
 local degree = opt.degree or (opt.mode == "smoke" and 1 or 4)
 local sets = {
@@ -49,8 +48,8 @@ local sets = {
   smoke = { Ns = { 40, 80 }, flips = { 80 }, flip_seeds = 2, pdfs = { 80 }, Nstep = 40, window = 41 },
 }
 local S = sets[opt.mode]
-paper.sweep_points(opt, runs, S.Ns, { ratio }, opt.seeds, arg)
-paper.sweep_points(opt, runs, S.flips, { ratio }, math.max(opt.seeds, S.flip_seeds), arg)
+paper.sweep_points(opt, opt.runs, S.Ns, { ratio }, opt.seeds, arg)
+paper.sweep_points(opt, opt.runs, S.flips, { ratio }, math.max(opt.seeds, S.flip_seeds), arg)
 
 -- ** The runs: joint tallies, samples, series ********************************
 
@@ -58,7 +57,7 @@ local wanted = {}
 for _, N in ipairs(S.Ns) do wanted[N] = true end
 for _, N in ipairs(S.flips) do wanted[N] = true end
 local byN = {}          -- N -> { records = {}, results = {}, series = {} }
-for _, r in ipairs(sweep.results(runs)) do
+for _, r in ipairs(sweep.results(opt.runs)) do
   local v = r.values
   local seeds = math.max(opt.seeds, 0)
   for _, N in ipairs(S.flips) do if v.N == N then seeds = math.max(opt.seeds, S.flip_seeds) end end
@@ -77,7 +76,7 @@ end
 local Ns = {}
 for N in pairs(byN) do Ns[#Ns + 1] = N end
 table.sort(Ns)
-if #Ns == 0 then error("theory.lua: no runs of point.lua with ratio=" .. ratio .. " in " .. runs, 0) end
+if #Ns == 0 then error("theory.lua: no runs of point.lua with ratio=" .. ratio .. " in " .. opt.runs, 0) end
 
 -- ** The maps and their fits *************************************************
 
@@ -122,7 +121,7 @@ paper.write(opt.out .. "/theory_fits.dat", {
           "(1 if departures were Poisson about the fit; over the states expecting >= 5 departures);\n" ..
           "chi2_pooled: that N's departures against the pooled fit, per state (1 if the rates depended on the\n" ..
           "compartment's own state only)",
-  params = paper.common_params { { "mass_ratio", ratio }, { "degree", degree }, { "runs", runs } },
+  params = paper.common_params { { "mass_ratio", ratio }, { "degree", degree }, { "runs", opt.runs } },
   names = { "N", "states_heavy", "chi2_dof_heavy", "states_light", "chi2_dof_light",
             "chi2_pooled_heavy", "chi2_pooled_light" }, rows = fit_rows })
 
@@ -338,7 +337,7 @@ paper.write(opt.out .. "/theory_points.dat", {
           "edge_*: the chain's probability on the edges of its windows (what the windows may cut off);\n" ..
           "opening: its height y0 L (sigma); mfp_*: the mean free path 1/(2 sqrt(2) n sigma) in the dense and dilute\n" ..
           "compartment at eps* (sigma)",
-  params = paper.common_params { { "mass_ratio", ratio }, { "degree", degree }, { "runs", runs } },
+  params = paper.common_params { { "mass_ratio", ratio }, { "degree", degree }, { "runs", opt.runs } },
   names = { "N", "meas_eps1", "meas_eps1_err", "meas_eps2", "meas_eps2_err", "meas_eps",
             "det_local_growth", "det_local_eps1", "det_local_eps2",
             "chain_local_eps1", "chain_local_eps2", "chain_local_eps", "tv_local", "edge_local",
