@@ -194,6 +194,15 @@ int dl_field(lua_State *L, int idx, const char *key) {
   return lua_getfield(L, idx, key);
 }
 
+/* The optional fields: push t[key]; 1, with *q the key's place, when it is
+   there, 0 when it is nil (the caller keeps its default).  The caller
+   pops it either way. */
+static int opt_field(lua_State *L, int t, const char *key, const dl_place *p, dl_place *q) {
+  if (dl_field(L, t, key) == LUA_TNIL) return 0;
+  *q = dl_key(p, key);
+  return 1;
+}
+
 /* ** Numbers ************************************************************ */
 
 static int in_range(double x, dl_range r) {
@@ -237,20 +246,16 @@ lua_Integer dl_integer(lua_State *L, int idx, const dl_place *p,
 
 double dl_optnumber(lua_State *L, int t, const char *key, const dl_place *p,
                     dl_range r, double def) {
-  if (dl_field(L, t, key) != LUA_TNIL) {
-    dl_place q = dl_key(p, key);
-    def = dl_number(L, -1, &q, r);
-  }
+  dl_place q;
+  if (opt_field(L, t, key, p, &q)) def = dl_number(L, -1, &q, r);
   lua_pop(L, 1);
   return def;
 }
 
 lua_Integer dl_optinteger(lua_State *L, int t, const char *key, const dl_place *p,
                           lua_Integer lo, lua_Integer hi, lua_Integer def) {
-  if (dl_field(L, t, key) != LUA_TNIL) {
-    dl_place q = dl_key(p, key);
-    def = dl_integer(L, -1, &q, lo, hi);
-  }
+  dl_place q;
+  if (opt_field(L, t, key, p, &q)) def = dl_integer(L, -1, &q, lo, hi);
   lua_pop(L, 1);
   return def;
 }
@@ -289,10 +294,8 @@ int dl_compartment(lua_State *L, int idx, const dl_place *p, const dm_sim *s) {
 
 int dl_optspecies(lua_State *L, int t, const char *key, const dl_place *p, const dm_sim *s) {
   int k = -1;
-  if (dl_field(L, t, key) != LUA_TNIL) {
-    dl_place q = dl_key(p, key);
-    k = dl_species(L, -1, &q, s);
-  }
+  dl_place q;
+  if (opt_field(L, t, key, p, &q)) k = dl_species(L, -1, &q, s);
   lua_pop(L, 1);
   return k;
 }
@@ -300,10 +303,8 @@ int dl_optspecies(lua_State *L, int t, const char *key, const dl_place *p, const
 int dl_optcompartment(lua_State *L, int t, const char *key, const dl_place *p,
                       const dm_sim *s) {
   int c = -1;
-  if (dl_field(L, t, key) != LUA_TNIL) {
-    dl_place q = dl_key(p, key);
-    c = dl_compartment(L, -1, &q, s);
-  }
+  dl_place q;
+  if (opt_field(L, t, key, p, &q)) c = dl_compartment(L, -1, &q, s);
   lua_pop(L, 1);
   return c;
 }
