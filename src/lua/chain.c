@@ -50,6 +50,16 @@ static void push_list(lua_State *L, const double *x, long n) {
   }
 }
 
+/* A number per state of the lattice: scratch for the solver, then its
+   result as a Lua list. */
+static double *lattice_scratch(lua_State *L, const mc_chain *c) {
+  return scratch(L, (size_t)mc_lattice_size(c), sizeof(double));
+}
+
+static void push_lattice(lua_State *L, const mc_chain *c, const double *x) {
+  push_list(L, x, mc_lattice_size(c));
+}
+
 /* ** chain.new ********************************************************** */
 
 static const char *const new_keys[] = {"n1", "n2", "up1", "down1", "up2", "down2", "rates",
@@ -271,13 +281,12 @@ static int chain_stationary(lua_State *L) {
     }
     lua_pop(L, 1);
   }
-  long n = mc_lattice_size(c);
-  double *pi = scratch(L, (size_t)n, sizeof *pi), *logpi = scratch(L, (size_t)n, sizeof *logpi);
+  double *pi = lattice_scratch(L, c), *logpi = lattice_scratch(L, c);
   double residual;
   char err[MC_ERR_MAX];
   mc_status st = mc_stationary(c, pi, logpi, &residual, err, sizeof err);
   if (st) return chain_error(L, &p, st, err);
-  push_list(L, want_log ? logpi : pi, n);
+  push_lattice(L, c, want_log ? logpi : pi);
   lua_pushnumber(L, residual);
   return 2;
 }
@@ -288,12 +297,11 @@ static int chain_mfpt(lua_State *L) {
   dl_place p = dl_place_of("chain:mfpt");
   dl_place q = dl_key(&p, "target");
   unsigned char *target = target_set(L, 2, c, &q);
-  long n = mc_lattice_size(c);
-  double *tau = scratch(L, (size_t)n, sizeof *tau);
+  double *tau = lattice_scratch(L, c);
   char err[MC_ERR_MAX];
   mc_status st = mc_mfpt(c, target, tau, err, sizeof err);
   if (st) return chain_error(L, &p, st, err);
-  push_list(L, tau, n);
+  push_lattice(L, c, tau);
   return 1;
 }
 
@@ -304,13 +312,12 @@ static int chain_entrance(lua_State *L) {
   dl_place qt = dl_key(&p, "target"), qf = dl_key(&p, "from");
   unsigned char *target = target_set(L, 2, c, &qt);
   double *from = weight_list(L, 3, c, &qf);
-  long n = mc_lattice_size(c);
-  double *into = scratch(L, (size_t)n, sizeof *into), *occ = scratch(L, (size_t)n, sizeof *occ);
+  double *into = lattice_scratch(L, c), *occ = lattice_scratch(L, c);
   char err[MC_ERR_MAX];
   mc_status st = mc_entrance(c, target, from, into, occ, err, sizeof err);
   if (st) return chain_error(L, &p, st, err);
-  push_list(L, into, n);
-  push_list(L, occ, n);
+  push_lattice(L, c, into);
+  push_lattice(L, c, occ);
   return 2;
 }
 
@@ -320,19 +327,16 @@ static int chain_residence(lua_State *L) {
   dl_place p = dl_place_of("chain:residence");
   dl_place qa = dl_key(&p, "A"), qb = dl_key(&p, "B");
   unsigned char *a = target_set(L, 2, c, &qa), *b = target_set(L, 3, c, &qb);
-  long n = mc_lattice_size(c);
-  mc_residence r = {0, 0, scratch(L, (size_t)n, sizeof(double)), scratch(L, (size_t)n, sizeof(double)), 0};
+  mc_residence r = {0, 0, lattice_scratch(L, c), lattice_scratch(L, c), 0};
   char err[MC_ERR_MAX];
   mc_status st = mc_residence_times(c, a, b, &r, err, sizeof err);
   if (st) return chain_error(L, &p, st, err);
   lua_createtable(L, 0, 5);
-  lua_pushnumber(L, r.time_a);
-  lua_setfield(L, -2, "a");
-  lua_pushnumber(L, r.time_b);
-  lua_setfield(L, -2, "b");
-  push_list(L, r.entrance_a, n);
+  dl_setnumber(L, "a", r.time_a);
+  dl_setnumber(L, "b", r.time_b);
+  push_lattice(L, c, r.entrance_a);
   lua_setfield(L, -2, "entrance_a");
-  push_list(L, r.entrance_b, n);
+  push_lattice(L, c, r.entrance_b);
   lua_setfield(L, -2, "entrance_b");
   lua_pushinteger(L, r.iterations);
   lua_setfield(L, -2, "rounds");
@@ -371,9 +375,9 @@ static int chain_sample(lua_State *L) {
   mc_walk w = walk_arg(L, c, &p, keys, "a table like { start = { 0, 0 }, time = 1e4, step = 1, seed = 1 }");
   double time = positive_number(L, 2, "time", &p), step = positive_number(L, 2, "step", &p);
   if (time / step > 1e8) return dl_error(L, &p, "time/step = %f: more than 1e8 samples", time / step);
-  long ns = (long)floor(time / step) + 1, n = mc_lattice_size(c);
+  long ns = (long)floor(time / step) + 1;
   int *si = scratch(L, (size_t)ns, sizeof *si), *sj = scratch(L, (size_t)ns, sizeof *sj);
-  double *occ = scratch(L, (size_t)n, sizeof *occ), jumps;
+  double *occ = lattice_scratch(L, c), jumps;
   char err[MC_ERR_MAX];
   mc_status st = mc_sample(c, &w, time, step, si, sj, ns, occ, &jumps, err, sizeof err);
   if (st) return chain_error(L, &p, st, err);
@@ -388,7 +392,7 @@ static int chain_sample(lua_State *L) {
     }
     lua_setfield(L, -2, names[k]);
   }
-  push_list(L, occ, n);
+  push_lattice(L, c, occ);
   lua_setfield(L, -2, "occupancy");
   lua_pushnumber(L, jumps);
   lua_setfield(L, -2, "jumps");
