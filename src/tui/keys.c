@@ -10,7 +10,8 @@
 ** (docs/watch.md describes each key at more length: its row there too.)
 **
 ** A handler acts and returns what to draw again: the screen (most keys),
-** the whole terminal afresh (Ctrl-L), or nothing.
+** the whole terminal afresh (Ctrl-L), or nothing; a key that only acts
+** (r, R, h, s) names the action itself, and the screen is drawn again.
 */
 #include <errno.h>
 #include <string.h>
@@ -110,18 +111,6 @@ static wt_redraw on_repaint(wt_state *w, int ch) {
   return WT_DRAW_REPAINT;
 }
 
-static wt_redraw on_restart(wt_state *w, int ch) {
-  (void)ch;
-  wt_restart(w);
-  return WT_DRAW_SCREEN;
-}
-
-static wt_redraw on_reset(wt_state *w, int ch) {
-  (void)ch;
-  wt_reset(w);
-  return WT_DRAW_SCREEN;
-}
-
 /* ** The keys that change the simulation (actions.c) ******************* */
 
 static wt_redraw on_grains(wt_state *w, int ch) {
@@ -135,12 +124,6 @@ static wt_redraw on_alpha(wt_state *w, int ch) {
   return WT_DRAW_SCREEN;
 }
 
-static wt_redraw on_opening(wt_state *w, int ch) {
-  (void)ch;
-  act_opening(w);
-  return WT_DRAW_SCREEN;
-}
-
 static wt_redraw on_y0(wt_state *w, int ch) {
   act_y0(w, ch == '[' ? -0.05 : +0.05);
   return WT_DRAW_SCREEN;
@@ -148,12 +131,6 @@ static wt_redraw on_y0(wt_state *w, int ch) {
 
 static wt_redraw on_speed(wt_state *w, int ch) {
   act_speed(w, ch == '<' ? -1 : +1);
-  return WT_DRAW_SCREEN;
-}
-
-static wt_redraw on_snapshot(wt_state *w, int ch) {
-  (void)ch;
-  act_snapshot(w);
   return WT_DRAW_SCREEN;
 }
 
@@ -170,38 +147,38 @@ static const char *restart_label(const wt_state *w) { return w->sim ? "Restart" 
 
 const wt_command keys_table[] = {
   {" ", "space", "Spc", "Pause", pause_label, 0, "pause",
-   "pause / run (after grains stuck: loosen them, TC on)", 0, on_pause},
+   "pause / run (after grains stuck: loosen them, TC on)", 0, on_pause, NULL},
   {".", ".", ".", "Step", NULL, 4, "step",
-   "one step (a frame's worth) while paused", 0, on_step},
+   "one step (a frame's worth) while paused", 0, on_step, NULL},
   {"+=-", "+ -", "+-", "Grains", NULL, 0, "grains",
-   "add / remove grains: 10% of each species (= adds too)", 0, on_grains},
+   "add / remove grains: 10% of each species (= adds too)", 0, on_grains, NULL},
   {"aA", "a A", "aA", "Alpha", alpha_label, 2, "alpha",
-   "lower / raise the restitution α by 0.01 (TC below start)", 0, on_alpha},
+   "lower / raise the restitution α by 0.01 (TC below start)", 0, on_alpha, NULL},
   {"h", "h", "h", "Opening", NULL, 0, "opening",
-   "close / open the opening under the separator", 0, on_opening},
+   "close / open the opening under the separator", 0, NULL, act_opening},
   {"[]", "[ ]", "[]", "y0", NULL, 3, "y0",
-   "lower / raise the separator's lower end y0 by 0.05 L", 0, on_y0},
+   "lower / raise the separator's lower end y0 by 0.05 L", 0, on_y0, NULL},
   {"<>", "< >", "<>", "Speed", NULL, 1, "speed",
-   "slower / faster (collisions per particle per second)", 0, on_speed},
+   "slower / faster (collisions per particle per second)", 0, on_speed, NULL},
   {"r", "r", "r", "Restart", restart_label, 2, "restart (new seed, same set-up)",
    "restart: a new seed, the same N, α, opening and speed", KEY_WITHOUT_SIM | KEY_BAR_WITHOUT_SIM,
-   on_restart},
+   NULL, wt_restart},
   {"R", "R", "R", "Reset", NULL, 2, "reset (the scenario's start)",
-   "reset: all back to the scenario's start (its seed too)", KEY_WITHOUT_SIM, on_reset},
+   "reset: all back to the scenario's start (its seed too)", KEY_WITHOUT_SIM, NULL, wt_reset},
   {"s", "s", "s", "Save", NULL, 3, "snapshot",
-   "save a snapshot here: positions (.dat), checkpoint (.demon)", 0, on_snapshot},
+   "save a snapshot here: positions (.dat), checkpoint (.demon)", 0, NULL, act_snapshot},
   {"v", "v", "v", "View", NULL, 2, "picture (dots, large grains, density)",
-   "the picture: dots, large grains, density (cycles)", 0, on_view},
+   "the picture: dots, large grains, density (cycles)", 0, on_view, NULL},
   {"n", "n", "n", "N(t)", NULL, 3, "populations by species",
-   "the populations chart: in all / by species", 0, on_populations},
+   "the populations chart: in all / by species", 0, on_populations, NULL},
   {"m", "m", "m", "Rec", NULL, 3, "record (asciicast)",
-   "record / stop: what the screen shows, for asciinema play", 0, on_cast},
+   "record / stop: what the screen shows, for asciinema play", 0, on_cast, NULL},
   {"?", "?", "?", "Help", NULL, 0, "help",
-   "this help (any key closes it)", KEY_BAR_LAST, on_help},
+   "this help (any key closes it)", KEY_BAR_LAST, on_help, NULL},
   {"q", "q", "q", "Quit", NULL, 0, "quit",
-   "quit", KEY_ANY_TIME | KEY_WITHOUT_SIM | KEY_BAR_LAST | KEY_BAR_WITHOUT_SIM, on_quit},
+   "quit", KEY_ANY_TIME | KEY_WITHOUT_SIM | KEY_BAR_LAST | KEY_BAR_WITHOUT_SIM, on_quit, NULL},
   {"\f", "Ctrl-L", NULL, NULL, NULL, 0, "repaint",
-   "repaint the screen", KEY_ANY_TIME | KEY_WITHOUT_SIM, on_repaint},
+   "repaint the screen", KEY_ANY_TIME | KEY_WITHOUT_SIM, on_repaint, NULL},
 };
 
 const int keys_count = (int)(sizeof keys_table / sizeof *keys_table);
@@ -219,17 +196,23 @@ const char *keys_label(const wt_command *c, const wt_state *w) {
 
 /* ** The switch ********************************************************** */
 
+static wt_redraw act(const wt_command *c, wt_state *w, int ch) {
+  if (c->act) return c->act(w, ch);
+  c->does(w);
+  return WT_DRAW_SCREEN;
+}
+
 wt_redraw keys_press(wt_state *w, int ch) {
   if (ch == KEY_RESIZE) return WT_DRAW_SCREEN;          /* at the new size */
   const wt_command *c = keys_find(ch);
-  if (c && (c->flags & KEY_ANY_TIME)) return c->act(w, ch);
+  if (c && (c->flags & KEY_ANY_TIME)) return act(c, w, ch);
   if (dr_too_small()) return WT_DRAW_NOTHING;           /* nobody sees what a key would do */
   if (w->help_open) {                                   /* any key closes it */
     w->help_open = 0;
     return WT_DRAW_SCREEN;
   }
-  if (w->sim == NULL) return c && (c->flags & KEY_WITHOUT_SIM) ? c->act(w, ch) : WT_DRAW_NOTHING;
-  if (c) return c->act(w, ch);
+  if (w->sim == NULL) return c && (c->flags & KEY_WITHOUT_SIM) ? act(c, w, ch) : WT_DRAW_NOTHING;
+  if (c) return act(c, w, ch);
   if (!scr_key(w, ch) && ch > 0x20 && ch < 0x7f)
     msg_add(&w->log, MSG_INFO, "%c: not a key here (? lists them)", ch);
   return WT_DRAW_SCREEN;

@@ -290,7 +290,8 @@ typedef struct wt_command {
   const char *usage;           /* its words in `demon watch --help` */
   const char *help;            /* its line in the help: at most 60 columns */
   int flags;                   /* KEY_... */
-  wt_redraw (*act)(wt_state *w, int ch);
+  wt_redraw (*act)(wt_state *w, int ch);   /* acts, says what to draw again; or NULL, and */
+  void (*does)(wt_state *w);               /* acts; the screen is drawn again */
 } wt_command;
 
 extern const wt_command keys_table[];
