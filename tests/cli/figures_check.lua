@@ -101,10 +101,8 @@ local function column_values(path, index, k)
   return values
 end
 
-local function any_finite(list)
-  for _, v in ipairs(list) do if v == v and v ~= math.huge and v ~= -math.huge then return true end end
-  return false
-end
+-- The rule paper.errors_using follows when it draws bars: the same one.
+local any_finite = require("demon.paper").any_finite
 
 -- Read one token of an element: up to white space outside brackets.
 local function token(s, at)
