@@ -150,6 +150,19 @@ local function store_result(cfg, task, tmp)
   return written, err
 end
 
+-- A sweep killed while a result was being written leaves that result's
+-- temporary file (NAME.dat.tmp.XXXXXX, demon.atomic's) beside the
+-- results; the task runs again, and its temporaries go first, so that a
+-- resumed sweep leaves only whole results.  (A task runs in one process
+-- at a time: no one else is writing them.)
+local function remove_stale_temporaries(cfg, task)
+  local dir, base = plan.result_path(cfg, task):match("^(.*)/([^/]*)$")
+  local prefix = base .. ".tmp."
+  for _, name in ipairs(sys.list(dir) or {}) do
+    if name:sub(1, #prefix) == prefix then os.remove(dir .. "/" .. name) end
+  end
+end
+
 -- Run one task here, unless its result exists.  What went wrong goes to
 -- standard error as `sweep: NAME: why` (the job manager reads it back).
 function M.run_task(cfg, task)
@@ -157,6 +170,7 @@ function M.run_task(cfg, task)
     if not cfg.quiet then io.stderr:write("sweep: ", task.name, ": done already\n") end
     return true
   end
+  remove_stale_temporaries(cfg, task)
   mkdir(cfg.out .. "/logs")
   local tmp = cfg.out .. "/logs/" .. task.name .. "." .. token() .. ".run"
   local ok, err = run_script(cfg.script, task_arguments(cfg, task, tmp))

@@ -1,5 +1,6 @@
 # sweep_crash.sh — a sweep killed by SIGKILL mid-way and resumed gives the
-# same merged table as one never interrupted, byte for byte.
+# same merged table as one never interrupted, byte for byte, and leaves no
+# temporary file of a write it cut short.
 #
 # A sweep of 8 small runs, 2 at a time, is run whole (in whole/S) and
 # merged.  Then, in crash/S, the same sweep is started and killed with
@@ -84,5 +85,14 @@ done
 cmp -s ../whole.merged ../crash.merged && ok ||
   fail "the killed and resumed sweep merges to another table: $(diff ../whole.merged ../crash.merged | head -5)"
 compgen -G "S/*.tmp.*" >/dev/null && fail "temporary files left among the results: $(ls S)" || ok
+
+# The same, made certain rather than left to where a kill happens to land:
+# a result whose write was cut short (its temporary there, the result not)
+# is run again, and its temporary goes.
+rm S/N=30_seed=2.dat
+echo "half a result" >S/N=30_seed=2.dat.tmp.AbC123
+"$demon" sweep ../work.lua "${grid[@]}" --out S >../log 2>&1 && ok || fail "the resume after a cut write: $(cat ../log)"
+cmp -s S/N=30_seed=2.dat ../whole/S/N=30_seed=2.dat && ok || fail "the result run again is not the whole sweep's"
+[ -e S/N=30_seed=2.dat.tmp.AbC123 ] && fail "the cut write's temporary is still there: $(ls S)" || ok
 
 finish sweep_crash
