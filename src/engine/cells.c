@@ -216,15 +216,16 @@ DM_INLINE double exit_along(double q, double v, int k, const double *edge) {
 }
 
 /* Under gravity: up through the top of row cy if the flight gets there,
-   else down through its bottom.  (The floor and the ceiling are never
-   periodic under gravity.) */
-static double exit_vertical_gravity(const body *b, int cy, int ny, double wy, double height,
-                                    double g, int *up) {
-  double top = cy == ny - 1 ? height : (cy + 1) * wy;
-  double t = cy == ny - 1 ? NEVER : flight_up_to(b->y, b->vy, g, top);
+   else down through its bottom, the row's sides read from the same table
+   of edges.  (The floor and the ceiling are never periodic under gravity:
+   their edges are at -inf and +inf, never reached.) */
+static double exit_vertical_gravity(const body *b, int cy, const double *edge, double g,
+                                    int *up) {
+  double top = edge[cy + 1], bottom = edge[cy];
+  double t = isfinite(top) ? flight_up_to(b->y, b->vy, g, top) : NEVER;
   *up = isfinite(t);
   if (*up) return t;
-  return cy == 0 ? NEVER : flight_down_to(b->y, b->vy, g, cy * wy);
+  return isfinite(bottom) ? flight_down_to(b->y, b->vy, g, bottom) : NEVER;
 }
 
 /* The time at which a body leaves `cell`, and which way (*dir). */
@@ -234,7 +235,7 @@ double cell_exit_time(const dm_sim *s, const body *b, int cx, int cy, int *dir) 
   double tx = exit_along(b->x, b->vx, cx, g->xedge);
   double ty = s->gravity == 0
                   ? exit_along(b->y, b->vy, cy, g->yedge)
-                  : exit_vertical_gravity(b, cy, g->ny, g->wy, s->height, s->gravity, &up);
+                  : exit_vertical_gravity(b, cy, g->yedge, s->gravity, &up);
   if (tx <= ty) {
     *dir = b->vx > 0 ? CROSS_XP : CROSS_XM;
     return b->t + tx;
