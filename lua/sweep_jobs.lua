@@ -72,17 +72,28 @@ local function token()
   return tostring(pid or math.random(1, 1e9)) .. "-" .. tostring(os.time())
 end
 
+-- The files beside PATH whose names are PATH's name, then `sep`, then
+-- more: { path =, rest = } each (rest what follows sep).
+local function beside(path, sep)
+  local dir, base = path:match("^(.*)/([^/]*)$")
+  local prefix, list = base .. sep, {}
+  for _, name in ipairs(sys.list(dir) or {}) do
+    if #name > #prefix and name:sub(1, #prefix) == prefix then
+      list[#list + 1] = { path = dir .. "/" .. name, rest = name:sub(#prefix + 1) }
+    end
+  end
+  return list
+end
+
 -- A script may write side files beside its result: out .. "." .. EXT
 -- (EXT letters, digits, underscores), e.g. point.lua's .joint and
 -- .series.  They become DIR/NAME.EXT, renamed before the result is
 -- stored, so that a result never stands without its side files (a task
 -- whose result is missing runs again, and writes them again).
 local function side_files(tmp)
-  local dir, base = tmp:match("^(.*)/([^/]*)$")
   local list = {}
-  for _, name in ipairs(sys.list(dir) or {}) do
-    local ext = name:sub(1, #base + 1) == base .. "." and name:sub(#base + 2)
-    if ext and ext:match("^[%w_]+$") then list[#list + 1] = { path = dir .. "/" .. name, ext = ext } end
+  for _, f in ipairs(beside(tmp, ".")) do
+    if f.rest:match("^[%w_]+$") then list[#list + 1] = { path = f.path, ext = f.rest } end
   end
   return list
 end
@@ -156,11 +167,7 @@ end
 -- resumed sweep leaves only whole results.  (A task runs in one process
 -- at a time: no one else is writing them.)
 local function remove_stale_temporaries(cfg, task)
-  local dir, base = plan.result_path(cfg, task):match("^(.*)/([^/]*)$")
-  local prefix = base .. ".tmp."
-  for _, name in ipairs(sys.list(dir) or {}) do
-    if name:sub(1, #prefix) == prefix then os.remove(dir .. "/" .. name) end
-  end
+  for _, f in ipairs(beside(plan.result_path(cfg, task), ".tmp.")) do os.remove(f.path) end
 end
 
 -- Run one task here, unless its result exists.  What went wrong goes to
