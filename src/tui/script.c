@@ -326,7 +326,7 @@ static void read_yield(wt_state *w, lua_State *co, int nres, const wt_key *k) {
   w->task_wake = 0;
   if (w->sim && wait > 0 && isfinite(wait)) {
     long n = dm_count(w->sim);
-    w->task_wake = dm_totals_get(w->sim)->collisions + (uint64_t)ceil(dm_collisions_for(wait, n));
+    w->task_wake = dm_totals_get(w->sim)->collisions + (uint64_t)dm_collisions_at_least(wait, n);
   }
 }
 
