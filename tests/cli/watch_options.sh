@@ -104,11 +104,13 @@ wait_for 'snapshot-2\.dat' 10
 check "a second s does not overwrite the first" "[ -s '$tmp/snapshot-2.dat' ] && [ -s '$tmp/snapshot-1.dat' ]"
 n_class=$(stat 'N=')
 keys r
-wait_for 'seed 2' 20
+# The message line says "restarting with seed 2" before the title does: wait
+# for the title, which changes only once the new run is on the screen.
+wait_until "screen | head -1 | grep -q 'seed 2'" 20
 check "r restarts with a new seed (seed 2)" "screen | head -1 | grep -q 'seed 2'"
 check "r keeps the class's N ($n_class, got $(stat 'N='))" '[ "$(stat "N=")" = "$n_class" ]'
 keys R
-wait_for 'seed 1' 20
+wait_until "screen | head -1 | grep -q 'seed 1'" 20
 check "R starts again from the scenario's N (260, got $(stat 'N='))" '[ "$(stat "N=")" = 260 ]'
 keys q
 status=$(wait_exit 10)
