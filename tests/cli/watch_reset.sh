@@ -35,7 +35,9 @@ check "... and y0 (0.45)" "screen | grep -q 'y0=0.45 L'"
 check "r says what it kept" "screen | grep -qE 'kept.*N=286'"
 
 keys R
-wait_for 'the scenario.s start' 20 || fail "R says it went back to the start"
+# "R: back to the scenario's start ..." comes a draw before the reset is done;
+# the message with the colon says what it went back to, once it has.
+wait_for 'the scenario.s start:' 20 || fail "R says it went back to the start"
 check "R: N back to 260 (got $(stat N=))" '[ "$(stat N=)" = 260 ]'
 check "R: α back to 0.90 (got $(alpha))" '[ "$(alpha)" = 0.90 ]'
 check "R: speed back to 100/s (got $(speed))" '[ "$(speed)" = 100 ]'
@@ -56,7 +58,7 @@ wait_for 'N=[0-9]+' 20 || fail "the screen draws"
 keys '<' '<'
 wait_until '[ "$(speed)" = 100 ]' 10
 keys R
-wait_for 'the scenario.s start' 20
+wait_for 'the scenario.s start:' 20
 check "R goes back to the --speed given (500, got $(speed))" '[ "$(speed)" = 500 ]'
 stop
 
