@@ -41,8 +41,16 @@ static int cells_along(double length, double size, int periodic) {
   return (int)k;
 }
 
-/* The cell size of least cost C(l) for the present density (above). */
-static double best_size(const dm_sim *s, double floor_size) {
+/* The cost model above at cell side l, for number density n and mean
+   free path lambda (in units of one pair test). */
+static double model_cost(double l, double n, double lambda) {
+  double c = n * l * l;
+  return 2.2 * 9 * (c + COST_CELL) + 2.55 * lambda / l * (3 * (c + COST_CELL) + COST_EVENT);
+}
+
+/* The density the model is given, and its mean free path: the mean
+   density times `crowding` (1 for a uniform gas; see cell_better_grid). */
+static void model_density(const dm_sim *s, double crowding, double *n_out, double *lambda_out) {
   double area = s->width * s->height, n = (double)(s->n > 0 ? s->n : 1) / area;
   double sigma = 0, eta = 0;                 /* mean diameter, packing */
   for (long i = 0; i < s->n; i++) {
@@ -51,14 +59,21 @@ static double best_size(const dm_sim *s, double floor_size) {
     eta += DM_PI * d * d / 4;
   }
   sigma = s->n ? sigma / (double)s->n : s->max_diameter;
-  eta /= area;
+  n *= crowding;
+  eta = eta / area * crowding;
   if (eta > 0.6) eta = 0.6;
   double chi = (1 - 7 * eta / 16) / ((1 - eta) * (1 - eta));   /* Henderson */
-  double lambda = 1 / (2 * sqrt(2.0) * n * sigma * chi);
+  *n_out = n;
+  *lambda_out = 1 / (2 * sqrt(2.0) * n * sigma * chi);
+}
+
+/* The cell size of least cost C(l) (above). */
+static double best_size(const dm_sim *s, double floor_size, double crowding) {
+  double n, lambda;
+  model_density(s, crowding, &n, &lambda);
   double best = floor_size, cost_best = HUGE_VAL;
   for (double l = floor_size; l < 64 * floor_size + 4 * lambda; l *= 1.02) {
-    double c = n * l * l;
-    double cost = 2.2 * 9 * (c + COST_CELL) + 2.55 * lambda / l * (3 * (c + COST_CELL) + COST_EVENT);
+    double cost = model_cost(l, n, lambda);
     if (cost < cost_best) {
       cost_best = cost;
       best = l;
@@ -67,24 +82,85 @@ static double best_size(const dm_sim *s, double floor_size) {
   return best;
 }
 
-/* Choose the grid from the density and the diameters (or the user's
+/* The grid for a cell size: never smaller than the largest diameter, and
+   never more than CELL_MAX_PER_PARTICLE cells a particle. */
+static void grid_for_size(const dm_sim *s, double size, int *nx, int *ny) {
+  long n = s->n > 0 ? s->n : 1;
+  double floor_size = s->max_diameter * (1 + 1e-9);
+  if (size < floor_size) size = floor_size;
+  /* Bound the number of cells for a nearly empty box. */
+  double min_size = sqrt(s->width * s->height / (CELL_MAX_PER_PARTICLE * (double)n + 64));
+  if (size < min_size) size = min_size;
+  *nx = cells_along(s->width, size, s->walls[DM_LEFT].kind == DM_WALL_PERIODIC);
+  *ny = cells_along(s->height, size, s->walls[DM_BOTTOM].kind == DM_WALL_PERIODIC);
+}
+
+/* Choose the grid from the mean density and the diameters (or the user's
    request), never smaller than the largest diameter. */
 void cell_choose(dm_sim *s) {
   cellgrid *g = &s->cells;
-  double area = s->width * s->height;
-  long n = s->n > 0 ? s->n : 1;
   double floor_size = s->max_diameter * (1 + 1e-9);
-  double size = s->cell_size_request > 0 ? s->cell_size_request : best_size(s, floor_size);
-  if (size < floor_size) size = floor_size;
-  /* Bound the number of cells for a nearly empty box. */
-  double min_size = sqrt(area / (CELL_MAX_PER_PARTICLE * (double)n + 64));
-  if (size < min_size) size = min_size;
+  double size = s->cell_size_request > 0 ? s->cell_size_request : best_size(s, floor_size, 1);
+  grid_for_size(s, size, &g->nx, &g->ny);
   g->periodic_x = s->walls[DM_LEFT].kind == DM_WALL_PERIODIC;
   g->periodic_y = s->walls[DM_BOTTOM].kind == DM_WALL_PERIODIC;
-  g->nx = cells_along(s->width, size, g->periodic_x);
-  g->ny = cells_along(s->height, size, g->periodic_y);
   g->wx = s->width / g->nx;
   g->wy = s->height / g->ny;
+}
+
+/* How much denser than the mean the gas is where its particles are: the
+   pairs that share a block of cells, over what particles placed at random
+   would give.  A block holding k particles holds k (k - 1) ordered pairs;
+   at random (multinomial counts) that is N (N - 1) f^2 on average for a
+   block of a fraction f of the box, so the ratio is 1 for a uniform gas
+   whatever the blocks.  A gas that gathers in part of the box — a cold
+   dense compartment, a layer over the floor under gravity — gives more,
+   and its searches meet that many more candidates.  The blocks are at
+   least CROWD_BLOCK diameters across: within a diameter or two, disks
+   exclude each other, and a dense uniform gas would read as sparse. */
+#define CROWD_BLOCK 5.0
+static double crowding(const dm_sim *s) {
+  const cellgrid *g = &s->cells;
+  int b = (int)ceil(CROWD_BLOCK * s->max_diameter / fmin(g->wx, g->wy));
+  if (b < 1) b = 1;
+  double ncell = (double)g->nx * g->ny, pairs = 0, random = 0;
+  for (int y0 = 0; y0 < g->ny; y0 += b)
+    for (int x0 = 0; x0 < g->nx; x0 += b) {
+      long k = 0, cells = 0;
+      for (int cy = y0; cy < y0 + b && cy < g->ny; cy++)
+        for (int cx = x0; cx < x0 + b && cx < g->nx; cx++, cells++)
+          for (int32_t j = g->head[cy * g->nx + cx]; j >= 0; j = s->b[j].cell_next) k++;
+      double f = (double)cells / ncell;
+      pairs += (double)k * (double)(k - 1);
+      random += f * f;
+    }
+  return pairs / (random * (double)s->n * (double)(s->n - 1));
+}
+
+/* Once the gas has had time to gather, is another grid worth a full
+   prediction of every particle?  The model is given the density the
+   particles see (the mean times crowding(), never less than the mean:
+   the model is only trusted to shrink the cells for a gas that gathers,
+   and to bring them back as it spreads again) instead of the mean: if the
+   grid it then chooses is not the present one and costs, by the model,
+   at least 5% less (so that the round-off of the estimate does not make
+   the grid go back and forth), *nx and *ny get it.  Never when the user
+   chose the cell size, or with fewer than 64 particles (too few pairs
+   to estimate anything). */
+int cell_better_grid(const dm_sim *s, int *nx, int *ny) {
+  const cellgrid *g = &s->cells;
+  if (s->cell_size_request > 0 || s->n < 64) return 0;
+  double crowd = crowding(s);
+  if (!isfinite(crowd)) return 0;
+  if (crowd < 1) crowd = 1;       /* sparser than uniform is the blocks' noise */
+  double floor_size = s->max_diameter * (1 + 1e-9);
+  grid_for_size(s, best_size(s, floor_size, crowd), nx, ny);
+  if (*nx == g->nx && *ny == g->ny) return 0;
+  double n, lambda;
+  model_density(s, crowd, &n, &lambda);
+  double now = model_cost(sqrt(g->wx * g->wy), n, lambda);
+  double then = model_cost(sqrt(s->width / *nx * (s->height / *ny)), n, lambda);
+  return now > 1.05 * then;
 }
 
 /* The union of the neighbourhoods of a's cell and of b's, (dx, dy) from
@@ -125,6 +201,36 @@ int cell_alloc(dm_sim *s) {
   g->xedge = edges_along(g->nx, g->wx, s->width, g->periodic_x);
   g->yedge = edges_along(g->ny, g->wy, s->height, g->periodic_y);
   return g->head && g->xedge && g->yedge ? 0 : -1;
+}
+
+/* Change the grid to nx x ny and file every particle anew in it; the
+   plans' cells follow, their crossings do not (predict them again).
+   Everything is allocated before anything is freed: out of memory, the
+   old grid stays as it was and -1 is returned. */
+int cell_resize(dm_sim *s, int nx, int ny) {
+  cellgrid *g = &s->cells;
+  double wx = s->width / nx, wy = s->height / ny;
+  int32_t *head = big_alloc((size_t)nx * (size_t)ny * sizeof *head);
+  double *xedge = edges_along(nx, wx, s->width, g->periodic_x);
+  double *yedge = edges_along(ny, wy, s->height, g->periodic_y);
+  if (!head || !xedge || !yedge) {
+    free(head);
+    free(xedge);
+    free(yedge);
+    return -1;
+  }
+  cell_free(g);
+  g->nx = nx;
+  g->ny = ny;
+  g->wx = wx;
+  g->wy = wy;
+  g->head = head;
+  g->xedge = xedge;
+  g->yedge = yedge;
+  for (int dy = -1; dy <= 1; dy++)
+    for (int dx = -1; dx <= 1; dx++) pair_cells_for(&g->pair[(dy + 1) * 3 + dx + 1], nx, dx, dy);
+  cell_rebuild(s);
+  return 0;
 }
 
 void cell_free(cellgrid *g) {

@@ -521,9 +521,28 @@ static inline void advance_to(dm_sim *s, double t) {
   s->tot.time = s->base + t;
 }
 
+/* At a rebase every particle stands at the same time: the moment to move
+   to a grid that fits where the gas has gathered better (cell_better_grid),
+   and to predict every particle anew in it.  Out of memory, the old grid
+   serves on (it is only slower). */
+static void regrid_if_it_pays(dm_sim *s) {
+  int nx, ny;
+  if (!cell_better_grid(s, &nx, &ny)) return;
+  unsigned char *col = gates_columns_for(s, nx);
+  if (!col) return;
+  if (cell_resize(s, nx, ny)) {
+    free(col);
+    return;
+  }
+  free(s->gate_col);
+  s->gate_col = col;
+  for (long i = 0; i < s->n; i++) predict_plan(s, (int32_t)i);
+}
+
 /* Bring the local clock back to zero: every particle to now, every time
-   shifted by the same amount, the calendar rebuilt, and the kinetic tensor
-   recomputed to shed accumulated round-off. */
+   shifted by the same amount, the grid fitted again to the gas, the
+   calendar rebuilt, and the kinetic tensor recomputed to shed accumulated
+   round-off. */
 static void rebase(dm_sim *s) {
   double shift = s->now;
   shares_rebase(s);
@@ -537,6 +556,7 @@ static void rebase(dm_sim *s) {
   }
   s->base += shift;
   s->now = 0;
+  regrid_if_it_pays(s);
   ev_schedule_all(s);                        /* same n: the buckets do not grow */
   s->tot.time = s->base;
   kin_recompute(s);

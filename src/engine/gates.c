@@ -214,6 +214,26 @@ static int joint_alloc(dm_sim *s, int nc) {
    populations counted, the flux accumulators emptied and sized for the
    present N.  Particles are at the current time.  -1: out of memory; -2:
    a compartment out of range (a bad checkpoint). */
+/* A gate can only be crossed from a column the boundary runs through
+   (or touches: a boundary on a cell edge marks both columns), of a grid
+   of nx columns of width wx. */
+static void mark_gate_columns(const dm_sim *s, unsigned char *col, int nx, double wx) {
+  for (int k = 0; k < s->ngates; k++)
+    for (int side = -1; side <= 1; side += 2) {
+      double x = s->gate_x[k] + side * 1e-9 * s->width;
+      int c = (int)floor(x / wx);
+      if (c >= 0 && c < nx) col[c] = 1;
+    }
+}
+
+/* The gate columns of another grid, nx columns across (NULL if out of
+   memory), for the caller to install with the grid. */
+unsigned char *gates_columns_for(const dm_sim *s, int nx) {
+  unsigned char *col = calloc((size_t)nx, 1);
+  if (col) mark_gate_columns(s, col, nx, s->width / nx);
+  return col;
+}
+
 int gates_rebuild(dm_sim *s, int keep_comps) {
   int nc = dm_ncompartments(s), ns = s->nspecies;
   gates_release(s);
@@ -233,14 +253,7 @@ int gates_rebuild(dm_sim *s, int keep_comps) {
     return -1;
   s->ngates = geo_boundaries(s, s->gate_x);
   s->ncomp = nc;
-  /* A gate can only be crossed from a column the boundary runs through
-     (or touches: a boundary on a cell edge marks both columns). */
-  for (int k = 0; k < s->ngates; k++)
-    for (int side = -1; side <= 1; side += 2) {
-      double x = s->gate_x[k] + side * 1e-9 * s->width;
-      int c = (int)floor(x / s->cells.wx);
-      if (c >= 0 && c < s->cells.nx) s->gate_col[c] = 1;
-    }
+  mark_gate_columns(s, s->gate_col, s->cells.nx, s->cells.wx);
   for (int c = 0; c < nc; c++) s->comp_since[c] = dm_time(s);
   if (!keep_comps)
     for (long i = 0; i < s->n; i++) s->p[i].comp = (int16_t)geo_compartment(s, s->b[i].x);

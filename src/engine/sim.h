@@ -369,6 +369,8 @@ int cell_of(const cellgrid *g, double x, double y);
 void cell_insert(dm_sim *s, int32_t i, int cell);
 void cell_move(dm_sim *s, int32_t i, int cx, int cy);
 void cell_unlink(dm_sim *s, int32_t i);
+int cell_better_grid(const dm_sim *s, int *nx, int *ny);
+int cell_resize(dm_sim *s, int nx, int ny);
 static inline int plan_cell(const cellgrid *g, const plan *p) { return p->cy * g->nx + p->cx; }
 static inline void plan_set_cell(const cellgrid *g, plan *p, int cell) {
   p->cx = (uint16_t)(cell % g->nx);
@@ -438,6 +440,7 @@ void fields_collision(dm_fields *f, double xi, double yi, double rx, double ry, 
 double gate_time(const dm_sim *s, const body *b, int comp, int *to);
 void gate_cross(dm_sim *s, int32_t i);
 int gates_rebuild(dm_sim *s, int keep_comps);
+unsigned char *gates_columns_for(const dm_sim *s, int nx);
 void gates_free(dm_sim *s);
 void shares_recompute(dm_sim *s);
 void shares_rebase(dm_sim *s);

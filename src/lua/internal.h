@@ -143,6 +143,7 @@ extern const char *const dl_side_names[DM_NSIDES];
 int dl_count(lua_State *L);
 int dl_box_size(lua_State *L);
 int dl_time(lua_State *L);
+int dl_cell_size(lua_State *L);
 int dl_collisions(lua_State *L);
 int dl_per_particle(lua_State *L);
 int dl_events(lua_State *L);

@@ -28,6 +28,11 @@ int dl_time(lua_State *L) {
   return 1;
 }
 
+int dl_cell_size(lua_State *L) {
+  lua_pushnumber(L, dm_cell_size(check_sim(L, 1)));
+  return 1;
+}
+
 int dl_collisions(lua_State *L) {
   lua_pushinteger(L, (lua_Integer)dm_totals_get(check_sim(L, 1))->collisions);
   return 1;

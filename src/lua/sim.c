@@ -112,6 +112,7 @@ static const luaL_Reg methods[] = {
   {"count", dl_count},
   {"box", dl_box_size},
   {"time", dl_time},
+  {"cell_size", dl_cell_size},
   {"collisions", dl_collisions},
   {"per_particle", dl_per_particle},
   {"events", dl_events},

@@ -68,6 +68,26 @@ static inline dm_status check_run_collisions(dm_sim *s, uint64_t more) {
   return dm_run(s, &lim);
 }
 
+/* ** Comparing runs ******************************************************** */
+
+/* Every particle the same, bit for bit: position, velocity, species. */
+static inline int check_same_particles(const dm_sim *a, const dm_sim *b) {
+  if (dm_count(a) != dm_count(b)) return 0;
+  for (long i = 0; i < dm_count(a); i++) {
+    double pa[4], pb[4];
+    int ka, kb;
+    dm_particle(a, i, &pa[0], &pa[1], &pa[2], &pa[3], &ka);
+    dm_particle(b, i, &pb[0], &pb[1], &pb[2], &pb[3], &kb);
+    if (memcmp(pa, pb, sizeof pa) != 0 || ka != kb) return 0;
+  }
+  return 1;
+}
+
+/* Every total the same, bit for bit. */
+static inline int check_same_totals(const dm_sim *a, const dm_sim *b) {
+  return memcmp(dm_totals_get(a), dm_totals_get(b), sizeof(dm_totals)) == 0;
+}
+
 /* ** Statistics helpers ***************************************************** */
 
 /* The standard error of the mean of x[0..n-1], correlated samples, by

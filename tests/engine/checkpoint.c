@@ -19,16 +19,7 @@ static const char *path = "checkpoint_test.demon";
 
 /* Same state, exactly: every particle, every total. */
 static int same(const dm_sim *a, const dm_sim *b) {
-  if (dm_count(a) != dm_count(b)) return 0;
-  if (memcmp(dm_totals_get(a), dm_totals_get(b), sizeof(dm_totals)) != 0) return 0;
-  for (long i = 0; i < dm_count(a); i++) {
-    double xa, ya, vxa, vya, xb, yb, vxb, vyb;
-    int sa, sb;
-    dm_particle(a, i, &xa, &ya, &vxa, &vya, &sa);
-    dm_particle(b, i, &xb, &yb, &vxb, &vyb, &sb);
-    if (xa != xb || ya != yb || vxa != vxb || vya != vyb || sa != sb) return 0;
-  }
-  return 1;
+  return check_same_totals(a, b) && check_same_particles(a, b);
 }
 
 typedef void (*change_fn)(dm_sim *s);

@@ -11,22 +11,6 @@
 #include <math.h>
 #include "check.h"
 
-static int same_particles(const dm_sim *a, const dm_sim *b) {
-  if (dm_count(a) != dm_count(b)) return 0;
-  for (long i = 0; i < dm_count(a); i++) {
-    double pa[4], pb[4];
-    int ka, kb;
-    dm_particle(a, i, &pa[0], &pa[1], &pa[2], &pa[3], &ka);
-    dm_particle(b, i, &pb[0], &pb[1], &pb[2], &pb[3], &kb);
-    if (memcmp(pa, pb, sizeof pa) != 0 || ka != kb) return 0;
-  }
-  return 1;
-}
-
-static int same_totals(const dm_sim *a, const dm_sim *b) {
-  return memcmp(dm_totals_get(a), dm_totals_get(b), sizeof(dm_totals)) == 0;
-}
-
 /* Restitution 0.8 everywhere, thermal ceiling, and a separator across
    the whole height through the centre of grain 0: refused. */
 static dm_change refused_set(const dm_sim *s, double *alpha, dm_separator *sep) {
@@ -66,10 +50,10 @@ int main(void) {
         refused, dm_error(a));
   CHECK(dm_restitution(a, 0, 1) == 0.9 && dm_wall_get(a, DM_TOP).kind == DM_WALL_SAWTOOTH &&
         dm_nseparators(a) == 1, "the restitution and the walls applied before it are put back");
-  CHECK(same_totals(a, b) && same_particles(a, b), "refused: the state is as it was");
+  CHECK(check_same_totals(a, b) && check_same_particles(a, b), "refused: the state is as it was");
   CHECK(check_run_collisions(a, 30000) == DM_OK && check_run_collisions(b, 30000) == DM_OK,
         "both run on");
-  CHECK(same_totals(a, b) && same_particles(a, b),
+  CHECK(check_same_totals(a, b) && check_same_particles(a, b),
         "and stay one run, bit for bit (%.17g vs %.17g)", dm_time(a), dm_time(b));
 
   /* Without the separator the same set goes through, as the setters one
@@ -80,7 +64,7 @@ int main(void) {
   dm_set_collapse_guard(b, 0, 0);
   CHECK(check_run_collisions(a, 30000) == DM_OK && check_run_collisions(b, 30000) == DM_OK,
         "both run on after the change");
-  CHECK(same_totals(a, b) && same_particles(a, b), "dm_set is the setters in its order");
+  CHECK(check_same_totals(a, b) && check_same_particles(a, b), "dm_set is the setters in its order");
   dm_free(a);
   dm_free(b);
   return check_done();
