@@ -542,7 +542,11 @@ static void regrid_if_it_pays(dm_sim *s) {
 /* Bring the local clock back to zero: every particle to now, every time
    shifted by the same amount, the grid fitted again to the gas, the
    calendar rebuilt, and the kinetic tensor recomputed to shed accumulated
-   round-off. */
+   round-off.  Kept out of the event loop (it runs once in 32 N + 1024
+   events): inlined, it costs the loop a few per cent in registers. */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
 static void rebase(dm_sim *s) {
   double shift = s->now;
   shares_rebase(s);
