@@ -19,7 +19,10 @@
 ** cell_choose takes the l that minimises C, never below the largest
 ** diameter: about 1.4 particles per cell in the dilute gas of the paper
 ** (l ~ 9 sigma), one diameter at packing 0.3 — the optima `demon bench`
-** measures.
+** measures.  That is for the mean density.  A gas that gathers (a dense
+** compartment, a layer under gravity) is denser where its particles are,
+** so at each rebase cell_better_grid measures how much (crowding) and
+** the grid is chosen again for the density the particles see.
 */
 #include <stdlib.h>
 #include "sim.h"
