@@ -8,7 +8,9 @@
 **    mean (for an exponential profile, H / 2h of it).  By the first
 **    rebases the cells have become smaller than the mean density chose,
 **    and the run stays exact through the change: no overlap at any of the
-**    checks, and d(KE + PE) = injected - dissipated to round-off.
+**    checks, d(KE + PE) = injected - dissipated to round-off, and the
+**    compartments' counts, kept by the gates of an opening at the floor
+**    (whose columns the new grid marks anew), match the positions.
 **  - A uniform gas keeps the grid the mean density chose, dilute and dense,
 **    over tens of rebases: its crowding is 1 up to the noise of the counts,
 **    which the 5% margin of the model's cost absorbs.
@@ -35,7 +37,26 @@ static void setup_layer(check_setup *u, double cell_size) {
   u->c.gravity = 0.05;
   u->c.walls[DM_BOTTOM].kind = DM_WALL_SAWTOOTH;
   u->c.walls[DM_BOTTOM].v0 = 1;
+  u->sep[0].x = 0.5 * u->c.width;        /* a wall with an opening at the floor: */
+  u->sep[0].y_from = 0.1 * u->c.height;  /* passages through it are gate events */
+  u->sep[0].y_to = u->c.height;
+  u->c.nseparators = 1;
   u->c.cell_size = cell_size;
+}
+
+/* The compartments' counts, kept by the gates, against the positions. */
+static int counts_hold(const dm_sim *s) {
+  long c[2], left = 0;
+  double w, h;
+  dm_box(s, &w, &h);
+  dm_counts(s, c);
+  for (long i = 0; i < dm_count(s); i++) {
+    double x, y, vx, vy;
+    int k;
+    dm_particle(s, i, &x, &y, &vx, &vy, &k);
+    left += x < 0.5 * w;
+  }
+  return c[0] == left && c[1] == dm_count(s) - left;
 }
 
 static int same_run(const dm_sim *a, const dm_sim *b) {
@@ -51,7 +72,10 @@ static void gathering_gas(void) {
   for (int c = 0; c < 20; c++) {
     CHECK(check_run_collisions(s, 5000) == DM_OK, "run: %s", dm_error(s));
     CHECK(dm_overlaps(s) == 0, "no disk overlaps a disk or cuts a wall: %ld", dm_overlaps(s));
+    CHECK(counts_hold(s), "the gates' counts of each compartment match the positions");
   }
+  CHECK(dm_totals_get(s)->gate_crossings > 0, "disks pass the opening (%llu times)",
+        (unsigned long long)dm_totals_get(s)->gate_crossings);
   double l1 = dm_cell_size(s);
   CHECK(l1 < 0.9 * l0, "the layer over the floor makes the cells smaller: %.4g from %.4g", l1, l0);
   const dm_totals *t = dm_totals_get(s);
