@@ -70,10 +70,9 @@ static void model_density(const dm_sim *s, double crowding, double *n_out, doubl
   *lambda_out = 1 / (2 * sqrt(2.0) * n * sigma * chi);
 }
 
-/* The cell size of least cost C(l) (above). */
-static double best_size(const dm_sim *s, double floor_size, double crowding) {
-  double n, lambda;
-  model_density(s, crowding, &n, &lambda);
+/* The cell size of least cost C(l) (above), for the model's density n
+   and mean free path lambda. */
+static double best_size(double floor_size, double n, double lambda) {
   double best = floor_size, cost_best = HUGE_VAL;
   for (double l = floor_size; l < 64 * floor_size + 4 * lambda; l *= 1.02) {
     double cost = model_cost(l, n, lambda);
@@ -102,8 +101,12 @@ static void grid_for_size(const dm_sim *s, double size, int *nx, int *ny) {
    request), never smaller than the largest diameter. */
 void cell_choose(dm_sim *s) {
   cellgrid *g = &s->cells;
-  double floor_size = s->max_diameter * (1 + 1e-9);
-  double size = s->cell_size_request > 0 ? s->cell_size_request : best_size(s, floor_size, 1);
+  double size = s->cell_size_request;
+  if (!(size > 0)) {
+    double n, lambda;
+    model_density(s, 1, &n, &lambda);
+    size = best_size(s->max_diameter * (1 + 1e-9), n, lambda);
+  }
   grid_for_size(s, size, &g->nx, &g->ny);
   g->periodic_x = s->walls[DM_LEFT].kind == DM_WALL_PERIODIC;
   g->periodic_y = s->walls[DM_BOTTOM].kind == DM_WALL_PERIODIC;
@@ -156,11 +159,10 @@ int cell_better_grid(const dm_sim *s, int *nx, int *ny) {
   double crowd = crowding(s);
   if (!isfinite(crowd)) return 0;
   if (crowd < 1) crowd = 1;       /* sparser than uniform is the blocks' noise */
-  double floor_size = s->max_diameter * (1 + 1e-9);
-  grid_for_size(s, best_size(s, floor_size, crowd), nx, ny);
-  if (*nx == g->nx && *ny == g->ny) return 0;
   double n, lambda;
   model_density(s, crowd, &n, &lambda);
+  grid_for_size(s, best_size(s->max_diameter * (1 + 1e-9), n, lambda), nx, ny);
+  if (*nx == g->nx && *ny == g->ny) return 0;
   double now = model_cost(sqrt(g->wx * g->wy), n, lambda);
   double then = model_cost(sqrt(s->width / *nx * (s->height / *ny)), n, lambda);
   return now > 1.05 * then;
@@ -195,24 +197,12 @@ static double *edges_along(int n, double w, double length, int periodic) {
   return e;
 }
 
-int cell_alloc(dm_sim *s) {
+/* Give the grid nx x ny cells of wx x wy: its heads (not yet filed), its
+   edges and its tables of shared cells.  Everything is allocated before
+   anything is freed: out of memory, the grid stays as it was and -1 is
+   returned. */
+static int grid_install(dm_sim *s, int nx, int ny, double wx, double wy) {
   cellgrid *g = &s->cells;
-  for (int dy = -1; dy <= 1; dy++)
-    for (int dx = -1; dx <= 1; dx++) pair_cells_for(&g->pair[(dy + 1) * 3 + dx + 1], g->nx, dx, dy);
-  cell_free(g);
-  g->head = big_alloc((size_t)g->nx * (size_t)g->ny * sizeof *g->head);
-  g->xedge = edges_along(g->nx, g->wx, s->width, g->periodic_x);
-  g->yedge = edges_along(g->ny, g->wy, s->height, g->periodic_y);
-  return g->head && g->xedge && g->yedge ? 0 : -1;
-}
-
-/* Change the grid to nx x ny and file every particle anew in it; the
-   plans' cells follow, their crossings do not (predict them again).
-   Everything is allocated before anything is freed: out of memory, the
-   old grid stays as it was and -1 is returned. */
-int cell_resize(dm_sim *s, int nx, int ny) {
-  cellgrid *g = &s->cells;
-  double wx = s->width / nx, wy = s->height / ny;
   int32_t *head = big_alloc((size_t)nx * (size_t)ny * sizeof *head);
   double *xedge = edges_along(nx, wx, s->width, g->periodic_x);
   double *yedge = edges_along(ny, wy, s->height, g->periodic_y);
@@ -232,6 +222,20 @@ int cell_resize(dm_sim *s, int nx, int ny) {
   g->yedge = yedge;
   for (int dy = -1; dy <= 1; dy++)
     for (int dx = -1; dx <= 1; dx++) pair_cells_for(&g->pair[(dy + 1) * 3 + dx + 1], nx, dx, dy);
+  return 0;
+}
+
+/* The arrays of the grid its fields describe (cell_choose, or a file). */
+int cell_alloc(dm_sim *s) {
+  const cellgrid *g = &s->cells;
+  return grid_install(s, g->nx, g->ny, g->wx, g->wy);
+}
+
+/* Change the grid to nx x ny and file every particle anew in it; the
+   plans' cells follow, their crossings do not (predict them again).  Out
+   of memory, the old grid stays as it was and -1 is returned. */
+int cell_resize(dm_sim *s, int nx, int ny) {
+  if (grid_install(s, nx, ny, s->width / nx, s->height / ny)) return -1;
   cell_rebuild(s);
   return 0;
 }

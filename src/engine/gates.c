@@ -209,11 +209,6 @@ static int joint_alloc(dm_sim *s, int nc) {
   return s->joint_time && s->joint_out ? 0 : -1;
 }
 
-/* After any change of particles or geometry: every particle's compartment
-   from its position (unless keep_comps: a loaded checkpoint has them), the
-   populations counted, the flux accumulators emptied and sized for the
-   present N.  Particles are at the current time.  -1: out of memory; -2:
-   a compartment out of range (a bad checkpoint). */
 /* A gate can only be crossed from a column the boundary runs through
    (or touches: a boundary on a cell edge marks both columns), of a grid
    of nx columns of width wx. */
@@ -234,6 +229,11 @@ unsigned char *gates_columns_for(const dm_sim *s, int nx) {
   return col;
 }
 
+/* After any change of particles or geometry: every particle's compartment
+   from its position (unless keep_comps: a loaded checkpoint has them), the
+   populations counted, the flux accumulators emptied and sized for the
+   present N.  Particles are at the current time.  -1: out of memory; -2:
+   a compartment out of range (a bad checkpoint). */
 int gates_rebuild(dm_sim *s, int keep_comps) {
   int nc = dm_ncompartments(s), ns = s->nspecies;
   gates_release(s);
