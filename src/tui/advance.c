@@ -171,6 +171,7 @@ int adv_frame(wt_state *w, double until) {
     double t_run = term_now();
     dm_status st = dm_run(s, &lim);
     w->cost.compute += term_now() - t_run;
+    w->cost.runs++;
     if (st == DM_EINTERRUPTED) return 0;      /* a signal: the loop will stop */
     if (st == DM_ECOLLAPSE) {
       col_collapsed(w, dm_error(s));

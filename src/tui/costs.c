@@ -7,7 +7,7 @@
 ** time spent waiting for a CPU (the runqueue, from /proc/self/schedstat
 ** where Linux gives it): on a shared machine, collisions per second of
 ** (wall - runqueue) is the rate the view would reach alone, and the
-** engine's own rate is the yardstick (docs/watch.md, tests/cli/watch_cost.sh).
+** engine's own rate is the yardstick (docs/watch.md, tests/perf/watch_cost.sh).
 */
 #include <stdio.h>
 #include <sys/resource.h>
@@ -33,6 +33,7 @@ static double runqueue_seconds(void) {
 void cost_begin(wt_state *w) {
   wt_costs *c = &w->cost;
   c->compute = c->draw = c->keys = c->sample = 0;
+  c->runs = 0;
   c->wall0 = term_now();
   c->cpu0 = cpu_seconds();
   c->runq0 = runqueue_seconds();
@@ -60,6 +61,7 @@ int cost_write(wt_state *w) {
           w->sim ? dm_count(w->sim) : 0L, (unsigned long long)coll, wall);
   fprintf(f, "compute %.6f\nsample %.6f\ndraw %.6f\nkeys %.6f\nother %.6f\n", c->compute, c->sample, c->draw,
           c->keys, wall - c->compute - c->sample - c->draw - c->keys);
+  fprintf(f, "runs %ld\n", c->runs);                /* slices: the engine was called this often */
   fprintf(f, "cpu %.6f\nrunq %.6f\n", cpu, runq);
   /* the rate per second of wall time, and per second it was not kept
      from a CPU by other processes: what it would reach alone */

@@ -174,6 +174,7 @@ enum { WT_DOTS, WT_GRAINS, WT_DENSITY, WT_NVIEWS };
 /* Where the frame loop's time goes (costs.c, --stats). */
 typedef struct {
   double compute, sample, draw, keys;   /* seconds of wall time in each */
+  long runs;                            /* calls of dm_run: the slices */
   double wall0, cpu0, runq0;            /* at the start */
   long frame0;
   uint64_t coll0;

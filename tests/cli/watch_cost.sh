@@ -1,40 +1,31 @@
-# watch_cost.sh — the view costs little (issue 10): at `speed max` the
-# view computes within 10% of the engine's rate alone, on the paper's
-# set-up (maxwell_demon.lua, N = 1000, mass ratio 3, no warm-up).
+# watch_cost.sh — the view costs little (issue 10): at `speed max` it
+# computes nearly all the time, and it calls the engine in slices long
+# enough that a call's own cost is lost in them.  On the paper's set-up
+# (maxwell_demon.lua, N = 1000, mass ratio 3, no warm-up).
 #
-# The machine is shared (2 cores, other builds and tests), so rates per
-# second of wall time say more about the load than about the view, and
-# so does any count of the time a process waited for a CPU (under
-# ctest -j2 the other core's test slows both by 10-20% at random).  Each
-# run is therefore judged by its CPU time, in two checks whose product is
-# the view's rate on an idle machine:
-#   - the work: collisions per CPU second, the view's (engine, drawing,
-#     keys, sampling: everything it spends) against the plain run's; the
-#     median of five interleaved rounds must be at least 0.90;
-#   - no idling: the share of the view's frame loop spent computing
-#     (--stats: compute / wall) must be at least 0.90 — time asleep
-#     waiting for keys or between frames would show here.
+# No check here compares speeds between processes: on a shared machine a
+# round of "view against the engine alone" ranges over ±15% (caches and
+# cores are shared with the other tests), so that figure is a benchmark,
+# tests/perf/watch_cost.sh, reported in docs/watch.md.  What is checked
+# instead holds whatever the load:
+#   - no idling: the share of the view's frame loop spent in the engine
+#     (--stats: compute / wall, both in one process and so slowed alike
+#     by a busy machine) is at least 0.90, median of three runs — time
+#     asleep waiting for keys or between frames, or drawing too often,
+#     would show here;
+#   - coarse slices: the engine's entry (dm_run) costs a few comparisons,
+#     and the view calls it once per sample of the histogram (every N/2
+#     collisions) and once or twice more a frame, so the collisions per
+#     call must be at least N/4 = 250 — a view that sliced finer would
+#     lose to the engine alone in the calls themselves;
+#   - the --stats file adds up and counts what was run.
 # Usage: bash watch_cost.sh path/to/demon
 source "$(dirname "${BASH_SOURCE[0]}")/watch_lib.bash"
 
-N=1000 CPP=1000                # the plain run: 1000 collisions per particle
+N=1000
 scenario="$scenarios/maxwell_demon.lua"
 
 stat_of() { awk -v k="$2" '$1 == k { print $2 }' "$1"; }
-
-plain_rate() {
-  local t
-  t=$( { TIMEFORMAT='%U %S'; time "$demon" "$scenario" $N 3 $CPP >/dev/null; } 2>&1 | tail -1)
-  awk -v t="$t" -v c=$((CPP * N / 2)) 'BEGIN { split(t, a, " "); printf "%.0f", c / (a[1] + a[2]) }'
-}
-
-view_rate() {
-  local k=$1
-  start "cost$k" -- --speed max --frames 15 --stats "$tmp/stats.$k" "$scenario" $N 3 0
-  [ "$(wait_exit 60)" = 0 ] || { echo 0; return; }
-  stop
-  awk '{ v[$1] = $2 } END { printf "%.0f", v["collisions"] / v["cpu"] }' "$tmp/stats.$k"
-}
 
 # A file it cannot write: said at once, status 2, nothing run.
 msg=$("$demon" watch --stats /nonexistent/stats "$scenario" 2>&1 </dev/null)
@@ -42,25 +33,26 @@ st=$?
 check "--stats into a folder that does not exist: exit 2 ($st), named ($msg)" \
   "[ $st = 2 ] && echo \"\$msg\" | grep -q 'cannot write the stats file /nonexistent/stats'"
 
-ratios=()
-for k in 1 2 3 4 5; do
-  p=$(plain_rate)
-  v=$(view_rate $k)
-  r=$(awk -v v="$v" -v p="$p" 'BEGIN { printf "%.3f", (p > 0 ? v / p : 0) }')
-  ratios+=("$r")
-  echo "round $k: plain $p coll/s, view $v coll/s (per CPU second): ratio $r"
-  [ -s "$tmp/stats.$k" ] && sed 's/^/  stats: /' "$tmp/stats.$k" | grep -vE '^  stats: #'
+shares=() per_run=()
+for k in 1 2 3; do
+  start "cost$k" -- --speed max --frames 15 --stats "$tmp/stats.$k" "$scenario" $N 3 0
+  st=$(wait_exit 60)
+  stop
+  if [ "$st" != 0 ] || [ ! -s "$tmp/stats.$k" ]; then
+    fail "run $k at speed max ended with status $st and a stats file"
+    continue
+  fi
+  sed 's/^/  stats: /' "$tmp/stats.$k" | grep -vE '^  stats: #'
+  shares+=("$(awk '{ v[$1] = $2 } END { printf "%.3f", v["compute"] / v["wall"] }' "$tmp/stats.$k")")
+  per_run+=("$(awk '{ v[$1] = $2 } END { printf "%.0f", (v["runs"] > 0 ? v["collisions"] / v["runs"] : 0) }' "$tmp/stats.$k")")
 done
-median=$(printf '%s\n' "${ratios[@]}" | sort -g | sed -n 3p)
-check "at speed max the view computes within 10% of the engine alone (median ratio $median >= 0.90)" \
-  "awk -v m=$median 'BEGIN { exit !(m >= 0.90) }'"
-shares=()
-for k in 1 2 3 4 5; do
-  [ -s "$tmp/stats.$k" ] && shares+=("$(awk '{ v[$1] = $2 } END { printf "%.3f", v["compute"] / v["wall"] }' "$tmp/stats.$k")")
-done
-share=$(printf '%s\n' "${shares[@]:-0}" | sort -g | sed -n "$(( (${#shares[@]} + 1) / 2 ))p")
-check "at speed max the view does not idle: computing takes $share of the frame loop (median, >= 0.90)" \
+median_of() { printf '%s\n' "$@" | sort -g | sed -n "$(( ($# + 1) / 2 ))p"; }
+share=$(median_of "${shares[@]:-0}")
+check "at speed max the view does not idle: computing takes $share of the frame loop (median of ${#shares[@]}, >= 0.90)" \
   "awk -v m=${share:-0} 'BEGIN { exit !(m >= 0.90) }'"
+least=$(printf '%s\n' "${per_run[@]:-0}" | sort -g | head -1)
+check "at speed max the engine is called in slices of $least collisions or more (>= N/4 = $((N / 4)))" \
+  "[ ${least:-0} -ge $((N / 4)) ]"
 
 s="$tmp/stats.1"
 if [ -s "$s" ]; then
@@ -69,6 +61,9 @@ if [ -s "$s" ]; then
     "awk -v p=$parts 'BEGIN { exit !(p > 0.99 && p < 1.01) }'"
   check "--stats: 15 frames" "[ \"\$(stat_of $s frames)\" = 15 ]"
   check "--stats: N = 1000" "[ \"\$(stat_of $s n)\" = 1000 ]"
+  c=$(stat_of $s collisions)
+  check "--stats: the collisions run ($c) are more than 15 frames' worth of samples (15 N/2)" \
+    "[ ${c:-0} -gt $((15 * N / 2)) ]"
 else
   fail "--stats writes the costs of the frame loop"
 fi
