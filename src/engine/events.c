@@ -539,9 +539,14 @@ static void regrid_if_it_pays(dm_sim *s) {
   for (long i = 0; i < s->n; i++) predict_plan(s, (int32_t)i);
 }
 
+/* From this many particles on, the records outgrow the caches, and a
+   rebase sorts them again along the cells (order.c). */
+#define ORDER_FROM 65536
+
 /* Bring the local clock back to zero: every particle to now, every time
    shifted by the same amount, the grid fitted again to the gas, the
-   calendar rebuilt, and the kinetic tensor recomputed to shed accumulated
+   particles of a large system sorted again in memory, the calendar
+   rebuilt, and the kinetic tensor recomputed to shed accumulated
    round-off.  Kept out of the event loop (it runs once in 32 N + 1024
    events): inlined, it costs the loop a few per cent in registers. */
 #if defined(__GNUC__)
@@ -561,6 +566,8 @@ static void rebase(dm_sim *s) {
   s->base += shift;
   s->now = 0;
   regrid_if_it_pays(s);
+  if (s->n >= (s->order_from > 0 ? s->order_from : ORDER_FROM))
+    order_particles(s);                      /* out of memory: the order is kept */
   ev_schedule_all(s);                        /* same n: the buckets do not grow */
   s->tot.time = s->base;
   kin_recompute(s);

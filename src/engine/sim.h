@@ -17,7 +17,7 @@
 **   body_/big_/kin_/flight_/fly_ particles.c   geo_ geometry.c   cal_ calendar.c
 **   cell_/plan_ cells.c   coll_ collide.c   ev_/guard_ events.c   init_ init.c
 **   gate_/gates_/share_/shares_ gates.c   fields_ fields.c   sim_ sim.c
-**   state_ state.c   (config.c, change.c and observe.c: dm_ only)
+**   order_ order.c   state_ state.c   (config.c, change.c and observe.c: dm_ only)
 */
 #ifndef DEMON_SIM_H
 #define DEMON_SIM_H
@@ -197,6 +197,8 @@ struct dm_sim {
      so often (ev_rebase) so that positions keep full precision. */
   double base, now;
   uint64_t rebase_every, events_since_rebase;
+  long order_from;          /* sort the particles at rebases from this N on;
+                               0: ORDER_FROM (events.c; tests set it lower) */
 
   double tc;                /* TC model duration, 0 = off */
   double gravity;           /* g >= 0, along -y */
@@ -379,6 +381,10 @@ static inline void plan_set_cell(const cellgrid *g, plan *p, int cell) {
 void cell_rebuild(dm_sim *s);
 void cell_order(const dm_sim *s, int32_t *order);
 void cell_restore(dm_sim *s, const int32_t *order);
+
+/* order.c: the particles in memory along the Z-order curve of the cells */
+uint32_t order_key(int cx, int cy);    /* cell (cx, cy)'s place on the curve */
+int order_particles(dm_sim *s);        /* renumber them so; -1: no memory, order kept */
 double cell_exit_time(const dm_sim *s, const body *b, int cx, int cy, int *dir);
 /* Neighbour cell (cx + dx, cy + dy), or -1 outside a non-periodic box.
    Across a periodic side, *sx and *sy get the shift that brings that

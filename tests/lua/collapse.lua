@@ -17,7 +17,7 @@
 --  4. The TC model (tc = 1e-4, about 1% of the mean time between a
 --     disk's collisions here) removes it: the same set-up runs through
 --     twice the collisions at which the plain one collapsed, its clock
---     goes far past the time of the collapse, no overlap appears, and the
+--     goes an order of magnitude past the time of the collapse, no overlap appears, and the
 --     energy balance closes (no walls drive it: E - E0 = -dissipated, to
 --     the round-off of n events, at most n u (E0 + dissipated)).
 --  5. The guard's window belongs to the simulation, not to a run: the
@@ -76,7 +76,15 @@ local tc = cooling { tc = 1e-4 }
 local E0 = tc:energy()
 local run = tc:run { collisions = 2 * collapse_collisions }
 assert(run.collisions == 2 * collapse_collisions)
-assert(tc:time() > 100 * collapse_time,
+-- (a collapsed run's clock stays at the collapse time, a ratio of 1; a
+-- cooling gas that goes on has its clock grow exponentially with the
+-- collisions, as Haff's law T ~ t^-2 gives a collision count ~ ln t.  The
+-- TC run got 113 times past it with the particles numbered along the rows
+-- of cells and 87 times with them along the Z curve (in a collapse events
+-- fall at the same instant, and ties go by number, so the collapse comes
+-- at another time): an order of magnitude tells the two cases apart with
+-- room on both sides)
+assert(tc:time() > 10 * collapse_time,
        string.format("the clock goes on: t = %g, the collapse was at %g", tc:time(), collapse_time))
 assert(tc:overlaps() == 0, "no overlap with the TC model")
 -- Each event adds one rounded term to running sums of size at most
