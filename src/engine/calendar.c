@@ -5,16 +5,17 @@
 ** calendar is a bucket queue in the manner of Paul (J. Comput. Phys. 221,
 ** 615 (2007)): time is cut into buckets of width w, and
 **   - the entries of the current bucket and of the next nb - 1 buckets
-**     sit, unsorted, in doubly linked lists, one per bucket (bucket k in
+**     sit, unsorted, in singly linked lists, one per bucket (bucket k in
 **     list k % nb);
 **   - entries further ahead (and entries that never happen) sit in an
-**     overflow list, sorted out once per turn of the nb buckets.
+**     overflow list, doubly linked, sorted out once per turn of the nb
+**     buckets.
 ** The soonest entry is found by a scan of the current bucket's list, and
 ** remembered until that entry leaves or a sooner one arrives.  With w
 ** about twice the mean time between events a bucket holds one or two
 ** entries, so the scan costs less than keeping them in a heap would;
-** filing, moving and removing an entry is O(1), and finding the soonest
-** O(1) amortised.
+** filing and moving an entry is O(1), removing one O(1) on average (a
+** walk along its bucket), and finding the soonest O(1) amortised.
 **
 ** w is chosen again at each cal_rebuild from the spread of the keys.
 ** Ties are broken by particle index, so the order of simultaneous
@@ -37,24 +38,44 @@ static inline int32_t current_list(const calendar *c) {
   return (int32_t)(c->current & (c->nbucket - 1));
 }
 
+/* The bucket lists are linked one way, the overflow list both ways.  A
+   push onto a bucket thus writes only the entry and the bucket's head:
+   not the entry that was first, another particle's record, which in a
+   large system is a cache miss at every push (three or four a
+   collision).  Taking an entry out of a bucket walks the list from its
+   head to it, over the one or two entries a bucket holds; the overflow,
+   which can hold a good part of the particles, keeps its back links so
+   that an entry leaves it at once. */
+DM_INLINE int is_overflow(const calendar *c, int32_t list) { return list == c->nbucket; }
+
 DM_INLINE void list_push(calendar *c, int32_t list, int32_t id) {
   plan *e = &c->node[id];
   int32_t h = c->head[list];
   e->next = h;
   e->prev = -1;
   e->where = list;
-  if (h >= 0) c->node[h].prev = id;
   c->head[list] = id;
-  if (list < c->nbucket) c->nlisted++;
+  if (!is_overflow(c, list)) {
+    c->nlisted++;
+  } else if (h >= 0) {
+    c->node[h].prev = id;
+  }
 }
 
 DM_INLINE void list_remove(calendar *c, int32_t id) {
   const plan *e = &c->node[id];
-  int32_t nx = e->next, pv = e->prev;
+  int32_t nx = e->next;
+  if (!is_overflow(c, e->where)) {
+    int32_t *link = &c->head[e->where];
+    while (*link != id) link = &c->node[*link].next;
+    *link = nx;
+    c->nlisted--;
+    return;
+  }
+  int32_t pv = e->prev;
   if (pv >= 0) c->node[pv].next = nx;
   else c->head[e->where] = nx;
   if (nx >= 0) c->node[nx].prev = pv;
-  if (e->where < c->nbucket) c->nlisted--;
 }
 
 /* The bucket of time t, counted from zero.  Times beyond the range of a
