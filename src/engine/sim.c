@@ -136,38 +136,6 @@ static dm_status refresh(dm_sim *s) {
   return DM_OK;
 }
 
-/* Particles live in memory in the order of their cells along the Z-order
-   curve (order.c), so that neighbours are neighbours in memory too (at
-   N = 10^6, 5% faster than in a random order).  The plans are not made
-   yet: the key comes from the position. */
-static int by_cell(const void *a, const void *b) {
-  const long *p = a, *q = b;
-  return p[0] < q[0] ? -1 : p[0] > q[0] ? 1 : (p[1] > q[1]) - (p[1] < q[1]);
-}
-
-static dm_status sort_by_cell(dm_sim *s) {
-  long n = s->n;
-  if (n < 2) return DM_OK;
-  long *key = malloc((size_t)n * 2 * sizeof *key);
-  body *copy = malloc((size_t)n * sizeof *copy);
-  if (!key || !copy) {
-    free(key);
-    free(copy);
-    return sim_fail(s, DM_ENOMEM, "out of memory");
-  }
-  for (long i = 0; i < n; i++) {
-    int c = cell_of(&s->cells, s->b[i].x, s->b[i].y);
-    key[2 * i] = order_key(c % s->cells.nx, c / s->cells.nx);
-    key[2 * i + 1] = i;
-  }
-  qsort(key, (size_t)n, 2 * sizeof *key, by_cell);
-  memcpy(copy, s->b, (size_t)n * sizeof *copy);
-  for (long i = 0; i < n; i++) s->b[i] = copy[key[2 * i + 1]];
-  free(key);
-  free(copy);
-  return DM_OK;
-}
-
 /* ** Life cycle *********************************************************** */
 
 static dm_status build(dm_sim *s, const dm_config *cfg) {
@@ -215,7 +183,10 @@ static dm_status build(dm_sim *s, const dm_config *cfg) {
   for (long c = 0, nc = (long)s->cells.nx * s->cells.ny; c < nc; c++) s->cells.head[c] = -1;
   if ((st = init_place(s, 0, n, -1))) return st;
   init_velocities(s, 0, n, cfg->temperature, 1);
-  if ((st = sort_by_cell(s))) return st;
+  /* In memory in the order of space (order.c), as every rebase of a large
+     system keeps them: the placing filed each in its cell; no partner yet. */
+  for (long i = 0; i < n; i++) s->p[i].partner = -1;
+  if (order_particles(s)) return sim_fail(s, DM_ENOMEM, "out of memory");
   for (long i = 0; i < n; i++) {
     reset_particle(s, i);
     s->species[s->b[i].species].count++;
