@@ -57,6 +57,9 @@ target_compile_definitions(demon_engine PRIVATE _POSIX_C_SOURCE=200809L
                            DEMON_VERSION="${PROJECT_VERSION}")
 # The engine never reads errno, so sqrt can be the bare instruction.
 target_compile_options(demon_engine PRIVATE -fno-math-errno)
+# Never a fused multiply-add: the search's paths (portable, AVX2, AVX-512,
+# search.c) must round every product alike to give the same run.
+target_compile_options(demon_engine PRIVATE -ffp-contract=off)
 
 # The analysis numerics (src/analysis/): pure C and GSL like the engine,
 # for the theory beside the simulation (the Markov-chain solver).

@@ -238,8 +238,10 @@ fail:
 /* The table (or JSON object) of the chosen workloads.  The JSON is what
    older builds print too: bench_against.c reads it from them. */
 static int report_workloads(const int *chosen, int any, const bench_opts *o, bench_progress *p) {
-  if (!o->json) printf("%-8s %14s %12s %10s\n", "workload", "collisions/s", "events/coll", "bytes/part");
-  else printf("{");
+  if (!o->json)
+    printf("search: %s\n%-8s %14s %12s %10s\n", dm_simd_name(), "workload", "collisions/s",
+           "events/coll", "bytes/part");
+  else printf("{\n  \"search\": \"%s\",", dm_simd_name());
   fflush(stdout);
   int first = 1, status = 0;
   for (int k = 0; k < NWORK; k++) {
@@ -278,9 +280,9 @@ static int report_one(int k, const bench_opts *o, bench_progress *p) {
    where it drops, the particles and cells no longer fit in a cache. */
 static int report_scaling(const bench_opts *o, bench_progress *p) {
   if (o->json) printf("{");
-  else printf("elastic gas, packing 0.3, periodic; median of repeats, CPU time\n"
-              "%-9s %14s %12s %10s %10s\n", "N", "collisions/s", "events/coll", "bytes/part",
-              "ratio");
+  else printf("elastic gas, packing 0.3, periodic; median of repeats, CPU time; search: %s\n"
+              "%-9s %14s %12s %10s %10s\n", dm_simd_name(), "N", "collisions/s", "events/coll",
+              "bytes/part", "ratio");
   fflush(stdout);
   double base = 0;
   int status = 0;

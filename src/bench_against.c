@@ -22,6 +22,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 #include "bench_internal.h"
+#include "demon.h"
 
 typedef enum { RUN_ONE, RUN_WHOLE } interface;
 
@@ -247,7 +248,7 @@ int bench_against(const char *other, const int *chosen, const bench_opts *o) {
   if (b.how == RUN_WHOLE && o->collisions)
     fprintf(stderr, "demon bench: --against %s: it predates --collisions, so neither build "
                     "gets it\n", other);
-  printf("this:  %s\nother: %s%s\n", self, other,
+  printf("this:  %s (search: %s)\nother: %s%s\n", self, dm_simd_name(), other,
          b.how == RUN_WHOLE ? " (an older build: each round runs `bench --json WORKLOAD` whole, "
                               "in both)" : "");
   printf("%-8s %12s %12s %10s %9s %9s %6s\n", "workload", "this_coll/s", "other_coll/s",

@@ -98,6 +98,30 @@ static void message(const char *msg) {
 
 static int memory_stop = 0;          /* the memory limit ended the script */
 
+/* The end of --version's line: the instruction set of the collision
+   search, and those this processor runs (dm_simd_paths). */
+static void print_search_paths(void) {
+  const char *names[8];
+  int n = dm_simd_paths(names, 8);
+  printf("search %s of", dm_simd_name());
+  for (int k = 0; k < n; k++) printf(" %s", names[k]);
+  printf(")\n");
+}
+
+/* DEMON_SIMD, when set, forces a path of the search: refused with a message
+   if it names none, or one this processor cannot run. */
+static void choose_search_path(void) {
+  const char *want = getenv("DEMON_SIMD");
+  if (!want || !*want || dm_simd_select(want) == DM_OK) return;
+  const char *names[8];
+  int n = dm_simd_paths(names, 8);
+  fprintf(stderr, "%s: DEMON_SIMD=%s: expected one of %s that this processor runs:", progname,
+          want, dm_simd_known());
+  for (int k = 0; k < n; k++) fprintf(stderr, " %s", names[k]);
+  fprintf(stderr, "\n");
+  exit(EXIT_USAGE);
+}
+
 /* "not enough memory" under a cap says which cap. */
 static void report_memory(lua_State *L) {
   char size[32], msg[160];
@@ -225,7 +249,8 @@ static options collect(int argc, char **argv) {
       usage(stdout);
       exit(EXIT_SUCCESS);
     } else if (strcmp(a, "--version") == 0 || strcmp(a, "-v") == 0) {
-      printf("demon %s (commit %s, %s)\n", dm_version(), demon_commit, LUA_RELEASE);
+      printf("demon %s (commit %s, %s, ", dm_version(), demon_commit, LUA_RELEASE);
+      print_search_paths();
       exit(EXIT_SUCCESS);
     } else {
       fprintf(stderr, "%s: unknown option '%s'\n", progname, a);
@@ -355,6 +380,7 @@ int main(int argc, char **argv) {
      ignored, the write fails with EFBIG and is reported, naming the file,
      and the previous file stays whole (docs/reliability.md). */
   signal(SIGXFSZ, SIG_IGN);
+  choose_search_path();
   if (argc < 2) {
     usage(stderr);
     return EXIT_USAGE;

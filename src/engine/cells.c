@@ -1,40 +1,55 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** cells.c — the cell grid that finds a particle's possible partners.
 **
 ** The box is cut into nx x ny cells no smaller than the largest diameter,
 ** so a disk can only touch disks in its own cell and the eight around it.
-** Each cell holds a doubly linked list threaded through the particles
-** (no allocation while running).  A particle leaving its cell is an event
-** of its own: the "cell crossing".
+** A cell keeps its particles as chunks of LANES lanes in structure-of-
+** arrays form (sim.h), each lane a copy of one particle's body, so that
+** the search tests a chunk at once (search.c).  The chunks come from a
+** pool: a cell's list of them starts at its head, the only one that may be
+** partly full; a particle leaving takes the head's last lane into its
+** place, and an emptied head goes back to the pool.  A particle leaving
+** its cell is an event of its own: the "cell crossing".
 **
 ** The cell size decides the speed.  Small cells mean few candidates per
 ** prediction but many crossings; large cells the reverse.  With n the
 ** number density, c = n l^2 particles per cell and lambda the mean free
-** path, the cost of a collision in units of one pair test is about
-**     C(l) = 2.2 * 9 (c + k)  +  X(l) (3 (c + k) + E),   X = 2.55 lambda / l
+** path, the cost of a collision in units of one pair test of the scalar
+** search is about
+**     C(l) = 2.2 * 9 V(c)  +  X(l) (3 V(c) + E),   X = 2.55 lambda / l,
+**     V(c) = k + q E[ceil(K / LANES)],  K Poisson of mean c
 ** (2.2 full predictions of nine cells per collision, X crossings of three
-** new cells each; k = 0.7 the cost of visiting a cell, E = 12 the rest of
-** an event, both measured with callgrind; X from the free flights of the two
-** partners, 2 (4/pi) lambda / l, checked against the engine's counts).
-** cell_choose takes the l that minimises C, never below the largest
-** diameter: about 1.4 particles per cell in the dilute gas of the paper
-** (l ~ 9 sigma), one diameter at packing 0.3 — the optima `demon bench`
-** measures.  That is for the mean density.  A gas that gathers (a dense
-** compartment, a layer under gravity) is denser where its particles are,
-** so at each rebase cell_better_grid measures how much (crowding) and
-** the grid is chosen again for the density the particles see.
+** new cells each; a visit costs k = 0.7 and q = 2 per chunk, the rest of
+** an event E = 12; X from the free flights of the two partners,
+** 2 (4/pi) lambda / l, checked against the engine's counts).  cell_choose
+** takes the l that minimises C, never below the largest diameter, and
+** never so small that the chunks' half-empty lanes cost more than
+** CHUNK_BYTES_PER_PARTICLE: about 3 particles per cell (l ~ 12 sigma) in
+** the dilute gas of the paper, where `demon bench` finds the optimum flat
+** from 10 to 17 sigma; at packing 0.3 the memory bound, l ~ 2.3 sigma (the
+** speed is flat from 1 to 2.5).  That is for the mean density.  A gas that
+** gathers (a dense compartment, a layer under gravity) is denser where its
+** particles are, so at each rebase cell_better_grid measures how much
+** (crowding) and the grid is chosen again for the density the particles
+** see.
 */
 #include <stdlib.h>
+#include <string.h>
 #include "sim.h"
 
 /* The cost model above. */
 #define COST_CELL 0.7
+#define COST_CHUNK 2.0
 #define COST_EVENT 12.0
 /* Never more cells than this many per particle: it bounds the memory of
-   the grid (16 bytes a particle) for a nearly empty box.  A dense gas wants
-   about three (cells of one diameter at packing 0.3), so the bound never
-   overrides the cost model there. */
+   the grid's heads for a nearly empty box. */
 #define CELL_MAX_PER_PARTICLE 4.0
+/* The chunks' share of a particle's memory, at most (bytes): with its two
+   64-byte records, a particle stays under 256 bytes in all (the budget of
+   docs/performance.md).  Sparse cells waste lanes, so this bounds the
+   cells from below in a dense gas. */
+#define CHUNK_BYTES_PER_PARTICLE 112.0
 
 static int cells_along(double length, double size, int periodic) {
   long k = (long)floor(length / size);
@@ -44,11 +59,30 @@ static int cells_along(double length, double size, int periodic) {
   return (int)k;
 }
 
+/* The chunks a cell holds on average when its particles are a Poisson
+   number of mean c: E[ceil(K / LANES)]. */
+static double chunks_per_cell(double c) {
+  if (c > 64) return c / LANES + (LANES - 1) / (2.0 * LANES);
+  double p = exp(-c), sum = 0;
+  for (int k = 1; k < 200; k++) {
+    p *= c / k;
+    sum += p * ((k + LANES - 1) / LANES);
+  }
+  return sum;
+}
+
 /* The cost model above at cell side l, for number density n and mean
-   free path lambda (in units of one pair test). */
+   free path lambda (in units of one pair test of the scalar search). */
 static double model_cost(double l, double n, double lambda) {
+  double c = n * l * l, visit = COST_CELL + COST_CHUNK * chunks_per_cell(c);
+  return 2.2 * 9 * visit + 2.55 * lambda / l * (3 * visit + COST_EVENT);
+}
+
+/* The chunks' bytes per particle at cell side l (the pool keeps an eighth
+   more than it uses). */
+static double model_bytes(double l, double n) {
   double c = n * l * l;
-  return 2.2 * 9 * (c + COST_CELL) + 2.55 * lambda / l * (3 * (c + COST_CELL) + COST_EVENT);
+  return 1.125 * (double)sizeof(chunk) * chunks_per_cell(c) / c;
 }
 
 /* The density the model is given, and its mean free path: the mean
@@ -75,6 +109,7 @@ static void model_density(const dm_sim *s, double crowding, double *n_out, doubl
 static double best_size(double floor_size, double n, double lambda) {
   double best = floor_size, cost_best = HUGE_VAL;
   for (double l = floor_size; l < 64 * floor_size + 4 * lambda; l *= 1.02) {
+    if (model_bytes(l, n) > CHUNK_BYTES_PER_PARTICLE) continue;
     double cost = model_cost(l, n, lambda);
     if (cost < cost_best) {
       cost_best = cost;
@@ -135,7 +170,7 @@ static double crowding(const dm_sim *s) {
       long k = 0, cells = 0;
       for (int cy = y0; cy < y0 + b && cy < g->ny; cy++)
         for (int cx = x0; cx < x0 + b && cx < g->nx; cx++, cells++)
-          for (int32_t j = g->head[cy * g->nx + cx]; j >= 0; j = s->b[j].cell_next) k++;
+          k += cell_count(g, cy * g->nx + cx);
       double f = (double)cells / ncell;
       pairs += (double)k * (double)(k - 1);
       random += f * f;
@@ -168,21 +203,6 @@ int cell_better_grid(const dm_sim *s, int *nx, int *ny) {
   return now > 1.05 * then;
 }
 
-/* The union of the neighbourhoods of a's cell and of b's, (dx, dy) from
-   it, row by row: what a joint search of both visits (events.c). */
-static void pair_cells_for(pair_cells *pc, int nx, int dx, int dy) {
-  pc->n = 0;
-  for (int y = (dy < 0 ? dy : 0) - 1; y <= (dy > 0 ? dy : 0) + 1; y++)
-    for (int x = (dx < 0 ? dx : 0) - 1; x <= (dx > 0 ? dx : 0) + 1; x++) {
-      int near = (abs(x) <= 1 && abs(y) <= 1 ? NEAR_A : 0) |
-                 (abs(x - dx) <= 1 && abs(y - dy) <= 1 ? NEAR_B : 0);
-      if (!near) continue;                   /* a corner of the box, near neither */
-      pc->offset[pc->n] = y * nx + x;
-      pc->near[pc->n] = (uint8_t)near;
-      pc->n++;
-    }
-}
-
 /* The n + 1 edges of n cells of width w along a side of `length`
    (see cellgrid). */
 static double *edges_along(int n, double w, double length, int periodic) {
@@ -197,17 +217,48 @@ static double *edges_along(int n, double w, double length, int periodic) {
   return e;
 }
 
+/* The chunks n particles on ncell cells can need at most: only a cell's
+   head chunk is ever partly full, and an empty cell holds none, so
+   (n + (LANES - 1) min(ncell, n)) / LANES.  Reserved only while particles
+   are placed; a running grid holds what its gas needs and grows by an
+   eighth when that runs out (cell_move). */
+static long chunks_worst(long n, long ncell) {
+  long busy = ncell < n ? ncell : n;
+  return (n + (LANES - 1) * busy) / LANES + 2;
+}
+
+static void chunk_clear(chunk *c) {
+  for (int l = 0; l < LANES; l++) {
+    c->x[l] = c->y[l] = NAN;              /* fails every comparison */
+    c->vx[l] = c->vy[l] = c->t[l] = c->r[l] = 0;
+    c->id[l] = -1;
+  }
+  c->n = 0;
+}
+
+/* All chunks free, linked from the first. */
+static void chunks_reset(cellgrid *g) {
+  for (long k = 0; k < g->ncap; k++) {
+    chunk_clear(&g->chunks[k]);
+    g->chunks[k].next = k + 1 < g->ncap ? (int32_t)(k + 1) : -1;
+  }
+  g->free_chunk = g->ncap > 0 ? 0 : -1;
+}
+
 /* Give the grid nx x ny cells of wx x wy: its heads (not yet filed), its
-   edges and its tables of shared cells.  Everything is allocated before
-   anything is freed: out of memory, the grid stays as it was and -1 is
-   returned. */
+   edges and its pool of chunks, for as many particles as the records
+   hold.  Everything is allocated before anything is freed: out of memory,
+   the grid stays as it was and -1 is returned. */
 static int grid_install(dm_sim *s, int nx, int ny, double wx, double wy) {
   cellgrid *g = &s->cells;
+  long ncap = chunks_worst(s->cap > s->n ? s->cap : s->n, (long)nx * ny);
   int32_t *head = big_alloc((size_t)nx * (size_t)ny * sizeof *head);
+  chunk *chunks = big_alloc((size_t)ncap * sizeof *chunks);
   double *xedge = edges_along(nx, wx, s->width, g->periodic_x);
   double *yedge = edges_along(ny, wy, s->height, g->periodic_y);
-  if (!head || !xedge || !yedge) {
+  if (!head || !chunks || !xedge || !yedge) {
     free(head);
+    free(chunks);
     free(xedge);
     free(yedge);
     return -1;
@@ -218,10 +269,12 @@ static int grid_install(dm_sim *s, int nx, int ny, double wx, double wy) {
   g->wx = wx;
   g->wy = wy;
   g->head = head;
+  g->chunks = chunks;
+  g->ncap = ncap;
   g->xedge = xedge;
   g->yedge = yedge;
-  for (int dy = -1; dy <= 1; dy++)
-    for (int dx = -1; dx <= 1; dx++) pair_cells_for(&g->pair[(dy + 1) * 3 + dx + 1], nx, dx, dy);
+  for (long c = 0; c < (long)nx * ny; c++) head[c] = -1;
+  chunks_reset(g);
   return 0;
 }
 
@@ -236,16 +289,71 @@ int cell_alloc(dm_sim *s) {
    of memory, the old grid stays as it was and -1 is returned. */
 int cell_resize(dm_sim *s, int nx, int ny) {
   if (grid_install(s, nx, ny, s->width / nx, s->height / ny)) return -1;
-  cell_rebuild(s);
+  return cell_rebuild(s);
+}
+
+/* At least `need` chunks in the pool, those in use carried over.  -1 out
+   of memory (nothing changed). */
+static int pool_grow(cellgrid *g, long need) {
+  if (need <= g->ncap) return 0;
+  if (need > INT32_MAX / LANES) return -1;
+  chunk *more = big_grow(g->chunks, (size_t)g->ncap * sizeof *more, (size_t)need * sizeof *more);
+  if (!more) return -1;
+  g->chunks = more;
+  for (long k = g->ncap; k < need; k++) {
+    chunk_clear(&more[k]);
+    more[k].next = k + 1 < need ? (int32_t)(k + 1) : g->free_chunk;
+  }
+  g->free_chunk = (int32_t)g->ncap;
+  g->ncap = need;
   return 0;
+}
+
+/* Right after a fresh filing (cells_empty, then chunks taken in order),
+   the chunks in use are the first ones: keep those and an eighth more.
+   Out of memory, the pool stays as it was. */
+static void pool_trim(cellgrid *g) {
+  long used = g->free_chunk < 0 ? g->ncap : g->free_chunk;
+  long keep = used + used / 8 + 16;
+  if (keep >= g->ncap) return;
+  chunk *less = big_alloc((size_t)keep * sizeof *less);
+  if (!less) return;
+  memcpy(less, g->chunks, (size_t)keep * sizeof *less);
+  free(g->chunks);
+  g->chunks = less;
+  g->ncap = keep;
+  less[keep - 1].next = -1;
+}
+
+/* A free chunk, the pool grown by an eighth if there is none.  -1 out of
+   memory. */
+static int32_t pool_take(cellgrid *g) {
+  if (g->free_chunk < 0 && pool_grow(g, g->ncap + g->ncap / 8 + 16)) return -1;
+  int32_t f = g->free_chunk;
+  g->free_chunk = g->chunks[f].next;
+  return f;
+}
+
+/* Room for n particles however they are spread (while they are placed).
+   -1 out of memory. */
+int cell_reserve(dm_sim *s, long n) {
+  return pool_grow(&s->cells, chunks_worst(n, (long)s->cells.nx * s->cells.ny));
 }
 
 void cell_free(cellgrid *g) {
   free(g->head);
+  free(g->chunks);
   free(g->xedge);
   free(g->yedge);
   g->head = NULL;
+  g->chunks = NULL;
+  g->ncap = 0;
+  g->free_chunk = -1;
   g->xedge = g->yedge = NULL;
+}
+
+size_t cell_bytes(const cellgrid *g) {
+  return (size_t)g->nx * (size_t)g->ny * sizeof(int32_t) + (size_t)g->ncap * sizeof(chunk);
 }
 
 static int clamp_index(double q, double w, int n) {
@@ -260,62 +368,158 @@ int cell_of(const cellgrid *g, double x, double y) {
   return clamp_index(y, g->wy, g->ny) * g->nx + clamp_index(x, g->wx, g->nx);
 }
 
-static inline void link_first(dm_sim *s, int32_t i, int cx, int cy) {
+/* Does filing a particle in `cell` take a new chunk? */
+static inline int needs_chunk(const cellgrid *g, int cell) {
+  int32_t h = g->head[cell];
+  return h < 0 || g->chunks[h].n == LANES;
+}
+
+/* File particle i, of radius r, in cell (cx, cy): the next lane of the
+   cell's head chunk, or the first of a new head when that is full.  -1 out
+   of memory (nothing changed). */
+static int link_first(dm_sim *s, int32_t i, int cx, int cy, double r) {
   cellgrid *g = &s->cells;
   int cell = cy * g->nx + cx;
   int32_t h = g->head[cell];
-  s->b[i].cell_next = h;
-  s->b[i].cell_prev = -1;
-  if (h >= 0) s->b[h].cell_prev = i;
-  g->head[cell] = i;
+  if (needs_chunk(g, cell)) {
+    int32_t f = pool_take(g);
+    if (f < 0) return -1;
+    g->chunks[f].next = h;
+    g->head[cell] = h = f;
+  }
+  chunk *c = &g->chunks[h];
+  int l = c->n++;
+  c->id[l] = i;
+  c->r[l] = r;
+  s->b[i].slot = h * LANES + l;
+  cell_sync(s, i);
   s->p[i].cx = (uint16_t)cx;
   s->p[i].cy = (uint16_t)cy;
+  return 0;
 }
 
-void cell_insert(dm_sim *s, int32_t i, int cell) {
-  link_first(s, i, cell % s->cells.nx, cell / s->cells.nx);
+/* A particle filed outside the event loop (placing, loading).  -1 out of
+   memory. */
+int cell_insert(dm_sim *s, int32_t i, int cell) {
+  return link_first(s, i, cell % s->cells.nx, cell / s->cells.nx,
+                    s->half_diameter[s->b[i].species]);
 }
 
-/* From its cell into cell (cx, cy), which the caller knows: a crossing. */
-void cell_move(dm_sim *s, int32_t i, int cx, int cy) {
-  cell_unlink(s, i);
-  link_first(s, i, cx, cy);
-}
-
-void cell_unlink(dm_sim *s, int32_t i) {
-  int32_t nx = s->b[i].cell_next, pv = s->b[i].cell_prev;
-  if (pv >= 0) s->b[pv].cell_next = nx;
-  else s->cells.head[plan_cell(&s->cells, &s->p[i])] = nx;
-  if (nx >= 0) s->b[nx].cell_prev = pv;
-}
-
-/* File every particle anew (after a change of grid or of particles). */
-void cell_rebuild(dm_sim *s) {
+/* Is there room to file a particle in cell (cx, cy)?  The pool grows by
+   an eighth if the cell needs a chunk and none is free.  -1 out of memory. */
+int cell_room(dm_sim *s, int cx, int cy) {
   cellgrid *g = &s->cells;
+  if (!needs_chunk(g, cy * g->nx + cx) || g->free_chunk >= 0) return 0;
+  return pool_grow(g, g->ncap + g->ncap / 8 + 16);
+}
+
+/* From its cell into cell (cx, cy), which the caller knows and has made
+   room in (cell_room): a crossing. */
+void cell_move(dm_sim *s, int32_t i, int cx, int cy) {
+  cellgrid *g = &s->cells;
+  int32_t slot = s->b[i].slot;
+  double r = g->chunks[slot / LANES].r[slot % LANES];
+  cell_unlink(s, i);
+  (void)link_first(s, i, cx, cy, r);       /* room was made: no failure */
+}
+
+/* Take particle i out of its cell: the last lane of the cell's head chunk
+   takes its place, and a head left empty goes back to the pool. */
+void cell_unlink(dm_sim *s, int32_t i) {
+  cellgrid *g = &s->cells;
+  int cell = plan_cell(g, &s->p[i]);
+  int32_t h = g->head[cell], slot = s->b[i].slot;
+  chunk *head = &g->chunks[h], *c = &g->chunks[slot / LANES];
+  int last = head->n - 1, l = slot % LANES;
+  if (head != c || l != last) {
+    int32_t j = head->id[last];
+    c->x[l] = head->x[last];
+    c->y[l] = head->y[last];
+    c->vx[l] = head->vx[last];
+    c->vy[l] = head->vy[last];
+    c->t[l] = head->t[last];
+    c->r[l] = head->r[last];
+    c->id[l] = j;
+    s->b[j].slot = slot;
+  }
+  head->x[last] = head->y[last] = NAN;
+  head->id[last] = -1;
+  if (--head->n == 0) {
+    g->head[cell] = head->next;
+    head->next = g->free_chunk;
+    g->free_chunk = h;
+  }
+}
+
+/* Every lane a copy of its body again, and its radius its species' (after
+   the bodies were moved or changed outside the event loop). */
+void cell_sync_all(dm_sim *s) {
+  for (long i = 0; i < s->n; i++) {
+    const body *b = &s->b[i];
+    cell_sync(s, (int32_t)i);
+    s->cells.chunks[b->slot / LANES].r[b->slot % LANES] = s->half_diameter[b->species];
+  }
+}
+
+/* The particles in a cell. */
+long cell_count(const cellgrid *g, int cell) {
+  long k = 0;
+  for (int32_t c = g->head[cell]; c >= 0; c = g->chunks[c].next) k += g->chunks[c].n;
+  return k;
+}
+
+/* File every particle anew (after a change of grid or of particles).
+   -1 out of memory. */
+static void cells_empty(cellgrid *g) {
   long ncell = (long)g->nx * g->ny;
   for (long c = 0; c < ncell; c++) g->head[c] = -1;
-  for (long i = 0; i < s->n; i++)
-    cell_insert(s, (int32_t)i, cell_of(g, s->b[i].x, s->b[i].y));
+  chunks_reset(g);
 }
 
-/* The particles cell by cell, each cell's in the order a search meets
-   them (which decides exact ties): the layout-free record of the grid
-   that a checkpoint keeps.  `order` holds n indices. */
+int cell_rebuild(dm_sim *s) {
+  cellgrid *g = &s->cells;
+  if (cell_reserve(s, s->n)) return -1;
+  cells_empty(g);                            /* the chunks free, in order */
+  for (long i = 0; i < s->n; i++)
+    (void)cell_insert(s, (int32_t)i, cell_of(g, s->b[i].x, s->b[i].y));   /* reserved */
+  pool_trim(g);
+  return 0;
+}
+
+/* The particles cell by cell, each cell's chunk by chunk from its head:
+   the layout-free record of the grid that a checkpoint keeps (the search
+   breaks ties by particle number, so the order within a cell decides
+   nothing but where each lane is).  `order` holds n indices. */
 void cell_order(const dm_sim *s, int32_t *order) {
   const cellgrid *g = &s->cells;
   long ncell = (long)g->nx * g->ny, k = 0;
   for (long c = 0; c < ncell; c++)
-    for (int32_t j = g->head[c]; j >= 0; j = s->b[j].cell_next) order[k++] = j;
+    for (cell_iter it = cell_begin(g, (int)c); cell_more(&it); cell_step(&it))
+      order[k++] = cell_id(&it);
 }
 
-/* File the particles so that cell_order gives back `order`: each cell's
-   list is built from its end (cell_insert puts a particle first).  The
-   cells are those of the plans. */
-void cell_restore(dm_sim *s, const int32_t *order) {
+/* File the particles so that cell_order gives back `order` (grouped by
+   cell, as it gives them): each cell's full chunks are filed first, the
+   last first, since a new chunk becomes the head.  The cells are those of
+   the plans.  The radii are not known yet when a state is loaded: the
+   loader sets them (cell_sync_all) once the species are checked.  -1 out
+   of memory. */
+int cell_restore(dm_sim *s, const int32_t *order) {
   cellgrid *g = &s->cells;
-  long ncell = (long)g->nx * g->ny;
-  for (long c = 0; c < ncell; c++) g->head[c] = -1;
-  for (long k = s->n - 1; k >= 0; k--) cell_insert(s, order[k], plan_cell(g, &s->p[order[k]]));
+  if (cell_reserve(s, s->n)) return -1;
+  cells_empty(g);                            /* the chunks free, in order */
+  for (long a = 0, b; a < s->n; a = b) {
+    int cell = plan_cell(g, &s->p[order[a]]);
+    for (b = a + 1; b < s->n && plan_cell(g, &s->p[order[b]]) == cell; b++) continue;
+    long k = b - a, nchunk = (k + LANES - 1) / LANES, first = k - LANES * (nchunk - 1);
+    for (long q = nchunk - 1; q >= 0; q--) {
+      long from = q == 0 ? a : a + first + LANES * (q - 1), to = q == 0 ? a + first : from + LANES;
+      for (long m = from; m < to; m++)   /* reserved: no failure */
+        (void)link_first(s, order[m], s->p[order[m]].cx, s->p[order[m]].cy, 0);
+    }
+  }
+  pool_trim(g);
+  return 0;
 }
 
 /* One axis of cell_exit_time: when does coordinate q, moving at v, leave

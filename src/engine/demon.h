@@ -454,4 +454,17 @@ const char *dm_status_string(dm_status st);
 const char *dm_version(void);   /* "0.1.0": CMake's project() version */
 size_t dm_bytes_per_particle(const dm_sim *s);
 
+/* ** The instruction set of the candidate search (search.c) *************
+** The search tests a cell's candidates several at a time, with the widest
+** instructions the processor has: "avx512", "avx2" or the portable
+** "scalar".  Every path gives the same run to the last bit.  The path is
+** chosen once, at the first search, from the processor, unless the
+** environment variable DEMON_SIMD names one; dm_simd_select forces one
+** (DM_EINVAL if unknown or not on this processor), for every simulation
+** of the process. */
+dm_status dm_simd_select(const char *name);
+const char *dm_simd_name(void);                  /* the path in use */
+int dm_simd_paths(const char **names, int max);  /* those that run here, best first */
+const char *dm_simd_known(void);                 /* every name, for messages */
+
 #endif

@@ -23,28 +23,14 @@
 #include "sim.h"
 
 /* Is the contact of a and b, dt after a's clock, through a separator? */
-static int blocked(const dm_sim *s, const body *a, const body *b, double sx, double sy,
-                   double dt) {
+int ev_blocked(const dm_sim *s, const body *a, const body *b, double sx, double sy, double dt) {
   double g = s->gravity, tb = a->t + dt - b->t;
   return geo_blocks_contact(s, a->x + a->vx * dt, fly_y(a, dt, g), b->x + sx + b->vx * tb,
                             fly_y(b, tb, g) + sy);
 }
 
-/* A search for i's soonest collision over a few cells: i's state is held
-   here once for all the cells, and the plan is written once at the end. */
-typedef struct {
-  const double *contact2;   /* contact distances squared, from i's species */
-  double ax, ay, avx, avy;  /* i's position and velocity at its clock */
-  double t0, bound;         /* i's clock; the soonest event found, from t0 */
-  int32_t best;             /* the partner found, or -1 */
-} probe;
-
-/* Up to nine neighbour cells and their periodic shifts. */
-typedef struct {
-  int n, cell[9];
-  double sx[9], sy[9];
-} cell_set;
-
+/* The cells a search visits, and the shift that brings each one's
+   particles next to the prober across a periodic side. */
 static inline void cells_add(cell_set *c, const cellgrid *g, int cx, int cy, int dx, int dy) {
   double sx, sy;
   int k = cell_neighbour_shift(g, cx, cy, dx, dy, &sx, &sy);
@@ -60,89 +46,32 @@ static inline int interior(const cellgrid *g, int cx, int cy) {
   return cx > 0 && cx < g->nx - 1 && cy > 0 && cy < g->ny - 1;
 }
 
-/* The nine cells around (cx, cy), itself included, row by row, with the
-   shifts of those across a periodic side (scan_neighbourhood's general
-   case: by a side of the box, or under gravity). */
+/* The nine cells around (cx, cy), itself included, row by row.  Away from
+   the sides of the box they are a plain 3 x 3 block with no shifts. */
 static void neighbourhood(const cellgrid *g, int cx, int cy, cell_set *cs) {
   cs->n = 0;
+  if (interior(g, cx, cy)) {
+    int nx = g->nx, centre = cy * nx + cx;
+    for (int dy = -1; dy <= 1; dy++)
+      for (int dx = -1; dx <= 1; dx++) {
+        cs->cell[cs->n] = centre + dy * nx + dx;
+        cs->sx[cs->n] = cs->sy[cs->n] = 0;
+        cs->n++;
+      }
+    return;
+  }
   for (int dy = -1; dy <= 1; dy++)
     for (int dx = -1; dx <= 1; dx++) cells_add(cs, g, cx, cy, dx, dy);
 }
 
 /* The three cells that come into reach when a particle moves from its
    cell into (cx, cy) one step along (ddx, ddy): the row or column one step
-   further the way it went (scan_new_neighbours's general case). */
+   further the way it went. */
 static void new_neighbours(const cellgrid *g, int cx, int cy, int ddx, int ddy, cell_set *cs) {
   cs->n = 0;
   for (int k = -1; k <= 1; k++) {
     if (ddx) cells_add(cs, g, cx, cy, ddx, k);
     else cells_add(cs, g, cx, cy, k, ddy);
-  }
-}
-
-/* One candidate q (index j) for i's probe: q at i's clock stands at r
-   from i and moves at v relative to it.  i itself needs no test: with
-   r = 0 it is "separating" (r.v = 0). */
-DM_INLINE void consider(const dm_sim *s, int32_t i, probe *pr, int32_t j, const body *q,
-                        double rx, double ry, double vx, double vy, double sx, double sy) {
-  double rv = rx * vx + ry * vy;
-  if (rv >= 0) return;                           /* separating */
-  double c = rx * rx + ry * ry - pr->contact2[q->species];
-  double dt, bound = pr->bound;
-  if (c <= 0) {
-    dt = 0;                                      /* touching, approaching */
-  } else {
-    double v2 = vx * vx + vy * vy;
-    double disc = rv * rv - v2 * c;
-    if (disc < 0) return;                        /* they miss */
-    /* Cheap rejection before the square root: if at the bound (before
-       the closest approach, bound v2 < -rv) the gap is still open, they
-       meet later. */
-    if (bound * v2 < -rv && (v2 * bound + 2 * rv) * bound + c > 0) return;
-    dt = c / (-rv + sqrt(disc));
-  }
-  if (dt < bound && !(s->nsep > 0 && blocked(s, &s->b[i], q, sx, sy, dt))) {
-    pr->bound = dt;
-    pr->best = j;
-  }
-}
-
-/* The particles of one cell, whose periodic image is shifted by (sx, sy).
-   This loop is where the engine spends most of its time.  `falling` is a
-   constant at each call site, so the terms of gravity vanish from the
-   loop without gravity (multiplying by g = 0 would cost the same as
-   computing them). */
-DM_INLINE void probe_cell(const dm_sim *s, int32_t i, probe *pr, int cell, double sx, double sy,
-                          const int falling, double g) {
-  const body *restrict b = s->b;
-  const double ax = pr->ax - sx, ay = pr->ay - sy, avx = pr->avx, avy = pr->avy, t0 = pr->t0;
-  for (int32_t j = s->cells.head[cell]; j >= 0; j = b[j].cell_next) {
-    const body *q = &b[j];
-    double dtq = t0 - q->t;
-    /* q at i's clock; under gravity both fall alike, so the relative
-       motion from there on is a straight line */
-    double rx = q->x + q->vx * dtq - ax;
-    double ry = (falling ? q->y + (q->vy - 0.5 * g * dtq) * dtq : q->y + q->vy * dtq) - ay;
-    double vx = q->vx - avx, vy = (falling ? q->vy - g * dtq : q->vy) - avy;
-    consider(s, i, pr, j, q, rx, ry, vx, vy, sx, sy);
-  }
-}
-
-/* The same for two particles a and b at once, both standing at t0, over
-   a cell that neighbours them both (no gravity, no periodic shift): each
-   candidate is read and brought to t0 once.  For each of the two the
-   candidates come in the order its own search would meet them, so the
-   result is exactly that of two searches. */
-DM_INLINE void probe_cell_both(const dm_sim *s, int32_t a, probe *pa, int32_t b, probe *pb,
-                               int cell) {
-  const body *restrict bodies = s->b;
-  const double t0 = pa->t0;
-  for (int32_t j = s->cells.head[cell]; j >= 0; j = bodies[j].cell_next) {
-    const body *q = &bodies[j];
-    double dtq = t0 - q->t;
-    double qx = q->x + q->vx * dtq, qy = q->y + q->vy * dtq;
-    consider(s, a, pa, j, q, qx - pa->ax, qy - pa->ay, q->vx - pa->avx, q->vy - pa->avy, 0, 0);
-    consider(s, b, pb, j, q, qx - pb->ax, qy - pb->ay, q->vx - pb->avx, q->vy - pb->avy, 0, 0);
   }
 }
 
@@ -152,69 +81,36 @@ DM_INLINE void probe_cell_both(const dm_sim *s, int32_t a, probe *pa, int32_t b,
 static inline probe probe_start(const dm_sim *s, int32_t i) {
   const body *bi = &s->b[i];
   const plan *pi = &s->p[i];
-  probe pr = {s->contact2 + bi->species * s->nspecies, bi->x, bi->y, bi->vx, bi->vy, bi->t,
-              (pi->t_coll < pi->t_wall ? pi->t_coll : pi->t_wall) - bi->t, -1};
+  probe pr = {bi->x, bi->y, bi->vx, bi->vy, bi->t, s->half_diameter[bi->species], s->gravity,
+              (pi->t_coll < pi->t_wall ? pi->t_coll : pi->t_wall) - bi->t, i, -1};
   return pr;
-}
-
-/* Write what the search found into i's plan. */
-static inline void probe_done(dm_sim *s, int32_t i, const probe *pr) {
-  if (pr->best >= 0) {
-    plan *pi = &s->p[i];
-    pi->t_coll = pr->t0 + pr->bound;
-    pi->partner = pr->best;
-    pi->partner_ncoll = s->b[pr->best].ncoll;
-  }
 }
 
 /* Look for a sooner collision of i with the particles of a set of cells
    (i stands at its clock), keeping the one it already has if sooner. */
 static void scan_cells(dm_sim *s, int32_t i, const cell_set *cs) {
   probe pr = probe_start(s, i);
-  if (s->gravity == 0)
-    for (int k = 0; k < cs->n; k++) probe_cell(s, i, &pr, cs->cell[k], cs->sx[k], cs->sy[k], 0, 0);
-  else
-    for (int k = 0; k < cs->n; k++)
-      probe_cell(s, i, &pr, cs->cell[k], cs->sx[k], cs->sy[k], 1, s->gravity);
-  probe_done(s, i, &pr);
+  (s->gravity == 0 ? search_flat : search_falling)(s, &pr, cs);
+  if (pr.best >= 0) {
+    plan *pi = &s->p[i];
+    pi->t_coll = pr.t0 + pr.bound;
+    pi->partner = pr.best;
+    pi->partner_ncoll = s->b[pr.best].ncoll;
+  }
 }
 
-/* i's search over the nine cells around its own (cx, cy), itself
-   included, row by row.  Away from the sides of the box and without
-   gravity the cells are a plain 3 x 3 block and the search runs over it
-   directly, with no list of cells and shifts to build. */
+/* i's search over the nine cells around its own (cx, cy). */
 static void scan_neighbourhood(dm_sim *s, int32_t i, int cx, int cy) {
-  const cellgrid *g = &s->cells;
-  if (s->gravity == 0 && interior(g, cx, cy)) {
-    probe pr = probe_start(s, i);
-    int nx = g->nx, cell = cy * nx + cx;
-    for (int dy = -1; dy <= 1; dy++)
-      for (int dx = -1; dx <= 1; dx++) probe_cell(s, i, &pr, cell + dy * nx + dx, 0, 0, 0, 0);
-    probe_done(s, i, &pr);
-    return;
-  }
   cell_set cs;
-  neighbourhood(g, cx, cy, &cs);
+  neighbourhood(&s->cells, cx, cy, &cs);
   scan_cells(s, i, &cs);
 }
 
 /* The same over the three cells that come into reach when i moves into
-   (cx, cy) one step along (ddx, ddy): away from the sides and without
-   gravity, three cells of a row or a column. */
+   (cx, cy) one step along (ddx, ddy). */
 static void scan_new_neighbours(dm_sim *s, int32_t i, int cx, int cy, int ddx, int ddy) {
-  const cellgrid *g = &s->cells;
-  int fx = cx + ddx, fy = cy + ddy;
-  if (s->gravity == 0 && interior(g, fx, fy)) {
-    probe pr = probe_start(s, i);
-    int centre = fy * g->nx + fx, step = ddx ? g->nx : 1;
-    probe_cell(s, i, &pr, centre - step, 0, 0, 0, 0);
-    probe_cell(s, i, &pr, centre, 0, 0, 0, 0);
-    probe_cell(s, i, &pr, centre + step, 0, 0, 0, 0);
-    probe_done(s, i, &pr);
-    return;
-  }
   cell_set cs;
-  new_neighbours(g, cx, cy, ddx, ddy, &cs);
+  new_neighbours(&s->cells, cx, cy, ddx, ddy, &cs);
   scan_cells(s, i, &cs);
 }
 
@@ -264,40 +160,6 @@ static void predict_plan(dm_sim *s, int32_t i) {
 void ev_predict(dm_sim *s, int32_t i) {
   predict_plan(s, i);
   ev_schedule(s, i);
-}
-
-/* Both partners of a collision, standing together at the current time:
-   their neighbourhoods overlap (4 to 9 of their 9 cells each), and the
-   cells they share are searched once for both.  Each still meets its
-   candidates in its own order, so this is exactly ev_predict(a) and then
-   ev_predict(b), at about two thirds of the cost.  Under gravity or by a
-   side of the box, it is just that. */
-static void predict_pair(dm_sim *s, int32_t a, int32_t b) {
-  const cellgrid *g = &s->cells;
-  int ax = s->p[a].cx, ay = s->p[a].cy, bx = s->p[b].cx, by = s->p[b].cy;
-  if (s->gravity != 0 || !interior(g, ax, ay) || !interior(g, bx, by) || abs(ax - bx) > 1 ||
-      abs(ay - by) > 1) {
-    ev_predict(s, a);
-    ev_predict(s, b);
-    return;
-  }
-  plan_alone(s, a);
-  plan_alone(s, b);
-  probe pa = probe_start(s, a), pb = probe_start(s, b);
-  const pair_cells *pc = &g->pair[(by - ay + 1) * 3 + bx - ax + 1];
-  int home = ay * g->nx + ax;
-  for (int k = 0; k < pc->n; k++) {
-    int cell = home + pc->offset[k];
-    switch (pc->near[k]) {
-    case NEAR_BOTH: probe_cell_both(s, a, &pa, b, &pb, cell); break;
-    case NEAR_A: probe_cell(s, a, &pa, cell, 0, 0, 0, 0); break;
-    default: probe_cell(s, b, &pb, cell, 0, 0, 0, 0); break;
-    }
-  }
-  probe_done(s, a, &pa);
-  probe_done(s, b, &pb);
-  ev_schedule(s, a);
-  ev_schedule(s, b);
 }
 
 /* ** Checking plans that come from outside (a checkpoint) ***************
@@ -422,6 +284,7 @@ int ev_schedule_all(dm_sim *s) {
 }
 
 int ev_predict_all(dm_sim *s) {
+  cell_sync_all(s);
   for (long i = 0; i < s->n; i++) predict_plan(s, (int32_t)i);
   return ev_schedule_all(s);
 }
@@ -431,6 +294,7 @@ int ev_predict_all(dm_sim *s) {
    written down. */
 void ev_sync_all(dm_sim *s) {
   for (long i = 0; i < s->n; i++) body_move_to(&s->b[i], s->now, s->gravity);
+  cell_sync_all(s);
 }
 
 /* ** Carrying out events ************************************************ */
@@ -444,12 +308,19 @@ static void do_crossing(dm_sim *s, int32_t i) {
   body_move_to(b, s->now, s->gravity);
   int cx = p->cx, cy = p->cy;
   int ddx = 0, ddy = 0;
+  double wrap_x = 0, wrap_y = 0;
   switch (p->cross) {
-  case CROSS_XP: ddx = 1; if (++cx == g->nx) { cx = 0; b->x -= s->width; } break;
-  case CROSS_XM: ddx = -1; if (--cx < 0) { cx = g->nx - 1; b->x += s->width; } break;
-  case CROSS_YP: ddy = 1; if (++cy == g->ny) { cy = 0; b->y -= s->height; } break;
-  default: ddy = -1; if (--cy < 0) { cy = g->ny - 1; b->y += s->height; } break;
+  case CROSS_XP: ddx = 1; if (++cx == g->nx) { cx = 0; wrap_x = -s->width; } break;
+  case CROSS_XM: ddx = -1; if (--cx < 0) { cx = g->nx - 1; wrap_x = s->width; } break;
+  case CROSS_YP: ddy = 1; if (++cy == g->ny) { cy = 0; wrap_y = -s->height; } break;
+  default: ddy = -1; if (--cy < 0) { cy = g->ny - 1; wrap_y = s->height; } break;
   }
+  if (cell_room(s, cx, cy)) {                /* no memory for the cell: stop the run */
+    s->out_of_memory = 1;                    /* (nothing changed: the event comes again) */
+    return;
+  }
+  if (wrap_x != 0) b->x += wrap_x;
+  if (wrap_y != 0) b->y += wrap_y;
   cell_move(s, i, cx, cy);
   /* Round a periodic side, the separators are met anew: their images were
      reckoned from where it stood. */
@@ -469,6 +340,7 @@ static void do_crossing(dm_sim *s, int32_t i) {
 
 static void do_gate(dm_sim *s, int32_t i) {
   body_move_to(&s->b[i], s->now, s->gravity);
+  cell_sync(s, i);
   gate_cross(s, i);
   next_crossing(s, i);
   ev_schedule(s, i);
@@ -477,6 +349,7 @@ static void do_gate(dm_sim *s, int32_t i) {
 static void do_wall(dm_sim *s, int32_t i) {
   body_move_to(&s->b[i], s->now, s->gravity);
   geo_wall_hit(s, i, s->p[i].wall);
+  cell_sync(s, i);
   ev_predict(s, i);
 }
 
@@ -486,12 +359,16 @@ static void do_collision(dm_sim *s, int32_t i) {
   body_move_to(&s->b[i], s->now, s->gravity);
   if (s->b[j].ncoll != p->partner_ncoll) {     /* the partner has moved on */
     s->tot.stale++;
+    cell_sync(s, i);
     ev_predict(s, i);
     return;
   }
   body_move_to(&s->b[j], s->now, s->gravity);
   coll_pair(s, i, j);
-  predict_pair(s, i, j);
+  cell_sync(s, i);
+  cell_sync(s, j);
+  ev_predict(s, i);
+  ev_predict(s, j);
 }
 
 /* Advance the clock to local time t, integrating the kinetic tensor
@@ -563,6 +440,7 @@ static void rebase(dm_sim *s) {
     s->p[i].t_cross -= shift;
     s->b[i].t_last -= shift;
   }
+  cell_sync_all(s);
   s->base += shift;
   s->now = 0;
   regrid_if_it_pays(s);
@@ -729,6 +607,10 @@ dm_status dm_run(dm_sim *s, const dm_limits *lim) {
                                          : "no event will ever happen: there are no particles");
     if (why == RAN_TO_LIMIT) return DM_OK;
     /* RAN_ALL: one of the checks is due, in the order of one event's */
+    if (s->out_of_memory) {
+      s->out_of_memory = 0;
+      return sim_fail(s, DM_ENOMEM, "out of memory: the cell grid could not grow");
+    }
     if (s->events_since_rebase >= s->rebase_every) rebase(s);
     if ((s->tot.events & 4095) == 0 && lim->interrupt && *lim->interrupt)
       return sim_fail(s, DM_EINTERRUPTED, "interrupted");

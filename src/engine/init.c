@@ -53,7 +53,8 @@ static int spot_is_free(const dm_sim *s, int k, double x, double y) {
     for (int dx = -1; dx <= 1; dx++) {
       int nc = cell_neighbour(g, cx, cy, dx, dy);
       if (nc < 0) continue;
-      for (int32_t j = g->head[nc]; j >= 0; j = s->b[j].cell_next) {
+      for (cell_iter it = cell_begin(g, nc); cell_more(&it); cell_step(&it)) {
+        int32_t j = cell_id(&it);
         double rx = s->b[j].x - x, ry = s->b[j].y - y;
         geo_min_image(s, &rx, &ry);
         if (rx * rx + ry * ry < s->contact2[k * s->nspecies + s->b[j].species]) return 0;
@@ -66,7 +67,7 @@ static void put(dm_sim *s, long i, double x, double y) {
   s->b[i].x = x;
   s->b[i].y = y;
   s->b[i].t = s->now;
-  cell_insert(s, (int32_t)i, cell_of(&s->cells, x, y));
+  (void)cell_insert(s, (int32_t)i, cell_of(&s->cells, x, y));   /* reserved: init_place */
 }
 
 static int random_spot(dm_sim *s, int k, int compartment, double *x, double *y) {
@@ -187,6 +188,7 @@ static long random_fill(dm_sim *s, long first, long count, int compartment, int 
 /* Place particles first .. first+count-1, whose species are set; the
    particles before `first` are in place and filed in the cells. */
 dm_status init_place(dm_sim *s, long first, long count, int compartment) {
+  if (cell_reserve(s, first + count)) return sim_fail(s, DM_ENOMEM, "out of memory");
   for (long i = first; i < first + count; i++) s->p[i].cx = CELL_UNFILED;
   int fresh = first == 0, stuck = 0;
   if (!fresh || packing_of(s) <= RANDOM_UP_TO) {

@@ -121,7 +121,8 @@ void dm_run_stats_since(const dm_sim *s, const dm_totals *t0, dm_run_stats *out)
 static long overlaps_in_cell(const dm_sim *s, long i, double xi, double yi, int cell) {
   long n = 0;
   const body *bi = &s->b[i];
-  for (int32_t j = s->cells.head[cell]; j >= 0; j = s->b[j].cell_next) {
+  for (cell_iter it = cell_begin(&s->cells, cell); cell_more(&it); cell_step(&it)) {
+    int32_t j = cell_id(&it);
     if (j <= i) continue;
     const body *bj = &s->b[j];
     double rx = x_now(s, bj) - xi, ry = y_now(s, bj) - yi;

@@ -46,17 +46,13 @@ static int ascending(const void *a, const void *b) {
 }
 
 /* Every reference to a particle by number, renamed old -> new[old]: the
-   cell lists (their heads and links) and the collision partners.  The
-   calendar's lists are rebuilt after the sort (ev_schedule_all). */
+   cells' lanes and the collision partners (a body keeps its lane, and
+   carries it when it moves).  The calendar's lists are rebuilt after the
+   sort (ev_schedule_all). */
 static void rename_references(dm_sim *s, const int32_t *new_of) {
-  cellgrid *g = &s->cells;
-  long ncell = (long)g->nx * g->ny;
-  for (long c = 0; c < ncell; c++)
-    if (g->head[c] >= 0) g->head[c] = new_of[g->head[c]];
   for (long i = 0; i < s->n; i++) {
-    body *b = &s->b[i];
-    if (b->cell_next >= 0) b->cell_next = new_of[b->cell_next];
-    if (b->cell_prev >= 0) b->cell_prev = new_of[b->cell_prev];
+    const body *b = &s->b[i];
+    s->cells.chunks[b->slot / LANES].id[b->slot % LANES] = new_of[i];
     if (s->p[i].partner >= 0) s->p[i].partner = new_of[s->p[i].partner];
   }
 }

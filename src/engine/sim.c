@@ -126,8 +126,7 @@ static void reset_particle(dm_sim *s, long i) {
    predicted anew, and the rebase period and collapse guard sized to N. */
 static dm_status refresh(dm_sim *s) {
   cell_choose(s);
-  if (cell_alloc(s)) return sim_fail(s, DM_ENOMEM, "out of memory");
-  cell_rebuild(s);
+  if (cell_alloc(s) || cell_rebuild(s)) return sim_fail(s, DM_ENOMEM, "out of memory");
   if (gates_rebuild(s, 0)) return sim_fail(s, DM_ENOMEM, "out of memory");
   kin_recompute(s);
   s->rebase_every = 32 * (uint64_t)s->n + 1024;
@@ -178,9 +177,7 @@ static dm_status build(dm_sim *s, const dm_config *cfg) {
       s->n++;
     }
   cell_choose(s);
-  if (cell_alloc(s)) return sim_fail(s, DM_ENOMEM, "out of memory");
-  cell_rebuild(s);                           /* empty: nothing is placed */
-  for (long c = 0, nc = (long)s->cells.nx * s->cells.ny; c < nc; c++) s->cells.head[c] = -1;
+  if (cell_alloc(s)) return sim_fail(s, DM_ENOMEM, "out of memory");   /* empty */
   if ((st = init_place(s, 0, n, -1))) return st;
   init_velocities(s, 0, n, cfg->temperature, 1);
   /* In memory in the order of space (order.c), as every rebase of a large
@@ -393,7 +390,7 @@ int dm_species_find(const dm_sim *s, const char *name) {
    entry) and its share of the cell grid and of the calendar's buckets. */
 size_t dm_bytes_per_particle(const dm_sim *s) {
   size_t per = sizeof(body) + sizeof(plan);
-  size_t grid = ((size_t)s->cells.nx * s->cells.ny + (size_t)s->cal.nbucket) * sizeof(int32_t);
+  size_t grid = cell_bytes(&s->cells) + (size_t)s->cal.nbucket * sizeof(int32_t);
   if (s->flux_on)                            /* the flux tallies */
     grid += (size_t)dm_ncompartments(s) * (1 + (size_t)s->nspecies) * (size_t)(s->flux_nmax + 1) *
             sizeof(double);

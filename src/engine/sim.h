@@ -50,7 +50,8 @@ typedef struct {
   uint32_t ncoll;       /* velocity changes so far: stale-event detector */
   uint16_t species;
   uint16_t mark;        /* scratch flag for dm_remove, kept zero */
-  int32_t cell_next, cell_prev; /* its cell's list, threaded through */
+  int32_t slot;         /* its lane in the cell grid: chunk LANES + lane */
+  int32_t spare;
 } body;
 
 /* What a particle expects next, and its entry in the calendar: one cache
@@ -96,30 +97,96 @@ typedef struct {
 
 /* ** The cell grid (cells.c) ******************************************** */
 
-/* The cells two partners of a collision search, when b's cell is one
-   of the eight around a's (or a's own): the union of their two
-   neighbourhoods, row by row, each cell as an offset from a's cell and
-   whose neighbour it is. */
-enum { NEAR_A = 1, NEAR_B = 2, NEAR_BOTH = 3 };
+/* A cell's particles are kept as structure-of-arrays chunks of LANES
+   lanes: each lane an exact copy of one particle's body (position, velocity
+   and clock) with its radius and number, so that a search tests LANES
+   candidates at once with no branch on their data (search.c).  The lanes
+   of a chunk not in use hold NaN positions, which fail every comparison.
+   A cell's chunks form a list from its head; only the head may be partly
+   full. */
+enum { LANES = 4 };
 typedef struct {
-  int n;
-  int32_t offset[16];
-  uint8_t near[16];
-} pair_cells;
+  double x[LANES], y[LANES];     /* position at the particle's clock t */
+  double vx[LANES], vy[LANES];   /* velocity there */
+  double t[LANES];               /* its clock */
+  double r[LANES];               /* its radius: contact at r_a + r_b */
+  int32_t id[LANES];             /* the particle */
+  int32_t next;                  /* the cell's next chunk, or -1 */
+  int32_t n;                     /* lanes in use */
+} __attribute__((aligned(32))) chunk;
 
 typedef struct {
   int nx, ny;           /* cells per side */
   double wx, wy;        /* cell size */
   int periodic_x, periodic_y;
-  int32_t *head;        /* first particle of each cell, -1 if empty */
+  int32_t *head;        /* first chunk of each cell, -1 if empty */
+  chunk *chunks;        /* the pool of chunks, ncap of them */
+  long ncap;
+  int32_t free_chunk;   /* the first unused chunk, linked by next */
   /* The cells' edges along each axis, edge[k] the low side of cell k and
      edge[n] the box's far side exactly; a side of the box that is not
      periodic is at -inf (edge[0]) or +inf (edge[n]), so that a particle
      never leaves through it: the exit time needs no test of where its
      cell is.  (nx + 1 and ny + 1 entries.) */
   double *xedge, *yedge;
-  pair_cells pair[9];   /* by (dy + 1) 3 + dx + 1, b's cell less a's */
 } cellgrid;
+
+/* The particles of a cell one by one, outside the hot loop:
+     for (cell_iter it = cell_begin(g, c); cell_more(&it); cell_step(&it))
+       use cell_id(&it) */
+typedef struct {
+  const cellgrid *g;
+  int32_t k;            /* the chunk, -1 at the end */
+  int lane;
+} cell_iter;
+static inline cell_iter cell_begin(const cellgrid *g, int cell) {
+  cell_iter it = {g, g->head[cell], 0};
+  return it;
+}
+static inline int cell_more(const cell_iter *it) { return it->k >= 0; }
+static inline int32_t cell_id(const cell_iter *it) { return it->g->chunks[it->k].id[it->lane]; }
+static inline void cell_step(cell_iter *it) {
+  if (++it->lane >= it->g->chunks[it->k].n) {
+    it->k = it->g->chunks[it->k].next;
+    it->lane = 0;
+  }
+}
+
+/* ** The candidate search (search.c) *********************************** */
+
+/* One particle's search for its soonest collision: its state at its own
+   clock t0, and the soonest event found so far, dt after t0. */
+typedef struct {
+  double ax, ay, avx, avy;  /* position and velocity at its clock */
+  double t0, r;             /* its clock and its radius */
+  double g;                 /* gravity */
+  double bound;             /* the soonest event found, from t0 */
+  int32_t self, best;       /* the particle; the partner found, or -1 */
+} probe;
+
+/* The candidates of one chunk: the time from t0 at which each lane's
+   particle would touch the prober's (its image shifted by sx, sy), NaN
+   where it never will (separating, missing, or an empty lane), and the
+   lanes whose time is <= bound as a bit mask.  Each instruction set has
+   its own version, all with the same arithmetic in the same order, so
+   that every path gives the same times to the last bit. */
+/* The cells a search visits, each with the shift that brings its
+   particles next to the prober across a periodic side. */
+typedef struct {
+  int n, cell[9];
+  double sx[9], sy[9];
+} cell_set;
+
+/* A search over a set of cells: each chunk's lanes tested at once, and
+   the few no later than the bound looked at one by one to keep the
+   soonest.  Each instruction set has its own version (search.c),
+   all with the same arithmetic in the same order, so that every path gives
+   the same run to the last bit.  search_falling is the one under gravity. */
+typedef void (*search_fn)(const dm_sim *s, probe *pr, const cell_set *cs);
+extern search_fn search_flat, search_falling;
+/* Is the contact of a and b, dt after a's clock, through a separator?
+   (b's image shifted by sx, sy; events.c) */
+int ev_blocked(const dm_sim *s, const body *a, const body *b, double sx, double sy, double dt);
 
 /* ** Geometry (geometry.c) ********************************************** */
 
@@ -191,6 +258,7 @@ struct dm_sim {
   calendar cal;
   cellgrid cells;
   double cell_size_request; /* 0 = automatic */
+  int out_of_memory;        /* a crossing found no chunk (cells.c): dm_run stops */
   gsl_rng *rng;
 
   /* Time is kept as base + now, and `now` is brought back near zero every
@@ -368,7 +436,8 @@ void cell_choose(dm_sim *s);
 int cell_alloc(dm_sim *s);
 void cell_free(cellgrid *g);
 int cell_of(const cellgrid *g, double x, double y);
-void cell_insert(dm_sim *s, int32_t i, int cell);
+int cell_insert(dm_sim *s, int32_t i, int cell);
+int cell_room(dm_sim *s, int cx, int cy);
 void cell_move(dm_sim *s, int32_t i, int cx, int cy);
 void cell_unlink(dm_sim *s, int32_t i);
 int cell_better_grid(const dm_sim *s, int *nx, int *ny);
@@ -378,9 +447,23 @@ static inline void plan_set_cell(const cellgrid *g, plan *p, int cell) {
   p->cx = (uint16_t)(cell % g->nx);
   p->cy = (uint16_t)(cell / g->nx);
 }
-void cell_rebuild(dm_sim *s);
+int cell_rebuild(dm_sim *s);
+void cell_sync_all(dm_sim *s);
+long cell_count(const cellgrid *g, int cell);
+int cell_reserve(dm_sim *s, long n);
+static inline void cell_sync(dm_sim *s, int32_t i) {
+  const body *b = &s->b[i];
+  chunk *c = &s->cells.chunks[b->slot / LANES];
+  int l = b->slot % LANES;
+  c->x[l] = b->x;
+  c->y[l] = b->y;
+  c->vx[l] = b->vx;
+  c->vy[l] = b->vy;
+  c->t[l] = b->t;
+}
+size_t cell_bytes(const cellgrid *g);
 void cell_order(const dm_sim *s, int32_t *order);
-void cell_restore(dm_sim *s, const int32_t *order);
+int cell_restore(dm_sim *s, const int32_t *order);
 
 /* order.c: the particles in memory along the Z-order curve of the cells */
 uint32_t order_key(int cx, int cy);    /* cell (cx, cy)'s place on the curve */

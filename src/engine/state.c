@@ -173,7 +173,7 @@ static void get_f64s(reader *r, double *p, size_t n) { get(r, p, n * sizeof *p);
 #define BODY_SAVED(F, A)                                                       \
   F(f64, x) F(f64, y) F(f64, vx) F(f64, vy) F(f64, t) F(f64, t_last)           \
   F(u32, ncoll) F(u16, species)
-#define BODY_UNSAVED(U) U(mark) U(cell_next) U(cell_prev)   /* rebuilt: cell_restore */
+#define BODY_UNSAVED(U) U(mark) U(slot) U(spare)   /* rebuilt: cell_restore */
 #define PLAN_SAVED_BEFORE_CELL(F, A)                                           \
   F(f64, t_coll) F(f64, t_wall) F(f64, t_cross) F(i32, partner) F(u32, partner_ncoll)
 #define PLAN_SAVED_AFTER_CELL(F, A) F(i16, wall) F(i8, cross) F(i16, comp)
@@ -529,12 +529,12 @@ static const char *check_state(const dm_sim *s) {
       !grid_fits(s->cells.ny, s->cells.wy, s->cells.periodic_y, s->max_diameter))
     return "the cell grid is finer than the largest disk";
   for (long c = 0; c < ncell; c++)
-    if (s->cells.head[c] < -1 || s->cells.head[c] >= s->n) return "a cell list is broken";
+    if (s->cells.head[c] < -1 || s->cells.head[c] >= s->cells.ncap) return "a cell list is broken";
   for (long i = 0; i < s->n; i++) {
     const body *b = &s->b[i];
     const plan *p = &s->p[i];
-    if (b->species >= s->nspecies || b->cell_next < -1 || b->cell_next >= s->n ||
-        b->cell_prev < -1 || b->cell_prev >= s->n)
+    if (b->species >= s->nspecies || b->slot < 0 || b->slot >= s->cells.ncap * LANES ||
+        s->cells.chunks[b->slot / LANES].id[b->slot % LANES] != i)
       return "a particle is invalid";
     if (p->cx >= s->cells.nx || p->cy >= s->cells.ny || p->partner < -1 || p->partner >= s->n ||
         p->wall < WALL_NONE || p->wall >= geo_nwalls(s) || p->cross < 0 || p->cross > CROSS_GATE)
@@ -570,7 +570,7 @@ static const char *restore_cells(dm_sim *s, const int32_t *order) {
     else seen[j] = 1;
   }
   free(seen);
-  if (!why) cell_restore(s, order);
+  if (!why && cell_restore(s, order)) why = "out of memory";
   return why;
 }
 
@@ -888,6 +888,7 @@ static dm_sim *from_payload(const unsigned char *data, size_t len, uint32_t form
     derive(s);
     *why = check_state(s);
   }
+  if (!*why) cell_sync_all(s);   /* the lanes' radii: known once derived */
   if (!*why && ev_first_bad_plan(s) >= 0)
     *why = "a particle's predicted events are not those of its path (a forged plan)";
   if (!*why) *why = ev_schedule_all(s) ? "out of memory" : NULL;

@@ -1,6 +1,6 @@
 /*
 ** demon.c — the `demon` module (demon.new, demon.load, demon.version,
-** demon.errorhandler, demon.asymmetry_of),
+** demon.errorhandler, demon.asymmetry_of, demon.search_path),
 ** and the one call that gives a Lua state everything (demon_openlibs).
 */
 #include <limits.h>
@@ -29,8 +29,17 @@ static int asymmetry_of(lua_State *L) {
   return 1;
 }
 
+/* demon.search_path(): the instruction set of the collision search
+   ("avx512", "avx2" or "scalar"; every one gives the same run), for a
+   data file's header. */
+static int search_path(lua_State *L) {
+  lua_pushstring(L, dm_simd_name());
+  return 1;
+}
+
 static const luaL_Reg functions[] = {
   {"new", dl_new},
+  {"search_path", search_path},
   {"asymmetry_of", asymmetry_of},
   {"load", dl_load},
   {"errorhandler", demon_msghandler},

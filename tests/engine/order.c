@@ -45,18 +45,19 @@ static int in_curve_order(const dm_sim *s) {
   return 1;
 }
 
-/* Every cell's list holds particles of that cell, linked both ways, and
-   the lists hold every particle once. */
+/* Every cell's chunks hold particles of that cell, each lane naming the
+   particle whose slot it is, and the cells hold every particle once. */
 static int cells_whole(const dm_sim *s) {
   const cellgrid *g = &s->cells;
   long filed = 0;
-  for (long c = 0; c < (long)g->nx * g->ny; c++) {
-    int32_t before = -1;
-    for (int32_t j = g->head[c]; j >= 0; j = s->b[j].cell_next) {
-      if (plan_cell(g, &s->p[j]) != c || s->b[j].cell_prev != before || ++filed > s->n) return 0;
-      before = j;
-    }
-  }
+  for (long c = 0; c < (long)g->nx * g->ny; c++)
+    for (int32_t k = g->head[c]; k >= 0; k = g->chunks[k].next)
+      for (int l = 0; l < g->chunks[k].n; l++) {
+        int32_t j = g->chunks[k].id[l];
+        if (j < 0 || j >= s->n || plan_cell(g, &s->p[j]) != c || s->b[j].slot != k * LANES + l ||
+            ++filed > s->n)
+          return 0;
+      }
   return filed == s->n;
 }
 
@@ -141,7 +142,7 @@ static void against_held(const char *name, check_setup *u, int rebases) {
   long moved = renumbered(held, sorted);
   CHECK(moved > 0, "%s: the sort renumbered %ld of %ld particles", name, moved, dm_count(sorted));
   CHECK(ev_first_bad_plan(sorted) < 0, "%s: every plan holds under the new numbers", name);
-  CHECK(cells_whole(sorted), "%s: the cell lists are whole and linked both ways", name);
+  CHECK(cells_whole(sorted), "%s: the cells hold every particle once, each lane its own", name);
   CHECK(same_set(held, sorted) && same_totals(held, sorted),
         "%s: at the rebase, the same particles and totals as the run that kept its numbers", name);
   int same = 1;

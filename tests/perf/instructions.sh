@@ -15,6 +15,8 @@
 #   --large     also the N = 10^6 gas (several minutes more)
 #   --top N     functions listed per workload (default 15)
 #   --keep DIR  keep the callgrind files in DIR (default: a temporary directory)
+# The search path counted is AVX2 (valgrind cannot run AVX-512), or the
+# one DEMON_SIMD names.
 # A Release build inlines most of the engine's small functions; for a
 # finer breakdown give it a build made with
 #   cmake -B build-prof -DCMAKE_BUILD_TYPE=Release \
@@ -35,6 +37,10 @@ while [ $# -gt 0 ]; do
   esac
   shift
 done
+# valgrind runs no AVX-512: the counts are those of the AVX2 path of the
+# search unless DEMON_SIMD names another (scalar, to count the portable one).
+export DEMON_SIMD=${DEMON_SIMD:-avx2}
+echo "instructions.sh: counting the search path DEMON_SIMD=$DEMON_SIMD" >&2
 here=$(cd "$(dirname "$0")" && pwd)
 demon=${demon:-$here/../../build/demon}
 if [ ! -x "$demon" ]; then

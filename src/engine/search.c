@@ -1,0 +1,299 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/*
+** search.c — the candidate test, LANES candidates at a time.
+**
+** A particle's search for its next collision tests every particle of the
+** cells around it (events.c).  Tested one by one, each candidate takes
+** three data-dependent branches (approaching?  missing?  sooner than the
+** best so far?), and a third of the time goes to the ones the processor
+** guesses wrong.  Here the candidates of a cell come as structure-of-arrays
+** chunks (cells.c), and a chunk is tested whole: every lane computes its
+** contact time, the lanes that cannot meet become NaN by selection, not by
+** branching, and one comparison with the bound gives a bit mask of the few
+** lanes worth a second look — almost always none.
+**
+** The contact time.  With r and v the candidate's position and velocity
+** relative to the prober at the prober's clock, d the sum of the radii,
+**     rv = r.v,  c = r.r - d^2,  v2 = v.v,  disc = rv^2 - v2 c;
+** the pair can meet only if rv < 0 (approaching) and disc >= 0 (aimed
+** within d), and then after dt = c / (sqrt(disc) - rv), the sooner root in
+** the form that loses no digits when the disks are close; a pair already
+** touching or overlapping by round-off (c <= 0) meets at once, dt = 0.
+**
+** Three versions of the one computation: portable C, AVX2 and AVX-512.
+** Each does the same operations in the same order — additions,
+** multiplications, one square root and one division, all correctly
+** rounded, and never a fused multiply-add (the engine is compiled with
+** -ffp-contract=off) — so that every path gives the same times to the last
+** bit, and a run is the same whatever the processor.  The path is chosen
+** once, at the first search, from what the processor offers, or forced
+** (dm_simd_select, the environment variable DEMON_SIMD).
+*/
+#include <stdlib.h>
+#include <string.h>
+#include "sim.h"
+
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+#define SEARCH_X86 1
+#include <immintrin.h>
+#else
+#define SEARCH_X86 0
+#endif
+
+/* ** The portable path ************************************************** */
+
+/* One lane, in two stages as the vector paths do it: the tests that need
+   no square root first (approaching, aimed within d, and not certainly
+   later than the bound: before the closest approach, bound v2 < -rv, the
+   gap still open at the bound), then the root of those that pass.
+   `falling` is a constant at each call, so without gravity its terms
+   vanish rather than being multiplied by zero. */
+static inline double lane_time(const chunk *c, int l, const probe *pr, double ax, double ay,
+                               const int falling) {
+  double dtq = pr->t0 - c->t[l];
+  double rx = (c->x[l] + c->vx[l] * dtq) - ax;
+  double ry = falling ? (c->y[l] + (c->vy[l] - 0.5 * pr->g * dtq) * dtq) - ay
+                      : (c->y[l] + c->vy[l] * dtq) - ay;
+  double vx = c->vx[l] - pr->avx;
+  double vy = falling ? (c->vy[l] - pr->g * dtq) - pr->avy : c->vy[l] - pr->avy;
+  double rv = rx * vx + ry * vy;
+  double d = pr->r + c->r[l];
+  double cc = (rx * rx + ry * ry) - d * d;
+  double v2 = vx * vx + vy * vy;
+  double disc = rv * rv - v2 * cc;
+  double b = pr->bound;
+  int later = b * v2 < -rv && ((v2 * b + 2 * rv) * b + cc) > 0;
+  if (!(rv < 0) || !(disc >= 0) || later) return NAN;   /* NaN lanes fail all */
+  return cc <= 0 ? 0 : cc / (sqrt(disc) - rv);
+}
+
+static inline unsigned chunk_scalar(const chunk *c, const probe *pr, double sx, double sy,
+                                    double dt[LANES], const int falling) {
+  double ax = pr->ax - sx, ay = pr->ay - sy;
+  unsigned mask = 0;
+  for (int l = 0; l < LANES; l++) {
+    dt[l] = lane_time(c, l, pr, ax, ay, falling);
+    mask |= (unsigned)(dt[l] <= pr->bound) << l;
+  }
+  return mask;
+}
+
+/* The lanes of chunk c that a test found no later than the bound: each is
+   taken if it is sooner than the best so far, or as soon and of a lower
+   number, and not through a separator.  Ties go to the lower number
+   whatever order the lanes come in, so the result does not depend on where
+   in its cell a particle is filed, nor on the width of the vector.  A
+   candidate as soon as the event the particle already has does not replace
+   it. */
+static inline void take(const dm_sim *s, probe *pr, const chunk *c, unsigned mask,
+                        const double dt[LANES], double sx, double sy) {
+  for (int l = 0; l < LANES; l++) {
+    if (!(mask >> l & 1u)) continue;
+    double t = dt[l];
+    int32_t j = c->id[l];
+    if (!(t < INFINITY) || j == pr->self) continue;   /* (its own lane: r = 0, never taken) */
+    if (!(t < pr->bound || (t == pr->bound && pr->best >= 0 && j < pr->best))) continue;
+    if (s->nsep > 0 && ev_blocked(s, &s->b[pr->self], &s->b[j], sx, sy, t)) continue;
+    pr->bound = t;
+    pr->best = j;
+  }
+}
+
+/* The search over a set of cells, chunk by chunk, written once for every
+   path: KERNEL is the path's chunk test. */
+#define SEARCH_LOOP(ATTR, NAME, KERNEL, FALLING)                                            \
+  ATTR static void NAME(const dm_sim *s, probe *pr, const cell_set *cs) {                  \
+    const cellgrid *g = &s->cells;                                                          \
+    for (int k = 0; k < cs->n; k++)                                                         \
+      for (int32_t h = g->head[cs->cell[k]]; h >= 0; h = g->chunks[h].next) {               \
+        double dt[LANES];                                                                   \
+        const chunk *c = &g->chunks[h];                                                     \
+        unsigned mask = KERNEL(c, pr, cs->sx[k], cs->sy[k], dt, FALLING);                   \
+        if (mask) take(s, pr, c, mask, dt, cs->sx[k], cs->sy[k]);                           \
+      }                                                                                     \
+  }
+
+SEARCH_LOOP(, flat_scalar, chunk_scalar, 0)
+SEARCH_LOOP(, falling_scalar, chunk_scalar, 1)
+
+/* ** AVX2: the four lanes of a chunk in one register ******************** */
+#if SEARCH_X86
+#define AVX2 __attribute__((target("avx2")))
+#define AVX512 __attribute__((target("avx512f,avx512vl,avx512dq")))
+#define ALWAYS_INLINE __attribute__((always_inline)) inline
+
+/* What both vector paths compute before their comparisons: lane_time's
+   quantities, operation for operation. */
+typedef struct {
+  __m256d rv, cc, disc;    /* r.v, r.r - d^2, rv^2 - v2 cc */
+  __m256d bv2, nrv, gap;   /* bound v2, -rv, the gap at the bound */
+} terms;
+
+AVX2 static ALWAYS_INLINE terms chunk_terms(const chunk *c, const probe *pr, double sx,
+                                            double sy, const int falling) {
+  terms w;
+  __m256d t = _mm256_load_pd(c->t), x = _mm256_load_pd(c->x), y = _mm256_load_pd(c->y);
+  __m256d vxq = _mm256_load_pd(c->vx), vyq = _mm256_load_pd(c->vy);
+  __m256d dtq = _mm256_sub_pd(_mm256_set1_pd(pr->t0), t);
+  __m256d rx = _mm256_sub_pd(_mm256_add_pd(x, _mm256_mul_pd(vxq, dtq)), _mm256_set1_pd(pr->ax - sx));
+  __m256d ry, vy;
+  if (falling) {
+    __m256d g = _mm256_set1_pd(pr->g);
+    __m256d fall = _mm256_sub_pd(vyq, _mm256_mul_pd(_mm256_mul_pd(_mm256_set1_pd(0.5), g), dtq));
+    ry = _mm256_sub_pd(_mm256_add_pd(y, _mm256_mul_pd(fall, dtq)), _mm256_set1_pd(pr->ay - sy));
+    vy = _mm256_sub_pd(_mm256_sub_pd(vyq, _mm256_mul_pd(g, dtq)), _mm256_set1_pd(pr->avy));
+  } else {
+    ry = _mm256_sub_pd(_mm256_add_pd(y, _mm256_mul_pd(vyq, dtq)), _mm256_set1_pd(pr->ay - sy));
+    vy = _mm256_sub_pd(vyq, _mm256_set1_pd(pr->avy));
+  }
+  __m256d vx = _mm256_sub_pd(vxq, _mm256_set1_pd(pr->avx));
+  w.rv = _mm256_add_pd(_mm256_mul_pd(rx, vx), _mm256_mul_pd(ry, vy));
+  __m256d d = _mm256_add_pd(_mm256_set1_pd(pr->r), _mm256_load_pd(c->r));
+  w.cc = _mm256_sub_pd(_mm256_add_pd(_mm256_mul_pd(rx, rx), _mm256_mul_pd(ry, ry)),
+                       _mm256_mul_pd(d, d));
+  __m256d v2 = _mm256_add_pd(_mm256_mul_pd(vx, vx), _mm256_mul_pd(vy, vy));
+  w.disc = _mm256_sub_pd(_mm256_mul_pd(w.rv, w.rv), _mm256_mul_pd(v2, w.cc));
+  __m256d b = _mm256_set1_pd(pr->bound);
+  w.bv2 = _mm256_mul_pd(b, v2);
+  w.nrv = _mm256_sub_pd(_mm256_setzero_pd(), w.rv);
+  w.gap = _mm256_add_pd(
+      _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(v2, b), _mm256_mul_pd(_mm256_set1_pd(2), w.rv)), b),
+      w.cc);
+  return w;
+}
+
+AVX2 static ALWAYS_INLINE unsigned chunk_avx2(const chunk *c, const probe *pr, double sx,
+                                              double sy, double dt[LANES], const int falling) {
+  const __m256d zero = _mm256_setzero_pd();
+  terms w = chunk_terms(c, pr, sx, sy, falling);
+  __m256d later = _mm256_and_pd(_mm256_cmp_pd(w.bv2, w.nrv, _CMP_LT_OQ),
+                                _mm256_cmp_pd(w.gap, zero, _CMP_GT_OQ));
+  __m256d meets = _mm256_andnot_pd(later, _mm256_and_pd(_mm256_cmp_pd(w.rv, zero, _CMP_LT_OQ),
+                                                        _mm256_cmp_pd(w.disc, zero, _CMP_GE_OQ)));
+  if (_mm256_testz_pd(meets, meets)) return 0;     /* no lane can be sooner: no root */
+  __m256d root = _mm256_div_pd(w.cc, _mm256_sub_pd(_mm256_sqrt_pd(w.disc), w.rv));
+  root = _mm256_blendv_pd(root, zero, _mm256_cmp_pd(w.cc, zero, _CMP_LE_OQ));   /* touching */
+  root = _mm256_blendv_pd(_mm256_set1_pd(NAN), root, meets);
+  _mm256_storeu_pd(dt, root);
+  return (unsigned)_mm256_movemask_pd(
+      _mm256_cmp_pd(root, _mm256_set1_pd(pr->bound), _CMP_LE_OQ));
+}
+
+SEARCH_LOOP(AVX2, flat_avx2, chunk_avx2, 0)
+SEARCH_LOOP(AVX2, falling_avx2, chunk_avx2, 1)
+
+/* ** AVX-512: the same on 256-bit registers, with mask registers ********
+** A chunk is four lanes, so the wider registers would be half empty; what
+** AVX-512 brings is its masks: the comparisons give bits directly and the
+** selections are masked moves. */
+AVX512 static ALWAYS_INLINE unsigned chunk_avx512(const chunk *c, const probe *pr, double sx,
+                                                  double sy, double dt[LANES],
+                                                  const int falling) {
+  const __m256d zero = _mm256_setzero_pd();
+  terms w = chunk_terms(c, pr, sx, sy, falling);
+  __mmask8 later = _mm256_cmp_pd_mask(w.bv2, w.nrv, _CMP_LT_OQ) &
+                   _mm256_cmp_pd_mask(w.gap, zero, _CMP_GT_OQ);
+  __mmask8 meets = _mm256_cmp_pd_mask(w.rv, zero, _CMP_LT_OQ) &
+                   _mm256_cmp_pd_mask(w.disc, zero, _CMP_GE_OQ) & (__mmask8)~later;
+  if (!meets) return 0;                            /* no lane can be sooner: no root */
+  __m256d root = _mm256_div_pd(w.cc, _mm256_sub_pd(_mm256_sqrt_pd(w.disc), w.rv));
+  root = _mm256_mask_mov_pd(root, _mm256_cmp_pd_mask(w.cc, zero, _CMP_LE_OQ), zero);
+  root = _mm256_mask_mov_pd(_mm256_set1_pd(NAN), meets, root);
+  _mm256_storeu_pd(dt, root);
+  return (unsigned)_mm256_cmp_pd_mask(root, _mm256_set1_pd(pr->bound), _CMP_LE_OQ);
+}
+
+SEARCH_LOOP(AVX512, flat_avx512, chunk_avx512, 0)
+SEARCH_LOOP(AVX512, falling_avx512, chunk_avx512, 1)
+#endif
+
+/* ** Choosing the path *************************************************** */
+
+typedef struct {
+  const char *name;
+  search_fn flat, falling;
+} search_path;
+
+static const search_path paths[] = {
+#if SEARCH_X86
+  {"avx512", flat_avx512, falling_avx512},
+  {"avx2", flat_avx2, falling_avx2},
+#endif
+  {"scalar", flat_scalar, falling_scalar},
+};
+enum { NPATHS = sizeof paths / sizeof paths[0] };
+
+static int path_runs_here(int k) {
+#if SEARCH_X86
+  if (!strcmp(paths[k].name, "avx512"))
+    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+           __builtin_cpu_supports("avx512dq");
+  if (!strcmp(paths[k].name, "avx2")) return __builtin_cpu_supports("avx2");
+#endif
+  (void)k;
+  return 1;
+}
+
+static int chosen = -1;
+
+static void first_flat(const dm_sim *s, probe *pr, const cell_set *cs);
+static void first_falling(const dm_sim *s, probe *pr, const cell_set *cs);
+search_fn search_flat = first_flat, search_falling = first_falling;
+
+static void use_path(int k) {
+  chosen = k;
+  search_flat = paths[k].flat;
+  search_falling = paths[k].falling;
+}
+
+/* The best path this processor runs, unless DEMON_SIMD names another. */
+static void choose_path(void) {
+  if (chosen >= 0) return;
+  const char *forced = getenv("DEMON_SIMD");
+  if (forced && *forced && dm_simd_select(forced) == DM_OK) return;
+  for (int k = 0; k < NPATHS; k++)
+    if (path_runs_here(k)) {
+      use_path(k);
+      return;
+    }
+}
+
+/* The pointers start here: the first search chooses, then searches. */
+static void first_flat(const dm_sim *s, probe *pr, const cell_set *cs) {
+  choose_path();
+  search_flat(s, pr, cs);
+}
+static void first_falling(const dm_sim *s, probe *pr, const cell_set *cs) {
+  choose_path();
+  search_falling(s, pr, cs);
+}
+
+dm_status dm_simd_select(const char *name) {
+  for (int k = 0; k < NPATHS; k++)
+    if (!strcmp(paths[k].name, name)) {
+      if (!path_runs_here(k)) return DM_EINVAL;
+      use_path(k);
+      return DM_OK;
+    }
+  return DM_EINVAL;
+}
+
+const char *dm_simd_name(void) {
+  choose_path();
+  return paths[chosen].name;
+}
+
+int dm_simd_paths(const char **names, int max) {
+  int n = 0;
+  for (int k = 0; k < NPATHS && n < max; k++)
+    if (path_runs_here(k)) names[n++] = paths[k].name;
+  return n;
+}
+
+const char *dm_simd_known(void) {
+#if SEARCH_X86
+  return "avx512, avx2, scalar";
+#else
+  return "scalar";
+#endif
+}
