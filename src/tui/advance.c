@@ -102,7 +102,7 @@ uint64_t adv_fingerprint(const dm_sim *s) {
 
 void adv_changed(wt_state *w) {
   ser_hist_reset(&w->hist);
-  ser_mark(&w->ring, term_now());
+  ser_mark(&w->ring);
   w->next_sample = 0;
 }
 

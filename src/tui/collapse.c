@@ -120,11 +120,12 @@ void col_collapsed(wt_state *w, const char *detail) {
   w->paused = 1;
   w->collapsed = 1;
   w->stall_wall = 0;
-  msg_add(&w->log, MSG_ERROR,
-          "paused: the grains stuck together (inelastic collapse) and time stopped\n"
-          "  space (or A) shakes them loose and goes on, with the TC model on (grains that meet\n"
-          "  again at once bounce back); r starts afresh%s%s",
+  msg_add(&w->log, MSG_ERROR, "paused: the grains stuck together (inelastic collapse) and time stopped%s%s",
           detail ? "\n  the engine says: " : "", detail ? detail : "");
+  /* The remedy stays on the pane until it is used: whatever comes after
+     (the engine's words, a script's print) cannot scroll it away. */
+  msg_hint(&w->log, "space (or A) shakes them loose and goes on, with the TC model on (grains that meet "
+                    "again at once bounce back); r starts afresh");
 }
 
 /* A new stall window from now. */
@@ -207,6 +208,7 @@ int col_resume(wt_state *w, int run) {
   if (!w->collapsed || w->sim == NULL) return 0;
   double tc = stronger_tc(w), tau = mean_free_time(w);
   w->collapsed = 0;
+  msg_hint(&w->log, NULL);
   w->stall_wall = 0;
   if (tc > 0 && tc != dm_tc(w->sim) && set_tc(w, tc)) w->tc_auto = tc;
   long moved = loosen(w);
@@ -233,6 +235,7 @@ void col_reset(wt_state *w) {
   w->stall_time = 0;
   w->stall_events = 0;
   if (w->collapsed) w->paused = 0;                      /* r recovers, as it always did */
+  if (w->collapsed) msg_hint(&w->log, NULL);
   w->collapsed = 0;
   if (w->sim == NULL) return;
   int ns = dm_nspecies(w->sim);

@@ -94,11 +94,25 @@ static int wrap_rows(const char *text, int width, const char **start, int *len) 
   return n;
 }
 
+/* The hint (what to press now) on the pane's last rows, wrapped, its
+   first row (the one that names the key) kept first; returns the rows. */
+static int draw_hint(const wt_state *w, rect r) {
+  if (!w->log.hint.text[0] || r.h < 1) return 0;
+  const char *start[WRAP_MAX];
+  int len[WRAP_MAX];
+  char buf[2 * MSG_LEN];
+  int n = wrap_rows(shown(w->log.hint.text, buf, sizeof buf), COLS - 2, start, len);
+  if (n > r.h) n = r.h;
+  for (int j = 0; j < n; j++)
+    put(r.y + r.h - n + j, j ? 4 : 2, COLS, st_kind(w->log.hint.kind), "%.*s", len[j], start[j]);
+  return n;
+}
+
 static void draw_pane(const wt_state *w, rect r, int latest) {
   int skip = 0;                     /* the latest message has a row of its own */
   const msg_line *newest = msg_get(&w->log, 0);
   if (newest && newest->kind != MSG_OUTPUT && strcmp(newest->text, w->log.latest.text) == 0) skip = 1;
-  int bottom = r.y + r.h - 1;
+  int bottom = r.y + r.h - 1 - draw_hint(w, r);
   for (int i = 0; bottom >= r.y; i++) {
     const msg_line *l = msg_get(&w->log, skip + i);
     if (l == NULL) break;

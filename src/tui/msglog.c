@@ -92,3 +92,9 @@ const msg_line *msg_get(const msg_log *g, int k) {
   if (k < 0 || k >= g->count) return NULL;
   return &g->line[(g->head - 1 - k + 2 * MSG_LINES) % MSG_LINES];
 }
+
+void msg_hint(msg_log *g, const char *text) {
+  if (text == NULL) g->hint.text[0] = '\0';
+  else clean(g->hint.text, text, strlen(text));
+  g->hint.kind = MSG_ERROR;
+}

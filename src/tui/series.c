@@ -15,6 +15,7 @@ void ser_push(ser_ring *r, const ser_point *p) {
   *q = *p;
   q->mark = (unsigned char)r->pending_mark;
   r->pending_mark = 0;
+  r->pushed++;
   r->head = (r->head + 1) % SER_CAP;
   if (r->count < SER_CAP) r->count++;
 }
@@ -26,16 +27,17 @@ const ser_point *ser_get(const ser_ring *r, int k) {
 
 /* One marker per burst: ten presses of `a` in two seconds are one
    change to the eye, and ten dotted lines would hide the curve. */
-void ser_mark(ser_ring *r, double now) {
-  int burst = r->last_change > 0 && now - r->last_change < SER_BURST;
-  r->last_change = now;
+void ser_mark(ser_ring *r) {
+  int burst = r->last_change >= 0 && r->pushed - r->last_change < SER_BURST;
+  r->last_change = r->pushed;
   if (!burst) r->pending_mark = 1;
 }
 
 void ser_clear(ser_ring *r) {
   r->head = r->count = 0;
   r->pending_mark = 0;
-  r->last_change = 0;
+  r->pushed = 0;
+  r->last_change = -1;
 }
 
 /* ** The histogram *****************************************************

@@ -62,6 +62,7 @@ typedef struct {
   char partial[MSG_LEN];       /* output not yet ended by a newline */
   size_t plen;
   msg_line latest;             /* the last info or error: the status message */
+  msg_line hint;               /* what to press now: the pane's last rows, "": none */
 } msg_log;
 
 /* Add a message (split at newlines); info and error become the latest. */
@@ -72,6 +73,10 @@ void msg_output(msg_log *g, const char *s, size_t n);
 void msg_flush(msg_log *g);    /* a pending partial line goes in */
 /* The k-th newest line (0: the newest), or NULL. */
 const msg_line *msg_get(const msg_log *g, int k);
+/* A hint (the keys that answer a state, e.g. a collapse) kept on the
+   pane's last rows, whatever is printed after it, until msg_hint(g, NULL)
+   when that state ends. */
+void msg_hint(msg_log *g, const char *text);
 
 /* ** ε over time (series.c) ********************************************* */
 
@@ -89,7 +94,8 @@ typedef struct {
   ser_point p[SER_CAP];
   int head, count;
   int pending_mark;
-  double last_change;          /* wall time of the last change marked, 0: none */
+  long pushed;                 /* points pushed since the last clear */
+  long last_change;            /* `pushed` at the last change, -1: none */
 } ser_ring;
 
 typedef struct {
@@ -100,10 +106,12 @@ typedef struct {
 
 void ser_push(ser_ring *r, const ser_point *p);
 const ser_point *ser_get(const ser_ring *r, int k);  /* 0: the newest */
-/* A change at wall time `now`: a marker on the next point, unless the
-   last change was less than SER_BURST seconds before (then it shares). */
-#define SER_BURST 1.0
-void ser_mark(ser_ring *r, double now);
+/* A change: a marker on the next point, unless the last change came
+   fewer than SER_BURST points before (then it shares that marker).  In
+   points of the chart, not seconds: a burst is what the chart shows as
+   one, and while paused (no points) every change shares one marker. */
+#define SER_BURST 10           /* points: a second of running frames */
+void ser_mark(ser_ring *r);
 void ser_clear(ser_ring *r);
 /* Add a sample of n_left out of n (a new n starts afresh). */
 void ser_hist_add(ser_hist *h, long n_left, long n);

@@ -15,8 +15,7 @@ caption() { screen | grep 'histogram of' | sed 's/.*histogram of//'; }
 
 start main -- "$scenarios/classroom.lua"
 T resize-window -t main -x 80 -y 24
-wait_until '[ "$(screen | wc -l)" -eq 24 ] && screen | grep -q "^N="' 20 || fail "the view draws at 80x24"
-sleep 0.3
+drawn 80 24 || fail "the view draws at 80x24"
 for k in . a h '[' '<' r R s v g i '?' q; do
   check "at 80x24 the key bar shows $k" "has_key '$k'"
 done
@@ -43,8 +42,7 @@ stop
 for size in 100x30 120x36 160x40; do
   start wide -- "$scenarios/classroom.lua"
   T resize-window -t wide -x "${size%x*}" -y "${size#*x}"
-  wait_until "screen | grep -q '^N=' && [ \"\$(screen | wc -l)\" -eq ${size#*x} ]" 20
-  sleep 0.3
+  drawn "${size%x*}" "${size#*x}" || fail "the view draws at $size"
   check "at $size the histogram caption is whole ($(caption))" "caption | grep -qE '[0-9]+ samples((,| ).*change)? *$'"
   check "at $size the key bar has every key" all_keys
   stop

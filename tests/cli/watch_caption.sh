@@ -11,8 +11,7 @@ classroom_line='ε is 0 when both sides hold as many grains'
 for size in 80x24 120x36; do
   start "c$size" -- "$scenarios/classroom.lua"
   T resize-window -t "c$size" -x "${size%x*}" -y "${size#*x}"
-  wait_until "[ \"\$(screen | wc -l)\" -eq ${size#*x} ] && screen | grep -q '^N='" 20
-  sleep 0.3
+  drawn "${size%x*}" "${size#*x}" || fail "the view draws at $size"
   check "at $size the class line is under the title ($(row2))" "row2 | grep -q '$classroom_line'"
   check "at $size it is whole (ends with a word and a full stop)" "row2 | grep -qE '[a-z]\\. *\$'"
   check "at $size the box is still drawn below it" "screen | sed -n 3p | grep -q '^┌\\|^+'"
@@ -25,8 +24,7 @@ printf 'return { sim = demon.new{ species = { { name = "a", count = 5 } }, width
   "$long" >"$tmp/long.lua"
 start long -- "$tmp/long.lua"
 T resize-window -t long -x 80 -y 24
-wait_until '[ "$(screen | wc -l)" -eq 24 ] && screen | grep -q "^N="' 20
-sleep 0.3
+drawn 80 24 || fail "the view draws at 80x24"
 r=$(row2 | sed 's/^ *//; s/ *$//')
 check "a long caption is cut with … ($r)" "printf '%s' \"\$r\" | grep -qE '[a-z]…\$'"
 check "... at a word: what is shown is a start of the caption's words" \

@@ -2,9 +2,11 @@
 # just did and what it waits for (issue 10, "a line for the class"): at
 # once what it watches for, after each addition how many grains it added
 # and the new N, and at the end where the symmetry broke — each message
-# whole in the message line at 80 columns.  At 500 collisions per
-# particle per second: a stage (400) takes 0.8 s, the whole in seconds,
-# and no message scrolls out of the pane before the test has read it.
+# whole in the message line at 80 columns.  At 200 collisions per
+# particle per second a stage (400) takes 2 s at least (more on a loaded
+# machine, which gives the view fewer collisions a second), and each
+# stage's message stays on the pane for the next stage too: the test
+# reads it from one capture, taken when it first shows.
 # Usage: bash watch_grow.sh path/to/demon
 source "$(dirname "${BASH_SOURCE[0]}")/watch_lib.bash"
 
@@ -12,7 +14,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/watch_lib.bash"
 latest() { screen | grep -E '^» ' | sed 's/^» //'; }
 whole() { ! latest | grep -q '…$'; }     # not cut (an ellipsis ends a cut one)
 
-start main -- --speed 500 "$scenarios/classroom.lua"
+start main -- --speed 200 "$scenarios/classroom.lua"
 wait_for '^N=' 20 || fail "the view draws"
 T resize-window -t main -x 80 -y 24
 wait_until '[ "$(screen | wc -l)" -eq 24 ] && screen | grep -q "^N="' 20 || fail "the view draws at 80x24"
@@ -23,10 +25,11 @@ check "g says at once what it waits for ($(latest))" \
 
 # The first addition: 5% of 130 heavy and 130 light is 7 each.
 wait_for 'added [0-9]+ grains' 30 || fail "g adds grains when the system stays symmetric"
-msg=$(screen | grep -oE 'g: still symmetric: added [0-9]+ grains \(N = [0-9]+\); watching 400 coll/part' | head -1)
+shot=$(screen)
+msg=$(printf '%s\n' "$shot" | grep -oE 'g: still symmetric: added [0-9]+ grains \(N = [0-9]+\); watching 400 coll/part' | head -1)
 check "the first stage says what it did and waits for ($msg)" \
   "[ \"\$msg\" = 'g: still symmetric: added 14 grains (N = 274); watching 400 coll/part' ]"
-check "the message is whole at 80 columns" whole
+check "the message is whole at 80 columns" "! printf '%s\n' \"\$shot\" | grep -E '^» ' | grep -q '…\$'"
 
 # At the end: where it broke, both sides described in the pane.
 wait_for 'symmetry broken at N=' 120 || fail "g ends when the symmetry breaks"

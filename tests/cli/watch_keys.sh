@@ -38,8 +38,7 @@ done <<<"$names"
 acts() {
   local k=$1
   keys -l "$k"
-  sleep 0.2
-  keys x
+  keys x                   # after k: the terminal keeps the order
   wait_for '> x: not a key here' 10 && ! screen | grep -qF -- "$k: not a key here"
 }
 for k in . + = - a A h '[' ']' '<' '>' s v n m; do

@@ -6,6 +6,9 @@
 # Usage: bash watch_lag.sh path/to/demon
 source "$(dirname "${BASH_SOURCE[0]}")/watch_lib.bash"
 
+# The collisions a second on the status line, as a whole number (1.3k: 1300).
+rate() { screen | grep -E '^N=' | grep -oE '[0-9.]+[kMG]? coll/s' | awk '{ v = $1 + 0
+  if ($1 ~ /k$/) v *= 1e3; if ($1 ~ /M$/) v *= 1e6; if ($1 ~ /G$/) v *= 1e9; printf "%d\n", v }'; }
 getting() { screen | grep -E '^N=' | grep -oE 'getting [0-9.]+/s' | grep -oE '[0-9.]+'; }
 
 start lag -- --speed 10000 "$scenarios/classroom.lua" 2000
@@ -26,11 +29,17 @@ stop
 start slow -- --speed 1 "$scenarios/classroom.lua"
 T resize-window -t slow -x 120 -y 36
 wait_for 'N=260' 20 || fail "the slow one draws"
-sleep 2
-check "at a speed it reaches (1/s) there is no 'getting'" "! screen | grep -q getting"
+# The status line's coll/s is measured over half a second of running, as
+# what it gets is: once it shows a rate, the view has judged the speed.
+wait_until '[ "$(rate)" -gt 0 ] 2>/dev/null' 30 || fail "at 1/s the status line shows a rate"
+check "at a speed it reaches (1/s) there is no 'getting' ($(rate) coll/s)" "! screen | grep -q getting"
 keys '>' '>' '>'
-sleep 1.5
-check "... nor after raising it to 10/s" "screen | grep -q 'speed 10/s' && ! screen | grep -q getting"
+wait_for 'speed 10/s' 10 || fail "> > > raise the speed to 10/s"
+# A change of speed starts the measurement afresh (coll/s back to 0):
+# wait for the first rate measured at 10/s, well above the 1/s one's.
+r1=$(rate)
+wait_until '[ "$(rate)" -gt $((r1 * 3)) ] 2>/dev/null' 30 || fail "at 10/s a rate is measured ($(rate) coll/s)"
+check "... nor after raising it to 10/s ($(rate) coll/s)" "screen | grep -q 'speed 10/s' && ! screen | grep -q getting"
 stop
 
 finish

@@ -61,10 +61,18 @@ start() {
 
 screen() { T capture-pane -p -t "$session"; }
 
+# Every wait is on a condition; its deadline is only how long a failure
+# takes to show, never a duration the test relies on.  So that a loaded
+# machine (two CPU hogs on two cores) cannot reach it while the condition
+# is on its way, no deadline is shorter than PATIENCE seconds.
+PATIENCE=${DEMON_TEST_PATIENCE:-30}
+deadline_of() { local s=${1:-20}; [ "$s" -lt "$PATIENCE" ] && s=$PATIENCE; echo $((SECONDS + s)); }
+
 # wait_for PATTERN [SECONDS]: until the screen matches the extended regex.
 wait_for() {
-  local pattern=$1 limit=${2:-20}
-  local deadline=$((SECONDS + limit))
+  local pattern=$1
+  local deadline
+  deadline=$(deadline_of "$2")
   while [ $SECONDS -lt $deadline ]; do
     screen 2>/dev/null | grep -qE -- "$pattern" && return 0
     sleep 0.1
@@ -74,8 +82,9 @@ wait_for() {
 
 # wait_until COMMAND [SECONDS]: until COMMAND (a shell string) succeeds.
 wait_until() {
-  local cond=$1 limit=${2:-20}
-  local deadline=$((SECONDS + limit))
+  local cond=$1
+  local deadline
+  deadline=$(deadline_of "$2")
   while [ $SECONDS -lt $deadline ]; do
     eval "$cond" && return 0
     sleep 0.1
@@ -90,6 +99,32 @@ wait_exit() {
 }
 
 keys() { T send-keys -t "$session" "$@"; }
+
+# frames_pass K: until K frames have passed, counted on a metronome: a
+# second view, of four grains, whose --record file gets a row a frame (a
+# frame lasts 0.1 s at least).  For a check that something does NOT
+# happen (a paused view's clock stays put): it waits for the chance to
+# happen to have come, in frames that a loaded machine gives as slowly as
+# it gives the view under test, not for a number of seconds.
+frames_pass() {
+  local rows0
+  if ! T has-session -t metronome 2>/dev/null; then
+    printf 'return demon.new{ species = { { name = "a", count = 4 } }, width = 10, height = 10,\n  walls = { bottom = { sawtooth = 1 }, top = { sawtooth = 1 } } }\n' >"$tmp/metronome.lua"
+    T new-session -d -s metronome -x 80 -y 24 \
+      "env TERM=xterm-256color $(printf '%q' "$demon") watch --record $(printf '%q' "$tmp/metronome.dat") $(printf '%q' "$tmp/metronome.lua"); exec sleep 600"
+  fi
+  rows0=$(grep -cv '^#' "$tmp/metronome.dat" 2>/dev/null)
+  wait_until "[ \"\$(grep -cv '^#' '$tmp/metronome.dat' 2>/dev/null)\" -ge $((${rows0:-0} + $1)) ]" 60 ||
+    { echo "the metronome did not tick $1 frames"; return 1; }
+}
+
+# drawn W H: until the terminal is W x H and the view has drawn it whole
+# at that size: its status line (N=...) and, on the last row, the key
+# bar's last entry (q).
+drawn() {
+  wait_until "[ \"\$(T display -p -t '$session' '#{pane_width}x#{pane_height}')\" = '$1x$2' ] &&
+    [ \"\$(screen | wc -l)\" -eq $2 ] && screen | grep -q '^N=' && screen | tail -1 | grep -qE 'qQuit *\$'" 20
+}
 
 # The number after a label on the screen, e.g. value 'left +n=' -> 130.
 value() { screen | grep -oE -- "$1[+-]?[0-9.]+" | head -1 | sed "s/^$1//"; }

@@ -1,7 +1,12 @@
 # watch_markers.sh — one marker per burst of changes in the ε(t) chart
 # (issue 10, point 5): the lesson's "press a ten times" must draw one
-# dotted line, not ten.  Changes less than a second apart share a marker;
-# a change after a pause of more than a second gets its own.
+# dotted line, not ten.  A change fewer than SER_BURST = 10 points of the
+# chart after the burst's last change shares its marker; one 10 points
+# after or more gets its own (docs/watch.md, "ε(t)").
+# The test counts the points itself: paused, the chart stands still and
+# each `.` (one step) adds exactly one point, so what it checks depends on
+# no duration (under load a "pause of 1.5 s" used to be a pause of a few
+# frames, or the first marker had scrolled away: issue 23, point 7).
 # ASCII pictures, so that a marker is one column of '.' (the chart's top
 # row is ε = +½, where the curves seldom go).
 # Usage: bash watch_markers.sh path/to/demon
@@ -13,23 +18,52 @@ source "$(dirname "${BASH_SOURCE[0]}")/watch_lib.bash"
 markers() {
   screen | awk '/eps\(t\)/ { getline; sub(/.*\+\.5/, ""); gsub(/[^.]/, ""); print length($0); exit }'
 }
+cpp() { screen | grep -E '^N=[0-9]' | grep -oE 'coll/part=[0-9.]+' | head -1 | cut -d= -f2; }
+# step: one `.`, and wait until the view has computed it (coll/part moves on).
+step() {
+  local c0
+  c0=$(cpp)
+  keys .
+  wait_until "[ \"\$(cpp)\" != '$c0' ]" 20 || { fail "a step (.) moves coll/part on (stuck at $c0)"; return 1; }
+}
+# press KEY PATTERN: the key, and wait until the screen shows its effect.
+press() { keys "$1"; wait_for "$2" 20 || fail "$1 shows $2"; }
 
 start main -- --ascii "$scenarios/classroom.lua"
 wait_for 'N=[0-9]+' 20 || fail "the screen draws"
+keys Space
+wait_for PAUSED 20 || fail "space pauses"
 check "no marker before any change ($(markers))" '[ "$(markers)" = 0 ]'
 
-# Ten presses as a teacher makes them: one every 0.2 s, over two seconds
-# (some twenty frames: each press used to draw a marker of its own).
-for _ in $(seq 10); do keys a; sleep 0.2; done
-wait_for 'alpha=0\.80' 5 || fail "ten a bring α to 0.80"
-sleep 0.3
-check "ten a presses make one marker (got $(markers))" '[ "$(markers)" = 1 ]'
+# Ten presses of a, each one point (a frame) after the one before: ten
+# changes spread over ten frames (each used to draw a marker of its own).
+for i in $(seq 10); do
+  press a "alpha=0\\.$((90 - i)) "
+  step
+done
+check "ten a presses a point apart make one marker (got $(markers))" '[ "$(markers)" = 1 ]'
 
-# A change 1.5 s later is a new burst.
-sleep 1.5
-keys A
-sleep 0.5
-check "a change after a pause of 1.5 s makes a second marker (got $(markers))" '[ "$(markers)" = 2 ]'
+# 9 points after the burst's last change (one step is already done): the
+# same burst.
+for _ in $(seq 8); do step; done
+press a 'alpha=0\.79 '
+step
+check "a change 9 points after the last one shares its marker (got $(markers))" '[ "$(markers)" = 1 ]'
+
+# 10 points after: a new burst.
+for _ in $(seq 9); do step; done
+press A 'alpha=0\.80 '
+step
+check "a change 10 points after the last one makes a second marker (got $(markers))" '[ "$(markers)" = 2 ]'
+
+# While paused nothing moves on: every change shares one marker, however
+# long apart (the next step shows it on its point).
+for _ in $(seq 10); do step; done
+press A 'alpha=0\.81 '
+press ']' 'y0=0\.45'
+press + 'added'
+step
+check "changes while paused share one marker: three in all (got $(markers))" '[ "$(markers)" = 3 ]'
 stop
 
 finish

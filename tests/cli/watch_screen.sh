@@ -5,6 +5,8 @@
 # Usage: bash watch_screen.sh path/to/demon
 source "$(dirname "${BASH_SOURCE[0]}")/watch_lib.bash"
 
+cpp() { screen | grep -E '^N=[0-9]' | grep -oE 'coll/part=[0-9.]+' | head -1 | cut -d= -f2; }
+
 # The sum of the numbers after a label (e.g. "n=") on the screen.
 sum_of() { screen | grep -oE -- "$1[0-9]+" | sed "s/^$1//" | awk '{ s += $1 } END { print s + 0 }'; }
 # The species rows of the compartments: "heavy   97 ████", "light  103 ###".
@@ -24,10 +26,9 @@ check "the compartments' populations sum to N ($n)" '[ "$(sum_of "n=")" -eq "$n"
 check "the species rows sum to N ($n)" '[ "$(species_sum)" -eq "$n" ]'
 
 t1=$(stat 't=')
-sleep 0.5
-wait_for 'PAUSED' 5
+frames_pass 10            # a second of frames, counted on a second view
 t2=$(stat 't=')
-check "pause stops the time (t=$t1, then t=$t2)" '[ -n "$t1" ] && [ "$t1" = "$t2" ]'
+check "pause stops the time (t=$t1, then t=$t2 ten frames later)" '[ -n "$t1" ] && [ "$t1" = "$t2" ] && screen | grep -q PAUSED'
 keys .
 wait_until '[ "$(stat "t=")" != "$t2" ]' 10
 check "a step while paused moves the time on (t=$t2 -> $(stat 't='))" '[ "$(stat "t=")" != "$t2" ]'
@@ -51,9 +52,12 @@ wait_for 'opening: closed' 20
 check "h closes the opening (the separator reaches the floor)" "screen | grep -q 'opening: closed'"
 # Closed, no grain can change sides: the left population stays put.
 left1=$(value 'left +n=')
-sleep 1
+c1=$(cpp)
+# 20 collisions per particle: thousands of grains' chances to cross.
+wait_until 'awk -v c="$(cpp)" -v c1="$c1" "BEGIN { exit !(c >= c1 + 20) }"' 30 ||
+  fail "closed, the run goes on (coll/part $c1, then $(cpp))"
 left2=$(value 'left +n=')
-check "closed, the left population stays put ($left1, $left2)" '[ -n "$left1" ] && [ "$left1" = "$left2" ]'
+check "closed, the left population stays put over 20 coll/part ($left1, $left2)" '[ -n "$left1" ] && [ "$left1" = "$left2" ]'
 keys h
 wait_for 'opening: open' 10
 check "h opens it again" "screen | grep -q 'opening: open'"

@@ -15,13 +15,14 @@ alpha=$(value '=0\.')
 T resize-window -t main -x 60 -y 20
 if wait_for 'needs at least 80x24' 10; then ok "at 60x20 the view says it needs 80x24"; else fail "the too-small screen"; fi
 check "... and that the run is paused" "screen | grep -q 'paused'"
-# The record gets a row each frame the simulation advances: none now.
-sleep 0.3
+# The record gets a row each frame the simulation advances: none now
+# (counted from a frame after the small screen, over ten more frames).
+frames_pass 1
 r1=$(rows)
 keys + + a a h ']' Space . s
-sleep 1
+frames_pass 10
 r2=$(rows)
-check "too small, the simulation does not advance (record rows $r1, then $r2)" '[ -n "$r1" ] && [ "$r1" = "$r2" ]'
+check "too small, the simulation does not advance (record rows $r1, then $r2 ten frames later)" '[ -n "$r1" ] && [ "$r1" = "$r2" ]'
 check "... and the keys pressed are ignored (no message of theirs)" "! screen | grep -qE 'added|α|opening|saved'"
 check "... and no snapshot was written" '! ls "$tmp"/snapshot-* >/dev/null 2>&1'
 

@@ -71,8 +71,7 @@ stop
 # ** The default at 80x24: too few cells for a grain each: density *** #
 start small -- "$scenarios/classroom.lua"
 T resize-window -t small -x 80 -y 24
-wait_until '[ "$(screen | wc -l)" -eq 24 ] && screen | grep -q "^N=260"' 20
-sleep 0.3
+drawn 80 24 && wait_for '^N=260' 10 || fail "the view draws at 80x24"
 read -r bw bh < <(box_size)
 check "at 80x24 (box ${bw}x${bh}, under 2 cells a grain) the default is density" \
   '[ $((bw * bh)) -lt 520 ] && [ "$(shades_in_box)" -gt 20 ] && [ "$(grains_in_box)" -eq 0 ]'
@@ -94,7 +93,7 @@ keys Space
 wait_for PAUSED 10
 keys s
 wait_until "[ -s $tmp/snapshot-1.dat ]" 10
-sleep 0.3
+wait_for 'saved .*snapshot-1\.dat' 10 || fail "s says it saved snapshot-1.dat"
 read -r bw bh < <(box_size)
 cells=$(awk -v w="$bw" -v h="$bh" '!/^#/ {
   cx = int($1 / 80 * w); cy = int((80 - $2) / 80 * h)
