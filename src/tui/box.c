@@ -163,6 +163,13 @@ void draw_box(const wt_state *w, rect b) {
   else if (w->view == WT_DENSITY) draw_density(w, b);
   else draw_dots(w, b);
   draw_walls(w, b);
+  long n = dm_count(w->sim);
+  if (n < 2) {                  /* nothing can collide: say so, not a still box */
+    const char *say = n == 0 ? "no grains: + adds some" : "one grain: + adds more";
+    if (text_width(say) > b.w) say = n == 0 ? "no grains" : "one grain";
+    int x = b.x + (b.w - text_width(say)) / 2;
+    put(b.y + b.h / 2, x > b.x ? x : b.x, b.w, st_bold(), "%s", say);
+  }
 }
 
 /* Without a choice (v), the picture the class reads best at this size:

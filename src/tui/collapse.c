@@ -17,6 +17,9 @@
 **     not come apart by itself, even with TC and α back at 0.9: measured
 **     on classroom.lua at α = 0.5.  So the grains of the coldest
 **     compartment are placed afresh in it, the counts (and ε) unchanged.
+** Fewer than two grains cannot collide, so they cannot collapse: then
+** the clock stands still because nothing happens, and neither the guard
+** nor the detection acts (the view says "no grains" instead: box.c).
 ** The rule for tc is in docs/watch.md ("When the grains stick together").
 */
 #include <math.h>
@@ -92,6 +95,7 @@ static void restore(wt_state *w) {
 
 void col_guard(wt_state *w) {
   if (w->sim == NULL) return;
+  if (dm_count(w->sim) < 2 && w->tc_auto == 0) return;   /* nothing to stick together */
   int lowered = alpha_lowered(w);
   if (w->tc_auto > 0) {
     if (dm_tc(w->sim) != w->tc_auto) w->tc_auto = 0;   /* the script set tc: its own */
@@ -141,6 +145,10 @@ void col_frame(wt_state *w, double t0, uint64_t c0) {
   double now = term_now(), t = dm_time(s), clock = STALL_CLOCK * crossing_time(s);
   const dm_totals *tot = dm_totals_get(s);
   long n = dm_count(s);
+  if (n < 2) {                                         /* no collisions: nothing to collapse */
+    w->stall_wall = 0;
+    return;
+  }
   if (t - t0 > clock && tot->collisions > c0) {         /* the clock ran: measure */
     w->tau_num = TAU_DECAY * w->tau_num + (double)n * (t - t0) / 2;
     w->tau_den = TAU_DECAY * w->tau_den + (double)(tot->collisions - c0);
