@@ -155,6 +155,37 @@ M.sizes = {
 -- Fig. 5 do): heavy red, light blue, the two together dark grey.
 M.colours = { heavy = "#b2182b", light = "#2166ac", all = "#404040" }
 
+-- One colour per N, the same in every panel of a figure: N's rank among
+-- all the N the figure draws (the lists given, merged) along a ramp from
+-- dark violet (the smallest) through teal to green (the largest; the
+-- ramp stops before its yellow, unreadable on white).  Returns a
+-- function N -> "#rrggbb".
+local ramp = { { 0x44, 0x01, 0x54 }, { 0x3b, 0x52, 0x8b }, { 0x21, 0x91, 0x8c }, { 0x5e, 0xc9, 0x62 },
+               { 0xb5, 0xa8, 0x00 } }
+function M.N_colours(...)
+  local seen, Ns = {}, {}
+  for _, list in ipairs { ... } do
+    for _, N in ipairs(list) do
+      if not seen[N] then seen[N] = true; Ns[#Ns + 1] = N end
+    end
+  end
+  table.sort(Ns)
+  local rank = {}
+  for i, N in ipairs(Ns) do rank[N] = i - 1 end
+  return function(N)
+    local r = rank[N]
+    if r == nil then error("demon.paper.N_colours: N = " .. tostring(N) .. " is not in the lists given", 2) end
+    local t = #Ns > 1 and r / (#Ns - 1) or 0
+    local x = t * (#ramp - 1)
+    local i = math.min(math.floor(x), #ramp - 2)
+    local f = x - i
+    local a, b = ramp[i + 1], ramp[i + 2]
+    local c = {}
+    for k = 1, 3 do c[k] = math.floor(a[k] + f * (b[k] - a[k]) + 0.5) end
+    return string.format("#%02x%02x%02x", c[1], c[2], c[3])
+  end
+end
+
 local function size_of(size)
   local s = M.sizes[size or "paper"]
   if not s then error("demon.paper.figure: size=" .. tostring(size) .. ": expected size=paper or size=slide", 3) end

@@ -91,10 +91,10 @@ for i, q in ipairs(ratios) do
   for _, r in ipairs(a) do if r[2] == q then block[#block + 1] = r end end
   plot_a[#plot_a + 1] = string.format(
     "'fig2a.dat' index %d %s lc rgb '%s' pt 7 t 'heavy |⟨ε_1⟩|, m_1/m_2 = %g', " ..
-    "'' index %d %s lc rgb '%s' pt 6 dt 2 t 'light |⟨ε_2⟩|', " ..
-    "'' index %d u 1:4 w lp lc rgb '%s' pt 2 dt 3 t 'all |⟨ε⟩|'",
+    "'' index %d %s lc rgb '%s' pt 6 dt 2 t 'light |⟨ε_2⟩|, m_1/m_2 = %g', " ..
+    "'' index %d u 1:4 w lp lc rgb '%s' pt 2 dt 3 t 'all |⟨ε⟩|, m_1/m_2 = %g'",
     i - 1, paper.errors_using(1, 6, 7, paper.column(block, 7)), c, q,
-    i - 1, paper.errors_using(1, 8, 9, paper.column(block, 9)), c, i - 1, c)
+    i - 1, paper.errors_using(1, 8, 9, paper.column(block, 9)), c, q, i - 1, c, q)
 end
 local function curve_b(y, e) return paper.errors_using(2, y, e, paper.column(b, e)) end
 local fig = paper.figure(opt)

@@ -151,13 +151,21 @@ for _, f in ipairs(flips) do
 end
 
 local pa, pb, pc = {}, {}, {}
+-- one colour per N in all three panels (gnuplot's own cycle would give
+-- N = 800 a different colour in each)
+local series_Ns, flip_Ns = {}, {}
+for i, sf in ipairs(series_files) do series_Ns[i] = sf[1] end
+for i, f in ipairs(flips) do flip_Ns[i] = f[1] end
+local colour = paper.N_colours(series_Ns, Nb, flip_Ns)
 for _, sf in ipairs(series_files) do
   local N, file = sf[1], sf[2]
-  pa[#pa + 1] = string.format("'%s' u 1:($5 - %g) w l lw 1 t 'N = %d'", file, (N - math.floor(N / 2 + 0.5)) / 2, N)
+  pa[#pa + 1] = string.format("'%s' u 1:($5 - %g) w l lw 1 lc rgb '%s' t 'N = %d'", file,
+                              (N - math.floor(N / 2 + 0.5)) / 2, colour(N), N)
 end
 for i, f in ipairs(flips) do
   if f[5] > 0 then
-    pc[#pc + 1] = string.format("'fig3c.dat' index %d u 2:3 w lp pt 7 ps 0.6 t 'N = %d (mean %.0f)'", i - 1, f[1], f[6])
+    pc[#pc + 1] = string.format("'fig3c.dat' index %d u 2:3 w lp pt 7 ps 0.6 lc rgb '%s' t 'N = %d (mean %.0f)'",
+                                i - 1, colour(f[1]), f[1], f[6])
   end
 end
 -- no flips (a short run, or below the transition): an empty panel that
@@ -165,7 +173,7 @@ end
 local no_flips = #pc == 0
 if no_flips then pc[1] = "0.5 w l lc rgb 'white' notitle" end
 for i, N in ipairs(Nb) do
-  pb[#pb + 1] = string.format("'fig3b.dat' index %d u 2:6 w l lw 1.5 t 'N = %d'", i - 1, N)
+  pb[#pb + 1] = string.format("'fig3b.dat' index %d u 2:6 w l lw 1.5 lc rgb '%s' t 'N = %d'", i - 1, colour(N), N)
 end
 local fig = paper.figure(opt)
 fig:draw("fig3.gp", fig:head("fig3.png", 1500, 480) .. string.format([[

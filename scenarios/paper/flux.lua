@@ -210,11 +210,17 @@ local have3 = false
 for _, b in ipairs(blocks) do if b.ratio == 3 then have3 = true end end
 if not have3 and blocks[1] then main = blocks[1].ratio end
 local pa, pb, pc, pd = {}, {}, {}, {}
+local mainNs = {}
+for _, bl in ipairs(blocks) do if bl.ratio == main then mainNs[#mainNs + 1] = bl.N end end
+local colour = paper.N_colours(mainNs)   -- an N in one colour in (a), (b) and (c)
 for i, bl in ipairs(blocks) do
   if bl.ratio == main then
-    pa[#pa + 1] = string.format("'flux_F.dat' index %d u 3:($5 > 1e-4 ? $7 : 1/0) w l lw 1.5 t 'N = %d'", i - 1, bl.N)
-    pb[#pb + 1] = string.format("'flux_F.dat' index %d u 4:($5 > 1e-4 ? $10 : 1/0) w l lw 1.5 t 'N = %d'", i - 1, bl.N)
-    pc[#pc + 1] = string.format("'flux_F.dat' index %d u 4:12 w l lw 1.5 t 'N = %d'", i - 1, bl.N)
+    local c = colour(bl.N)
+    pa[#pa + 1] = string.format("'flux_F.dat' index %d u 3:($5 > 1e-4 ? $7 : 1/0) w l lw 1.5 lc rgb '%s' t 'N = %d'",
+                                i - 1, c, bl.N)
+    pb[#pb + 1] = string.format("'flux_F.dat' index %d u 4:($5 > 1e-4 ? $10 : 1/0) w l lw 1.5 lc rgb '%s' t 'N = %d'",
+                                i - 1, c, bl.N)
+    pc[#pc + 1] = string.format("'flux_F.dat' index %d u 4:12 w l lw 1.5 lc rgb '%s' t 'N = %d'", i - 1, c, bl.N)
   end
 end
 local colours = { "#1f77b4", "#d62728", "#2ca02c" }
@@ -226,7 +232,8 @@ for _, q in ipairs(S.ratios) do
   for _, r in ipairs(bif) do if r[1] == q then errs[#errs + 1] = r[7] end end
   local x = string.format("($1 == %g ? $2 : 1/0)", q)
   pd[#pd + 1] = string.format("'flux_bifurcation.dat' u %s:5 w lp pt 7 lc rgb '%s' t 'flux balance, m_1/m_2 = %g', " ..
-                              "'' %s pt 6 dt 2 lc rgb '%s' t 'ε^* of the pdf'", x, c, q, paper.errors_using(x, 6, 7, errs), c)
+                              "'' %s pt 6 dt 2 lc rgb '%s' t 'ε^* of the pdf, m_1/m_2 = %g'", x, c, q,
+                              paper.errors_using(x, 6, 7, errs), c, q)
 end
 -- (d) from 0 up; when every ε is 0 (no transition in reach) the range is
 -- given, as an autoscaled constant has none

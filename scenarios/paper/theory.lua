@@ -45,7 +45,7 @@ local sets = {
             flip_seeds = 12, pdfs = { 600, 750, 800, 1000 }, Nstep = 10, window = 301 },
   quick = { Ns = { 200, 400, 600, 800, 1000, 1200 }, flips = { 800 }, flip_seeds = 2, pdfs = { 600, 800, 1000 },
             chains = { 400, 600, 800, 1000 }, Nstep = 40, window = 151 },
-  smoke = { Ns = { 40, 80 }, flips = { 80 }, flip_seeds = 2, pdfs = { 80 }, Nstep = 40, window = 41 },
+  smoke = { Ns = { 40, 80 }, flips = { 80 }, flip_seeds = 2, pdfs = { 40, 80 }, Nstep = 40, window = 41 },
 }
 local S = sets[opt.mode]
 paper.sweep_points(opt, opt.runs, S.Ns, { ratio }, opt.seeds, arg)
@@ -354,7 +354,7 @@ do
     params = paper.common_params { { "mass_ratio", ratio }, { "degree", degree } },
     names = { "N", "eps", "measured", "chain_local", "chain_pooled" } })
   for bi, N in ipairs(pdf_blocks) do
-    if bi > 1 then w:blank() end
+    if bi > 1 then w:blank(); w:blank() end    -- two blank lines: gnuplot's next index
     local L = laws[N]
     local function density(d)
       local out, sum = {}, 0
@@ -428,31 +428,83 @@ paper.write(opt.out .. "/theory_flips.dat", {
 local fig = paper.figure(opt)
 local heavy, light = paper.colours.heavy, paper.colours.light
 local pdf_plots = {}
+local colour = paper.N_colours(pdf_blocks)
 for bi, N in ipairs(pdf_blocks) do
+  -- each N's three curves in its colour, the pair of chains named once
+  -- (the key says which line is which, the points which N)
+  local c = colour(N)
   pdf_plots[#pdf_plots + 1] = string.format(
-    "'theory_pdf.dat' index %d u 2:3 w p pt 7 ps 0.6 lc %d t 'N = %d measured', " ..
-    "'' index %d u 2:4 w l lc %d t 'chain, own map', '' index %d u 2:5 w l dt 2 lc %d t 'chain, pooled map'",
-    bi - 1, bi, N, bi - 1, bi, bi - 1, bi)
+    "'theory_pdf.dat' index %d u 2:3 w p pt 7 ps 0.6 lc rgb '%s' t 'N = %d measured', " ..
+    "'' index %d u 2:4 w l lc rgb '%s' t 'N = %d, chain, own map', '' index %d u 2:5 w l dt 2 lc rgb '%s' t 'N = %d, chain, pooled map'",
+    bi - 1, c, N, bi - 1, c, N, bi - 1, c, N)
 end
 local function col(rows, k) return paper.column(rows, k) end
-local flip_plot = "-1 notitle\nunset label 1"
-local flip_range = "unset logscale y; set yrange [0:1]; set label 1 'no flips in these runs' at graph 0.5, 0.5 center"
-if #flip_rows > 0 and paper.any_finite(col(flip_rows, 6)) then
-  flip_plot = "'theory_flips.dat' " .. paper.errors_using(1, 6, 7, col(flip_rows, 7), "yerrorbars") ..
-              " pt 7 lc rgb '#333333' t 'measured', '' u 1:8 w p pt 6 ps 1.5 lc rgb '" .. heavy ..
-              "' t 'chain, own map', '' u 1:9 w p pt 4 ps 1.5 lc rgb '" .. light .. "' t 'chain, pooled map'"
-  flip_range = "set logscale y; set yrange [*:*]"
+local function finite(v) return type(v) == "number" and v == v and v ~= math.huge and v ~= -math.huge end
+-- Panel (c): what has a value.  A run without a flip has no measured
+-- residence (its mean is inf, its error nan): the point is left out and
+-- the panel says so; the chains' predictions are drawn when they have a
+-- value.  The ranges are set from the N and the values, never autoscaled
+-- on one point (gnuplot warns of an empty range, and a panel with
+-- nothing to plot would span -10 .. 10).
+local measured = {}
+local flip_elements, ys, fNs = {}, {}, {}
+for _, r in ipairs(flip_rows) do
+  fNs[#fNs + 1] = r[1]
+  measured[#measured + 1] = r[4] > 0 and r[6] or 0 / 0
+  for _, k in ipairs { 6, 8, 9 } do
+    if finite(r[k]) and r[k] > 0 and (k ~= 6 or r[4] > 0) then ys[#ys + 1] = r[k] end
+  end
 end
+if paper.any_finite(measured) then
+  flip_elements[#flip_elements + 1] = "'theory_flips.dat' " .. paper.errors_using(1, 6, 7, col(flip_rows, 7), "yerrorbars") ..
+                                      " pt 7 lc rgb '#333333' t 'measured'"
+end
+if paper.any_finite(col(flip_rows, 8)) then
+  flip_elements[#flip_elements + 1] = "'theory_flips.dat' u 1:8 w p pt 6 ps 1.5 lc rgb '" .. heavy .. "' t 'chain, own map'"
+end
+if paper.any_finite(col(flip_rows, 9)) then
+  flip_elements[#flip_elements + 1] = "'theory_flips.dat' u 1:9 w p pt 4 ps 1.5 lc rgb '" .. light .. "' t 'chain, pooled map'"
+end
+local xlo, xhi = 0, 1
+if #fNs > 0 then
+  xlo, xhi = math.min(table.unpack(fNs)), math.max(table.unpack(fNs))
+  local pad = math.max(50, 0.1 * (xhi - xlo))
+  xlo, xhi = xlo - pad, xhi + pad
+end
+local flip_range = string.format("set xrange [%g:%g]; ", xlo, xhi)
+if #ys > 0 then
+  flip_range = flip_range .. string.format("set logscale y; set yrange [%g:%g]", math.min(table.unpack(ys)) / 2,
+                                           math.max(table.unpack(ys)) * 2)
+else
+  flip_range = flip_range .. "unset logscale y; set yrange [0:1]"
+end
+if not paper.any_finite(measured) then
+  flip_range = flip_range .. "; set label 1 'no flip seen in these runs' at graph 0.5, 0.5 center"
+end
+-- Panel (a): a curve of the key only where it has values (the pooled
+-- map's flux balance may find no asymmetric branch in reach: all nan).
+local panel_a = {}
+local function add_a(file, rows, k, fmt, ...)
+  if paper.any_finite(col(rows, k)) then panel_a[#panel_a + 1] = string.format("'%s' " .. fmt, file, ...) end
+end
+add_a("theory_bifurcation.dat", bif, 3, "u 1:3 w l lc rgb '%s' t 'ε_1^*, flux balance, pooled map'", heavy)
+add_a("theory_bifurcation.dat", bif, 4, "u 1:4 w l lc rgb '%s' t 'ε_2^*, flux balance, pooled map'", light)
+add_a("theory_points.dat", point_rows, 2, "%s pt 7 lc rgb '%s' t 'ε_1^* measured'",
+      paper.errors_using(1, 2, 3, col(point_rows, 3), "yerrorbars"), heavy)
+add_a("theory_points.dat", point_rows, 4, "%s pt 5 lc rgb '%s' t 'ε_2^* measured'",
+      paper.errors_using(1, 4, 5, col(point_rows, 5), "yerrorbars"), light)
+add_a("theory_points.dat", point_rows, 8, "u 1:8 w p pt 6 ps 1.5 lc rgb '%s' t 'ε_1^*, flux balance, own map'", heavy)
+add_a("theory_points.dat", point_rows, 9, "u 1:9 w p pt 4 ps 1.5 lc rgb '%s' t 'ε_2^*, flux balance, own map'", light)
+if #panel_a == 0 then panel_a[1] = "-1 notitle" end
+
+local flip_plot = #flip_elements > 0 and table.concat(flip_elements, ", \\\n     ") or "-1 notitle"
+flip_plot = flip_plot .. "\nunset label 1"
+
 fig:draw("theory.gp", fig:head("theory.png", 1500, 500) .. string.format([[
 set multiplot layout 1,3 title "%s"
 set title "(a) %s"
 set xlabel "N (grains)"; set ylabel "ε_i^*"; set key top left font ",9"; set yrange [0:0.5]
-plot 'theory_bifurcation.dat' u 1:3 w l lc rgb '%s' t 'ε_1^*, flux balance, pooled map', \
-     '' u 1:4 w l lc rgb '%s' t 'ε_2^*, flux balance, pooled map', \
-     'theory_points.dat' %s pt 7 lc rgb '%s' t 'ε_1^* measured', \
-     '' %s pt 5 lc rgb '%s' t 'ε_2^* measured', \
-     '' u 1:8 w p pt 6 ps 1.5 lc rgb '%s' t 'ε_1^*, flux balance, own map', \
-     '' u 1:9 w p pt 4 ps 1.5 lc rgb '%s' t 'ε_2^*, flux balance, own map'
+plot %s
 set title "(b) %s"
 set xlabel "ε"; set ylabel "pdf of ε"; set yrange [0:*]; set key top right font ",8"
 plot %s
@@ -464,10 +516,7 @@ unset multiplot
 ]], fig:title(string.format("Predicting the demon from its flux map (demon, %s): m_1/m_2 = %g, α = 0.9", opt.mode, ratio),
               string.format("the flux map's predictions, m_1/m_2 = %g", ratio)),
     fig:title("bifurcation diagram: measured and predicted ε_i^*", "ε_i^* against N"),
-    heavy, light,
-    paper.errors_using(1, 2, 3, col(point_rows, 3), "yerrorbars"), heavy,
-    paper.errors_using(1, 4, 5, col(point_rows, 5), "yerrorbars"), light,
-    heavy, light,
+    table.concat(panel_a, ", \\\n     "),
     fig:title("pdf of ε: measured and the chain's stationary law", "pdf of ε"),
     table.concat(pdf_plots, ", \\\n     "),
     fig:title("mean residence in an asymmetric state", "residence times"),
@@ -477,14 +526,25 @@ unset multiplot
 
 paper.note("# theory (%s): m1/m2 = %g, map degree %d; N* of the pooled map's flux balance = %.0f",
            opt.mode, ratio, degree, Nstar_pooled)
+-- A value of the table, or "-" where there is none (a map not fitted, a
+-- chain that found no state): never "nan" or "inf" for a reader to decode.
+local function cell(fmt, v) return finite(v) and string.format(fmt, v) or "-" end
 paper.note("#    N   eps1* meas  det(own)  chain(own) chain(pooled) | eps2* meas  det(own)  chain(own) chain(pooled)")
 for _, r in ipairs(point_rows) do
-  paper.note("%6d   %8.3f  %8.3f  %8.3f  %8.3f      | %8.3f  %8.3f  %8.3f  %8.3f", r[1], r[2], r[8], r[10], r[15],
-             r[4], r[9], r[11], r[16])
+  paper.note("%6d   %8s  %8s  %8s  %8s      | %8s  %8s  %8s  %8s", r[1], cell("%.3f", r[2]), cell("%.3f", r[8]),
+             cell("%.3f", r[10]), cell("%.3f", r[15]), cell("%.3f", r[4]), cell("%.3f", r[9]), cell("%.3f", r[11]),
+             cell("%.3f", r[16]))
 end
+paper.note("#    (-: no value at this N%s)", S.chains and
+           " (this mode computes the chains at N = " .. table.concat(S.chains, ", ") .. " only)" or "")
 for _, r in ipairs(flip_rows) do
-  paper.note("# N = %d: residence measured %.3g +- %.2g (%d flips), chain own map %.3g, pooled map %.3g",
-             r[1], r[6], r[7], r[4], r[8], r[9])
+  local chains = string.format("chain own map %s, pooled map %s", cell("%.3g", r[8]), cell("%.3g", r[9]))
+  if r[4] > 0 then
+    paper.note("# N = %d: residence measured %.3g +- %s (%d flips), %s", r[1], r[6], cell("%.2g", r[7]), r[4], chains)
+  else
+    paper.note("# N = %d: residence measured: no flip seen in %.0f collisions per particle (eps* = %.3f), %s",
+               r[1], r[5], r[2], chains)
+  end
 end
 paper.finish(opt, t0, { "theory_fits.dat", "theory_bifurcation.dat", "theory_points.dat", "theory_pdf.dat",
                         "theory_flips.dat", fig:name("theory.gp"), fig:name("theory.png") })

@@ -12,7 +12,16 @@
 --     that holds no finite value in the data it reads (the whole file, or
 --     the block of its `index`) — one seed has no error, and a bar symbol
 --     in the key for it says otherwise.  The column must be a plain
---     number, $N or ($N); an expression there is not judged.
+--     number, $N or ($N); an expression there is not judged;
+--   * a curve with a title in the key reads no finite value from the file
+--     (or the block of its `index`) in the column of its y (a plain
+--     column, or the first $N of an expression): a key that names a curve
+--     the plot does not draw (blocks separated by one blank line instead
+--     of two leave `index 1` empty, and gnuplot only warns);
+--   * one plot gives two curves the same title;
+--   * curves titled "N = n..." for the same n are drawn in different
+--     colours, or in gnuplot's own cycle (no `lc`), which gives an N a
+--     different colour in each panel of a multiplot.
 
 local faults = 0
 local function fault(fmt, ...)
@@ -133,7 +142,18 @@ local function element(text)
     local w = words[i]
     if w == "index" or w == "i" then e.index = tonumber(words[i + 1]); i = i + 1
     elseif w == "using" or w == "u" then e.using = words[i + 1]; i = i + 1
-    elseif w == "with" or w == "w" then e.with = words[i + 1]; i = i + 1 end
+    elseif w == "with" or w == "w" then e.with = words[i + 1]; i = i + 1
+    elseif w == "title" or w == "t" then
+      local q = words[i + 1] or ""
+      if q:match("^['\"]") then e.title = q:sub(2, -2) end
+      i = i + 1
+    elseif w == "notitle" then e.title = nil
+    elseif w == "lc" or w == "linecolor" or w == "lt" or w == "linetype" then
+      local v = words[i + 1] or ""
+      if v == "rgb" or v == "rgbcolor" then v = v .. " " .. (words[i + 2] or ""); i = i + 1 end
+      e.colour = v
+      i = i + 1
+    end
     i = i + 1
   end
   return e
@@ -149,6 +169,7 @@ end
 local function check_script(dir, name)
   local where = dir .. "/" .. name
   local state = { xlabel = nil, ylabel = nil, cblabel = nil, border = true }
+  local colours = {}              -- "N = n" -> the colour its curves are drawn in
   local previous_file
   for _, l in ipairs(script_lines(where)) do
     for _, cmd in ipairs(split_top(l.text, ";")) do
@@ -162,9 +183,37 @@ local function check_script(dir, name)
         local args = cmd:gsub("^%s*s?plot%s*", "")
         if state.border and not state.xlabel then fault("%s line %d: a plot with no x label", where, l.line) end
         if state.border and not state.ylabel then fault("%s line %d: a plot with no y label", where, l.line) end
+        local titles = {}
         for _, part in ipairs(split_top(args, ",")) do
           local e = element(part)
           if e.file == "" then e.file = previous_file elseif e.file then previous_file = e.file end
+          if e.title and e.title ~= "" then
+            if titles[e.title] then fault("%s line %d: two curves titled '%s'", where, l.line, e.title) end
+            titles[e.title] = true
+            local n = e.title:match("^N = (%d+)")
+            if n then
+              local c = e.colour or "gnuplot's cycle"
+              if e.colour == nil then
+                fault("%s line %d: '%s' in gnuplot's own colour cycle (give each N its colour)", where, l.line, e.title)
+              elseif colours[n] and colours[n] ~= c then
+                fault("%s line %d: N = %s in %s, and in %s before", where, l.line, n, c, colours[n])
+              end
+              colours[n] = colours[n] or c
+            end
+            if e.file and e.using then
+              local y = split_top(e.using, ":")[2] or ""
+              local k = tonumber(y:match("^%(?%$?(%d+)%)?$") or y:match("%$(%d+)"))
+              if k then
+                local values = column_values(dir .. "/" .. e.file, e.index, k)
+                if not values then
+                  fault("%s line %d: %s is not there", where, l.line, e.file)
+                elseif not any_finite(values) then
+                  fault("%s line %d: the curve '%s' has no data: column %d of %s%s holds no finite value", where,
+                        l.line, e.title, k, e.file, e.index and (" index " .. e.index) or "")
+                end
+              end
+            end
+          end
           local style = e.with or ""
           if style:match("^ima") and not state.cblabel then
             fault("%s line %d: a map with no colour-box label", where, l.line)
