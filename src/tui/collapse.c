@@ -17,6 +17,9 @@
 **     not come apart by itself, even with TC and α back at 0.9: measured
 **     on classroom.lua at α = 0.5.  So the grains of the coldest
 **     compartment are placed afresh in it, the counts (and ε) unchanged.
+** Fewer than two grains cannot collide, so they cannot collapse: then
+** the clock stands still because nothing happens, and neither the guard
+** nor the detection acts (the view says "no grains" instead: box.c).
 ** The rule for tc is in docs/watch.md ("When the grains stick together").
 */
 #include <math.h>
@@ -92,6 +95,7 @@ static void restore(wt_state *w) {
 
 void col_guard(wt_state *w) {
   if (w->sim == NULL) return;
+  if (dm_count(w->sim) < 2 && w->tc_auto == 0) return;   /* nothing to stick together */
   int lowered = alpha_lowered(w);
   if (w->tc_auto > 0) {
     if (dm_tc(w->sim) != w->tc_auto) w->tc_auto = 0;   /* the script set tc: its own */
@@ -120,11 +124,12 @@ void col_collapsed(wt_state *w, const char *detail) {
   w->paused = 1;
   w->collapsed = 1;
   w->stall_wall = 0;
-  msg_add(&w->log, MSG_ERROR,
-          "paused: the grains stuck together (inelastic collapse) and time stopped\n"
-          "  space (or A) shakes them loose and goes on, with the TC model on (grains that meet\n"
-          "  again at once bounce back); r starts afresh%s%s",
+  msg_add(&w->log, MSG_ERROR, "paused: the grains stuck together (inelastic collapse) and time stopped%s%s",
           detail ? "\n  the engine says: " : "", detail ? detail : "");
+  /* The remedy stays on the pane until it is used: whatever comes after
+     (the engine's words, a script's print) cannot scroll it away. */
+  msg_hint(&w->log, "space (or A) shakes them loose and goes on, with the TC model on (grains that meet "
+                    "again at once bounce back); r starts afresh");
 }
 
 /* A new stall window from now. */
@@ -140,6 +145,10 @@ void col_frame(wt_state *w, double t0, uint64_t c0) {
   double now = term_now(), t = dm_time(s), clock = STALL_CLOCK * crossing_time(s);
   const dm_totals *tot = dm_totals_get(s);
   long n = dm_count(s);
+  if (n < 2) {                                         /* no collisions: nothing to collapse */
+    w->stall_wall = 0;
+    return;
+  }
   if (t - t0 > clock && tot->collisions > c0) {         /* the clock ran: measure */
     w->tau_num = TAU_DECAY * w->tau_num + (double)n * (t - t0) / 2;
     w->tau_den = TAU_DECAY * w->tau_den + (double)(tot->collisions - c0);
@@ -207,6 +216,7 @@ int col_resume(wt_state *w, int run) {
   if (!w->collapsed || w->sim == NULL) return 0;
   double tc = stronger_tc(w), tau = mean_free_time(w);
   w->collapsed = 0;
+  msg_hint(&w->log, NULL);
   w->stall_wall = 0;
   if (tc > 0 && tc != dm_tc(w->sim) && set_tc(w, tc)) w->tc_auto = tc;
   long moved = loosen(w);
@@ -233,6 +243,7 @@ void col_reset(wt_state *w) {
   w->stall_time = 0;
   w->stall_events = 0;
   if (w->collapsed) w->paused = 0;                      /* r recovers, as it always did */
+  if (w->collapsed) msg_hint(&w->log, NULL);
   w->collapsed = 0;
   if (w->sim == NULL) return;
   int ns = dm_nspecies(w->sim);
