@@ -64,7 +64,8 @@ static int cells_along(double length, double size, int periodic) {
 static double chunks_per_cell(double c) {
   if (c > 64) return c / LANES + (LANES - 1) / (2.0 * LANES);
   double p = exp(-c), sum = 0;
-  for (int k = 1; k < 200; k++) {
+  int last = (int)(c + 12 * sqrt(c) + 12);   /* the terms beyond are below 1e-20 */
+  for (int k = 1; k <= last; k++) {
     p *= c / k;
     sum += p * ((k + LANES - 1) / LANES);
   }
@@ -484,6 +485,16 @@ int cell_rebuild(dm_sim *s) {
     (void)cell_insert(s, (int32_t)i, cell_of(g, s->b[i].x, s->b[i].y));   /* reserved */
   pool_trim(g);
   return 0;
+}
+
+/* File every particle again in the cell of its plan, in the order of the
+   particles: after they were sorted along the curve of the cells
+   (order.c), the chunks follow the same curve through memory.  Each cell
+   needs as many chunks as before, so the pool serves as it is. */
+void cell_refile(dm_sim *s) {
+  cells_empty(&s->cells);
+  for (long i = 0; i < s->n; i++)
+    (void)link_first(s, (int32_t)i, s->p[i].cx, s->p[i].cy, s->half_diameter[s->b[i].species]);
 }
 
 /* The particles cell by cell, each cell's chunk by chunk from its head:

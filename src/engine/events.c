@@ -444,8 +444,8 @@ static void rebase(dm_sim *s) {
   s->base += shift;
   s->now = 0;
   regrid_if_it_pays(s);
-  if (s->n >= (s->order_from > 0 ? s->order_from : ORDER_FROM))
-    order_particles(s);                      /* out of memory: the order is kept */
+  if (s->n >= (s->order_from > 0 ? s->order_from : ORDER_FROM) && order_particles(s) == 0)
+    cell_refile(s);                          /* the chunks in the new order too */
   ev_schedule_all(s);                        /* same n: the buckets do not grow */
   s->tot.time = s->base;
   kin_recompute(s);

@@ -448,6 +448,7 @@ static inline void plan_set_cell(const cellgrid *g, plan *p, int cell) {
   p->cy = (uint16_t)(cell / g->nx);
 }
 int cell_rebuild(dm_sim *s);
+void cell_refile(dm_sim *s);
 void cell_sync_all(dm_sim *s);
 long cell_count(const cellgrid *g, int cell);
 int cell_reserve(dm_sim *s, long n);
