@@ -43,7 +43,7 @@ find_package(Curses REQUIRED)
 # The shared helpers (src/util/): plain C that any layer may use — the
 # atomic file write, the hash, the clock.  lua_call.c, the one that knows
 # Lua, goes into the program instead.
-add_library(demon_util STATIC src/util/atomic.c src/util/clock.c)
+add_library(demon_util STATIC src/util/atomic.c src/util/budget.c src/util/clock.c)
 target_include_directories(demon_util PUBLIC src)
 target_compile_definitions(demon_util PRIVATE _POSIX_C_SOURCE=200809L)
 
@@ -63,7 +63,7 @@ target_compile_options(demon_engine PRIVATE -fno-math-errno)
 file(GLOB ANALYSIS_SOURCES CONFIGURE_DEPENDS src/analysis/*.c)
 add_library(demon_analysis STATIC ${ANALYSIS_SOURCES})
 target_include_directories(demon_analysis PUBLIC src/analysis)
-target_link_libraries(demon_analysis PUBLIC GSL::gsl m)
+target_link_libraries(demon_analysis PUBLIC demon_util GSL::gsl m)
 
 # The Lua-side library (lua/*.lua), embedded in the binary as C strings.
 file(GLOB LUA_LIBRARY CONFIGURE_DEPENDS lua/*.lua)

@@ -101,14 +101,14 @@ static mc_status check_windows(const mc_spec *sp, char *err, size_t errlen) {
 
 void mc_free(mc_chain *c) {
   if (!c) return;
-  free(c->jlo);
-  free(c->jhi);
-  free(c->first);
-  free(c->up1);
-  free(c->down1);
-  free(c->up2);
-  free(c->down2);
-  free(c);
+  util_free(c->jlo);
+  util_free(c->jhi);
+  util_free(c->first);
+  util_free(c->up1);
+  util_free(c->down1);
+  util_free(c->up2);
+  util_free(c->down2);
+  util_free(c);
 }
 
 /* The rates per numbered state, a jump out of the windows dropped. */
@@ -131,15 +131,15 @@ mc_chain *mc_new(const mc_spec *sp, mc_status *st, char *err, size_t errlen) {
     return NULL;
   }
   if ((*st = check_windows(sp, err, errlen)) || (*st = check_rates(sp, err, errlen))) return NULL;
-  mc_chain *c = calloc(1, sizeof *c);
+  mc_chain *c = util_alloc(1, sizeof *c);
   if (!c) goto nomem;
   c->n1 = sp->n1;
   c->n2 = sp->n2;
   c->lattice = (long)(sp->n1 + 1) * (sp->n2 + 1);
   size_t layers = (size_t)sp->n1 + 1;
-  c->jlo = malloc(layers * sizeof *c->jlo);
-  c->jhi = malloc(layers * sizeof *c->jhi);
-  c->first = malloc((layers + 1) * sizeof *c->first);
+  c->jlo = util_alloc(1, layers * sizeof *c->jlo);
+  c->jhi = util_alloc(1, layers * sizeof *c->jhi);
+  c->first = util_alloc(1, (layers + 1) * sizeof *c->first);
   if (!c->jlo || !c->jhi || !c->first) goto nomem;
   c->first[0] = 0;
   for (int i = 0; i <= sp->n1; i++) {
@@ -149,8 +149,8 @@ mc_chain *mc_new(const mc_spec *sp, mc_status *st, char *err, size_t errlen) {
   }
   c->nstates = c->first[layers];
   size_t bytes = (size_t)c->nstates * sizeof(double);
-  if (!(c->up1 = malloc(bytes)) || !(c->down1 = malloc(bytes)) || !(c->up2 = malloc(bytes)) ||
-      !(c->down2 = malloc(bytes)))
+  if (!(c->up1 = util_alloc(1, bytes)) || !(c->down1 = util_alloc(1, bytes)) || !(c->up2 = util_alloc(1, bytes)) ||
+      !(c->down2 = util_alloc(1, bytes)))
     goto nomem;
   copy_rates(c, sp);
   *st = MC_OK;
@@ -199,7 +199,7 @@ static void neighbours(const mc_chain *c, long s, int forward, long nb[4], doubl
 }
 
 int mc_reach(const mc_chain *c, unsigned char *mark, int forward) {
-  long *queue = malloc((size_t)c->nstates * sizeof *queue), head = 0, tail = 0;
+  long *queue = util_alloc(1, (size_t)c->nstates * sizeof *queue), head = 0, tail = 0;
   if (!queue) return -1;
   for (long s = 0; s < c->nstates; s++)
     if (mark[s]) queue[tail++] = s;
@@ -213,7 +213,7 @@ int mc_reach(const mc_chain *c, unsigned char *mark, int forward) {
         queue[tail++] = nb[k];
       }
   }
-  free(queue);
+  util_free(queue);
   return 0;
 }
 
@@ -223,7 +223,7 @@ static void state_name(const mc_chain *c, long s, int *i, int *j) {
 }
 
 static mc_status check_irreducible(const mc_chain *c, char *err, size_t errlen) {
-  unsigned char *mark = calloc((size_t)c->nstates, 1);
+  unsigned char *mark = util_alloc((size_t)c->nstates, 1);
   if (!mark) return mc_fail(MC_ENOMEM, err, errlen, "out of memory");
   mc_status st = MC_OK;
   for (int forward = 1; forward >= 0 && !st; forward--) {
@@ -240,13 +240,13 @@ static mc_status check_irreducible(const mc_chain *c, char *err, size_t errlen) 
                      c->jlo[0]);
       }
   }
-  free(mark);
+  util_free(mark);
   return st;
 }
 
 mc_status mc_target_marks(const mc_chain *c, const unsigned char *target, unsigned char **out,
                               char *err, size_t errlen) {
-  unsigned char *t = calloc((size_t)c->nstates, 1), *mark = calloc((size_t)c->nstates, 1);
+  unsigned char *t = util_alloc((size_t)c->nstates, 1), *mark = util_alloc((size_t)c->nstates, 1);
   mc_status st = MC_OK;
   if (!t || !mark) { st = mc_fail(MC_ENOMEM, err, errlen, "out of memory"); goto done; }
   long n = 0;
@@ -262,8 +262,8 @@ mc_status mc_target_marks(const mc_chain *c, const unsigned char *target, unsign
       break;
     }
 done:
-  free(mark);
-  if (st) free(t);
+  util_free(mark);
+  if (st) util_free(t);
   else *out = t;
   return st;
 }
@@ -273,6 +273,25 @@ done:
 /* The block elimination of A = -Q: the LU factors of each S_i, and the
    target (NULL: none, the stationary problem) whose rows are the
    identity's. */
+/* A layer's m x m matrix, its bytes taken from the memory budget
+   (util/budget.h) first, given back by matrix_free. */
+static size_t matrix_bytes(size_t m) {
+  return sizeof(gsl_matrix) + sizeof(gsl_block) + m * m * sizeof(double);
+}
+
+static gsl_matrix *matrix_new(size_t m) {
+  if (!util_budget_take(matrix_bytes(m))) return NULL;
+  gsl_matrix *a = gsl_matrix_alloc(m, m);
+  if (!a) util_budget_give(matrix_bytes(m));
+  return a;
+}
+
+static void matrix_free(gsl_matrix *a) {
+  if (!a) return;
+  util_budget_give(matrix_bytes(a->size1));
+  gsl_matrix_free(a);
+}
+
 typedef struct {
   const mc_chain *c;
   const unsigned char *target;      /* per numbered state */
@@ -289,8 +308,8 @@ static double coupling_left(const factors *f, long s) { return f->target && f->t
 
 static void factors_free(factors *f) {
   if (f->lu)
-    for (int i = 0; i <= f->c->n1; i++) gsl_matrix_free(f->lu[i]);
-  free(f->lu);
+    for (int i = 0; i <= f->c->n1; i++) matrix_free(f->lu[i]);
+  util_free(f->lu);
   f->lu = NULL;
 }
 
@@ -400,15 +419,15 @@ static mc_status factor(factors *f, char *err, size_t errlen) {
   long widest = 0;
   for (int i = 0; i <= c->n1; i++)
     if (mc_layer_size(c, i) > widest) widest = mc_layer_size(c, i);
-  f->lu = calloc((size_t)c->n1 + 1, sizeof *f->lu);
-  double *margin = malloc((size_t)c->nstates * sizeof *margin);
-  double *z = malloc((size_t)widest * sizeof *z);
+  f->lu = util_alloc((size_t)c->n1 + 1, sizeof *f->lu);
+  double *margin = util_alloc(1, (size_t)c->nstates * sizeof *margin);
+  double *z = util_alloc(1, (size_t)widest * sizeof *z);
   mc_status st = MC_OK;
   if (!f->lu || !margin || !z) { st = mc_fail(MC_ENOMEM, err, errlen, "out of memory"); goto done; }
   for (int i = c->n1; i >= 0 && !st; i--) {
     size_t m = (size_t)mc_layer_size(c, i);
     double *t = margin + c->first[i];
-    if (!(f->lu[i] = gsl_matrix_alloc(m, m))) { st = mc_fail(MC_ENOMEM, err, errlen, "out of memory"); break; }
+    if (!(f->lu[i] = matrix_new(m))) { st = mc_fail(MC_ENOMEM, err, errlen, "out of memory"); break; }
     layer_block(f, i, f->lu[i], t);
     if (i < c->n1) eliminate_layer_above(f, i, f->lu[i], t, margin + c->first[i + 1], z);
     /* S_i's own margins count its couplings to layer i-1 too; GTH changes
@@ -423,8 +442,8 @@ static mc_status factor(factors *f, char *err, size_t errlen) {
     }
   }
 done:
-  free(margin);
-  free(z);
+  util_free(margin);
+  util_free(z);
   if (st) factors_free(f);
   return st;
 }
@@ -476,7 +495,7 @@ static mc_status factor_target(const mc_chain *c, const unsigned char *target, f
   if (st) return st;
   *f = (factors){c, *marks, NULL};
   if ((st = factor(f, err, errlen))) {
-    free(*marks);
+    util_free(*marks);
     *marks = NULL;
   }
   return st;
@@ -488,7 +507,7 @@ mc_status mc_mfpt(const mc_chain *c, const unsigned char *target, double *tau, c
   unsigned char *marks;
   mc_status st = factor_target(c, target, &f, &marks, err, errlen);
   if (st) return st;
-  double *b = malloc((size_t)c->nstates * sizeof *b), *x = malloc((size_t)c->nstates * sizeof *x);
+  double *b = util_alloc(1, (size_t)c->nstates * sizeof *b), *x = util_alloc(1, (size_t)c->nstates * sizeof *x);
   if (!b || !x) st = mc_fail(MC_ENOMEM, err, errlen, "out of memory");
   else {
     for (long s = 0; s < c->nstates; s++) b[s] = marks[s] ? 0 : 1;
@@ -496,9 +515,9 @@ mc_status mc_mfpt(const mc_chain *c, const unsigned char *target, double *tau, c
     st = finite_or_fail(x, c->nstates, "passage times", err, errlen);
     to_lattice(c, x, tau, NAN);
   }
-  free(b);
-  free(x);
-  free(marks);
+  util_free(b);
+  util_free(x);
+  util_free(marks);
   factors_free(&f);
   return st;
 }
@@ -572,7 +591,7 @@ static mc_status window_law(const mc_chain *c, const double *from, double *mu, c
 mc_status mc_entrance(const mc_chain *c, const unsigned char *target, const double *from,
                       double *into, double *occupation, char *err, size_t errlen) {
   size_t bytes = (size_t)c->nstates * sizeof(double);
-  double *mu = malloc(bytes), *w = malloc(bytes), *occ = occupation ? malloc(bytes) : NULL;
+  double *mu = util_alloc(1, bytes), *w = util_alloc(1, bytes), *occ = occupation ? util_alloc(1, bytes) : NULL;
   mc_status st = MC_OK;
   if (!mu || !w || (occupation && !occ)) st = mc_fail(MC_ENOMEM, err, errlen, "out of memory");
   if (!st) st = window_law(c, from, mu, err, errlen);
@@ -586,10 +605,10 @@ mc_status mc_entrance(const mc_chain *c, const unsigned char *target, const doub
     if (occupation) to_lattice(c, occ, occupation, 0);
   }
   factors_free(&f);
-  free(marks);
-  free(mu);
-  free(w);
-  free(occ);
+  util_free(marks);
+  util_free(mu);
+  util_free(w);
+  util_free(occ);
   return st;
 }
 
@@ -641,7 +660,7 @@ mc_status mc_residence_times(const mc_chain *c, const unsigned char *a, const un
   size_t bytes = (size_t)c->nstates * sizeof(double);
   factors fa = {c, NULL, NULL}, fb = {c, NULL, NULL};
   unsigned char *ma = NULL, *mb = NULL;
-  double *nu_a = malloc(bytes), *nu_b = malloc(bytes), *t1 = malloc(2 * bytes), *t2 = malloc(bytes);
+  double *nu_a = util_alloc(1, bytes), *nu_b = util_alloc(1, bytes), *t1 = util_alloc(1, 2 * bytes), *t2 = util_alloc(1, bytes);
   mc_status st = MC_OK;
   if (!nu_a || !nu_b || !t1 || !t2) st = mc_fail(MC_ENOMEM, err, errlen, "out of memory");
   if (!st) st = factor_target(c, a, &fa, &ma, err, errlen);
@@ -661,12 +680,12 @@ mc_status mc_residence_times(const mc_chain *c, const unsigned char *a, const un
   }
   factors_free(&fa);
   factors_free(&fb);
-  free(ma);
-  free(mb);
-  free(nu_a);
-  free(nu_b);
-  free(t1);
-  free(t2);
+  util_free(ma);
+  util_free(mb);
+  util_free(nu_a);
+  util_free(nu_b);
+  util_free(t1);
+  util_free(t2);
   return st;
 }
 
@@ -755,9 +774,9 @@ mc_status mc_stationary(const mc_chain *c, double *pi, double *logpi, double *re
   mc_status st = check_irreducible(c, err, errlen);
   if (st) return st;
   factors f = {c, NULL, NULL};
-  double *p = malloc((size_t)c->nstates * sizeof *p), *zero = calloc((size_t)c->nstates, sizeof *zero);
-  double *exponents = malloc(((size_t)c->n1 + 1) * sizeof *exponents);
-  double *logp = malloc((size_t)c->nstates * sizeof *logp);
+  double *p = util_alloc(1, (size_t)c->nstates * sizeof *p), *zero = util_alloc((size_t)c->nstates, sizeof *zero);
+  double *exponents = util_alloc(1, ((size_t)c->n1 + 1) * sizeof *exponents);
+  double *logp = util_alloc(1, (size_t)c->nstates * sizeof *logp);
   if (!p || !zero || !exponents || !logp) st = mc_fail(MC_ENOMEM, err, errlen, "out of memory");
   if (!st) st = factor(&f, err, errlen);
   if (!st) st = stationary_layers(&f, p, exponents, zero, err, errlen);
@@ -779,9 +798,9 @@ mc_status mc_stationary(const mc_chain *c, double *pi, double *logpi, double *re
                    "inflow and outflow differ by %.3g of its outflow", *residual);
   }
   factors_free(&f);
-  free(p);
-  free(zero);
-  free(exponents);
-  free(logp);
+  util_free(p);
+  util_free(zero);
+  util_free(exponents);
+  util_free(logp);
   return st;
 }

@@ -13,6 +13,7 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include "chain.h"
+#include "util/budget.h"
 
 struct mc_chain {
   int n1, n2;

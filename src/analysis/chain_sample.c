@@ -101,7 +101,7 @@ mc_status mc_passage_times(const mc_chain *c, const mc_walk *w, const unsigned c
   if (st) return st;
   walker k;
   if ((st = start_walk(&k, c, w, err, errlen))) {
-    free(marks);
+    util_free(marks);
     return st;
   }
   for (long n = 0; n < count && !st; n++) {
@@ -115,7 +115,7 @@ mc_status mc_passage_times(const mc_chain *c, const mc_walk *w, const unsigned c
     }
     times[n] = t;
   }
-  free(marks);
+  util_free(marks);
   gsl_rng_free(k.rng);
   return st;
 }

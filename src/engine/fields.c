@@ -19,6 +19,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "sim.h"
+#include "util/budget.h"
 
 typedef struct {
   double count, mvx2, mvy2, mvxy;
@@ -38,7 +39,7 @@ struct dm_fields {
 
 dm_fields *dm_fields_new(const dm_sim *s, int nx, int ny) {
   if (nx < 1 || ny < 1 || nx > 4096 || ny > 4096) return NULL;
-  dm_fields *f = calloc(1, sizeof *f);
+  dm_fields *f = util_alloc(1, sizeof *f);
   if (!f) return NULL;
   f->nx = nx;
   f->ny = ny;
@@ -47,9 +48,9 @@ dm_fields *dm_fields_new(const dm_sim *s, int nx, int ny) {
   f->height = s->height;
   f->bx = s->width / nx;
   f->by = s->height / ny;
-  f->area_factor = calloc((size_t)s->nspecies, sizeof *f->area_factor);
-  f->bins = calloc((size_t)nx * ny * s->nspecies, sizeof *f->bins);
-  f->coll = calloc((size_t)nx * ny * 3, sizeof *f->coll);
+  f->area_factor = util_alloc((size_t)s->nspecies, sizeof *f->area_factor);
+  f->bins = util_alloc((size_t)nx * ny * s->nspecies, sizeof *f->bins);
+  f->coll = util_alloc((size_t)nx * ny * 3, sizeof *f->coll);
   if (!f->area_factor || !f->bins || !f->coll) {
     dm_fields_free(f);
     return NULL;
@@ -62,10 +63,10 @@ dm_fields *dm_fields_new(const dm_sim *s, int nx, int ny) {
 
 void dm_fields_free(dm_fields *f) {
   if (!f) return;
-  free(f->area_factor);
-  free(f->bins);
-  free(f->coll);
-  free(f);
+  util_free(f->area_factor);
+  util_free(f->bins);
+  util_free(f->coll);
+  util_free(f);
 }
 
 static inline int bin_index(double q, double size, int n) {

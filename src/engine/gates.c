@@ -32,6 +32,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "sim.h"
+#include "util/budget.h"
 
 static int ring(const dm_sim *s) { return s->walls[DM_LEFT].kind == DM_WALL_PERIODIC; }
 
@@ -188,8 +189,8 @@ static void gates_release(dm_sim *s);
    compartments starts them afresh.  -1: out of memory. */
 static int shares_fit(dm_sim *s, int nc) {
   if (s->shares && s->nshares == nc) return 0;
-  free(s->shares);
-  s->shares = calloc((size_t)nc * s->nspecies, sizeof *s->shares);
+  util_free(s->shares);
+  s->shares = util_alloc((size_t)nc * s->nspecies, sizeof *s->shares);
   s->nshares = s->shares ? nc : 0;
   for (int q = 0; s->shares && q < nc * s->nspecies; q++) s->shares[q].since = s->now;
   return s->shares ? 0 : -1;
@@ -204,8 +205,8 @@ static int joint_alloc(dm_sim *s, int nc) {
   s->joint_n1 = s->species[0].count;
   s->joint_n2 = s->nspecies > 1 ? s->species[1].count : 0;
   size_t m = joint_states(s);
-  s->joint_time = calloc((size_t)nc * m, sizeof *s->joint_time);
-  s->joint_out = calloc((size_t)nc * s->nspecies * m, sizeof *s->joint_out);
+  s->joint_time = util_alloc((size_t)nc * m, sizeof *s->joint_time);
+  s->joint_out = util_alloc((size_t)nc * s->nspecies * m, sizeof *s->joint_out);
   return s->joint_time && s->joint_out ? 0 : -1;
 }
 
@@ -238,15 +239,15 @@ int gates_rebuild(dm_sim *s, int keep_comps) {
   int nc = dm_ncompartments(s), ns = s->nspecies;
   gates_release(s);
   s->gate_col = calloc((size_t)s->cells.nx, 1);
-  s->gate_x = malloc((size_t)(s->nsep + 1) * sizeof *s->gate_x);
-  s->comp_count = calloc((size_t)nc * ns, sizeof *s->comp_count);
-  s->comp_total = calloc((size_t)nc, sizeof *s->comp_total);
-  s->comp_since = calloc((size_t)nc, sizeof *s->comp_since);
+  s->gate_x = util_alloc((size_t)(s->nsep + 1), sizeof *s->gate_x);
+  s->comp_count = util_alloc((size_t)nc * ns, sizeof *s->comp_count);
+  s->comp_total = util_alloc((size_t)nc, sizeof *s->comp_total);
+  s->comp_since = util_alloc((size_t)nc, sizeof *s->comp_since);
   s->flux_time = s->flux_out = NULL;
   s->flux_nmax = s->flux_on ? s->n : -1;
   if (s->flux_on) {
-    s->flux_time = calloc((size_t)nc * (s->flux_nmax + 1), sizeof *s->flux_time);
-    s->flux_out = calloc((size_t)nc * ns * (s->flux_nmax + 1), sizeof *s->flux_out);
+    s->flux_time = util_alloc((size_t)nc * (s->flux_nmax + 1), sizeof *s->flux_time);
+    s->flux_out = util_alloc((size_t)nc * ns * (s->flux_nmax + 1), sizeof *s->flux_out);
   }
   if (!s->gate_col || !s->gate_x || !s->comp_count || !s->comp_total || !s->comp_since ||
       (s->flux_on && (!s->flux_time || !s->flux_out)) || joint_alloc(s, nc) || shares_fit(s, nc))
@@ -269,20 +270,20 @@ int gates_rebuild(dm_sim *s, int keep_comps) {
 /* Everything a rebuild makes anew (the shares are kept: shares_fit). */
 static void gates_release(dm_sim *s) {
   free(s->gate_col);
-  free(s->gate_x);
-  free(s->comp_count);
-  free(s->comp_total);
-  free(s->comp_since);
-  free(s->flux_time);
-  free(s->flux_out);
-  free(s->joint_time);
-  free(s->joint_out);
+  util_free(s->gate_x);
+  util_free(s->comp_count);
+  util_free(s->comp_total);
+  util_free(s->comp_since);
+  util_free(s->flux_time);
+  util_free(s->flux_out);
+  util_free(s->joint_time);
+  util_free(s->joint_out);
   s->joint_time = s->joint_out = NULL;
 }
 
 void gates_free(dm_sim *s) {
   gates_release(s);
-  free(s->shares);
+  util_free(s->shares);
   s->shares = NULL;
   s->nshares = 0;
 }

@@ -24,6 +24,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "sim.h"
+#include "util/budget.h"
 
 int geo_nwalls(const dm_sim *s) { return DM_NSIDES + 4 * s->nsep; }
 
@@ -518,7 +519,7 @@ const char *geo_separators_invalid(const dm_sim *s, const separator *sep, int n,
    box, if two overlap, or if one would cut through a disk. */
 dm_status geo_set_separators(dm_sim *s, int n, const dm_separator *seps) {
   if (n < 0 || n > 1 << 16) return sim_fail(s, DM_EINVAL, "separators: at most 65536");
-  separator *sep = n ? calloc((size_t)n, sizeof *sep) : NULL;
+  separator *sep = n ? util_alloc((size_t)n, sizeof *sep) : NULL;
   if (n && !sep) return sim_fail(s, DM_ENOMEM, "out of memory");
   for (int k = 0; k < n; k++) {
     const dm_separator *d = &seps[k];
@@ -537,7 +538,7 @@ dm_status geo_set_separators(dm_sim *s, int n, const dm_separator *seps) {
                sep[bad].x, sep[bad].y_from, sep[bad].y_to, s->width, s->height, why);
     else
       sim_fail(s, DM_EINVAL, "separators: %s", why);
-    free(sep);
+    util_free(sep);
     return DM_EINVAL;
   }
   /* Would the new walls cut a disk?  Test with the new set in place. */
@@ -552,11 +553,11 @@ dm_status geo_set_separators(dm_sim *s, int n, const dm_separator *seps) {
   if (blocked) {
     s->sep = old;
     s->nsep = oldn;
-    free(sep);
+    util_free(sep);
     return sim_fail(s, DM_EBLOCKED, "separators: the new walls would cut through %ld particle%s",
                     blocked, blocked == 1 ? "" : "s");
   }
-  free(old);
+  util_free(old);
   return DM_OK;
 }
 

@@ -7,6 +7,7 @@
 #include <string.h>
 #include <sys/mman.h>
 #include "sim.h"
+#include "budget.h"
 
 /* ** Large arrays ********************************************************
 ** A million particles' records span hundreds of megabytes, and with 4 KiB
@@ -37,21 +38,43 @@ void *big_grow(void *old, size_t used, size_t bytes) {
   return mem;
 }
 
+/* The per-particle arrays' bytes, for the memory budget (util/budget.h):
+   they are aligned to huge pages, so they carry no header, and are taken
+   from the budget by their capacity here. */
+#define BODY_BYTES (sizeof(body) + sizeof(plan))
+
 /* Grow every per-particle array to hold at least n particles.  Done only
    between runs, never in the event loop. */
 dm_status body_reserve(dm_sim *s, long n) {
   if (n <= s->cap) return DM_OK;
   long cap = s->cap ? s->cap : n;             /* exact at first, then doubling */
   while (cap < n) cap *= 2;
+  size_t more = (size_t)(cap - s->cap) * BODY_BYTES;
+  if (!util_budget_take(more)) return DM_ENOMEM;
   body *b = big_grow(s->b, (size_t)s->n * sizeof *b, (size_t)cap * sizeof *b);
-  if (!b) return DM_ENOMEM;
+  if (!b) {
+    util_budget_give(more);
+    return DM_ENOMEM;
+  }
   s->b = b;
   plan *p = big_grow(s->p, (size_t)s->n * sizeof *p, (size_t)cap * sizeof *p);
-  if (!p) return DM_ENOMEM;
+  if (!p) {
+    util_budget_give(more);
+    return DM_ENOMEM;
+  }
   s->p = p;
   cal_share(&s->cal, p, s->n, cap);
   s->cap = cap;
   return DM_OK;
+}
+
+void body_release(dm_sim *s) {
+  free(s->b);
+  free(s->p);
+  util_budget_give((size_t)s->cap * BODY_BYTES);
+  s->b = NULL;
+  s->p = NULL;
+  s->cap = 0;
 }
 
 /* How long until a body at height y, rising at vy, falls through height

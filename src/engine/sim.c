@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "sim.h"
+#include "budget.h"
 
 dm_status sim_fail(dm_sim *s, dm_status st, const char *fmt, ...) {
   va_list ap;
@@ -91,10 +92,10 @@ static dm_status check_species(dm_sim *s, const dm_config *cfg) {
 static dm_status install_species(dm_sim *s, const dm_config *cfg) {
   int ns = cfg->nspecies;
   s->nspecies = ns;
-  s->species = calloc((size_t)ns, sizeof *s->species);
-  s->alpha = calloc((size_t)ns * ns, sizeof *s->alpha);
-  s->contact2 = calloc((size_t)ns * ns, sizeof *s->contact2);
-  s->half_diameter = calloc((size_t)ns, sizeof *s->half_diameter);
+  s->species = util_alloc((size_t)ns, sizeof *s->species);
+  s->alpha = util_alloc((size_t)ns * ns, sizeof *s->alpha);
+  s->contact2 = util_alloc((size_t)ns * ns, sizeof *s->contact2);
+  s->half_diameter = util_alloc((size_t)ns, sizeof *s->half_diameter);
   if (!s->species || !s->alpha || !s->contact2 || !s->half_diameter)
     return sim_fail(s, DM_ENOMEM, "out of memory");
   memcpy(s->species, cfg->species, (size_t)ns * sizeof *s->species);
@@ -212,13 +213,12 @@ dm_sim *dm_new(const dm_config *cfg, char *err, size_t errlen) {
 
 void dm_free(dm_sim *s) {
   if (!s) return;
-  free(s->species);
-  free(s->alpha);
-  free(s->contact2);
-  free(s->half_diameter);
-  free(s->b);
-  free(s->p);
-  free(s->sep);
+  util_free(s->species);
+  util_free(s->alpha);
+  util_free(s->contact2);
+  util_free(s->half_diameter);
+  body_release(s);
+  util_free(s->sep);
   cal_free(&s->cal);
   cell_free(&s->cells);
   gates_free(s);
@@ -398,4 +398,14 @@ size_t dm_bytes_per_particle(const dm_sim *s) {
     grid += (size_t)dm_ncompartments(s) * (1 + (size_t)s->nspecies) * (size_t)(s->flux_nmax + 1) *
             sizeof(double);
   return s->n ? per * (size_t)s->cap / (size_t)s->n + grid / (size_t)s->n : per;
+}
+
+/* cells.c and calendar.c allocate these with plain malloc. */
+size_t dm_bytes_outside_budget(const dm_sim *s) {
+  const cellgrid *g = &s->cells;
+  size_t bytes = (size_t)g->nx * (size_t)g->ny * sizeof(int32_t);
+  if (g->xedge) bytes += ((size_t)g->nx + (size_t)g->ny + 2) * sizeof(double);
+  if (s->cal.head) bytes += ((size_t)s->cal.nbucket + 1) * sizeof(int32_t);
+  if (s->cal.owned) bytes += (size_t)s->cal.cap * sizeof(plan);
+  return bytes;
 }

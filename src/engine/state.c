@@ -39,6 +39,7 @@
 #include <string.h>
 #include "sim.h"
 #include "util/atomic.h"
+#include "util/budget.h"
 #include "util/hash.h"
 
 #define MAGIC "DEMONSIM"
@@ -778,10 +779,10 @@ static const char *get_setup(reader *r, dm_sim *s, uint32_t version) {
   s->nspecies = get_i32(r);
   if (r->failed || s->nspecies < 1 || s->nspecies > 1 << 12) return "bad species count";
   size_t ns = (size_t)s->nspecies;
-  s->species = calloc(ns, sizeof *s->species);
-  s->alpha = calloc(ns * ns, sizeof *s->alpha);
-  s->contact2 = calloc(ns * ns, sizeof *s->contact2);
-  s->half_diameter = calloc(ns, sizeof *s->half_diameter);
+  s->species = util_alloc(ns, sizeof *s->species);
+  s->alpha = util_alloc(ns * ns, sizeof *s->alpha);
+  s->contact2 = util_alloc(ns * ns, sizeof *s->contact2);
+  s->half_diameter = util_alloc(ns, sizeof *s->half_diameter);
   if (!s->species || !s->alpha || !s->contact2 || !s->half_diameter) return "out of memory";
   for (size_t k = 0; k < ns; k++) get_species(r, &s->species[k]);
   get_f64s(r, s->alpha, ns * ns);
@@ -791,7 +792,7 @@ static const char *get_setup(reader *r, dm_sim *s, uint32_t version) {
     if (geo_wall_invalid(&s->walls[k])) return "a wall is invalid";
   s->nsep = get_i32(r);
   if (r->failed || s->nsep < 0 || s->nsep > 1 << 16) return "bad separator count";
-  if (s->nsep && !(s->sep = calloc((size_t)s->nsep, sizeof *s->sep))) return "out of memory";
+  if (s->nsep && !(s->sep = util_alloc((size_t)s->nsep, sizeof *s->sep))) return "out of memory";
   for (int k = 0; k < s->nsep; k++) get_separator(r, &s->sep[k]);
   if (r->failed) return "truncated";
   if (geo_separators_invalid(s, s->sep, s->nsep, NULL)) return "a separator is invalid";

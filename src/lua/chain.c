@@ -39,7 +39,8 @@ static void *scratch(lua_State *L, size_t n, size_t size) {
    raises every interrupt. */
 static int chain_error(lua_State *L, const dl_place *p, mc_status st, const char *err) {
   if (st == MC_EINTERRUPTED) return demon_interrupt_error(L);
-  return dl_error(L, p, "%s", err);
+  const char *why = st == MC_ENOMEM ? dl_memory_why(L) : NULL;   /* the memory limit */
+  return dl_error(L, p, "%s", why ? why : err);
 }
 
 static void push_list(lua_State *L, const double *x, long n) {

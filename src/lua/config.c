@@ -293,7 +293,10 @@ int dl_new(lua_State *L) {
   dl_box *box = dl_newbox(L);
   char err[DM_ERR_MAX] = "";
   box->sim = dm_new(&cfg, err, sizeof err);
-  if (box->sim == NULL) return dl_error(L, &p, "%s", err[0] ? err : "the engine refused");
+  if (box->sim == NULL) {
+    const char *why = dl_memory_why(L);
+    return dl_error(L, &p, "%s", why ? why : err[0] ? err : "the engine refused");
+  }
   dl_memory_charge(L, box, &p);
   dl_account(L, box->sim);
   if (dl_field(L, 1, "flux") != LUA_TNIL) {

@@ -68,7 +68,10 @@ int dl_fields_new(lua_State *L) {
   luaL_setmetatable(L, DEMON_FIELDS);
   lua_pushvalue(L, 1);
   lua_setiuservalue(L, -2, 1);
-  if (!(b->f = dm_fields_new(s, nx, ny))) return luaL_error(L, "sim:fields: out of memory");
+  if (!(b->f = dm_fields_new(s, nx, ny))) {
+    const char *why = dl_memory_why(L);               /* the memory limit */
+    return dl_error(L, &p, "%s", why ? why : "out of memory");
+  }
   if (attach) dm_fields_attach(s, b->f);
   return 1;
 }

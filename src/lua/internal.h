@@ -28,6 +28,7 @@
 #include <stdint.h>
 #include <lua.h>
 #include <lauxlib.h>
+#include "util/budget.h"
 #include "demon.h"
 #include "binding.h"
 
@@ -124,6 +125,12 @@ int dl_engine_error(lua_State *L, const dl_place *p, const char *msg, dm_status 
 void dl_memory_check(lua_State *L, const dl_place *p, long particles);
 void dl_memory_charge(lua_State *L, dl_box *box, const dl_place *p);
 void dl_memory_release(lua_State *L, dl_box *box);
+/* The reason the budget (util/budget.h) last refused an allocation, if
+   not yet reported (then NULL until the next refusal). */
+const char *dl_memory_why(lua_State *L);
+/* Take `bytes` from the budget for a block of the binding, or raise in
+   p's words; give them back with util_budget_give when it is freed. */
+void dl_memory_take(lua_State *L, const dl_place *p, size_t bytes);
 
 /* ** Configuration (config.c) ******************************************* */
 

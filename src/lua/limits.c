@@ -1,26 +1,35 @@
 /*
 ** limits.c — the memory cap of `demon --safe --max-memory`.
 **
-** The cap counts two kinds of memory against one budget:
+** The cap counts every allocation a script can cause against one budget:
 **   - every block the Lua state allocates, through an allocator that
 **     refuses to grow past the budget (Lua then collects and retries,
 **     and when that is not enough raises "not enough memory",
 **     LUA_ERRMEM, which the demon command reports as the limit);
-**   - the engine's memory behind each open sim, which the engine
-**     allocates itself (huge pages, mmap): the binding refuses a
-**     demon.new or sim:add whose particles would not fit — before the
-**     engine allocates anything, from the particle count and a per
-**     particle estimate — and then charges the engine's own count
-**     (dm_bytes_per_particle times the particles) until sim:close or
-**     the collector frees the sim.
-** Smaller allocations of the binding (a histogram's bins, a field's
-** grid) are not counted.  CPU time is limited in interrupt.c.
+**   - every block of the engine, the analysis and the binding outside
+**     Lua (a sim's particle arrays and tables, its species matrices,
+**     the flux and joint flux tables, a field's grid, a histogram's
+**     bins, a chain's matrices), through the process's one budget
+**     (util/budget.h), which this file installs: each is taken from the
+**     budget before it is allocated, and an allocation that does not fit
+**     fails as out of memory, which the binding reports with the reason
+**     (dl_memory_why) and exit status 3;
+**   - the two tables of a sim that src/engine/cells.c and calendar.c
+**     still allocate with plain malloc (the cell grid, at most 4 cells a
+**     particle + 64, and the calendar's buckets): charged after the
+**     engine made them (dm_bytes_outside_budget), like the rest of a sim
+**     before, until those files use util_alloc too.
+** Before the engine places particles, demon.new and sim:add refuse a
+** count that cannot fit at the per-particle estimate of
+** docs/performance.md, with a message that says how many particles.
+** CPU time is limited in interrupt.c.
 */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <lauxlib.h>
 #include "internal.h"
+#include "util/budget.h"
 
 /* What demon.new and sim:add assume before the engine says:
    docs/performance.md measures about 150 bytes a particle.  The exact
@@ -29,12 +38,18 @@
 
 typedef struct {
   size_t limit;              /* bytes */
-  size_t used;               /* Lua's blocks and the engine's charges */
-  int engine_refused;        /* demon.new or sim:add was refused */
+  size_t used;               /* Lua's blocks, the budget's, the grids' charges */
+  int engine_refused;        /* an allocation outside Lua was refused */
+  int fresh;                 /* ... and not yet reported (dl_memory_why) */
   char why[200];             /* the message of the refusal */
 } memory_cap;
 
 static memory_cap cap;       /* one Lua state per demon command */
+
+/* Does `bytes` more fit? */
+static int fits(const memory_cap *c, size_t bytes) {
+  return bytes <= (c->used < c->limit ? c->limit - c->used : 0);
+}
 
 static void *capped_alloc(void *ud, void *ptr, size_t osize, size_t nsize) {
   memory_cap *c = ud;
@@ -44,11 +59,34 @@ static void *capped_alloc(void *ud, void *ptr, size_t osize, size_t nsize) {
     c->used -= osize;
     return NULL;
   }
-  if (nsize > osize && nsize - osize > (c->used < c->limit ? c->limit - c->used : 0))
-    return NULL;
+  if (nsize > osize && !fits(c, nsize - osize)) return NULL;
   void *p = realloc(ptr, nsize);
   if (p != NULL) c->used = c->used - osize + nsize;
   return p;
+}
+
+/* The budget of util/budget.h: everything outside the Lua state. */
+static int budget_take(void *ud, size_t bytes) {
+  memory_cap *c = ud;
+  if (fits(c, bytes)) {
+    c->used += bytes;
+    return 1;
+  }
+  char a[32], b[32], left[32];
+  snprintf(c->why, sizeof c->why,
+           "out of memory: about %s more is needed, more than the memory limit leaves (%s of "
+           "--max-memory %s)",
+           demon_memory_size(a, (double)bytes),
+           demon_memory_size(left, (double)(c->used < c->limit ? c->limit - c->used : 0)),
+           demon_memory_size(b, (double)c->limit));
+  c->engine_refused = 1;
+  c->fresh = 1;
+  return 0;
+}
+
+static void budget_give(void *ud, size_t bytes) {
+  memory_cap *c = ud;
+  c->used -= bytes;
 }
 
 static memory_cap *cap_of(lua_State *L) {
@@ -61,8 +99,24 @@ void demon_memory_limit(lua_State *L, size_t bytes) {
   /* Lua's own count of what it holds now, so that frees balance */
   cap.used = (size_t)lua_gc(L, LUA_GCCOUNT) * 1024 + (size_t)lua_gc(L, LUA_GCCOUNTB);
   cap.engine_refused = 0;
+  cap.fresh = 0;
   cap.why[0] = '\0';
   lua_setallocf(L, capped_alloc, &cap);
+  util_budget_install(budget_take, budget_give, &cap);
+}
+
+const char *dl_memory_why(lua_State *L) {
+  memory_cap *c = cap_of(L);
+  if (c == NULL || !c->fresh) return NULL;
+  c->fresh = 0;
+  return c->why;
+}
+
+void dl_memory_take(lua_State *L, const dl_place *p, size_t bytes) {
+  if (!util_budget_take(bytes)) {
+    const char *why = dl_memory_why(L);
+    dl_error(L, p, "%s", why ? why : "out of memory");
+  }
 }
 
 size_t demon_memory_limit_of(lua_State *L) {
@@ -85,9 +139,7 @@ const char *demon_memory_size(char buf[32], double bytes) {
   return buf;
 }
 
-static size_t engine_bytes(const dm_sim *s) {
-  return s ? dm_bytes_per_particle(s) * (size_t)dm_count(s) : 0;
-}
+static size_t engine_bytes(const dm_sim *s) { return s ? dm_bytes_outside_budget(s) : 0; }
 
 /* Refuse, in p's words: the message is also what demon_memory_refusal
    looks for. */

@@ -58,6 +58,8 @@ static int starts_with(const char *msg, const char *word, size_t n) {
 }
 
 int dl_engine_error(lua_State *L, const dl_place *p, const char *msg, dm_status st) {
+  const char *why = st == DM_ENOMEM ? dl_memory_why(L) : NULL;
+  if (why) return dl_error(L, p, "%s", why);       /* the memory limit, not the machine */
   if (msg == NULL || msg[0] == '\0') msg = dm_status_string(st);
   const char *method = strpbrk(p->fn, ":.");
   method = method ? method + 1 : p->fn;

@@ -21,7 +21,22 @@
 
 typedef struct {
   gsl_histogram *h;
+  size_t charged;          /* its bytes, taken from the memory budget */
 } hist_box;
+
+/* What gsl_histogram_alloc(n) allocates: the struct, n + 1 edges, n bins. */
+static size_t hist_bytes(size_t n) { return sizeof(gsl_histogram) + (2 * n + 1) * sizeof(double); }
+
+/* A histogram of n bins in box b, its bytes taken from the budget first. */
+static void hist_alloc(lua_State *L, const dl_place *p, hist_box *b, size_t n) {
+  dl_memory_take(L, p, hist_bytes(n));
+  b->charged = hist_bytes(n);
+  if (!(b->h = gsl_histogram_alloc(n))) {
+    util_budget_give(b->charged);
+    b->charged = 0;
+    luaL_error(L, "stats.histogram: out of memory");
+  }
+}
 
 static gsl_histogram *check_hist(lua_State *L, int i) {
   hist_box *b = luaL_checkudata(L, i, DEMON_HISTOGRAM);
@@ -72,6 +87,7 @@ static int hist_new(lua_State *L) {
   lua_settop(L, 1);
   hist_box *b = lua_newuserdatauv(L, sizeof *b, 0);
   b->h = NULL;
+  b->charged = 0;
   luaL_setmetatable(L, DEMON_HISTOGRAM);
   if (dl_field(L, 1, "edges") != LUA_TNIL) {
     size_t n;
@@ -79,7 +95,7 @@ static int hist_new(lua_State *L) {
     if (n < 2) return dl_error(L, &p, "edges: expected at least 2 edges");
     for (size_t i = 1; i < n; i++)
       if (!(e[i] > e[i - 1])) return dl_error(L, &p, "edges: expected increasing numbers");
-    if (!(b->h = gsl_histogram_alloc(n - 1))) return luaL_error(L, "stats.histogram: out of memory");
+    hist_alloc(L, &p, b, n - 1);
     gsl_histogram_set_ranges(b->h, e, n);
     lua_pop(L, 2);
   } else {
@@ -92,7 +108,7 @@ static int hist_new(lua_State *L) {
     q = dl_key(&p, "hi");
     double hi = dl_number(L, -1, &q, (dl_range){lo, HUGE_VAL, 1, 1});
     lua_pop(L, 2);
-    if (!(b->h = gsl_histogram_alloc((size_t)bins))) return luaL_error(L, "stats.histogram: out of memory");
+    hist_alloc(L, &p, b, (size_t)bins);
     gsl_histogram_set_ranges_uniform(b->h, lo, hi);
   }
   return 1;
@@ -213,6 +229,8 @@ static int hist_close(lua_State *L) {
   hist_box *b = luaL_checkudata(L, 1, DEMON_HISTOGRAM);
   gsl_histogram_free(b->h);
   b->h = NULL;
+  util_budget_give(b->charged);
+  b->charged = 0;
   return 0;
 }
 
@@ -341,6 +359,14 @@ static int stats_linfit(lua_State *L) {
   double *w = weights(L, 3, "stats.linfit", n);
   if (n == 0) return luaL_error(L, "stats.linfit: no values to fit");
   gsl_matrix *X = design(L, 1, n, &p);
+  /* X, the workspace (another n x p, two p x p, 2 n + 2 p), cov, c and
+     wv: taken from the memory budget before the workspace is made */
+  size_t bytes = (2 * n * p + 3 * p * p + 3 * n + 4 * p) * sizeof(double) + 1024;
+  if (!util_budget_take(bytes)) {
+    gsl_matrix_free(X);
+    const char *why = dl_memory_why(L);
+    return luaL_error(L, "stats.linfit: %s", why ? why : "out of memory");
+  }
   gsl_vector *c = gsl_vector_alloc(p), *wv = gsl_vector_alloc(n);
   gsl_matrix *cov = gsl_matrix_alloc(p, p);
   gsl_multifit_linear_workspace *ws = gsl_multifit_linear_alloc(n, p);
@@ -374,6 +400,7 @@ static int stats_linfit(lua_State *L) {
   gsl_vector_free(wv);
   gsl_vector_free(c);
   gsl_matrix_free(X);
+  util_budget_give(bytes);
   if (status != GSL_SUCCESS) return luaL_error(L, "stats.linfit: %s", gsl_strerror(status));
   return 1;
 }

@@ -4,7 +4,10 @@
 #     demon.new of 10^9 disks both end with the memory message and exit
 #     status 3, the first with its peak memory near the cap (not the
 #     16 GB it asks for); a sim that fits is made, one that does not is
-#     refused, and so is a sim:add past the cap;
+#     refused, and so is a sim:add past the cap; every allocation outside
+#     Lua (joint flux tables, species matrices, a field's grid, a
+#     histogram's bins, a chain's matrices) is refused by the same budget
+#     before it is made;
 #   - under --safe --max-seconds, Lua code that loops (even catching the
 #     error) and a pathological pattern stuck inside one call of
 #     string.find end with the CPU message and exit status 4 (the last
@@ -52,6 +55,35 @@ expect "sims left open keep theirs" 3 "demon.new: 100000 particles need about 14
   --safe --max-memory 32M -e "local all = {} for i = 1, 6 do $(disks 100000); all[i] = s end"
 expect "a string of 32 MiB in 16 MiB" 3 "out of memory" --safe --max-memory 16M -e 'local s = string.rep("x", 2^25)'
 expect "no cap: 0" 0 - --safe --max-memory 0 -e 'local s = string.rep("x", 2^25)'
+
+# Every allocation outside the Lua state is taken from the same budget
+# before it is made (util/budget.h): the engine's tables, a field's grid,
+# a histogram's bins, a chain's matrices.  Each of these ran to success
+# before, far past its cap (the joint flux tables of 3000 + 3000 disks
+# alone are 412 MiB).
+over='out of memory: about .* more is needed, more than the memory limit leaves \(.* of --max-memory'
+expect "the joint flux tables" 3 "demon.new: flux: $over 16 MiB\)" --safe --max-memory 16M \
+  -e "local s = demon.new { species = { { name = 'a', count = 3000 }, { name = 'b', count = 3000 } },
+        packing = 0.05, separators = { { x = 0.5, from = 0.4, to = 1 } }, flux = true }"
+species() { echo "local sp = {} for k = 1, $1 do sp[k] = { name = 's' .. k, count = 1 } end"; }
+# 1024 species: 16 MiB of restitution and contact matrices a sim
+expect "the species matrices, sims left open" 3 "demon.new: $over 64 MiB\)" --safe --max-memory 64M \
+  -e "$(species 1024); local all = {} for i = 1, 8 do all[i] = demon.new { species = sp, packing = 0.01 } end"
+expect "the species matrices, sims closed" 0 - --safe --max-memory 64M \
+  -e "$(species 1024); for i = 1, 8 do demon.new({ species = sp, packing = 0.01 }):close() end"
+expect "a field's grid" 3 "sim:fields: $over 64 MiB\)" --safe --max-memory 64M \
+  -e "$(disks 100); local f = s:fields { nx = 4096, ny = 4096 }"
+hist='require("demon.stats").histogram'
+expect "a histogram's bins" 3 "stats.histogram: $over 16 MiB\)" --safe --max-memory 16M \
+  -e "local h = $hist { lo = 0, hi = 1, bins = 1e8 }"
+# 1.5 MiB each: closed, they give it back
+expect "histograms closed" 0 - --safe --max-memory 16M \
+  -e "for i = 1, 100 do $hist({ lo = 0, hi = 1, bins = 1e5 }):close() end"
+# three layers of 2001 x 2001 doubles: 92 MiB
+expect "a chain's stationary solve" 3 "chain:stationary: $over 48 MiB\)" --safe --max-memory 48M \
+  -e "local c = require('demon.chain').new { n1 = 2, n2 = 2000, rates = function(i, j)
+        return i < 2 and 1 or 0, i > 0 and 1 or 0, j < 2000 and 1 or 0, j > 0 and 1 or 0 end }
+      c:stationary()"
 
 
 # ** CPU time ***************************************************************
