@@ -11,14 +11,23 @@
 ** What it keeps: everything else, including require of the modules
 ** built into demon and of Lua files beside the script (in text form
 ** only: NAME.lua in the script's folder, whatever package.path says, so
-** that require cannot read a file from anywhere else).
+** that require cannot read a file from anywhere else: the file must be a
+** regular one — never a FIFO, a device or a folder — whose real path,
+** after every symbolic link, lies inside the script's folder).
 **
 ** Each library is removed from package.loaded as well as from the
 ** globals, so that require "io" cannot bring it back.  Memory and CPU
 ** time are limited by limits.c and interrupt.c.
 */
+#define _DEFAULT_SOURCE          /* realpath, O_NOFOLLOW, O_CLOEXEC */
 #include <ctype.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
+#include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <lauxlib.h>
 #include <lualib.h>
 #include "internal.h"
@@ -68,6 +77,57 @@ static int plain_module_name(const char *name) {
   return word > 0;
 }
 
+/* Read the module `file` (FOLDER/NAME.lua) into a string on the stack if
+   it is a regular file whose real path lies inside folder's; otherwise
+   push why not (naming only `file`, never where a link leads) and return
+   0.  The file is found by its real path, checked as a regular file,
+   then opened without following a link and without waiting (a FIFO must
+   not block) and checked to be the very file found, so that no link
+   swapped in between can lead elsewhere. */
+static int read_beside(lua_State *L, const char *folder, const char *file) {
+  char real_folder[PATH_MAX], real[PATH_MAX];
+  size_t n = 0;
+  int inside = realpath(folder, real_folder) != NULL && realpath(file, real) != NULL &&
+               strncmp(real, real_folder, n = strlen(real_folder)) == 0 &&
+               (real[n] == '/' || n == 1);
+  if (!inside) {          /* one message for both: it must not tell what exists elsewhere */
+    lua_pushfstring(L, "no file '%s' beside the script (demon --safe looks nowhere else, and "
+                       "follows no link out of the script's folder)", file);
+    return 0;
+  }
+  struct stat found, opened;
+  if (stat(real, &found) != 0 || !S_ISREG(found.st_mode)) {
+    lua_pushfstring(L, "'%s' is not a regular file (demon --safe reads no FIFO, device or "
+                       "folder)", file);
+    return 0;
+  }
+  int fd = open(real, O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0 || fstat(fd, &opened) != 0 || opened.st_dev != found.st_dev ||
+      opened.st_ino != found.st_ino || !S_ISREG(opened.st_mode)) {
+    if (fd >= 0) close(fd);
+    lua_pushfstring(L, "'%s' changed while it was opened (demon --safe reads it only as found)",
+                    file);
+    return 0;
+  }
+  luaL_Buffer b;
+  luaL_buffinit(L, &b);
+  ssize_t got;
+  do {
+    char *space = luaL_prepbuffer(&b);
+    while ((got = read(fd, space, LUAL_BUFFERSIZE)) < 0 && errno == EINTR) {}
+    if (got > 0) luaL_addsize(&b, (size_t)got);
+  } while (got > 0);
+  int error = got < 0 ? errno : 0;
+  close(fd);
+  luaL_pushresult(&b);
+  if (error) {
+    lua_pop(L, 1);
+    lua_pushfstring(L, "cannot read '%s': %s", file, strerror(error));
+    return 0;
+  }
+  return 1;
+}
+
 /* A package.searchers entry for Lua files beside the script, loaded as
    text only: NAME as FOLDER/NAME.lua, a.b as FOLDER/a/b.lua.  It reads
    neither package.path nor package.searchpath, which the script may
@@ -94,11 +154,14 @@ static int beside_searcher(lua_State *L) {
   luaL_addstring(&b, ".lua");
   luaL_pushresult(&b);
   const char *file = lua_tostring(L, -1);
-  int status = luaL_loadfilex(L, file, "t");
-  if (status == LUA_ERRFILE) {                   /* not there (or not readable) */
-    lua_pushfstring(L, "no file '%s' beside the script (demon --safe looks nowhere else)", file);
-    return 1;
-  }
+  if (!read_beside(L, folder, file)) return 1;
+  size_t len;
+  const char *text = lua_tolstring(L, -1, &len);
+  if (len >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0) text += 3, len -= 3;  /* a BOM */
+  if (len > 0 && text[0] == '#')                 /* a first line "#!...": skipped, as lua does */
+    while (len > 0 && *text != '\n') text++, len--;
+  lua_pushfstring(L, "@%s", file);
+  int status = luaL_loadbufferx(L, text, len, lua_tostring(L, -1), "t");
   if (status != LUA_OK)          /* a file the script may run anyway: its own error */
     return luaL_error(L, "error loading module '%s' from file '%s':\n\t%s", name, file,
                       lua_tostring(L, -1));

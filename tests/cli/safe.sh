@@ -5,7 +5,9 @@
 # clear message — while everything else works, and Ctrl-C still stops it.
 # require finds the built-in modules and Lua files beside the script, and
 # nothing else: not through package.path, package.searchpath or a name
-# that climbs out, and its errors never quote a file from elsewhere.
+# that climbs out, nor a symbolic link that leads out of the folder; never
+# a FIFO, a device or a folder; and its errors never quote a file from
+# elsewhere.
 # Without --safe, the same names are all there (so the test can fail).
 # Usage: bash safe.sh path/to/demon
 source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.bash"
@@ -80,6 +82,44 @@ grep -c "	false	module '.*' not found" out | grep -qx 7 && passed=$((passed + 1)
 "$demon" -e "$tricks" >out 2>&1
 grep -q "^global	hunter2$" out && passed=$((passed + 1)) ||
   { failed=$((failed + 1)); echo "FAIL: without --safe, package.path reaches the file: $(cat out)"; }
+
+# Nor through a symbolic link: require opens only a regular file whose real
+# path, after every link, lies inside the script's folder.  Before, each of
+# these ran or quoted the file elsewhere, and the FIFO blocked require for
+# ever (expect's 20 s are a hang guard only).
+printf 'one two three\n' >elsewhere/priv.lua
+ln -s "$tmp/elsewhere" shared/out          # as `ln -s / root` would reach every file
+ln -s ../elsewhere/secret.lua shared/linked.lua
+ln -s "$tmp/elsewhere/priv.lua" shared/leak.lua
+ln -s /dev/zero shared/zero.lua
+mkfifo shared/fifo.lua
+mkdir shared/folder.lua
+printf 'return { where = "inside" }\n' >shared/inside.lua
+ln -s inside.lua shared/alias.lua
+links='for _, name in ipairs { "out.secret", "linked", "leak", "zero",
+                            "fifo", "folder", "alias" } do
+         local ok, got = pcall(require, name)
+         print(name, ok, type(got) == "table" and got.where or got)
+       end
+       print("global", secret)'
+printf '%s\n' "$links" >shared/links.lua
+expect "require follows no link out of the folder" 0 "^global	nil$" --safe shared/links.lua
+grep -q "hunter2\|one two" out err &&
+  { failed=$((failed + 1)); echo "FAIL: a file elsewhere ran or was quoted: $(cat out err)"; }
+grep -c "	false	module '.*' not found" out | grep -qx 6 && passed=$((passed + 1)) ||
+  { failed=$((failed + 1)); echo "FAIL: every link out, the FIFO and the folder are 'not found': $(cat out)"; }
+grep -q "'shared/fifo.lua' is not a regular file (demon --safe reads no FIFO, device or folder)" out &&
+  grep -q "'shared/folder.lua' is not a regular file" out &&
+  grep -q "no file 'shared/linked.lua' beside the script (demon --safe looks nowhere else, and follows no link out of the script's folder)" out &&
+  grep -q "^alias	true	inside$" out && passed=$((passed + 1)) ||
+  { failed=$((failed + 1)); echo "FAIL: the messages, and a link inside the folder: $(cat out)"; }
+if mknod shared/null.lua c 1 3 2>/dev/null; then    # as root (CI): a device inside the folder
+  printf 'require "null"\n' >shared/usenull.lua
+  expect "a device beside the script" 1 "'shared/null.lua' is not a regular file" --safe shared/usenull.lua
+fi
+ln -s shared through
+expect "a script reached through a link to its folder" 0 "^alias	true	inside$" --safe through/links.lua
+
 expect "a C module" 1 "module 'cmod' not found" --safe -e 'package.cpath = "./?.so"; require "cmod"'
 expect "a binary script" 1 "attempt to load a binary chunk" --safe binscript.lua
 expect "(a binary script without --safe runs)" 0 "^ran$" binscript.lua
