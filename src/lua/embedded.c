@@ -45,6 +45,16 @@ void dl_preload_embedded(lua_State *L) {
   lua_pop(L, 1);
 }
 
+int dl_embedded_file(const char *file, size_t len) {
+  if (len < 8 || strncmp(file, "lua/", 4) != 0 || strncmp(file + len - 4, ".lua", 4) != 0)
+    return 0;
+  for (int i = 0; demon_embedded[i].name; i++)
+    if (strlen(demon_embedded[i].name) == len - 8 &&
+        strncmp(demon_embedded[i].name, file + 4, len - 8) == 0)
+      return 1;
+  return 0;
+}
+
 void dl_run_prelude(lua_State *L, int module, int methods) {
   module = lua_absindex(L, module);
   methods = lua_absindex(L, methods);

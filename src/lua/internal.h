@@ -212,5 +212,8 @@ int dl_open_sys(lua_State *L);
 /* embedded.c */
 void dl_preload_embedded(lua_State *L);
 void dl_run_prelude(lua_State *L, int module, int methods);
+/* Is file[0..len) "lua/NAME.lua", the name a file of the library runs
+   under (its short_src)? */
+int dl_embedded_file(const char *file, size_t len);
 
 #endif

@@ -7,8 +7,8 @@
 ** [C] frames.  So the handler tells them apart by where the error came
 ** from, and adds lua's traceback only for
 **   - an error whose place (the "FILE:LINE:" in front of the message) is
-**     inside demon's own Lua library (the files of lua/): a bug there
-**     shows where;
+**     inside demon's own Lua library (the files of lua/, which run under
+**     the names lua/NAME.lua): a bug there shows where;
 **   - an error the script's own Lua code raised with a place: error("x")
 **     or a runtime error such as indexing nil — as the lua interpreter
 **     does, the traceback shows how the code got there;
@@ -18,6 +18,11 @@
 ** Every other error is one line: a mistake that a C function (the
 ** binding, a standard function) or the library reported in the caller's
 ** words, at the caller's line, and messages raised with error(msg, 0).
+**
+** The decision looks at two levels of the stack at most, and Lua's
+** traceback at a few dozen: lua_getstack(L, n) walks n frames, so a walk
+** of every level would take time quadratic in the depth (minutes for the
+** half a million levels of a runaway recursion).
 */
 #include <ctype.h>
 #include <stdlib.h>
@@ -44,21 +49,17 @@ static int library(const lua_Debug *ar) {
   return strncmp(ar->source, "=lua/", 5) == 0;
 }
 
-/* Does msg start with "PLACE:"? */
-static int placed_at(const char *msg, const char *place) {
-  size_t n = strlen(place);
-  return n > 0 && strncmp(msg, place, n) == 0 && msg[n] == ':';
-}
-
-/* Does msg start with a place, "FILE:LINE:"? */
-static int has_place(const char *msg) {
+/* The length of the FILE of msg's place "FILE:LINE:", 0 if none. */
+static size_t place_file(const char *msg) {
   const char *colon = strchr(msg, ':');
   if (colon == NULL || colon == msg || memchr(msg, '\n', (size_t)(colon - msg))) return 0;
   const char *d = colon + 1;
   if (!isdigit((unsigned char)*d)) return 0;
   while (isdigit((unsigned char)*d)) d++;
-  return *d == ':';
+  return *d == ':' ? (size_t)(colon - msg) : 0;
 }
+
+static int has_place(const char *msg) { return place_file(msg) > 0; }
 
 /* Is the function just pushed (and now popped) error or assert? */
 static int thrower(lua_State *L) {
@@ -72,11 +73,8 @@ static int thrower(lua_State *L) {
 
 static int wants_traceback(lua_State *L, const char *msg) {
   if (requested() || strcmp(msg, "assertion failed!") == 0) return 1;
+  if (dl_embedded_file(msg, place_file(msg))) return 1;
   lua_Debug ar;
-  for (int level = 1; lua_getstack(L, level, &ar); level++) {
-    lua_getinfo(L, "S", &ar);
-    if (library(&ar) && placed_at(msg, ar.short_src)) return 1;
-  }
   /* Who raised it: level 1, or the caller of error or assert. */
   if (!lua_getstack(L, 1, &ar)) return 0;
   lua_getinfo(L, "Sf", &ar);

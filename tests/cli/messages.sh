@@ -89,6 +89,25 @@ c.open("'"$tmp"'/no/such/folder/x.dat", { names = { "a" } })'
 check "a library call's mistake: the caller's line, one line" 1 \
   "^demon: \(command line\):2: demon\.columns\.open: .*no/such/folder" one-line
 
+mkdir -p lua
+printf 'local x = 1\ndemon.new { species = { { name = "a", count = 4 } }, pakcing = 0.1 }\n' >lua/mine.lua
+run lua/mine.lua
+check "a script of its own in a folder lua/: one line" 1 "^demon: lua/mine\.lua:2: demon\.new: unknown key" one-line
+
+# A runaway recursion: "stack overflow" and a traceback, in time linear in
+# the depth (several hundred thousand levels; the handler walked every
+# level once per level before, minutes of CPU).  run's 60 s are a hang
+# guard, not a measure.
+recursion='local function f(n) return 1 + f(n + 1) end f(1)'
+run -e "$recursion"
+check "a runaway recursion" 1 "^demon: \(command line\):1: stack overflow" traceback
+run --safe -e "$recursion"
+check "a runaway recursion under --safe" 1 "^demon: \(command line\):1: stack overflow" traceback
+# and a bug of the library deep down is still the library's, with its traceback
+run -e 'local function f(n) if n == 0 then require("demon.columns").header { names = 5 } end
+          return 1 + f(n - 1) end f(150000)'
+check "an error inside lua/*.lua, 150000 levels deep" 1 "^demon: lua/columns\.lua:[0-9]+: " traceback
+
 timeout 20 "$demon" --help >out 2>&1
 if grep -q -- "--traceback" out && grep -q "DEMON_TRACEBACK" out; then passed=$((passed + 1))
 else failed=$((failed + 1)); echo "FAIL: --help names --traceback and DEMON_TRACEBACK"; fi
