@@ -33,6 +33,7 @@
 ** one, so a crash while saving never destroys the previous checkpoint.
 */
 #include <errno.h>
+#include <float.h>
 #include <gsl/gsl_rng.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -497,6 +498,73 @@ static int grid_fits(int n, double w, int periodic, double max_diameter) {
   return w >= max_diameter || n == (periodic ? 3 : 1);
 }
 
+/* The engine never makes a grid of more cells than the box's area over
+   4 N + 64 allows (cells.c: a cell no smaller than that, three a side at
+   least where it is periodic): the grid cell_choose picks for the smallest
+   cell it may be asked for is the finest it can make for n particles.  A
+   loaded grid finer than that is refused before it is allocated (one disk
+   could otherwise ask for 32768 x 32768 cells, 4 GiB). */
+static const char *grid_within_cap(const dm_sim *s, long n) {
+  dm_sim probe = *s;                  /* cell_choose writes only probe.cells */
+  probe.n = n;
+  probe.max_diameter = 0;             /* the grid's floor is checked apart */
+  probe.cell_size_request = DBL_MIN;
+  cell_choose(&probe);
+  if (s->cells.nx > probe.cells.nx || s->cells.ny > probe.cells.ny)
+    return "bad cell grid (finer than the engine makes for its particles)";
+  return NULL;
+}
+
+/* Is every double of d[0..n) finite? */
+static int all_finite(const double *d, size_t n) {
+  for (size_t k = 0; k < n; k++)
+    if (!isfinite(d[k])) return 0;
+  return 1;
+}
+
+/* The running sums: every total finite, and the kinetic tensor, momentum
+   and mass of the clock block those of the particles (each disk's vy
+   carried from its own clock to the present under gravity, as the run
+   keeps them), to 10^-6 of the sum of the terms' sizes: the run adds to
+   them event by event and recomputes them at each rebase, so that they
+   drift by round-off only. */
+static const char *sums_invalid(const dm_sim *s) {
+  const dm_totals *t = &s->tot;
+  if (!isfinite(t->energy_in) || !isfinite(t->energy_lost) ||
+      !all_finite(&t->wall_impulse[0][0], 2 * DM_NSIDES) || !all_finite(&t->virial[0][0], 4) ||
+      !all_finite(&t->kinetic_integral[0][0], 4) || !all_finite(t->wall_energy, DM_NSIDES))
+    return "a running total is not finite";
+  for (int q = 0; q < s->nshares * s->nspecies; q++) {
+    const share *h = &s->shares[q];
+    if (!all_finite(h->kin, 3) || !all_finite(h->mom, 2) || !isfinite(h->mass) ||
+        !isfinite(h->since) || !all_finite(h->kinetic, 3) || !all_finite(&h->virial[0][0], 4))
+      return "a compartment's running sums are not finite";
+  }
+  double kin[3] = {0, 0, 0}, mom[2] = {0, 0}, mass = 0, size_kin = 0, size_mom = 0;
+  for (long i = 0; i < s->n; i++) {
+    const body *b = &s->b[i];
+    double m = s->species[b->species].mass, vx = b->vx, vy = b->vy - s->gravity * (s->now - b->t);
+    kin[0] += m * vx * vx;
+    kin[1] += m * vx * vy;
+    kin[2] += m * vy * vy;
+    mom[0] += m * vx;
+    mom[1] += m * vy;
+    mass += m;
+    size_kin += m * (vx * vx + vy * vy);
+    size_mom += m * (fabs(vx) + fabs(vy));
+  }
+  const double tol = 1e-6;
+  if (!all_finite(&s->kin[0][0], 4) || !all_finite(s->mom, 2) || !isfinite(s->mass) ||
+      !isfinite(size_kin) || !isfinite(size_mom) || !isfinite(mass))
+    return "the running sums are not finite";
+  if (s->kin[0][1] != s->kin[1][0] || fabs(s->kin[0][0] - kin[0]) > tol * size_kin ||
+      fabs(s->kin[0][1] - kin[1]) > tol * size_kin || fabs(s->kin[1][1] - kin[2]) > tol * size_kin ||
+      fabs(s->mom[0] - mom[0]) > tol * size_mom || fabs(s->mom[1] - mom[1]) > tol * size_mom ||
+      fabs(s->mass - mass) > tol * mass)
+    return "the running sums (kinetic tensor, momentum, mass) are not those of the particles";
+  return NULL;
+}
+
 /* A particle's position at its clock lies in the cell it is filed in (up
    to round-off: one on a boundary may be filed on either side). */
 static int in_its_cell(const dm_sim *s, long i) {
@@ -550,6 +618,8 @@ static const char *check_state(const dm_sim *s) {
     if (p->wall == WALL_NONE && isfinite(p->t_wall)) return "a particle's plan is invalid";
     if (!in_its_cell(s, i)) return "a particle is outside the cell it is filed in";
   }
+  const char *why = sums_invalid(s);
+  if (why) return why;
   /* Last, as it needs every particle in its cell: disks that overlap each
      other or a wall are no state the engine makes. */
   if (dm_overlaps(s) != 0) return "disks overlap (each other or a wall)";
@@ -589,6 +659,8 @@ static const char *get_particles(reader *r, dm_sim *s, size_t ncell) {
   long n = (long)get_i64(r);
   if (r->failed || n < 0 || n > INT32_MAX / 2) return "bad particle count";
   if ((size_t)n * PARTICLE_BYTES > r->len - r->pos) return "truncated";
+  const char *grid = grid_within_cap(s, n);
+  if (grid) return grid;
   if (body_reserve(s, n > 0 ? n : 1)) return "out of memory";
   if (cell_alloc(s)) return "out of memory";
   s->n = n;
@@ -642,6 +714,7 @@ static const char *get_particles_v1(reader *r, dm_sim *s, size_t ncell) {
   int32_t *order = NULL;
   if (r->failed || n < 0 || n > INT32_MAX / 2) why = "bad particle count";
   else if ((size_t)n * (sizeof *b + sizeof *p) > r->len - r->pos) why = "truncated";
+  else if ((why = grid_within_cap(s, n)) != NULL) {}
   else if (body_reserve(s, n > 0 ? n : 1) ||
            cell_alloc(s) ||
            !(b = malloc((size_t)(n > 0 ? n : 1) * sizeof *b)) ||

@@ -33,23 +33,6 @@ case_log:setvbuf("no")
 local test = require "testlib"
 local slurp, spit = test.slurp, test.spit
 
--- FNV-1a 64 as src/engine/state.c computes it (Lua's integers wrap modulo
--- 2^64, as the C code's uint64_t).  Its offset basis is 1469598103934665603,
--- one digit short of the published FNV basis: kept, as every checkpoint
--- ever written depends on it.
-local FNV_OFFSET, FNV_PRIME = 1469598103934665603, 1099511628211
-local function fnv1a(d, h, from)
-  h = h or FNV_OFFSET
-  local n, i = #d, from or 1
-  while i <= n do
-    local j = math.min(i + 4095, n)
-    local bytes = { d:byte(i, j) }
-    for k = 1, #bytes do h = (h ~ bytes[k]) * FNV_PRIME end
-    i = j + 1
-  end
-  return h
-end
-
 -- ** The genuine checkpoints ************************************************
 
 local two = { { name = "a", count = 5 }, { name = "b", mass = 3, diameter = 0.7, count = 4 } }
@@ -77,10 +60,7 @@ local RNG_SIZE = 5000          -- gsl_rng_size(gsl_rng_mt19937): 624 words and a
 
 local function forge(genuine, at, bytes)
   local d = genuine:sub(1, at - 1) .. bytes .. genuine:sub(at + #bytes)
-  d = d:sub(1, #genuine)
-  local payload_len = #d - HEADER
-  local sum = fnv1a(d, nil, HEADER + 1)
-  return d:sub(1, 32) .. string.pack("<I8i8", payload_len, sum) .. d:sub(49)
+  return test.reseal(d:sub(1, #genuine))
 end
 
 local function flip_sign(genuine, at)
@@ -141,7 +121,7 @@ for _, name in ipairs(names) do
   sim:run { collisions = 200 }
   sim:save(forged_path)
   local genuine = slurp(forged_path)
-  assert(fnv1a(genuine, nil, HEADER + 1) == string.unpack("<i8", genuine, 41), "the checksum as the engine's")
+  assert(test.reseal(genuine) == genuine, "the checksum as the engine's")
   local rng_at = #genuine - RNG_SIZE + 1                       -- the generator's state
   assert(string.unpack("<I8", genuine, rng_at - 8) == RNG_SIZE, "the generator's state is last")
   local places = {}

@@ -14,6 +14,9 @@
 -- cannot go on):
 --   test.slurp(path)                    the whole file, bytes as they are
 --   test.spit(path, bytes)              the file holds exactly the bytes
+--   test.reseal(bytes)                  a checkpoint's bytes with the length and
+--                                       checksum of its header made right again
+--                                       (for forging its data)
 --
 -- A failed check does not stop the script: it prints one line
 -- "FAIL: file:line: message" and the script goes on, so one run shows every
@@ -120,6 +123,28 @@ function M.spit(path, bytes)
   local f = assert(io.open(path, "wb"))
   assert(f:write(bytes))
   assert(f:close())                   -- a full disk shows here, at the flush
+end
+
+-- FNV-1a 64 as src/engine/state.c computes it (Lua's integers wrap modulo
+-- 2^64, as the C code's uint64_t).  Its offset basis is 1469598103934665603,
+-- one digit short of the published FNV basis: kept, as every checkpoint
+-- ever written depends on it.
+local FNV_OFFSET, FNV_PRIME = 1469598103934665603, 1099511628211
+local function fnv1a(d, h, from)
+  h = h or FNV_OFFSET
+  local n, i = #d, from or 1
+  while i <= n do
+    local j = math.min(i + 4095, n)
+    local bytes = { d:byte(i, j) }
+    for k = 1, #bytes do h = (h ~ bytes[k]) * FNV_PRIME end
+    i = j + 1
+  end
+  return h
+end
+
+function M.reseal(d)
+  local HEADER = 64
+  return d:sub(1, 32) .. string.pack("<I8i8", #d - HEADER, fnv1a(d, nil, HEADER + 1)) .. d:sub(49)
 end
 
 function M.done()
