@@ -14,7 +14,7 @@
 ** Exit status:
 ** 0 success, 1 an error in the Lua code (or in opening it), 2 a bad
 ** command line, 3 the memory limit of --safe, 4 its CPU-time limit,
-** 128 + N when signal N (SIGINT, SIGTERM) stopped it.
+** 128 + N when signal N (SIGINT, SIGTERM, SIGHUP) stopped it.
 */
 #include <ctype.h>
 #include <errno.h>
@@ -389,6 +389,6 @@ int main(int argc, char **argv) {
   if (demon_cpu_limit_hit()) return DEMON_EXIT_CPU;
   if (memory_stop) return DEMON_EXIT_MEMORY;
   /* A script that a signal stopped ends as the shell expects of one
-     killed by it (130 for Ctrl-C, 143 for SIGTERM). */
+     killed by it (130 for Ctrl-C, 143 for SIGTERM, 129 for SIGHUP). */
   return demon_last_signal ? 128 + demon_last_signal : EXIT_FAILURE;
 }

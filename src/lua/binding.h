@@ -52,7 +52,7 @@ void demon_openlibs(lua_State *L);
    by a script. */
 dm_sim *demon_tosim(lua_State *L, int i);
 
-/* Catch SIGINT and SIGTERM (despite the name) into L; put back the
+/* Catch SIGINT, SIGTERM and SIGHUP (despite the name) into L; put back the
    default actions. */
 void demon_sigint_catch(lua_State *L);
 void demon_sigint_release(void);

@@ -1,6 +1,7 @@
 /*
-** interrupt.c — stopping Lua code and the engine: Ctrl-C, SIGTERM, and a
-** watchdog for callbacks that must not run away.
+** interrupt.c — stopping Lua code and the engine: Ctrl-C, SIGTERM (and
+** SIGHUP, the terminal gone, handled as SIGTERM), and a watchdog for
+** callbacks that must not run away.
 **
 ** As in lua.c, a signal handler cannot raise a Lua error itself; it sets
 ** a hook that raises "interrupted" at the next Lua instruction.  It also
@@ -100,6 +101,9 @@ static const char sigint_message[] =
 static const char sigterm_message[] =
   "demon: SIGTERM, and still busy " DEMON_GRACE_TEXT " s later (inside one long call of C "
   "code?): stopped at once, nothing saved\n";
+static const char sighup_message[] =
+  "demon: SIGHUP, and still busy " DEMON_GRACE_TEXT " s later (inside one long call of C "
+  "code?): stopped at once, nothing saved\n";
 
 static void on_alarm(int sig) {
   (void)sig;
@@ -163,7 +167,7 @@ int demon_interrupt_error(lua_State *L) {
   if (sig == SIGXCPU) return luaL_error(L, "%s", cpu_message);
   /* Ctrl-C is the usual case and says "interrupted", as lua.c does; a
      flag set by other code (the terminal view's keys) is not a signal. */
-  if (sig != SIGTERM) return luaL_error(L, "interrupted");
+  if (sig != SIGTERM && sig != SIGHUP) return luaL_error(L, "interrupted");
   return luaL_error(L, "interrupted by %s", demon_signal_name(sig));
 }
 
@@ -171,6 +175,7 @@ const char *demon_signal_name(int sig) {
   switch (sig) {
   case SIGINT: return "SIGINT";
   case SIGTERM: return "SIGTERM";
+  case SIGHUP: return "SIGHUP";
   default: return "a signal";
   }
 }
@@ -179,7 +184,9 @@ const char *demon_signal_name(int sig) {
    signal kills the process if this one goes unheard. */
 static void on_signal(int sig) {
   if (grace_mode != DEMON_GRACE_OFF)
-    start_grace(128 + sig, sig == SIGINT ? sigint_message : sigterm_message, DEMON_GRACE_SECONDS);
+    start_grace(128 + sig,
+                sig == SIGINT ? sigint_message : sig == SIGHUP ? sighup_message : sigterm_message,
+                DEMON_GRACE_SECONDS);
   demon_interrupt_by(sig);
 }
 
@@ -196,6 +203,7 @@ void demon_sigint_catch(lua_State *L) {
   set_handler(SIGALRM, on_alarm, 0);        /* stays: a grace outlives the call */
   set_handler(SIGINT, on_signal, SA_RESETHAND);
   set_handler(SIGTERM, on_signal, SA_RESETHAND);
+  set_handler(SIGHUP, on_signal, SA_RESETHAND);
   catching = 1;
 }
 
@@ -203,6 +211,7 @@ void demon_sigint_release(void) {
   catching = 0;
   set_handler(SIGINT, SIG_DFL, 0);
   set_handler(SIGTERM, SIG_DFL, 0);
+  set_handler(SIGHUP, SIG_DFL, 0);
 }
 
 /* ** The CPU limit ***************************************************** */

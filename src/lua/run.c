@@ -171,7 +171,7 @@ static int saved_and_stopped(lua_State *L, const char *path) {
   int sig = demon_interrupted;
   demon_interrupted = 0;
   demon_signal_acted_on(sig);
-  const char *by = sig == SIGTERM ? " by SIGTERM" : "";
+  const char *by = sig == SIGTERM ? " by SIGTERM" : sig == SIGHUP ? " by SIGHUP" : "";
   dm_sim *s = check_sim(L, SIM);
   return luaL_error(L, "interrupted%s; the run is saved in %s (t = %f, %I collisions): run the "
                        "script again, with resume = true, to go on",

@@ -397,6 +397,7 @@ static int sys_wait(lua_State *L) {
   sigaddset(&block, SIGCHLD);
   sigaddset(&block, SIGINT);
   sigaddset(&block, SIGTERM);
+  sigaddset(&block, SIGHUP);
   sigaddset(&block, SIGXCPU);
   sigprocmask(SIG_BLOCK, &block, &old_mask);
   double deadline = seconds >= 0 ? util_monotonic_seconds() + seconds : INFINITY;

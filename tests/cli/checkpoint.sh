@@ -78,6 +78,10 @@ interrupted "SIGINT in the engine" INT 130 0
 interrupted "SIGTERM in the engine" TERM 143 0
 interrupted "SIGTERM in a callback" TERM 143 10000000
 interrupted "SIGINT in a callback" INT 130 10000000
+# the terminal gone: as SIGTERM (before, SIGHUP killed demon, nothing saved)
+interrupted "SIGHUP in the engine" HUP 129 0
+grep -q "interrupted by SIGHUP; the run is saved in run.demon" part.err && ok ||
+  fail "SIGHUP: the message names it: $(cat part.err)"
 
 # ** 2. Bad files ************************************************************
 

@@ -12,7 +12,7 @@
 #     error) and a pathological pattern stuck inside one call of
 #     string.find end with the CPU message and exit status 4 (the last
 #     within 2.5 s of CPU time);
-#   - one SIGTERM ends a script stuck in string.find, with or without
+#   - one SIGTERM (or SIGHUP) ends a script stuck in string.find, with or without
 #     --safe, with 143 after the grace period (3 s), and one that loops
 #     in Lua at once; under --safe a script that catches "interrupted"
 #     still ends within the grace;
@@ -102,8 +102,9 @@ else fail "a pattern stuck in string.find: exit $got (expected 4) after $cpu s o
 fi
 
 # ** One SIGTERM ************************************************************
-# signal_ends NAME STATUS MIN_MS MAX_MS ARGS...: start demon, SIGTERM it once
-# 0.5 s later, and check the status and the time it took to end after.
+# signal_ends NAME STATUS MIN_MS MAX_MS ARGS...: start demon, SIGTERM it (or
+# $sig) once 0.5 s later, and check the status and the time it took to end
+# after.
 signal_ends() {
   local name=$1 want=$2 min=$3 max=$4
   shift 4
@@ -112,7 +113,7 @@ signal_ends() {
   sleep 0.5
   local start
   start=$(date +%s%N)
-  kill -TERM "$pid"
+  kill -"${sig:-TERM}" "$pid"
   while kill -0 "$pid" 2>/dev/null && [ $waited -lt 150 ]; do sleep 0.05; waited=$((waited + 1)); done
   local ms=$((($(date +%s%N) - start) / 1000000))
   if kill -0 "$pid" 2>/dev/null; then
@@ -135,6 +136,11 @@ signal_ends "SIGTERM in a Lua loop" 143 0 1500 -e 'while true do end'
 grep -q "interrupted by SIGTERM" err && passed=$((passed + 1)) || fail "SIGTERM in a Lua loop: $(cat err)"
 signal_ends "SIGTERM caught by the script, --safe" 143 2900 6000 \
   --safe -e 'while true do pcall(function() while true do end end) end'
+# SIGHUP (the terminal gone) as SIGTERM: it killed demon at once before
+sig=HUP signal_ends "SIGHUP in a Lua loop" 129 0 1500 -e 'while true do end'
+grep -q "interrupted by SIGHUP" err && passed=$((passed + 1)) || fail "SIGHUP in a Lua loop: $(cat err)"
+sig=HUP signal_ends "SIGHUP in string.find, --safe" 129 2900 6000 --safe -e "$pattern"
+grep -q "SIGHUP, and still busy 3 s later" err && passed=$((passed + 1)) || fail "SIGHUP's grace: $(cat err)"
 
 # ** Bad values *************************************************************
 expect "--max-memory abc" 2 "'--max-memory' expects a size in bytes, or with K, M or G .*got 'abc'" \
