@@ -36,6 +36,7 @@
 
 /* The limits of --safe when no option says otherwise (docs/lua-api.md). */
 #define DEFAULT_MAX_MEMORY (1024.0 * 1024 * 1024)   /* 1 GiB */
+#define LEAST_MAX_MEMORY (1024.0 * 1024)            /* a cap below 1 MiB is a mistake */
 #define DEFAULT_MAX_SECONDS 3600L
 
 static const char *progname = "demon";
@@ -71,8 +72,9 @@ static void usage(FILE *f) {
           "       %s --safe [-e CODE] SCRIPT ...  the same without io, os, debug, binary\n"
           "                                      chunks, C modules or file access (a shared script)\n"
           "         --max-memory SIZE             with --safe: the memory the script may use\n"
-          "                                      (bytes, or with K, M, G; 0: no limit; 1G if not\n"
-          "                                      given); beyond it the script stops, exit status 3\n"
+          "                                      (bytes, or with K, M, G; at least 1M; 0: no limit;\n"
+          "                                      1G if not given); beyond it the script stops,\n"
+          "                                      exit status 3\n"
           "         --max-seconds N               with --safe: the CPU time it may use (whole\n"
           "                                      seconds; 0: no limit; 3600 if not given); beyond\n"
           "                                      it the script stops, exit status 4\n"
@@ -187,6 +189,9 @@ static void read_limits(options *o) {
   if (o->memory < 0)
     usage_error("'--max-memory' expects a size in bytes, or with K, M or G (64M, 1G; 0: no "
                 "limit), got '%s'%s", o->max_memory, "");
+  if (o->memory > 0 && o->memory < LEAST_MAX_MEMORY)   /* 0.5, 1e-300: no cap of 0 bytes */
+    usage_error("'--max-memory' expects at least 1M (or 0: no limit), got '%s'%s",
+                o->max_memory, ": a script needs more to start");
   o->seconds = o->max_seconds ? parse_seconds(o->max_seconds) : DEFAULT_MAX_SECONDS;
   if (o->seconds < 0)
     usage_error("'--max-seconds' expects a whole number of seconds of CPU time (0: no "

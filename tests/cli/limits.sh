@@ -146,6 +146,13 @@ grep -q "SIGHUP, and still busy 3 s later" err && passed=$((passed + 1)) || fail
 expect "--max-memory abc" 2 "'--max-memory' expects a size in bytes, or with K, M or G .*got 'abc'" \
   --safe --max-memory abc -e 'print(1)'
 expect "--max-memory -1M" 2 "got '-1M'" --safe --max-memory -1M -e 'print(1)'
+# a cap under 1 MiB: refused by name (0.5 made a cap of 0 bytes before: exit 1)
+expect "--max-memory 0.5" 2 "'--max-memory' expects at least 1M \(or 0: no limit\), got '0.5'" \
+  --safe --max-memory 0.5 -e 'print(1)'
+expect "--max-memory 1e-300" 2 "expects at least 1M .*got '1e-300'" --safe --max-memory 1e-300 -e 'print(1)'
+expect "--max-memory 1023K" 2 "expects at least 1M .*got '1023K'" --safe --max-memory 1023K -e 'print(1)'
+expect "--max-memory 1M" 0 - --safe --max-memory 1M -e 'print(1)'
+grep -qx 1 out && passed=$((passed + 1)) || fail "--max-memory 1M runs: $(cat out)"
 expect "--max-seconds 1.5" 2 "'--max-seconds' expects a whole number of seconds .*got '1.5'" \
   --safe --max-seconds 1.5 -e 'print(1)'
 expect "--max-seconds with no value" 2 "'--max-seconds' needs an argument" --safe --max-seconds
