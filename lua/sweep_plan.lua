@@ -3,7 +3,8 @@
 -- Nothing here runs or writes anything.
 --
 --   local plan = require "demon.sweep_plan"
---   plan.values("200:2000:200")      --> { "200", "400", ... } | nil, why
+--   plan.values("200:2000:200" [, limit]) --> { "200", "400", ... } | nil, why
+--   plan.MAX_TASKS                   the tasks a sweep may have unless --max-tasks says more
 --   local cfg = plan.parse(args)     -- raises { usage_error = message }
 --   local cfg = plan.normalise{ script =, grid =, seeds =, set =, out = }
 --   plan.tasks(cfg)                  --> { { index, values, seed, name }, ... }
@@ -32,26 +33,49 @@ function M.number_text(v)
   return (string.format("%.10g", v))
 end
 
--- "a:b:step" (inclusive) -> list of strings, or nil and what is wrong.
-local function range(a, b, step)
+-- The tasks a sweep may have (grid points times seeds) unless --max-tasks
+-- allows more: a plan beyond it is a mistake, refused before it is built.
+M.MAX_TASKS = 100000
+
+local function too_many(count, limit, what)
+  return string.format("%.4g %s, more than the %d tasks a sweep may have (--max-tasks N allows more)",
+                       count, what or "tasks", limit)
+end
+
+-- "a:b:step" (inclusive) -> list of strings, or nil and what is wrong;
+-- at most `limit` values.  The count and the values are computed without
+-- overflow: (TO - FROM) / STEP as TO / STEP - FROM / STEP when the
+-- difference is past the largest double.
+local function range(a, b, step, limit)
   local x, y, s = tonumber(a), tonumber(b), tonumber(step)
   if not x then return nil, "FROM '" .. a .. "' is not a number (expected FROM:TO:STEP)" end
   if not y then return nil, "TO '" .. b .. "' is not a number (expected FROM:TO:STEP)" end
   if not s then return nil, "STEP '" .. step .. "' is not a number (expected FROM:TO:STEP)" end
+  if not (x > -math.huge and x < math.huge and y > -math.huge and y < math.huge) then
+    return nil, "FROM and TO must be finite"
+  end
   if not (s > 0 and s < math.huge) then return nil, "STEP must be > 0 and finite" end
   if x > y then return nil, "FROM is above TO, so the range holds no values" end
+  local span = (y - x) / s
+  if span == math.huge then span = y / s - x / s end
+  if not (span + 1 <= limit) then return nil, "the range holds " .. too_many(math.floor(span + 1), limit, "values") end
   local list = {}
-  local n = math.floor((y - x) / s + 1e-9)
-  for i = 0, n do list[#list + 1] = M.number_text(x + i * s) end
+  for i = 0, math.floor(span + 1e-9) do
+    local v = x + i * s
+    if v == math.huge or v == -math.huge or v ~= v then v = 2 * (x / 2 + i * (s / 2)) end
+    list[#list + 1] = M.number_text(v)
+  end
   return list
 end
 
 -- "a:b:step" (inclusive), "v1,v2,...", or one value -> list of strings;
--- or nil and what is wrong with spec.
-function M.values(spec)
+-- or nil and what is wrong with spec.  At most limit values (default
+-- M.MAX_TASKS).
+function M.values(spec, limit)
+  limit = limit or M.MAX_TASKS
   local a, b, step = spec:match("^([^:]*):([^:]*):([^:]*)$")
   if not a then a, b = spec:match("^([^:]*):([^:]*)$"); step = a and "1" end
-  if a then return range(a, b, step) end
+  if a then return range(a, b, step, limit) end
   local list = {}
   for v in spec:gmatch("[^,]+") do list[#list + 1] = v end
   if #list == 0 then return nil, "no values" end
@@ -73,6 +97,8 @@ end
 -- fastest), then every seed.  Each is { index, values = { {key, text} ... },
 -- seed, name }.
 function M.tasks(cfg)
+  local count, limit = M.count(cfg), cfg.max_tasks or M.MAX_TASKS
+  if count > limit then error("demon.sweep: " .. too_many(count, limit), 2) end
   local tasks, point = {}, {}
   local function rec(axis)
     if axis > #cfg.grid then
@@ -88,6 +114,14 @@ function M.tasks(cfg)
   end
   rec(1)
   return tasks
+end
+
+-- How many tasks cfg has: its grid points times its seeds (a float: no
+-- overflow).
+function M.count(cfg)
+  local n = #cfg.seeds + 0.0
+  for _, g in ipairs(cfg.grid) do n = n * #g[2] end
+  return n
 end
 
 function M.result_path(cfg, t) return cfg.out .. "/" .. t.name .. ".dat" end
@@ -126,6 +160,7 @@ end
 M.usage = [=[
 usage: demon sweep SCRIPT [--grid KEY=SPEC]... [--seeds SPEC] [--set KEY=VALUE]...
                           [--out DIR] [--jobs K] [--tasks | --task I] [--demon PATH] [--quiet]
+                          [--max-tasks N]
                           [--slurm [--partition P] [--time T] [--cpus-per-task C]]
        demon merge DIR [-o FILE]
 
@@ -140,6 +175,7 @@ system); --task I runs task I alone (1-based, e.g. $SLURM_ARRAY_TASK_ID).
 --slurm submits the missing tasks to Slurm as one job array (array task I
 is task I; sbatch's --partition, --time and --cpus-per-task passed through),
 prints the job id and returns; logs in DIR/logs/slurm-JOB_I.log.
+A sweep of more than 100000 tasks is refused unless --max-tasks N allows it.
 `demon merge DIR` gathers the results into one table on standard output,
 one block per run, two blank lines apart (gnuplot: `index K` is run K).
 ]=]
@@ -156,7 +192,7 @@ local function grid_option(cfg, v)
   local k, spec = v:match("^([%w_]+)=(.+)$")
   if not k then die("--grid expects KEY=SPEC, got '" .. v .. "'") end
   if k == "seed" or k == "out" then die("--grid: '" .. k .. "' is set by the sweep (use --seeds)") end
-  local list, why = M.values(spec)
+  local list, why = M.values(spec, cfg.max_tasks)
   if not list then die("--grid " .. k .. "=" .. spec .. ": " .. why) end
   cfg.grid[#cfg.grid + 1] = { k, list }
 end
@@ -164,11 +200,12 @@ end
 local function seeds_option(cfg, s)
   cfg.seeds = {}
   if s:match("^%d+$") then
+    if tonumber(s) > cfg.max_tasks then die("--seeds " .. s .. ": " .. too_many(tonumber(s), cfg.max_tasks, "seeds")) end
     for k = 1, tonumber(s) do cfg.seeds[k] = k end
     if #cfg.seeds == 0 then die("--seeds 0: a sweep needs at least one seed") end
     return
   end
-  local list, why = M.values(s)
+  local list, why = M.values(s, cfg.max_tasks)
   if not list then die("--seeds " .. s .. ": " .. why) end
   for _, v in ipairs(list) do
     local seed = whole(v, 0)
@@ -194,6 +231,7 @@ local with_value = {
     cfg.set[#cfg.set + 1] = { k, x }
   end,
   ["--out"] = function(cfg, v) cfg.out = v end,
+  ["--max-tasks"] = function() end,          -- read before the others (M.parse)
   ["--jobs"] = function(cfg, v) cfg.jobs = whole(v, 1) or die("--jobs expects a whole number >= 1") end,
   ["--task"] = function(cfg, v) cfg.task = math.tointeger(tonumber(v)) or die("--task expects a task number") end,
   ["--demon"] = function(cfg, v) cfg.demon = v end,
@@ -219,7 +257,13 @@ end
 -- The command line of `demon sweep` -> cfg; a mistake raises
 -- { usage_error = message }.
 function M.parse(args)
-  local cfg = { grid = {}, set = {}, quiet = false }
+  local cfg = { grid = {}, set = {}, quiet = false, max_tasks = M.MAX_TASKS }
+  -- --max-tasks bounds what --grid and --seeds may expand to: read first
+  for k = 1, #args - 1 do
+    if args[k] == "--max-tasks" then
+      cfg.max_tasks = whole(args[k + 1], 1) or die("--max-tasks expects a whole number >= 1, got '" .. args[k + 1] .. "'")
+    end
+  end
   local i = 1
   while i <= #args do
     local a = short[args[i]] or args[i]
@@ -237,6 +281,7 @@ function M.parse(args)
   if not cfg.script then die("no script given") end
   check_combinations(cfg)
   cfg.seeds = cfg.seeds or { 1 }
+  if M.count(cfg) > cfg.max_tasks then die("the grid and seeds make " .. too_many(M.count(cfg), cfg.max_tasks)) end
   cfg.out = cfg.out or ("out/sweep-" .. (cfg.script:match("([^/]+)%.lua$") or "runs"))
   return cfg
 end
@@ -257,6 +302,7 @@ local function task_words(cfg, i)
   add("--seeds", table.concat(cfg.seeds, ","), true)
   for _, kv in ipairs(cfg.set) do add("--set", kv[1] .. "=" .. kv[2]) end
   add("--out", cfg.out)
+  if cfg.max_tasks and cfg.max_tasks ~= M.MAX_TASKS then add("--max-tasks", tostring(cfg.max_tasks), true) end
   add("--task", tostring(i), true)
   return words
 end

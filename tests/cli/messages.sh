@@ -134,6 +134,30 @@ run sweep work.lua --grid N=1:3:0 --out T
 check "--grid with a step of 0" 2 "demon sweep: --grid N=1:3:0: STEP must be > 0"
 run sweep work.lua --seeds x --out T
 check "--seeds not a number" 2 "demon sweep: --seeds x: "
+# A plan is bounded (100000 tasks unless --max-tasks says more) and its
+# ranges computed without overflow: before, the first grew without end
+# ((TO - FROM) / STEP was inf) and the second grew past 500 MB without
+# finishing (run's 60 s are a hang guard).
+run sweep work.lua --grid "N=-1e308:1e308:1e307" --out T --tasks
+check "--grid across the doubles" 0 ""
+[ "$(wc -l <out)" -eq 21 ] && grep -q "N=-1e+308,-9e+307,.*,9e+307,1e+308'" out && passed=$((passed + 1)) ||
+  { failed=$((failed + 1)); echo "FAIL: --grid across the doubles: 21 values from -1e308 to 1e308: $(head -c 300 out)"; }
+run sweep work.lua --grid N=1:1e12:1 --out T
+check "--grid of 10^12 values" 2 "demon sweep: --grid N=1:1e12:1: the range holds 1e\+12 values, more than the 100000 tasks a sweep may have \(--max-tasks N allows more\)"
+run sweep work.lua --grid N=1:1e300:1e-300 --out T
+check "--grid of a step too small to count" 2 "demon sweep: --grid N=1:1e300:1e-300: the range holds inf values"
+run sweep work.lua --grid N=1:1000:1 --grid M=1:1000:1 --out T
+check "a grid of 10^6 points" 2 "demon sweep: the grid and seeds make 1e\+06 tasks, more than the 100000"
+run sweep work.lua --seeds 1000000000000 --out T
+check "10^12 seeds" 2 "demon sweep: --seeds 1000000000000: 1e\+12 seeds, more than the 100000 tasks"
+run sweep work.lua --grid N=1:3:1 --max-tasks 2 --out T
+check "--max-tasks lower" 2 "demon sweep: --grid N=1:3:1: the range holds 3 values, more than the 2 tasks"
+run sweep work.lua --grid N=1:3:1 --max-tasks 3 --out T --tasks
+check "--max-tasks, enough" 0 ""
+[ "$(grep -c -- "--max-tasks 3 --task" out)" -eq 3 ] && passed=$((passed + 1)) ||
+  { failed=$((failed + 1)); echo "FAIL: each task's command keeps --max-tasks: $(cat out)"; }
+run sweep work.lua --max-tasks 0 --out T
+check "--max-tasks 0" 2 "demon sweep: --max-tasks expects a whole number >= 1, got '0'"
 
 run merge nonexistent
 check "merge of a folder that does not exist" 1 "^demon: demon.sweep.merge: no such folder: nonexistent$" one-line
