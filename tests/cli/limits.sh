@@ -4,12 +4,15 @@
 #     demon.new of 10^9 disks both end with the memory message and exit
 #     status 3, the first with its peak memory near the cap (not the
 #     16 GB it asks for); a sim that fits is made, one that does not is
-#     refused, and so is a sim:add past the cap;
+#     refused, and so is a sim:add past the cap; every allocation outside
+#     Lua (joint flux tables, species matrices, a field's grid, a
+#     histogram's bins, a chain's matrices) is refused by the same budget
+#     before it is made;
 #   - under --safe --max-seconds, Lua code that loops (even catching the
 #     error) and a pathological pattern stuck inside one call of
 #     string.find end with the CPU message and exit status 4 (the last
 #     within 2.5 s of CPU time);
-#   - one SIGTERM ends a script stuck in string.find, with or without
+#   - one SIGTERM (or SIGHUP) ends a script stuck in string.find, with or without
 #     --safe, with 143 after the grace period (3 s), and one that loops
 #     in Lua at once; under --safe a script that catches "interrupted"
 #     still ends within the grace;
@@ -53,6 +56,35 @@ expect "sims left open keep theirs" 3 "demon.new: 100000 particles need about 14
 expect "a string of 32 MiB in 16 MiB" 3 "out of memory" --safe --max-memory 16M -e 'local s = string.rep("x", 2^25)'
 expect "no cap: 0" 0 - --safe --max-memory 0 -e 'local s = string.rep("x", 2^25)'
 
+# Every allocation outside the Lua state is taken from the same budget
+# before it is made (util/budget.h): the engine's tables, a field's grid,
+# a histogram's bins, a chain's matrices.  Each of these ran to success
+# before, far past its cap (the joint flux tables of 3000 + 3000 disks
+# alone are 412 MiB).
+over='out of memory: about .* more is needed, more than the memory limit leaves \(.* of --max-memory'
+expect "the joint flux tables" 3 "demon.new: flux: $over 16 MiB\)" --safe --max-memory 16M \
+  -e "local s = demon.new { species = { { name = 'a', count = 3000 }, { name = 'b', count = 3000 } },
+        packing = 0.05, separators = { { x = 0.5, from = 0.4, to = 1 } }, flux = true }"
+species() { echo "local sp = {} for k = 1, $1 do sp[k] = { name = 's' .. k, count = 1 } end"; }
+# 1024 species: 16 MiB of restitution and contact matrices a sim
+expect "the species matrices, sims left open" 3 "demon.new: $over 64 MiB\)" --safe --max-memory 64M \
+  -e "$(species 1024); local all = {} for i = 1, 8 do all[i] = demon.new { species = sp, packing = 0.01 } end"
+expect "the species matrices, sims closed" 0 - --safe --max-memory 64M \
+  -e "$(species 1024); for i = 1, 8 do demon.new({ species = sp, packing = 0.01 }):close() end"
+expect "a field's grid" 3 "sim:fields: $over 64 MiB\)" --safe --max-memory 64M \
+  -e "$(disks 100); local f = s:fields { nx = 4096, ny = 4096 }"
+hist='require("demon.stats").histogram'
+expect "a histogram's bins" 3 "stats.histogram: $over 16 MiB\)" --safe --max-memory 16M \
+  -e "local h = $hist { lo = 0, hi = 1, bins = 1e8 }"
+# 1.5 MiB each: closed, they give it back
+expect "histograms closed" 0 - --safe --max-memory 16M \
+  -e "for i = 1, 100 do $hist({ lo = 0, hi = 1, bins = 1e5 }):close() end"
+# three layers of 2001 x 2001 doubles: 92 MiB
+expect "a chain's stationary solve" 3 "chain:stationary: $over 48 MiB\)" --safe --max-memory 48M \
+  -e "local c = require('demon.chain').new { n1 = 2, n2 = 2000, rates = function(i, j)
+        return i < 2 and 1 or 0, i > 0 and 1 or 0, j < 2000 and 1 or 0, j > 0 and 1 or 0 end }
+      c:stationary()"
+
 
 # ** CPU time ***************************************************************
 expect "a Lua loop" 4 "stopped: the script used more than 1 s of CPU time \(demon --max-seconds 1\)" \
@@ -70,8 +102,9 @@ else fail "a pattern stuck in string.find: exit $got (expected 4) after $cpu s o
 fi
 
 # ** One SIGTERM ************************************************************
-# signal_ends NAME STATUS MIN_MS MAX_MS ARGS...: start demon, SIGTERM it once
-# 0.5 s later, and check the status and the time it took to end after.
+# signal_ends NAME STATUS MIN_MS MAX_MS ARGS...: start demon, SIGTERM it (or
+# $sig) once 0.5 s later, and check the status and the time it took to end
+# after.
 signal_ends() {
   local name=$1 want=$2 min=$3 max=$4
   shift 4
@@ -80,7 +113,7 @@ signal_ends() {
   sleep 0.5
   local start
   start=$(date +%s%N)
-  kill -TERM "$pid"
+  kill -"${sig:-TERM}" "$pid"
   while kill -0 "$pid" 2>/dev/null && [ $waited -lt 150 ]; do sleep 0.05; waited=$((waited + 1)); done
   local ms=$((($(date +%s%N) - start) / 1000000))
   if kill -0 "$pid" 2>/dev/null; then
@@ -103,11 +136,23 @@ signal_ends "SIGTERM in a Lua loop" 143 0 1500 -e 'while true do end'
 grep -q "interrupted by SIGTERM" err && passed=$((passed + 1)) || fail "SIGTERM in a Lua loop: $(cat err)"
 signal_ends "SIGTERM caught by the script, --safe" 143 2900 6000 \
   --safe -e 'while true do pcall(function() while true do end end) end'
+# SIGHUP (the terminal gone) as SIGTERM: it killed demon at once before
+sig=HUP signal_ends "SIGHUP in a Lua loop" 129 0 1500 -e 'while true do end'
+grep -q "interrupted by SIGHUP" err && passed=$((passed + 1)) || fail "SIGHUP in a Lua loop: $(cat err)"
+sig=HUP signal_ends "SIGHUP in string.find, --safe" 129 2900 6000 --safe -e "$pattern"
+grep -q "SIGHUP, and still busy 3 s later" err && passed=$((passed + 1)) || fail "SIGHUP's grace: $(cat err)"
 
 # ** Bad values *************************************************************
 expect "--max-memory abc" 2 "'--max-memory' expects a size in bytes, or with K, M or G .*got 'abc'" \
   --safe --max-memory abc -e 'print(1)'
 expect "--max-memory -1M" 2 "got '-1M'" --safe --max-memory -1M -e 'print(1)'
+# a cap under 1 MiB: refused by name (0.5 made a cap of 0 bytes before: exit 1)
+expect "--max-memory 0.5" 2 "'--max-memory' expects at least 1M \(or 0: no limit\), got '0.5'" \
+  --safe --max-memory 0.5 -e 'print(1)'
+expect "--max-memory 1e-300" 2 "expects at least 1M .*got '1e-300'" --safe --max-memory 1e-300 -e 'print(1)'
+expect "--max-memory 1023K" 2 "expects at least 1M .*got '1023K'" --safe --max-memory 1023K -e 'print(1)'
+expect "--max-memory 1M" 0 - --safe --max-memory 1M -e 'print(1)'
+grep -qx 1 out && passed=$((passed + 1)) || fail "--max-memory 1M runs: $(cat out)"
 expect "--max-seconds 1.5" 2 "'--max-seconds' expects a whole number of seconds .*got '1.5'" \
   --safe --max-seconds 1.5 -e 'print(1)'
 expect "--max-seconds with no value" 2 "'--max-seconds' needs an argument" --safe --max-seconds

@@ -89,6 +89,25 @@ c.open("'"$tmp"'/no/such/folder/x.dat", { names = { "a" } })'
 check "a library call's mistake: the caller's line, one line" 1 \
   "^demon: \(command line\):2: demon\.columns\.open: .*no/such/folder" one-line
 
+mkdir -p lua
+printf 'local x = 1\ndemon.new { species = { { name = "a", count = 4 } }, pakcing = 0.1 }\n' >lua/mine.lua
+run lua/mine.lua
+check "a script of its own in a folder lua/: one line" 1 "^demon: lua/mine\.lua:2: demon\.new: unknown key" one-line
+
+# A runaway recursion: "stack overflow" and a traceback, in time linear in
+# the depth (several hundred thousand levels; the handler walked every
+# level once per level before, minutes of CPU).  run's 60 s are a hang
+# guard, not a measure.
+recursion='local function f(n) return 1 + f(n + 1) end f(1)'
+run -e "$recursion"
+check "a runaway recursion" 1 "^demon: \(command line\):1: stack overflow" traceback
+run --safe -e "$recursion"
+check "a runaway recursion under --safe" 1 "^demon: \(command line\):1: stack overflow" traceback
+# and a bug of the library deep down is still the library's, with its traceback
+run -e 'local function f(n) if n == 0 then require("demon.columns").header { names = 5 } end
+          return 1 + f(n - 1) end f(150000)'
+check "an error inside lua/*.lua, 150000 levels deep" 1 "^demon: lua/columns\.lua:[0-9]+: " traceback
+
 timeout 20 "$demon" --help >out 2>&1
 if grep -q -- "--traceback" out && grep -q "DEMON_TRACEBACK" out; then passed=$((passed + 1))
 else failed=$((failed + 1)); echo "FAIL: --help names --traceback and DEMON_TRACEBACK"; fi
@@ -115,6 +134,30 @@ run sweep work.lua --grid N=1:3:0 --out T
 check "--grid with a step of 0" 2 "demon sweep: --grid N=1:3:0: STEP must be > 0"
 run sweep work.lua --seeds x --out T
 check "--seeds not a number" 2 "demon sweep: --seeds x: "
+# A plan is bounded (100000 tasks unless --max-tasks says more) and its
+# ranges computed without overflow: before, the first grew without end
+# ((TO - FROM) / STEP was inf) and the second grew past 500 MB without
+# finishing (run's 60 s are a hang guard).
+run sweep work.lua --grid "N=-1e308:1e308:1e307" --out T --tasks
+check "--grid across the doubles" 0 ""
+[ "$(wc -l <out)" -eq 21 ] && grep -q "N=-1e+308,-9e+307,.*,9e+307,1e+308'" out && passed=$((passed + 1)) ||
+  { failed=$((failed + 1)); echo "FAIL: --grid across the doubles: 21 values from -1e308 to 1e308: $(head -c 300 out)"; }
+run sweep work.lua --grid N=1:1e12:1 --out T
+check "--grid of 10^12 values" 2 "demon sweep: --grid N=1:1e12:1: the range holds 1e\+12 values, more than the 100000 tasks a sweep may have \(--max-tasks N allows more\)"
+run sweep work.lua --grid N=1:1e300:1e-300 --out T
+check "--grid of a step too small to count" 2 "demon sweep: --grid N=1:1e300:1e-300: the range holds inf values"
+run sweep work.lua --grid N=1:1000:1 --grid M=1:1000:1 --out T
+check "a grid of 10^6 points" 2 "demon sweep: the grid and seeds make 1e\+06 tasks, more than the 100000"
+run sweep work.lua --seeds 1000000000000 --out T
+check "10^12 seeds" 2 "demon sweep: --seeds 1000000000000: 1e\+12 seeds, more than the 100000 tasks"
+run sweep work.lua --grid N=1:3:1 --max-tasks 2 --out T
+check "--max-tasks lower" 2 "demon sweep: --grid N=1:3:1: the range holds 3 values, more than the 2 tasks"
+run sweep work.lua --grid N=1:3:1 --max-tasks 3 --out T --tasks
+check "--max-tasks, enough" 0 ""
+[ "$(grep -c -- "--max-tasks 3 --task" out)" -eq 3 ] && passed=$((passed + 1)) ||
+  { failed=$((failed + 1)); echo "FAIL: each task's command keeps --max-tasks: $(cat out)"; }
+run sweep work.lua --max-tasks 0 --out T
+check "--max-tasks 0" 2 "demon sweep: --max-tasks expects a whole number >= 1, got '0'"
 
 run merge nonexistent
 check "merge of a folder that does not exist" 1 "^demon: demon.sweep.merge: no such folder: nonexistent$" one-line
