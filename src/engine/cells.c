@@ -37,6 +37,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "sim.h"
+#include "util/budget.h"
 
 /* The cost model above. */
 #define COST_CELL 0.7
@@ -218,15 +219,18 @@ static double *edges_along(int n, double w, double length, int periodic) {
   return e;
 }
 
-/* The chunks n particles on ncell cells can need at most: only a cell's
-   head chunk is ever partly full, and an empty cell holds none, so
-   (n + (LANES - 1) min(ncell, n)) / LANES.  Reserved only while particles
-   are placed; a running grid holds what its gas needs and grows by an
-   eighth when that runs out (cell_move). */
-static long chunks_worst(long n, long ncell) {
-  long busy = ncell < n ? ncell : n;
-  return (n + (LANES - 1) * busy) / LANES + 2;
+/* The pool is sized exactly for a filing: before the particles are filed,
+   each cell's count is made in its head (count_by_position, or by the
+   plans' cells), and a cell of k particles needs ceil(k / LANES) chunks
+   (only its head is ever partly full).  The pool holds that and an eighth
+   more, and grows by an eighth if a crossing or a placing finds it empty. */
+static long chunks_for_counts(const int32_t *count, long ncell) {
+  long need = 0;
+  for (long c = 0; c < ncell; c++) need += (count[c] + LANES - 1) / LANES;
+  return need;
 }
+
+static long pool_size_for(long need) { return need + need / 8 + 16; }
 
 static void chunk_clear(chunk *c) {
   for (int l = 0; l < LANES; l++) {
@@ -246,20 +250,44 @@ static void chunks_reset(cellgrid *g) {
   g->free_chunk = g->ncap > 0 ? 0 : -1;
 }
 
+/* The grid's two big arrays (heads and chunks) are taken from the memory
+   budget (util/budget.h) before they are made, and given back when freed. */
+static void *grid_block(size_t bytes) {
+  if (!util_budget_take(bytes)) return NULL;
+  void *m = big_alloc(bytes);
+  if (!m) util_budget_give(bytes);
+  return m;
+}
+
+static void grid_block_free(void *m, size_t bytes) {
+  if (!m) return;
+  free(m);
+  util_budget_give(bytes);
+}
+
 /* Give the grid nx x ny cells of wx x wy: its heads (not yet filed), its
    edges and its pool of chunks, for as many particles as the records
    hold.  Everything is allocated before anything is freed: out of memory,
    the grid stays as it was and -1 is returned. */
 static int grid_install(dm_sim *s, int nx, int ny, double wx, double wy) {
   cellgrid *g = &s->cells;
-  long ncap = chunks_worst(s->cap > s->n ? s->cap : s->n, (long)nx * ny);
-  int32_t *head = big_alloc((size_t)nx * (size_t)ny * sizeof *head);
-  chunk *chunks = big_alloc((size_t)ncap * sizeof *chunks);
+  long ncell = (long)nx * ny;
+  size_t head_bytes = (size_t)ncell * sizeof(int32_t);
+  int32_t *head = grid_block(head_bytes);
   double *xedge = edges_along(nx, wx, s->width, g->periodic_x);
   double *yedge = edges_along(ny, wy, s->height, g->periodic_y);
+  long ncap = 0;
+  chunk *chunks = NULL;
+  if (head) {   /* the particles as they stand, counted in the new cells */
+    cellgrid shape = {.nx = nx, .ny = ny, .wx = wx, .wy = wy};
+    for (long c = 0; c < ncell; c++) head[c] = 0;
+    for (long i = 0; i < s->n; i++) head[cell_of(&shape, s->b[i].x, s->b[i].y)]++;
+    ncap = pool_size_for(chunks_for_counts(head, ncell));
+    chunks = grid_block((size_t)ncap * sizeof *chunks);
+  }
   if (!head || !chunks || !xedge || !yedge) {
-    free(head);
-    free(chunks);
+    grid_block_free(head, head_bytes);
+    grid_block_free(chunks, (size_t)ncap * sizeof *chunks);
     free(xedge);
     free(yedge);
     return -1;
@@ -270,11 +298,12 @@ static int grid_install(dm_sim *s, int nx, int ny, double wx, double wy) {
   g->wx = wx;
   g->wy = wy;
   g->head = head;
+  g->nhead = ncell;
   g->chunks = chunks;
   g->ncap = ncap;
   g->xedge = xedge;
   g->yedge = yedge;
-  for (long c = 0; c < (long)nx * ny; c++) head[c] = -1;
+  for (long c = 0; c < ncell; c++) head[c] = -1;
   chunks_reset(g);
   return 0;
 }
@@ -298,8 +327,10 @@ int cell_resize(dm_sim *s, int nx, int ny) {
 static int pool_grow(cellgrid *g, long need) {
   if (need <= g->ncap) return 0;
   if (need > INT32_MAX / LANES) return -1;
-  chunk *more = big_grow(g->chunks, (size_t)g->ncap * sizeof *more, (size_t)need * sizeof *more);
+  chunk *more = grid_block((size_t)need * sizeof *more);
   if (!more) return -1;
+  if (g->ncap) memcpy(more, g->chunks, (size_t)g->ncap * sizeof *more);
+  grid_block_free(g->chunks, (size_t)g->ncap * sizeof *more);
   g->chunks = more;
   for (long k = g->ncap; k < need; k++) {
     chunk_clear(&more[k]);
@@ -308,22 +339,6 @@ static int pool_grow(cellgrid *g, long need) {
   g->free_chunk = (int32_t)g->ncap;
   g->ncap = need;
   return 0;
-}
-
-/* Right after a fresh filing (cells_empty, then chunks taken in order),
-   the chunks in use are the first ones: keep those and an eighth more.
-   Out of memory, the pool stays as it was. */
-static void pool_trim(cellgrid *g) {
-  long used = g->free_chunk < 0 ? g->ncap : g->free_chunk;
-  long keep = used + used / 8 + 16;
-  if (keep >= g->ncap) return;
-  chunk *less = big_alloc((size_t)keep * sizeof *less);
-  if (!less) return;
-  memcpy(less, g->chunks, (size_t)keep * sizeof *less);
-  free(g->chunks);
-  g->chunks = less;
-  g->ncap = keep;
-  less[keep - 1].next = -1;
 }
 
 /* A free chunk, the pool grown by an eighth if there is none.  -1 out of
@@ -335,18 +350,13 @@ static int32_t pool_take(cellgrid *g) {
   return f;
 }
 
-/* Room for n particles however they are spread (while they are placed).
-   -1 out of memory. */
-int cell_reserve(dm_sim *s, long n) {
-  return pool_grow(&s->cells, chunks_worst(n, (long)s->cells.nx * s->cells.ny));
-}
-
 void cell_free(cellgrid *g) {
-  free(g->head);
-  free(g->chunks);
+  grid_block_free(g->head, (size_t)g->nhead * sizeof(int32_t));
+  grid_block_free(g->chunks, (size_t)g->ncap * sizeof(chunk));
   free(g->xedge);
   free(g->yedge);
   g->head = NULL;
+  g->nhead = 0;
   g->chunks = NULL;
   g->ncap = 0;
   g->free_chunk = -1;
@@ -354,7 +364,7 @@ void cell_free(cellgrid *g) {
 }
 
 size_t cell_bytes(const cellgrid *g) {
-  return (size_t)g->nx * (size_t)g->ny * sizeof(int32_t) + (size_t)g->ncap * sizeof(chunk);
+  return (size_t)g->nhead * sizeof(int32_t) + (size_t)g->ncap * sizeof(chunk);
 }
 
 static int clamp_index(double q, double w, int n) {
@@ -477,13 +487,23 @@ static void cells_empty(cellgrid *g) {
   chunks_reset(g);
 }
 
+/* Room for filing every particle in the cells that `count` counts (the
+   heads, used as counters): -1 out of memory, the pool as it was. */
+static int pool_fits(cellgrid *g) {
+  long need = chunks_for_counts(g->head, (long)g->nx * g->ny);
+  return need <= g->ncap ? 0 : pool_grow(g, pool_size_for(need));
+}
+
 int cell_rebuild(dm_sim *s) {
   cellgrid *g = &s->cells;
-  if (cell_reserve(s, s->n)) return -1;
+  long ncell = (long)g->nx * g->ny;
+  for (long c = 0; c < ncell; c++) g->head[c] = 0;
+  for (long i = 0; i < s->n; i++) g->head[cell_of(g, s->b[i].x, s->b[i].y)]++;
+  int fail = pool_fits(g);
   cells_empty(g);                            /* the chunks free, in order */
+  if (fail) return -1;
   for (long i = 0; i < s->n; i++)
-    (void)cell_insert(s, (int32_t)i, cell_of(g, s->b[i].x, s->b[i].y));   /* reserved */
-  pool_trim(g);
+    (void)cell_insert(s, (int32_t)i, cell_of(g, s->b[i].x, s->b[i].y));   /* room made */
   return 0;
 }
 
@@ -517,19 +537,22 @@ void cell_order(const dm_sim *s, int32_t *order) {
    of memory. */
 int cell_restore(dm_sim *s, const int32_t *order) {
   cellgrid *g = &s->cells;
-  if (cell_reserve(s, s->n)) return -1;
+  long ncell = (long)g->nx * g->ny;
+  for (long c = 0; c < ncell; c++) g->head[c] = 0;
+  for (long i = 0; i < s->n; i++) g->head[plan_cell(g, &s->p[i])]++;
+  int fail = pool_fits(g);
   cells_empty(g);                            /* the chunks free, in order */
+  if (fail) return -1;
   for (long a = 0, b; a < s->n; a = b) {
     int cell = plan_cell(g, &s->p[order[a]]);
     for (b = a + 1; b < s->n && plan_cell(g, &s->p[order[b]]) == cell; b++) continue;
     long k = b - a, nchunk = (k + LANES - 1) / LANES, first = k - LANES * (nchunk - 1);
     for (long q = nchunk - 1; q >= 0; q--) {
       long from = q == 0 ? a : a + first + LANES * (q - 1), to = q == 0 ? a + first : from + LANES;
-      for (long m = from; m < to; m++)   /* reserved: no failure */
+      for (long m = from; m < to; m++)   /* room made: no failure */
         (void)link_first(s, order[m], s->p[order[m]].cx, s->p[order[m]].cy, 0);
     }
   }
-  pool_trim(g);
   return 0;
 }
 

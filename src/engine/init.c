@@ -67,7 +67,8 @@ static void put(dm_sim *s, long i, double x, double y) {
   s->b[i].x = x;
   s->b[i].y = y;
   s->b[i].t = s->now;
-  (void)cell_insert(s, (int32_t)i, cell_of(&s->cells, x, y));   /* reserved: init_place */
+  if (cell_insert(s, (int32_t)i, cell_of(&s->cells, x, y)))
+    s->out_of_memory = 1;                    /* init_place says so */
 }
 
 static int random_spot(dm_sim *s, int k, int compartment, double *x, double *y) {
@@ -187,8 +188,7 @@ static long random_fill(dm_sim *s, long first, long count, int compartment, int 
 
 /* Place particles first .. first+count-1, whose species are set; the
    particles before `first` are in place and filed in the cells. */
-dm_status init_place(dm_sim *s, long first, long count, int compartment) {
-  if (cell_reserve(s, first + count)) return sim_fail(s, DM_ENOMEM, "out of memory");
+static dm_status place(dm_sim *s, long first, long count, int compartment) {
   for (long i = first; i < first + count; i++) s->p[i].cx = CELL_UNFILED;
   int fresh = first == 0, stuck = 0;
   if (!fresh || packing_of(s) <= RANDOM_UP_TO) {
@@ -201,6 +201,18 @@ dm_status init_place(dm_sim *s, long first, long count, int compartment) {
                       "the region is too full", s->species[stuck].name, PLACE_TRIES);
   }
   return lattice(s, first, count, compartment);
+}
+
+/* Out of memory for the cells' chunks while placing, those placed are
+   taken out again: the particles before `first` stand as they were. */
+dm_status init_place(dm_sim *s, long first, long count, int compartment) {
+  s->out_of_memory = 0;
+  dm_status st = place(s, first, count, compartment);
+  if (!s->out_of_memory) return st;
+  s->out_of_memory = 0;
+  for (long i = first; i < first + count; i++)
+    if (s->p[i].cx != CELL_UNFILED) cell_unlink(s, (int32_t)i);
+  return sim_fail(s, DM_ENOMEM, "out of memory");
 }
 
 /* Maxwellian velocities at temperature T (each component Gaussian with

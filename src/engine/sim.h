@@ -120,6 +120,7 @@ typedef struct {
   double wx, wy;        /* cell size */
   int periodic_x, periodic_y;
   int32_t *head;        /* first chunk of each cell, -1 if empty */
+  long nhead;           /* heads allocated (nx ny when installed) */
   chunk *chunks;        /* the pool of chunks, ncap of them */
   long ncap;
   int32_t free_chunk;   /* the first unused chunk, linked by next */
@@ -451,7 +452,6 @@ int cell_rebuild(dm_sim *s);
 void cell_refile(dm_sim *s);
 void cell_sync_all(dm_sim *s);
 long cell_count(const cellgrid *g, int cell);
-int cell_reserve(dm_sim *s, long n);
 static inline void cell_sync(dm_sim *s, int32_t i) {
   const body *b = &s->b[i];
   chunk *c = &s->cells.chunks[b->slot / LANES];

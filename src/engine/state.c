@@ -505,12 +505,12 @@ static int grid_fits(int n, double w, int periodic, double max_diameter) {
    loaded grid finer than that is refused before it is allocated (one disk
    could otherwise ask for 32768 x 32768 cells, 4 GiB). */
 static const char *grid_within_cap(const dm_sim *s, long n) {
-  dm_sim probe = *s;                  /* cell_choose writes only probe.cells */
-  probe.n = n;
-  probe.max_diameter = 0;             /* the grid's floor is checked apart */
-  probe.cell_size_request = DBL_MIN;
-  cell_choose(&probe);
-  if (s->cells.nx > probe.cells.nx || s->cells.ny > probe.cells.ny)
+  dm_sim finest = *s;                 /* cell_choose writes only finest.cells */
+  finest.n = n;
+  finest.max_diameter = 0;            /* the grid's floor is checked apart */
+  finest.cell_size_request = DBL_MIN;
+  cell_choose(&finest);
+  if (s->cells.nx > finest.cells.nx || s->cells.ny > finest.cells.ny)
     return "bad cell grid (finer than the engine makes for its particles)";
   return NULL;
 }

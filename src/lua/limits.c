@@ -32,9 +32,10 @@
 #include "util/budget.h"
 
 /* What demon.new and sim:add assume before the engine says:
-   docs/performance.md measures about 150 bytes a particle.  The exact
-   count charged afterwards may be a little more (a dense gas's cells). */
-#define ESTIMATED_BYTES_PER_PARTICLE 150
+   docs/performance.md measures 230-245 bytes a particle (two 64-byte
+   records and the cells' chunks, which the cost model keeps under 112
+   bytes).  The exact count is charged as the engine allocates. */
+#define ESTIMATED_BYTES_PER_PARTICLE 240
 
 typedef struct {
   size_t limit;              /* bytes */

@@ -38,9 +38,9 @@ else fail "the memory bomb: exit $got (expected 3), peak $rss_kib KiB; $(cat err
 fi
 
 disks() { echo "local s = demon.new { species = { { name = 'a', count = $1 } }, packing = 0.01 }"; }
-expect "10^9 disks, at the default cap" 3 "demon.new: 1000000000 particles need about 139.7 GiB, more than the memory limit leaves \(.* of --max-memory 1 GiB\)" \
+expect "10^9 disks, at the default cap" 3 "demon.new: 1000000000 particles need about 223.5 GiB, more than the memory limit leaves \(.* of --max-memory 1 GiB\)" \
   --safe -e "$(disks 1000000000)"
-expect "10^6 disks in 64 MiB" 3 "demon.new: 1000000 particles need about 143.1 MiB" \
+expect "10^6 disks in 64 MiB" 3 "demon.new: 1000000 particles need about 228.9 MiB" \
   --safe --max-memory 64M -e "$(disks 1000000)"
 expect "10^4 disks in 64 MiB" 0 - --safe --max-memory 64M -e "$(disks 10000); print(s:count())"
 grep -qx 10000 out && passed=$((passed + 1)) || fail "10^4 disks: $(cat out)"
@@ -48,10 +48,10 @@ expect "sim:add past the cap" 3 "sim:add: 1000000 particles need about" \
   --safe --max-memory 64M -e "$(disks 10000); s:add { species = 'a', count = 20000 }; print(s:count())
                               s:add { species = 'a', count = 1000000 }"
 grep -qx 30000 out && passed=$((passed + 1)) || fail "sim:add within the cap: $(cat out)"
-# 15 MiB each: two fit in 32 MiB, so the third needs the first one's share back
+# 23 MiB each: one fits in 32 MiB, so the second needs the first one's share back
 expect "sims closed free their share" 0 - --safe --max-memory 32M \
   -e "for i = 1, 6 do $(disks 100000); s:close() end"
-expect "sims left open keep theirs" 3 "demon.new: 100000 particles need about 14.31 MiB" \
+expect "sims left open keep theirs" 3 "demon.new: 100000 particles need about 22.89 MiB" \
   --safe --max-memory 32M -e "local all = {} for i = 1, 6 do $(disks 100000); all[i] = s end"
 expect "a string of 32 MiB in 16 MiB" 3 "out of memory" --safe --max-memory 16M -e 'local s = string.rep("x", 2^25)'
 expect "no cap: 0" 0 - --safe --max-memory 0 -e 'local s = string.rep("x", 2^25)'
