@@ -71,7 +71,7 @@ static inline unsigned chunk_scalar(const chunk *c, const probe *pr, double sx, 
                                     double dt[LANES], const int falling) {
   double ax = pr->ax - sx, ay = pr->ay - sy;
   unsigned mask = 0;
-  for (int l = 0; l < LANES; l++) {
+  for (int l = 0; l < c->n; l++) {   /* the lanes in use: the others are NaN */
     dt[l] = lane_time(c, l, pr, ax, ay, falling);
     mask |= (unsigned)(dt[l] <= pr->bound) << l;
   }
