@@ -15,7 +15,7 @@
 ** Prefixes: dm_ public (demon.h), and one per file for internals (the
 ** inline helpers of this header carry the prefix of the file they belong to):
 **   body_/big_/kin_/flight_/fly_ particles.c   geo_ geometry.c   cal_ calendar.c
-**   cell_/plan_ cells.c   coll_ collide.c   ev_/guard_ events.c   init_ init.c
+**   cell_/plan_ cells.c   search_ search.c   coll_ collide.c   ev_/guard_ events.c   init_ init.c
 **   gate_/gates_/share_/shares_ gates.c   fields_ fields.c   sim_ sim.c
 **   order_ order.c   state_ state.c   (config.c, change.c and observe.c: dm_ only)
 */
