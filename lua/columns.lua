@@ -182,9 +182,11 @@ end
 function M.read(path)
   local f, err = io.open(path, "r")
   if not f then error("demon.columns.read: " .. err, 2) end
+  local text = f:read("a")
+  f:close()
   local t = { params = {}, order = {}, names = {}, rows = {}, columns = {} }
   local comments = {}
-  for line in f:lines() do
+  for line in text:gmatch("([^\n]*)\n?") do
     if line:match("^%s*#") then
       local body = line:gsub("^%s*#%s?", "")
       local k, v = body:match("^([%w_%.%-]+) = (.*)$")
@@ -200,7 +202,15 @@ function M.read(path)
       t.rows[#t.rows + 1] = row
     end
   end
-  f:close()
+  -- demon ends every row with its newline, the last one too (and writes a
+  -- whole file at once, a series a row at a time): a file of demon's
+  -- whose text does not end so was cut in the middle of a row, by a full
+  -- disk or a killed writer, and its last number may be a shorter one.
+  if t.params.demon ~= nil and #text > 0 and text:sub(-1) ~= "\n" then
+    error(string.format("demon.columns.read: %s: its last line is cut (no newline at its end): " ..
+                        "the file was not written to its end (a full disk, or a writer killed); " ..
+                        "drop that line to keep the rest", path), 2)
+  end
   t.title = comments[1]
   local last = comments[#comments]
   if last then for name in last:gmatch("%S+") do t.names[#t.names + 1] = name end end
