@@ -64,6 +64,9 @@ void demon_sigint_release(void);
    hook that raises "interrupted" at its next instruction (unless
    deferred).  One place for both the demon command and the view. */
 void demon_interrupt_target(lua_State *L);
+/* coroutine.resume and coroutine.wrap that a signal reaches inside the
+   coroutine too (after luaL_openlibs). */
+void demon_coroutine_targets(lua_State *L);
 void demon_interrupt_by(int sig);
 /* Raise the "interrupted" error in L, clearing the flag and the hook. */
 int demon_interrupt_error(lua_State *L);

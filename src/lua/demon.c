@@ -64,6 +64,7 @@ int luaopen_demon(lua_State *L) {
 /* Raises on failure (the prelude runs): call it in protected mode. */
 void demon_openlibs(lua_State *L) {
   luaL_openlibs(L);
+  demon_coroutine_targets(L);
   dl_report_init(L);
   luaL_getsubtable(L, LUA_REGISTRYINDEX, LUA_PRELOAD_TABLE);
   lua_pushcfunction(L, luaopen_demon);

@@ -45,6 +45,7 @@
 #include <unistd.h>
 #include <errno.h>
 #include <lauxlib.h>
+#include <lualib.h>
 #include "binding.h"
 #include "util/clock.h"
 
@@ -159,9 +160,12 @@ void demon_interrupt_by(int sig) {
   raise_soon();
 }
 
+static unsigned long interrupts_raised = 0;   /* by demon_interrupt_error, ever */
+
 int demon_interrupt_error(lua_State *L) {
   int sig = demon_interrupted;
   demon_interrupted = 0;
+  interrupts_raised++;
   settle_hook(L);
   demon_signal_acted_on(sig);
   if (sig == SIGXCPU) return luaL_error(L, "%s", cpu_message);
@@ -212,6 +216,99 @@ void demon_sigint_release(void) {
   set_handler(SIGINT, SIG_DFL, 0);
   set_handler(SIGTERM, SIG_DFL, 0);
   set_handler(SIGHUP, SIG_DFL, 0);
+}
+
+/* ** Coroutines ********************************************************
+** A signal's hook goes into the target thread only, and a coroutine is a
+** thread of its own: a loop inside one would run on until the grace ran
+** out.  So coroutine.resume and coroutine.wrap are replaced by versions
+** that make the coroutine the target while it runs and put the resumer
+** back when it yields or ends.  An interrupt raised inside a coroutine
+** ends it, and its resumer raises the same error in turn, up to the main
+** script: the coroutine cannot swallow a Ctrl-C by ignoring what resume
+** returns.  The rest is lcorolib's: the same results and messages. */
+
+/* Resume co with the n values on top of L: results (or the error) on L,
+   their count returned, -1 after an error (its message on top). */
+static int resume_as_target(lua_State *L, lua_State *co, int n) {
+  if (!lua_checkstack(co, n)) {
+    lua_pushliteral(L, "too many arguments to resume");
+    return -1;
+  }
+  lua_xmove(L, co, n);
+  lua_State *was = watched;
+  unsigned long raised = interrupts_raised;
+  watched = co;
+  if (demon_interrupted && !deferred) raise_soon();   /* a signal the resumer had not met */
+  int nres, status = lua_resume(co, L, n, &nres);
+  watched = was;
+  if (demon_interrupted && !deferred) raise_soon();   /* met by neither yet: the resumer's */
+  if (status == LUA_OK || status == LUA_YIELD) {
+    if (!lua_checkstack(L, nres + 1)) {
+      lua_pop(co, nres);
+      lua_pushliteral(L, "too many results to resume");
+      return -1;
+    }
+    lua_xmove(co, L, nres);
+    return nres;
+  }
+  lua_xmove(co, L, 1);                        /* the error */
+  if (interrupts_raised != raised) {          /* an interrupt ended it: on up */
+    lua_resetthread(co);
+    lua_error(L);
+  }
+  return -1;
+}
+
+static int co_resume(lua_State *L) {
+  lua_State *co = lua_tothread(L, 1);
+  luaL_argexpected(L, co, 1, "coroutine");
+  int r = resume_as_target(L, co, lua_gettop(L) - 1);
+  if (r < 0) {
+    lua_pushboolean(L, 0);
+    lua_insert(L, -2);
+    return 2;
+  }
+  lua_pushboolean(L, 1);
+  lua_insert(L, -(r + 1));
+  return r + 1;
+}
+
+static int co_wrapped(lua_State *L) {
+  lua_State *co = lua_tothread(L, lua_upvalueindex(1));
+  int r = resume_as_target(L, co, lua_gettop(L));
+  if (r >= 0) return r;
+  int status = lua_status(co);
+  if (status != LUA_OK && status != LUA_YIELD) {   /* an error: close its variables */
+    lua_resetthread(co);
+    lua_xmove(co, L, 1);
+  }
+  if (lua_type(L, -1) == LUA_TSTRING) {        /* the error's place, as lcorolib adds it */
+    luaL_where(L, 1);
+    lua_insert(L, -2);
+    lua_concat(L, 2);
+  }
+  return lua_error(L);
+}
+
+static int co_wrap(lua_State *L) {
+  luaL_checktype(L, 1, LUA_TFUNCTION);
+  lua_State *co = lua_newthread(L);
+  lua_pushvalue(L, 1);
+  lua_xmove(L, co, 1);
+  lua_pushcclosure(L, co_wrapped, 1);
+  return 1;
+}
+
+void demon_coroutine_targets(lua_State *L) {
+  lua_getglobal(L, LUA_COLIBNAME);
+  if (lua_istable(L, -1)) {
+    lua_pushcfunction(L, co_resume);
+    lua_setfield(L, -2, "resume");
+    lua_pushcfunction(L, co_wrap);
+    lua_setfield(L, -2, "wrap");
+  }
+  lua_pop(L, 1);
 }
 
 /* ** The CPU limit ***************************************************** */

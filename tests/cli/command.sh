@@ -42,6 +42,22 @@ expect "a script that succeeds" 0 "^done$" -e 'local s = demon.new { species = {
   s:run { per_particle = 2 }; print("done")'
 expect "bench is a subcommand" 0 "usage: demon bench" bench --help
 
+# sigint_and_wait NAME PID TENTHS WHAT: Ctrl-C to PID, then wait until it is
+# gone (at most TENTHS tenths of a second: a hang guard, WHAT in the
+# message); its exit status in $got, or a failure if it is still there.
+sigint_and_wait() {
+  local name=$1 pid=$2 limit=$3 what=$4 waited=0
+  kill -INT "$pid"
+  while kill -0 "$pid" 2>/dev/null && [ $waited -lt "$limit" ]; do sleep 0.1; waited=$((waited + 1)); done
+  if kill -0 "$pid" 2>/dev/null; then
+    kill -KILL "$pid"
+    failed=$((failed + 1)); echo "FAIL: $name: still running $what after Ctrl-C"
+    return 1
+  fi
+  wait "$pid"
+  got=$?
+}
+
 # Ctrl-C: once in the engine, once in Lua code.  Each must stop the
 # script with "interrupted" and exit status 130 (128 + SIGINT), quickly.
 interrupt() {
@@ -49,16 +65,7 @@ interrupt() {
   "$demon" -e "$code" >"$tmp/out" 2>"$tmp/err" &
   local pid=$!
   sleep 1
-  kill -INT "$pid"
-  local waited=0
-  while kill -0 "$pid" 2>/dev/null && [ $waited -lt 50 ]; do sleep 0.1; waited=$((waited + 1)); done
-  if kill -0 "$pid" 2>/dev/null; then
-    kill -KILL "$pid"
-    failed=$((failed + 1)); echo "FAIL: $name: still running 5 s after Ctrl-C"
-    return
-  fi
-  wait "$pid"
-  local got=$?
+  sigint_and_wait "$name" "$pid" 50 "5 s" || return
   if [ "$got" -eq 130 ] && grep -q "interrupted" "$tmp/err"; then passed=$((passed + 1))
   else failed=$((failed + 1)); echo "FAIL: $name: exit status $got"; cat "$tmp/err"; fi
 }
@@ -69,5 +76,37 @@ interrupt "Ctrl-C in Lua" 'while true do end'
 interrupt "Ctrl-C in a call between chunks" \
   'local s = demon.new { species = { { name = "a", count = 50 } }, packing = 0.2 }
    s:run { per_particle = 1e9, every = 1, call = function() for i = 1, 1e6 do end end }'
+
+# Ctrl-C in a loop inside a coroutine: the coroutine is the signal's target
+# while it runs, so the hook raises "interrupted" there at once — not the
+# grace's "still busy ... s later" that ends the process with nothing
+# flushed — and the error goes on up through resume, which cannot swallow
+# it.  The script says when it loops; the test waits for that, not for a
+# time, and a row a file holds in its buffer reaches the disk.
+interrupt_coroutine() {
+  local name=$1 code=$2
+  rm -f "$tmp/out" "$tmp/err" "$tmp/rows"
+  "$demon" -e "${code//ROWS/$tmp/rows}" >"$tmp/out" 2>"$tmp/err" &
+  local pid=$! waited=0
+  while ! grep -q '^looping$' "$tmp/out" 2>/dev/null && kill -0 "$pid" 2>/dev/null && [ $waited -lt 600 ]; do
+    sleep 0.1; waited=$((waited + 1))
+  done
+  sigint_and_wait "$name" "$pid" 600 "a minute" || return
+  if [ "$got" -eq 130 ] && grep -qx "demon: interrupted" "$tmp/err" && grep -qx "row 1" "$tmp/rows"; then
+    passed=$((passed + 1))
+  else
+    failed=$((failed + 1)); echo "FAIL: $name: exit status $got, rows '$(cat "$tmp/rows" 2>/dev/null)'"; cat "$tmp/err"
+  fi
+}
+loop='io.stdout:write("looping\n") io.stdout:flush() while true do end'
+interrupt_coroutine "Ctrl-C in a loop inside coroutine.wrap" \
+  "local f = io.open('ROWS', 'w') f:write('row 1\n')
+   coroutine.wrap(function() $loop end)()"
+interrupt_coroutine "Ctrl-C inside a coroutine whose resume is not looked at" \
+  "local f = io.open('ROWS', 'w') f:write('row 1\n')
+   coroutine.resume(coroutine.create(function() $loop end)) while true do end"
+interrupt_coroutine "Ctrl-C two coroutines deep" \
+  "local f = io.open('ROWS', 'w') f:write('row 1\n')
+   coroutine.wrap(function() coroutine.wrap(function() $loop end)() end)()"
 
 finish command
