@@ -71,14 +71,27 @@ int rec_write(const char *path, const rec_record *r, char *err, size_t errlen) {
 
 /* ** Reading *************************************************************/
 
+/* A whole number >= 1 that fits, in decimal, ending at a space or the end
+   (*next: past it); -1 otherwise. */
+static int get_count(const char *value, long long *x, const char **next) {
+  char *end;
+  if (*value < '0' || *value > '9') return -1;
+  errno = 0;
+  *x = strtoll(value, &end, 10);
+  if (errno == ERANGE || *x < 1 || (*end != ' ' && *end != '\0')) return -1;
+  *next = *end == ' ' ? end + 1 : end;
+  return 0;
+}
+
+/* "none", or as put_mark writes it: 16 hex digits, then two counts. */
 static int get_mark(const char *value, rec_mark *m) {
-  unsigned long long fp;
-  long long call, save;
-  char tail;
   m->valid = 0;
   if (strcmp(value, "none") == 0) return 0;
-  if (sscanf(value, "%16llx %lld %lld %c", &fp, &call, &save, &tail) != 3 || call < 1 || save < 1)
-    return -1;
+  if (strspn(value, "0123456789abcdef") != 16 || value[16] != ' ') return -1;
+  unsigned long long fp = strtoull(value, NULL, 16);
+  long long call, save;
+  const char *rest = value + 17;
+  if (get_count(rest, &call, &rest) || get_count(rest, &save, &rest) || *rest != '\0') return -1;
   m->fp = fp;
   m->next_call = call;
   m->next_save = save;
@@ -106,10 +119,13 @@ static int get_line(char *line, rec_record *r, unsigned *seen) {
   unsigned long long fp;
   char tail;
   switch (k) {
-  case 0:
-    if (strlen(value) >= sizeof r->unit) return -1;
-    strcpy(r->unit, value);
-    return 0;
+  case 0:                                    /* one of the driver's units */
+    for (int u = 0; u < DM_NUNITS; u++)
+      if (strcmp(value, dm_run_unit_name((dm_run_unit)u)) == 0 && strlen(value) < sizeof r->unit) {
+        strcpy(r->unit, value);
+        return 0;
+      }
+    return -1;
   case 1: return get_number(value, &r->start);
   case 2: return get_number(value, &r->amount);
   case 3: return get_number(value, &r->every);

@@ -220,6 +220,26 @@ timeout 20 "$demon" resume.lua r2.demon >/dev/null 2>err.txt
 got=$?
 [ "$got" -eq 1 ] && grep -q "sim:run: resume: r2.demon.run:7: not a line of a demon run record" err.txt && ok ||
   fail "resume with a bad record: exit $got: $(cat err.txt)"
+# Forged lines the reader must not take: a count past 2^63 (it was read as
+# its first digits), a fingerprint of 17 digits, a count of 0, a unit the
+# driver does not know.
+forged=1
+for edit in 's/^current \([0-9a-f]*\) .*/current \1 99999999999999999999 1/' \
+            's/^current \([0-9a-f]*\) /current \10 /' \
+            's/^current \([0-9a-f]*\) [0-9]* /current \1 0 /' \
+            's/^unit .*/unit bogus/'; do
+  cp r.demon rf$forged.demon
+  sed "$edit" r.demon.run >rf$forged.demon.run
+  if cmp -s r.demon.run rf$forged.demon.run; then
+    fail "forged record $forged: the edit '$edit' changed nothing (the record's layout changed?)"
+  else
+    timeout 20 "$demon" resume.lua rf$forged.demon >/dev/null 2>err.txt
+    got=$?
+    [ "$got" -eq 1 ] && grep -q "rf$forged.demon.run:[0-9]*: not a line of a demon run record" err.txt && ok ||
+      fail "resume with a forged record ($edit): exit $got: $(cat err.txt)"
+  fi
+  forged=$((forged + 1))
+done
 cp r.demon r3.demon
 timeout 20 "$demon" resume.lua r3.demon >/dev/null 2>err.txt
 got=$?
