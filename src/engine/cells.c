@@ -220,8 +220,8 @@ static double *edges_along(int n, double w, double length, int periodic) {
 }
 
 /* The pool is sized exactly for a filing: before the particles are filed,
-   each cell's count is made in its head (count_by_position, or by the
-   plans' cells), and a cell of k particles needs ceil(k / LANES) chunks
+   each cell's count is made in its head (by position, or by the plans'
+   cells: count_into), and a cell of k particles needs ceil(k / LANES) chunks
    (only its head is ever partly full).  The pool holds that and an eighth
    more, and grows by an eighth if a crossing or a placing finds it empty. */
 static long chunks_for_counts(const int32_t *count, long ncell) {
@@ -231,6 +231,14 @@ static long chunks_for_counts(const int32_t *count, long ncell) {
 }
 
 static long pool_size_for(long need) { return need + need / 8 + 16; }
+
+/* Each cell's particles counted in count[] (the heads before the filing):
+   by where the bodies stand in grid g, or by the cells of the plans. */
+static void count_into(const dm_sim *s, const cellgrid *g, int32_t *count, int by_plan) {
+  for (long c = 0; c < (long)g->nx * g->ny; c++) count[c] = 0;
+  for (long i = 0; i < s->n; i++)
+    count[by_plan ? plan_cell(g, &s->p[i]) : cell_of(g, s->b[i].x, s->b[i].y)]++;
+}
 
 static void chunk_clear(chunk *c) {
   for (int l = 0; l < LANES; l++) {
@@ -280,8 +288,7 @@ static int grid_install(dm_sim *s, int nx, int ny, double wx, double wy) {
   chunk *chunks = NULL;
   if (head) {   /* the particles as they stand, counted in the new cells */
     cellgrid shape = {.nx = nx, .ny = ny, .wx = wx, .wy = wy};
-    for (long c = 0; c < ncell; c++) head[c] = 0;
-    for (long i = 0; i < s->n; i++) head[cell_of(&shape, s->b[i].x, s->b[i].y)]++;
+    count_into(s, &shape, head, 0);
     ncap = pool_size_for(chunks_for_counts(head, ncell));
     chunks = grid_block((size_t)ncap * sizeof *chunks);
   }
@@ -487,21 +494,21 @@ static void cells_empty(cellgrid *g) {
   chunks_reset(g);
 }
 
-/* Room for filing every particle in the cells that `count` counts (the
-   heads, used as counters): -1 out of memory, the pool as it was. */
-static int pool_fits(cellgrid *g) {
+/* Count the particles into the heads, grow the pool if they need more
+   chunks than it has, and empty every cell (the chunks free, in order):
+   the first step of a filing.  -1 out of memory, the pool as it was. */
+static int start_filing(dm_sim *s, int by_plan) {
+  cellgrid *g = &s->cells;
+  count_into(s, g, g->head, by_plan);
   long need = chunks_for_counts(g->head, (long)g->nx * g->ny);
-  return need <= g->ncap ? 0 : pool_grow(g, pool_size_for(need));
+  int fail = need > g->ncap && pool_grow(g, pool_size_for(need));
+  cells_empty(g);
+  return fail ? -1 : 0;
 }
 
 int cell_rebuild(dm_sim *s) {
   cellgrid *g = &s->cells;
-  long ncell = (long)g->nx * g->ny;
-  for (long c = 0; c < ncell; c++) g->head[c] = 0;
-  for (long i = 0; i < s->n; i++) g->head[cell_of(g, s->b[i].x, s->b[i].y)]++;
-  int fail = pool_fits(g);
-  cells_empty(g);                            /* the chunks free, in order */
-  if (fail) return -1;
+  if (start_filing(s, 0)) return -1;
   for (long i = 0; i < s->n; i++)
     (void)cell_insert(s, (int32_t)i, cell_of(g, s->b[i].x, s->b[i].y));   /* room made */
   return 0;
@@ -537,12 +544,7 @@ void cell_order(const dm_sim *s, int32_t *order) {
    of memory. */
 int cell_restore(dm_sim *s, const int32_t *order) {
   cellgrid *g = &s->cells;
-  long ncell = (long)g->nx * g->ny;
-  for (long c = 0; c < ncell; c++) g->head[c] = 0;
-  for (long i = 0; i < s->n; i++) g->head[plan_cell(g, &s->p[i])]++;
-  int fail = pool_fits(g);
-  cells_empty(g);                            /* the chunks free, in order */
-  if (fail) return -1;
+  if (start_filing(s, 1)) return -1;
   for (long a = 0, b; a < s->n; a = b) {
     int cell = plan_cell(g, &s->p[order[a]]);
     for (b = a + 1; b < s->n && plan_cell(g, &s->p[order[b]]) == cell; b++) continue;

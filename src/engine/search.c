@@ -29,6 +29,7 @@
 ** once, at the first search, from what the processor offers, or forced
 ** (dm_simd_select, the environment variable DEMON_SIMD).
 */
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include "sim.h"
@@ -290,10 +291,12 @@ int dm_simd_paths(const char **names, int max) {
   return n;
 }
 
+/* The names of the table, "avx512, avx2, scalar": for messages. */
 const char *dm_simd_known(void) {
-#if SEARCH_X86
-  return "avx512, avx2, scalar";
-#else
-  return "scalar";
-#endif
+  static char known[64];
+  if (!known[0])
+    for (int k = 0; k < NPATHS; k++)
+      snprintf(known + strlen(known), sizeof known - strlen(known), "%s%s", k ? ", " : "",
+               paths[k].name);
+  return known;
 }
