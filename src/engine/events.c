@@ -86,11 +86,29 @@ static inline probe probe_start(const dm_sim *s, int32_t i) {
   return pr;
 }
 
+/* Is the partner a search found, in one of its cells, met through a
+   separator?  (Each cell appears once in a set: the grid has at least
+   three cells along a periodic side.) */
+static int found_blocked(const dm_sim *s, const probe *pr, const cell_set *cs) {
+  int cell = plan_cell(&s->cells, &s->p[pr->best]);
+  for (int k = 0; k < cs->n; k++)
+    if (cs->cell[k] == cell)
+      return ev_blocked(s, &s->b[pr->self], &s->b[pr->best], cs->sx[k], cs->sy[k], pr->bound);
+  return 0;
+}
+
 /* Look for a sooner collision of i with the particles of a set of cells
-   (i stands at its clock), keeping the one it already has if sooner. */
+   (i stands at its clock), keeping the one it already has if sooner.  The
+   running-minimum search finds the soonest contact of all; a separator
+   between the two (rare: the pair must straddle it) sends the search
+   again through the path that refuses such contacts one by one. */
 static void scan_cells(dm_sim *s, int32_t i, const cell_set *cs) {
   probe pr = probe_start(s, i);
-  (s->gravity == 0 ? search_flat : search_falling)(s, &pr, cs);
+  (s->gravity == 0 ? search_flat_least : search_falling_least)(s, &pr, cs);
+  if (pr.best >= 0 && s->nsep > 0 && found_blocked(s, &pr, cs)) {
+    pr = probe_start(s, i);
+    (s->gravity == 0 ? search_flat : search_falling)(s, &pr, cs);
+  }
   if (pr.best >= 0) {
     plan *pi = &s->p[i];
     pi->t_coll = pr.t0 + pr.bound;

@@ -20,6 +20,15 @@
 ** the form that loses no digits when the disks are close; a pair already
 ** touching or overlapping by round-off (c <= 0) meets at once, dt = 0.
 **
+** Two searches use it.  The one every search takes (search_*_least)
+** computes every lane's time, root and all, and keeps in each lane the
+** soonest (time, number) it has seen: no branch at all between the
+** chunks, and one reduction at the end.  The other tests the cheap
+** conditions first and looks at the few lanes that pass one by one
+** (take): it refuses a contact through a separator, so events.c sends a
+** search through it again in the rare case that the soonest contact of
+** the first is one.
+**
 ** Three versions of the one computation: portable C, AVX2 and AVX-512.
 ** Each does the same operations in the same order — additions,
 ** multiplications, one square root and one division, all correctly
@@ -49,8 +58,14 @@
    gap still open at the bound), then the root of those that pass.
    `falling` is a constant at each call, so without gravity its terms
    vanish rather than being multiplied by zero. */
-static inline double lane_time(const chunk *c, int l, const probe *pr, double ax, double ay,
-                               const int falling) {
+/* What every lane computes before its tests (lane_terms), as the vector
+   paths do it. */
+typedef struct {
+  double rv, cc, v2, disc;
+} lane_terms;
+
+static inline lane_terms lane_terms_of(const chunk *c, int l, const probe *pr, double ax,
+                                       double ay, const int falling) {
   double dtq = pr->t0 - c->t[l];
   double rx = (c->x[l] + c->vx[l] * dtq) - ax;
   double ry = falling ? (c->y[l] + (c->vy[l] - 0.5 * pr->g * dtq) * dtq) - ay
@@ -62,10 +77,23 @@ static inline double lane_time(const chunk *c, int l, const probe *pr, double ax
   double cc = (rx * rx + ry * ry) - d * d;
   double v2 = vx * vx + vy * vy;
   double disc = rv * rv - v2 * cc;
+  lane_terms w = {rv, cc, v2, disc};
+  return w;
+}
+
+/* The lane's contact time, NaN if it never meets the prober. */
+static inline double lane_meets(lane_terms w) {
+  if (!(w.rv < 0) || !(w.disc >= 0)) return NAN;     /* NaN lanes fail all */
+  return w.cc <= 0 ? 0 : w.cc / (sqrt(w.disc) - w.rv);
+}
+
+/* The same, NaN also if it is certainly later than the bound. */
+static inline double lane_time(const chunk *c, int l, const probe *pr, double ax, double ay,
+                               const int falling) {
+  lane_terms w = lane_terms_of(c, l, pr, ax, ay, falling);
   double b = pr->bound;
-  int later = b * v2 < -rv && ((v2 * b + 2 * rv) * b + cc) > 0;
-  if (!(rv < 0) || !(disc >= 0) || later) return NAN;   /* NaN lanes fail all */
-  return cc <= 0 ? 0 : cc / (sqrt(disc) - rv);
+  int later = b * w.v2 < -w.rv && ((w.v2 * b + 2 * w.rv) * b + w.cc) > 0;
+  return later ? NAN : lane_meets(w);
 }
 
 static inline unsigned chunk_scalar(const chunk *c, const probe *pr, double sx, double sy,
@@ -116,6 +144,58 @@ static inline void take(const dm_sim *s, probe *pr, const chunk *c, unsigned mas
 
 SEARCH_LOOP(, flat_scalar, chunk_scalar, 0)
 SEARCH_LOOP(, falling_scalar, chunk_scalar, 1)
+
+/* ** Every lane's time, and a running minimum ****************************
+** A chunk often holds a lane that passes the first stage (in a dense gas
+** nearly always; in any gas while the bound is still the particle's
+** wall), so that stage's branch is a guess the processor often gets
+** wrong, and take()'s loop over the lanes another.  Here every lane's
+** time is computed, root and all, and each lane keeps the soonest (time,
+** number) it has seen: the chunks follow one another with no branch at
+** all, and one reduction at the end gives the soonest of the whole
+** search — the least (time, number), the event the particle already has
+** winning a tie, as take() keeps it.  Measured on the bench workloads it
+** is faster than the two stages dilute too (docs/performance.md). */
+
+/* The soonest of the lanes' bests, if sooner than the probe's. */
+static inline void take_least(probe *pr, const double t[LANES], const double id[LANES]) {
+  double bt = pr->bound, bid = pr->best;
+  for (int l = 0; l < LANES; l++)
+    if (t[l] < bt || (t[l] == bt && id[l] < bid)) {
+      bt = t[l];
+      bid = id[l];
+    }
+  if (bid != pr->best) {
+    pr->bound = bt;
+    pr->best = (int32_t)bid;
+  }
+}
+
+static inline void chunk_least_scalar(const chunk *c, const probe *pr, double sx, double sy,
+                                      double bt[LANES], double bid[LANES], const int falling) {
+  double ax = pr->ax - sx, ay = pr->ay - sy;
+  for (int l = 0; l < c->n; l++) {
+    double t = lane_meets(lane_terms_of(c, l, pr, ax, ay, falling)), id = c->id[l];
+    if (t < bt[l] || (t == bt[l] && id < bid[l])) {
+      bt[l] = t;
+      bid[l] = id;
+    }
+  }
+}
+
+#define SEARCH_LEAST_SCALAR(NAME, FALLING)                                                  \
+  static void NAME(const dm_sim *s, probe *pr, const cell_set *cs) {                       \
+    const cellgrid *g = &s->cells;                                                          \
+    double bt[LANES], bid[LANES];                                                           \
+    for (int l = 0; l < LANES; l++) bt[l] = pr->bound, bid[l] = pr->best;                   \
+    for (int k = 0; k < cs->n; k++)                                                         \
+      for (int32_t h = g->head[cs->cell[k]]; h >= 0; h = g->chunks[h].next)                 \
+        chunk_least_scalar(&g->chunks[h], pr, cs->sx[k], cs->sy[k], bt, bid, FALLING);      \
+    take_least(pr, bt, bid);                                                                \
+  }
+
+SEARCH_LEAST_SCALAR(flat_least_scalar, 0)
+SEARCH_LEAST_SCALAR(falling_least_scalar, 1)
 
 /* ** AVX2: the four lanes of a chunk in one register ******************** */
 #if SEARCH_X86
@@ -183,6 +263,77 @@ AVX2 static ALWAYS_INLINE unsigned chunk_avx2(const chunk *c, const probe *pr, d
 SEARCH_LOOP(AVX2, flat_avx2, chunk_avx2, 0)
 SEARCH_LOOP(AVX2, falling_avx2, chunk_avx2, 1)
 
+/* The dense gas's running minimum (above), four lanes at once: the lanes'
+   best times and numbers in two registers, the numbers as doubles (exact
+   below 2^53) so that one comparison orders them. */
+typedef struct {
+  __m256d t, id;
+} least;
+
+AVX2 static ALWAYS_INLINE void chunk_least_avx2(const chunk *c, const probe *pr, double sx,
+                                                double sy, least *m, const int falling) {
+  const __m256d zero = _mm256_setzero_pd();
+  terms w = chunk_terms(c, pr, sx, sy, falling);
+  __m256d meets = _mm256_and_pd(_mm256_cmp_pd(w.rv, zero, _CMP_LT_OQ),
+                                _mm256_cmp_pd(w.disc, zero, _CMP_GE_OQ));
+  __m256d root = _mm256_div_pd(w.cc, _mm256_sub_pd(_mm256_sqrt_pd(w.disc), w.rv));
+  root = _mm256_blendv_pd(root, zero, _mm256_cmp_pd(w.cc, zero, _CMP_LE_OQ));   /* touching */
+  __m256d t = _mm256_blendv_pd(_mm256_set1_pd(NAN), root, meets);
+  __m256d id = _mm256_cvtepi32_pd(_mm_load_si128((const __m128i *)c->id));
+  __m256d better = _mm256_or_pd(
+      _mm256_cmp_pd(t, m->t, _CMP_LT_OQ),
+      _mm256_and_pd(_mm256_cmp_pd(t, m->t, _CMP_EQ_OQ), _mm256_cmp_pd(id, m->id, _CMP_LT_OQ)));
+  m->t = _mm256_blendv_pd(m->t, t, better);
+  m->id = _mm256_blendv_pd(m->id, id, better);
+}
+
+AVX512 static ALWAYS_INLINE void chunk_least_avx512(const chunk *c, const probe *pr, double sx,
+                                                    double sy, least *m, const int falling) {
+  const __m256d zero = _mm256_setzero_pd();
+  terms w = chunk_terms(c, pr, sx, sy, falling);
+  __mmask8 meets = _mm256_cmp_pd_mask(w.rv, zero, _CMP_LT_OQ) &
+                   _mm256_cmp_pd_mask(w.disc, zero, _CMP_GE_OQ);
+  __m256d root = _mm256_div_pd(w.cc, _mm256_sub_pd(_mm256_sqrt_pd(w.disc), w.rv));
+  root = _mm256_mask_mov_pd(root, _mm256_cmp_pd_mask(w.cc, zero, _CMP_LE_OQ), zero);
+  __m256d id = _mm256_cvtepi32_pd(_mm_load_si128((const __m128i *)c->id));
+  __mmask8 better = meets & (_mm256_cmp_pd_mask(root, m->t, _CMP_LT_OQ) |
+                             (_mm256_cmp_pd_mask(root, m->t, _CMP_EQ_OQ) &
+                              _mm256_cmp_pd_mask(id, m->id, _CMP_LT_OQ)));
+  m->t = _mm256_mask_mov_pd(m->t, better, root);
+  m->id = _mm256_mask_mov_pd(m->id, better, id);
+}
+
+/* The least of four (time, number) pairs into the probe, without a
+   branch: the least time in every lane, then the least number among the
+   lanes that have it.  The lanes started at the probe's own (bound, best),
+   so the result is never worse than what the probe had. */
+static inline __m256d AVX2 min_across(__m256d v) {
+  v = _mm256_min_pd(v, _mm256_permute4x64_pd(v, 0x4e));   /* halves swapped */
+  return _mm256_min_pd(v, _mm256_permute_pd(v, 0x5));      /* pairs swapped */
+}
+
+AVX2 static ALWAYS_INLINE void least_reduce(probe *pr, least m) {
+  __m256d t = min_across(m.t);
+  __m256d id = _mm256_blendv_pd(_mm256_set1_pd(INFINITY), m.id,
+                                _mm256_cmp_pd(m.t, t, _CMP_EQ_OQ));
+  double best = _mm256_cvtsd_f64(min_across(id));
+  pr->bound = _mm256_cvtsd_f64(t);
+  pr->best = (int32_t)best;
+}
+
+#define SEARCH_LEAST(ATTR, NAME, KERNEL, FALLING)                                           \
+  ATTR static void NAME(const dm_sim *s, probe *pr, const cell_set *cs) {                  \
+    const cellgrid *g = &s->cells;                                                          \
+    least m = {_mm256_set1_pd(pr->bound), _mm256_set1_pd(pr->best)};                       \
+    for (int k = 0; k < cs->n; k++)                                                         \
+      for (int32_t h = g->head[cs->cell[k]]; h >= 0; h = g->chunks[h].next)                 \
+        KERNEL(&g->chunks[h], pr, cs->sx[k], cs->sy[k], &m, FALLING);                       \
+    least_reduce(pr, m);                                                                    \
+  }
+
+SEARCH_LEAST(AVX2, flat_least_avx2, chunk_least_avx2, 0)
+SEARCH_LEAST(AVX2, falling_least_avx2, chunk_least_avx2, 1)
+
 /* ** AVX-512: the same on 256-bit registers, with mask registers ********
 ** A chunk is four lanes, so the wider registers would be half empty; what
 ** AVX-512 brings is its masks: the comparisons give bits directly and the
@@ -206,21 +357,23 @@ AVX512 static ALWAYS_INLINE unsigned chunk_avx512(const chunk *c, const probe *p
 
 SEARCH_LOOP(AVX512, flat_avx512, chunk_avx512, 0)
 SEARCH_LOOP(AVX512, falling_avx512, chunk_avx512, 1)
+SEARCH_LEAST(AVX512, flat_least_avx512, chunk_least_avx512, 0)
+SEARCH_LEAST(AVX512, falling_least_avx512, chunk_least_avx512, 1)
 #endif
 
 /* ** Choosing the path *************************************************** */
 
 typedef struct {
   const char *name;
-  search_fn flat, falling;
+  search_fn flat, falling, flat_least, falling_least;
 } search_path;
 
 static const search_path paths[] = {
 #if SEARCH_X86
-  {"avx512", flat_avx512, falling_avx512},
-  {"avx2", flat_avx2, falling_avx2},
+  {"avx512", flat_avx512, falling_avx512, flat_least_avx512, falling_least_avx512},
+  {"avx2", flat_avx2, falling_avx2, flat_least_avx2, falling_least_avx2},
 #endif
-  {"scalar", flat_scalar, falling_scalar},
+  {"scalar", flat_scalar, falling_scalar, flat_least_scalar, falling_least_scalar},
 };
 enum { NPATHS = sizeof paths / sizeof paths[0] };
 
@@ -239,12 +392,17 @@ static int chosen = -1;
 
 static void first_flat(const dm_sim *s, probe *pr, const cell_set *cs);
 static void first_falling(const dm_sim *s, probe *pr, const cell_set *cs);
+static void first_flat_least(const dm_sim *s, probe *pr, const cell_set *cs);
+static void first_falling_least(const dm_sim *s, probe *pr, const cell_set *cs);
 search_fn search_flat = first_flat, search_falling = first_falling;
+search_fn search_flat_least = first_flat_least, search_falling_least = first_falling_least;
 
 static void use_path(int k) {
   chosen = k;
   search_flat = paths[k].flat;
   search_falling = paths[k].falling;
+  search_flat_least = paths[k].flat_least;
+  search_falling_least = paths[k].falling_least;
 }
 
 /* The best path this processor runs, unless DEMON_SIMD names another. */
@@ -260,14 +418,15 @@ static void choose_path(void) {
 }
 
 /* The pointers start here: the first search chooses, then searches. */
-static void first_flat(const dm_sim *s, probe *pr, const cell_set *cs) {
-  choose_path();
-  search_flat(s, pr, cs);
-}
-static void first_falling(const dm_sim *s, probe *pr, const cell_set *cs) {
-  choose_path();
-  search_falling(s, pr, cs);
-}
+#define FIRST(NAME, POINTER)                                                                \
+  static void NAME(const dm_sim *s, probe *pr, const cell_set *cs) {                       \
+    choose_path();                                                                          \
+    POINTER(s, pr, cs);                                                                     \
+  }
+FIRST(first_flat, search_flat)
+FIRST(first_falling, search_falling)
+FIRST(first_flat_least, search_flat_least)
+FIRST(first_falling_least, search_falling_least)
 
 dm_status dm_simd_select(const char *name) {
   for (int k = 0; k < NPATHS; k++)

@@ -178,13 +178,16 @@ typedef struct {
   double sx[9], sy[9];
 } cell_set;
 
-/* A search over a set of cells: each chunk's lanes tested at once, and
-   the few no later than the bound looked at one by one to keep the
-   soonest.  Each instruction set has its own version (search.c),
-   all with the same arithmetic in the same order, so that every path gives
-   the same run to the last bit.  search_falling is the one under gravity. */
+/* A search over a set of cells, each chunk's lanes tested at once.  The
+   _least searches compute every lane's time and keep a running minimum
+   with no branch; the others look at the few lanes no later than the bound
+   one by one, and refuse contacts through a separator.  Each instruction
+   set has its own versions (search.c), all with the same arithmetic in the
+   same order, so that every path gives the same run to the last bit.  The
+   _falling ones are those under gravity. */
 typedef void (*search_fn)(const dm_sim *s, probe *pr, const cell_set *cs);
 extern search_fn search_flat, search_falling;
+extern search_fn search_flat_least, search_falling_least;
 /* Is the contact of a and b, dt after a's clock, through a separator?
    (b's image shifted by sx, sy; events.c) */
 int ev_blocked(const dm_sim *s, const body *a, const body *b, double sx, double sy, double dt);
