@@ -6,11 +6,16 @@
 ** so a disk can only touch disks in its own cell and the eight around it.
 ** A cell keeps its particles as chunks of LANES lanes in structure-of-
 ** arrays form (sim.h), each lane a copy of one particle's body, so that
-** the search tests a chunk at once (search.c).  The chunks come from a
-** pool: a cell's list of them starts at its head, the only one that may be
-** partly full; a particle leaving takes the head's last lane into its
-** place, and an emptied head goes back to the pool.  A particle leaving
-** its cell is an event of its own: the "cell crossing".
+** the search tests a chunk at once (search.c).  Every cell has a chunk of
+** its own, its home: the pool's first nx ny chunks, in the order of the
+** cells, so that a search finds a cell's first candidates without looking
+** anything up, and the cells of a row lie side by side in memory.  A cell
+** of more than LANES particles links more chunks from the rest of the
+** pool after its home; only the first of the list beyond the home (or the
+** home, when there is none) may be partly full.  A particle leaving takes
+** that chunk's last lane into its place, and a chunk beyond the home left
+** empty goes back to the pool.  A particle leaving its cell is an event of
+** its own: the "cell crossing".
 **
 ** The cell size decides the speed.  Small cells mean few candidates per
 ** prediction but many crossings; large cells the reverse.  With n the
@@ -18,7 +23,7 @@
 ** path, the cost of a collision in units of one pair test of the scalar
 ** search is about
 **     C(l) = 2.2 * 9 V(c)  +  X(l) (3 V(c) + E),   X = 2.55 lambda / l,
-**     V(c) = k + q E[ceil(K / LANES)],  K Poisson of mean c
+**     V(c) = k + q E[max(1, ceil(K / LANES))],  K Poisson of mean c
 ** (2.2 full predictions of nine cells per collision, X crossings of three
 ** new cells each; a visit costs k = 0.7 and q = 2 per chunk, the rest of
 ** an event E = 12; X from the free flights of the two partners,
@@ -44,7 +49,8 @@
 #define COST_CHUNK 2.0
 #define COST_EVENT 12.0
 /* Never more cells than this many per particle: it bounds the memory of
-   the grid's heads for a nearly empty box. */
+   the grid's homes for a nearly empty box, or cells asked smaller than
+   the gas needs. */
 #define CELL_MAX_PER_PARTICLE 4.0
 /* The chunks' share of a particle's memory, at most (bytes): with its two
    64-byte records, a particle stays under 256 bytes in all (the budget of
@@ -61,10 +67,11 @@ static int cells_along(double length, double size, int periodic) {
 }
 
 /* The chunks a cell holds on average when its particles are a Poisson
-   number of mean c: E[ceil(K / LANES)]. */
+   number of mean c: E[max(1, ceil(K / LANES))] (an empty cell has its
+   home). */
 static double chunks_per_cell(double c) {
   if (c > 64) return c / LANES + (LANES - 1) / (2.0 * LANES);
-  double p = exp(-c), sum = 0;
+  double p = exp(-c), sum = p;
   int last = (int)(c + 12 * sqrt(c) + 12);   /* the terms beyond are below 1e-20 */
   for (int k = 1; k <= last; k++) {
     p *= c / k;
@@ -80,11 +87,14 @@ static double model_cost(double l, double n, double lambda) {
   return 2.2 * 9 * visit + 2.55 * lambda / l * (3 * visit + COST_EVENT);
 }
 
-/* The chunks' bytes per particle at cell side l (the pool keeps an eighth
-   more than it uses). */
-static double model_bytes(double l, double n) {
+/* The chunks' bytes per particle at cell side l, the particles seeing
+   density n, `crowding` times the mean: a home for every cell of the box,
+   and the chunks beyond the homes of cells as full as the particles see
+   them (the pool keeps an eighth more of those than it uses). */
+static double model_bytes(double l, double n, double crowding) {
   double c = n * l * l;
-  return 1.125 * (double)sizeof(chunk) * chunks_per_cell(c) / c;
+  double homes = crowding / c, beyond = 1.125 * (chunks_per_cell(c) - 1) / c;
+  return (double)sizeof(chunk) * (homes + beyond);
 }
 
 /* The density the model is given, and its mean free path: the mean
@@ -107,11 +117,11 @@ static void model_density(const dm_sim *s, double crowding, double *n_out, doubl
 }
 
 /* The cell size of least cost C(l) (above), for the model's density n
-   and mean free path lambda. */
-static double best_size(double floor_size, double n, double lambda) {
+   (`crowding` times the mean) and mean free path lambda. */
+static double best_size(double floor_size, double n, double lambda, double crowding) {
   double best = floor_size, cost_best = HUGE_VAL;
   for (double l = floor_size; l < 64 * floor_size + 4 * lambda; l *= 1.02) {
-    if (model_bytes(l, n) > CHUNK_BYTES_PER_PARTICLE) continue;
+    if (model_bytes(l, n, crowding) > CHUNK_BYTES_PER_PARTICLE) continue;
     double cost = model_cost(l, n, lambda);
     if (cost < cost_best) {
       cost_best = cost;
@@ -142,7 +152,7 @@ void cell_choose(dm_sim *s) {
   if (!(size > 0)) {
     double n, lambda;
     model_density(s, 1, &n, &lambda);
-    size = best_size(s->max_diameter * (1 + 1e-9), n, lambda);
+    size = best_size(s->max_diameter * (1 + 1e-9), n, lambda, 1);
   }
   grid_for_size(s, size, &g->nx, &g->ny);
   g->periodic_x = s->walls[DM_LEFT].kind == DM_WALL_PERIODIC;
@@ -198,7 +208,7 @@ int cell_better_grid(const dm_sim *s, int *nx, int *ny) {
   if (crowd < 1) crowd = 1;       /* sparser than uniform is the blocks' noise */
   double n, lambda;
   model_density(s, crowd, &n, &lambda);
-  grid_for_size(s, best_size(s->max_diameter * (1 + 1e-9), n, lambda), nx, ny);
+  grid_for_size(s, best_size(s->max_diameter * (1 + 1e-9), n, lambda, crowd), nx, ny);
   if (*nx == g->nx && *ny == g->ny) return 0;
   double now = model_cost(sqrt(g->wx * g->wy), n, lambda);
   double then = model_cost(sqrt(s->width / *nx * (s->height / *ny)), n, lambda);
@@ -220,45 +230,48 @@ static double *edges_along(int n, double w, double length, int periodic) {
 }
 
 /* The pool is sized exactly for a filing: before the particles are filed,
-   each cell's count is made in its head (by position, or by the plans'
-   cells: count_into), and a cell of k particles needs ceil(k / LANES) chunks
-   (only its head is ever partly full).  The pool holds that and an eighth
-   more, and grows by an eighth if a crossing or a placing finds it empty. */
-static long chunks_for_counts(const int32_t *count, long ncell) {
-  long need = 0;
-  for (long c = 0; c < ncell; c++) need += (count[c] + LANES - 1) / LANES;
-  return need;
-}
+   each cell's particles are counted (by position, or by the plans'
+   cells), and a cell of k particles needs ceil(k / LANES) - 1 chunks
+   beyond its home (only one of its chunks is ever partly full).  The pool
+   holds the homes, those, and an eighth more of those, and grows by an
+   eighth if a crossing or a placing finds it empty. */
+static long pool_size_for(long ncell, long beyond) { return ncell + beyond + beyond / 8 + 16; }
 
-static long pool_size_for(long need) { return need + need / 8 + 16; }
-
-/* Each cell's particles counted in count[] (the heads before the filing):
-   by where the bodies stand in grid g, or by the cells of the plans. */
-static void count_into(const dm_sim *s, const cellgrid *g, int32_t *count, int by_plan) {
-  for (long c = 0; c < (long)g->nx * g->ny; c++) count[c] = 0;
+/* The pool a filing into grid g needs: by where the bodies stand, or by
+   the cells of the plans.  -1 out of memory (for the count). */
+static long pool_needed(const dm_sim *s, const cellgrid *g, int by_plan) {
+  long ncell = (long)g->nx * g->ny, beyond = 0;
+  int32_t *count = calloc((size_t)ncell, sizeof *count);
+  if (!count) return -1;
   for (long i = 0; i < s->n; i++)
     count[by_plan ? plan_cell(g, &s->p[i]) : cell_of(g, s->b[i].x, s->b[i].y)]++;
+  for (long c = 0; c < ncell; c++)
+    if (count[c] > LANES) beyond += (count[c] + LANES - 1) / LANES - 1;
+  free(count);
+  return pool_size_for(ncell, beyond);
 }
 
 static void chunk_clear(chunk *c) {
   for (int l = 0; l < LANES; l++) {
     c->x[l] = c->y[l] = NAN;              /* fails every comparison */
-    c->vx[l] = c->vy[l] = c->t[l] = c->r[l] = 0;
+    c->vx[l] = c->vy[l] = c->r[l] = 0;
     c->id[l] = -1;
   }
   c->n = 0;
 }
 
-/* All chunks free, linked from the first. */
+/* Every cell empty: the homes with nothing beyond them, every other
+   chunk free, linked from the first. */
 static void chunks_reset(cellgrid *g) {
+  long nhome = (long)g->nx * g->ny;
   for (long k = 0; k < g->ncap; k++) {
     chunk_clear(&g->chunks[k]);
-    g->chunks[k].next = k + 1 < g->ncap ? (int32_t)(k + 1) : -1;
+    g->chunks[k].next = k >= nhome && k + 1 < g->ncap ? (int32_t)(k + 1) : -1;
   }
-  g->free_chunk = g->ncap > 0 ? 0 : -1;
+  g->free_chunk = nhome < g->ncap ? (int32_t)nhome : -1;
 }
 
-/* The grid's two big arrays (heads and chunks) are taken from the memory
+/* The grid's big array (the chunks) is taken from the memory
    budget (util/budget.h) before they are made, and given back when freed. */
 static void *grid_block(size_t bytes) {
   if (!util_budget_take(bytes)) return NULL;
@@ -273,59 +286,68 @@ static void grid_block_free(void *m, size_t bytes) {
   util_budget_give(bytes);
 }
 
-/* Give the grid nx x ny cells of wx x wy: its heads (not yet filed), its
-   edges and its pool of chunks, for as many particles as the records
-   hold.  Everything is allocated before anything is freed: out of memory,
-   the grid stays as it was and -1 is returned. */
-static int grid_install(dm_sim *s, int nx, int ny, double wx, double wy) {
+/* The pool for the particles spread evenly over ncell cells (the model's
+   Poisson cells), before they are filed. */
+static long pool_for_even(const dm_sim *s, long ncell) {
+  double c = (double)s->n / (double)ncell;
+  return pool_size_for(ncell, (long)ceil((double)ncell * (chunks_per_cell(c) - 1)));
+}
+
+/* Give the grid nx x ny cells of wx x wy, empty: its edges and a pool of
+   ncap chunks (the homes and what is beyond them), or the pool it has if
+   that has as many homes and ncap is 0.  Everything is allocated before
+   anything is freed: out of memory, the grid stays as it was and -1 is
+   returned. */
+static int grid_install(dm_sim *s, int nx, int ny, double wx, double wy, long ncap) {
   cellgrid *g = &s->cells;
-  long ncell = (long)nx * ny;
-  size_t head_bytes = (size_t)ncell * sizeof(int32_t);
-  int32_t *head = grid_block(head_bytes);
+  long nhome = (long)nx * ny;
+  int keep = ncap == 0 && g->chunks && g->nhome == nhome;
+  if (!keep && ncap == 0) ncap = pool_for_even(s, nhome);
+  chunk *chunks = keep ? g->chunks
+                  : ncap > nhome && ncap <= INT32_MAX / LANES
+                      ? grid_block((size_t)ncap * sizeof *chunks) : NULL;
   double *xedge = edges_along(nx, wx, s->width, g->periodic_x);
   double *yedge = edges_along(ny, wy, s->height, g->periodic_y);
-  long ncap = 0;
-  chunk *chunks = NULL;
-  if (head) {   /* the particles as they stand, counted in the new cells */
-    cellgrid shape = {.nx = nx, .ny = ny, .wx = wx, .wy = wy};
-    count_into(s, &shape, head, 0);
-    ncap = pool_size_for(chunks_for_counts(head, ncell));
-    chunks = grid_block((size_t)ncap * sizeof *chunks);
-  }
-  if (!head || !chunks || !xedge || !yedge) {
-    grid_block_free(head, head_bytes);
-    grid_block_free(chunks, (size_t)ncap * sizeof *chunks);
+  if (!chunks || !xedge || !yedge) {
+    if (chunks && !keep) grid_block_free(chunks, (size_t)ncap * sizeof *chunks);
     free(xedge);
     free(yedge);
     return -1;
+  }
+  if (keep) {
+    ncap = g->ncap;
+    g->chunks = NULL;                        /* kept from cell_free */
   }
   cell_free(g);
   g->nx = nx;
   g->ny = ny;
   g->wx = wx;
   g->wy = wy;
-  g->head = head;
-  g->nhead = ncell;
   g->chunks = chunks;
   g->ncap = ncap;
+  g->nhome = nhome;
   g->xedge = xedge;
   g->yedge = yedge;
-  for (long c = 0; c < ncell; c++) head[c] = -1;
   chunks_reset(g);
   return 0;
 }
 
-/* The arrays of the grid its fields describe (cell_choose, or a file). */
+/* The arrays of the grid its fields describe (cell_choose, or a file),
+   its cells empty, for the particles spread evenly: the filing that
+   follows grows the pool if they are not (cell_rebuild, cell_restore).
+   A pool with as many homes serves again. */
 int cell_alloc(dm_sim *s) {
   const cellgrid *g = &s->cells;
-  return grid_install(s, g->nx, g->ny, g->wx, g->wy);
+  return grid_install(s, g->nx, g->ny, g->wx, g->wy, 0);
 }
 
 /* Change the grid to nx x ny and file every particle anew in it; the
    plans' cells follow, their crossings do not (predict them again).  Out
    of memory, the old grid stays as it was and -1 is returned. */
 int cell_resize(dm_sim *s, int nx, int ny) {
-  if (grid_install(s, nx, ny, s->width / nx, s->height / ny)) return -1;
+  cellgrid shape = {.nx = nx, .ny = ny, .wx = s->width / nx, .wy = s->height / ny};
+  long ncap = (long)nx * ny <= INT32_MAX / LANES ? pool_needed(s, &shape, 0) : -1;
+  if (ncap < 0 || grid_install(s, nx, ny, shape.wx, shape.wy, ncap)) return -1;
   return cell_rebuild(s);
 }
 
@@ -358,20 +380,18 @@ static int32_t pool_take(cellgrid *g) {
 }
 
 void cell_free(cellgrid *g) {
-  grid_block_free(g->head, (size_t)g->nhead * sizeof(int32_t));
   grid_block_free(g->chunks, (size_t)g->ncap * sizeof(chunk));
   free(g->xedge);
   free(g->yedge);
-  g->head = NULL;
-  g->nhead = 0;
   g->chunks = NULL;
   g->ncap = 0;
+  g->nhome = 0;
   g->free_chunk = -1;
   g->xedge = g->yedge = NULL;
 }
 
 size_t cell_bytes(const cellgrid *g) {
-  return (size_t)g->nhead * sizeof(int32_t) + (size_t)g->ncap * sizeof(chunk);
+  return (size_t)g->ncap * sizeof(chunk);
 }
 
 static int clamp_index(double q, double w, int n) {
@@ -386,31 +406,41 @@ int cell_of(const cellgrid *g, double x, double y) {
   return clamp_index(y, g->wy, g->ny) * g->nx + clamp_index(x, g->wx, g->nx);
 }
 
-/* Does filing a particle in `cell` take a new chunk? */
-static inline int needs_chunk(const cellgrid *g, int cell) {
-  int32_t h = g->head[cell];
-  return h < 0 || g->chunks[h].n == LANES;
+/* The chunk of `cell` that may be partly full: the first beyond its home,
+   or its home if there is none. */
+static inline int32_t open_chunk(const cellgrid *g, int cell) {
+  int32_t h = g->chunks[cell].next;
+  return h >= 0 ? h : cell;
 }
 
-/* File particle i, of radius r, in cell (cx, cy): the next lane of the
-   cell's head chunk, or the first of a new head when that is full.  -1 out
-   of memory (nothing changed). */
-static int link_first(dm_sim *s, int32_t i, int cx, int cy, double r) {
-  cellgrid *g = &s->cells;
-  int cell = cy * g->nx + cx;
-  int32_t h = g->head[cell];
-  if (needs_chunk(g, cell)) {
-    int32_t f = pool_take(g);
-    if (f < 0) return -1;
-    g->chunks[f].next = h;
-    g->head[cell] = h = f;
-  }
-  chunk *c = &g->chunks[h];
+/* Does filing a particle in `cell` take a new chunk? */
+static inline int needs_chunk(const cellgrid *g, int cell) {
+  return g->chunks[open_chunk(g, cell)].n == LANES;
+}
+
+/* Particle i, of radius r, into the next lane of chunk h. */
+static void fill_lane(dm_sim *s, int32_t i, int32_t h, double r) {
+  chunk *c = &s->cells.chunks[h];
   int l = c->n++;
   c->id[l] = i;
   c->r[l] = r;
   s->b[i].slot = h * LANES + l;
   cell_sync(s, i);
+}
+
+/* File particle i, of radius r, in cell (cx, cy): the next lane of the
+   cell's open chunk, or the first of a new one, linked next to the home,
+   when that is full.  -1 out of memory (nothing changed). */
+static int link_first(dm_sim *s, int32_t i, int cx, int cy, double r) {
+  cellgrid *g = &s->cells;
+  int cell = cy * g->nx + cx;
+  if (needs_chunk(g, cell)) {
+    int32_t f = pool_take(g);
+    if (f < 0) return -1;
+    g->chunks[f].next = g->chunks[cell].next;
+    g->chunks[cell].next = f;
+  }
+  fill_lane(s, i, open_chunk(g, cell), r);
   s->p[i].cx = (uint16_t)cx;
   s->p[i].cy = (uint16_t)cy;
   return 0;
@@ -441,30 +471,30 @@ void cell_move(dm_sim *s, int32_t i, int cx, int cy) {
   (void)link_first(s, i, cx, cy, r);       /* room was made: no failure */
 }
 
-/* Take particle i out of its cell: the last lane of the cell's head chunk
-   takes its place, and a head left empty goes back to the pool. */
+/* Take particle i out of its cell: the last lane of the cell's open chunk
+   takes its place, and an open chunk beyond the home left empty goes back
+   to the pool. */
 void cell_unlink(dm_sim *s, int32_t i) {
   cellgrid *g = &s->cells;
   int cell = plan_cell(g, &s->p[i]);
-  int32_t h = g->head[cell], slot = s->b[i].slot;
-  chunk *head = &g->chunks[h], *c = &g->chunks[slot / LANES];
-  int last = head->n - 1, l = slot % LANES;
-  if (head != c || l != last) {
-    int32_t j = head->id[last];
-    c->x[l] = head->x[last];
-    c->y[l] = head->y[last];
-    c->vx[l] = head->vx[last];
-    c->vy[l] = head->vy[last];
-    c->t[l] = head->t[last];
-    c->r[l] = head->r[last];
+  int32_t h = open_chunk(g, cell), slot = s->b[i].slot;
+  chunk *open = &g->chunks[h], *c = &g->chunks[slot / LANES];
+  int last = open->n - 1, l = slot % LANES;
+  if (open != c || l != last) {
+    int32_t j = open->id[last];
+    c->x[l] = open->x[last];
+    c->y[l] = open->y[last];
+    c->vx[l] = open->vx[last];
+    c->vy[l] = open->vy[last];
+    c->r[l] = open->r[last];
     c->id[l] = j;
     s->b[j].slot = slot;
   }
-  head->x[last] = head->y[last] = NAN;
-  head->id[last] = -1;
-  if (--head->n == 0) {
-    g->head[cell] = head->next;
-    head->next = g->free_chunk;
+  open->x[last] = open->y[last] = NAN;
+  open->id[last] = -1;
+  if (--open->n == 0 && h != cell) {
+    g->chunks[cell].next = open->next;
+    open->next = g->free_chunk;
     g->free_chunk = h;
   }
 }
@@ -482,27 +512,18 @@ void cell_sync_all(dm_sim *s) {
 /* The particles in a cell. */
 long cell_count(const cellgrid *g, int cell) {
   long k = 0;
-  for (int32_t c = g->head[cell]; c >= 0; c = g->chunks[c].next) k += g->chunks[c].n;
+  for (int32_t c = cell; c >= 0; c = g->chunks[c].next) k += g->chunks[c].n;
   return k;
 }
 
-/* File every particle anew (after a change of grid or of particles).
-   -1 out of memory. */
-static void cells_empty(cellgrid *g) {
-  long ncell = (long)g->nx * g->ny;
-  for (long c = 0; c < ncell; c++) g->head[c] = -1;
-  chunks_reset(g);
-}
-
-/* Count the particles into the heads, grow the pool if they need more
-   chunks than it has, and empty every cell (the chunks free, in order):
-   the first step of a filing.  -1 out of memory, the pool as it was. */
+/* Grow the pool if the particles need more chunks than it has, and empty
+   every cell (the chunks free, in order): the first step of a filing.  -1
+   out of memory, the pool as it was. */
 static int start_filing(dm_sim *s, int by_plan) {
   cellgrid *g = &s->cells;
-  count_into(s, g, g->head, by_plan);
-  long need = chunks_for_counts(g->head, (long)g->nx * g->ny);
-  int fail = need > g->ncap && pool_grow(g, pool_size_for(need));
-  cells_empty(g);
+  long need = pool_needed(s, g, by_plan);
+  int fail = need < 0 || (need > g->ncap && pool_grow(g, need));
+  chunks_reset(g);
   return fail ? -1 : 0;
 }
 
@@ -519,12 +540,12 @@ int cell_rebuild(dm_sim *s) {
    (order.c), the chunks follow the same curve through memory.  Each cell
    needs as many chunks as before, so the pool serves as it is. */
 void cell_refile(dm_sim *s) {
-  cells_empty(&s->cells);
+  chunks_reset(&s->cells);
   for (long i = 0; i < s->n; i++)
     (void)link_first(s, (int32_t)i, s->p[i].cx, s->p[i].cy, s->half_diameter[s->b[i].species]);
 }
 
-/* The particles cell by cell, each cell's chunk by chunk from its head:
+/* The particles cell by cell, each cell's chunk by chunk from its home:
    the layout-free record of the grid that a checkpoint keeps (the search
    breaks ties by particle number, so the order within a cell decides
    nothing but where each lane is).  `order` holds n indices. */
@@ -537,22 +558,29 @@ void cell_order(const dm_sim *s, int32_t *order) {
 }
 
 /* File the particles so that cell_order gives back `order` (grouped by
-   cell, as it gives them): each cell's full chunks are filed first, the
-   last first, since a new chunk becomes the head.  The cells are those of
-   the plans.  The radii are not known yet when a state is loaded: the
-   loader sets them (cell_sync_all) once the species are checked.  -1 out
-   of memory. */
+   cell, as it gives them): a cell of k particles fills its home, then its
+   open chunk with what is left over a multiple of LANES, then full chunks
+   — the shape every cell has.  The cells are those of the plans.  The
+   radii are not known yet when a state is loaded: the loader sets them
+   (cell_sync_all) once the species are checked.  -1 out of memory. */
 int cell_restore(dm_sim *s, const int32_t *order) {
   cellgrid *g = &s->cells;
   if (start_filing(s, 1)) return -1;
   for (long a = 0, b; a < s->n; a = b) {
     int cell = plan_cell(g, &s->p[order[a]]);
     for (b = a + 1; b < s->n && plan_cell(g, &s->p[order[b]]) == cell; b++) continue;
-    long k = b - a, nchunk = (k + LANES - 1) / LANES, first = k - LANES * (nchunk - 1);
-    for (long q = nchunk - 1; q >= 0; q--) {
-      long from = q == 0 ? a : a + first + LANES * (q - 1), to = q == 0 ? a + first : from + LANES;
-      for (long m = from; m < to; m++)   /* room made: no failure */
-        (void)link_first(s, order[m], s->p[order[m]].cx, s->p[order[m]].cy, 0);
+    long k = b - a, nchunk = (k + LANES - 1) / LANES, m = a;
+    int32_t last = cell;
+    for (long q = 0; q < nchunk; q++) {
+      long lanes = nchunk == 1 ? k : q == 1 ? k - LANES * (nchunk - 1) : LANES;
+      int32_t h = cell;
+      if (q > 0) {                         /* room made: no failure */
+        h = pool_take(g);
+        g->chunks[h].next = -1;
+        g->chunks[last].next = h;
+        last = h;
+      }
+      for (long e = m + lanes; m < e; m++) fill_lane(s, order[m], h, 0);
     }
   }
   return 0;

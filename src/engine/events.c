@@ -77,12 +77,20 @@ static void new_neighbours(const cellgrid *g, int cx, int cy, int ddx, int ddy, 
 
 /* A probe for i's search, bounded by the soonest event it already has
    (a collision or a wall: a crossing does not end the search, since the
-   partners it finds stay partners beyond it). */
+   partners it finds stay partners beyond it).  Its position and velocity
+   are brought from its own lane, as the search brings every candidate's
+   (search.c), by the same operations: the two of a pair are reckoned
+   alike, and i's own lane is exactly where i is, never a partner. */
 static inline probe probe_start(const dm_sim *s, int32_t i) {
   const body *bi = &s->b[i];
   const plan *pi = &s->p[i];
-  probe pr = {bi->x, bi->y, bi->vx, bi->vy, bi->t, s->half_diameter[bi->species], s->gravity,
-              (pi->t_coll < pi->t_wall ? pi->t_coll : pi->t_wall) - bi->t, i, -1};
+  const chunk *c = &s->cells.chunks[bi->slot / LANES];
+  int l = bi->slot % LANES;
+  double t0 = bi->t, g = s->gravity, half_gt = 0.5 * g * t0, gt = g * t0;
+  double ay = g == 0 ? c->y[l] + c->vy[l] * t0 : c->y[l] + (c->vy[l] - half_gt) * t0;
+  double avy = g == 0 ? c->vy[l] : c->vy[l] - gt;
+  probe pr = {c->x[l] + c->vx[l] * t0, ay, c->vx[l], avy, t0, s->half_diameter[bi->species],
+              half_gt, gt, (pi->t_coll < pi->t_wall ? pi->t_coll : pi->t_wall) - t0, i, -1};
   return pr;
 }
 

@@ -66,12 +66,12 @@ typedef struct {
 
 static inline lane_terms lane_terms_of(const chunk *c, int l, const probe *pr, double ax,
                                        double ay, const int falling) {
-  double dtq = pr->t0 - c->t[l];
-  double rx = (c->x[l] + c->vx[l] * dtq) - ax;
-  double ry = falling ? (c->y[l] + (c->vy[l] - 0.5 * pr->g * dtq) * dtq) - ay
-                      : (c->y[l] + c->vy[l] * dtq) - ay;
+  double t0 = pr->t0;
+  double rx = (c->x[l] + c->vx[l] * t0) - ax;
+  double ry = falling ? (c->y[l] + (c->vy[l] - pr->half_gt) * t0) - ay
+                      : (c->y[l] + c->vy[l] * t0) - ay;
   double vx = c->vx[l] - pr->avx;
-  double vy = falling ? (c->vy[l] - pr->g * dtq) - pr->avy : c->vy[l] - pr->avy;
+  double vy = falling ? (c->vy[l] - pr->gt) - pr->avy : c->vy[l] - pr->avy;
   double rv = rx * vx + ry * vy;
   double d = pr->r + c->r[l];
   double cc = (rx * rx + ry * ry) - d * d;
@@ -134,7 +134,7 @@ static inline void take(const dm_sim *s, probe *pr, const chunk *c, unsigned mas
   ATTR static void NAME(const dm_sim *s, probe *pr, const cell_set *cs) {                  \
     const cellgrid *g = &s->cells;                                                          \
     for (int k = 0; k < cs->n; k++)                                                         \
-      for (int32_t h = g->head[cs->cell[k]]; h >= 0; h = g->chunks[h].next) {               \
+      for (int32_t h = cs->cell[k]; h >= 0; h = g->chunks[h].next) {                        \
         double dt[LANES];                                                                   \
         const chunk *c = &g->chunks[h];                                                     \
         unsigned mask = KERNEL(c, pr, cs->sx[k], cs->sy[k], dt, FALLING);                   \
@@ -189,7 +189,7 @@ static inline void chunk_least_scalar(const chunk *c, const probe *pr, double sx
     double bt[LANES], bid[LANES];                                                           \
     for (int l = 0; l < LANES; l++) bt[l] = pr->bound, bid[l] = pr->best;                   \
     for (int k = 0; k < cs->n; k++)                                                         \
-      for (int32_t h = g->head[cs->cell[k]]; h >= 0; h = g->chunks[h].next)                 \
+      for (int32_t h = cs->cell[k]; h >= 0; h = g->chunks[h].next)                          \
         chunk_least_scalar(&g->chunks[h], pr, cs->sx[k], cs->sy[k], bt, bid, FALLING);      \
     take_least(pr, bt, bid);                                                                \
   }
@@ -213,18 +213,17 @@ typedef struct {
 AVX2 static ALWAYS_INLINE terms chunk_terms(const chunk *c, const probe *pr, double sx,
                                             double sy, const int falling) {
   terms w;
-  __m256d t = _mm256_load_pd(c->t), x = _mm256_load_pd(c->x), y = _mm256_load_pd(c->y);
+  __m256d x = _mm256_load_pd(c->x), y = _mm256_load_pd(c->y);
   __m256d vxq = _mm256_load_pd(c->vx), vyq = _mm256_load_pd(c->vy);
-  __m256d dtq = _mm256_sub_pd(_mm256_set1_pd(pr->t0), t);
-  __m256d rx = _mm256_sub_pd(_mm256_add_pd(x, _mm256_mul_pd(vxq, dtq)), _mm256_set1_pd(pr->ax - sx));
+  __m256d t0 = _mm256_set1_pd(pr->t0);
+  __m256d rx = _mm256_sub_pd(_mm256_add_pd(x, _mm256_mul_pd(vxq, t0)), _mm256_set1_pd(pr->ax - sx));
   __m256d ry, vy;
   if (falling) {
-    __m256d g = _mm256_set1_pd(pr->g);
-    __m256d fall = _mm256_sub_pd(vyq, _mm256_mul_pd(_mm256_mul_pd(_mm256_set1_pd(0.5), g), dtq));
-    ry = _mm256_sub_pd(_mm256_add_pd(y, _mm256_mul_pd(fall, dtq)), _mm256_set1_pd(pr->ay - sy));
-    vy = _mm256_sub_pd(_mm256_sub_pd(vyq, _mm256_mul_pd(g, dtq)), _mm256_set1_pd(pr->avy));
+    __m256d fall = _mm256_sub_pd(vyq, _mm256_set1_pd(pr->half_gt));
+    ry = _mm256_sub_pd(_mm256_add_pd(y, _mm256_mul_pd(fall, t0)), _mm256_set1_pd(pr->ay - sy));
+    vy = _mm256_sub_pd(_mm256_sub_pd(vyq, _mm256_set1_pd(pr->gt)), _mm256_set1_pd(pr->avy));
   } else {
-    ry = _mm256_sub_pd(_mm256_add_pd(y, _mm256_mul_pd(vyq, dtq)), _mm256_set1_pd(pr->ay - sy));
+    ry = _mm256_sub_pd(_mm256_add_pd(y, _mm256_mul_pd(vyq, t0)), _mm256_set1_pd(pr->ay - sy));
     vy = _mm256_sub_pd(vyq, _mm256_set1_pd(pr->avy));
   }
   __m256d vx = _mm256_sub_pd(vxq, _mm256_set1_pd(pr->avx));
@@ -326,7 +325,7 @@ AVX2 static ALWAYS_INLINE void least_reduce(probe *pr, least m) {
     const cellgrid *g = &s->cells;                                                          \
     least m = {_mm256_set1_pd(pr->bound), _mm256_set1_pd(pr->best)};                       \
     for (int k = 0; k < cs->n; k++)                                                         \
-      for (int32_t h = g->head[cs->cell[k]]; h >= 0; h = g->chunks[h].next)                 \
+      for (int32_t h = cs->cell[k]; h >= 0; h = g->chunks[h].next)                          \
         KERNEL(&g->chunks[h], pr, cs->sx[k], cs->sy[k], &m, FALLING);                       \
     least_reduce(pr, m);                                                                    \
   }

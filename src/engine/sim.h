@@ -102,13 +102,13 @@ typedef struct {
    and clock) with its radius and number, so that a search tests LANES
    candidates at once with no branch on their data (search.c).  The lanes
    of a chunk not in use hold NaN positions, which fail every comparison.
-   A cell's chunks form a list from its head; only the head may be partly
-   full. */
+   Cell c's chunks form a list from its home, chunk c of the pool; only
+   one of them, the first beyond the home or else the home, may be partly
+   full (cells.c). */
 enum { LANES = 4 };
 typedef struct {
-  double x[LANES], y[LANES];     /* position at the particle's clock t */
+  double x[LANES], y[LANES];     /* position at local time 0 (cell_sync) */
   double vx[LANES], vy[LANES];   /* velocity there */
-  double t[LANES];               /* its clock */
   double r[LANES];               /* its radius: contact at r_a + r_b */
   int32_t id[LANES];             /* the particle */
   int32_t next;                  /* the cell's next chunk, or -1 */
@@ -119,10 +119,10 @@ typedef struct {
   int nx, ny;           /* cells per side */
   double wx, wy;        /* cell size */
   int periodic_x, periodic_y;
-  int32_t *head;        /* first chunk of each cell, -1 if empty */
-  long nhead;           /* heads allocated (nx ny when installed) */
-  chunk *chunks;        /* the pool of chunks, ncap of them */
+  chunk *chunks;        /* the pool of chunks, ncap of them: the nx ny
+                           homes first, in the order of the cells */
   long ncap;
+  long nhome;           /* the homes of the pool (nx ny when installed) */
   int32_t free_chunk;   /* the first unused chunk, linked by next */
   /* The cells' edges along each axis, edge[k] the low side of cell k and
      edge[n] the box's far side exactly; a side of the box that is not
@@ -141,7 +141,7 @@ typedef struct {
   int lane;
 } cell_iter;
 static inline cell_iter cell_begin(const cellgrid *g, int cell) {
-  cell_iter it = {g, g->head[cell], 0};
+  cell_iter it = {g, g->chunks[cell].n ? cell : -1, 0};   /* an empty home: nothing beyond */
   return it;
 }
 static inline int cell_more(const cell_iter *it) { return it->k >= 0; }
@@ -160,7 +160,7 @@ static inline void cell_step(cell_iter *it) {
 typedef struct {
   double ax, ay, avx, avy;  /* position and velocity at its clock */
   double t0, r;             /* its clock and its radius */
-  double g;                 /* gravity */
+  double half_gt, gt;       /* g t0 / 2 and g t0: a fall from local time 0 */
   double bound;             /* the soonest event found, from t0 */
   int32_t self, best;       /* the particle; the partner found, or -1 */
 } probe;
@@ -459,13 +459,12 @@ static inline void cell_sync(dm_sim *s, int32_t i) {
   const body *b = &s->b[i];
   chunk *c = &s->cells.chunks[b->slot / LANES];
   int l = b->slot % LANES;
-  c->x[l] = b->x;
-  c->y[l] = b->y;
+  double t = b->t, g = s->gravity;
+  c->x[l] = b->x - b->vx * t;                    /* the flight back to local time 0 */
+  c->y[l] = b->y - (b->vy + 0.5 * g * t) * t;
   c->vx[l] = b->vx;
-  c->vy[l] = b->vy;
-  c->t[l] = b->t;
-}
-size_t cell_bytes(const cellgrid *g);
+  c->vy[l] = b->vy + g * t;
+}size_t cell_bytes(const cellgrid *g);
 void cell_order(const dm_sim *s, int32_t *order);
 int cell_restore(dm_sim *s, const int32_t *order);
 

@@ -598,7 +598,8 @@ static const char *check_state(const dm_sim *s) {
       !grid_fits(s->cells.ny, s->cells.wy, s->cells.periodic_y, s->max_diameter))
     return "the cell grid is finer than the largest disk";
   for (long c = 0; c < ncell; c++)
-    if (s->cells.head[c] < -1 || s->cells.head[c] >= s->cells.ncap) return "a cell list is broken";
+    if (s->cells.chunks[c].next < -1 || s->cells.chunks[c].next >= s->cells.ncap)
+      return "a cell list is broken";
   for (long i = 0; i < s->n; i++) {
     const body *b = &s->b[i];
     const plan *p = &s->p[i];

@@ -46,18 +46,23 @@ static int in_curve_order(const dm_sim *s) {
 }
 
 /* Every cell's chunks hold particles of that cell, each lane naming the
-   particle whose slot it is, and the cells hold every particle once. */
+   particle whose slot it is, and the cells hold every particle once; every
+   chunk of a cell is full but its open one (the first beyond its home, or
+   the home), and a home left empty has nothing beyond it. */
 static int cells_whole(const dm_sim *s) {
   const cellgrid *g = &s->cells;
   long filed = 0;
   for (long c = 0; c < (long)g->nx * g->ny; c++)
-    for (int32_t k = g->head[c]; k >= 0; k = g->chunks[k].next)
+    for (int32_t k = (int32_t)c; k >= 0; k = g->chunks[k].next) {
+      int32_t open = g->chunks[c].next >= 0 ? g->chunks[c].next : (int32_t)c;
+      if (k != open && g->chunks[k].n != LANES) return 0;
       for (int l = 0; l < g->chunks[k].n; l++) {
         int32_t j = g->chunks[k].id[l];
         if (j < 0 || j >= s->n || plan_cell(g, &s->p[j]) != c || s->b[j].slot != k * LANES + l ||
             ++filed > s->n)
           return 0;
       }
+    }
   return filed == s->n;
 }
 
