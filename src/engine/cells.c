@@ -190,6 +190,25 @@ static double crowding(const dm_sim *s) {
   return pairs / (random * (double)s->n * (double)(s->n - 1));
 }
 
+static long pool_needed(const dm_sim *s, const cellgrid *g, int by_plan);
+
+/* The chunks' bytes a particle on an nx x ny grid, counted from where the
+   particles stand: the model's Poisson cells are an average, and a gas
+   that has gathered fills some cells far fuller. */
+static double grid_bytes_per_particle(const dm_sim *s, int nx, int ny) {
+  cellgrid shape = {.nx = nx, .ny = ny, .wx = s->width / nx, .wy = s->height / ny};
+  long ncap = pool_needed(s, &shape, 0);
+  return ncap < 0 ? HUGE_VAL : (double)ncap * (double)sizeof(chunk) / (double)s->n;
+}
+
+/* The grid the model chooses, made coarser (a tenth at a time) until its
+   chunks, counted, fit the memory bound. */
+static void grid_within_bound(const dm_sim *s, double size, int *nx, int *ny) {
+  grid_for_size(s, size, nx, ny);
+  for (int k = 0; k < 64 && grid_bytes_per_particle(s, *nx, *ny) > CHUNK_BYTES_PER_PARTICLE; k++)
+    grid_for_size(s, size *= 1.1, nx, ny);
+}
+
 /* Once the gas has had time to gather, is another grid worth a full
    prediction of every particle?  The model is given the density the
    particles see (the mean times crowding(), never less than the mean:
@@ -197,7 +216,9 @@ static double crowding(const dm_sim *s) {
    and to bring them back as it spreads again) instead of the mean: if the
    grid it then chooses is not the present one and costs, by the model,
    at least 5% less (so that the round-off of the estimate does not make
-   the grid go back and forth), *nx and *ny get it.  Never when the user
+   the grid go back and forth), *nx and *ny get it — and in any case when
+   the present grid's chunks, counted, are over the memory bound and the
+   bounded choice is another grid.  Never when the user
    chose the cell size, or with fewer than 64 particles (too few pairs
    to estimate anything). */
 int cell_better_grid(const dm_sim *s, int *nx, int *ny) {
@@ -208,8 +229,9 @@ int cell_better_grid(const dm_sim *s, int *nx, int *ny) {
   if (crowd < 1) crowd = 1;       /* sparser than uniform is the blocks' noise */
   double n, lambda;
   model_density(s, crowd, &n, &lambda);
-  grid_for_size(s, best_size(s->max_diameter * (1 + 1e-9), n, lambda, crowd), nx, ny);
+  grid_within_bound(s, best_size(s->max_diameter * (1 + 1e-9), n, lambda, crowd), nx, ny);
   if (*nx == g->nx && *ny == g->ny) return 0;
+  if (grid_bytes_per_particle(s, g->nx, g->ny) > CHUNK_BYTES_PER_PARTICLE) return 1;   /* over it */
   double now = model_cost(sqrt(g->wx * g->wy), n, lambda);
   double then = model_cost(sqrt(s->width / *nx * (s->height / *ny)), n, lambda);
   return now > 1.05 * then;

@@ -32,8 +32,11 @@ static const char *path = "regrid_test.demon";
 static void setup_layer(check_setup *u, double cell_size) {
   check_setup_gas(u, 600, 0.02, 0);
   for (int k = 0; k < 4; k++) u->alpha[k] = 0.95;
-  u->c.height = 3 * u->c.width;
-  u->c.width /= 3;               /* the same area, so the same packing */
+  /* Twice as tall as wide: every cell has a chunk of its own (cells.c), so
+     a gas gathered in a thin layer of a much taller box could not have
+     finer cells within the memory bound. */
+  u->c.height = 2 * u->c.width;
+  u->c.width /= 2;               /* the same area, so the same packing */
   u->c.gravity = 0.05;
   u->c.walls[DM_BOTTOM].kind = DM_WALL_SAWTOOTH;
   u->c.walls[DM_BOTTOM].v0 = 1;
@@ -78,6 +81,11 @@ static void gathering_gas(void) {
         (unsigned long long)dm_totals_get(s)->gate_crossings);
   double l1 = dm_cell_size(s);
   CHECK(l1 < 0.9 * l0, "the layer over the floor makes the cells smaller: %.4g from %.4g", l1, l0);
+  /* the budget of docs/performance.md: two 64-byte records, at most 112
+     bytes of chunks counted at the rebase that chose the grid, the
+     calendar's buckets */
+  CHECK(dm_bytes_per_particle(s) <= 256, "the gathered gas keeps to 256 bytes a particle: %zu",
+        dm_bytes_per_particle(s));
   const dm_totals *t = dm_totals_get(s);
   double e1 = dm_kinetic_energy(s) + dm_potential_energy(s);
   CHECK(fabs((e1 - e0) - (t->energy_in - t->energy_lost)) <
