@@ -22,8 +22,16 @@ local stats = require "demon.stats"
 local M = {}
 
 -- eps of n particles on the left out of N (0 when N = 0): the engine's
--- formula (demon.asymmetry_of), the one sim:asymmetry() and the view use.
-function M.eps(n, N) return demon.asymmetry_of(N, n) end
+-- formula, demon.asymmetry_of — the one sim:asymmetry() and the view use —
+-- with its arguments in its order.  n may also lie between two whole
+-- numbers (a zero of a flux, a root found by bisection): eps is linear in
+-- n, so it is interpolated between the two.
+function M.asymmetry_of(N, n)
+  local lo = math.floor(n)
+  if lo == n then return demon.asymmetry_of(N, lo) end
+  local a, b = demon.asymmetry_of(N, lo), demon.asymmetry_of(N, lo + 1)
+  return a + (n - lo) * (b - a)
+end
 
 -- The distribution of eps from weights[n + 1] for n = 0..N (samples or
 -- times at N_left = n).  Empty entries are dropped.
@@ -32,7 +40,7 @@ function M.lattice(weights, N)
   for n = 0, N do
     local w = weights[n + 1] or 0
     if w > 0 then
-      d.x[#d.x + 1] = M.eps(n, N)
+      d.x[#d.x + 1] = M.asymmetry_of(N, n)
       d.w[#d.w + 1] = w
     end
   end

@@ -19,6 +19,8 @@
 -- barometric factor exp(-m g h / T) at the window height h.  With x = n/N,
 -- F = A' x^2 exp(-B x^2), B = a N^2 (van der Weele's B).
 
+local analysis = require "demon.analysis"
+
 local M = {}
 
 -- ** Tallies across resets ****************************************************
@@ -275,7 +277,7 @@ function M.fixed_points(F, N)
     local g = G(n)
     if (g > 0) ~= (prev > 0) or g == 0 then
       local r = bisect(n - h, n)
-      roots[#roots + 1] = { n = r, eps = (N - 2 * r) / (2 * N), stable = prev > g }
+      roots[#roots + 1] = { n = r, eps = analysis.asymmetry_of(N, r), stable = prev > g }
     end
     prev = g
   end

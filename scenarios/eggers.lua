@@ -146,10 +146,10 @@ for iv, v0 in ipairs(v0s) do
   for i = 1, N + 1 do total = total + pdf[i] end
   for n = 0, N do
     sym[n + 1] = 0.5 * (pdf[n + 1] + pdf[N - n + 1]) / total
-    mean_abs = mean_abs + math.abs((N - 2 * n) / (2 * N)) * pdf[n + 1] / total
+    mean_abs = mean_abs + math.abs(demon.asymmetry_of(N, n)) * pdf[n + 1] / total
   end
   local mode = report.mode(sym, 1, N // 2 + 1) - 1
-  local eps_peak = (N - 2 * mode) / (2 * N)
+  local eps_peak = demon.asymmetry_of(N, mode)
   -- mean free path at the window's height, 1/(2 sqrt 2 rho sigma), in the
   -- denser compartment (the effusion regime wants it well above the window)
   local rho = 0
@@ -175,7 +175,7 @@ for iv, v0 in ipairs(v0s) do
     end
   end
   flux_file:blank(); flux_file:blank()
-  for n = 0, N do pdf_file:row{ v0, n, (N - 2 * n) / (2 * N), pdf[n + 1] / total, sym[n + 1] } end
+  for n = 0, N do pdf_file:row{ v0, n, demon.asymmetry_of(N, n), pdf[n + 1] / total, sym[n + 1] } end
   pdf_file:blank(); pdf_file:blank()
 end
 flux_file:close()

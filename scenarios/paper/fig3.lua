@@ -58,7 +58,7 @@ for _, g in ipairs(groups) do
   local _, info = analysis.most_probable(d)
   -- every lattice value, with the kernel estimate interpolated on its grid
   for n = 0, g.N do
-    local e = analysis.eps(n, g.N)
+    local e = analysis.asymmetry_of(g.N, n)
     local pe = at[key(e)] or 0
     local pm = at[key(-e)] or 0
     local ae = math.abs(e)

@@ -102,7 +102,7 @@ local function balance(F, W, N)
     if W[n] > floor and W[n - 1] > floor and D[n] == D[n] and D[n - 1] == D[n - 1] then
       if D[n] < 0 and D[n - 1] >= 0 and W[n] > best then
         local z = n - 1 + D[n - 1] / (D[n - 1] - D[n])
-        eps_flux, best = (N - 2 * z) / (2 * N), W[n]
+        eps_flux, best = analysis.asymmetry_of(N, z), W[n]
       end
     end
   end
@@ -164,7 +164,7 @@ for _, g in ipairs(groups) do
   local total = 0
   for n = 0, N do total = total + T.time[n] end
   for n = 0, N do
-    local e = analysis.eps(n, N)
+    local e = analysis.asymmetry_of(N, n)
     local sym = ((pe[key(e)] or 0) + (pe[key(-e)] or 0)) / 2
     out:row { g.ratio, N, n, e, T.time[n] / total, T.time[n] > 0 and T.out[n] / T.time[n] or 0 / 0,
               F[n], Fh[n], Fl[n], D[n], sym, N * (W[n] + W[N - n]) / 2 / (math.sqrt(2 * math.pi) * b) }

@@ -183,6 +183,6 @@ local w <close> = columns.open(out, {
 for n = 0, N do
   -- the right compartment holds N - n while the left holds n
   local r = N - n + 1
-  w:row { n, analysis.eps(n, N), fl.time[n + 1], samples[n + 1], sh[n + 1], sl[n + 1],
+  w:row { n, analysis.asymmetry_of(N, n), fl.time[n + 1], samples[n + 1], sh[n + 1], sl[n + 1],
           fl.out[n + 1], flh.out[n + 1], fll.out[n + 1], fr.out[r], frh.out[r], frl.out[r] }
 end

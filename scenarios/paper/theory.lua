@@ -367,7 +367,7 @@ do
     local pl = density(L["local"] and L["local"].law.total)
     local pp = density(L.pooled and L.pooled.law.total)
     for n = 0, N do
-      local x = analysis.eps(n, N)
+      local x = analysis.asymmetry_of(N, n)
       local k = string.format("%.9f", x + 0.0)
       w:row { N, x, pm[k] or 0, pl[k] or 0, pp[k] or 0 }
     end
@@ -395,7 +395,7 @@ for _, N in ipairs(S.flips) do
     if star == 0 then g.series = {} end        -- no asymmetric state: no flips to count
     for i, sr in ipairs(g.series) do
       local eps = {}
-      for q = 1, #sr.columns.cpp do eps[q] = analysis.eps(sr.columns.n1[q] + sr.columns.n2[q], N) end
+      for q = 1, #sr.columns.cpp do eps[q] = analysis.asymmetry_of(N, sr.columns.n1[q] + sr.columns.n2[q]) end
       list[i] = analysis.flips(sr.columns.cpp, eps, { h = h })
     end
     local fl = analysis.pool_flips(list)
@@ -405,8 +405,8 @@ for _, N in ipairs(S.flips) do
       local law = laws[N][which]
       local tau = 0 / 0
       if law and h > 0 then
-        local target = function(i, j) return analysis.eps(i + j, N) <= -h end
-        local inA = function(i, j) return analysis.eps(i + j, N) >= h end
+        local target = function(i, j) return analysis.asymmetry_of(N, i + j) <= -h end
+        local inA = function(i, j) return analysis.asymmetry_of(N, i + j) >= h end
         tau = law.chain:residence(inA, target).a * rate
       end
       row[#row + 1] = tau

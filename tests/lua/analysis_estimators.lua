@@ -22,26 +22,30 @@ local sigma0 = 1 / (2 * math.sqrt(N))
 -- Weights on the lattice n = 0..N of a density of eps.
 local function lattice_of(density)
   local w = {}
-  for n = 0, N do w[n + 1] = density(A.eps(n, N)) end
+  for n = 0, N do w[n + 1] = density(A.asymmetry_of(N, n)) end
   return A.lattice(w, N)
 end
 local function normal(x, m, s) return math.exp(-0.5 * ((x - m) / s) ^ 2) end
 
 -- ** Basics ******************************************************************
-near(A.eps(0, N), 0.5, 0, "eps(0, N)")
-near(A.eps(N, N), -0.5, 0, "eps(N, N)")
-near(A.eps(N // 2, N), 0, 0, "eps(N/2, N)")
-near(A.eps(0, 0), 0, 0, "eps(0, 0): no particles, no asymmetry")
-for n = 0, 7 do near(A.eps(n, 7), -A.eps(7 - n, 7), 0, "eps(n, N) = -eps(N - n, N)") end
-check(not pcall(A.eps, 4, 3), "eps(4, 3): more on the left than in all is refused")
+near(A.asymmetry_of(N, 0), 0.5, 0, "eps(0, N)")
+near(A.asymmetry_of(N, N), -0.5, 0, "eps(N, N)")
+near(A.asymmetry_of(N, N // 2), 0, 0, "eps(N/2, N)")
+near(A.asymmetry_of(0, 0), 0, 0, "eps(0, 0): no particles, no asymmetry")
+for n = 0, 7 do near(A.asymmetry_of(7, n), -A.asymmetry_of(7, 7 - n), 0, "eps(n, N) = -eps(N - n, N)") end
+check(not pcall(A.asymmetry_of, 3, 4), "eps(4, 3): more on the left than in all is refused")
+-- between two whole numbers eps is linear in n: (N - 2n)/(2N) to round-off
+for _, z in ipairs { 0.25, 2.5, 6.999 } do
+  near(A.asymmetry_of(7, z), (7 - 2 * z) / 14, 4e-16, "eps(" .. z .. ", 7) between the lattice points")
+end
 do  -- the same rule as the engine's sim:asymmetry(), exactly
   local sim = demon.new { species = { { name = "a", mass = 1, diameter = 1, count = 37 },
                                       { name = "b", mass = 2, diameter = 1, count = 12 } },
                           packing = 0.02, separators = { { x = 0.5, from = 0.4, to = 1 } }, seed = 3 }
   local counts, eps, by = sim:counts(), sim:asymmetry()
-  check(A.eps(counts[1].total, 49) == eps, "eps of the counts = sim:asymmetry(), got %.17g and %.17g",
-        A.eps(counts[1].total, 49), eps)
-  check(A.eps(counts[1].b, 12) == by.b, "eps of species b's counts = sim:asymmetry()")
+  check(A.asymmetry_of(49, counts[1].total) == eps, "eps of the counts = sim:asymmetry(), got %.17g and %.17g",
+        A.asymmetry_of(49, counts[1].total), eps)
+  check(A.asymmetry_of(12, counts[1].b) == by.b, "eps of species b's counts = sim:asymmetry()")
   sim:close()
 end
 do
