@@ -100,9 +100,55 @@ uint64_t adv_fingerprint(const dm_sim *s) {
   return h;
 }
 
+/* ** The markers' labels ************************************************
+** A marker says what its burst of changes did, from the system as the
+** chart showed it before the burst (w->before) to the system now. */
+
+/* The opening's lower end, a fraction of L: 0 closed, -1 no separator. */
+static double opening_of(const dm_sim *s) {
+  if (dm_nseparators(s) == 0) return -1;
+  double width, height;
+  dm_box(s, &width, &height);
+  double from = dm_separator_get(s, 0).y_from / height;
+  return from > 0 ? from : 0;
+}
+
+void adv_remember(wt_state *w) {
+  if (w->sim == NULL) return;
+  w->before.n = dm_count(w->sim);
+  w->before.alpha = dm_restitution(w->sim, 0, 0);
+  w->before.y0 = opening_of(w->sim);
+  w->before.v0 = dm_wall_get(w->sim, DM_BOTTOM).v0;
+}
+
+static void append_part(char *buf, size_t len, const char *fmt, double x) {
+  size_t n = strlen(buf);
+  if (n > 0 && n + 1 < len) buf[n++] = ' ', buf[n] = '\0';
+  snprintf(buf + n, len - n, fmt, x);
+}
+
+/* "+26", "α 0.80", "closed", "open", "y0 0.45", "v0 2", together when a
+   burst did several; "change" when it was none of them (a scenario's
+   key that changed something else). */
+static void change_label(const wt_state *w, char *buf, size_t len) {
+  const dm_sim *s = w->sim;
+  double a = dm_restitution(s, 0, 0), y0 = opening_of(s), v0 = dm_wall_get(s, DM_BOTTOM).v0;
+  long dn = dm_count(s) - w->before.n;
+  buf[0] = '\0';
+  if (dn != 0) append_part(buf, len, "%+.0f", (double)dn);
+  if (fabs(a - w->before.alpha) > 1e-9) append_part(buf, len, "α %.2f", a);
+  if (y0 == 0 && w->before.y0 > 0) append_part(buf, len, "closed", 0);
+  else if (y0 > 0 && w->before.y0 == 0) append_part(buf, len, "open", 0);
+  else if (fabs(y0 - w->before.y0) > 1e-9) append_part(buf, len, "y0 %.2f", y0);
+  if (fabs(v0 - w->before.v0) > 1e-9) append_part(buf, len, "v0 %g", v0);
+  if (buf[0] == '\0') snprintf(buf, len, "change");
+}
+
 void adv_changed(wt_state *w) {
+  char label[SER_LABEL];
   ser_hist_reset(&w->hist);
-  ser_mark(&w->ring);
+  change_label(w, label, sizeof label);
+  ser_mark(&w->ring, label);
   w->next_sample = 0;
 }
 

@@ -37,6 +37,7 @@ style st_bold(void);
 style st_dim(void);
 style st_error(void);
 style st_info(void);
+style st_mark(void);                     /* a change's marker on the charts */
 style st_species(int k);                 /* species k's colour (or bold / plain) */
 style st_kind(int kind);                 /* a message's: MSG_INFO, MSG_ERROR, plain */
 

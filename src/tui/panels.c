@@ -6,7 +6,6 @@
 ** change.
 */
 #include <math.h>
-#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include "draw.h"
@@ -104,12 +103,137 @@ void draw_geometry(const wt_state *w, int y, int x, int width) {
   if (bottom.kind == DM_WALL_SAWTOOTH) put(y, x + used, width - used, st_dim(), "  v0=%g", bottom.v0);
 }
 
+/* ** The time axis of the charts ****************************************
+** Both charts span the whole run, from its first point to a round
+** number of collisions per particle at or past now: the curve grows to
+** the right and the scale steps out (by a third at most) when it reaches
+** the end, so the labels stand still between steps and what happened at
+** the start of the lesson stays on the screen. */
+
+typedef struct {
+  double start, end;           /* collisions per particle at the left and right edges */
+  int dw;                      /* dot columns */
+} tscale;
+
+/* The smallest of 1, 1.5, 2, 3, 4, 5, 6, 8 x 10^k at least x (and 10). */
+static double round_span(double x) {
+  static const double steps[] = {1, 1.5, 2, 3, 4, 5, 6, 8};
+  if (!(x > 10)) return 10;
+  double p = pow(10, floor(log10(x)));
+  for (size_t i = 0; i < sizeof steps / sizeof *steps; i++)
+    if (steps[i] * p >= x) return steps[i] * p;
+  return 10 * p;
+}
+
+static tscale time_scale(const ser_ring *r, int dw) {
+  tscale t = {r->start, r->start + round_span(r->clock - r->start), dw};
+  return t;
+}
+
+static int dot_x(const tscale *t, double clock) {
+  int x = (int)lround((clock - t->start) / (t->end - t->start) * (t->dw - 1));
+  return x < 0 ? 0 : x >= t->dw ? t->dw - 1 : x;
+}
+
+typedef enum { V_EPS, V_LEFT, V_RIGHT } series_kind;
+
+static double bucket_value(const ser_bucket *b, series_kind kind, int s) {
+  return kind == V_EPS ? b->eps[s] : kind == V_LEFT ? b->left[s] : b->right[s];
+}
+
+/* Each dot column's mean of the buckets that fall in it, weighted by
+   their frames (so a column is the mean over its frames, however
+   compressed), NAN where none does. */
+static void column_means(const ser_ring *r, const tscale *t, series_kind kind, int s, double *col, double *weight) {
+  for (int x = 0; x < t->dw; x++) col[x] = 0, weight[x] = 0;
+  for (int k = 0; k < ser_nbuckets(r); k++) {
+    const ser_bucket *b = ser_bucket_at(r, k);
+    int x = dot_x(t, b->clock);
+    col[x] += b->frames * bucket_value(b, kind, s);
+    weight[x] += b->frames;
+  }
+  for (int x = 0; x < t->dw; x++) col[x] = weight[x] > 0 ? col[x] / weight[x] : NAN;
+}
+
+/* A series as a line through its columns (across the empty ones, while
+   the run is shorter than the chart is wide), or dotted: every other
+   column. */
+static void plot_columns(cv_canvas *cv, const double *col, int dw, int dotted, int colour,
+                         int (*row_of)(double v, const void *ctx), const void *ctx) {
+  int prev_x = -1, prev_row = 0;
+  for (int x = 0; x < dw; x++) {
+    if (isnan(col[x])) continue;
+    int row = row_of(col[x], ctx);
+    if (dotted) {
+      if (x % 2 == 0) cv_dot(cv, x, row, colour);
+    } else if (prev_x >= 0) {
+      cv_line(cv, prev_x, prev_row, x, row, colour);
+    } else {
+      cv_dot(cv, x, row, colour);
+    }
+    prev_x = x, prev_row = row;
+  }
+}
+
+/* Collisions per particle at the left edge, the middle and the right
+   edge, under both charts. */
+static void draw_time_axis(const tscale *t, int y, int x, int width) {
+  if (width < 12) return;
+  char end[48], first[24], mid[24];
+  int n = snprintf(end, sizeof end, "%.0f coll/part", t->end);
+  int m = snprintf(first, sizeof first, "%.0f", t->start);
+  int k = snprintf(mid, sizeof mid, "%.0f", (t->start + t->end) / 2);
+  if (n + m + 1 > width) return;
+  put(y, x, m, st_dim(), "%s", first);
+  put(y, x + width - n, n, st_dim(), "%s", end);
+  int at = width / 2 - k / 2;
+  if (at > m + 1 && at + k + 1 < width - n) put(y, x + at, k, st_dim(), "%s", mid);
+}
+
+/* ** The markers of changes *********************************************
+** A change (a burst of them) is a column of the marker's colour through
+** both charts, full height, readable from the back of the room, with
+** what it did written at its top. */
+
+/* The column of each marker in the cells of a chart at (y, x), where
+   the curves leave the cell free (the guide of ε = 0 gives way). */
+static void marker_columns(const wt_state *w, const cv_canvas *cv, const tscale *t, int y, int x, int guide) {
+  for (int i = 0; i < w->ring.nmarks; i++) {
+    int cx = dot_x(t, w->ring.mark[i].clock) / cv->sx;
+    for (int cy = 0; cy < cv->h; cy++)
+      if (cv_mask(cv, cx, cy) == 0 || cv_colour(cv, cx, cy) == guide) cell(y + cy, x + cx, glyph_of(G_VLINE), st_mark());
+  }
+}
+
+/* The labels on the chart's top rows (the second too when the chart has
+   five rows or more), right of their column, or left of it at the right
+   edge; one that would cover the label before it takes the next row, or
+   is left out. */
+static void marker_labels(const wt_state *w, const tscale *t, rect c, int sx) {
+  int rows = c.h >= 5 ? 2 : 1, free_from[2] = {0, 0};
+  for (int i = 0; i < w->ring.nmarks; i++) {
+    char buf[2 * SER_LABEL];
+    const char *label = shown(w->ring.mark[i].label, buf, sizeof buf);
+    int cx = dot_x(t, w->ring.mark[i].clock) / sx, lw = text_width(label);
+    int at = cx + 1 + lw <= c.w ? cx + 1 : cx - lw;
+    if (at < 0) continue;
+    for (int row = 0; row < rows; row++)
+      if (at >= free_from[row]) {
+        put(c.y + row, c.x + at, lw, st_mark(), "%s", label);
+        free_from[row] = at + lw + 1;
+        break;
+      }
+  }
+}
+
 /* ** The strip chart of ε(t) ******************************************* */
 
 static int eps_row(double eps, int dh) {
   int r = (int)lround((0.5 - eps) * (dh - 1));
   return r < 0 ? 0 : r >= dh ? dh - 1 : r;
 }
+
+static int eps_row_of(double v, const void *ctx) { return eps_row(v, *(const int *)ctx); }
 
 static void chart_legend(const wt_state *w, int y, int x, int width) {
   int ns = dm_nspecies(w->sim);
@@ -122,30 +246,16 @@ static void chart_legend(const wt_state *w, int y, int x, int width) {
   }
 }
 
-static void plot_series(const wt_state *w, cv_canvas *cv, int ns) {
-  int dw = cv->w * cv->sx, dh = cv->h * cv->sy;
-  int guide = ns + 1;
-  for (int x = 0; x < dw; x += 2) cv_dot(cv, x, eps_row(0, dh), guide);
+static void plot_series(const wt_state *w, cv_canvas *cv, const tscale *t, int ns, double *col, double *weight) {
+  int dh = cv->h * cv->sy, guide = ns + 1;
+  for (int x = 0; x < t->dw; x += 2) cv_dot(cv, x, eps_row(0, dh), guide);
   for (int s = ns > 1 ? ns : 0; s >= 0; s--) {   /* the total last: it wins the cell */
-    int colour = s == 0 ? 0 : s;
-    int prev = -1;
-    for (int i = 0; i < dw; i++) {
-      const ser_point *p = ser_get(&w->ring, dw - 1 - i);
-      if (p == NULL) {
-        prev = -1;
-        continue;
-      }
-      int row = eps_row(p->eps[s], dh);
-      if (s == 0 && p->mark)
-        for (int yy = 0; yy < dh; yy += 2) cv_dot(cv, i, yy, guide);
-      if (prev >= 0) cv_line(cv, i - 1, prev, i, row, colour);
-      else cv_dot(cv, i, row, colour);
-      prev = row;
-    }
+    column_means(&w->ring, t, V_EPS, s, col, weight);
+    plot_columns(cv, col, t->dw, 0, s, eps_row_of, &dh);
   }
 }
 
-static void draw_chart(const wt_state *w, rect r) {
+static void draw_chart(const wt_state *w, rect r, const tscale *t, double *col, double *weight) {
   if (r.h < 3) return;
   chart_legend(w, r.y, r.x, r.w);
   int ns = dm_nspecies(w->sim);
@@ -159,17 +269,19 @@ static void draw_chart(const wt_state *w, rect r) {
   put(c.y + c.h / 2, r.x, AXIS_W, st_dim(), " 0");
   put(c.y + c.h - 1, r.x, AXIS_W, st_dim(), "%s", U("-½", "-.5"));
   if (cv_resize(&chart_cv, c.w, c.h, dr_caps.utf8, ns + 2) != 0) return;
-  plot_series(w, &chart_cv, ns);
+  plot_series(w, &chart_cv, t, ns, col, weight);
   blit(&chart_cv, c.y, c.x, st_bold(), L'*', ns + 1);
+  marker_columns(w, &chart_cv, t, c.y, c.x, ns + 1);
+  marker_labels(w, t, c, chart_cv.sx);
 }
 
-/* ** The populations over time ***************************************** */
+/* ** The populations over time *****************************************
+** On a scale from 0 to the most grains a series had: two equal sides are
+** two flat lines together at the middle, and a split parts them. */
 
 /* Canvas colours of the populations chart: for series s (0: all grains,
    1 + k: species k), 1 + 2 s its left compartment, 2 + 2 s its right. */
 static int pop_colour(int s, int right) { return 1 + 2 * s + right; }
-
-static int pop_value(const ser_point *p, int s, int right) { return right ? p->right[s] : p->left[s]; }
 
 /* The series shown: all grains, or each species (n). */
 static void pop_series(const wt_state *w, int *first, int *last) {
@@ -179,59 +291,42 @@ static void pop_series(const wt_state *w, int *first, int *last) {
   if (w->by_species && ns > 1) *first = 1, *last = ns;
 }
 
-/* The smallest and largest population over the points shown, at least
-   four grains apart so that a steady state is not a noisy full height. */
-static void pop_range(const wt_state *w, int npoints, int *lo, int *hi) {
+/* The most grains of a series shown (both sides together), over the
+   run and now: the top of the scale. */
+static int pop_top(const wt_state *w, const ser_point *now) {
   int first, last;
   pop_series(w, &first, &last);
-  *lo = INT32_MAX, *hi = 0;
-  for (int i = 0; i < npoints; i++) {
-    const ser_point *p = ser_get(&w->ring, i);
-    if (p == NULL) break;
-    for (int s = first; s <= last; s++)
-      for (int right = 0; right < 2; right++) {
-        int v = pop_value(p, s, right);
-        if (v < *lo) *lo = v;
-        if (v > *hi) *hi = v;
-      }
+  double top = 1;
+  for (int s = first; s <= last; s++) {
+    top = fmax(top, now->left[s] + now->right[s]);
+    for (int k = 0; k < ser_nbuckets(&w->ring); k++) {
+      const ser_bucket *b = ser_bucket_at(&w->ring, k);
+      top = fmax(top, b->left[s] + b->right[s]);
+    }
   }
-  if (*lo > *hi) *lo = *hi = 0;
-  if (*hi - *lo < 4) {
-    int mid = (*hi + *lo) / 2;
-    *lo = mid - 2 < 0 ? 0 : mid - 2;
-    *hi = *lo + 4;
-  }
+  return (int)ceil(top - 1e-6);
 }
 
-static int pop_row(int v, int lo, int hi, int dh) {
-  int r = (int)lround((double)(hi - v) / (double)(hi - lo) * (dh - 1));
-  return r < 0 ? 0 : r >= dh ? dh - 1 : r;
+typedef struct {
+  int top, dh;
+} pop_scale;
+
+static int pop_row_of(double v, const void *ctx) {
+  const pop_scale *p = ctx;
+  int r = (int)lround((p->top - v) / p->top * (p->dh - 1));
+  return r < 0 ? 0 : r >= p->dh ? p->dh - 1 : r;
 }
 
 /* Each compartment's line, the right one dotted when it shares its
    colour with the left (by species): told apart without a colour. */
-static void plot_populations(const wt_state *w, cv_canvas *cv, int lo, int hi) {
-  int dw = cv->w * cv->sx, dh = cv->h * cv->sy, first, last;
+static void plot_populations(const wt_state *w, cv_canvas *cv, const tscale *t, int top, double *col, double *weight) {
+  int first, last;
+  pop_scale ps = {top, cv->h * cv->sy};
   pop_series(w, &first, &last);
   for (int s = last; s >= first; s--)
     for (int right = 1; right >= 0; right--) {
-      int dotted = right && s > 0, prev = -1;
-      for (int i = 0; i < dw; i++) {
-        const ser_point *p = ser_get(&w->ring, dw - 1 - i);
-        if (p == NULL) {
-          prev = -1;
-          continue;
-        }
-        int row = pop_row(pop_value(p, s, right), lo, hi, dh), colour = pop_colour(s, right);
-        if (dotted) {
-          if (i % 2 == 0) cv_dot(cv, i, row, colour);
-        } else if (prev >= 0) {
-          cv_line(cv, i - 1, prev, i, row, colour);
-        } else {
-          cv_dot(cv, i, row, colour);
-        }
-        prev = row;
-      }
+      column_means(&w->ring, t, right ? V_RIGHT : V_LEFT, s, col, weight);
+      plot_columns(cv, col, t->dw, right && s > 0, pop_colour(s, right), pop_row_of, &ps);
     }
 }
 
@@ -266,48 +361,20 @@ static void pop_legend(const wt_state *w, int y, int x, int width) {
   if (used + text_width(tail) <= width) put(y, x + used, width - used, st_dim(), "%s", tail);
 }
 
-/* Under the charts: collisions per particle at the oldest point shown,
-   the middle one and now (the charts are one point a frame, so the
-   scale follows the speed). */
-static void draw_time_axis(const wt_state *w, int y, rect c, int sx) {
-  int dw = c.w * sx, shown = w->ring.count < dw ? w->ring.count : dw;
-  if (shown < 1) return;
-  char row[512];
-  int width = c.w < (int)sizeof row - 1 ? c.w : (int)sizeof row - 1;
-  memset(row, ' ', (size_t)width);
-  row[width] = '\0';
-  char now[48];
-  int n = snprintf(now, sizeof now, "%.0f coll/part", ser_get(&w->ring, 0)->cpp);
-  if (n >= width) return;
-  memcpy(row + width - n, now, (size_t)n);
-  int limit = width - n - 2;                   /* labels must end before it */
-  int at_k[2] = {shown / 2, shown - 1};        /* the middle, then the oldest */
-  for (int i = 0; i < 2; i++) {
-    int k = at_k[i];
-    if (k <= 0 || (i == 1 && k == at_k[0])) continue;
-    char label[24];
-    int m = snprintf(label, sizeof label, "%.0f", ser_get(&w->ring, k)->cpp);
-    int at = (dw - 1 - k) / sx - (i == 0 ? m / 2 : 0);
-    if (at < 0 || at + m > limit) continue;
-    memcpy(row + at, label, (size_t)m);
-    limit = at - 2;
-  }
-  put(y, c.x, c.w, st_dim(), "%s", row);
-}
-
-static void draw_populations(const wt_state *w, rect r) {
+static void draw_populations(const wt_state *w, rect r, const tscale *t, const ser_point *now, double *col,
+                             double *weight) {
   if (r.h < 2 || dm_ncompartments(w->sim) != 2) return;
   pop_legend(w, r.y, r.x, r.w);
   rect c = {r.y + 1, r.x + AXIS_W, r.h - 1, r.w - AXIS_W};
   int first, last;
   pop_series(w, &first, &last);
   if (cv_resize(&chart_cv, c.w, c.h, dr_caps.utf8, pop_colour(last, 1) + 1) != 0) return;
-  int lo, hi;
-  pop_range(w, c.w * chart_cv.sx, &lo, &hi);
-  put(c.y, r.x, AXIS_W, st_dim(), "%3d", hi);
-  if (c.h > 1) put(c.y + c.h - 1, r.x, AXIS_W, st_dim(), "%3d", lo);
-  plot_populations(w, &chart_cv, lo, hi);
+  int top = pop_top(w, now);
+  put(c.y, r.x, AXIS_W, st_dim(), "%3d", top);
+  if (c.h > 1) put(c.y + c.h - 1, r.x, AXIS_W, st_dim(), "  0");
+  plot_populations(w, &chart_cv, t, top, col, weight);
   pop_blit(&chart_cv, c.y, c.x);
+  marker_columns(w, &chart_cv, t, c.y, c.x, -1);
 }
 
 /* ** The histogram of ε ************************************************ */
@@ -406,9 +473,15 @@ void draw_charts(const wt_state *w, rect r, const ser_point *now) {
   int hist_h = r.h * 3 / 10 < 3 ? 3 : r.h * 3 / 10;
   int charts = r.h - hist_h - 1;
   int eps_h = (charts + 1) / 2, pop_h = charts - eps_h;
-  draw_chart(w, (rect){r.y, r.x, eps_h, r.w});
-  draw_populations(w, (rect){r.y + eps_h, r.x, pop_h, r.w});
-  if (pop_h >= 2 && dm_ncompartments(w->sim) == 2)
-    draw_time_axis(w, r.y + eps_h + pop_h, (rect){0, r.x + AXIS_W, 1, r.w - AXIS_W}, dr_caps.utf8 ? 2 : 1);
+  int sx = dr_caps.utf8 ? 2 : 1, dw = (r.w - AXIS_W) * sx;
+  double *col = dw > 0 ? malloc(2 * (size_t)dw * sizeof *col) : NULL;
+  if (col != NULL) {
+    tscale t = w->ring.pushed > 0 ? time_scale(&w->ring, dw) : (tscale){0, 10, dw};
+    draw_chart(w, (rect){r.y, r.x, eps_h, r.w}, &t, col, col + dw);
+    draw_populations(w, (rect){r.y + eps_h, r.x, pop_h, r.w}, &t, now, col, col + dw);
+    if (pop_h >= 2 && dm_ncompartments(w->sim) == 2 && w->ring.pushed > 0)
+      draw_time_axis(&t, r.y + eps_h + pop_h, r.x + AXIS_W, r.w - AXIS_W);
+  }
+  free(col);
   draw_hist(w, (rect){r.y + charts + 1, r.x, hist_h, r.w}, now);
 }

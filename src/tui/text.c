@@ -15,7 +15,7 @@
 #include <wchar.h>
 #include "draw.h"
 
-enum { P_SPECIES = 1, P_TITLE = P_SPECIES + NCOLOURS, P_LABEL, P_ERROR, P_INFO, P_DIM, P_NPAIRS };
+enum { P_SPECIES = 1, P_TITLE = P_SPECIES + NCOLOURS, P_LABEL, P_ERROR, P_INFO, P_DIM, P_MARK, P_NPAIRS };
 
 wt_caps dr_caps;
 
@@ -36,6 +36,9 @@ void dr_init(const wt_caps *c) {
   init_pair(P_ERROR, COLOR_RED, bg);
   init_pair(P_INFO, COLOR_GREEN, bg);
   init_pair(P_DIM, 244, bg);                /* used with 256 colours only */
+  /* The markers of changes: bright yellow on 256 colours, a colour no
+     species and no curve of the charts has; magenta on eight. */
+  init_pair(P_MARK, dr_caps.colours256 ? 226 : COLOR_MAGENTA, bg);
 }
 
 static style mk(attr_t a, short pair) {
@@ -52,6 +55,7 @@ style st_bold(void) { return mk(A_BOLD, 0); }
 style st_dim(void) { return dr_caps.colours256 ? mk(A_NORMAL, P_DIM) : mk(A_DIM, 0); }
 style st_error(void) { return dr_caps.colour ? mk(A_BOLD, P_ERROR) : mk(A_BOLD, 0); }
 style st_info(void) { return dr_caps.colour ? mk(A_BOLD, P_INFO) : mk(A_BOLD, 0); }
+style st_mark(void) { return dr_caps.colour ? mk(A_BOLD, P_MARK) : mk(A_BOLD, 0); }
 
 style st_species(int k) {
   if (dr_caps.colour) return mk(A_NORMAL, (short)(P_SPECIES + k % NCOLOURS));

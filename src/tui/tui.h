@@ -78,22 +78,45 @@ const msg_line *msg_get(const msg_log *g, int k);
    when that state ends. */
 void msg_hint(msg_log *g, const char *text);
 
-/* ** ε over time (series.c) ********************************************* */
+/* ** ε over time (series.c) *********************************************
+** The charts keep the whole run: a frame's point goes into a bucket, and
+** when SER_CAP buckets are full every two neighbours become one (their
+** means), so older history is compressed, never dropped; a bucket of
+** the oldest part holds as many frames as one of the newest. */
 
-#define SER_CAP 2048
+#define SER_CAP 1024           /* buckets: four or more a dot of the widest chart */
+#define SER_MARKS 64           /* the markers of changes kept (the oldest go) */
+#define SER_LABEL 24
 
 typedef struct {
-  double time, cpp;            /* simulated time, collisions per particle */
+  double time, cpp;            /* simulated time, collisions per particle (2 C / N) */
+  double clock;                /* collisions per particle as they came: never runs back */
   long n;
   float eps[WT_MAXSPECIES + 1];   /* [0] all, [1 + k] species k */
   int left[WT_MAXSPECIES + 1], right[WT_MAXSPECIES + 1];   /* populations, the same way */
-  unsigned char mark;          /* something changed just before it */
 } ser_point;
 
 typedef struct {
-  ser_point p[SER_CAP];
-  int head, count;
-  int pending_mark;
+  double clock;                /* its last frame's */
+  double frames;               /* how many it holds: the weight of its means */
+  float eps[WT_MAXSPECIES + 1];               /* means over its frames */
+  float left[WT_MAXSPECIES + 1], right[WT_MAXSPECIES + 1];
+} ser_bucket;
+
+typedef struct {
+  double clock;                /* where it stands on the time axis */
+  char label[SER_LABEL];       /* what changed: "+26", "α 0.80", "closed" */
+} ser_marker;
+
+typedef struct {
+  ser_bucket b[SER_CAP];       /* the full buckets, oldest first */
+  int count;
+  ser_bucket acc;              /* the one filling up (acc.frames of them) */
+  long stride;                 /* frames a full bucket holds */
+  double start, clock;         /* of the first and the last point, -1 before the first */
+  uint64_t coll;               /* the collisions at the last point */
+  ser_marker mark[SER_MARKS];
+  int nmarks;
   long pushed;                 /* points pushed since the last clear */
   long last_change;            /* `pushed` at the last change, -1: none */
 } ser_ring;
@@ -104,14 +127,20 @@ typedef struct {
   long samples;
 } ser_hist;
 
-void ser_push(ser_ring *r, const ser_point *p);
-const ser_point *ser_get(const ser_ring *r, int k);  /* 0: the newest */
-/* A change: a marker on the next point, unless the last change came
-   fewer than SER_BURST points before (then it shares that marker).  In
-   points of the chart, not seconds: a burst is what the chart shows as
-   one, and while paused (no points) every change shares one marker. */
+/* The point of a frame (p->clock set from `collisions`, the sim's
+   total now) into the history. */
+void ser_push(ser_ring *r, ser_point *p, uint64_t collisions);
+/* The k-th bucket, oldest first (the filling one last); NULL past them. */
+const ser_bucket *ser_bucket_at(const ser_ring *r, int k);
+int ser_nbuckets(const ser_ring *r);
+/* A change labelled `label`: a marker at the last point, unless the last
+   change came fewer than SER_BURST points before (then it relabels that
+   marker: a burst is one change to the eye).  In points of the chart,
+   not seconds: while paused (no points) every change shares one marker. */
 #define SER_BURST 10           /* points: a second of running frames */
-void ser_mark(ser_ring *r);
+void ser_mark(ser_ring *r, const char *label);
+/* Whether the next ser_mark starts a marker of its own. */
+int ser_new_burst(const ser_ring *r);
 void ser_clear(ser_ring *r);
 /* Add a sample of n_left out of n (a new n starts afresh). */
 void ser_hist_add(ser_hist *h, long n_left, long n);
@@ -245,6 +274,7 @@ typedef struct wt_state {
   int snapshots;
   /* measurement (advance.c, series.c) */
   ser_ring ring;
+  struct { long n; double alpha, y0, v0; } before;   /* the system before a burst of changes */
   ser_hist hist;
   uint64_t next_sample;        /* collisions at the next histogram sample */
   double event_rate;           /* events per second of computing, measured */
@@ -347,8 +377,11 @@ int adv_frame(wt_state *w, double until);
 void adv_pending(wt_state *w);
 /* ε of the current state into p (0 when there are not two compartments). */
 int adv_point(const wt_state *w, ser_point *p);
-/* After a change of the system: histogram afresh, a mark on the chart. */
+/* After a change of the system: histogram afresh, a marker on the chart
+   labelled with what changed since adv_remember (the last point before
+   the burst of changes). */
 void adv_changed(wt_state *w);
+void adv_remember(wt_state *w);
 /* Read back the opening from the sim (after the script changed it). */
 void adv_sync_geometry(wt_state *w);
 /* A hash of what the keys can change (counts, restitution, walls,

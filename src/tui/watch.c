@@ -155,6 +155,7 @@ static void init_controls(wt_state *w) {
   w->help_open = 0;
   ser_clear(&w->ring);
   ser_hist_reset(&w->hist);
+  adv_remember(w);
   col_reset(w);
   if (w->sim == NULL || dm_nseparators(w->sim) == 0) return;
   double width, height;
@@ -263,7 +264,8 @@ void wt_step(wt_state *w, double until) {
   if (w->sim == NULL) return;
   ser_point p;
   adv_point(w, &p);
-  ser_push(&w->ring, &p);
+  ser_push(&w->ring, &p, dm_totals_get(w->sim)->collisions);
+  if (ser_new_burst(&w->ring)) adv_remember(w);   /* a marker's label starts from here */
   ser_record_row(w, &p);
   w->wall_phase++;
 }

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # watch_lib.bash — what the tests of `demon watch` (tests/cli/watch_*.sh)
 # share: a private tmux server to run the view in a real terminal, and
 # polling the screen with a deadline (never a blind sleep).
@@ -124,6 +125,15 @@ frames_pass() {
 drawn() {
   wait_until "[ \"\$(T display -p -t '$session' '#{pane_width}x#{pane_height}')\" = '$1x$2' ] &&
     [ \"\$(screen | wc -l)\" -eq $2 ] && screen | grep -q '^N=' && screen | tail -1 | grep -qE 'qQuit *\$'" 20
+}
+
+# The side panel (right of the box): the screen from the column of
+# "left  n=" on, so that the box's walls are no part of what is read.
+side() {
+  local s col
+  s=$(screen)
+  col=$(awk '{ i = index($0, "left  n="); if (i) { print i; exit } }' <<<"$s")
+  cut -c"${col:-1}"- <<<"$s"
 }
 
 # The number after a label on the screen, e.g. value 'left +n=' -> 130.

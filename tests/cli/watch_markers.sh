@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # watch_markers.sh — one marker per burst of changes in the ε(t) chart
 # (issue 10, point 5): the lesson's "press a ten times" must draw one
 # dotted line, not ten.  A change fewer than SER_BURST = 10 points of the
@@ -7,16 +8,15 @@
 # each `.` (one step) adds exactly one point, so what it checks depends on
 # no duration (under load a "pause of 1.5 s" used to be a pause of a few
 # frames, or the first marker had scrolled away: issue 23, point 7).
-# ASCII pictures, so that a marker is one column of '.' (the chart's top
-# row is ε = +½, where the curves seldom go).
+# ASCII pictures, so that a marker is one column of '|' through the
+# charts (issue 23, point 1).
 # Usage: bash watch_markers.sh path/to/demon
 source "$(dirname "${BASH_SOURCE[0]}")/watch_lib.bash"
 
-# The marker dots ('.') in the chart's top row: the line after the
-# legend, right of its "+.5" label (a run far from symmetric may put a
-# point of its own, '*', '@' or 'o', in that row too: not counted).
+# The markers: the columns of '|' in the chart's bottom row (ε = -½,
+# where the curves seldom go), right of its "-.5" label.
 markers() {
-  screen | awk '/eps\(t\)/ { getline; sub(/.*\+\.5/, ""); gsub(/[^.]/, ""); print length($0); exit }'
+  side | awk '/^-\.5/ { sub(/^-\.5/, ""); gsub(/[^|]/, ""); print length($0); exit }'
 }
 cpp() { screen | grep -E '^N=[0-9]' | grep -oE 'coll/part=[0-9.]+' | head -1 | cut -d= -f2; }
 # step: one `.`, and wait until the view has computed it (coll/part moves on).
