@@ -180,6 +180,17 @@ static void draw_error(const wt_state *w, const layout *l) {
   put(l->pane.y - 1, 2, COLS - 4, st_bold(), "Edit the script and press r to run it again, or q to quit.");
 }
 
+/* The box and, beside it, the compartments, the geometry and the charts. */
+static void draw_main(const wt_state *w, const layout *l, const ser_point *now) {
+  draw_box(w, l->box);
+  rect side = l->side;
+  int used = draw_compartments(w, side);
+  draw_geometry(w, side.y + used, side.x, side.w);
+  draw_legend(w, side.y + used + 1, side.x, side.w);
+  used += 2;
+  draw_charts(w, (rect){side.y + used, side.x, side.h - used, side.w}, now);
+}
+
 void dr_screen(wt_state *w) {
   erase();
   if (dr_too_small()) {
@@ -197,13 +208,8 @@ void dr_screen(wt_state *w) {
     ser_point now;
     int has_eps = adv_point(w, &now);
     if (!w->view_chosen) w->view = default_view(w, l.box);
-    draw_box(w, l.box);
-    rect side = l.side;
-    int used = draw_compartments(w, side);
-    draw_geometry(w, side.y + used, side.x, side.w);
-    draw_legend(w, side.y + used + 1, side.x, side.w);
-    used += 2;
-    draw_charts(w, (rect){side.y + used, side.x, side.h - used, side.w}, &now);
+    if (w->big) draw_big((rect){l.side.y, 0, l.side.h, COLS}, &now, has_eps);
+    else draw_main(w, &l, &now);
     draw_status(w, l.status, &now, has_eps);
   }
   draw_pane(w, l.pane, l.latest);

@@ -3,6 +3,8 @@
 ** box.c, panels.c, bars.c, help.c); the rest of the view sees only the
 ** dr_ functions of tui.h.
 **
+** (big.c draws the split in large type over the box and the panel.)
+**
 ** The screen is drawn afresh each frame into curses' buffer: text.c puts
 ** styled text and glyphs in cells (UTF-8 or ASCII, one table of the
 ** glyphs either way), the others draw their part of the screen in a
@@ -94,6 +96,10 @@ int draw_compartments(const wt_state *w, rect r);   /* the rows used */
 void draw_geometry(const wt_state *w, int y, int x, int width);
 void draw_charts(const wt_state *w, rect r, const ser_point *now);
 const char *compartment_name(int c, int n, char buf[16]);
+
+/* ** big.c: the split in large type (b) ******************************** */
+
+void draw_big(rect a, const ser_point *p, int has_eps);
 
 /* ** bars.c: the title bar, the status line, the key bar *************** */
 

@@ -56,13 +56,26 @@ static wt_redraw on_view(wt_state *w, int ch) {
   return WT_DRAW_SCREEN;
 }
 
+/* A key that flips a way of showing: the flag, and the words of the
+   state it goes to. */
+static wt_redraw toggle(wt_state *w, int *flag, const char *on, const char *off) {
+  *flag = !*flag;
+  msg_add(&w->log, MSG_INFO, "%s", *flag ? on : off);
+  return WT_DRAW_SCREEN;
+}
+
 /* n: the populations chart in all, or a pair of lines a species. */
 static wt_redraw on_populations(wt_state *w, int ch) {
   (void)ch;
-  w->by_species = !w->by_species;
-  msg_add(&w->log, MSG_INFO, w->by_species ? "n: populations by species, left and right (n: in all)"
-                                           : "n: populations of the two sides in all (n: by species)");
-  return WT_DRAW_SCREEN;
+  return toggle(w, &w->by_species, "n: populations by species, left and right (n: in all)",
+                "n: populations of the two sides in all (n: by species)");
+}
+
+/* b: the split in large type, for the back of the room, or the box again. */
+static wt_redraw on_big(wt_state *w, int ch) {
+  (void)ch;
+  return toggle(w, &w->big, "b: the split in large type (b: the box again)",
+                "b: the box and the charts again (b: the split in large type)");
 }
 
 /* m: start or stop recording (a movie).  The first recording goes to --cast's
@@ -171,6 +184,8 @@ const wt_command keys_table[] = {
    "the picture: dots, large grains, density (cycles)", 0, on_view, NULL},
   {"n", "n", "n", "N(t)", NULL, 3, "populations by species",
    "the populations chart: in all / by species", 0, on_populations, NULL},
+  {"b", "b", "b", "Big", NULL, 2, "the split in large type",
+   "the split in large type: LEFT 29% | RIGHT 71% (toggles)", 0, on_big, NULL},
   {"m", "m", "m", "Rec", NULL, 3, "record (asciicast)",
    "record / stop: what the screen shows, for asciinema play", 0, on_cast, NULL},
   {"?", "?", "?", "Help", NULL, 0, "help",

@@ -24,6 +24,7 @@
 **         box.c      the picture of the box: dots, large grains, density
 **         panels.c   the side panel: compartments, geometry, charts, histogram
 **         bars.c     the title bar, the status line, the key bar
+**         big.c      the split in large type (b)
 **         help.c     the help (?)
 **         msglog.c   the message pane
 **
@@ -265,6 +266,7 @@ typedef struct wt_state {
   int paused, speed, help_open;
   int view, view_chosen;       /* the picture; chosen with v (else from the size) */
   int by_species;              /* the populations chart: a pair of lines a species (n) */
+  int big;                     /* the split in large type instead of the box and panel (b) */
   int speed0;                  /* the speed at the start: R goes back to it */
   double y0;                   /* the opening's height, a fraction of L */
   int closed;                  /* the separators reach the floor */

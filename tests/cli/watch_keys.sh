@@ -23,7 +23,7 @@ wait_for 'demon watch: keys' 10 || fail "? opens the help"
 names=$(screen | awk '/demon watch: keys/ { on = 1; next } on && /eps = / { on = 0 } on' |
         cut -c15-21 | sed 's/ *$//' | grep -v '^$' | grep -v -- '-+-')
 keys x
-check "the help lists 16 keys (got $(echo "$names" | wc -l))" '[ "$(echo "$names" | wc -l)" -eq 16 ]'
+check "the help lists 17 keys (got $(echo "$names" | wc -l))" '[ "$(echo "$names" | wc -l)" -eq 17 ]'
 listed=""
 while IFS= read -r name; do
   check "the usage has the help's '$name'" "printf '%s' \"\$usage\" | grep -qF -- ', $name ' || printf '%s' \"\$usage\" | grep -qF -- 'keys: $name '"
