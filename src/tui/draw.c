@@ -10,8 +10,8 @@
 **   │ walls        │  ε(t) strip chart
 **   │              │  histogram of ε
 **   └──────────────┘
-**   message pane (script output, errors, what keys did)
-**   the latest message
+**   message pane (script output, errors, what keys did), the newest
+**   message at its foot, its headline marked »
 **   status line: N=…  ε=…  ε_i  coll/part  t  coll/s  speed
 **   key bar
 **
@@ -42,8 +42,8 @@ typedef struct {
   int caption;               /* the caption's row, -1: none */
   rect box;                  /* the picture inside its walls */
   rect side;                 /* compartments, geometry, chart, histogram */
-  rect pane;                 /* message history */
-  int latest, status, keys;  /* rows (keys: the first of the key bar's) */
+  rect pane;                 /* message history, the newest at its foot (pane.c) */
+  int status, keys;          /* rows (keys: the first of the key bar's) */
 } layout;
 
 static layout make_layout(const wt_state *w) {
@@ -53,8 +53,7 @@ static layout make_layout(const wt_state *w) {
   int kr = keybar_rows(w);
   l.keys = H - kr;
   l.status = H - kr - 1;
-  l.latest = H - kr - 2;
-  l.pane = (rect){l.latest - pane, 0, pane, W};
+  l.pane = (rect){l.status - 1 - pane, 0, pane + 1, W};
   l.caption = w->sim && w->caption[0] ? 1 : -1;
   int top = l.caption > 0 ? 2 : 1;
   int main_h = l.pane.y - top;         /* rows top .. pane.y - 1 */
@@ -73,67 +72,6 @@ static layout make_layout(const wt_state *w) {
   l.box = (rect){top + 1, 1, ph, pw};
   l.side = (rect){top, pw + 3, main_h, W - pw - 3};
   return l;
-}
-
-/* ** Messages *********************************************************** */
-
-
-#define WRAP_MAX 8            /* rows one message may take in the pane */
-
-/* The message's rows (a start and length each), the later ones indented. */
-static int wrap_rows(const char *text, int width, const char **start, int *len) {
-  int n = 0;
-  while (*text && n < WRAP_MAX) {
-    int w = n == 0 ? width : width - 2;
-    if (w < 8) w = 8;
-    size_t k = wrap_len(text, w);
-    start[n] = text, len[n++] = (int)k;
-    text += k;
-    while (*text == ' ') text++;
-  }
-  return n;
-}
-
-/* The hint (what to press now) on the pane's last rows, wrapped, its
-   first row (the one that names the key) kept first; returns the rows. */
-static int draw_hint(const wt_state *w, rect r) {
-  if (!w->log.hint.text[0] || r.h < 1) return 0;
-  const char *start[WRAP_MAX];
-  int len[WRAP_MAX];
-  char buf[2 * MSG_LEN];
-  int n = wrap_rows(shown(w->log.hint.text, buf, sizeof buf), COLS - 2, start, len);
-  if (n > r.h) n = r.h;
-  for (int j = 0; j < n; j++)
-    put(r.y + r.h - n + j, j ? 4 : 2, COLS, st_kind(w->log.hint.kind), "%.*s", len[j], start[j]);
-  return n;
-}
-
-static void draw_pane(const wt_state *w, rect r, int latest) {
-  int skip = 0;                     /* the latest message has a row of its own */
-  const msg_line *newest = msg_get(&w->log, 0);
-  if (newest && newest->kind != MSG_OUTPUT && strcmp(newest->text, w->log.latest.text) == 0) skip = 1;
-  int bottom = r.y + r.h - 1 - draw_hint(w, r);
-  for (int i = 0; bottom >= r.y; i++) {
-    const msg_line *l = msg_get(&w->log, skip + i);
-    if (l == NULL) break;
-    const char *start[WRAP_MAX];
-    int len[WRAP_MAX];
-    char buf[2 * MSG_LEN];
-    int n = wrap_rows(shown(l->text, buf, sizeof buf), COLS, start, len);
-    style st = l->kind == MSG_OUTPUT ? plain : st_kind(l->kind);
-    for (int j = n - 1; j >= 0 && bottom >= r.y; j--, bottom--)
-      put(bottom, j ? 2 : 0, COLS, st, "%.*s", len[j], start[j]);
-    if (n == 0) bottom--;
-  }
-  if (w->log.latest.text[0]) {
-    int used = put(latest, 0, COLS, st_kind(w->log.latest.kind), "%s ", U("»", ">"));
-    char buf[2 * MSG_LEN];
-    const char *t = shown(w->log.latest.text, buf, sizeof buf);
-    size_t k = wrap_len(t, COLS - used);
-    if (t[k]) k = wrap_len(t, COLS - used - 1);        /* room for the ellipsis */
-    used += put(latest, used, COLS - used, st_kind(w->log.latest.kind), "%.*s", (int)k, t);
-    if (t[k]) put(latest, used, COLS - used, st_kind(w->log.latest.kind), "%s", U("…", "~"));
-  }
 }
 
 /* The scenario's line for the class, on a row of its own: whole if it
@@ -212,7 +150,7 @@ void dr_screen(wt_state *w) {
     else draw_main(w, &l, &now);
     draw_status(w, l.status, &now, has_eps);
   }
-  draw_pane(w, l.pane, l.latest);
+  w->log_top = draw_pane(w, l.pane);
   draw_keybar(w, l.keys);
   if (w->help_open && w->sim) draw_help(w);
   cast_frame(w);
@@ -228,9 +166,9 @@ void dr_loading(wt_state *w) {
   while ((n = term_drain(buf, sizeof buf)) > 0) msg_output(&w->log, buf, n);
   erase();
   draw_title(w);
-  int pane_h = LINES - 6;
+  int pane_h = LINES - 4;
   put(2, 2, COLS - 4, st_bold(), "running %s ...", w->script);
-  draw_pane(w, (rect){3, 0, pane_h > 1 ? pane_h : 1, COLS}, LINES - 2);
+  draw_pane(w, (rect){3, 0, pane_h > 1 ? pane_h : 1, COLS});
   fill(LINES - 1, 0, COLS, st_label());
   put(LINES - 1, 0, COLS, st_label(), "Ctrl-C stops");
   cast_frame(w);

@@ -108,6 +108,12 @@ void draw_status(const wt_state *w, int y, const ser_point *p, int has_eps);
 int keybar_rows(const wt_state *w);
 void draw_keybar(const wt_state *w, int y);
 
+/* ** pane.c: the message pane ***************************************** */
+
+/* The messages in r (the hint on its last rows); returns where { (PgUp) pages
+   back to from what it shows (0: the newest again). */
+long draw_pane(const wt_state *w, rect r);
+
 /* ** help.c ************************************************************ */
 
 void draw_help(const wt_state *w);

@@ -78,6 +78,14 @@ static wt_redraw on_big(wt_state *w, int ch) {
                 "b: the box and the charts again (b: the split in large type)");
 }
 
+/* { (PgUp): the page of messages before the one shown (after the
+   oldest: the newest again); } (PgDn): the newest.  Not letters: a
+   scenario's keys are letters, and its l or p would clash. */
+static wt_redraw on_log(wt_state *w, int ch) {
+  w->log_anchor = ch == '{' ? w->log_top : 0;
+  return WT_DRAW_SCREEN;
+}
+
 /* m: start or stop recording (a movie).  The first recording goes to --cast's
    file if it was given and is not used yet, the others to
    demon-<n>.cast here, for the first n that overwrites nothing. */
@@ -186,6 +194,8 @@ const wt_command keys_table[] = {
    "the populations chart: in all / by species", 0, on_populations, NULL},
   {"b", "b", "b", "Big", NULL, 2, "the split in large type",
    "the split in large type: LEFT 29% | RIGHT 71% (toggles)", 0, on_big, NULL},
+  {"{}", "{ }", "{}", "Log", NULL, 3, "earlier messages / the newest (PgUp, PgDn)",
+   "page back through the messages / the newest (PgUp PgDn)", 0, on_log, NULL},
   {"m", "m", "m", "Rec", NULL, 3, "record (asciicast)",
    "record / stop: what the screen shows, for asciinema play", 0, on_cast, NULL},
   {"?", "?", "?", "Help", NULL, 0, "help",
@@ -219,6 +229,8 @@ static wt_redraw act(const wt_command *c, wt_state *w, int ch) {
 
 wt_redraw keys_press(wt_state *w, int ch) {
   if (ch == KEY_RESIZE) return WT_DRAW_SCREEN;          /* at the new size */
+  if (ch == KEY_PPAGE || ch == KEY_NPAGE) ch = ch == KEY_PPAGE ? '{' : '}';   /* the pane's keys */
+  if (ch != '{') w->log_anchor = 0;     /* any other key: the pane shows what it did */
   const wt_command *c = keys_find(ch);
   if (c && (c->flags & KEY_ANY_TIME)) return act(c, w, ch);
   if (dr_too_small()) return WT_DRAW_NOTHING;           /* nobody sees what a key would do */

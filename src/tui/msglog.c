@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** msglog.c — the message pane: what the script printed, what each key
 ** did, and the errors, as a ring of short lines.
@@ -36,24 +37,40 @@ static void clean(char *dst, const char *s, size_t n) {
   dst[j] = '\0';
 }
 
-static void push(msg_log *g, int kind, const char *s, size_t n) {
+static void push(msg_log *g, int kind, int detail, const char *s, size_t n) {
   msg_line *l = &g->line[g->head];
   clean(l->text, s, n);
   l->kind = kind;
+  l->detail = detail;
+  l->seq = ++g->seq;
   g->head = (g->head + 1) % MSG_LINES;
   if (g->count < MSG_LINES) g->count++;
 }
 
-/* Each line of text as a line of the pane. */
-static void push_lines(msg_log *g, int kind, const char *text) {
+/* Each line of text as a line of the pane, those after the first its
+   detail; returns the seq of the first (the headline). */
+static long push_lines(msg_log *g, int kind, const char *text) {
   const char *s = text;
+  long first = g->seq + 1;
   for (;;) {
     const char *nl = strchr(s, '\n');
     size_t n = nl ? (size_t)(nl - s) : strlen(s);
-    if (n > 0 || nl) push(g, kind, s, n);
+    if (n > 0 || nl) push(g, kind, g->seq >= first, s, n);
     if (!nl) break;
     s = nl + 1;
   }
+  return first;
+}
+
+/* Whether a one-line message says again what the same key said last,
+   with nothing after it ("a: α 0.89 -> 0.88" after "a: α 0.90 ->
+   0.89"): then it takes that line's place, so that ten presses of a key
+   leave one line and push nothing else out of the pane. */
+static int repeats_key(const msg_log *g, const char *text) {
+  const msg_line *last = msg_get(g, 0);
+  if (last == NULL || last->seq != g->latest_seq || strchr(text, '\n')) return 0;
+  if (text[0] == '\0' || text[1] != ':' || text[2] != ' ') return 0;
+  return strncmp(last->text, text, 3) == 0;
 }
 
 void msg_add(msg_log *g, int kind, const char *fmt, ...) {
@@ -63,10 +80,12 @@ void msg_add(msg_log *g, int kind, const char *fmt, ...) {
   vsnprintf(buf, sizeof buf, fmt, ap);
   va_end(ap);
   msg_flush(g);
-  push_lines(g, kind, buf);
+  if (kind != MSG_OUTPUT && repeats_key(g, buf)) g->head = (g->head - 1 + MSG_LINES) % MSG_LINES, g->count--;
+  long headline = push_lines(g, kind, buf);
   if (kind != MSG_OUTPUT) {
-    size_t first = strcspn(buf, "\n");
-    clean(g->latest.text, buf, first);
+    g->latest_seq = headline;
+    size_t n = strcspn(buf, "\n");
+    clean(g->latest.text, buf, n);
     g->latest.kind = kind;
   }
 }
@@ -74,7 +93,7 @@ void msg_add(msg_log *g, int kind, const char *fmt, ...) {
 void msg_output(msg_log *g, const char *s, size_t n) {
   for (size_t i = 0; i < n; i++) {
     if (s[i] == '\n') {
-      push(g, MSG_OUTPUT, g->partial, g->plen);
+      push(g, MSG_OUTPUT, 0, g->partial, g->plen);
       g->plen = 0;
     } else if (g->plen + 1 < MSG_LEN) {
       g->partial[g->plen++] = s[i];
@@ -84,7 +103,7 @@ void msg_output(msg_log *g, const char *s, size_t n) {
 
 void msg_flush(msg_log *g) {
   if (g->plen == 0) return;
-  push(g, MSG_OUTPUT, g->partial, g->plen);
+  push(g, MSG_OUTPUT, 0, g->partial, g->plen);
   g->plen = 0;
 }
 

@@ -26,7 +26,8 @@
 **         bars.c     the title bar, the status line, the key bar
 **         big.c      the split in large type (b)
 **         help.c     the help (?)
-**         msglog.c   the message pane
+**         msglog.c   the message pane's lines
+**         pane.c     the message pane as drawn: messages, the hint, paging
 **
 ** The view reads and changes the engine through demon.h only, on the
 ** dm_sim the script returned (found with demon_tosim); the Lua state
@@ -55,18 +56,23 @@ enum { MSG_OUTPUT, MSG_INFO, MSG_ERROR };
 typedef struct {
   char text[MSG_LEN];
   int kind;
+  int detail;                  /* a line of a message after its first (its headline) */
+  long seq;                    /* 1, 2, ...: its place in all the lines ever added */
 } msg_line;
 
 typedef struct {
   msg_line line[MSG_LINES];    /* a ring: the newest at (head - 1) */
   int head, count;
+  long seq;                    /* of the newest line */
+  long latest_seq;             /* the headline of the last info or error, 0: none */
   char partial[MSG_LEN];       /* output not yet ended by a newline */
   size_t plen;
   msg_line latest;             /* the last info or error: the status message */
   msg_line hint;               /* what to press now: the pane's last rows, "": none */
 } msg_log;
 
-/* Add a message (split at newlines); info and error become the latest. */
+/* Add a message (split at newlines: its headline, then detail lines);
+   info and error become the latest. */
 void msg_add(msg_log *g, int kind, const char *fmt, ...);
 /* Stream output (a script's print, captured stdout): whole lines go in,
    the rest waits for its newline. */
@@ -267,6 +273,8 @@ typedef struct wt_state {
   int view, view_chosen;       /* the picture; chosen with v (else from the size) */
   int by_species;              /* the populations chart: a pair of lines a species (n) */
   int big;                     /* the split in large type instead of the box and panel (b) */
+  long log_anchor;             /* the pane paged back ({, PgUp): the row at its bottom, 0: the newest */
+  long log_top;                /* where { goes from the pane as last drawn */
   int speed0;                  /* the speed at the start: R goes back to it */
   double y0;                   /* the opening's height, a fraction of L */
   int closed;                  /* the separators reach the floor */

@@ -23,7 +23,7 @@ wait_for 'demon watch: keys' 10 || fail "? opens the help"
 names=$(screen | awk '/demon watch: keys/ { on = 1; next } on && /eps = / { on = 0 } on' |
         cut -c15-21 | sed 's/ *$//' | grep -v '^$' | grep -v -- '-+-')
 keys x
-check "the help lists 17 keys (got $(echo "$names" | wc -l))" '[ "$(echo "$names" | wc -l)" -eq 17 ]'
+check "the help lists 18 keys (got $(echo "$names" | wc -l))" '[ "$(echo "$names" | wc -l)" -eq 18 ]'
 listed=""
 while IFS= read -r name; do
   check "the usage has the help's '$name'" "printf '%s' \"\$usage\" | grep -qF -- ', $name ' || printf '%s' \"\$usage\" | grep -qF -- 'keys: $name '"
@@ -41,7 +41,7 @@ acts() {
   keys x                   # after k: the terminal keeps the order
   wait_for '> x: not a key here' 10 && ! screen | grep -qF -- "$k: not a key here"
 }
-for k in . + = - a A h '[' ']' '<' '>' s v n m; do
+for k in . + = - a A h '[' ']' '<' '>' s v n b '{' '}' m; do
   check "the listed key '$k' acts" "acts '$k'"
 done
 # Every other printable character is not a key here.

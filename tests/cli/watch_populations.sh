@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # watch_populations.sh — the populations over time (issue 10): besides
 # ε(t), a strip chart of N_left and N_right with a time axis in
 # collisions per particle, n switching it to one pair of lines per
@@ -17,8 +18,8 @@ start main -- --ascii "$scenarios/classroom.lua"
 wait_for '^N=' 20 || fail "the view draws"
 T resize-window -t main -x 80 -y 24
 wait_until '[ "$(screen | wc -l)" -eq 24 ] && screen | grep -q "^N="' 20 || fail "the view draws at 80x24"
-# Until the charts hold enough frames for the axis to have room for the
-# oldest point's label (some 40 frames at 80 columns).
+# Until the axis shows its three labels (the first frame's, the middle,
+# the right edge).
 wait_until "axis | side | grep -qE '^ *[0-9]+ .* [0-9]+ coll/part *$'" 30 || fail "the charts fill up"
 
 check "the populations chart is there with its legend, whole (N(t) * left o right)" \
@@ -27,10 +28,13 @@ check "its y scale: the largest and smallest population shown, left of the chart
   "row_after 'N\\(t\\)' | side | grep -qE '^ *[0-9]{2,3} '"
 check "the time axis in collisions per particle under it ($(axis | side))" \
   "axis | side | grep -qE '^ *[0-9]+ .* [0-9]+ coll/part *$'"
+# The axis spans the whole run: from its first frame to a round number
+# at or past now, at most half as far again (issue 23, point 1).
+first=$(axis | side | grep -oE '^ *[0-9]+' | tr -d ' ')
 newest=$(axis | grep -oE '[0-9]+ coll/part' | grep -oE '^[0-9]+')
 now=$(screen | grep -E '^N=' | grep -oE 'coll/part=[0-9]+' | cut -d= -f2)
-check "the axis ends at the collisions per particle now ($newest, status $now)" \
-  "[ -n \"$newest\" ] && awk -v a=$newest -v b=${now:-0} 'BEGIN { exit !(a <= b && b - a < 0.2 * b + 20) }'"
+check "the axis spans the run: from its start ($first) to a round number past now ($newest, status $now)" \
+  "[ -n \"$newest\" ] && awk -v s=${first:-0} -v a=$newest -v b=${now:-0} 'BEGIN { exit !(a >= b - 1 && a - s <= 1.5 * (b - s) + 10) }'"
 check "the histogram has a y scale: the tallest column's share of the samples" \
   "row_after 'histogram of' | side | grep -qE '^ *[0-9.]+% '"
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # watch_watchdog.sh — a scenario's key whose function loops forever is
 # stopped by the watchdog (after 2 s) with a message, and the view lives
 # on: the simulation keeps running, the other keys and the same key still
@@ -23,10 +24,10 @@ t1=$(stat t=)
 check "the simulation runs on (t= grows from $t1)" \
   "wait_until '[ \"\$(stat t=)\" != \"$t1\" ] && [ -n \"\$(stat t=)\" ]' 10"
 keys p
-check "another key works after it" "wait_for 'p: alive 1' 10"
+check "another key works after it" "wait_for '^» p: alive 1' 10"
 keys l
-check "the same key is stopped again" \
-  "wait_until '[ \$(screen | grep -c \"l: .*stopped by the watchdog\") -ge 2 ]' 15"
+# (the newest message, marked », is the watchdog's again: p's came between)
+check "the same key is stopped again" "wait_for '^» l: .*stopped by the watchdog' 15"
 screen | sed 's/^/  | /' | tail -12
 keys p
 check "and the view still answers" "wait_for 'p: alive 2' 10"
