@@ -3,6 +3,8 @@
 ** box.c, panels.c, bars.c, help.c); the rest of the view sees only the
 ** dr_ functions of tui.h.
 **
+** (big.c draws the split in large type over the box and the panel.)
+**
 ** The screen is drawn afresh each frame into curses' buffer: text.c puts
 ** styled text and glyphs in cells (UTF-8 or ASCII, one table of the
 ** glyphs either way), the others draw their part of the screen in a
@@ -37,6 +39,7 @@ style st_bold(void);
 style st_dim(void);
 style st_error(void);
 style st_info(void);
+style st_mark(void);                     /* a change's marker on the charts */
 style st_species(int k);                 /* species k's colour (or bold / plain) */
 style st_kind(int kind);                 /* a message's: MSG_INFO, MSG_ERROR, plain */
 
@@ -94,12 +97,22 @@ void draw_geometry(const wt_state *w, int y, int x, int width);
 void draw_charts(const wt_state *w, rect r, const ser_point *now);
 const char *compartment_name(int c, int n, char buf[16]);
 
+/* ** big.c: the split in large type (b) ******************************** */
+
+void draw_big(rect a, const ser_point *p, int has_eps);
+
 /* ** bars.c: the title bar, the status line, the key bar *************** */
 
 void draw_title(const wt_state *w);
 void draw_status(const wt_state *w, int y, const ser_point *p, int has_eps);
 int keybar_rows(const wt_state *w);
 void draw_keybar(const wt_state *w, int y);
+
+/* ** pane.c: the message pane ***************************************** */
+
+/* The messages in r (the hint on its last rows); returns where { (PgUp) pages
+   back to from what it shows (0: the newest again). */
+long draw_pane(const wt_state *w, rect r);
 
 /* ** help.c ************************************************************ */
 
