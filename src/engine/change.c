@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** change.c — several changes of a simulation at once, all or nothing.
 **
@@ -29,7 +30,8 @@ static dm_status apply(dm_sim *s, unsigned what, const dm_change *c) {
 
 /* Separators and gravity need a bottom and top that are not periodic, and
    periodic ones need neither: change first whichever makes room.  The
-   guard cannot fail, so it comes once the others are in. */
+   guard cannot fail once dm_set has checked it, so it comes once the
+   others are in. */
 static void order_of(const dm_sim *s, const dm_change *c, unsigned order[DM_NCHANGES]) {
   const dm_wall *bottom = c->what & DM_CHANGE_WALLS ? &c->walls[DM_BOTTOM] : &s->walls[DM_BOTTOM];
   int to_periodic = bottom->kind == DM_WALL_PERIODIC;
@@ -68,6 +70,13 @@ static int put_back(dm_sim *s, const void *image, size_t len) {
 
 dm_status dm_set(dm_sim *s, const dm_change *c, unsigned *refused) {
   *refused = 0;
+  /* The guard is checked before anything changes, as it is applied last. */
+  uint64_t e = c->guard_events;
+  if (c->what & DM_CHANGE_GUARD && e != 0 && e != DM_GUARD_AUTO && e < DM_GUARD_MIN_WINDOW) {
+    *refused = DM_CHANGE_GUARD;
+    return sim_fail(s, DM_EINVAL, "collapse_guard.events: expected 0 (off) or at least %d, got %llu",
+                    DM_GUARD_MIN_WINDOW, (unsigned long long)e);
+  }
   size_t len = 0;
   void *image = NULL;
   if (needs_image(c->what) && !(image = state_image(s, &len)))

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** demon.h — the public face of the demon engine.
 **
@@ -26,6 +27,27 @@
 #define DM_NAME_MAX 32        /* longest species name, with its NUL */
 #define DM_ERR_MAX 256        /* longest error message, with its NUL */
 #define DM_PI 3.14159265358979323846
+
+/* What the arithmetic can carry (docs/lua-api.md, "Limits").  Every mass,
+   diameter, side of the box, temperature (initial and of a thermal wall),
+   saw-tooth speed and gravity lies in [DM_SCALE_MIN, DM_SCALE_MAX] (or is
+   0 where 0 means none): a speed sqrt(T/m) is then at most 1e30, an energy
+   at the start 1e30 a disk, a time between events at most 1e60.  A side
+   of the box is at most DM_BOX_PER_DIAMETER of the smallest diameter, so
+   that a position's round-off (2^-53 of the side) stays below the overlap
+   tolerance (1e-9 of a diameter).  A run of 2^64 events cannot carry a
+   disk's m v^2 above 1e130 (a saw-tooth adds at most 2 v0 a hit), nor a
+   running total above 1e240 (2^30 disks, 2^64 events of at most 1e60 in
+   time), so a loaded state whose disk carries more than
+   DM_ENERGY_CARRY, or a total above DM_TOTAL_CARRY, is no state a run
+   makes.  A guard window set by hand has at least DM_GUARD_MIN_WINDOW
+   events (a shorter one judges the clock on a handful of events). */
+#define DM_SCALE_MIN 1e-30
+#define DM_SCALE_MAX 1e30
+#define DM_BOX_PER_DIAMETER 1e6
+#define DM_ENERGY_CARRY 1e150
+#define DM_TOTAL_CARRY 1e250
+#define DM_GUARD_MIN_WINDOW 1000
 
 typedef enum {
   DM_OK = 0,
@@ -242,7 +264,9 @@ uint64_t dm_fingerprint(const dm_sim *s);
    of collisions, fails with DM_EINVAL when a window sees none.  The
    windows run on from one dm_run to the next (and are saved with the
    state), so a run cut into short chunks stops where one long run would.
-   events = 0 turns the guard off; DM_GUARD_AUTO (the default) sizes the
+   events = 0 turns the guard off (a window set by hand has at least
+   DM_GUARD_MIN_WINDOW events: dm_set refuses fewer, the reader too);
+   DM_GUARD_AUTO (the default) sizes the
    window to the particles, DM_GUARD_PER_PARTICLE N + DM_GUARD_BASE events,
    and resizes it when N changes; min_fraction <= 0 means the default,
    DM_GUARD_FRACTION.  Setting the guard starts a new window. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** geometry.c — the box, its walls and the separators.
 **
@@ -548,7 +549,8 @@ dm_status geo_set_separators(dm_sim *s, int n, const dm_separator *seps) {
   s->nsep = n;
   long blocked = 0;
   for (long i = 0; i < s->n; i++)
-    if (geo_wall_overlap(s, s->b[i].x, s->b[i].y, s->half_diameter[s->b[i].species]) > 1e-12)
+    if (geo_wall_overlap(s, s->b[i].x, s->b[i].y, s->half_diameter[s->b[i].species]) >
+        2e-12 * s->half_diameter[s->b[i].species])
       blocked++;
   if (blocked) {
     s->sep = old;
@@ -565,10 +567,12 @@ dm_status geo_set_separators(dm_sim *s, int n, const dm_separator *seps) {
    reader's test). */
 const char *geo_wall_invalid(const dm_wall *w) {
   if (w->kind < DM_WALL_ELASTIC || w->kind > DM_WALL_THERMAL) return "unknown kind of wall";
-  if (w->kind == DM_WALL_SAWTOOTH && !(w->v0 >= 0 && isfinite(w->v0)))
-    return "saw-tooth speed must be a finite number >= 0";
-  if (w->kind == DM_WALL_THERMAL && !(w->T > 0 && isfinite(w->T)))
-    return "thermal wall temperature must be a finite number > 0";
+  if (w->kind == DM_WALL_SAWTOOTH && !(w->v0 >= 0 && w->v0 <= DM_SCALE_MAX))
+    return "saw-tooth speed must be a number in [0, 1e+30] (DM_SCALE_MAX: the range the "
+           "engine's arithmetic carries)";
+  if (w->kind == DM_WALL_THERMAL && !(w->T >= DM_SCALE_MIN && w->T <= DM_SCALE_MAX))
+    return "thermal wall temperature must be a number in [1e-30, 1e+30] (DM_SCALE_MIN to "
+           "DM_SCALE_MAX: the range the engine's arithmetic carries)";
   return NULL;
 }
 
@@ -591,15 +595,16 @@ dm_status geo_check_walls(dm_sim *s, const dm_wall w[DM_NSIDES]) {
     return sim_fail(s, DM_EINVAL, "walls: a periodic height must be at least 3 diameters");
   if (w[DM_BOTTOM].kind == DM_WALL_PERIODIC && s->nsep > 0)
     return sim_fail(s, DM_EINVAL, "walls: bottom and top cannot be periodic with separators");
-  /* A side that stops being periodic must not cut a disk. */
+  /* A side that stops being periodic must not cut a disk (by more than
+     round-off: 10^-12 of a diameter, whatever the unit of length). */
   long blocked = 0;
   for (long i = 0; i < s->n; i++) {
     const body *b = &s->b[i];
-    double r = s->half_diameter[b->species];
-    if (w[DM_LEFT].kind != DM_WALL_PERIODIC && (b->x < r - 1e-12 || b->x > s->width - r + 1e-12))
+    double r = s->half_diameter[b->species], e = 2e-12 * r;
+    if (w[DM_LEFT].kind != DM_WALL_PERIODIC && (b->x < r - e || b->x > s->width - r + e))
       blocked++;
     else if (w[DM_BOTTOM].kind != DM_WALL_PERIODIC &&
-             (b->y < r - 1e-12 || b->y > s->height - r + 1e-12))
+             (b->y < r - e || b->y > s->height - r + e))
       blocked++;
   }
   if (blocked)

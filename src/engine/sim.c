@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** sim.c — making, changing and freeing a simulation.
 **
@@ -13,6 +14,7 @@
 #include <string.h>
 #include "sim.h"
 #include "budget.h"
+#include "bounds.h"
 
 dm_status sim_fail(dm_sim *s, dm_status st, const char *fmt, ...) {
   va_list ap;
@@ -47,38 +49,14 @@ const char *dm_status_string(dm_status st) {
 
 /* ** Species and restitution ********************************************* */
 
-static dm_status check_restitution(dm_sim *s, int ns, const double *a) {
-  for (int i = 0; i < ns; i++)
-    for (int j = 0; j < ns; j++) {
-      double v = a[i * ns + j];
-      if (!(v >= 0 && v <= 1))
-        return sim_fail(s, DM_EINVAL, "restitution[%d][%d] = %g: expected a number in [0, 1]",
-                        i + 1, j + 1, v);
-      if (v != a[j * ns + i])
-        return sim_fail(s, DM_EINVAL, "restitution must be symmetric: [%d][%d] = %g but "
-                        "[%d][%d] = %g", i + 1, j + 1, v, j + 1, i + 1, a[j * ns + i]);
-    }
-  return DM_OK;
-}
-
+/* The counts; the names and values are checked once installed
+   (bounds.c, as the checkpoint reader checks them). */
 static dm_status check_species(dm_sim *s, const dm_config *cfg) {
   if (cfg->nspecies < 1 || !cfg->species)
     return sim_fail(s, DM_EINVAL, "species: expected at least one species");
   long total = 0;
   for (int k = 0; k < cfg->nspecies; k++) {
     const dm_species *sp = &cfg->species[k];
-    if (!sp->name[0] || memchr(sp->name, 0, DM_NAME_MAX) == NULL)
-      return sim_fail(s, DM_EINVAL, "species[%d].name: expected a name of 1 to %d bytes",
-                      k + 1, DM_NAME_MAX - 1);
-    for (int o = 0; o < k; o++)
-      if (!strcmp(sp->name, cfg->species[o].name))
-        return sim_fail(s, DM_EINVAL, "species[%d].name: '%s' is used twice", k + 1, sp->name);
-    if (!(sp->mass > 0 && isfinite(sp->mass)))
-      return sim_fail(s, DM_EINVAL, "species[%d].mass: expected a number > 0, got %g", k + 1,
-                      sp->mass);
-    if (!(sp->diameter > 0 && isfinite(sp->diameter)))
-      return sim_fail(s, DM_EINVAL, "species[%d].diameter: expected a number > 0, got %g",
-                      k + 1, sp->diameter);
     if (sp->count < 0 || sp->count > INT32_MAX / 2)
       return sim_fail(s, DM_EINVAL, "species[%d].count: expected 0 to %d, got %ld", k + 1,
                       INT32_MAX / 2, sp->count);
@@ -140,16 +118,15 @@ static dm_status refresh(dm_sim *s) {
 
 static dm_status build(dm_sim *s, const dm_config *cfg) {
   dm_status st;
-  if ((st = check_species(s, cfg)) || (st = check_restitution(s, cfg->nspecies, cfg->restitution)))
+  char why[DM_ERR_MAX];
+  if ((st = check_species(s, cfg)) ||
+      (st = bnd_check_restitution(s, cfg->nspecies, cfg->restitution)))
     return st;
-  if (!(cfg->width > 0 && cfg->height > 0 && isfinite(cfg->width) && isfinite(cfg->height)))
-    return sim_fail(s, DM_EINVAL, "the box must have a finite width and height > 0");
-  if (!(cfg->temperature >= 0 && isfinite(cfg->temperature)))
-    return sim_fail(s, DM_EINVAL, "temperature: expected a finite number >= 0");
+  if (bnd_scale(cfg->temperature, 1, why))
+    return sim_fail(s, DM_EINVAL, "temperature: %s", why);
   if (!(cfg->cell_size >= 0 && isfinite(cfg->cell_size)))
     return sim_fail(s, DM_EINVAL, "cell_size: expected a finite number >= 0");
-  if (!(cfg->gravity >= 0 && isfinite(cfg->gravity)))
-    return sim_fail(s, DM_EINVAL, "gravity: expected a finite number >= 0, got %g", cfg->gravity);
+  if (bnd_scale(cfg->gravity, 1, why)) return sim_fail(s, DM_EINVAL, "gravity: %s", why);
   if (cfg->gravity > 0 && cfg->walls[DM_BOTTOM].kind == DM_WALL_PERIODIC)
     return sim_fail(s, DM_EINVAL, "gravity needs a floor: bottom and top cannot be periodic");
   s->gravity = cfg->gravity;
@@ -157,7 +134,7 @@ static dm_status build(dm_sim *s, const dm_config *cfg) {
   s->width = cfg->width;
   s->height = cfg->height;
   s->cell_size_request = cfg->cell_size;
-  if ((st = geo_check_walls(s, cfg->walls))) return st;
+  if ((st = bnd_check_species_box(s)) || (st = geo_check_walls(s, cfg->walls))) return st;
   memcpy(s->walls, cfg->walls, sizeof s->walls);
   s->cells.periodic_x = s->walls[DM_LEFT].kind == DM_WALL_PERIODIC;
   s->cells.periodic_y = s->walls[DM_BOTTOM].kind == DM_WALL_PERIODIC;
@@ -233,6 +210,8 @@ dm_status dm_add(dm_sim *s, int species, long count, int compartment, double T) 
                     dm_ncompartments(s));
   if (count < 0 || count > INT32_MAX / 2 - s->n)
     return sim_fail(s, DM_EINVAL, "add: count must be between 0 and %ld", INT32_MAX / 2 - s->n);
+  char why[DM_ERR_MAX];
+  if (T >= 0 && bnd_scale(T, 1, why)) return sim_fail(s, DM_EINVAL, "add: temperature: %s", why);
   if (!isfinite(T)) return sim_fail(s, DM_EINVAL, "add: temperature must be finite");
   if (count == 0) return DM_OK;
   if (body_reserve(s, s->n + count)) return sim_fail(s, DM_ENOMEM, "out of memory");
@@ -295,7 +274,7 @@ dm_status dm_remove(dm_sim *s, int species, int compartment, long count, long *r
 }
 
 dm_status dm_set_restitution(dm_sim *s, const double *matrix) {
-  dm_status st = check_restitution(s, s->nspecies, matrix);
+  dm_status st = bnd_check_restitution(s, s->nspecies, matrix);
   if (st != DM_OK) return st;
   memcpy(s->alpha, matrix, (size_t)s->nspecies * s->nspecies * sizeof *s->alpha);
   return DM_OK;
@@ -327,8 +306,8 @@ dm_status dm_set_tc(dm_sim *s, double tc) {
 }
 
 dm_status dm_set_gravity(dm_sim *s, double g) {
-  if (!(g >= 0 && isfinite(g)))
-    return sim_fail(s, DM_EINVAL, "gravity: expected a finite number >= 0, got %g", g);
+  char why[DM_ERR_MAX];
+  if (bnd_scale(g, 1, why)) return sim_fail(s, DM_EINVAL, "gravity: %s", why);
   if (g > 0 && s->walls[DM_BOTTOM].kind == DM_WALL_PERIODIC)
     return sim_fail(s, DM_EINVAL, "gravity needs a floor: bottom and top cannot be periodic");
   ev_sync_all(s);
@@ -342,6 +321,13 @@ double dm_gravity(const dm_sim *s) { return s->gravity; }
 dm_status dm_scale_velocities(dm_sim *s, double factor) {
   if (!(factor > 0 && isfinite(factor)))
     return sim_fail(s, DM_EINVAL, "scale: expected a finite factor > 0, got %g", factor);
+  /* No disk may carry more than a run could give it (demon.h). */
+  double most = 0;
+  for (long i = 0; i < s->n; i++)
+    most = fmax(most, body_mass(s, i) * (s->b[i].vx * s->b[i].vx + s->b[i].vy * s->b[i].vy));
+  if (most * factor * factor > DM_ENERGY_CARRY)
+    return sim_fail(s, DM_EINVAL, "scale: a factor of %g gives a disk m v^2 = %g, above the "
+                    "limit %g", factor, most * factor * factor, DM_ENERGY_CARRY);
   ev_sync_all(s);
   for (long i = 0; i < s->n; i++) {
     s->b[i].vx *= factor;

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** state.c — saving and loading the complete state of a simulation.
 **
@@ -39,6 +40,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "sim.h"
+#include "bounds.h"
 #include "util/atomic.h"
 #include "util/budget.h"
 #include "util/hash.h"
@@ -515,10 +517,11 @@ static const char *grid_within_cap(const dm_sim *s, long n) {
   return NULL;
 }
 
-/* Is every double of d[0..n) finite? */
+/* Is every double of d[0..n) finite, and no larger than a run carries a
+   running total (DM_TOTAL_CARRY, demon.h)? */
 static int all_finite(const double *d, size_t n) {
   for (size_t k = 0; k < n; k++)
-    if (!isfinite(d[k])) return 0;
+    if (!(fabs(d[k]) <= DM_TOTAL_CARRY)) return 0;
   return 1;
 }
 
@@ -530,14 +533,14 @@ static int all_finite(const double *d, size_t n) {
    drift by round-off only. */
 static const char *sums_invalid(const dm_sim *s) {
   const dm_totals *t = &s->tot;
-  if (!isfinite(t->energy_in) || !isfinite(t->energy_lost) ||
+  if (!all_finite(&t->energy_in, 1) || !all_finite(&t->energy_lost, 1) ||
       !all_finite(&t->wall_impulse[0][0], 2 * DM_NSIDES) || !all_finite(&t->virial[0][0], 4) ||
       !all_finite(&t->kinetic_integral[0][0], 4) || !all_finite(t->wall_energy, DM_NSIDES))
-    return "a running total is not finite";
+    return "a running total is not finite (or above 1e250, more than a run carries)";
   for (int q = 0; q < s->nshares * s->nspecies; q++) {
     const share *h = &s->shares[q];
-    if (!all_finite(h->kin, 3) || !all_finite(h->mom, 2) || !isfinite(h->mass) ||
-        !isfinite(h->since) || !all_finite(h->kinetic, 3) || !all_finite(&h->virial[0][0], 4))
+    if (!all_finite(h->kin, 3) || !all_finite(h->mom, 2) || !all_finite(&h->mass, 1) ||
+        !all_finite(&h->since, 1) || !all_finite(h->kinetic, 3) || !all_finite(&h->virial[0][0], 4))
       return "a compartment's running sums are not finite";
   }
   double kin[3] = {0, 0, 0}, mom[2] = {0, 0}, mass = 0, size_kin = 0, size_mom = 0;
@@ -552,6 +555,8 @@ static const char *sums_invalid(const dm_sim *s) {
     mass += m;
     size_kin += m * (vx * vx + vy * vy);
     size_mom += m * (fabs(vx) + fabs(vy));
+    if (!(m * (vx * vx + vy * vy) <= DM_ENERGY_CARRY))
+      return "a particle's m v^2 is above 1e150, more than a run gives a disk (DM_ENERGY_CARRY)";
   }
   const double tol = 1e-6;
   if (!all_finite(&s->kin[0][0], 4) || !all_finite(s->mom, 2) || !isfinite(s->mass) ||
@@ -575,25 +580,21 @@ static int in_its_cell(const dm_sim *s, long i) {
          y <= (cy + 1) * g->wy + ey;
 }
 
-static const char *check_state(const dm_sim *s) {
+static const char *check_state(dm_sim *s) {
   long ncell = (long)s->cells.nx * s->cells.ny;
   if (!finite_pos(s->width) || !finite_pos(s->height) || !finite_pos(s->cells.wx) ||
       !finite_pos(s->cells.wy) || fabs(s->cells.wx * s->cells.nx - s->width) > 1e-9 * s->width ||
       fabs(s->cells.wy * s->cells.ny - s->height) > 1e-9 * s->height)
     return "the box or its cell grid is invalid";
-  if (!isfinite(s->base) || !isfinite(s->now) || s->now < 0 || !(s->tc >= 0 && isfinite(s->tc)) ||
-      !isfinite(s->cell_size_request) || s->rebase_every == 0 ||
+  /* The time a run reaches starts at 0 and grows; the rebase period is
+     the one refresh (sim.c) sets for N. */
+  if (!(s->base >= 0 && s->base <= DM_TOTAL_CARRY) || !(s->now >= 0 && s->now <= DM_TOTAL_CARRY) ||
+      !isfinite(s->cell_size_request) || s->rebase_every != 32 * (uint64_t)s->n + 1024 ||
       s->tot.time != s->base + s->now)      /* the engine keeps them so, exactly */
     return "the clock is invalid";
-  for (int k = 0; k < DM_NSIDES; k++)
-    if (geo_wall_invalid(&s->walls[k])) return "a wall is invalid";
   if (geo_separators_invalid(s, s->sep, s->nsep, NULL)) return "a separator is invalid";
-  for (int k = 0; k < s->nspecies * s->nspecies; k++)
-    if (!(s->alpha[k] >= 0 && s->alpha[k] <= 1)) return "the restitution is invalid";
-  for (int k = 0; k < s->nspecies; k++)
-    if (!finite_pos(s->species[k].mass) || !finite_pos(s->species[k].diameter) ||
-        memchr(s->species[k].name, 0, DM_NAME_MAX) == NULL)
-      return "a species is invalid";
+  /* Every rule of demon.new and the setters on the set-up (bounds.c). */
+  if (bnd_check_setup(s) != DM_OK) return s->err;
   if (!grid_fits(s->cells.nx, s->cells.wx, s->cells.periodic_x, s->max_diameter) ||
       !grid_fits(s->cells.ny, s->cells.wy, s->cells.periodic_y, s->max_diameter))
     return "the cell grid is finer than the largest disk";
@@ -949,9 +950,10 @@ static void derive(dm_sim *s) {
 }
 
 /* A simulation from a payload of the given format, every field checked;
-   NULL and *why when it cannot be. */
+   NULL and *why when it cannot be (a message of the set-up's checks,
+   written into the sim, is copied to buf[DM_ERR_MAX] before it is freed). */
 static dm_sim *from_payload(const unsigned char *data, size_t len, uint32_t format,
-                            const char **why) {
+                            const char **why, char *buf) {
   dm_sim *s = calloc(1, sizeof *s);
   *why = s ? NULL : "out of memory";
   if (s && cal_init(&s->cal, 0)) *why = "out of memory";
@@ -968,6 +970,7 @@ static dm_sim *from_payload(const unsigned char *data, size_t len, uint32_t form
     *why = "a particle's predicted events are not those of its path (a forged plan)";
   if (!*why) *why = ev_schedule_all(s) ? "out of memory" : NULL;
   if (*why) {
+    if (s && *why == s->err) *why = memcpy(buf, s->err, DM_ERR_MAX);
     dm_free(s);
     return NULL;
   }
@@ -984,7 +987,8 @@ dm_sim *dm_load(const char *path, char *err, size_t errlen) {
     return NULL;
   }
   const char *why;
-  dm_sim *s = from_payload(data + HEADER_SIZE, len - HEADER_SIZE, format, &why);
+  char buf[DM_ERR_MAX];
+  dm_sim *s = from_payload(data + HEADER_SIZE, len - HEADER_SIZE, format, &why, buf);
   free(data);
   if (!s) fail(err, errlen, DM_EFORMAT, "%s: %s", path, why);
   return s;
@@ -1008,5 +1012,6 @@ void *state_image(const dm_sim *s, size_t *len) {
 
 dm_sim *state_from_image(const void *image, size_t len) {
   const char *why;
-  return from_payload(image, len, FORMAT_VERSION, &why);
+  char buf[DM_ERR_MAX];
+  return from_payload(image, len, FORMAT_VERSION, &why, buf);
 }

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** change.c — the methods that change a sim between runs: sim:add,
 ** sim:remove and sim:set.
@@ -76,7 +77,7 @@ static void read_guard(lua_State *L, int v, const dl_place *q, dm_change *c) {
   else if (type == LUA_TTABLE) {
     static const char *const keys[] = {"events", "fraction", NULL};
     dl_checkkeys(L, v, q, keys);
-    lua_Integer e = dl_optinteger(L, v, "events", q, 1, LUA_MAXINTEGER, 0);
+    lua_Integer e = dl_optinteger(L, v, "events", q, DM_GUARD_MIN_WINDOW, LUA_MAXINTEGER, 0);
     if (e > 0) c->guard_events = (uint64_t)e;
     c->guard_fraction = dl_optnumber(L, v, "fraction", q, DL_POSITIVE, 0);
   } else if (type != LUA_TBOOLEAN)

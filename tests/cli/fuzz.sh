@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # fuzz.sh — the fuzz targets of tests/fuzz/, each for a short, fixed time.
 #
 #   checkpoint  dm_load: any bytes are refused, naming the file, or give a
@@ -8,12 +9,13 @@
 # Built with clang -fsanitize=fuzzer,address,undefined from the sources;
 # each target first replays every input kept in tests/fuzz/corpus/NAME/
 # (crashes found once, and seeds), then fuzzes for FUZZ_SECONDS (default
-# 20) from a fixed seed.  DEMON_FUZZ_FORGED=1 also fuzzes checkpoints
-# whose checksum is made right (tests/fuzz/checkpoint.c) and replays
-# tests/fuzz/corpus/checkpoint-forged/: not yet in CI, as a forged plan
-# can lead a run to a state whose save the reader refuses
-# (docs/reliability.md); tests/lua/forged.lua forges checkpoints
-# systematically in CI.  Any crash, sanitizer report, leak or hang fails
+# 20) from a fixed seed.  Checkpoints whose checksum is made right are
+# fuzzed too (tests/fuzz/checkpoint.c, "forged"; DEMON_FUZZ_FORGED=0 turns
+# them off) and tests/fuzz/corpus/checkpoint-forged/ replayed: a forged
+# file that loads must pass the reader's check as it stands and keep every
+# total finite over 10^3 collisions ("loads but makes no sense");
+# tests/lua/forged.lua forges checkpoints systematically as well.  Any
+# crash, sanitizer report, leak or hang fails
 # the test, and the input that did it is copied to tests/fuzz/found/ to be
 # kept in the corpus as a regression.
 # Usage: bash fuzz.sh path/to/demon
@@ -22,6 +24,7 @@ demon=$(cd "$(dirname "$demon")" && pwd)/$(basename "$demon")
 here=$(cd "$(dirname "$0")" && pwd)
 source "$here/../fuzz/build.sh"
 seconds=${FUZZ_SECONDS:-20}
+if [ "${DEMON_FUZZ_FORGED-1}" = 0 ]; then unset DEMON_FUZZ_FORGED; else export DEMON_FUZZ_FORGED=1; fi
 command -v clang >/dev/null || { echo "FAIL: clang is needed (and libclang-rt-14-dev)"; exit 1; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT

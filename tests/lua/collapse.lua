@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- collapse.lua — inelastic collapse is detected, named with its remedy,
 -- and the TC model removes it.
 --
@@ -63,7 +64,11 @@ assert(not ok and err:match("inelastic collapse: 100000 events"), tostring(err))
 assert(short:events() <= collapse_events + 100000,
        string.format("the shorter window fires no later: %d vs %d", short:events(), collapse_events))
 ok, err = pcall(short.set, short, { collapse_guard = { events = 0 } })
-assert(not ok and err:match("collapse_guard%.events: expected an integer >= 1"), tostring(err))
+assert(not ok and err:match("collapse_guard%.events: expected an integer >= 1000"), tostring(err))
+-- a window of a few events judges the clock on a handful of them (demon.h,
+-- DM_GUARD_MIN_WINDOW); a checkpoint holding one is refused as well
+ok, err = pcall(short.set, short, { collapse_guard = { events = 999 } })
+assert(not ok and err:match("collapse_guard%.events: expected an integer >= 1000"), tostring(err))
 ok, err = pcall(short.set, short, { collapse_guard = { fraction = -1 } })
 assert(not ok and err:match("collapse_guard%.fraction"), tostring(err))
 ok, err = pcall(short.set, short, { collapse_guard = { event = 10 } })

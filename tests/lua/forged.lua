@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- forged.lua — forged checkpoints: a file whose checksum is right but whose
 -- data lie (a writer's bug, or made on purpose) is refused with a message,
 -- or loads into a valid state; never a crash, a hang or a sanitizer report.
@@ -12,8 +13,10 @@
 -- and the header's length and checksum made right again (the FNV-1a 64
 -- of src/engine/state.c).  Each forged file through demon.load must either
 --   * be refused with "demon.load: FILE: why" (naming the file), or
---   * give a sim with no overlap that runs 30 collisions (or stops with a
---     sim:run error, as a state with no collision left does) and saves;
+--   * give a sim with no overlap whose own save loads again (it passes the
+--     check a fresh sim passes: "loads but makes no sense" is a failure),
+--     that runs 1000 collisions (or stops with a sim:run error, as a state
+--     with no collision left does) with every total finite, and saves;
 --     the saved file loads again (or is refused with a message naming it:
 --     the few forgeries the reader's check of the plans cannot see may
 --     lead the run astray; such cases are counted).
@@ -83,14 +86,28 @@ local function try(name, d)
   end
   loaded = loaded + 1
   assert(s:overlaps() == 0, name .. ": loaded with overlapping disks")
+  -- "loads but makes no sense": the state as loaded passes the check a
+  -- fresh one passes (the reader's, on its own save) ...
+  s:save(forged_path .. ".again")
+  local fresh, why = pcall(demon.load, forged_path .. ".again")
+  assert(fresh, name .. ": loaded, but its own save is refused: " .. tostring(why))
   -- a short collapse window, whatever the file says: a state with no
   -- collision left stops after 2000 events, not 10 N + 10^6
   s:set { collapse_guard = { events = 2000 } }
-  local ran, err = pcall(s.run, s, { collisions = 30 })
+  local ran, err = pcall(s.run, s, { collisions = 1000 })
   if not ran then
     assert(tostring(err):find("sim:run: ", 1, true), name .. ": run: " .. tostring(err))
     stopped = stopped + 1
   end
+  -- ... and 10^3 collisions after it keep every total finite
+  local function finite(t, where)
+    for k, v in pairs(t) do
+      if type(v) == "table" then finite(v, where .. "." .. k)
+      else assert(v == v and v ~= math.huge and v ~= -math.huge, name .. ": " .. where .. "." .. k .. " = " .. tostring(v)) end
+    end
+  end
+  finite(s:totals(), "totals")
+  finite({ energy = s:energy(), s:momentum() }, "sim")
   s:save(forged_path .. ".again")
   -- The reader checks every plan against a fresh prediction; the few
   -- forgeries it cannot see (docs/reliability.md, "Not yet kept") lead to

@@ -1,0 +1,98 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
+-- forged_rules.lua — a checkpoint that holds what demon.new would refuse
+-- is refused by the reader, with the rule demon.new gives (issue 22,
+-- items 6 and 9: src/engine/bounds.c, one check for both).  Before, each
+-- forged file below loaded: two species of one name, a periodic top over
+-- a saw-tooth floor with a separator, a rebase period of 1 or 2^64 - 1, a
+-- collapse window of 1 event, a time base of -1e300, and values that
+-- overflow (a mass of 5e-324, a saw-tooth speed of 1e154, ...).
+--
+-- The fields are forged where the format puts them (src/engine/state.c,
+-- "The fields of the file"): the payload after the 64-byte header holds
+-- the species count (i32), the species (56 bytes each: a 32-byte name,
+-- mass, diameter, count), the restitution (ns^2 doubles), width and
+-- height, the four walls (kind i32, v0, T), the separators (a count, 80
+-- bytes each), the grid (32 bytes), the particles (a count, 99 bytes
+-- each with its cell order), the clock (base, now,
+-- rebase_every, events since, tc, gravity, kin, mom, mass), the totals
+-- (272 bytes), the guard (window, fraction, automatic, ...).
+
+local test = require "testlib"
+local slurp, spit, reseal = test.slurp, test.spit, test.reseal
+
+local path = os.tmpname()
+local sim = demon.new {
+  species = { { name = "aa", count = 6 }, { name = "bb", count = 5, mass = 2 } },
+  packing = 0.15, seed = 9,
+  walls = { bottom = { sawtooth = 0.5 }, top = { sawtooth = 0.25 } },
+  separators = { { x = 0.5, from = 0.4 } },
+}
+sim:run { collisions = 3000 }                 -- past a rebase: base > 0
+sim:save(path)
+local genuine = slurp(path)
+local ns, nsep, n = 2, 1, sim:count()
+
+local P = 64                                   -- the payload's first byte is P + 1
+local species_at = P + 4
+local alpha_at = species_at + 56 * ns
+local box_at = alpha_at + 8 * ns * ns
+local walls_at = box_at + 16
+local seps_at = walls_at + 4 * 20 + 4
+local grid_at = seps_at + 80 * nsep
+local particles_at = grid_at + 32
+local clock_at = particles_at + 8 + 99 * n
+local totals_at = clock_at + 104
+local guard_at = totals_at + 272
+
+-- The layout above is the file's: its fields hold what the sim says.
+test.eq(string.unpack("<i4", genuine, P + 1), ns, "species count")
+test.eq(string.unpack("<d", genuine, species_at + 32 + 1), 1.0, "species[1].mass")
+test.eq(string.unpack("<d", genuine, walls_at + 2 * 20 + 4 + 1), 0.5, "walls.bottom v0")
+test.eq(string.unpack("<I8", genuine, clock_at + 16 + 1), 32 * n + 1024, "rebase_every")
+test.eq(string.unpack("<I8", genuine, guard_at + 1), 10 * n + 1000000, "the automatic guard window")
+test.check(string.unpack("<d", genuine, clock_at + 1) > 0, "the base is past 0")
+assert(demon.load(path):count() == n, "the genuine file loads")
+
+-- A copy with bytes put at the 0-based offset `at`, resealed.
+local function forge(at, bytes, d)
+  d = d or genuine
+  return reseal(d:sub(1, at) .. bytes .. d:sub(at + #bytes + 1))
+end
+local function refused(what, d, text)
+  spit(path, d)
+  test.fails_plain("demon.load: " .. path .. ": " .. text, demon.load, path)
+end
+
+local d = string.pack
+refused("two species of one name", forge(species_at + 56, "aa\0"),
+        "species[2].name: 'aa' is already the name of species[1]")
+local top_periodic = forge(walls_at + 3 * 20, d("<i4", 1))
+refused("a periodic top over a saw-tooth floor", top_periodic, "walls: top is periodic, so bottom must be too")
+refused("periodic floor and top with a separator", forge(walls_at + 2 * 20, d("<i4", 1), top_periodic),
+        "a separator is invalid")
+refused("rebase every event", forge(clock_at + 16, d("<I8", 1)), "the clock is invalid")
+refused("rebase never", forge(clock_at + 16, d("<I8", -1)), "the clock is invalid")
+refused("an automatic window of 1", forge(guard_at, d("<I8", 1)),
+        "collapse_guard: an automatic window of 1 events is not 10 N + 1000000")
+refused("a window of 1 set by hand", forge(guard_at + 16, d("<i4", 0), forge(guard_at, d("<I8", 1))),
+        "collapse_guard.events: expected 0 (off) or at least 1000, got 1")
+refused("a time base of -1e300", forge(clock_at, d("<d", -1e300)), "the clock is invalid")
+refused("a mass of 5e-324", forge(species_at + 32, d("<d", 5e-324)),
+        "species[1].mass: 4.94066e-324 is outside [1e-30, 1e+30]")
+refused("a mass of 1e300", forge(species_at + 56 + 32, d("<d", 1e300)),
+        "species[2].mass: 1e+300 is outside [1e-30, 1e+30]")
+refused("a saw-tooth of 1e154", forge(walls_at + 2 * 20 + 4, d("<d", 1e154)),
+        "a wall is invalid")
+refused("a saw-tooth wall turned thermal at 1e308",
+        forge(walls_at + 3 * 20, d("<i4", 3) .. d("<d", 0) .. d("<d", 1e308)), "a wall is invalid")
+refused("an asymmetric restitution", forge(alpha_at + 8, d("<d", 0.5)),
+        "restitution must be symmetric: [1][2] = 0.5 but [2][1] = 1")
+refused("gravity 1e300", forge(clock_at + 40, d("<d", 1e300)), "gravity: 1e+300 is outside [1e-30, 1e+30] (or 0)")
+-- a disk's m v^2 of 10^200: more than 2^64 events of a run could give it
+refused("a disk at 1e100", forge(particles_at + 8 + 16, d("<d", 1e100)),
+        "a particle's m v^2 is above 1e150")
+-- a finite total no run reaches: 10^3 more collisions could carry it to inf
+refused("a kinetic integral of 1e300", forge(totals_at + 272 - 32 - 8, d("<d", 1e300)),
+        "a running total is not finite (or above 1e250")
+os.remove(path)
+test.done()
