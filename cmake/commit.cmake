@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Writes OUT: a C file defining demon_commit[], the git commit the sources
 # are built from, for `demon --version`.  Run at every build (not only at
 # configure time) so that a commit made since is seen; OUT is rewritten only

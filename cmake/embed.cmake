@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Writes OUT: a C file holding each Lua file of FILES as bytes, and a
 # table demon_embedded[] of { module name, source, length } ending in NULL.
 # The name is the file name without .lua; the binding registers lua/NAME.lua as

@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- analysis.lua — the statistics of the Maxwell demon: distributions of the
 -- asymmetry, the three order parameters of Barrat & Trizac (section III),
 -- flips between the two asymmetric states and their residence times.

@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- columns.lua — data files as whitespace columns under a `#` header.
 --
 --   local columns = require "demon.columns"

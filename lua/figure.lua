@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- figure.lua — what every figure script shares, the paper's
 -- (lua/paper.lua) and the gravity scenarios' (lua/gravity_report.lua):
 -- one command-line grammar, the output folder, and one way to run gnuplot.

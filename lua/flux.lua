@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- flux.lua — the two-species flux map of the Maxwell demon, and what it
 -- predicts.
 --

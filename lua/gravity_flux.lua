@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- gravity_flux.lua — Eggers' flux picture of compartments under gravity:
 -- the flux function measured (tallies kept across the resets of the
 -- engine's), fitted, and the flux model it gives.

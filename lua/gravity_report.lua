@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- gravity_report.lua — what the gravity scenarios share around the physics:
 -- their command line, their output folder and their gnuplot figures.
 --

@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- gravity_walls.lua — walls with windows, and rows or rings of compartments,
 -- written as the separator lists demon.new and sim:set take.
 --

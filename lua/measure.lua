@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- measure.lua — what the paper measures on a running simulation: time
 -- series of the asymmetry, coarse-grained fields averaged with the dense
 -- compartment kept on one side, the x-averaged profiles of each

@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- output.lua — files a run writes, never left half-written:
 --   local output = require "demon.output"
 --

@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- paper.lua — what the scripts of scenarios/paper/ share: the system of
 -- Barrat & Trizac (2003), the command line of a figure script, folders,
 -- and gnuplot.

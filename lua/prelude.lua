@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- prelude.lua — the parts of the demon module written in Lua.
 --
 -- Not a module of its own: luaopen_demon runs this file with the module

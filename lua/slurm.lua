@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- slurm.lua — `demon sweep SCRIPT ... --slurm`: the tasks of a sweep whose
 -- results are missing, submitted to Slurm as one job array, one array task
 -- per (grid point, seed), numbered as the sweep numbers its tasks (the lines

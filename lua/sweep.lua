@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- sweep.lua — `demon sweep` and `demon merge`: many independent runs of
 -- one script over a grid of parameters and seeds, one process per run.
 --

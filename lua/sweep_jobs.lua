@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- sweep_jobs.lua — the running half of `demon sweep` (lua/sweep.lua): the
 -- sweep's folder and its record, one task in this process, and the job
 -- manager that runs the missing tasks K at a time, each its own process.

@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- sweep_merge.lua — the merging half of `demon sweep` (lua/sweep.lua): the
 -- results of a sweep folder, and `demon merge`, one table of them all.
 --

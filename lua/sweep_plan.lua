@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- sweep_plan.lua — the planning half of `demon sweep` (lua/sweep.lua): the
 -- command line, the grid and its tasks, and the command that runs a task.
 -- Nothing here runs or writes anything.

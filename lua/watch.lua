@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- watch.lua — the scenario's side of `demon watch`: the seed of demon.new
 -- and the checks of what the script returned.  The view (src/tui/script.c)
 -- calls it in the script's own Lua state; a script has no need of it.

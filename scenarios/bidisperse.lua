@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- Competitive clustering of a bidisperse granular gas in two compartments
 -- under gravity (Mikkelsen, van der Meer, van der Weele & Lohse, PRL 89,
 -- 214301 (2002): "David vs. Goliath").

@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- cascade.lua — the separation protocol that Barrat & Trizac's conclusion
 -- suggests: shake the mixture until one compartment is dense (and rich in
 -- heavy grains), keep the grains of that compartment, refill the box to

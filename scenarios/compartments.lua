@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- van der Weele's granular clustering in k compartments under gravity, and
 -- its hysteresis (van der Weele, van der Meer, Versluis & Lohse, Europhys.
 -- Lett. 53, 328 (2001); van der Meer et al., PRL 88, 174302 (2002)).

@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- Eggers' granular Maxwell demon: two compartments under gravity, shaken
 -- by a saw-tooth floor, joined by a small window near the floor (Eggers,
 -- PRL 83, 5322 (1999); the experiment of Schlichting & Nordmeier).

@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- The flagship: the "Maxwell demon" of Barrat & Trizac (2003) for a granular
 -- mixture.  Equal numbers of heavy and light inelastic disks (same diameter)
 -- are shaken by two saw-tooth walls in a square box split by a wall at

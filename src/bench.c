@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** bench.c — `demon bench`: disk-disk collisions per second on one core.
 **

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** bench_against.c — `demon bench --against OTHER`: this build against
 ** another one, on the same machine at the same moment.

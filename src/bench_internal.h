@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** bench_internal.h — what bench.c and bench_against.c share: the
 ** options, the workloads by name, the progress line and the median.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** main.c — the demon command.
 **
@@ -256,6 +257,7 @@ static options collect(int argc, char **argv) {
     } else if (strcmp(a, "--version") == 0 || strcmp(a, "-v") == 0) {
       printf("demon %s (commit %s, %s, ", dm_version(), demon_commit, LUA_RELEASE);
       print_search_paths();
+      printf("License GPL-3.0-or-later <https://www.gnu.org/licenses/gpl-3.0.html>: free software, you may change and share it; NO WARRANTY.\n");
       exit(EXIT_SUCCESS);
     } else {
       fprintf(stderr, "%s: unknown option '%s'\n", progname, a);

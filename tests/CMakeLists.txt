@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Every test is found by its place, so adding a file adds a test:
 #   tests/engine/*.c  C programs linked against the engine alone (exit 0 = pass)
 #   tests/util/*.c    C programs for the shared helpers (src/util/)

@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- fig1.lua — Fig. 1 of Barrat & Trizac (2003): the set-up, drawn from the
 -- geometry of the simulation itself (sim:box, sim:separators, sim:walls):
 -- an S x L box, saw-tooth walls at the bottom and the top moving inwards

@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- fig2.lua — Fig. 2 of Barrat & Trizac (2003): the asymmetry |<eps>|,
 -- |<eps_1>| (heavy), |<eps_2>| (light) for a given simulation time,
 -- (a) against N for three mass ratios, (b) against the mass ratio at

@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- fig3.lua — Fig. 3 of Barrat & Trizac (2003), m1/m2 = 3:
 -- (a) the number of light grains in the left compartment against time (in
 --     collisions per particle) for several N, from the symmetric start;

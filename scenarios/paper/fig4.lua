@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- fig4.lua — Fig. 4 of Barrat & Trizac (2003), m1 = 5 m2, alpha_ij = 0.9:
 -- (a) <|eps_i|> and |<eps_i>| against N; (b) the most probable values
 -- eps_i* against <|eps_i|>, both against N.  eps* is exactly 0 below the

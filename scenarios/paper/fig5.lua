@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- fig5.lua — Fig. 5 of Barrat & Trizac (2003): typical instantaneous
 -- snapshots, heavy grains (species 1) as pluses, light ones as circles:
 -- N = 650 and 850 at m1 = 3 m2, N = 1000 at m1 = 2 m2 and at m1 = 5 m2.

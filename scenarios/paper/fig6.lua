@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- fig6.lua — Fig. 6 of Barrat & Trizac (2003): (a) density and (b)
 -- temperature profiles of each species in each compartment, for N = 1000,
 -- m1 = 2 m2: the x-averages eta_i^l(y), eta_i^r(y) (over 0 < x < S/2 and

@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- fig7.lua — Fig. 7 of Barrat & Trizac (2003): the time-averaged local
 -- packing fraction of the light grains (species 2), eta_2(x, y), for
 -- N = 400 (below the transition) and N = 900 (above), m1 = 3 m2.

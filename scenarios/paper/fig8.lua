@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- fig8.lua — Fig. 8 of Barrat & Trizac (2003): the components P_xx and
 -- P_yy of the pressure tensor given by the equation of state (eq. eos,
 -- chi_ij = 1) from the measured partial densities and temperatures

@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- flux.lua — beyond the paper: the flux function of Eggers' picture,
 -- measured.  A grain leaves a compartment through the opening at a rate
 -- F(n) that depends on how many grains n the compartment holds; with the

@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- point.lua — one run of the Maxwell demon: the unit of work of every sweep
 -- behind Figs. 2, 3b and 4 and of the flux function.
 --

@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- theory.lua — beyond the paper: predicting the demon from its flux map.
 --
 -- In Eggers' picture, extended to two species, a compartment holding a

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** chain.c — the exact solver for birth–death chains on a 2-D lattice.
 **

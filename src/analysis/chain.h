@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** chain.h — continuous-time birth–death chains on a 2-D lattice, solved
 ** exactly: stationary law, mean first-passage times, entrance laws and

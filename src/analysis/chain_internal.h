@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** chain_internal.h — what chain.c and chain_sample.c share: the chain as
 ** the solver keeps it.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** chain_sample.c — Gillespie trajectories of the chain of chain.h.
 **

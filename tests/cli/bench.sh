@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # bench.sh — `demon bench`: the table and the progress lines off a
 # terminal, --json, --one, --against (another build, an older build, a
 # path that is no demon) and its mistakes.  No timing is ever checked:

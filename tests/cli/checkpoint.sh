@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # checkpoint.sh — runs that survive, through the demon command.
 #
 #  1. SIGINT and SIGTERM, real signals to a real process in the middle of

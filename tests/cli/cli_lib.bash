@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # cli_lib.bash — the preamble the shell tests of tests/cli share (the
 # tests of `demon watch` add watch_lib.bash's terminal to it): the demon
 # binary made absolute, the source tree as $src, a private folder $tmp

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # command.sh — the demon command: options, the arg table and `...` as lua
 # sets them, standard input, exit statuses, subcommands and Ctrl-C.
 # Usage: bash command.sh path/to/demon

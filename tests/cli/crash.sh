@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # crash.sh — a run killed by SIGKILL at any moment loses nothing.
 #
 # A run of 80 disks saves a checkpoint every 500 collisions (80 in all,

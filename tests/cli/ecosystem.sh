@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # ecosystem.sh — every kind of table demon writes loads in numpy (Debian's
 # python3-numpy) with its column names from the header, as docs/data.md
 # says, and in gnuplot; the extended-XYZ files load in ASE (python3-ase)

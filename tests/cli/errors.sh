@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # errors.sh — every kind of bad input is refused with the right exit status
 # and a message that names the key and what was expected.
 # Usage: bash errors.sh path/to/demon

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # figures.sh — every figure of scenarios/paper/ to a journal's standard, in
 # both sizes (size=paper and size=slide), from the smoke mode (seconds each):
 #   * gnuplot renders each script without a word on its log (no warning,

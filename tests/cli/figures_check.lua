@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- figures_check.lua — what a referee checks in a figure, read from its
 -- gnuplot script: run as `demon tests/cli/figures_check.lua DIR...`, it
 -- reads every .gp of each DIR and fails (exit 1, one line per fault,

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # fuzz.sh — the fuzz targets of tests/fuzz/, each for a short, fixed time.
 #
 #   checkpoint  dm_load: any bytes are refused, naming the file, or give a

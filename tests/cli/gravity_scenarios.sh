@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # gravity_scenarios.sh — the three gravity scenarios run (in their smoke
 # mode, a few seconds each) and write what they say: data files under a
 # `#` header naming the seed and demon's version, rows as wide as the

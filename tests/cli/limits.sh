@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # limits.sh — a shared script cannot exhaust the machine, and one signal
 # always stops demon:
 #   - under --safe --max-memory, a table that grows without end and a

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # manpage.sh — the man page demon(1) (docs/demon.1) and the command agree,
 # so that neither drifts: every option that `demon --help` or a command's
 # --help names has an entry on the page under that command, and every
@@ -69,7 +70,7 @@ awk -F'\t' '$1 == "env" { print $2 }' "$tmp/entries" | tr ',' '\n' | tr -d ' ' >
 same "environment variables (page vs sources)" "$tmp/page-env" "$tmp/source-env"
 
 # The version on the .TH line.
-version=$("$demon" --version | awk '{ print $2 }')
+version=$("$demon" --version | awk 'NR == 1 { print $2 }')
 grep -qE "^\.TH DEMON 1 [0-9-]+ \"demon $version\"" "$page" && ok || fail "the .TH line does not say demon $version"
 
 # The exit statuses seen: 0, 1 (a Lua error), 2 (a bad command line), 3

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # messages.sh — the errors a newcomer reads: a mistake in a call to demon
 # is one line naming the script's file and line, with no traceback of C
 # frames; a traceback on request (--traceback, DEMON_TRACEBACK=1) or for an

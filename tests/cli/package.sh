@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # package.sh — demon installs like a Debian tool.  `cmake --install` into a
 # scratch prefix puts the binary, the man page, the scenarios and the docs in
 # place; `cpack -G DEB` makes demon_VERSION_ARCH.deb whose Depends name the
@@ -47,7 +48,7 @@ debs=("$tmp"/deb/demon_*.deb)
 [ ${#debs[@]} -eq 1 ] && [ -f "${debs[0]}" ] && ok || { fail "cpack made no demon_*.deb"; finish; exit 1; }
 deb=${debs[0]}
 [ "$(dpkg-deb -f "$deb" Package)" = demon ] && ok || fail "the package is not called demon"
-[ "$(dpkg-deb -f "$deb" Version)" = "$(printf '%s\n' "$version" | awk '{ print $2 }')" ] && ok \
+[ "$(dpkg-deb -f "$deb" Version)" = "$(printf '%s\n' "$version" | awk 'NR == 1 { print $2 }')" ] && ok \
   || fail "the package's version $(dpkg-deb -f "$deb" Version) is not the binary's"
 
 # Its dependencies: a package for each library the binary needs, installed here.

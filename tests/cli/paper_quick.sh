@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # paper_quick.sh — every figure script of scenarios/paper/ (theory.lua too), the flux
 # function, point.lua and scenarios/cascade.lua run and write their files,
 # well formed: every .dat has a `#` header with the demon version and a

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # readme.sh — the README's first command, run as it stands (apt-get, cmake
 # and build/demon replaced by stubs that log their arguments): as root on a
 # machine without sudo it calls apt-get itself, for a user with sudo it

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # safe.sh — demon --safe runs a shared script without the means to harm:
 # no io, no os but clock and time, no debug, no dofile/loadfile, no binary
 # chunks (through load, require or as the script itself), no C modules,

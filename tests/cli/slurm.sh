@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # slurm.sh — demon sweep --slurm on a real, private one-node Slurm cluster
 # (slurm_cluster.bash: munged, slurmctld, slurmd, started here and stopped
 # at the end, on failure too).  A sweep of 2 values x 2 seeds submitted as

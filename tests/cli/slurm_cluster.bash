@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # slurm_cluster.bash — a private one-node Slurm cluster on this machine,
 # for tests (sourced, not a test itself).  cluster_start DIR brings up, all
 # under DIR: a munge key and munged on its own socket, a slurm.conf naming

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # sweep.sh — demon sweep and demon merge: a small sweep run by the job
 # manager, killed midway and resumed; its task list run by GNU parallel
 # (results identical to the sweep's, the runs being deterministic); one

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # sweep_crash.sh — a sweep killed by SIGKILL mid-way and resumed gives the
 # same merged table as one never interrupted, byte for byte, and leaves no
 # temporary file of a write it cut short.

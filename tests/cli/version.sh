@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # version.sh — `demon --version` names the git commit the binary was built
 # from, and cmake/commit.cmake finds it in each kind of source tree: a git
 # checkout (clean, then with an edited file: "-dirty"), a tarball made by

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # watch_80x24.sh — 80x24 is a first-class size (issue 10, point 3): the
 # key bar shows every key the lesson uses (. a h [ r R s v g ? q), nothing
 # is cut mid-word (the key bar, the histogram's caption, the help), and

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # watch_caption.sh — a line for the class (issue 10): the scenario's
 # `caption` shows whole on the row under the title at 80x24 and 120x36
 # (classroom.lua has one, about ε); a longer one is cut at a word with

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # watch_cast.sh — recording the lesson (issue 10): --cast FILE (and the m
 # key) write what the view shows as an asciicast v2 file, which
 # `asciinema play` replays: a JSON header with the terminal's width and

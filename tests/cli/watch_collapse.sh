@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # watch_collapse.sh — lowering α cannot freeze the view (issue 10, point 1).
 # At α = 0.50 the classroom's grains collapse (inelastic collapse: the
 # collisions pile up while the clock stands still).  The view must either

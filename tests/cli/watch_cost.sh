@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # watch_cost.sh — the view costs little (issue 10): at `speed max` it
 # computes nearly all the time, and it calls the engine in slices long
 # enough that a call's own cost is lost in them.  On the paper's set-up

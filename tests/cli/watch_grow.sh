@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # watch_grow.sh — g (grow, in classroom.lua) says at each stage what it
 # just did and what it waits for (issue 10, "a line for the class"): at
 # once what it watches for, after each addition how many grains it added

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # watch_lag.sh — when the computer cannot give the speed asked for, the
 # status line says what it gets (issue 10, point 6):
 # `speed 10000/s (getting 490/s)`.  2000 grains at 10000 collisions per

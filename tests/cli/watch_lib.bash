@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # watch_lib.bash — what the tests of `demon watch` (tests/cli/watch_*.sh)
 # share: a private tmux server to run the view in a real terminal, and
 # polling the screen with a deadline (never a blind sleep).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # watch_markers.sh — one marker per burst of changes in the ε(t) chart
 # (issue 10, point 5): the lesson's "press a ten times" must draw one
 # dotted line, not ten.  A change fewer than SER_BURST = 10 points of the

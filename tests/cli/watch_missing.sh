@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # watch_missing.sh — a script watch cannot read (issue 10, point 7):
 # `demon watch nope.lua` exits 1 with the same message as `demon nope.lua`,
 # on standard error, without taking over the screen — in a terminal and

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # watch_options.sh — the rest of `demon watch`: --frames, --record,
 # --ascii, NO_COLOR, no terminal, a terminal that cannot place the
 # cursor, signals, the keys a A [ ] < > - r s, and command-line mistakes.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # watch_populations.sh — the populations over time (issue 10): besides
 # ε(t), a strip chart of N_left and N_right with a time axis in
 # collisions per particle, n switching it to one pair of lines per

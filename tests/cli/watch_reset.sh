@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # watch_reset.sh — the two restarts (issue 10, point 8).  `r` starts
 # afresh with a new seed and keeps what the class changed (the grains, α,
 # the opening, the speed); `R` returns everything — speed, α, opening,

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # watch_screen.sh — `demon watch` in a real terminal (tmux): the screen
 # draws, the populations shown add up to N, + adds grains, h closes the
 # opening, pause stops the time, a resize to 80x24 still draws, and q

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # watch_scripts.sh — what a script does cannot break the screen of
 # `demon watch`: an error in the script is shown as a message (and r runs
 # it again), whatever it prints lands in the message pane, a key of the

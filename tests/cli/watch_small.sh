@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # watch_small.sh — a terminal below 80x24 (issue 10, point 4): the view
 # says so, the run pauses, and every key but q (and a resize, Ctrl-L) is
 # ignored — a + pressed behind the "too small" screen used to add grains

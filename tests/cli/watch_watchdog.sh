@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # watch_watchdog.sh — a scenario's key whose function loops forever is
 # stopped by the watchdog (after 2 s) with a message, and the view lives
 # on: the simulation keeps running, the other keys and the same key still

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # watchdog.sh — builds tests/harness/watchdog.c against the engine and the
 # binding (from the sources, with the build's embedded Lua) and runs it:
 # the watchdog the terminal view uses to stay responsive.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # write_fail.sh — a write that fails loses nothing and says why.
 #
 # Three ways a write fails: the file size limit (ulimit -f: the process

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** box_from_packing.c — the box of N disks at packing fraction eta and
 ** aspect ratio L/S (dm_box_from_packing), and separators in fractions of

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** check.h — the smallest test harness: CHECK(cond, fmt, ...) records a
 ** pass or a failure with a message; check_done() prints the tally and

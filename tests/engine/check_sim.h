@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** check_sim.h — hand-made states, for the tests that reach inside the
 ** engine (sim.h): put a disk where a law is to be watched, then make the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** checkpoint.c — a saved and loaded simulation continues bit for bit:
 ** running A then B equals running A, saving, loading and running B — at

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** collision_rule.c — the binary collision rule (paper, eqs. coll1-coll2)
 ** as carried out by coll_pair, on hand-made states.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** counting.c — the model's two counts, kept by the engine alone:
 ** collisions per particle and the asymmetry of two compartments.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** determinism.c — a run is a function of its configuration and seed,
 ** bit for bit.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** driver.c — the contract of dm_drive, the run driver behind sim:run:
 **   - a run in chunks is one long run, bit for bit, and each chunk ends

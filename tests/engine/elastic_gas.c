@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** elastic_gas.c — an elastic hard-disk gas keeps energy and momentum to
 ** round-off over a million collisions and never overlaps, at low and high

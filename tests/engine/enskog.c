@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** enskog.c — the equation of state and the collision frequency of the
 ** elastic hard-disk fluid, at packing 0.05, 0.2 and 0.3 (N = 2000,

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** event_calendar.c — the bucket-queue calendar (src/engine/calendar.c)
 ** against a brute-force reference.

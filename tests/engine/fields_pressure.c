@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** fields_pressure.c — the coarse-grained pressure tensor.
 **

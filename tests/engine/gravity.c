@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** gravity.c — flights under gravity are exact parabolas.
 **

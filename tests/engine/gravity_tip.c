@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** gravity_tip.c — a separator's tip under gravity, at every speed.
 **

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** haff.c — freely cooling inelastic disks (homogeneous cooling state):
 ** the per-collision cooling law, Haff's law in time, the shape of the

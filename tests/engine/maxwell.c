@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** maxwell.c — collisions make an elastic hard-disk gas Maxwellian, and an
 ** elastic mixture shares one temperature (equipartition).

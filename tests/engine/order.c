@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** order.c — the particles sorted in memory along the cells (order.c of
 ** the engine) change their numbers and nothing else.

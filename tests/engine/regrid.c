@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** regrid.c — the cell grid follows the gas as it gathers (cells.c,
 ** cell_better_grid; events.c, rebase), and nothing else changes.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** robustness.c — degenerate contacts, dense and driven runs, changes
 ** between runs, and the edge cases of making and running a simulation.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** run_stats.c — the statistics of a stretch of run (dm_run_stats_since).
 **

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** separator.c — separators: faces, tips, the opening, the counters, and a
 ** long run in the paper's geometry in which no disk may ever touch a

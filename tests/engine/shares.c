@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** shares.c — the tallies per compartment and species add up to the box's.
 **

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** symmetry.c — the paper's two-compartment box far below the symmetry
 ** breaking: the left-right asymmetry averages to zero and fluctuates

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** thermal_walls.c — a wall at temperature T sends every disk back with a
 ** velocity drawn from the flux-weighted Maxwellian at T, and so holds a

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** transactional_set.c — dm_set applies a change set all or nothing.
 **

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** vibrated_box.c — the paper's set-up: a binary mixture between two
 ** saw-tooth walls with a separator.  The energy balance closes to

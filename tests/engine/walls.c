@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** walls.c — the sides of the box: the saw-tooth and elastic rules, wall
 ** times, a lone disk bouncing, and periodic wrapping.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # build.sh — compile the engine, the analysis numerics and the Lua binding
 # from the sources, for the programs that tests link against them directly
 # (the fuzz targets, the watchdog's test).  Not a test itself.

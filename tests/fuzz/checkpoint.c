@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** checkpoint.c — libFuzzer target: the checkpoint reader, dm_load.
 **

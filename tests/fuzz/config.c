@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** config.c — libFuzzer target: demon.new's checking of a configuration.
 **

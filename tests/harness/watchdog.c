@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** watchdog.c — the binding's watchdog (demon_watchdog_arm), as the
 ** terminal view uses it: Lua code that loops forever is stopped, by a

@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- long_run.lua — does a run of 10^9 collisions in the paper's set-up stay
 -- exact?  Not part of CTest (it takes about half an hour); run it by hand:
 --

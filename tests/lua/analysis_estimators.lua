@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- analysis_estimators.lua — the order parameters, the most probable value
 -- eps* and the flip detector of demon.analysis, on synthetic data whose
 -- answers are known: unimodal (eps* exactly 0), bimodal +-a (eps* = a),

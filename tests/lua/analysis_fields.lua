@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- analysis_fields.lua — the field measurements of demon.measure on systems
 -- whose answers are known:
 --  1. a uniform elastic gas: the profiles of each half are flat within

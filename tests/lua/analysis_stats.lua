@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- analysis_stats.lua — the GSL binding demon.stats: histograms, weighted
 -- means, the kernel density estimate, and its argument errors.
 

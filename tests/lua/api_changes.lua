@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- api_changes.lua — sim:set, sim:add and sim:remove at their edges, and
 -- sim:run when call(sim) changes or runs the sim between chunks.
 -- A refused change must leave the sim exactly as it was.

@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- api_contract.lua — every name of the Lua API contract, on a small system,
 -- with the identities between them that must hold exactly.
 -- Run as `demon api_contract.lua`; any failed assert is a failure.

@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- chain_errors.lua — demon.chain refuses bad input with a message that
 -- names the list, the index (or state) and what was expected.
 

@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- chain_exact.lua — the solver of demon.chain against chains whose answers
 -- are known in closed form (issue 14 §4):
 --   * Ehrenfest chains: the stationary law is Binomial(n, 1/2); two

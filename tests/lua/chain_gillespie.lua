@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- chain_gillespie.lua — Gillespie trajectories of demon.chain against the
 -- exact solver, with tests whose false-alarm rate is known:
 --   * the time-weighted occupancy of one long run against pi, by a chi^2

@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- checkpoint.lua — restarts are exact, seen from Lua.
 --
 -- The identity: running A then B equals running A, saving, loading and

@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- collapse.lua — inelastic collapse is detected, named with its remedy,
 -- and the TC model removes it.
 --

@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- flux_map.lua — demon.flux on cases whose answers are known:
 --  * the estimator and the fit on a synthetic run of a birth-death chain
 --    with known rates F_k(a, b) = n_k exp(c0 + c1 a/s + c2 b/s): the map

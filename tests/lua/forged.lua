@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- forged.lua — forged checkpoints: a file whose checksum is right but whose
 -- data lie (a writer's bug, or made on purpose) is refused with a message,
 -- or loads into a valid state; never a crash, a hang or a sanitizer report.

@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- gravity_flux.lua — the flux picture of demon.gravity_flux: fits, fixed
 -- points, van der Weele's k-compartment model, and the lone-grain guard.
 --

@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- gravity_windows.lua — walls with windows under gravity, at the Lua level.
 --
 --  - demon.gravity_walls builds the separators it says it does, and refuses

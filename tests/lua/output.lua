@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- output.lua — demon.output: files are whole at every moment.
 --
 --  * atomic_write: the file holds exactly the text; overwriting replaces

@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- slurm_array.lua — demon.slurm's pieces that need no cluster (the rest,
 -- a real job array, is tests/cli/slurm.sh):
 --  * array_list: the task numbers as sbatch's --array list, consecutive

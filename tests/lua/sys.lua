@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- sys.lua — demon.sys: folders, processes and cores without a shell.
 --
 --  * mkdir makes every folder on the way, again is no error, and through a

@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- tallies.lua — the tallies per compartment and species are exact
 -- bookkeeping: every identity below holds to the last crossing, and to
 -- round-off for the sums of doubles.

@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- watch_scenario.lua — lua/watch.lua, the scenario's side of `demon watch`:
 -- the seed hook gives demon.new the seed asked for without touching the
 -- script's table, and says which seed was used; watch.scenario accepts what

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # instructions.sh — instructions per disk-disk collision, per workload of
 # `demon bench`, counted by valgrind's callgrind (exact and repeatable,
 # unlike a timing on a busy machine).  Not part of CTest.

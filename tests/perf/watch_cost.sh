@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # watch_cost.sh — what the view costs, in collisions per CPU second: the
 # view at `speed max` against the engine alone, on the paper's set-up
 # (maxwell_demon.lua, N = 1000, mass ratio 3).  A benchmark, not a test:

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** atomic.c — src/util/atomic.c: a whole file, or the old one, never part.
 **

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** clock.c — src/util/clock.c: the monotonic clock never goes back, and
 ** counts at least the time a sleep takes (nanosleep sleeps no less than

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** hash.c — src/util/hash.h against FNV-1a's published test vectors, and
 ** demon's checkpoints against their own checksums.

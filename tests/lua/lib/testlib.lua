@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- testlib.lua — the preamble the scripts of tests/lua share:
 --
 --   local test = require "testlib"
