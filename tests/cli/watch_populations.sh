@@ -30,9 +30,13 @@ check "the time axis in collisions per particle under it ($(axis | side))" \
   "axis | side | grep -qE '^ *[0-9]+ .* [0-9]+ coll/part *$'"
 # The axis spans the whole run: from its first frame to a round number
 # at or past now, at most half as far again (issue 23, point 1).
+# The axis's end and the status's coll/part are read from one capture: the
+# run goes on between two (a second capture 20 coll/part later failed it).
 first=$(axis | side | grep -oE '^ *[0-9]+' | tr -d ' ')
-newest=$(axis | grep -oE '[0-9]+ coll/part' | grep -oE '^[0-9]+')
-now=$(screen | grep -E '^N=' | grep -oE 'coll/part=[0-9]+' | cut -d= -f2)
+snap=$(screen)
+newest=$(printf '%s\n' "$snap" | grep -E 'coll/part *$' | grep -vE '^N=' | head -1 |
+         grep -oE '[0-9]+ coll/part' | grep -oE '^[0-9]+')
+now=$(printf '%s\n' "$snap" | grep -E '^N=' | grep -oE 'coll/part=[0-9]+' | cut -d= -f2)
 check "the axis spans the run: from its start ($first) to a round number past now ($newest, status $now)" \
   "[ -n \"$newest\" ] && awk -v s=${first:-0} -v a=$newest -v b=${now:-0} 'BEGIN { exit !(a >= b - 1 && a - s <= 1.5 * (b - s) + 10) }'"
 check "the histogram has a y scale: the tallest column's share of the samples" \
