@@ -34,6 +34,18 @@ endif()
 if(DEMON_NATIVE)
   add_compile_options(-march=native)
 endif()
+# The hardening Debian's policy asks of a packaged binary (dpkg-buildflags,
+# lintian's hardening-no-*): checked buffer functions, a read-only GOT
+# resolved at start-up, a position-independent executable.  Not with the sanitizers,
+# which bring their own checks (fortify would hide their view of memcpy).
+option(DEMON_HARDEN "Build with Debian's hardening flags (fortify, relro, bindnow, PIE)" ON)
+if(DEMON_HARDEN AND NOT DEMON_SANITIZE)
+  include(CheckPIESupported)
+  check_pie_supported(LANGUAGES C)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options(-U_FORTIFY_SOURCE -D_FORTIFY_SOURCE=2)
+  add_link_options(-Wl,-z,relro,-z,now)
+endif()
 
 find_package(Lua 5.4 REQUIRED)
 find_package(GSL REQUIRED)
@@ -109,6 +121,22 @@ add_subdirectory(tests)
 set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY TRUE)
 include(GNUInstallDirs)
 install(TARGETS demon RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The installed binary without its .comment section (the compiler's name,
+# from every object and the C start-up files), as Debian's dh_strip does.
+if(CMAKE_OBJCOPY)
+  install(CODE "set(demon_objcopy \"${CMAKE_OBJCOPY}\")\nset(demon_bin \"${CMAKE_INSTALL_BINDIR}/demon\")")
+  install(CODE [[
+    if(IS_ABSOLUTE "${demon_bin}")
+      set(demon_bin "$ENV{DESTDIR}${demon_bin}")
+    else()
+      set(demon_bin "$ENV{DESTDIR}${CMAKE_INSTALL_PREFIX}/${demon_bin}")
+    endif()
+    execute_process(COMMAND "${demon_objcopy}" --remove-section=.comment "${demon_bin}" RESULT_VARIABLE st)
+    if(NOT st EQUAL 0)
+      message(FATAL_ERROR "objcopy --remove-section=.comment ${demon_bin} failed")
+    endif()
+  ]])
+endif()
 set(MAN_PAGE ${CMAKE_SOURCE_DIR}/docs/demon.1)
 find_program(GZIP gzip)
 if(GZIP)           # compressed, as Debian's man pages are
@@ -122,16 +150,54 @@ endif()
 install(FILES ${MAN_PAGE} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 set(DEMON_SHARE ${CMAKE_INSTALL_DATADIR}/demon)
 install(DIRECTORY scenarios/ DESTINATION ${DEMON_SHARE}/scenarios)
-install(FILES README.md DESTINATION ${DEMON_SHARE})
-install(DIRECTORY docs/ DESTINATION ${DEMON_SHARE}/docs PATTERN demon.1 EXCLUDE)
+# The documentation where Debian keeps it, share/doc/demon/ (README.md at
+# the top, so that its links to docs/ still lead somewhere), with the
+# license (copyright, machine-readable: the GPL itself is in Debian's
+# /usr/share/common-licenses), and the changelog;
+# docs/screens.sh, a tool for the docs' authors, stays in the sources.
+# The maintainer is a cache variable: whoever builds a package for others
+# sets it (-DDEMON_MAINTAINER="Name <address>"); the default names no one,
+# on a reserved domain (RFC 2606 .invalid) that never delivers.
+set(DEMON_MAINTAINER "demon packager (unset) <packager@demon.invalid>" CACHE STRING
+    "Maintainer of the Debian package: \"Name <address>\"")
+if(DEMON_MAINTAINER MATCHES "\\.invalid>$")
+  message(STATUS "Package maintainer: ${DEMON_MAINTAINER} (a placeholder: -DDEMON_MAINTAINER=\"Name <address>\" names one)")
+endif()
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs
+        PATTERN demon.1 EXCLUDE PATTERN screens.sh EXCLUDE)
+configure_file(packaging/copyright ${CMAKE_BINARY_DIR}/copyright @ONLY)
+configure_file(packaging/changelog ${CMAKE_BINARY_DIR}/changelog @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/copyright DESTINATION ${CMAKE_INSTALL_DOCDIR})
+if(GZIP)
+  set(CHANGELOG_GZ ${CMAKE_BINARY_DIR}/changelog.gz)
+  add_custom_command(OUTPUT ${CHANGELOG_GZ}
+    COMMAND sh -c "${GZIP} -9n -c '${CMAKE_BINARY_DIR}/changelog' > '${CHANGELOG_GZ}'"
+    DEPENDS ${CMAKE_BINARY_DIR}/changelog
+    VERBATIM)
+  add_custom_target(changelog ALL DEPENDS ${CHANGELOG_GZ})
+  install(FILES ${CHANGELOG_GZ} DESTINATION ${CMAKE_INSTALL_DOCDIR})
+else()
+  install(FILES ${CMAKE_BINARY_DIR}/changelog DESTINATION ${CMAKE_INSTALL_DOCDIR})
+endif()
 
 # ** The Debian package: cd build && cpack -G DEB ***************************
+# lintian on the .deb says nothing (tests/cli/package.sh runs it).
 set(CPACK_PACKAGE_NAME demon)
-set(CPACK_PACKAGE_CONTACT "demon developers <demon@localhost>")
+set(CPACK_PACKAGE_CONTACT "${DEMON_MAINTAINER}")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
     "event-driven molecular dynamics of vibrated granular gases, scripted in Lua")
-set(CPACK_PACKAGE_DESCRIPTION
-    "Exact event-driven simulation of inelastic hard disks of several species in a box shaken by saw-tooth walls and split by separating walls (Barrat and Trizac's Maxwell demon for granular mixtures), scripted in Lua 5.4, with a live terminal view and sweeps over parameters and seeds.")
+# The extended description (cpack puts the summary above it): lines of at
+# most 80 characters, as written.
+set(CPACK_DEBIAN_PACKAGE_DESCRIPTION "demon is an exact event-driven simulation of inelastic hard disks of several
+species in a box shaken by saw-tooth walls and split by separating walls:
+Barrat and Trizac's Maxwell demon for granular mixtures, where the left-right
+symmetry breaks as the number of grains grows.  There is no time step: every
+collision is computed exactly.
+.
+Simulations are Lua 5.4 scripts.  The package holds the paper's figures as
+scripts, sweeps over parameters and seeds (local, GNU parallel or Slurm), a
+live terminal view and a benchmark.")
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_STRIP_FILES ON)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)               # demon_VERSION_ARCH.deb

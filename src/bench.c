@@ -327,7 +327,7 @@ static void usage(FILE *f) {
           "                   minute): collisions/s, bytes/particle, ratio to N = 10^3\n"
           "  --against OTHER  this build and the demon OTHER, interleaved run by run,\n"
           "                   each in a process of its own: both medians and the\n"
-          "                   median of the ratios this/other.  An OTHER older than\n"
+          "                   median of the ratios this/other.  A demon OTHER older than\n"
           "                   --one runs whole (OTHER bench --json WORKLOAD) each round\n"
           "  --one            one repeat of one workload, printed as one line\n"
           "                   \"bench-one 1 workload=... collisions_per_s=...\" (for\n"

@@ -3,7 +3,8 @@
 # (issue 24, item 1): COPYING holds the full GPL-3 text, the README states
 # GPL-3.0-or-later, `demon --version` names it, and every source file of the
 # tree carries the line `SPDX-License-Identifier: GPL-3.0-or-later` (data
-# files — the golden states, the fuzz corpus — and COPYING itself aside).
+# files — the golden states, the fuzz corpus — COPYING itself, and the
+# package's copyright and changelog, formats without comments, aside).
 # Usage: bash license.sh path/to/demon
 source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.bash"
 tag='SPDX-License-Identifier: GPL-3.0-or-later'
@@ -34,7 +35,7 @@ else
   (cd "$src" && find . -path ./.git -prune -o -path './build*' -prune -o -path ./out -prune \
      -o -type f -print | sed 's|^\./||') >"$tmp/files"
 fi
-data='^(COPYING|cmake/git-commit\.txt|tests/data/.*|tests/fuzz/corpus/.*)$'
+data='^(COPYING|cmake/git-commit\.txt|packaging/(copyright|changelog)|tests/data/.*|tests/fuzz/corpus/.*)$'
 # Files of folders another branch was editing when the stamp went in: they
 # get their line where that branch lands (each is reported, none fails the
 # test).  src/engine/ is stamped file by file as it is edited.

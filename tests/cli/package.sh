@@ -1,7 +1,9 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # package.sh — demon installs like a Debian tool.  `cmake --install` into a
 # scratch prefix puts the binary, the man page, the scenarios and the docs in
-# place; `cpack -G DEB` makes demon_VERSION_ARCH.deb whose Depends name the
+# place (the docs, a DEP-5 copyright and the changelog in share/doc/demon);
+# `cpack -G DEB` makes demon_VERSION_ARCH.deb, which lintian (where it is
+# installed) passes without a tag, even pedantic, and whose Depends name the
 # package of every shared library the binary needs (and are installed
 # here); dpkg installs that .deb into a scratch root (its own admin folder,
 # so the machine's packages are untouched and no root is needed), where the
@@ -20,16 +22,26 @@ version=$("$demon" --version)
 # check_installed WHAT BIN MANPAGE: the installed demon at BIN works, and
 # finds the scenarios and docs from its own prefix.
 check_installed() {
-  local what=$1 bin=$2 man=$3 share
+  local what=$1 bin=$2 man=$3 share doc
   share=$(dirname "$bin")/../share/demon
+  doc=$(dirname "$bin")/../share/doc/demon
   [ -x "$bin" ] && ok || { fail "$what: no executable $bin"; return; }
   [ "$("$bin" --version)" = "$version" ] && ok || fail "$what: --version says '$("$bin" --version)', the build '$version'"
   local n
   n=$("$bin" -e 'print(demon.new{ species = { { name = "a", count = 37 }, { name = "b", count = 5 } }, packing = 0.05 }:count())')
   [ "$n" = 42 ] && ok || fail "$what: demon.new{...}:count() printed '$n', expected 42"
-  [ -f "$share/docs/lua-api.md" ] && [ -f "$share/README.md" ] && [ -f "$share/scenarios/paper/fig4.lua" ] \
-    && ok || fail "$what: the docs and scenarios are not under share/demon/"
-  [ ! -e "$share/docs/demon.1" ] && ok || fail "$what: the man page's source installed among the docs"
+  [ -f "$doc/docs/lua-api.md" ] && [ -f "$doc/README.md" ] && ok || fail "$what: the docs are not under share/doc/demon/"
+  [ -f "$share/scenarios/paper/fig4.lua" ] && ok || fail "$what: the scenarios are not under share/demon/"
+  [ ! -e "$share/docs" ] && [ ! -e "$share/README.md" ] && ok || fail "$what: documentation outside share/doc/demon"
+  [ ! -e "$doc/docs/demon.1" ] && [ ! -e "$doc/docs/screens.sh" ] && ok \
+    || fail "$what: the man page's source or docs/screens.sh installed among the docs"
+  # the license, machine-readable (DEP-5), and a changelog dpkg can read
+  head -1 "$doc/copyright" 2>/dev/null | grep -qx 'Format: https://www.debian.org/doc/packaging-manuals/copyright-format/1.0/' \
+    && grep -q '^License: GPL-3+$' "$doc/copyright" && ok || fail "$what: no DEP-5 copyright with GPL-3+ in $doc"
+  local logged
+  logged=$(zcat "$doc/changelog.gz" 2>/dev/null | dpkg-parsechangelog -l - -S Version 2>/dev/null)
+  [ "$logged" = "$(printf '%s\n' "$version" | awk 'NR == 1 { print $2 }')" ] && ok \
+    || fail "$what: the changelog's last version is '$logged', the binary's $version"
   if [ -f "$man" ] && zcat -f "$man" | cmp -s - "$src/docs/demon.1"; then ok
   else fail "$what: the man page $man is missing or differs from docs/demon.1"; fi
   (cd "$tmp" && "$bin" "$share/scenarios/${scenario[0]}" "${scenario[@]:1}") >"$tmp/scenario.got" 2>&1
@@ -50,6 +62,19 @@ deb=${debs[0]}
 [ "$(dpkg-deb -f "$deb" Package)" = demon ] && ok || fail "the package is not called demon"
 [ "$(dpkg-deb -f "$deb" Version)" = "$(printf '%s\n' "$version" | awk 'NR == 1 { print $2 }')" ] && ok \
   || fail "the package's version $(dpkg-deb -f "$deb" Version) is not the binary's"
+
+# What Debian's policy asks of a package, as lintian checks it, its
+# pedantic and informational tags included: no tag at all.
+maintainer=$(dpkg-deb -f "$deb" Maintainer)
+case $maintainer in *@localhost*|"") fail "the maintainer '$maintainer' has no real mail host" ;; *) ok ;; esac
+if command -v lintian >/dev/null; then
+  lintian -I -E --pedantic "$deb" >"$tmp/lintian.out" 2>&1
+  if grep -E '^[EWIPXO]: ' "$tmp/lintian.out" >"$tmp/lintian.tags"; [ ! -s "$tmp/lintian.tags" ] \
+     && ! grep -qiE '^(internal error|lintian: )' "$tmp/lintian.out"; then ok
+  else fail "lintian on $(basename "$deb"):"; sed 's/^/    /' "$tmp/lintian.out"; fi
+else
+  echo "note: lintian is not installed: the package's check by lintian is skipped (apt-get install lintian)"
+fi
 
 # Its dependencies: a package for each library the binary needs, installed here.
 depends=$(dpkg-deb -f "$deb" Depends)
