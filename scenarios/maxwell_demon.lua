@@ -12,10 +12,15 @@
 -- seconds), seed 1.  Prints, every 100 collisions per particle, the population
 -- of each compartment and the asymmetries eps = (N - 2 N_left) / (2N).
 
-local N      = tonumber(arg[1]) or 1000
-local ratio  = tonumber(arg[2]) or 3
-local length = tonumber(arg[3]) or 4000
-local seed   = tonumber(arg[4]) or 1
+-- A word that is not the number expected is refused (exit status 2), not
+-- taken for the default.
+local args = require "demon.args"
+local N, ratio, length, seed = args.positional(arg, {
+  { "N", 1000, "a whole number >= 2 (the number of grains)", args.whole(2) },
+  { "mass_ratio", 3, "a number > 0", args.positive },
+  { "collisions_per_particle", 4000, "a number >= 0", args.nonnegative },
+  { "seed", 1, "a whole number >= 0", args.whole(0) },
+})
 
 local sim = demon.new{
   species = {
