@@ -6,7 +6,8 @@
 --   demon sweep SCRIPT ... --tasks | parallel -j8        (or parallel --sshlogin ...)
 --   demon sweep SCRIPT ... --task $SLURM_ARRAY_TASK_ID   (sbatch --array=1-TOTAL)
 --   demon sweep SCRIPT ... --slurm [--partition P] [--time T] [--cpus-per-task C]
---   demon merge DIR [-o FILE]
+--   demon merge DIR [--summary] [-o FILE]
+--   demon sweep --status DIR     the tasks not done: missing, failed, running
 --
 -- A task is one (grid point, seed).  It runs SCRIPT with its values as
 -- arguments `KEY=VALUE` (also in the table demon.params), `seed=S` and
@@ -40,6 +41,7 @@ M.tasks = plan.tasks
 M.task_command = plan.task_command
 M.results = merge.results
 M.merge = merge.merge
+M.summary = merge.summary
 
 -- spec ("a:b:step", "v1,v2,..." or one value) -> list of strings.
 function M.parse_values(spec)
@@ -91,7 +93,107 @@ local function one_task(cfg)
   return jobs.run_task(cfg, tasks[cfg.task]) and 0 or 1
 end
 
+-- ** Before a sweep starts: its script, and the arguments it takes ****************
+
+-- The code `demon -e` runs before the script in the probe: the task's
+-- values in demon.params as a task has them, and the run stopped, as a
+-- success, where the script makes its first system (its arguments are
+-- read by then) or after 10^8 Lua instructions, whichever comes first.
+local probe_code = [[
+demon.params = {}
+for _, a in ipairs(arg) do
+  local k, v = a:match("^([%w_]+)=(.*)$")
+  if k then demon.params[k] = tonumber(v) or v end
+end
+local function stop() io.stdout:flush() os.exit(0, true) end
+demon.new = stop
+debug.sethook(stop, "", 100000000)
+]]
+
+-- Run task 1's command line up to its first system, in a process of its
+-- own: a script that refuses its arguments (a key it does not take, a
+-- value it cannot read: exit status 2, as point.lua and demon.args do)
+-- says so here, once, before any folder is made.  Returns true, or false
+-- and the script's message.
+local function probe(cfg)
+  local tasks = plan.tasks(cfg)
+  if #tasks == 0 then return true end
+  local argv = plan.task_argv(cfg, 1)
+  local exe = argv[1]
+  local base = os.tmpname()
+  local script_args = { exe, "-e", probe_code, cfg.script }
+  for _, kv in ipairs(cfg.set) do script_args[#script_args + 1] = kv[1] .. "=" .. kv[2] end
+  for _, kv in ipairs(tasks[1].values) do script_args[#script_args + 1] = kv[1] .. "=" .. kv[2] end
+  script_args[#script_args + 1] = "seed=" .. tasks[1].seed
+  script_args[#script_args + 1] = "out=" .. base .. ".dat"
+  local sys = require "demon.sys"
+  local pid, err = sys.spawn(script_args, { log = base })
+  if not pid then os.remove(base) return false, err end
+  local ok, _, code = pcall(sys.wait, pid)
+  if not ok then sys.kill(pid, "TERM") sys.wait(pid) os.remove(base) error(_, 0) end
+  local f = io.open(base, "r")
+  local said = f and f:read("a") or ""
+  if f then f:close() end
+  os.remove(base)
+  os.remove(base .. ".dat")
+  -- exit status 2 is a refused command line; any other failure is the
+  -- runs' to report (a script may fail for one value and not another)
+  if code ~= 2 then return true end
+  return false, said:match("demon: ([^\n]+)") or said:match("([^\n]+)") or "exit status 2"
+end
+
+-- The checks of a sweep before anything is made: the script is there, and
+-- takes task 1's arguments.  Returns nil, or the exit status and the
+-- message of a refusal.
+local function check_script(cfg)
+  if not plan.exists(cfg.script) then
+    return 2, "demon sweep: " .. cfg.script .. ": no such script (nothing was made)"
+  end
+  jobs.check_folder(cfg)
+  local ok, why = probe(cfg)
+  if not ok then
+    local t = plan.tasks(cfg)[1]
+    return 2, "demon sweep: " .. cfg.script .. " refuses the arguments of task 1 (" .. t.name .. "): " .. why ..
+              "; nothing was made"
+  end
+end
+
+-- ** demon sweep --status DIR ****************************************************
+
+local function status_main(dir)
+  if not dir then io.stderr:write("demon sweep --status: which sweep folder?\n") return 2 end
+  local f = io.open(dir .. "/sweep.txt", "r")
+  if not f then
+    io.stderr:write("demon sweep --status: ", dir, " holds no sweep (no ", dir, "/sweep.txt)\n")
+    return 2
+  end
+  local r = jobs.read_record(f:read("a"))
+  f:close()
+  local set = {}
+  for _, line in ipairs(r.set) do
+    local k, v = line:match("^set ([%w_]+) = (.*)$")
+    if k then set[#set + 1] = { k, v } end
+  end
+  local cfg = { script = r.script or "?", grid = r.grid, seeds = #r.seeds > 0 and r.seeds or { 1 }, set = set,
+                out = dir, max_tasks = math.huge }
+  local count = { done = 0, missing = 0, failed = 0, running = 0 }
+  local list = jobs.status(cfg)
+  for _, e in ipairs(list) do
+    count[e.state] = count[e.state] + 1
+    if e.state ~= "done" then
+      print(string.format("%-8s %s%s", e.state, e.task.name, e.why and ("  (" .. e.why .. ")") or ""))
+    end
+  end
+  io.stderr:write(string.format("sweep: %d tasks in %s: %d done, %d missing, %d failed, %d running\n",
+                                #list, dir, count.done, count.missing, count.failed, count.running))
+  return count.done == #list and 0 or 1
+end
+
 local function sweep_main(args)
+  if args[1] == "--status" then
+    if #args > 2 then io.stderr:write("demon sweep --status: unexpected argument '", args[3], "'\n") return 2 end
+    return status_main(args[2])
+  end
   local ok, cfg = pcall(plan.parse, args)
   if not ok then
     if type(cfg) == "table" and cfg.usage_error then
@@ -101,27 +203,37 @@ local function sweep_main(args)
     error(cfg, 0)
   end
   if cfg.help then io.write(plan.usage) return 0 end
+  if not cfg.task then
+    local status, why = check_script(cfg)
+    if status then io.stderr:write(why, "\n") return status end
+  elseif not plan.exists(cfg.script) then
+    io.stderr:write("demon sweep: ", cfg.script, ": no such script\n")
+    return 2
+  end
   if cfg.list then
     for i = 1, #plan.tasks(cfg) do print(plan.task_command(cfg, i)) end
     return 0
   end
   if cfg.slurm then return submit_slurm(cfg) end
   if cfg.task then return one_task(cfg) end
-  return jobs.run(cfg) == 0 and 0 or 1
+  local failed, signalled = jobs.run(cfg)
+  if not failed then return signalled end
+  return failed == 0 and 0 or 1
 end
 
 local function merge_main(args)
-  local dir, out
+  local dir, out, summary
   local i = 1
   while i <= #args do
     if args[i] == "-o" or args[i] == "--out" then i = i + 1; out = args[i]
+    elseif args[i] == "--summary" then summary = true
     elseif args[i] == "--help" or args[i] == "-h" then io.write(plan.usage) return 0
     elseif not dir then dir = args[i]
     else io.stderr:write("demon merge: unexpected argument '", args[i], "'\n") return 2 end
     i = i + 1
   end
   if not dir then io.stderr:write("demon merge: no folder given\n", plan.usage) return 2 end
-  local files, rows = merge.merge(dir, out)
+  local files, rows = (summary and merge.summary or merge.merge)(dir, out)
   if out then io.stderr:write(string.format("merge: %d runs, %d rows -> %s\n", files, rows, out)) end
   return 0
 end

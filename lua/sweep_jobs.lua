@@ -28,8 +28,24 @@ end
 
 -- ** The folder and its record (DIR/sweep.txt) *********************************
 
+-- FNV-1a, 64 bits, of a file's bytes, as 16 hex digits (nil if unreadable):
+-- what tells one script from another of the same name.
+local function file_hash(path)
+  local f = io.open(path, "rb")
+  if not f then return nil end
+  local h = -3750763034362895579              -- 0xcbf29ce484222325
+  while true do
+    local block = f:read(65536)
+    if not block then break end
+    for i = 1, #block do h = (h ~ block:byte(i)) * 1099511628211 end
+  end
+  f:close()
+  return string.format("%016x", h)
+end
+M.file_hash = file_hash
+
 local function describe(cfg)
-  local lines = { "script = " .. (cfg.script:match("[^/]+$") or cfg.script) }
+  local lines = { "script = " .. cfg.script, "script_hash = " .. (file_hash(cfg.script) or "?") }
   for _, kv in ipairs(cfg.set) do lines[#lines + 1] = "set " .. kv[1] .. " = " .. kv[2] end
   return table.concat(lines, "\n")
 end
@@ -41,21 +57,60 @@ local function record(cfg)
   return table.concat(text)
 end
 
--- Make the folder; refuse one that holds another sweep (another script or
--- other fixed values), and record this one.
-function M.prepare(cfg)
-  mkdir(cfg.out .. "/logs")
-  local path, want = cfg.out .. "/sweep.txt", describe(cfg)
+-- A record read back: { script =, hash =, set = "k = v\n...", grid = { {k, {v...}} }, seeds = { ... } }.
+function M.read_record(text)
+  local r = { set = {} , grid = {}, seeds = {} }
+  for line in text:gmatch("[^\n]+") do
+    local k, v = line:match("^([%w_]+) = (.*)$")
+    if k == "script" then r.script = v
+    elseif k == "script_hash" then r.hash = v
+    elseif line:match("^set ") then r.set[#r.set + 1] = line
+    elseif line:match("^# grid:") then
+      for key, list in line:gmatch("([%w_]+)=(%S+)") do
+        local values = {}
+        for x in list:gmatch("[^,]+") do values[#values + 1] = x end
+        if key == "seeds" then
+          for i, x in ipairs(values) do r.seeds[i] = math.tointeger(tonumber(x)) or x end
+        else r.grid[#r.grid + 1] = { key, values } end
+      end
+    end
+  end
+  return r
+end
+
+-- Refuse a folder that holds another sweep (another script — by its
+-- content, whatever its name —, or other fixed values); returns what its
+-- sweep.txt holds (nil: none).  prepare then makes the folder and records
+-- this sweep: the script's path and hash, the fixed values, the grid.
+function M.check_folder(cfg)
+  local path = cfg.out .. "/sweep.txt"
+  local want = M.read_record(describe(cfg))
   local f, have = io.open(path, "r"), nil
   if f then
     have = f:read("a")
     f:close()
-    local fixed = have:gsub("\n# .*$", ""):gsub("\n+$", "")
-    if fixed ~= want then
-      error("demon.sweep.run: " .. cfg.out .. " holds another sweep (see its sweep.txt):\n" .. fixed ..
-            "\nthis one is:\n" .. want .. "\nuse another --out", 0)
+    local old = M.read_record(have)
+    local why
+    if old.hash and old.hash ~= want.hash then
+      why = string.format("it was swept with %s (hash %s), this script is %s (hash %s): another script, " ..
+                          "or this one edited, would mix its results with the other's", old.script, old.hash,
+                          want.script, want.hash)
+    elseif not old.hash and (old.script or ""):match("[^/]+$") ~= want.script:match("[^/]+$") then
+      why = "it was swept with " .. tostring(old.script) .. ", not " .. want.script
+    elseif table.concat(old.set, "\n") ~= table.concat(want.set, "\n") then
+      why = "its fixed values are\n" .. table.concat(old.set, "\n") .. "\nthis sweep's are\n" .. table.concat(want.set, "\n")
+    end
+    if why then
+      error("demon.sweep.run: " .. cfg.out .. " holds another sweep (see its sweep.txt): " .. why ..
+            "\nuse another --out", 0)
     end
   end
+  return have
+end
+
+function M.prepare(cfg)
+  local path, have = cfg.out .. "/sweep.txt", M.check_folder(cfg)
+  mkdir(cfg.out .. "/logs")
   local text = record(cfg)
   if text == have then return end     -- nothing to write (the folder may be read-only)
   -- every task of a sweep run by GNU parallel writes it: each through its
@@ -86,15 +141,19 @@ local function beside(path, sep)
   return list
 end
 
--- A script may write side files beside its result: out .. "." .. EXT
--- (EXT letters, digits, underscores), e.g. point.lua's .joint and
--- .series.  They become DIR/NAME.EXT, renamed before the result is
--- stored, so that a result never stands without its side files (a task
--- whose result is missing runs again, and writes them again).
+-- A script may write side files beside its result: out .. "." .. EXT, or
+-- out with its .dat replaced by .EXT (EXT letters, digits, underscores),
+-- e.g. point.lua's .joint and .series.  They become DIR/NAME.EXT, renamed
+-- before the result is stored, so that a result never stands without its
+-- side files (a task whose result is missing runs again, and writes them
+-- again).  out is NAME.dat in a folder of the run's own (run_folder), so
+-- that what the script writes of its name (point.lua's `# main = `) is
+-- the final one.
 local function side_files(tmp)
   local list = {}
-  for _, f in ipairs(beside(tmp, ".")) do
-    if f.rest:match("^[%w_]+$") then list[#list + 1] = { path = f.path, ext = f.rest } end
+  for _, f in ipairs(beside(tmp:gsub("%.dat$", ""), ".")) do
+    local ext = f.rest:gsub("^dat%.", "")
+    if ext ~= "dat" and ext:match("^[%w_]+$") then list[#list + 1] = { path = f.path, ext = ext } end
   end
   return list
 end
@@ -110,6 +169,13 @@ end
 
 local function remove_side_files(tmp)
   for _, f in ipairs(side_files(tmp)) do os.remove(f.path) end
+end
+
+-- A run's own folder and what is left in it (os.remove takes an empty
+-- folder); a plain file of that name, from an older demon, goes too.
+local function remove_folder(path)
+  for _, name in ipairs(sys.list(path) or {}) do os.remove(path .. "/" .. name) end
+  os.remove(path)
 end
 
 -- The script's arguments KEY=VALUE and the same values in demon.params
@@ -169,6 +235,9 @@ end
 -- at a time: no one else is writing them.)
 local function remove_stale_temporaries(cfg, task)
   for _, f in ipairs(beside(plan.result_path(cfg, task), ".tmp.")) do os.remove(f.path) end
+  for _, f in ipairs(beside(cfg.out .. "/logs/" .. task.name, ".")) do
+    if f.rest:match("^[%d-]+%.run$") then remove_folder(f.path) end
+  end
 end
 
 -- Run one task here, unless its result exists.  What went wrong goes to
@@ -179,15 +248,17 @@ function M.run_task(cfg, task)
     return true
   end
   remove_stale_temporaries(cfg, task)
-  mkdir(cfg.out .. "/logs")
-  local tmp = cfg.out .. "/logs/" .. task.name .. "." .. token() .. ".run"
+  local folder = cfg.out .. "/logs/" .. task.name .. "." .. token() .. ".run"
+  mkdir(folder)
+  local tmp = folder .. "/" .. task.name .. ".dat"
   local ok, err = run_script(cfg.script, task_arguments(cfg, task, tmp))
   if ok then
     ok, err = store_result(cfg, task, tmp)
   else
     os.remove(tmp)
-    remove_side_files(tmp)
   end
+  remove_side_files(tmp)
+  remove_folder(folder)
   if not ok then io.stderr:write("sweep: ", task.name, ": ", tostring(err), "\n") end
   return ok
 end
@@ -285,7 +356,8 @@ local function manage(cfg, todo, jobs, rep, running)
 end
 
 -- Run every missing task, cfg.jobs at a time.  Returns the number that
--- failed.  An error (Ctrl-C included) stops the runs under way.
+-- failed.  An error stops the runs under way; a signal (Ctrl-C) too, and
+-- returns nil and the exit status of the signal (128 + its number).
 function M.run(cfg)
   M.prepare(cfg)
   local tasks = plan.tasks(cfg)
@@ -301,11 +373,58 @@ function M.run(cfg)
   if not ok then
     for _, r in ipairs(running) do sys.kill(r.pid, "TERM") end
     if rep.tty then io.stderr:write("\n") end
+    local by = type(err) == "string" and err:match("interrupted by (SIG%u+)$")
+    if type(err) == "string" and (by or err:match("interrupted$")) then
+      -- a signal (Ctrl-C, SIGTERM, SIGHUP): one line, no traceback; the
+      -- exit status that of the signal, as when it stops a script
+      for _, r in ipairs(running) do sys.wait(r.pid) end
+      local done = #plan.tasks(cfg) - #plan.missing(cfg, tasks)
+      io.stderr:write(string.format("sweep: interrupted%s: %d of %d done; run the same command to resume\n",
+                                    by and (" by " .. by) or "", done, #tasks))
+      return nil, 128 + (({ SIGHUP = 1, SIGTERM = 15 })[by] or 2)
+    end
     error(err, 0)
   end
   rep:progress(0)
   if rep.tty and not cfg.quiet then io.stderr:write("\n") end
   return rep.failed
+end
+
+-- ** What a sweep folder holds: demon sweep --status ******************************
+
+-- Whether a run's folder (logs/NAME.PID-TIME.run) belongs to a live process.
+local function alive(rest)
+  local pid = rest:match("^(%d+)%-")
+  if not pid then return false end
+  local f = io.open("/proc/" .. pid .. "/stat", "r")
+  if f then f:close() end
+  return f ~= nil
+end
+
+-- Each task's state: "done", "running" (a process of this machine has its
+-- run folder), "failed" (its log says why, and no result) or "missing"
+-- (never run, or cut short by a signal: its log says so).
+-- Returns { { task =, state =, why = } ... } in task order.
+function M.status(cfg)
+  local list = {}
+  for _, t in ipairs(plan.tasks(cfg)) do
+    local e = { task = t, state = "missing" }
+    if exists(plan.result_path(cfg, t)) then e.state = "done"
+    else
+      for _, f in ipairs(beside(cfg.out .. "/logs/" .. t.name, ".")) do
+        if f.rest:match("^[%d-]+%.run$") and alive(f.rest) then e.state = "running" end
+      end
+      if e.state == "missing" and exists(cfg.out .. "/logs/" .. t.name .. ".log") then
+        e.why = reason(cfg.out .. "/logs/" .. t.name .. ".log", t.name)
+        -- a run a signal stopped (Ctrl-C on the sweep, scancel) was cut
+        -- short, not refused: it is missing, and runs again
+        if e.why and e.why:match("^interrupted") then e.why = "cut short: " .. e.why
+        elseif e.why then e.state = "failed" end
+      end
+    end
+    list[#list + 1] = e
+  end
+  return list
 end
 
 return M

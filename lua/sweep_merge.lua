@@ -5,6 +5,7 @@
 --   local merge = require "demon.sweep_merge"
 --   merge.results(DIR)          --> { { path, name, values = { N =, ..., seed = }, order }, ... }
 --   merge.merge(DIR [, FILE])   --> runs, rows (the table to FILE, else standard output)
+--   merge.summary(DIR [, FILE]) --> runs, rows (one row per run: its values and header numbers)
 
 local columns = require "demon.columns"
 local sys = require "demon.sys"
@@ -150,6 +151,51 @@ function M.merge(dir, out)
   end
   w:close()
   return #res, rows
+end
+
+-- A number as its header gives it, to the last digit that tells it apart
+-- (not the %.10g of the table's rows): the summary's values are the runs'.
+local function exact(v)
+  if math.type(v) == "integer" then return string.format("%d", v) end
+  local short = string.format("%.15g", v)
+  if tonumber(short) == v then return short end
+  return string.format("%.17g", v)
+end
+
+-- One row per run (demon merge --summary): the sweep's values, then every
+-- number of the run's header (its parameters and its summary: collisions,
+-- mean_abs_eps, ...), the names those of the first run's header that every
+-- run has as a number; the runs in the order of their values.
+function M.summary(dir, out)
+  check_folder(dir)
+  local res = M.results(dir)
+  local tables, keys = read_tables(dir, res)
+  local is_key = { sweep = true }
+  for _, k in ipairs(keys) do is_key[k] = true end
+  local scalars = {}
+  for _, k in ipairs(tables[1].order) do
+    local all = not is_key[k]
+    for i = 1, #tables do
+      if not all then break end
+      all = type(tables[i].params[k]) == "number"
+    end
+    if all then scalars[#scalars + 1] = k end
+  end
+  local names = {}
+  for _, k in ipairs(keys) do names[#names + 1] = k end
+  for _, k in ipairs(scalars) do names[#names + 1] = k end
+  local script = first_line(dir .. "/sweep.txt")
+  local title = "demon merge --summary of " .. #res .. " runs in " .. dir .. (script and (" (" .. script .. ")") or "") ..
+                "\none row per run: its values, then every number of its header"
+  local w = writer(out, { title = title, names = names })
+  for _, i in ipairs(by_values(res, keys)) do
+    local r = {}
+    for _, k in ipairs(keys) do r[#r + 1] = res[i].values[k] end
+    for _, k in ipairs(scalars) do r[#r + 1] = exact(tables[i].params[k]) end
+    w:row(r)
+  end
+  w:close()
+  return #res, #res
 end
 
 return M

@@ -71,12 +71,20 @@ end
 
 -- "a:b:step" (inclusive), "v1,v2,...", or one value -> list of strings;
 -- or nil and what is wrong with spec.  At most limit values (default
--- M.MAX_TASKS).
+-- M.MAX_TASKS).  A range names its step: "200:2000" (1801 values, step 1
+-- unsaid) and "20:40:10:5" are refused, not read as a guess.
 function M.values(spec, limit)
   limit = limit or M.MAX_TASKS
   local a, b, step = spec:match("^([^:]*):([^:]*):([^:]*)$")
-  if not a then a, b = spec:match("^([^:]*):([^:]*)$"); step = a and "1" end
   if a then return range(a, b, step, limit) end
+  if spec:find(":", 1, true) then
+    local parts = select(2, spec:gsub(":", "")) + 1
+    if parts == 2 then
+      local x, y = spec:match("^([^:]*):([^:]*)$")
+      return nil, string.format("a range needs its step: FROM:TO:STEP (e.g. %s:%s:STEP)", x, y)
+    end
+    return nil, string.format("%d parts between colons: expected FROM:TO:STEP, or values V1,V2,...", parts)
+  end
   local list = {}
   for v in spec:gmatch("[^,]+") do list[#list + 1] = v end
   if #list == 0 then return nil, "no values" end
@@ -163,22 +171,31 @@ usage: demon sweep SCRIPT [--grid KEY=SPEC]... [--seeds SPEC] [--set KEY=VALUE].
                           [--out DIR] [--jobs K] [--tasks | --task I] [--demon PATH] [--quiet]
                           [--max-tasks N]
                           [--slurm [--partition P] [--time T] [--cpus-per-task C]]
-       demon merge DIR [-o FILE]
+       demon sweep --status DIR
+       demon merge DIR [--summary] [-o FILE]
 
 Runs SCRIPT once per grid point and seed, each in its own process, K at a
 time (default: every core), and keeps each result in DIR (default
 out/sweep-SCRIPTNAME).  SPEC is FROM:TO:STEP (inclusive), a list V1,V2,...
-or one value; --seeds S means seeds 1..S.  The script gets KEY=VALUE,
+or one value (a range names its step; a key goes on one --grid or --set);
+--seeds S means seeds 1..S.  The script gets KEY=VALUE,
 seed=S and out=FILE as arguments (and as demon.params) and must write its
 result to FILE.  Runs whose result exists are skipped: a killed sweep
-resumes.  --tasks prints one command per task (for GNU parallel or a batch
-system); --task I runs task I alone (1-based, e.g. $SLURM_ARRAY_TASK_ID).
+resumes.  Before anything is made, the script must exist and take task 1's
+arguments (run up to its first demon.new).  --tasks prints one command per
+task (for GNU parallel or a batch system); --task I runs task I alone
+(1-based, e.g. $SLURM_ARRAY_TASK_ID).
 --slurm submits the missing tasks to Slurm as one job array (array task I
 is task I; sbatch's --partition, --time and --cpus-per-task passed through),
 prints the job id and returns; logs in DIR/logs/slurm-JOB_I.log.
 A sweep of more than 100000 tasks is refused unless --max-tasks N allows it.
+Ctrl-C stops the runs under way (a resumed sweep runs them again).
+`demon sweep --status DIR` lists the tasks not done (missing, failed with
+the reason, running), exit status 0 when every task is done.
 `demon merge DIR` gathers the results into one table on standard output,
-one block per run, two blank lines apart (gnuplot: `index K` is run K).
+one block per run, two blank lines apart (gnuplot: `index K` is run K);
+--summary writes one row per run instead: its values and every number of
+its header (the run's parameters and summary, e.g. mean_abs_eps).
 ]=]
 
 -- A mistake on the command line: the caller prints it with the usage.
@@ -189,10 +206,23 @@ local function whole(text, least)
   if n and n >= least then return n end
 end
 
+-- A key takes one place: on one --grid or one --set (given twice, the
+-- last would win and the result's name would carry both).
+local function given_once(cfg, k, option)
+  for _, g in ipairs(cfg.grid) do
+    if g[1] == k then die(option .. ": " .. k .. " is on the grid already (--grid " .. k .. "=" ..
+                          table.concat(g[2], ",") .. "): give its values once, as a list or a range") end
+  end
+  for _, kv in ipairs(cfg.set) do
+    if kv[1] == k then die(option .. ": " .. k .. " is set already (--set " .. k .. "=" .. kv[2] .. ")") end
+  end
+end
+
 local function grid_option(cfg, v)
   local k, spec = v:match("^([%w_]+)=(.+)$")
   if not k then die("--grid expects KEY=SPEC, got '" .. v .. "'") end
   if k == "seed" or k == "out" then die("--grid: '" .. k .. "' is set by the sweep (use --seeds)") end
+  given_once(cfg, k, "--grid " .. v)
   local list, why = M.values(spec, cfg.max_tasks)
   if not list then die("--grid " .. k .. "=" .. spec .. ": " .. why) end
   cfg.grid[#cfg.grid + 1] = { k, list }
@@ -228,7 +258,9 @@ local with_value = {
   ["--seeds"] = seeds_option,
   ["--set"] = function(cfg, v)
     local k, x = v:match("^([%w_]+)=(.*)$")
-    if not k then die("--set expects KEY=VALUE") end
+    if not k then die("--set expects KEY=VALUE, got '" .. v .. "'") end
+    if k == "seed" or k == "out" then die("--set: '" .. k .. "' is set by the sweep (use --seeds)") end
+    given_once(cfg, k, "--set " .. v)
     cfg.set[#cfg.set + 1] = { k, x }
   end,
   ["--out"] = function(cfg, v) cfg.out = v end,

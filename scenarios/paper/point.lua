@@ -48,10 +48,29 @@ local analysis = require "demon.analysis"
 
 local P = {}
 for k, v in pairs(demon.params or {}) do P[k] = v end
+-- A mistake in the arguments is refused before the run, in one line with
+-- exit status 2 (a bad command line: `demon sweep` checks task 1's this
+-- way before it makes anything).
+local function refuse(msg)
+  io.stderr:write("demon: point.lua: ", msg, "\n")
+  os.exit(2, true)
+end
 for i = 1, #arg do
   local k, v = arg[i]:match("^([%w_]+)=(.*)$")
-  if not k then error("point.lua: arguments are key=value, got '" .. arg[i] .. "'", 0) end
+  if not k then refuse("arguments are key=value, got '" .. arg[i] .. "'") end
   P[k] = tonumber(v) or v
+end
+-- A key it does not take is a mistake (cp=100 for cpp would run the
+-- default's 20000 collisions per particle).
+local keys = { "N", "ratio", "seed", "cpp", "warm", "every", "alpha", "y0", "packing", "aspect",
+               "heavy_fraction", "out" }
+local known = {}
+for _, k in ipairs(keys) do known[k] = true end
+local given = {}
+for k in pairs(P) do given[#given + 1] = k end
+table.sort(given)
+for _, k in ipairs(given) do
+  if not known[k] then refuse(require("demon.args").unknown("key", k, keys)) end
 end
 
 -- P[key] as a number, default if it is not given; a value that is not
@@ -60,7 +79,7 @@ local function number(key, default, what, good)
   local v = P[key]
   if v == nil then return default end
   if type(v) ~= "number" or v ~= v or not (good or function() return true end)(v) then
-    error(string.format("point.lua: %s=%s: expected %s", key, tostring(v), what), 0)
+    refuse(string.format("%s=%s: expected %s", key, tostring(v), what))
   end
   return v
 end
@@ -68,7 +87,7 @@ local function whole(lo) return function(x) return x == math.floor(x) and x >= l
 local function positive(x) return x > 0 end
 
 local N = number("N", nil, "a whole number >= 2 (the number of grains)", whole(2))
-if not N then error("point.lua: N=... is missing (the number of grains, a whole number >= 2)", 0) end
+if not N then refuse("N=... is missing (the number of grains, a whole number >= 2)") end
 local ratio = number("ratio", 3, "a number > 0 (the mass ratio)", positive)
 local seed = number("seed", 1, "a whole number >= 0", whole(0))
 local cpp = number("cpp", 20000, "a number > 0 (collisions per particle)", positive)

@@ -169,14 +169,17 @@ mkdir empty
 run merge empty
 check "merge of a folder without results" 1 "^demon: demon.sweep.merge: no sweep results .* in empty$" one-line
 
-# point.lua: a grid value that is not a number says which and why.
+# point.lua: a grid value that is not a number says which and why, as a
+# refused command line (exit status 2)
 run "$src/scenarios/paper/point.lua" N=abc
-check "point.lua N=abc" 1 "point\.lua: N=abc: expected a whole number >= 2" one-line
+check "point.lua N=abc" 2 "^demon: point\.lua: N=abc: expected a whole number >= 2" one-line
 run "$src/scenarios/paper/point.lua" N=40 ratio=heavy
-check "point.lua ratio=heavy" 1 "point\.lua: ratio=heavy: expected a number > 0" one-line
-# and a sweep over such a value says why its runs failed, not only that they did
+check "point.lua ratio=heavy" 2 "^demon: point\.lua: ratio=heavy: expected a number > 0" one-line
+# and a sweep over such a value says so before it runs anything
 run sweep "$src/scenarios/paper/point.lua" --grid N=abc --out P --jobs 1 --quiet
-check "a sweep whose runs fail says why" 1 "N=abc_seed=1 failed .*point\.lua: N=abc: expected a whole number"
+check "a sweep whose script refuses task 1" 2 \
+  "refuses the arguments of task 1 \(N=abc_seed=1\): point\.lua: N=abc: expected a whole number.*; nothing was made$" one-line
+[ ! -e P ] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: the refused sweep made P"; }
 
 # ** merge: runs separated by two blank lines ***********************************
 run merge S

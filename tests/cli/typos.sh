@@ -2,8 +2,10 @@
 # typos.sh — a mistake on a command line is refused at once, naming the
 # argument, never taken for something else that then costs hours of
 # compute (issue 24, item 3): a misspelt mode of a figure script (not an
-# output folder), a word where a scenario expects a number.  Each ends
-# with exit status 2 within a few seconds and makes no folder.
+# output folder), a word where a scenario expects a number, a range
+# without its step, a key given twice, a key the script does not take
+# (did you mean?), a missing script.  Each ends with exit status 2 within
+# a few seconds and makes no folder.
 # Usage: bash typos.sh path/to/demon
 source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.bash"
 paper=$src/scenarios/paper
@@ -34,5 +36,30 @@ expect_run err 10 "maxwell_demon.lua with a fifth word" 2 "unexpected argument '
   "$src/scenarios/maxwell_demon.lua" 100 3 10 1 x
 expect_run out 30 "maxwell_demon.lua 100 3 10 still runs" 0 "^# Maxwell demon: N = 100 " \
   "$src/scenarios/maxwell_demon.lua" 100 3 10
+
+# demon sweep: the grid, the fixed values, the script.
+expect_run err 10 "--grid N=200:2000 (no step)" 2 \
+  "--grid N=200:2000: a range needs its step: FROM:TO:STEP \(e\.g\. 200:2000:STEP\)" \
+  sweep "$paper/point.lua" --grid N=200:2000 --out S1
+expect_run err 10 "--grid N=20:40:10:5" 2 "--grid N=20:40:10:5: 4 parts between colons: expected FROM:TO:STEP" \
+  sweep "$paper/point.lua" --grid N=20:40:10:5 --out S2
+expect_run err 10 "--grid N twice" 2 "--grid N=40: N is on the grid already \(--grid N=20\)" \
+  sweep "$paper/point.lua" --grid N=20 --grid N=40 --out S3
+expect_run err 10 "--set and --grid of one key" 2 "--set N=40: N is on the grid already" \
+  sweep "$paper/point.lua" --grid N=20 --set N=40 --out S4
+expect_run err 10 "--set cpp twice" 2 "--set cpp=20: cpp is set already \(--set cpp=10\)" \
+  sweep "$paper/point.lua" --grid N=20 --set cpp=10 --set cpp=20 --out S5
+expect_run err 20 "--set cp=100 (point.lua takes cpp)" 2 "unknown key 'cp' \(did you mean 'cpp'\?\)" \
+  sweep "$paper/point.lua" --grid N=20 --set cp=100 --out S6
+expect_run err 20 "--set cp=100 with --tasks" 2 "refuses the arguments of task 1" \
+  sweep "$paper/point.lua" --grid N=20 --set cp=100 --out S6 --tasks
+expect_run err 20 "--grid ratio=abc" 2 "point.lua: ratio=abc: expected a number > 0" \
+  sweep "$paper/point.lua" --grid N=20 --grid ratio=abc --out S7
+expect_run err 10 "sweep nosuch.lua" 2 "nosuch\.lua: no such script" sweep nosuch.lua --grid N=20
+absent "refused sweeps" S1 S2 S3 S4 S5 S6 S7 out/sweep-nosuch out/sweep-point
+# a script that takes its arguments passes the check, and runs
+expect_run err 60 "point.lua with its own keys" 0 "1 to run" \
+  sweep "$paper/point.lua" --grid N=20 --set cpp=20 --set warm=5 --out S8 --jobs 1
+[ -f "S8/N=20_seed=1.dat" ] && ok || fail "the sweep of point.lua N=20 stored no result"
 
 finish typos
