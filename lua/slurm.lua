@@ -6,7 +6,8 @@
 -- stores its result in DIR as the local job manager does, so that a sweep
 -- run by Slurm gives the same files, bit for bit, as one run here, and a
 -- sweep cut short (scancel, a time limit, a lost node) is resumed by
--- submitting it again.  The batch script is DIR/logs/sweep.sbatch; the log of
+-- submitting it again (refused while the last array, DIR/logs/slurm.job, is
+-- still in squeue).  The batch script is DIR/logs/sweep.sbatch; the log of
 -- array task I of job J is DIR/logs/slurm-J_I.log (Slurm's own messages, a
 -- time limit or a cancel, included).
 --
@@ -14,8 +15,14 @@
 --   slurm.array_list{ 1, 2, 3, 5 }            --> "1-3,5"
 --   slurm.valid_time("1-12:00")               --> true
 --   slurm.submit(cfg, todo, total, command)   --> job id, or nil and why
+--   slurm.named                                 the sbatch options passed by name
 
 local M = {}
+
+-- sbatch's options that `demon sweep --slurm` passes by name (--account A,
+-- ...), besides --partition, --time and --cpus-per-task; any other goes
+-- through --sbatch-arg=--OPTION=VALUE, as it is.
+M.named = { "account", "qos", "mem", "constraint" }
 
 local function quote(s) return "'" .. tostring(s):gsub("'", "'\\''") .. "'" end
 
@@ -80,14 +87,38 @@ local function sbatch_command(cfg, todo, script)
   if cfg.partition then parts[#parts + 1] = "--partition=" .. quote(cfg.partition) end
   if cfg.time then parts[#parts + 1] = "--time=" .. quote(cfg.time) end
   if cfg.cpus_per_task then parts[#parts + 1] = "--cpus-per-task=" .. cfg.cpus_per_task end
+  for _, k in ipairs(M.named) do
+    if cfg[k] then parts[#parts + 1] = "--" .. k .. "=" .. quote(cfg[k]) end
+  end
+  for _, a in ipairs(cfg.sbatch_args or {}) do parts[#parts + 1] = quote(a) end
   parts[#parts + 1] = quote(script)
   return table.concat(parts, " ")
 end
 
+-- The job this sweep submitted last (DIR/logs/slurm.job), if squeue still
+-- lists a task of it (pending or running): submitting again then would
+-- run its tasks twice.  Without squeue (or the record) nothing is known.
+local function still_queued(cfg)
+  local f = io.open(cfg.out .. "/logs/slurm.job", "r")
+  local id = f and f:read("l")
+  if f then f:close() end
+  if not id or not id:match("^%d+$") then return nil end
+  local p = io.popen("squeue -h -j " .. id .. " -t PD,R,S,CF,CG,RQ,RS -o %i 2>/dev/null </dev/null")
+  local out = p and p:read("a") or ""
+  if p then p:close() end
+  if out:match("%d") then return id end
+end
+
 -- Submit the tasks todo (of total) of the sweep cfg as one job array;
 -- command(cfg, I) is the command of task I.  Returns the job id, or nil
--- and what went wrong (sbatch's own words).
+-- and what went wrong (sbatch's own words).  A sweep whose last array is
+-- still in the queue is not submitted again.
 function M.submit(cfg, todo, total, command)
+  local queued = still_queued(cfg)
+  if queued then
+    return nil, string.format("job %s of this sweep is still pending or running (squeue -j %s): submit again " ..
+                              "once it has ended (or scancel %s), so that no task runs twice", queued, queued, queued)
+  end
   local script = cfg.out .. "/logs/sweep.sbatch"
   local written, why_not = require("demon.atomic").write(script, batch_script(cfg, todo, total, command(cfg, '"$SLURM_ARRAY_TASK_ID"')))
   if not written then return nil, why_not end
@@ -101,6 +132,7 @@ function M.submit(cfg, todo, total, command)
   if not ok then return nil, "sbatch failed (exit " .. tostring(code) .. "): " .. why end
   local id = out:match("^(%d+)")
   if not id then return nil, "sbatch printed no job id: " .. out .. why end
+  require("demon.atomic").write(cfg.out .. "/logs/slurm.job", id .. "\n")   -- for the next submission's check
   return id
 end
 

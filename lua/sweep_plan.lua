@@ -170,7 +170,9 @@ M.usage = [=[
 usage: demon sweep SCRIPT [--grid KEY=SPEC]... [--seeds SPEC] [--set KEY=VALUE]...
                           [--out DIR] [--jobs K] [--tasks | --task I] [--demon PATH] [--quiet]
                           [--max-tasks N]
-                          [--slurm [--partition P] [--time T] [--cpus-per-task C]]
+                          [--slurm [--partition P] [--time T] [--cpus-per-task C]
+                                   [--account A] [--qos Q] [--mem M] [--constraint F]
+                                   [--sbatch-arg ARG]...]
        demon sweep --status DIR
        demon merge DIR [--summary] [-o FILE]
 
@@ -186,7 +188,9 @@ arguments (run up to its first demon.new).  --tasks prints one command per
 task (for GNU parallel or a batch system); --task I runs task I alone
 (1-based, e.g. $SLURM_ARRAY_TASK_ID).
 --slurm submits the missing tasks to Slurm as one job array (array task I
-is task I; sbatch's --partition, --time and --cpus-per-task passed through),
+is task I; sbatch's --partition, --time, --cpus-per-task, --account, --qos,
+--mem and --constraint passed through, and any other option of sbatch as
+--sbatch-arg ARG, ARG the option and its value in one word),
 prints the job id and returns; logs in DIR/logs/slurm-JOB_I.log.
 A sweep of more than 100000 tasks is refused unless --max-tasks N allows it.
 Ctrl-C stops the runs under way (a resumed sweep runs them again).
@@ -276,13 +280,30 @@ local with_value = {
   ["--cpus-per-task"] = function(cfg, v)
     cfg.cpus_per_task = whole(v, 1) or die("--cpus-per-task expects a whole number >= 1, got '" .. v .. "'")
   end,
+  ["--sbatch-arg"] = function(cfg, v)
+    if not v:match("^%-%-?[%w]") then
+      die("--sbatch-arg expects one of sbatch's options as one word, --OPTION=VALUE (e.g. --sbatch-arg --mail-type=END), got '" .. v .. "'")
+    end
+    cfg.sbatch_args = cfg.sbatch_args or {}
+    cfg.sbatch_args[#cfg.sbatch_args + 1] = v
+  end,
 }
+-- sbatch's --account, --qos, --mem, --constraint: a word each (sbatch
+-- judges the value; a space or a quote in it is a mistake here).
+for _, k in ipairs(require("demon.slurm").named) do
+  with_value["--" .. k] = function(cfg, v)
+    if v == "" or v:match("[%s'\"]") then die("--" .. k .. " expects one word (sbatch's --" .. k .. "), got '" .. v .. "'") end
+    cfg[k] = v
+  end
+end
 local flags = { ["--tasks"] = "list", ["--slurm"] = "slurm", ["--quiet"] = "quiet", ["--help"] = "help" }
 local short = { ["-g"] = "--grid", ["-o"] = "--out", ["-j"] = "--jobs", ["-q"] = "--quiet", ["-h"] = "--help" }
 
 -- Options that go only with others.
 local function check_combinations(cfg)
   local passed = cfg.partition and "--partition" or cfg.time and "--time" or cfg.cpus_per_task and "--cpus-per-task"
+                 or cfg.sbatch_args and "--sbatch-arg"
+  for _, k in ipairs(require("demon.slurm").named) do passed = passed or (cfg[k] and "--" .. k) end
   if passed and not cfg.slurm then die(passed .. " is an option of --slurm") end
   if cfg.slurm and (cfg.list or cfg.task) then die("--slurm submits the tasks: it does not go with --tasks or --task") end
 end

@@ -30,7 +30,7 @@ awk '
             if (section == "EXIT STATUS") scope = "exit"
             next }
   /^\.SS/ && section == "COMMANDS" { scope = $2; print "command\t" $2; next }
-  /^\.TP/ { tag = 1; next }
+  /^\.T[PQ]/ { tag = 1; next }
   tag { tag = 0; sub(/^\.[A-Z]+ +/, ""); gsub(/\\-/, "-"); gsub(/\\f[BIRP]/, ""); gsub(/"/, "")
         print scope "\t" $0 }
 ' "$page" >"$tmp/entries"
