@@ -36,13 +36,20 @@ local analysis = require "demon.analysis"
 local o = { N = 1000, ratio = 3, x = 0.5, stages = 5, keep = "dense", refill = 1, warm = 2000,
             length = 20000, seed = 1, out = "out/cascade" }
 local quick = false
+-- A mistake is refused before anything runs (demon.args: one line, exit
+-- status 2): a key it does not take, a word that is not quick.
+local args = require "demon.args"
+local keys = {}
+for k in pairs(o) do keys[#keys + 1] = k end
+table.sort(keys)
 for _, a in ipairs(arg) do
   local k, v = a:match("^([%w_]+)=(.*)$")
   if k then
-    if o[k] == nil then error("cascade.lua: unknown key '" .. k .. "'") end
+    if o[k] == nil then args.refuse(args.unknown("key", k, keys)) end
+    if type(o[k]) == "number" and not tonumber(v) then args.refuse(k .. "=" .. v .. ": expected a number") end
     o[k] = tonumber(v) or v
   elseif a == "quick" then quick = true
-  else error("cascade.lua: expected quick or key=value, got '" .. a .. "'") end
+  else args.refuse(args.unknown("mode", a, { "quick" }) .. " (or KEY=VALUE: " .. table.concat(keys, ", ") .. ")") end
 end
 if quick then
   for k, v in pairs { stages = 3, warm = 1000, length = 2000 } do
@@ -51,7 +58,7 @@ if quick then
     if not given then o[k] = v end
   end
 end
-assert(o.keep == "dense" or o.keep == "dilute", "cascade.lua: keep must be dense or dilute")
+if o.keep ~= "dense" and o.keep ~= "dilute" then args.refuse("keep=" .. tostring(o.keep) .. ": expected dense or dilute") end
 paper.mkdir(o.out)
 
 -- The box is the one of the first stage (the paper's packing 0.015 for N

@@ -2,10 +2,11 @@
 # typos.sh — a mistake on a command line is refused at once, naming the
 # argument, never taken for something else that then costs hours of
 # compute (issue 24, item 3): a misspelt mode of a figure script (not an
-# output folder), a word where a scenario expects a number, a range
-# without its step, a key given twice, a key the script does not take
-# (did you mean?), a missing script.  Each ends with exit status 2 within
-# a few seconds and makes no folder.
+# output folder) and a misspelt word given to any scenario, a word where
+# a scenario expects a number, a range without its step, a key given
+# twice, a key the script does not take (did you mean?), a missing
+# script.  Each ends with exit status 2 within a few seconds and makes no
+# folder.
 # Usage: bash typos.sh path/to/demon
 source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.bash"
 paper=$src/scenarios/paper
@@ -26,6 +27,20 @@ expect_run err 10 "compartments.lua smoke rign" 2 "unknown mode 'rign' \(did you
 expect_run err 10 "fig4.lua: two output folders" 2 "two output folders, 'a/' and 'b/'" "$paper/fig4.lua" smoke a/ b/
 absent "two output folders" a b
 expect_run err 10 "fig4.lua --quick" 2 "unknown argument '--quick'" "$paper/fig4.lua" --quick
+
+# Every script of scenarios/: a misspelt word is refused at once, in one
+# line, exit status 2.  (classroom.lua, the lesson demon watch runs, is the
+# live view's branch's to change: it takes its words as numbers or its
+# defaults, still.)
+for f in "$src"/scenarios/*.lua "$src"/scenarios/paper/*.lua; do
+  name=${f#"$src"/scenarios/}
+  [ "$name" = classroom.lua ] && continue
+  expect_run err 10 "$name quik" 2 "^demon: .*'quik'" "$f" quik
+  [ "$(wc -l <"$tmp/err")" -eq 1 ] && ok || fail "$name quik: $(wc -l <"$tmp/err") lines on stderr, expected 1"
+  absent "$name quik" quik
+done
+expect_run err 10 "cascade.lua stagse=3" 2 "unknown key 'stagse' \(did you mean 'stages'\?\)" \
+  "$src/scenarios/cascade.lua" stagse=3
 
 # The flagship's positional numbers.
 expect_run err 10 "maxwell_demon.lua 100 3 abc" 2 \
