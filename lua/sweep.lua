@@ -214,6 +214,14 @@ local function sweep_main(args)
     for i = 1, #plan.tasks(cfg) do print(plan.task_command(cfg, i)) end
     return 0
   end
+  if not cfg.task and not cfg.yes then
+    local todo = #plan.missing(cfg, plan.tasks(cfg))
+    if todo > plan.ASK_TASKS then
+      io.stderr:write(string.format("demon sweep: %d tasks to run, more than %d: give --yes to run them " ..
+                                    "(--tasks lists them; the grid: %s)\n", todo, plan.ASK_TASKS, plan.describe_grid(cfg)))
+      return 2
+    end
+  end
   if cfg.slurm then return submit_slurm(cfg) end
   if cfg.task then return one_task(cfg) end
   local failed, signalled = jobs.run(cfg)

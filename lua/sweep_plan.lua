@@ -38,6 +38,18 @@ end
 -- allows more: a plan beyond it is a mistake, refused before it is built.
 M.MAX_TASKS = 100000
 
+-- More tasks to run than this is asked about: --yes runs them (a range
+-- with a step too fine, 200:2000:1, is 1801 of them).
+M.ASK_TASKS = 1000
+
+-- The grid in a few words: "N: 1801 values x ratio: 3 values x 8 seeds".
+function M.describe_grid(cfg)
+  local parts = {}
+  for _, g in ipairs(cfg.grid) do parts[#parts + 1] = g[1] .. ": " .. #g[2] .. " values" end
+  parts[#parts + 1] = #cfg.seeds .. (#cfg.seeds == 1 and " seed" or " seeds")
+  return table.concat(parts, " x ")
+end
+
 local function too_many(count, limit, what)
   return string.format("%.4g %s, more than the %d tasks a sweep may have (--max-tasks N allows more)",
                        count, what or "tasks", limit)
@@ -169,7 +181,7 @@ end
 M.usage = [=[
 usage: demon sweep SCRIPT [--grid KEY=SPEC]... [--seeds SPEC] [--set KEY=VALUE]...
                           [--out DIR] [--jobs K] [--tasks | --task I] [--demon PATH] [--quiet]
-                          [--max-tasks N]
+                          [--max-tasks N] [--yes]
                           [--slurm [--partition P] [--time T] [--cpus-per-task C]
                                    [--account A] [--qos Q] [--mem M] [--constraint F]
                                    [--sbatch-arg ARG]...]
@@ -192,7 +204,8 @@ is task I; sbatch's --partition, --time, --cpus-per-task, --account, --qos,
 --mem and --constraint passed through, and any other option of sbatch as
 --sbatch-arg ARG, ARG the option and its value in one word),
 prints the job id and returns; logs in DIR/logs/slurm-JOB_I.log.
-A sweep of more than 100000 tasks is refused unless --max-tasks N allows it.
+A sweep of more than 100000 tasks is refused unless --max-tasks N allows it;
+one with more than 1000 tasks to run asks for --yes (not --tasks, --task).
 Ctrl-C stops the runs under way (a resumed sweep runs them again).
 `demon sweep --status DIR` lists the tasks not done (missing, failed with
 the reason, running), exit status 0 when every task is done.
@@ -296,7 +309,8 @@ for _, k in ipairs(require("demon.slurm").named) do
     cfg[k] = v
   end
 end
-local flags = { ["--tasks"] = "list", ["--slurm"] = "slurm", ["--quiet"] = "quiet", ["--help"] = "help" }
+local flags = { ["--tasks"] = "list", ["--slurm"] = "slurm", ["--quiet"] = "quiet", ["--help"] = "help",
+                ["--yes"] = "yes" }
 local short = { ["-g"] = "--grid", ["-o"] = "--out", ["-j"] = "--jobs", ["-q"] = "--quiet", ["-h"] = "--help" }
 
 -- Options that go only with others.

@@ -45,6 +45,15 @@ PATH=$tmp/bin:$PATH expect_run out 20 "a second submission once job 4242 has lef
   sweep work.lua --grid N=1,2 --out S --slurm --time 5
 [ -e sbatch.args ] && ok || fail "sbatch was not called once the queue was empty"
 
+# More than 1000 tasks: submitted with --yes only.
+rm -f sbatch.args
+PATH=$tmp/bin:$PATH expect_run err 20 "1001 tasks without --yes" 2 "1001 tasks to run, more than 1000: give --yes" \
+  sweep work.lua --grid N=1:1001:1 --out Y --slurm
+[ ! -e sbatch.args ] && [ ! -e Y ] && ok || fail "1001 tasks without --yes reached sbatch or made Y"
+PATH=$tmp/bin:$PATH expect_run out 20 "1001 tasks with --yes" 0 "^4242$" \
+  sweep work.lua --grid N=1:1001:1 --out Y --slurm --yes
+grep -qx -- "--array=1-1001" sbatch.args && ok || fail "--yes: the array is not 1-1001: $(tr '\n' ' ' <sbatch.args)"
+
 rm -f sbatch.args
 PATH=$tmp/bin:$PATH expect_run err 10 "--mem with a space" 2 "--mem expects one word" \
   sweep work.lua --grid N=1 --out T --slurm --mem "2 G"

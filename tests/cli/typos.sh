@@ -5,7 +5,7 @@
 # output folder) and a misspelt word given to any scenario, a word where
 # a scenario expects a number, a range without its step, a key given
 # twice, a key the script does not take (did you mean?), a missing
-# script.  Each ends with exit status 2 within a few seconds and makes no
+# script, more than 1000 tasks without --yes.  Each ends with exit status 2 within a few seconds and makes no
 # folder.
 # Usage: bash typos.sh path/to/demon
 source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.bash"
@@ -70,8 +70,13 @@ expect_run err 20 "--set cp=100 with --tasks" 2 "refuses the arguments of task 1
   sweep "$paper/point.lua" --grid N=20 --set cp=100 --out S6 --tasks
 expect_run err 20 "--grid ratio=abc" 2 "point.lua: ratio=abc: expected a number > 0" \
   sweep "$paper/point.lua" --grid N=20 --grid ratio=abc --out S7
+expect_run err 20 "1801 tasks without --yes" 2 \
+  "^demon sweep: 1801 tasks to run, more than 1000: give --yes to run them .*N: 1801 values x 1 seed" \
+  sweep "$paper/point.lua" --grid N=200:2000:1 --out S9
+expect_run out 20 "--tasks lists 1801 tasks without --yes" 0 "--task 1801$" \
+  sweep "$paper/point.lua" --grid N=200:2000:1 --out S9 --tasks
 expect_run err 10 "sweep nosuch.lua" 2 "nosuch\.lua: no such script" sweep nosuch.lua --grid N=20
-absent "refused sweeps" S1 S2 S3 S4 S5 S6 S7 out/sweep-nosuch out/sweep-point
+absent "refused sweeps" S1 S2 S3 S4 S5 S6 S7 S9 out/sweep-nosuch out/sweep-point
 # a script that takes its arguments passes the check, and runs
 expect_run err 60 "point.lua with its own keys" 0 "1 to run" \
   sweep "$paper/point.lua" --grid N=20 --set cpp=20 --set warm=5 --out S8 --jobs 1
