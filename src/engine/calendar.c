@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** calendar.c — the event calendar: which particle has the soonest event.
 **

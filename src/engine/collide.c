@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** collide.c — two disks at contact: what happens when they meet.
 **

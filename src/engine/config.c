@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** config.c — a configuration in the model's words: the box from the mean
 ** packing fraction and the aspect ratio, separators in fractions of the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** driver.c — dm_drive: advance a simulation by an amount, in chunks, with
 ** a callback after each chunk, checkpoints, and resume after a stop.

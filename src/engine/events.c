@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** events.c — predicting events and carrying them out: the event loop.
 **

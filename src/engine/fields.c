@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** fields.c — coarse-grained fields: time-averaged densities, temperatures
 ** and the pressure tensor on an nx x ny grid over the box.

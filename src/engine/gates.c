@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** gates.c — compartments as the engine keeps them: exact populations, and
 ** the flux of particles through the openings.

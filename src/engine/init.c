@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** init.c — initial states: disks placed without overlap, Maxwellian
 ** velocities.

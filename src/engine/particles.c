@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** particles.c — particles and species: storage, free flight, and the
 ** running kinetic tensor.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** record.c — the run record that lets dm_drive pick a run up where it
 ** stopped, and the fingerprint that tells states apart.

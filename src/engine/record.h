@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** record.h — the run record of dm_drive (driver.c), the small text file
 ** PATH.run beside a run's checkpoint PATH (record.c explains it).

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** sim.h — the engine's internals, shared by the files of src/engine/.
 **

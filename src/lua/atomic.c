@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** atomic.c — the module demon.atomic: src/util/atomic.c for the Lua
 ** library, so that every file demon writes whole is written one way

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** binding.h — the Lua binding of the demon engine, as the programs that
 ** embed it see it (the demon command, the terminal view).

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** chain.c — the module demon.chain: birth–death chains on a 2-D lattice
 ** (src/analysis/chain.h), solved exactly or sampled.

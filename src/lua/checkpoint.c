@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** checkpoint.c — sim:save(path) and demon.load(path): the complete state
 ** in a file, so that a loaded sim continues bit for bit as if it had

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** config.c — demon.new: from a Lua table to a dm_config and a new sim.
 **

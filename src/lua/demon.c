@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** demon.c — the `demon` module (demon.new, demon.load, demon.version,
 ** demon.errorhandler, demon.asymmetry_of, demon.search_path),

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** embedded.c — the Lua library (the files of lua/), built into the binary.
 **

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** fields.c — coarse-grained fields and the flux function, in Lua.
 **

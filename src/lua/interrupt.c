@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** interrupt.c — stopping Lua code and the engine: Ctrl-C, SIGTERM (and
 ** SIGHUP, the terminal gone, handled as SIGTERM), and a watchdog for

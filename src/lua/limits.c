@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** limits.c — the memory cap of `demon --safe --max-memory`.
 **

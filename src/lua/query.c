@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** query.c — the methods that read a sim; none of them changes it.
 **

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** report.c — how an error that reaches the top of a script is shown:
 ** the message handler of the demon command, also demon.errorhandler.

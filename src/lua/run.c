@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** run.c — sim:run: advance the simulation by an amount, in chunks.
 **

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** safe.c — the sandbox of `demon --safe`, for running a script someone
 ** shared.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** sim.c — the demon.sim userdata: its metatable, life cycle and name.
 **

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** stats.c — the module demon.stats: GSL histograms, weighted means and
 ** a Gaussian kernel density estimate, for the analysis library.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** sys.c — the module demon.sys: the few things the Lua library needs of
 ** the system (folders, processes, cores), without a shell in between.

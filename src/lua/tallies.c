@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** tallies.c — the tallies per compartment and species, in Lua.
 **

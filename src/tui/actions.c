@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** actions.c — the built-in keys that change the simulation: grains in
 ** and out, the restitution, the opening and its height, the speed, and

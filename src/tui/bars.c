@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** bars.c — the rows across the screen: the title bar (the scenario, the
 ** recording, a running key, the rate, the seed, paused or running), the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** canvas.c — a grid of dots for pictures: the box with its grains, the
 ** strip chart.  With braille each character cell holds 2 x 4 dots

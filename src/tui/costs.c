@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** costs.c — where the frame loop's time goes (--stats FILE).
 **

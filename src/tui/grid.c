@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** grid.c — the box at the resolution of character cells, for the two
 ** projector pictures: how many grains of each species each cell holds

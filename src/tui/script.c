@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** script.c — the Lua side of the view: run the script, keep what it
 ** returned, and call the scenario's own keys.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** text.c — what every part of the screen is drawn with: the styles
 ** (colour pairs, or bold and plain without colours), the glyph table

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** watch.h — `demon watch`, the live terminal view of a simulation.
 **

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** atomic.c — a whole file through a temporary one (atomic.h says why).
 */

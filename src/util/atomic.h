@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** atomic.h — writing a whole file so that it is never half there.
 **

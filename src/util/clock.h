@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** clock.h — the monotonic clock, for deadlines and for measuring how long
 ** something took: it never jumps when the wall clock is set.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** hash.h — FNV-1a, 64 bits: the checksum of checkpoints and the
 ** fingerprints of states.

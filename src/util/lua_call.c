@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** lua_call.c — protected calls with a message handler (lua_call.h).
 */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** lua_call.h — calling Lua in protected mode with a message handler: the
 ** one part of src/util/ that knows Lua (the rest is plain C, for the

@@ -36,19 +36,13 @@ else
      -o -type f -print | sed 's|^\./||') >"$tmp/files"
 fi
 data='^(COPYING|cmake/git-commit\.txt|packaging/(copyright|changelog)|tests/data/.*|tests/fuzz/corpus/.*)$'
-# Files of folders another branch was editing when the stamp went in: they
-# get their line where that branch lands (each is reported, none fails the
-# test).  src/engine/ is stamped file by file as it is edited.
-pending='^(src/(engine|lua|tui|util)/.*|docs/(reliability|watch|classroom)\.md)$'
-checked=0 waiting=()
+checked=0
 while IFS= read -r f; do
   [[ $f =~ $data ]] && continue
   [ -f "$src/$f" ] || continue                 # deleted, not yet committed
   if head -n 3 "$src/$f" | grep -q "$tag"; then checked=$((checked + 1)); continue; fi
-  if [[ $f =~ $pending ]]; then waiting+=("$f"); continue; fi
   fail "$f: no '$tag' in its first three lines"
 done <"$tmp/files"
 [ "$checked" -gt 100 ] && ok || fail "only $checked files carry the SPDX line: the list of files is wrong?"
-((${#waiting[@]})) && echo "note: ${#waiting[@]} files of src/{engine,lua,tui,util} and docs/{reliability,watch,classroom}.md still lack the SPDX line"
 
 finish license
