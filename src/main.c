@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** main.c — the demon command.
 **
@@ -76,8 +77,9 @@ static void usage(FILE *f) {
           "                                      1G if not given); beyond it the script stops,\n"
           "                                      exit status 3\n"
           "         --max-seconds N               with --safe: the CPU time it may use (whole\n"
-          "                                      seconds; 0: no limit; 3600 if not given); beyond\n"
-          "                                      it the script stops, exit status 4\n"
+          "                                      seconds; 0: no limit; 3600 if not given), and\n"
+          "                                      2N + 10 s of wall-clock time; beyond either the\n"
+          "                                      script stops, exit status 4\n"
           "       %s --traceback ...             show the traceback of every error (also:\n"
           "                                      DEMON_TRACEBACK=1 in the environment, which\n"
           "                                      reaches demon sweep and demon merge too)\n"
@@ -133,6 +135,52 @@ static void report_memory(lua_State *L) {
            demon_memory_size(size, (double)demon_memory_limit_of(L)));
   message(msg);
   memory_stop = 1;
+}
+
+/* ** Warnings ***********************************************************
+** Lua warns, and goes on, when a finalizer (__gc) raises an error, a
+** memory error included: at lua_close that was the end of a script that
+** had succeeded, so a finalizer's memory bomb, or one that failed to write
+** what it held, exited 0 in silence.  Every such warning is printed and
+** fails the command (exit 1, or the memory limit's status when the error
+** was the limit's); other warnings as lua.c has them, "@on" / "@off",
+** off at the start. */
+
+static struct {
+  int on;                  /* warn("@on") was called */
+  int finalizer;           /* a finalizer raised an error */
+  char text[400];          /* the warning being put together */
+  size_t len;
+} warnings;
+
+static void on_warning(void *ud, const char *piece, int tocont) {
+  lua_State *L = ud;
+  size_t n = strlen(piece), room = sizeof warnings.text - 1 - warnings.len;
+  memcpy(warnings.text + warnings.len, piece, n < room ? n : room);
+  warnings.len += n < room ? n : room;
+  warnings.text[warnings.len] = '\0';
+  if (tocont) return;
+  const char *w = warnings.text;
+  warnings.len = 0;
+  if (w[0] == '@') {                             /* a control message */
+    if (strcmp(w, "@on") == 0) warnings.on = 1;
+    else if (strcmp(w, "@off") == 0) warnings.on = 0;
+  } else if (strncmp(w, "error in __gc", 13) == 0) {
+    warnings.finalizer = 1;
+    if (strstr(w, "not enough memory") && demon_memory_limit_of(L) > 0) {
+      char size[32], msg[sizeof warnings.text + 120];
+      snprintf(msg, sizeof msg, "%s: out of memory: a finalizer needs more than the memory limit "
+               "allows (demon --max-memory %s)", w,
+               demon_memory_size(size, (double)demon_memory_limit_of(L)));
+      message(msg);
+      memory_stop = 1;
+    } else {
+      message(w);
+    }
+  } else if (warnings.on) {
+    fprintf(stderr, "%s: warning: %s\n", progname, w);
+    fflush(stderr);
+  }
 }
 
 /* Print the error on top of the stack, if status says there is one. */
@@ -403,6 +451,7 @@ int main(int argc, char **argv) {
     return EXIT_FAILURE;
   }
   lua_gc(L, LUA_GCSTOP);       /* no collection while the libraries load */
+  lua_setwarnf(L, on_warning, L);
   demon_grace_mode(DEMON_GRACE_ON);
   if (o.safe && start_limits(L, &o) != 0) {
     lua_close(L);
@@ -416,7 +465,7 @@ int main(int argc, char **argv) {
   int ok = lua_toboolean(L, -1);
   report(L, status);
   lua_close(L);                /* closes, and so flushes, every file the script left open */
-  if (status == LUA_OK && ok) return EXIT_SUCCESS;
+  if (status == LUA_OK && ok && !warnings.finalizer) return EXIT_SUCCESS;
   if (demon_cpu_limit_hit()) return DEMON_EXIT_CPU;
   if (memory_stop) return DEMON_EXIT_MEMORY;
   /* A script that a signal stopped ends as the shell expects of one

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** interrupt.c — stopping Lua code and the engine: Ctrl-C, SIGTERM (and
 ** SIGHUP, the terminal gone, handled as SIGTERM), and a watchdog for
@@ -36,12 +37,21 @@
 ** sends SIGXCPU, which is handled like a signal (the flag, the hook, the
 ** error "... CPU time ..." and a grace of its own, CPU_GRACE_SECONDS),
 ** except that nothing stops its alarm; the hard limit, a second later
-** than the grace, is the kernel's SIGKILL should even that fail.
+** than the grace, is the kernel's SIGKILL should even that fail.  A
+** script that waits (a write to a pipe nobody reads, a read that never
+** returns) uses no CPU time, so the same limit counts wall-clock time too,
+** twice the CPU time's (WALL_PER_CPU: a busy machine may give a script
+** half a core): a POSIX timer on the monotonic clock sends WALL_SIGNAL,
+** handled as SIGXCPU, with a message of its own; a call it interrupts
+** returns EINTR (no SA_RESTART), and the grace ends the process if the
+** script does not stop.
 */
+#define _POSIX_C_SOURCE 200809L   /* timer_create */
 #include <signal.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/resource.h>
+#include <time.h>
 #include <unistd.h>
 #include <errno.h>
 #include <lauxlib.h>
@@ -64,6 +74,14 @@ static const char *volatile grace_message = "";
 static char cpu_message[160];             /* the error of the CPU limit */
 static char cpu_exit_message[200];        /* written when even the grace ran out */
 static volatile sig_atomic_t cpu_hit = 0;
+static char wall_message[200];            /* the error of the wall-clock limit */
+static char wall_exit_message[240];
+#define WALL_SIGNAL (SIGRTMIN + 1)
+#define WALL_PER_CPU 2
+#define WALL_EXTRA 10
+
+/* A signal of a time limit: CPU or wall-clock. */
+static int time_signal(int sig) { return sig == SIGXCPU || sig == WALL_SIGNAL; }
 
 /* The watchdog (one at a time). */
 static struct {
@@ -124,7 +142,7 @@ static void start_grace(int status, const char *msg, unsigned seconds) {
 
 /* The signal was acted on: stop the alarm, unless nothing may stop it. */
 void demon_signal_acted_on(int sig) {
-  if (sig == SIGXCPU || grace_mode == DEMON_GRACE_STICKY || grace_held) return;
+  if (time_signal(sig) || grace_mode == DEMON_GRACE_STICKY || grace_held) return;
   alarm(0);
   grace_status = 0;
 }
@@ -169,6 +187,7 @@ int demon_interrupt_error(lua_State *L) {
   settle_hook(L);
   demon_signal_acted_on(sig);
   if (sig == SIGXCPU) return luaL_error(L, "%s", cpu_message);
+  if (sig == WALL_SIGNAL) return luaL_error(L, "%s", wall_message);
   /* Ctrl-C is the usual case and says "interrupted", as lua.c does; a
      flag set by other code (the terminal view's keys) is not a signal. */
   if (sig != SIGTERM && sig != SIGHUP) return luaL_error(L, "interrupted");
@@ -323,10 +342,35 @@ void demon_coroutine_targets(lua_State *L) {
 static void on_cpu_limit(int sig) {
   if (cpu_hit) return;
   cpu_hit = 1;
-  start_grace(DEMON_EXIT_CPU, cpu_exit_message, CPU_GRACE_SECONDS);
+  start_grace(DEMON_EXIT_CPU, sig == SIGXCPU ? cpu_exit_message : wall_exit_message,
+              CPU_GRACE_SECONDS);
   if (!catching) return;
   demon_interrupted = sig;
   raise_soon();
+}
+
+/* The wall-clock limit: one shot of a timer on the monotonic clock (the
+   process's only one; alarm() stays the grace's). */
+static int wall_limit(long seconds, char *err, size_t errlen) {
+  long wall = seconds * WALL_PER_CPU + WALL_EXTRA;
+  snprintf(wall_message, sizeof wall_message,
+           "stopped: the script took more than %ld s of wall-clock time, waiting (demon "
+           "--max-seconds %ld: %ld s of CPU time, %ld s in all)", wall, seconds, seconds, wall);
+  snprintf(wall_exit_message, sizeof wall_exit_message, "demon: %s\n", wall_message);
+  set_handler(WALL_SIGNAL, on_cpu_limit, 0);
+  struct sigevent ev;
+  memset(&ev, 0, sizeof ev);
+  ev.sigev_notify = SIGEV_SIGNAL;
+  ev.sigev_signo = WALL_SIGNAL;
+  timer_t timer;
+  struct itimerspec at;
+  memset(&at, 0, sizeof at);
+  at.it_value.tv_sec = (time_t)wall;
+  if (timer_create(CLOCK_MONOTONIC, &ev, &timer) != 0 || timer_settime(timer, 0, &at, NULL) != 0) {
+    snprintf(err, errlen, "cannot limit the wall-clock time to %ld s: %s", wall, strerror(errno));
+    return -1;
+  }
+  return 0;
 }
 
 int demon_cpu_limit(long seconds, char *err, size_t errlen) {
@@ -346,7 +390,7 @@ int demon_cpu_limit(long seconds, char *err, size_t errlen) {
     snprintf(err, errlen, "cannot limit the CPU time to %ld s: %s", seconds, strerror(errno));
     return -1;
   }
-  return 0;
+  return wall_limit(seconds, err, errlen);
 }
 
 int demon_cpu_limit_hit(void) { return cpu_hit; }

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # limits.sh — a shared script cannot exhaust the machine, and one signal
 # always stops demon:
 #   - under --safe --max-memory, a table that grows without end and a
@@ -11,7 +12,10 @@
 #   - under --safe --max-seconds, Lua code that loops (even catching the
 #     error) and a pathological pattern stuck inside one call of
 #     string.find end with the CPU message and exit status 4 (the last
-#     within 2.5 s of CPU time);
+#     within 2.5 s of CPU time), and a script that waits (blocked writing
+#     to a pipe) with the wall-clock message and 4;
+#   - an error in a finalizer at the end (a memory bomb in __gc) is
+#     reported and fails the command (3 for the memory limit, else 1);
 #   - one SIGTERM (or SIGHUP) ends a script stuck in string.find, with or without
 #     --safe, with 143 after the grace period (3 s), and one that loops
 #     in Lua at once; under --safe a script that catches "interrupted"
@@ -100,6 +104,36 @@ if [ "$got" -eq 4 ] && grep -q "the script used more than 1 s of CPU time" err &
    awk -v c="$cpu" 'BEGIN { exit !(c <= 2.5) }'; then passed=$((passed + 1))
 else fail "a pattern stuck in string.find: exit $got (expected 4) after $cpu s of CPU (2.5 at most); $(cat err)"
 fi
+
+# A script that waits uses no CPU time: --max-seconds counts wall-clock time
+# too, 2 N + 10 s.  Here print blocks on a pipe that is held open and
+# never read, so the script waits for good (before: until the test's own
+# timeout, 60 s); the condition is its end, whenever the limit comes.
+mkfifo pipe
+exec 3<>pipe
+timeout -k 1 60 "$demon" --safe --max-seconds 1 \
+  -e 'io = nil local s = string.rep("x", 1e5) while true do print(s) end' >pipe 2>err </dev/null
+got=$?
+exec 3>&-
+rm -f pipe
+if [ "$got" -eq 4 ] &&
+   grep -q "stopped: the script took more than 12 s of wall-clock time, waiting (demon --max-seconds 1: 1 s of CPU time, 12 s in all)" err
+then passed=$((passed + 1))
+else fail "a script blocked writing to a pipe: exit $got (expected 4); $(cat err)"
+fi
+
+# ** A finalizer at the end ***************************************************
+# Lua runs the finalizers (__gc) at lua_close and only warns of an error in
+# one: a memory bomb there, or a failed finalizer, exited 0 in silence.
+gc_bomb='print("made") x = setmetatable({}, { __gc = function() local t = {} for i = 1, 1e8 do t[i] = i end end })'
+expect "a memory bomb in __gc at close" 3 \
+  "error in __gc \(not enough memory\): out of memory: a finalizer needs more than the memory limit allows \(demon --max-memory 16 MiB\)" \
+  --safe --max-memory 16M -e "$gc_bomb"
+grep -qx made out && passed=$((passed + 1)) || fail "the output before the __gc bomb is kept: $(cat out)"
+expect "an error in __gc at close" 1 "error in __gc \(\(command line\):1: boom\)" \
+  -e 'x = setmetatable({}, { __gc = function() error("boom") end })'
+expect "warnings stay off unless asked for" 0 - -e 'warn("quiet")'
+expect "warn('@on') turns them on" 0 "demon: warning: heard" -e 'warn("@on") warn("he", "ard")'
 
 # ** One SIGTERM ************************************************************
 # signal_ends NAME STATUS MIN_MS MAX_MS ARGS...: start demon, SIGTERM it (or
