@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** calendar.c — the event calendar: which particle has the soonest event.
 **
@@ -21,9 +22,15 @@
 ** Ties are broken by particle index, so the order of simultaneous
 ** events — and the whole run — is deterministic, and depends on the keys
 ** alone: a calendar rebuilt from the same keys pops the same sequence.
+**
+** Its memory is taken from the budget (util/budget.h) before it is
+** allocated, like every table of the engine: the buckets through
+** util_alloc, the entries of a calendar of its own (aligned, without a
+** header) by their size.
 */
 #include <stdlib.h>
 #include "sim.h"
+#include "util/budget.h"
 
 enum { UNFILED = -3 };      /* where[]: a list (0..nb - 1; nb is the overflow) */
 enum { TOP_UNKNOWN = -2 };
@@ -116,8 +123,13 @@ int cal_init(calendar *c, long cap) {
   *c = (calendar){0};
   c->top = TOP_UNKNOWN;
   if (cap > 0) {
-    c->node = big_alloc((size_t)cap * sizeof *c->node);
-    if (!c->node) return -1;
+    size_t bytes = (size_t)cap * sizeof *c->node;
+    if (!util_budget_take(bytes)) return -1;
+    c->node = big_alloc(bytes);
+    if (!c->node) {
+      util_budget_give(bytes);
+      return -1;
+    }
     c->owned = 1;
   }
   c->cap = cap;
@@ -127,8 +139,14 @@ int cal_init(calendar *c, long cap) {
 
 /* Use the particles' plans as the entries, ids 0 .. cap - 1 (after they
    were allocated or moved); those from `from` on are not filed. */
+static void free_owned(calendar *c) {
+  if (!c->owned) return;
+  free(c->node);
+  util_budget_give((size_t)c->cap * sizeof *c->node);
+}
+
 void cal_share(calendar *c, plan *entries, long from, long cap) {
-  if (c->owned) free(c->node);
+  free_owned(c);
   c->owned = 0;
   c->node = entries;
   c->cap = cap;
@@ -136,8 +154,8 @@ void cal_share(calendar *c, plan *entries, long from, long cap) {
 }
 
 void cal_free(calendar *c) {
-  if (c->owned) free(c->node);
-  free(c->head);
+  free_owned(c);
+  util_free(c->head);
   *c = (calendar){0};
 }
 
@@ -148,9 +166,10 @@ void cal_free(calendar *c) {
 int cal_rebuild(calendar *c, long n, double horizon) {
   long nb = 16;
   while (nb < n) nb *= 2;
-  if (nb != c->nbucket) {
-    int32_t *h = realloc(c->head, (size_t)(nb + 1) * sizeof *h);
+  if (nb != c->nbucket) {                     /* every head is set below */
+    int32_t *h = util_alloc((size_t)nb + 1, sizeof *h);
     if (!h) return -1;
+    util_free(c->head);
     c->head = h;
     c->nbucket = nb;
   }

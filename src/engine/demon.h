@@ -479,8 +479,9 @@ const char *dm_version(void);   /* "0.1.0": CMake's project() version */
 size_t dm_bytes_per_particle(const dm_sim *s);
 /* The memory budget (util/budget.h): every table and particle array of
    the engine is taken from it before it is allocated (an allocation
-   that does not fit fails as DM_ENOMEM), but the cell grid and the
-   calendar's buckets, whose bytes this says (for the caller to charge). */
+   that does not fit fails as DM_ENOMEM), the calendar's buckets too, but
+   the cell grid's edges, whose bytes this says (for the caller to
+   charge). */
 size_t dm_bytes_outside_budget(const dm_sim *s);
 
 /* ** The instruction set of the candidate search (search.c) *************

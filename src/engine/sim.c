@@ -383,13 +383,11 @@ size_t dm_bytes_per_particle(const dm_sim *s) {
   return s->n ? per * (size_t)s->cap / (size_t)s->n + grid / (size_t)s->n : per;
 }
 
-/* cells.c (the edges; its heads and chunks are taken from the budget)
-   and calendar.c allocate these with plain malloc. */
+/* cells.c allocates the edges with plain malloc (its heads and chunks,
+   and the calendar's buckets, are taken from the budget). */
 size_t dm_bytes_outside_budget(const dm_sim *s) {
   const cellgrid *g = &s->cells;
   size_t bytes = 0;
   if (g->xedge) bytes += ((size_t)g->nx + (size_t)g->ny + 2) * sizeof(double);
-  if (s->cal.head) bytes += ((size_t)s->cal.nbucket + 1) * sizeof(int32_t);
-  if (s->cal.owned) bytes += (size_t)s->cal.cap * sizeof(plan);
   return bytes;
 }

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** limits.c — the memory cap of `demon --safe --max-memory`.
 **
@@ -14,11 +15,11 @@
 **     budget before it is allocated, and an allocation that does not fit
 **     fails as out of memory, which the binding reports with the reason
 **     (dl_memory_why) and exit status 3;
-**   - the two tables of a sim that src/engine/cells.c and calendar.c
-**     still allocate with plain malloc (the cell grid, at most 4 cells a
-**     particle + 64, and the calendar's buckets): charged after the
-**     engine made them (dm_bytes_outside_budget), like the rest of a sim
-**     before, until those files use util_alloc too.
+**   - the one table of a sim that src/engine/cells.c still allocates
+**     with plain malloc (the cell grid's edges, two doubles a row and a
+**     column): charged after the engine made it (dm_bytes_outside_budget),
+**     until that file uses util_alloc too (its cells' chunks and the
+**     calendar's buckets are taken from the budget first).
 ** Before the engine places particles, demon.new and sim:add refuse a
 ** count that cannot fit at the per-particle estimate of
 ** docs/performance.md, with a message that says how many particles.
