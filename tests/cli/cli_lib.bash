@@ -51,3 +51,18 @@ expect_run() {
     echo "  (expected $streams to match: $pattern)"
   fi
 }
+
+# blocked_run SECONDS ARGS...: run demon ARGS (killed after SECONDS) with
+# its standard output into a pipe that is held open and never read, so
+# that a script that prints enough blocks for good, using no CPU; its exit
+# status in $got, its standard error in $tmp/err.
+blocked_run() {
+  local seconds=$1
+  shift
+  mkfifo "$tmp/unread"
+  exec 3<>"$tmp/unread"
+  timeout -k 1 "$seconds" "$demon" "$@" >"$tmp/unread" 2>"$tmp/err" </dev/null
+  got=$?
+  exec 3>&-
+  rm -f "$tmp/unread"
+}

@@ -109,13 +109,7 @@ fi
 # too, 2 N + 10 s.  Here print blocks on a pipe that is held open and
 # never read, so the script waits for good (before: until the test's own
 # timeout, 60 s); the condition is its end, whenever the limit comes.
-mkfifo pipe
-exec 3<>pipe
-timeout -k 1 60 "$demon" --safe --max-seconds 1 \
-  -e 'io = nil local s = string.rep("x", 1e5) while true do print(s) end' >pipe 2>err </dev/null
-got=$?
-exec 3>&-
-rm -f pipe
+blocked_run 60 --safe --max-seconds 1 -e 'local s = string.rep("x", 1e5) while true do print(s) end'
 if [ "$got" -eq 4 ] &&
    grep -q "stopped: the script took more than 12 s of wall-clock time, waiting (demon --max-seconds 1: 1 s of CPU time, 12 s in all)" err
 then passed=$((passed + 1))
