@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** bars.c — the rows across the screen: the title bar (the scenario, the
 ** recording, a running key, the rate, the seed, paused or running), the
@@ -18,35 +19,20 @@ static void human(char *buf, size_t n, double x) {
   else snprintf(buf, n, "%.0f", x);
 }
 
-/* ** The title bar ****************************************************** */
-
-void draw_title(const wt_state *w) {
-  fill(0, 0, COLS, st_title());
-  int used = put(0, 1, COLS - 2, st_title(), "demon watch %s %s", U("·", "-"), w->title);
-  char right[128] = "";
-  if (cast_recording(w)) snprintf(right, sizeof right, "%s  ", U("● REC", "* REC"));
-  if (w->sim && w->task) snprintf(right + strlen(right), sizeof right - strlen(right), "[%c running: %c stops]  ", w->task_key,
-             w->task_key);
-  if (w->sim && !w->paused && w->coll_rate > 0) {
-    char rate[32];
-    human(rate, sizeof rate, w->coll_rate);
-    snprintf(right + strlen(right), sizeof right - strlen(right), "%s coll/s  ", rate);
-  }
-  if (w->sim && w->seed_known)
-    snprintf(right + strlen(right), sizeof right - strlen(right), "seed %lu  ", w->seed);
-  if (w->sim) strncat(right, w->paused ? "paused" : "running", sizeof right - strlen(right) - 1);
-  int rw = (int)strlen(right);
-  if (used + rw + 3 < COLS) put(0, COLS - rw - 1, rw, st_title(), "%s", right);
-}
-
-/* ** The status line **************************************************** */
+/* ** Fields that give way ***********************************************
+** The title's right side and the status line are rows of fields, each
+** with a short form; a narrow terminal takes the short forms first, then
+** drops the fields that can go (prio > 0, the highest first); the others
+** (time, speed, REC, running or paused) always stay. */
 
 typedef struct {
-  char text[96];
-  int prio;                      /* dropped first: the highest */
+  char text[96], brief[96];      /* the field, and its short form ("" : none) */
+  int prio;                      /* 0: never dropped; else dropped first: the highest */
   int tight;                     /* one space before it, not two */
   style s;
 } field;
+
+#define MAX_PRIO 4
 
 static field *add_field(field *f, int *n, int prio, style s, const char *fmt, ...) {
   field *x = &f[(*n)++];
@@ -54,11 +40,100 @@ static field *add_field(field *f, int *n, int prio, style s, const char *fmt, ..
   va_start(ap, fmt);
   vsnprintf(x->text, sizeof x->text, fmt, ap);
   va_end(ap);
+  x->brief[0] = '\0';
   x->prio = prio;
   x->tight = 0;
   x->s = s;
   return x;
 }
+
+static void set_brief(field *x, const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(x->brief, sizeof x->brief, fmt, ap);
+  va_end(ap);
+}
+
+static const char *field_text(const field *x, int brief) { return brief && x->brief[0] ? x->brief : x->text; }
+
+/* The columns the fields take: short forms if `brief`, without those of
+   prio >= drop. */
+static int fields_width(const field *f, int n, int drop, int brief) {
+  int total = 0;
+  for (int i = 0; i < n; i++)
+    if (f[i].prio == 0 || f[i].prio < drop) total += text_width(field_text(&f[i], brief)) + (f[i].tight ? 1 : 2);
+  return total;
+}
+
+/* The way of showing them that fits `width`, the first of: every field
+   at length; without the nice-to-have ones (prio 3 and up: the rate,
+   which the title shows too); short forms; short and without the rest
+   that can go, the highest prio first. */
+static void fields_fit(const field *f, int n, int width, int *drop, int *brief) {
+  static const int ways[][2] = {{0, MAX_PRIO + 1}, {0, 4}, {0, 3}, {1, 3}, {1, 2}, {1, 1}};
+  int k = 0, last = (int)(sizeof ways / sizeof *ways) - 1;
+  while (k < last && fields_width(f, n, ways[k][1], ways[k][0]) > width) k++;
+  *brief = ways[k][0], *drop = ways[k][1];
+}
+
+/* The fields from column x on, in at most width columns; the columns used. */
+static int draw_fields(const field *f, int n, int y, int x, int width) {
+  int drop, brief, used = 0;
+  fields_fit(f, n, width + 2, &drop, &brief);     /* the first field has no space before it */
+  for (int i = 0; i < n && used < width; i++) {
+    if (f[i].prio != 0 && f[i].prio >= drop) continue;
+    if (used > 0) used += f[i].tight ? 1 : 2;
+    if (used < width) used += put(y, x + used, width - used, f[i].s, "%s", field_text(&f[i], brief));
+  }
+  return used;
+}
+
+/* ** The title bar ******************************************************
+** Left the scenario's title, right the state: REC and paused / running
+** always, the key that runs, the seed and the rate as room allows.  The
+** title gives way before them: cut at a word, with an ellipsis. */
+
+static int title_fields(const wt_state *w, field *f) {
+  int n = 0;
+  if (cast_recording(w)) add_field(f, &n, 0, st_title(), "%s", U("● REC", "* REC"));
+  if (w->sim && w->task) {
+    field *t = add_field(f, &n, 1, st_title(), "[%c running: %c stops]", w->task_key, w->task_key);
+    set_brief(t, "[%c running]", w->task_key);
+  }
+  if (w->sim && !w->paused && w->coll_rate > 0) {
+    char rate[32];
+    human(rate, sizeof rate, w->coll_rate);
+    add_field(f, &n, 3, st_title(), "%s coll/s", rate);
+  }
+  if (w->sim && w->seed_known) add_field(f, &n, 2, st_title(), "seed %lu", w->seed);
+  if (w->sim) add_field(f, &n, 0, st_title(), "%s", w->paused ? "paused" : "running");
+  return n;
+}
+
+void draw_title(const wt_state *w) {
+  field f[8];
+  int n = title_fields(w, f), drop, brief;
+  char title[160], cut[160];
+  snprintf(title, sizeof title, "demon watch %s %s", U("·", "-"), w->title);
+  const char *t = shown(title, cut, sizeof cut);
+  fill(0, 0, COLS, st_title());
+  /* the state in what the whole title leaves; if even its least does not
+     fit there, the title is cut for it */
+  int least = fields_width(f, n, 1, 1), beside = COLS - 4 - text_width(t);
+  fields_fit(f, n, beside > least ? beside : least, &drop, &brief);
+  int rw = fields_width(f, n, drop, brief) - 2;
+  int right = rw > 0 ? draw_fields(f, n, 0, COLS - rw - 1, rw) : 0;
+  int room = COLS - 2 - (right > 0 ? right + 2 : 0);
+  size_t k = wrap_len(t, room);
+  if (t[k]) k = wrap_len(t, room - 1);            /* room for the ellipsis */
+  int used = put(0, 1, room, st_title(), "%.*s", (int)k, t);
+  if (t[k]) put(0, 1 + used, room - used, st_title(), "%s", U("…", "~"));
+}
+
+/* ** The status line ****************************************************
+** N, ε and the pause, the collisions per particle, the speed and the
+** time always (short forms at 80 columns); each species' ε and the rate
+** as room allows, the rate first to go. */
 
 /* The speed asked for, and what the computer gives when that is less:
    the class should not wait for a symmetry breaking the screen promised
@@ -75,53 +150,62 @@ static void speed_field(const wt_state *w, const ser_point *p, field *f, int *n)
   char buf[32];
   double got = p->n >= 2 && w->coll_rate > 0 && !w->paused ? 2 * w->coll_rate / (double)p->n : 0;
   if (w->speed == ADV_MAX) {
-    if (got > 0) add_field(f, n, 3, plain, "speed max (%s/s)", per_second(buf, sizeof buf, got));
-    else add_field(f, n, 3, plain, "speed max");
+    if (got > 0) {
+      field *x = add_field(f, n, 0, plain, "speed max (%s/s)", per_second(buf, sizeof buf, got));
+      set_brief(x, "max %s/s", buf);
+    } else {
+      set_brief(add_field(f, n, 0, plain, "speed max"), "max");
+    }
     return;
   }
   double asked = adv_speeds[w->speed];
-  if (got > 0 && got < LAG_SHOWN * asked)        /* kept before coll/part: it matters more now */
-    add_field(f, n, 1, st_error(), "speed %g/s (getting %s/s)", asked, per_second(buf, sizeof buf, got));
-  else add_field(f, n, 3, plain, "speed %g/s", asked);
+  if (got > 0 && got < LAG_SHOWN * asked) {
+    field *x = add_field(f, n, 0, st_error(), "speed %g/s (getting %s/s)", asked, per_second(buf, sizeof buf, got));
+    set_brief(x, "%s of %g/s", buf, asked);
+  } else {
+    set_brief(add_field(f, n, 0, plain, "speed %g/s", asked), "%g/s", asked);
+  }
 }
 
-/* N, ε and the ε_i stay longest, then the pause, collisions per
-   particle, the speed and the time; the rate goes first. */
+/* A count that grows through the lesson (coll/part, t): one decimal
+   below `fine`, whole up to 10^7 (10^5 in the short form), then 12.3M. */
+static void counter(char full[24], char brief[24], double x, double fine) {
+  if (x < fine) snprintf(full, 24, "%.1f", x);
+  else if (x < 1e7) snprintf(full, 24, "%.0f", x);
+  else num(full, 24, x);
+  if (x < 1e5) snprintf(brief, 24, "%s", full);
+  else num(brief, 24, x);
+}
+
 static int status_fields(const wt_state *w, const ser_point *p, int has_eps, field *f) {
   int n = 0, ns = dm_nspecies(w->sim);
   add_field(f, &n, 0, st_bold(), "N=%ld", p->n);
   if (has_eps) {
     add_field(f, &n, 0, st_bold(), "%s=%+.3f", U("ε", "eps"), (double)p->eps[0]);
-    for (int k = 0; ns > 1 && k < ns && k < WT_MAXSPECIES; k++)
-      add_field(f, &n, 1, st_species(k), "%.6s %+.3f", dm_species_get(w->sim, k)->name,
-                (double)p->eps[1 + k])->tight = 1;
+    for (int k = 0; ns > 1 && k < ns && k < WT_MAXSPECIES; k++) {
+      const char *name = dm_species_get(w->sim, k)->name;
+      field *x = add_field(f, &n, 1, st_species(k), "%.6s %+.3f", name, (double)p->eps[1 + k]);
+      x->tight = 1;
+      set_brief(x, "%.1s%+.2f", name, (double)p->eps[1 + k]);
+    }
   }
   if (w->paused) add_field(f, &n, 0, st_title(), "PAUSED");
-  add_field(f, &n, 2, plain, p->cpp < 100 ? "coll/part=%.1f" : "coll/part=%.0f", p->cpp);
+  char full[24], brief[24];
+  counter(full, brief, p->cpp, 100);
+  set_brief(add_field(f, &n, 0, plain, "coll/part=%s", full), "c/p=%s", brief);
   speed_field(w, p, f, &n);
-  add_field(f, &n, 3, plain, p->time < 1000 ? "t=%.1f" : p->time < 1e7 ? "t=%.0f" : "t=%.4g", p->time);
+  counter(full, brief, p->time, 1000);
+  set_brief(add_field(f, &n, 0, plain, "t=%s", full), "t=%s", brief);
   char rate[32];
   human(rate, sizeof rate, w->paused ? 0 : w->coll_rate);
-  add_field(f, &n, 4, st_dim(), "%s coll/s", rate);
+  add_field(f, &n, MAX_PRIO, st_dim(), "%s coll/s", rate);
   return n;
 }
 
 void draw_status(const wt_state *w, int y, const ser_point *p, int has_eps) {
   field f[WT_MAXSPECIES + 8];
   int n = status_fields(w, p, has_eps, f);
-  int drop = 5;
-  for (; drop > 1; drop--) {
-    int total = 0;
-    for (int i = 0; i < n; i++)
-      if (f[i].prio < drop) total += text_width(f[i].text) + (f[i].tight ? 1 : 2);
-    if (total <= COLS + 2) break;
-  }
-  int x = 0;
-  for (int i = 0; i < n && x < COLS; i++) {
-    if (f[i].prio >= drop) continue;
-    if (x > 0) x += f[i].tight ? 1 : 2;
-    if (x < COLS) x += put(y, x, COLS - x, f[i].s, "%s", f[i].text);
-  }
+  draw_fields(f, n, y, 0, COLS);
 }
 
 /* ** The key bar ******************************************************** */

@@ -208,16 +208,17 @@ void draw_legend(const wt_state *w, int y, int x, int width) {
     wchar_t g[2] = {shade_glyph(i + 1), L'\0'};
     char glyph[8];
     if (wcstombs(glyph, g, sizeof glyph) == (size_t)-1) snprintf(glyph, sizeof glyph, "#");
-    n += snprintf(buf + n, sizeof buf - (size_t)n, " %s%.2g%%", glyph, 100 * shade_from[i] * box_grid.mean);
+    char pb[16];
+    n += snprintf(buf + n, sizeof buf - (size_t)n, " %s%s%%", glyph, num(pb, sizeof pb, 100 * shade_from[i] * box_grid.mean));
   }
   used = put(y, x, width, plain, "%s", buf);
   /* each compartment's own packing, if it fits whole */
   char comp[96] = "";
   int m = 0;
   for (int c = 0; c < box_grid.ncomp && m < (int)sizeof comp - 24; c++) {
-    char nb[16];
-    m += snprintf(comp + m, sizeof comp - (size_t)m, "  %s %.2g%%", compartment_name(c, box_grid.ncomp, nb),
-                  100 * box_grid.comp_mean[c]);
+    char nb[16], pb[16];
+    m += snprintf(comp + m, sizeof comp - (size_t)m, "  %s %s%%", compartment_name(c, box_grid.ncomp, nb),
+                  num(pb, sizeof pb, 100 * box_grid.comp_mean[c]));
   }
   if (used + text_width(comp) <= width) put(y, x + used, width - used, st_dim(), "%s", comp);
 }

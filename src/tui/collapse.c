@@ -89,7 +89,8 @@ static void restore(wt_state *w) {
     return;
   }
   w->tc_auto = 0;
-  if (w->tc0 > 0) msg_add(&w->log, MSG_INFO, "α is back to the scenario's: tc back to its %.3g", w->tc0);
+  char tb[16];
+  if (w->tc0 > 0) msg_add(&w->log, MSG_INFO, "α is back to the scenario's: tc back to its %s", num(tb, sizeof tb, w->tc0));
   else msg_add(&w->log, MSG_INFO, "α is back to the scenario's: the TC model is off again");
 }
 
@@ -107,10 +108,11 @@ void col_guard(wt_state *w) {
   if (!(tc > 0) || dm_tc(w->sim) >= tc) return;        /* nothing measured, or TC on already */
   if (!set_tc(w, tc)) return;
   w->tc_auto = tc;
+  char tb[16];
   msg_add(&w->log, MSG_INFO,
           "α below the scenario's: TC model on, so the grains cannot stick together\n"
-          "  (tc = %.3g, %g%% of the time between a grain's collisions; A back to the scenario's α turns it off)",
-          tc, 100 * TC_FRACTION);
+          "  (tc = %s, %g%% of the time between a grain's collisions; A back to the scenario's α turns it off)",
+          num(tb, sizeof tb, tc), 100 * TC_FRACTION);
 }
 
 void col_keep_tc(wt_state *w, double tc) {
@@ -225,7 +227,8 @@ int col_resume(wt_state *w, int run) {
   w->tc_hold = alpha_lowered(w) ? dm_time(w->sim) + HOLD_TAUS * tau : HUGE_VAL;
   if (run) w->paused = 0;
   if (moved > 0) msg_add(&w->log, MSG_INFO, "shook the stuck grains loose (%ld placed afresh on their side)", moved);
-  msg_add(&w->log, MSG_INFO, "the TC model is on (tc = %.3g): the run goes on%s", dm_tc(w->sim),
+  char tb[16];
+  msg_add(&w->log, MSG_INFO, "the TC model is on (tc = %s): the run goes on%s", num(tb, sizeof tb, dm_tc(w->sim)),
           isinf(w->tc_hold) ? "; it stays on until r" : "");
   return 1;
 }

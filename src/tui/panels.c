@@ -42,8 +42,8 @@ static void draw_compartment(const wt_state *w, int c, const long *counts, int y
   for (int k = 0; k < ns; k++) total += counts[c * ns + k];
   double T = 0, Tx, Ty;
   dm_temperature(s, -1, c, &T, &Tx, &Ty);
-  char nb[16];
-  put(y, x, bw, st_bold(), "%-5s n=%-4ld T=%.3g", compartment_name(c, nc, nb), total, T);
+  char nb[16], tb[16];
+  put(y, x, bw, st_bold(), "%-5s n=%-4ld T=%s", compartment_name(c, nc, nb), total, num(tb, sizeof tb, T));
   int namew = 0;
   for (int k = 0; k < ns; k++) {
     int l = (int)strlen(dm_species_get(s, k)->name);
@@ -100,7 +100,8 @@ void draw_geometry(const wt_state *w, int y, int x, int width) {
   if (dm_nseparators(s) > 0 && !(w->closed && !w->pending))
     used += put(y, x + used, width - used, plain, " (y0=%.2f L)", w->y0);
   dm_wall bottom = dm_wall_get(s, DM_BOTTOM);
-  if (bottom.kind == DM_WALL_SAWTOOTH) put(y, x + used, width - used, st_dim(), "  v0=%g", bottom.v0);
+  char vb[16];
+  if (bottom.kind == DM_WALL_SAWTOOTH) put(y, x + used, width - used, st_dim(), "  v0=%s", num(vb, sizeof vb, bottom.v0));
 }
 
 /* ** The time axis of the charts ****************************************

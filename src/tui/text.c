@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** text.c — what every part of the screen is drawn with: the styles
 ** (colour pairs, or bold and plain without colours), the glyph table
@@ -9,7 +10,9 @@
 ** without UTF-8 every byte one).
 */
 #define _XOPEN_SOURCE 700               /* wcwidth */
+#include <math.h>
 #include <stdarg.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <wchar.h>
@@ -209,6 +212,41 @@ size_t wrap_len(const char *text, int width) {
   }
   if (i == len || at_space == 0) return i;
   return at_space;
+}
+
+/* ** Numbers a class reads **********************************************
+** Three significant digits and never an exponent: 9.75e+06 says nothing
+** to a class; 9.75M, 1234 and 0.0326 do. */
+
+static void strip_zeros(char *buf) {
+  char *dot = strchr(buf, '.');
+  if (dot == NULL) return;
+  char *end = buf + strlen(buf);
+  while (end > dot + 1 && end[-1] == '0') *--end = '\0';
+  if (end == dot + 1) *dot = '\0';
+}
+
+const char *num(char *buf, size_t len, double x) {
+  static const char suffix[] = "kMGTPE";
+  double a = fabs(x);
+  if (!(a > 0) || !isfinite(x)) {
+    snprintf(buf, len, isfinite(x) ? "0" : "%s", isnan(x) ? "?" : x > 0 ? "inf" : "-inf");
+    return buf;
+  }
+  if (a >= 1e4) {                               /* %.3g of 999.7 would be 1e+03 */
+    int k = 0;
+    while (a >= 999.5 && k < (int)sizeof suffix - 1) a /= 1e3, x /= 1e3, k++;
+    snprintf(buf, len, a >= 999.5 ? "%.0f%c" : "%.3g%c", x, suffix[k - 1]);
+  } else if (a >= 999.5) {
+    snprintf(buf, len, "%.0f", x);
+  } else if (a >= 1) {
+    snprintf(buf, len, "%.3g", x);
+  } else {
+    int decimals = 2 - (int)floor(log10(a));
+    snprintf(buf, len, "%.*f", decimals > 15 ? 15 : decimals, x);
+    strip_zeros(buf);
+  }
+  return buf;
 }
 
 /* A line for the class in question marks would say nothing. */

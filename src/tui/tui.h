@@ -476,6 +476,12 @@ void dr_loading(wt_state *w);       /* while the script runs */
 /* Smaller than the view needs: it pauses and takes only q (and resizes). */
 int dr_too_small(void);
 
+/* ** Numbers (text.c) ****************************************************/
+
+/* x in three significant digits, never an exponent (9.75M, 1234,
+   0.0326): what a class reads, on the screen and in its messages. */
+const char *num(char *buf, size_t len, double x);
+
 /* ** term.c ************************************************************* */
 
 /* Curses on, output captured, signals caught; 0 or -1 with err set. */
