@@ -33,10 +33,11 @@ local sim = demon.new{
 }
 
 local BROKEN = 0.15        -- |eps| above this: one side clearly fuller
-local HOLD = 200           -- ... for this many collisions per particle in a row
+local SHARE = 0.8          -- ... in this share of the samples
+local WINDOW = 600         -- ... of this many collisions per particle
 
 -- Both sides, the dense one first, a line each (watch shows the first
--- line of a message in the status line, the rest in the pane above).
+-- line of a message as its headline, the rest as its detail under it).
 local function sides(s)
   local c, T = s:counts(), s:temperatures()
   local dense = c[1].total >= c[2].total and 1 or 2
@@ -49,10 +50,10 @@ local function sides(s)
 end
 
 -- g: a coroutine (watch resumes it as the simulation goes on).  Watch for
--- WATCH collisions per particle; if |eps| has not stayed above BROKEN for
--- HOLD of them, add 5% of each species and watch again.  Each stage says
+-- WINDOW collisions per particle; if |eps| has not been above BROKEN in
+-- SHARE of them, add 5% of each species and watch again.  Each stage says
 -- what it just did and what it waits for, in the message line.
-local WATCH, STEP = 400, 20
+local STEP = 20
 
 local function add_five_percent(s)
   local added = 0
@@ -64,39 +65,42 @@ local function add_five_percent(s)
   return added
 end
 
--- One stage: WATCH collisions per particle, or until |eps| has held
--- above BROKEN for HOLD.  Returns eps if the symmetry broke, else nil.
+-- One stage: WINDOW collisions per particle, |eps| sampled every STEP.
+-- Broken once |eps| > BROKEN in SHARE of the last WINDOW's samples: at
+-- 380 grains one side is fuller 90-100% of the time, at 346 (a system
+-- that cannot decide, swinging from side to side) 15-55%, so a swing
+-- is never announced as a break that the class then sees undone
+-- (issue 23).  Returns eps if the symmetry broke, else nil.
 local function watch_stage(s)
-  local held, note = 0, nil
-  for _ = 1, WATCH // STEP do
+  local above, n, note, said = {}, WINDOW // STEP, nil, false
+  for k = 1, n do
     coroutine.yield(STEP, note)                  -- let STEP collisions per particle pass
     note = nil
     local eps = s:asymmetry()
-    if math.abs(eps) > BROKEN then
-      if held == 0 then
-        note = string.format("|ε| = %.2f > %.2f: one side fuller; waiting %d coll/part to be sure",
-          math.abs(eps), BROKEN, HOLD)
-      end
-      held = held + STEP
-      if held >= HOLD then return eps end
-    elseif held > 0 then
-      note = string.format("ε back to %+.2f after %d coll/part: symmetric still, watching on", eps, held)
-      held = 0
+    above[k] = math.abs(eps) > BROKEN and 1 or 0
+    local count = 0
+    for i = 1, k do count = count + above[i] end
+    if count >= SHARE * n then return eps, count / n end
+    if above[k] == 1 and not said then
+      note = string.format("|ε| = %.2f > %.2f: one side fuller; broken if so %d%% of %d coll/part",
+        math.abs(eps), BROKEN, math.floor(100 * SHARE + 0.5), WINDOW)
+      said = true
     end
   end
 end
 
 local function grow(s)
-  coroutine.yield(0, string.format("watching ε for %d coll/part at N=%d: broken if |ε| > %.2f for %d",
-    WATCH, s:count(), BROKEN, HOLD))
+  coroutine.yield(0, string.format("watching ε for %d coll/part at N=%d: broken if |ε| > %.2f %d%% of it",
+    WINDOW, s:count(), BROKEN, math.floor(100 * SHARE + 0.5)))
   while true do
-    local eps = watch_stage(s)
+    local eps, share = watch_stage(s)
     if eps then
-      return string.format("symmetry broken at N=%d (eps=%+.2f)\n%s", s:count(), eps, sides(s))
+      return string.format("symmetry broken at N=%d: |ε| > %.2f for %d%% of %d coll/part (ε=%+.2f)\n%s",
+        s:count(), BROKEN, math.floor(100 * share + 0.5), WINDOW, eps, sides(s))
     end
     local added = add_five_percent(s)
     coroutine.yield(0, string.format("still symmetric: added %d grains (N = %d); watching %d coll/part",
-      added, s:count(), WATCH))
+      added, s:count(), WINDOW))
   end
 end
 
