@@ -116,15 +116,30 @@ static void draw_wall_cells(const gr_grid *g, rect b) {
       if (g->wall[(size_t)cy * (size_t)g->w + (size_t)cx]) cell(b.y + cy, b.x + cx, glyph_of(G_SEPARATOR), st_bold());
 }
 
+/* A cell that holds grains of two species or more: neither kind's
+   glyph, or the dense side (136 heavy, 119 light) would look all heavy
+   at 80 x 24, where many cells hold two. */
+static wchar_t mixed_glyph(void) { return dr_caps.utf8 ? L'◐' : L'&'; }
+
+/* Whether cell (cx, cy) holds more than one species. */
+static int mixed(const gr_grid *g, int cx, int cy) {
+  const unsigned short *m = &g->count[((size_t)cy * (size_t)g->w + (size_t)cx) * (size_t)g->ns];
+  int kinds = 0;
+  for (int k = 0; k < g->ns; k++) kinds += m[k] > 0;
+  return kinds > 1;
+}
+
 /* One character a grain, in its species' colour: readable from the back
-   of a room.  Two in a cell show the heavier, the one that gathers. */
+   of a room.  Two of a kind in a cell show as one; two kinds as ◐. */
 static void draw_large(const wt_state *w, rect b) {
   if (gr_fill(&box_grid, w->sim, b.w, b.h, 0) != 0) return;
   draw_wall_cells(&box_grid, b);
   for (int cy = 0; cy < b.h; cy++)
     for (int cx = 0; cx < b.w; cx++) {
       int k = gr_heaviest(&box_grid, w->sim, cx, cy);
-      if (k >= 0) cell(b.y + cy, b.x + cx, grain_glyph(w->sim, k), st_species(k));
+      if (k < 0) continue;
+      if (mixed(&box_grid, cx, cy)) cell(b.y + cy, b.x + cx, mixed_glyph(), st_bold());
+      else cell(b.y + cy, b.x + cx, grain_glyph(w->sim, k), st_species(k));
     }
 }
 
@@ -198,7 +213,8 @@ void draw_legend(const wt_state *w, int y, int x, int width) {
       used += put(y, x + used, width - used, st_species(k), "%s%s %s", k ? " " : "", glyph,
                   dm_species_get(s, k)->name);
     }
-    const char *tail = ": one a cell, two: the heavier";
+    if (ns > 1) used += put(y, x + used, width - used, st_bold(), " %s", U("◐ both", "& both"));
+    const char *tail = ": a grain a cell";
     if (used + text_width(tail) <= width) put(y, x + used, width - used, st_dim(), "%s", tail);
     return;
   }
