@@ -178,11 +178,22 @@ void cast_begin(wt_state *w) {
 
 int cast_recording(const wt_state *w) { return w->cast.f != NULL && w->cast.cells != NULL; }
 
+/* Updates CAST_INTERVAL apart at least: a screen whose grains all move
+   changes most of its cells every frame, so the size of a recording
+   goes with the updates a second, not with how far the grains went
+   between them.  Five a second replay smoothly enough for a lesson and
+   halve the file (docs/watch.md: its size per minute); a skipped
+   update's cells go with the next, since each compares with the last
+   sent. */
+#define CAST_INTERVAL 0.19
+
 /* The cells that changed since the last update (all of them the first
    time), as one output event. */
 void cast_frame(wt_state *w) {
   wt_cast *c = &w->cast;
   if (!cast_recording(w)) return;
+  double now_t = term_now();
+  if (!c->full && now_t - c->last < CAST_INTERVAL) return;
   buf_t b = {NULL, 0, 0};
   if (c->full) buf_add(&b, "\033[?25l\033[0m\033[2J", 14);
   int cy = -1, cx = -1;                          /* the replaying terminal's cursor */
@@ -205,7 +216,8 @@ void cast_frame(wt_state *w) {
     }
   c->full = 0;
   if (b.n > 0) {
-    fprintf(c->f, "[%.6f, \"o\", ", term_now() - c->t0);
+    c->last = now_t;
+    fprintf(c->f, "[%.6f, \"o\", ", now_t - c->t0);
     json_string(c->f, b.s, b.n);
     fputs("]\n", c->f);
     fflush(c->f);

@@ -239,6 +239,7 @@ typedef struct {
   double t0;
   wt_cell *cells;                       /* NULL until it began */
   int full;                             /* the next update sends every cell */
+  double last;                          /* when the last update was sent */
   int count;                            /* recordings made with c, for the names */
 } wt_cast;
 

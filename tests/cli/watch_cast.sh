@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # watch_cast.sh — recording the lesson (issue 10): --cast FILE (and the m
 # key) write what the view shows as an asciicast v2 file, which
 # `asciinema play` replays: a JSON header with the terminal's width and
@@ -92,6 +93,20 @@ v=$(validate "$tmp/title.cast" 100 30 2>&1)
 t=$(python3 -c 'import json,sys; print(json.loads(open(sys.argv[1]).readline())["title"])' "$tmp/title.cast" 2>&1)
 check "a title with bytes that are not UTF-8: the cast parses ($v), the title kept ($t)" \
   "[ \"\${v%% *}\" = ok ] && [ \"\$t\" = 'demon watch: café ??!' ]"
+stop
+
+# Cheaper recordings (issue 23, point 6): updates at most five a second
+# (0.19 s apart at least; the view draws ten frames a second and a
+# skipped frame's cells go with the next update), so a running lesson
+# records half the bytes; the last screen is still the one shown.
+start rate -- --cast "$tmp/rate.cast" --frames 40 "$scenarios/classroom.lua"
+wait_exit 60 >/dev/null
+gap=$(python3 -c '
+import json, sys
+ts = [json.loads(l)[0] for l in open(sys.argv[1], encoding="utf-8").read().splitlines()[1:-1]]
+print("%.3f %d" % (min(b - a for a, b in zip(ts, ts[1:])), len(ts)))' "$tmp/rate.cast" 2>&1)
+check "a recording's updates are 0.19 s apart at least (shortest gap, updates: $gap)" \
+  "awk -v g='${gap%% *}' -v n='${gap##* }' 'BEGIN { exit !(g >= 0.185 && n >= 10) }'"
 stop
 
 # A file it cannot write: exit 2 at once, the file named.
