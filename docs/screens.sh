@@ -36,16 +36,16 @@ show() {                               # a heading, then the screen as a code bl
 until_screen '[0-9]+ +[0-9]+ coll/part'      # the time axis has its oldest label
 T send-keys -t v ' '
 until_screen 'PAUSED'
-picture=$(screen | grep -oE 'packing|a dot a grain|one a cell' | head -1 || true)
+picture=$(screen | grep -oE 'packing|a dot a grain|a grain a cell' | head -1 || true)
 for _ in 1 2 3; do
   case "$picture" in
     packing) show "Density (the box shaded by local packing)" ;;
     "a dot a grain") show "Dots (a braille dot a grain)" ;;
-    "one a cell") show "Large grains (one character a grain)" ;;
+    "a grain a cell") show "Large grains (one character a grain)" ;;
   esac
   T send-keys -t v v
   sleep 0.3
-  picture=$(screen | grep -oE 'packing|a dot a grain|one a cell' | head -1 || true)
+  picture=$(screen | grep -oE 'packing|a dot a grain|a grain a cell' | head -1 || true)
 done
 T send-keys -t v n
 until_screen 'N\(t\) by species'

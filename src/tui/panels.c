@@ -206,24 +206,55 @@ static void marker_columns(const wt_state *w, const cv_canvas *cv, const tscale 
   }
 }
 
-/* The labels on the chart's top rows (the second too when the chart has
-   five rows or more), right of their column, or left of it at the right
-   edge; one that would cover the label before it takes the next row, or
-   is left out. */
-static void marker_labels(const wt_state *w, const tscale *t, rect c, int sx) {
-  int rows = c.h >= 5 ? 2 : 1, free_from[2] = {0, 0};
+/* The curves' cells a label of lw columns at (row, at) would hide. */
+static int covered(const cv_canvas *cv, int row, int at, int lw, int guide) {
+  int n = 0;
+  for (int x = at; x < at + lw && x < cv->w; x++) n += cv_mask(cv, x, row) != 0 && cv_colour(cv, x, row) != guide;
+  return n;
+}
+
+/* The columns from `at` on that hold no other marker's column: a label
+   must not hide a change. */
+static int clear_run(const wt_state *w, const tscale *t, int sx, int self, int at, int lw) {
+  int run = lw;
+  for (int i = 0; i < w->ring.nmarks; i++) {
+    int cx = dot_x(t, w->ring.mark[i].clock) / sx;
+    if (i != self && cx >= at && cx - at < run) run = cx - at;
+  }
+  return run;
+}
+
+/* Where marker i's label goes: right of its column, else left of it,
+   else right and cut short to the next column (3 columns at least);
+   -1 if nowhere.  *lw is cut to what is shown. */
+static int label_at(const wt_state *w, const tscale *t, int sx, int width, int i, int *lw) {
+  int cx = dot_x(t, w->ring.mark[i].clock) / sx;
+  int right = cx + 1 + *lw <= width ? clear_run(w, t, sx, i, cx + 1, *lw) : 0;
+  if (right == *lw) return cx + 1;
+  if (cx - *lw >= 0 && clear_run(w, t, sx, i, cx - *lw, *lw) == *lw) return cx - *lw;
+  int room = clear_run(w, t, sx, i, cx + 1, width - cx - 1);
+  if (room < 3) return -1;
+  *lw = room < *lw ? room - 1 : *lw;
+  return cx + 1;
+}
+
+/* The labels on the chart's top or bottom row (or its second, from five
+   rows), whichever hides less of the curves (a split puts ε near ±¼,
+   under one of them); a label that would cover the one before it on
+   every row is left out (its column stays). */
+static void marker_labels(const wt_state *w, const cv_canvas *cv, const tscale *t, rect c, int guide) {
+  int rows[3] = {0, c.h - 1, 1}, nrows = c.h >= 5 ? 3 : c.h >= 2 ? 2 : 1, free_from[3] = {0, 0, 0};
   for (int i = 0; i < w->ring.nmarks; i++) {
     char buf[2 * SER_LABEL];
     const char *label = shown(w->ring.mark[i].label, buf, sizeof buf);
-    int cx = dot_x(t, w->ring.mark[i].clock) / sx, lw = text_width(label);
-    int at = cx + 1 + lw <= c.w ? cx + 1 : cx - lw;
+    int lw = text_width(label), at = label_at(w, t, cv->sx, c.w, i, &lw), best = -1;
     if (at < 0) continue;
-    for (int row = 0; row < rows; row++)
-      if (at >= free_from[row]) {
-        put(c.y + row, c.x + at, lw, st_mark(), "%s", label);
-        free_from[row] = at + lw + 1;
-        break;
-      }
+    for (int r = 0; r < nrows; r++)
+      if (at >= free_from[r] && (best < 0 || covered(cv, rows[r], at, lw, guide) < covered(cv, rows[best], at, lw, guide)))
+        best = r;
+    if (best < 0) continue;
+    put(c.y + rows[best], c.x + at, lw, st_mark(), "%s", label);
+    free_from[best] = at + lw + 1;
   }
 }
 
@@ -273,7 +304,7 @@ static void draw_chart(const wt_state *w, rect r, const tscale *t, double *col, 
   plot_series(w, &chart_cv, t, ns, col, weight);
   blit(&chart_cv, c.y, c.x, st_bold(), L'*', ns + 1);
   marker_columns(w, &chart_cv, t, c.y, c.x, ns + 1);
-  marker_labels(w, t, c, chart_cv.sx);
+  marker_labels(w, &chart_cv, t, c, ns + 1);
 }
 
 /* ** The populations over time *****************************************

@@ -15,9 +15,9 @@ source "$(dirname "${BASH_SOURCE[0]}")/watch_lib.bash"
 
 cpp() { screen | grep -E '^N=[0-9]' | grep -oE 'coll/part=[0-9.]+' | head -1 | cut -d= -f2; }
 # Rows of the charts: the one after a legend; the bottom one of each.
-# (The labels are on the chart's top two rows, right of their column or,
-# near the right edge, left of it.)
-eps_top() { side | awk '/^eps\(t\)/ { getline; print; getline; print; exit }'; }
+# (The labels are on the chart's top or bottom row, whichever hides less
+# of the curves, right of their column or, near the right edge, left.)
+eps_rows() { side | awk '/^N\(t\)/ { exit } on { print } /^eps\(t\)/ { on = 1 }'; }
 eps_bottom() { side | grep -E '^-\.5 ' | head -1; }
 pop_top() { side | awk '/^N\(t\)/ { getline; print; exit }'; }
 pop_bottom() { side | awk '/^N\(t\)/ { getline; while ($0 !~ /^  0( |$)/ && (getline) > 0) {}; print; exit }'; }
@@ -38,13 +38,13 @@ wait_for '\+: added' 20 || fail "+ adds grains"
 at_plus=$(cpp)
 n1=$(stat 'N=')
 check "the change is labelled with what it did: +$((n1 - n0))" \
-  "wait_until \"eps_top | grep -qF -- '+$((n1 - n0))'\" 20"
+  "wait_until \"eps_rows | grep -qF -- '+$((n1 - n0))'\" 20"
 check "N(t)'s scale follows N up to $n1" "wait_until \"pop_top | grep -qE '^ *$n1( |$)'\" 20"
 
 # 90 frames or more: 900 collisions per particle at 100/s.
 wait_until "awk -v c=\"\$(cpp)\" -v c0='$at_plus' 'BEGIN { exit !(c >= c0 + 900) }'" 120 ||
   fail "the run goes on 900 coll/part (at $(cpp))"
-check "90 frames later the change is still on the chart, labelled" "eps_top | grep -qF -- '+$((n1 - n0))'"
+check "90 frames later the change is still on the chart, labelled" "eps_rows | grep -qF -- '+$((n1 - n0))'"
 first=$(axis_first)
 check "the time axis starts where the run did ($first < $at_plus)" \
   "[ -n '$first' ] && awk -v a='$first' -v b='$at_plus' 'BEGIN { exit !(a < b) }'"
@@ -56,8 +56,8 @@ keys a
 wait_for 'alpha=0\.89 ' 20 || fail "a lowers alpha"
 keys a
 wait_for 'alpha=0\.88 ' 20 || fail "a again"
-check "a burst of two a's: one marker 'alpha 0.88'" "wait_until \"eps_top | grep -qF 'alpha 0.88'\" 20"
-check "... and no marker for the first alone" "! eps_top | grep -qF 'alpha 0.89'"
+check "a burst of two a's: one marker 'alpha 0.88'" "wait_until \"eps_rows | grep -qF 'alpha 0.88'\" 20"
+check "... and no marker for the first alone" "! eps_rows | grep -qF 'alpha 0.89'"
 stop
 
 finish

@@ -27,7 +27,7 @@ box() {
 }
 box_size() { local b; b=$(box); echo "$(printf '%s\n' "$b" | head -1 | { IFS= read -r l; echo ${#l}; }) $(printf '%s\n' "$b" | wc -l)"; }
 # Glyphs of the large-grains view in the box, and braille / shades.
-grains_in_box() { local b t; b=$(box); t=${b//[^●○]/}; echo ${#t}; }
+grains_in_box() { local b t; b=$(box); t=${b//[^●○◐]/}; echo ${#t}; }
 braille_in_box() { box | LC_ALL=C grep -c $'\xe2[\xa0-\xa3]'; }
 shades_in_box() { local b t; b=$(box); t=${b//[^░▒▓█]/}; echo ${#t}; }
 legend() { screen | grep -oE '(picture: [a-z ,]+|● [a-z]+ ○ [a-z]+|packing [^│]*)' | head -1; }
