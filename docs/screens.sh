@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # docs/screens.sh — the screens of docs/classroom.md and docs/watch.md,
 # captured from the running view in tmux, as Markdown code blocks.
 #

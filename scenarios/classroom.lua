@@ -1,3 +1,4 @@
+-- SPDX-License-Identifier: GPL-3.0-or-later
 -- The Maxwell demon for a class: a granular mixture shaken in a box split
 -- by a wall with an opening at the bottom, small enough to start symmetric.
 -- Made for `demon watch` (docs/classroom.md is the lesson plan):

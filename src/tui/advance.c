@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** advance.c — moving the simulation on between frames, in bounded slices.
 **

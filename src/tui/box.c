@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** box.c — the picture of the box, in its walls: the grains as braille
 ** dots (or ASCII cells), as one character a grain, or as the local

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** cast.c — recording what the view shows as an asciicast v2 file
 ** (`asciinema play FILE` replays it; --cast FILE, the m key).

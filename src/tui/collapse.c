@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** collapse.c — the view's guard against inelastic collapse.
 **

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** draw.h — what the files that draw the screen share (draw.c, text.c,
 ** box.c, panels.c, bars.c, help.c); the rest of the view sees only the

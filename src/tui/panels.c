@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** panels.c — the side panel, beside the box: each compartment's grains
 ** by species (bars of their share) and temperature, the geometry (α, the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** series.c — what the view remembers of ε: the history of the charts
 ** (one point a frame, the whole run, compressed as it grows), the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** tui.h — what the files of the terminal view share among themselves.
 **

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** watch.c — `demon watch`: the command line and the frame loop (the
 ** keys are keys.c's).

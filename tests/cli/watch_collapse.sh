@@ -10,7 +10,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/watch_lib.bash"
 
 stuck='stuck together'           # the words of the collapse message
 
-cpp() { screen | grep -E '^N=[0-9]' | grep -oE 'coll/part=[0-9.]+' | head -1 | cut -d= -f2; }
+cpp() { screen | grep -E '^N=[0-9]' | grep -oE '(coll/part|c/p)=[0-9.]+' | head -1 | cut -d= -f2; }
 
 # advances: t= on the status line changes (before the deadline, which
 # only bounds how long a frozen clock takes to show).  Returns 2 if the

@@ -13,7 +13,7 @@
 # Usage: bash watch_history.sh path/to/demon
 source "$(dirname "${BASH_SOURCE[0]}")/watch_lib.bash"
 
-cpp() { screen | grep -E '^N=[0-9]' | grep -oE 'coll/part=[0-9.]+' | head -1 | cut -d= -f2; }
+cpp() { screen | grep -E '^N=[0-9]' | grep -oE '(coll/part|c/p)=[0-9.]+' | head -1 | cut -d= -f2; }
 # Rows of the charts: the one after a legend; the bottom one of each.
 # (The labels are on the chart's top or bottom row, whichever hides less
 # of the curves, right of their column or, near the right edge, left.)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # watch_keys.sh — the key table (src/tui/keys.c) is the one list of the
 # view's keys: every key the help lists is in `demon watch --help` and
 # acts when pressed, and every other printable key says it is not a key

@@ -18,7 +18,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/watch_lib.bash"
 markers() {
   side | awk '/^-\.5/ { sub(/^-\.5/, ""); gsub(/[^|]/, ""); print length($0); exit }'
 }
-cpp() { screen | grep -E '^N=[0-9]' | grep -oE 'coll/part=[0-9.]+' | head -1 | cut -d= -f2; }
+cpp() { screen | grep -E '^N=[0-9]' | grep -oE '(coll/part|c/p)=[0-9.]+' | head -1 | cut -d= -f2; }
 # step: one `.`, and wait until the view has computed it (coll/part moves on).
 step() {
   local c0

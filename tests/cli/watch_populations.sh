@@ -35,7 +35,7 @@ col=$(awk '/left +n=/ { print index($0, "left  n="); exit }' <<<"$shot")
 row=$(grep -E 'coll/part *$' <<<"$shot" | grep -vE '^N=' | head -1)
 first=$(cut -c"${col:-1}"- <<<"$row" | grep -oE '^ *[0-9]+' | tr -d ' ')
 newest=$(grep -oE '[0-9]+ coll/part' <<<"$row" | grep -oE '^[0-9]+')
-now=$(grep -E '^N=' <<<"$shot" | grep -oE 'coll/part=[0-9]+' | cut -d= -f2)
+now=$(grep -E '^N=' <<<"$shot" | grep -oE '(coll/part|c/p)=[0-9]+' | cut -d= -f2)   # c/p: the short form
 check "the axis spans the run: from its start ($first) to a round number past now ($newest, status $now)" \
   "[ -n \"$newest\" ] && awk -v s=${first:-0} -v a=$newest -v b=${now:-0} 'BEGIN { exit !(a >= b - 1 && a - s <= 1.5 * (b - s) + 10) }'"
 check "the histogram has a y scale: the tallest column's share of the samples" \

@@ -5,7 +5,7 @@
 # Usage: bash watch_screen.sh path/to/demon
 source "$(dirname "${BASH_SOURCE[0]}")/watch_lib.bash"
 
-cpp() { screen | grep -E '^N=[0-9]' | grep -oE 'coll/part=[0-9.]+' | head -1 | cut -d= -f2; }
+cpp() { screen | grep -E '^N=[0-9]' | grep -oE '(coll/part|c/p)=[0-9.]+' | head -1 | cut -d= -f2; }
 
 # The sum of the numbers after a label (e.g. "n=") on the screen.
 sum_of() { screen | grep -oE -- "$1[0-9]+" | sed "s/^$1//" | awk '{ s += $1 } END { print s + 0 }'; }

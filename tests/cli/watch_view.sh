@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # watch_view.sh — the projector pictures (issue 10): v cycles the box
 # between dots (braille), large grains (one character cell a grain) and
 # density (cells shaded by local packing); the default is large grains
