@@ -240,6 +240,7 @@ typedef struct {
   double t0;
   wt_cell *cells;                       /* NULL until it began */
   int full;                             /* the next update sends every cell */
+  double last;                          /* when the last update was sent */
   int count;                            /* recordings made with c, for the names */
 } wt_cast;
 
@@ -476,6 +477,12 @@ void dr_screen(wt_state *w);        /* the whole screen, then refresh */
 void dr_loading(wt_state *w);       /* while the script runs */
 /* Smaller than the view needs: it pauses and takes only q (and resizes). */
 int dr_too_small(void);
+
+/* ** Numbers (text.c) ****************************************************/
+
+/* x in three significant digits, never an exponent (9.75M, 1234,
+   0.0326): what a class reads, on the screen and in its messages. */
+const char *num(char *buf, size_t len, double x);
 
 /* ** term.c ************************************************************* */
 
