@@ -67,7 +67,11 @@ deb=${debs[0]}
 # pedantic and informational tags included: no tag at all.
 maintainer=$(dpkg-deb -f "$deb" Maintainer)
 case $maintainer in *@localhost*|"") fail "the maintainer '$maintainer' has no real mail host" ;; *) ok ;; esac
-if command -v lintian >/dev/null; then
+# A sanitizer build is not what ships: it is built without the hardening
+# flags (they clash with the sanitizers), so its package is not given to lintian.
+if grep -q '^DEMON_SANITIZE:BOOL=ON' "$build/CMakeCache.txt" 2>/dev/null; then
+  echo "note: a sanitizer build: the package's check by lintian is made on the release build only"
+elif command -v lintian >/dev/null; then
   lintian -I -E --pedantic "$deb" >"$tmp/lintian.out" 2>&1
   if grep -E '^[EWIPXO]: ' "$tmp/lintian.out" >"$tmp/lintian.tags"; [ ! -s "$tmp/lintian.tags" ] \
      && ! grep -qiE '^(internal error|lintian: )' "$tmp/lintian.out"; then ok
