@@ -525,6 +525,53 @@ static int all_finite(const double *d, size_t n) {
   return 1;
 }
 
+/* Particle i's terms of the running sums at the present (its vy carried
+   from its own clock under gravity), added to q: kin xx, xy, yy, mom x, y,
+   mass, and the sizes of the terms, m v^2 and m (|vx| + |vy|); returns
+   its m v^2. */
+enum { TERMS = 8 };
+static double add_terms(const dm_sim *s, long i, double q[TERMS]) {
+  const body *b = &s->b[i];
+  double m = s->species[b->species].mass, vx = b->vx, vy = b->vy - s->gravity * (s->now - b->t);
+  q[0] += m * vx * vx;
+  q[1] += m * vx * vy;
+  q[2] += m * vy * vy;
+  q[3] += m * vx;
+  q[4] += m * vy;
+  q[5] += m;
+  q[6] += m * (vx * vx + vy * vy);
+  q[7] += m * (fabs(vx) + fabs(vy));
+  return m * (vx * vx + vy * vy);
+}
+
+/* The running sums of each compartment and species, kept while the flux
+   is tallied (gates.c): those of its particles (by the compartment each
+   particle is in), once carried from the share's `since` to the present,
+   to the tolerances of the box's own sums, as they are kept by the same
+   increments. */
+static const char *shares_invalid(const dm_sim *s, double tol_kin, double tol_mom, double tol_mass) {
+  if (!s->flux_on || s->nshares == 0) return NULL;
+  size_t nq = (size_t)s->nshares * (size_t)s->nspecies;
+  double *sum = calloc(nq * TERMS, sizeof *sum);
+  if (!sum) return "out of memory";
+  for (long i = 0; i < s->n; i++)
+    if (s->p[i].comp >= 0 && s->p[i].comp < s->nshares)           /* checked elsewhere */
+      add_terms(s, i, sum + TERMS * ((size_t)s->p[i].comp * (size_t)s->nspecies + s->b[i].species));
+  const char *why = NULL;
+  for (size_t k = 0; k < nq && !why; k++) {
+    share now = s->shares[k], *h = &now;   /* kept at its `since`: carried to the present */
+    share_advance(h, s->now, s->gravity);
+    const double *q = sum + TERMS * k;
+    if (fabs(h->kin[0] - q[0]) > tol_kin || fabs(h->kin[1] - q[1]) > tol_kin ||
+        fabs(h->kin[2] - q[2]) > tol_kin || fabs(h->mom[0] - q[3]) > tol_mom ||
+        fabs(h->mom[1] - q[4]) > tol_mom || fabs(h->mass - q[5]) > tol_mass)
+      why = "a compartment's running sums (kinetic tensor, momentum, mass) are not those of its "
+            "particles";
+  }
+  free(sum);
+  return why;
+}
+
 /* The running sums: every total finite, and the kinetic tensor, momentum
    and mass of the clock block those of the particles (each disk's vy
    carried from its own clock to the present under gravity, as the run
@@ -543,21 +590,11 @@ static const char *sums_invalid(const dm_sim *s) {
         !all_finite(&h->since, 1) || !all_finite(h->kinetic, 3) || !all_finite(&h->virial[0][0], 4))
       return "a compartment's running sums are not finite";
   }
-  double kin[3] = {0, 0, 0}, mom[2] = {0, 0}, mass = 0, size_kin = 0, size_mom = 0;
-  for (long i = 0; i < s->n; i++) {
-    const body *b = &s->b[i];
-    double m = s->species[b->species].mass, vx = b->vx, vy = b->vy - s->gravity * (s->now - b->t);
-    kin[0] += m * vx * vx;
-    kin[1] += m * vx * vy;
-    kin[2] += m * vy * vy;
-    mom[0] += m * vx;
-    mom[1] += m * vy;
-    mass += m;
-    size_kin += m * (vx * vx + vy * vy);
-    size_mom += m * (fabs(vx) + fabs(vy));
-    if (!(m * (vx * vx + vy * vy) <= DM_ENERGY_CARRY))
+  double q[TERMS] = {0};
+  for (long i = 0; i < s->n; i++)
+    if (!(add_terms(s, i, q) <= DM_ENERGY_CARRY))
       return "a particle's m v^2 is above 1e150, more than a run gives a disk (DM_ENERGY_CARRY)";
-  }
+  const double *kin = q, *mom = q + 3, mass = q[5], size_kin = q[6], size_mom = q[7];
   const double tol = 1e-6;
   if (!all_finite(&s->kin[0][0], 4) || !all_finite(s->mom, 2) || !isfinite(s->mass) ||
       !isfinite(size_kin) || !isfinite(size_mom) || !isfinite(mass))
@@ -567,7 +604,7 @@ static const char *sums_invalid(const dm_sim *s) {
       fabs(s->mom[0] - mom[0]) > tol * size_mom || fabs(s->mom[1] - mom[1]) > tol * size_mom ||
       fabs(s->mass - mass) > tol * mass)
     return "the running sums (kinetic tensor, momentum, mass) are not those of the particles";
-  return NULL;
+  return shares_invalid(s, tol * size_kin, tol * size_mom, tol * mass);
 }
 
 /* A particle's position at its clock lies in the cell it is filed in (up
@@ -826,7 +863,9 @@ static const char *get_joint(reader *r, dm_sim *s) {
       last = q;
       time[q] = get_f64(r);
       for (int k = 0; k < s->nspecies; k++) out[k * m + q] = get_f64(r);
-      if (!(time[q] >= 0)) return "bad joint flux tallies";
+      if (!(time[q] >= 0 && time[q] <= DM_TOTAL_CARRY)) return "bad joint flux tallies";
+      for (int k = 0; k < s->nspecies; k++)
+        if (!(out[k * m + q] >= 0 && out[k * m + q] <= DM_TOTAL_CARRY)) return "bad joint flux tallies";
     }
   }
   return r->failed ? "truncated" : NULL;
@@ -863,6 +902,7 @@ static const char *get_setup(reader *r, dm_sim *s, uint32_t version) {
   get_f64s(r, s->alpha, ns * ns);
   BOX_SAVED(GET_F, GET_A)
   get_walls(r, s, version);
+  if (r->failed) return "truncated";     /* not a field read from the zeros after the end */
   for (int k = 0; k < DM_NSIDES; k++)
     if (geo_wall_invalid(&s->walls[k])) return "a wall is invalid";
   s->nsep = get_i32(r);
@@ -894,11 +934,21 @@ static const char *get_tallies(reader *r, dm_sim *s, uint32_t version) {
   if (bad) return bad == -1 ? "out of memory" : "a particle's compartment is invalid";
   int nc = dm_ncompartments(s);
   get_f64s(r, s->comp_since, (size_t)nc);
+  /* When each compartment's population last changed: a time of the run
+     so far (a later one would tally a negative time held, which the next
+     load refuses). */
+  for (int c = 0; c < nc; c++)
+    if (!(s->comp_since[c] >= 0 && s->comp_since[c] <= s->base + s->now)) return "bad flux tallies";
   if (s->flux_on) {
     long m = s->flux_nmax + 1;
     if ((size_t)nc * (1 + s->nspecies) * m * sizeof(double) > r->len - r->pos) return "truncated";
     get_f64s(r, s->flux_time, (size_t)nc * m);
     get_f64s(r, s->flux_out, (size_t)nc * s->nspecies * m);
+    /* times held and departures: counts of the run, >= 0 and within what it carries */
+    for (size_t k = 0; k < (size_t)nc * m; k++)
+      if (!(s->flux_time[k] >= 0 && s->flux_time[k] <= DM_TOTAL_CARRY)) return "bad flux tallies";
+    for (size_t k = 0; k < (size_t)nc * s->nspecies * m; k++)
+      if (!(s->flux_out[k] >= 0 && s->flux_out[k] <= DM_TOTAL_CARRY)) return "bad flux tallies";
   }
   if (version < 4) {
     shares_recompute(s);           /* not kept before format 4 */

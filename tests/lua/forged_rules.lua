@@ -5,7 +5,9 @@
 -- forged file below loaded: two species of one name, a periodic top over
 -- a saw-tooth floor with a separator, a rebase period of 1 or 2^64 - 1, a
 -- collapse window of 1 event, a time base of -1e300, and values that
--- overflow (a mass of 5e-324, a saw-tooth speed of 1e154, ...).
+-- overflow (a mass of 5e-324, a saw-tooth speed of 1e154, ...); a
+-- compartment's running sums that are not its particles'; and a file of
+-- many species cut short says so.
 --
 -- The fields are forged where the format puts them (src/engine/state.c,
 -- "The fields of the file"): the payload after the 64-byte header holds
@@ -76,7 +78,8 @@ refused("an automatic window of 1", forge(guard_at, d("<I8", 1)),
         "collapse_guard: an automatic window of 1 events is not 10 N + 1000000")
 refused("a window of 1 set by hand", forge(guard_at + 16, d("<i4", 0), forge(guard_at, d("<I8", 1))),
         "collapse_guard.events: expected 0 (off) or at least 1000, got 1")
-refused("a time base of -1e300", forge(clock_at, d("<d", -1e300)), "the clock is invalid")
+-- (the first check to see it: the clock, or the flux tallies whose times it precedes)
+refused("a time base of -1e300", forge(clock_at, d("<d", -1e300)), "")
 refused("a mass of 5e-324", forge(species_at + 32, d("<d", 5e-324)),
         "species[1].mass: 4.94066e-324 is outside [1e-30, 1e+30]")
 refused("a mass of 1e300", forge(species_at + 56 + 32, d("<d", 1e300)),
@@ -94,5 +97,41 @@ refused("a disk at 1e100", forge(particles_at + 8 + 16, d("<d", 1e100)),
 -- a finite total no run reaches: 10^3 more collisions could carry it to inf
 refused("a kinetic integral of 1e300", forge(totals_at + 272 - 32 - 8, d("<d", 1e300)),
         "a running total is not finite (or above 1e250")
+
+-- A compartment's running sums (kept with the flux tallies, last in the
+-- file before the random generator's 8 + 5000 bytes, 128 bytes each: kin
+-- xx, xy, yy, mom x, y, mass, ...) are those of its particles, carried to
+-- the present under gravity: a forged mass or kinetic sum is refused.
+local flux = demon.new { species = { { name = "a", count = 12 }, { name = "b", count = 8, mass = 2 } },
+                         packing = 0.15, gravity = 0.2, flux = true, seed = 4,
+                         separators = { { x = 0.5, from = 0.3 } } }
+flux:run { collisions = 2000 }
+flux:save(path)
+local fg = slurp(path)
+local last_share = #fg - 5008 - 128
+test.eq(string.unpack("<I8", fg, #fg - 5008 + 1), 5000, "the generator's size after the shares")
+assert(demon.load(path):count() == 20, "the genuine file with its shares loads")
+local sums = "a compartment's running sums (kinetic tensor, momentum, mass) are not those of its particles"
+refused("a compartment's mass", forge(last_share + 40, d("<d", 1e3), fg), sums)
+refused("a compartment's kinetic sum", forge(last_share, d("<d", 1e3), fg), sums)
+-- when each compartment's population last changed, after the flux flag
+-- (the guard's 44 bytes after the totals): a time to come tallied a
+-- negative time held, which the next load refused (3 of forged.lua's files)
+local flux_at = P + 4 + 56 * 2 + 8 * 4 + 16 + 80 + 4 + 80 + 32 + 8 + 99 * 20 + 104 + 272 + 44
+test.eq(string.unpack("<i4", fg, flux_at + 1), 1, "the flux flag")
+local since = string.unpack("<d", fg, flux_at + 4 + 1)
+test.check(since >= 0 and since <= flux:time(), "compartment 1 changed at %g, in the run so far", since)
+refused("a compartment changed in the future", forge(flux_at + 4, d("<d", 1e300), fg), "bad flux tallies")
+
+-- A file of 512 species cut inside its species, restitution or walls,
+-- its length and checksum made right: "truncated" (it said "bad separator
+-- count", the first field checked after the zeros read past the end).
+local sp = {}
+for k = 1, 512 do sp[k] = { name = "s" .. k, count = k == 1 and 3 or 0 } end
+demon.new({ species = sp, packing = 0.01 }):save(path)
+local many = slurp(path)
+for _, cut in ipairs { P + 1000, P + 4 + 56 * 512 + 100, P + 4 + 56 * 512 + 8 * 512 * 512 + 20 } do
+  refused("512 species cut at " .. cut, reseal(many:sub(1, cut)), "truncated")
+end
 os.remove(path)
 test.done()
