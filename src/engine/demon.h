@@ -486,8 +486,8 @@ size_t dm_bytes_outside_budget(const dm_sim *s);
 
 /* ** The instruction set of the candidate search (search.c) *************
 ** The search tests a cell's candidates several at a time, with the widest
-** instructions the processor has: "avx512", "avx2" or the portable
-** "scalar".  Every path gives the same run to the last bit.  The path is
+** instructions the processor has: "avx512", "avx2", "sse2" (every
+** x86-64 has it) or the portable "scalar".  Every path gives the same run to the last bit.  The path is
 ** chosen once, at the first search, from the processor, unless the
 ** environment variable DEMON_SIMD names one; dm_simd_select forces one
 ** (DM_EINVAL if unknown or not on this processor), for every simulation

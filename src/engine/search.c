@@ -29,7 +29,8 @@
 ** search through it again in the rare case that the soonest contact of
 ** the first is one.
 **
-** Three versions of the one computation: portable C, AVX2 and AVX-512.
+** Four versions of the one computation: portable C, SSE2, AVX2 and
+** AVX-512.
 ** Each does the same operations in the same order — additions,
 ** multiplications, one square root and one division, all correctly
 ** rounded, and never a fused multiply-add (the engine is compiled with
@@ -333,6 +334,85 @@ AVX2 static ALWAYS_INLINE void least_reduce(probe *pr, least m) {
 SEARCH_LEAST(AVX2, flat_least_avx2, chunk_least_avx2, 0)
 SEARCH_LEAST(AVX2, falling_least_avx2, chunk_least_avx2, 1)
 
+/* ** SSE2: the four lanes of a chunk in two registers ********************
+** Every x86-64 processor has SSE2, so a processor without AVX2 still tests
+** two lanes at once: the running minimum above, operation for operation,
+** on each half of the chunk in turn.  SSE2 has no blend: a selection is
+** (m & a) | (~m & b). */
+#define SSE2 __attribute__((target("sse2")))
+
+typedef struct {
+  __m128d t[2], id[2];
+} least_halves;
+
+SSE2 static ALWAYS_INLINE __m128d pick_sse2(__m128d mask, __m128d a, __m128d b) {
+  return _mm_or_pd(_mm_and_pd(mask, a), _mm_andnot_pd(mask, b));
+}
+
+SSE2 static ALWAYS_INLINE void chunk_least_sse2(const chunk *c, const probe *pr, double sx,
+                                                double sy, least_halves *m, const int falling) {
+  const __m128d zero = _mm_setzero_pd();
+  const __m128d t0 = _mm_set1_pd(pr->t0), ax = _mm_set1_pd(pr->ax - sx),
+                ay = _mm_set1_pd(pr->ay - sy);
+  for (int h = 0; h < (c->n + 1) / 2; h++) {   /* the halves in use: the others are NaN */
+    __m128d x = _mm_load_pd(c->x + 2 * h), y = _mm_load_pd(c->y + 2 * h);
+    __m128d vxq = _mm_load_pd(c->vx + 2 * h), vyq = _mm_load_pd(c->vy + 2 * h);
+    __m128d rx = _mm_sub_pd(_mm_add_pd(x, _mm_mul_pd(vxq, t0)), ax);
+    __m128d ry, vy;
+    if (falling) {
+      __m128d fall = _mm_sub_pd(vyq, _mm_set1_pd(pr->half_gt));
+      ry = _mm_sub_pd(_mm_add_pd(y, _mm_mul_pd(fall, t0)), ay);
+      vy = _mm_sub_pd(_mm_sub_pd(vyq, _mm_set1_pd(pr->gt)), _mm_set1_pd(pr->avy));
+    } else {
+      ry = _mm_sub_pd(_mm_add_pd(y, _mm_mul_pd(vyq, t0)), ay);
+      vy = _mm_sub_pd(vyq, _mm_set1_pd(pr->avy));
+    }
+    __m128d vx = _mm_sub_pd(vxq, _mm_set1_pd(pr->avx));
+    __m128d rv = _mm_add_pd(_mm_mul_pd(rx, vx), _mm_mul_pd(ry, vy));
+    __m128d d = _mm_add_pd(_mm_set1_pd(pr->r), _mm_load_pd(c->r + 2 * h));
+    __m128d cc = _mm_sub_pd(_mm_add_pd(_mm_mul_pd(rx, rx), _mm_mul_pd(ry, ry)), _mm_mul_pd(d, d));
+    __m128d v2 = _mm_add_pd(_mm_mul_pd(vx, vx), _mm_mul_pd(vy, vy));
+    __m128d disc = _mm_sub_pd(_mm_mul_pd(rv, rv), _mm_mul_pd(v2, cc));
+    __m128d meets = _mm_and_pd(_mm_cmplt_pd(rv, zero), _mm_cmpge_pd(disc, zero));
+    __m128d root = _mm_div_pd(cc, _mm_sub_pd(_mm_sqrt_pd(disc), rv));
+    root = pick_sse2(_mm_cmple_pd(cc, zero), zero, root);                  /* touching */
+    __m128d t = pick_sse2(meets, root, _mm_set1_pd(NAN));
+    __m128d id = _mm_cvtepi32_pd(_mm_loadl_epi64((const __m128i *)(c->id + 2 * h)));
+    __m128d better = _mm_or_pd(_mm_cmplt_pd(t, m->t[h]),
+                               _mm_and_pd(_mm_cmpeq_pd(t, m->t[h]), _mm_cmplt_pd(id, m->id[h])));
+    m->t[h] = pick_sse2(better, t, m->t[h]);
+    m->id[h] = pick_sse2(better, id, m->id[h]);
+  }
+}
+
+/* The least (time, number) of the four lanes into the probe, as
+   least_reduce does it. */
+SSE2 static ALWAYS_INLINE void least_reduce_sse2(probe *pr, least_halves m) {
+  __m128d t = _mm_min_pd(m.t[0], m.t[1]);
+  t = _mm_min_pd(t, _mm_shuffle_pd(t, t, 1));
+  __m128d inf = _mm_set1_pd(INFINITY);
+  __m128d id = _mm_min_pd(pick_sse2(_mm_cmpeq_pd(m.t[0], t), m.id[0], inf),
+                          pick_sse2(_mm_cmpeq_pd(m.t[1], t), m.id[1], inf));
+  id = _mm_min_pd(id, _mm_shuffle_pd(id, id, 1));
+  pr->bound = _mm_cvtsd_f64(t);
+  pr->best = (int32_t)_mm_cvtsd_f64(id);
+}
+
+#define SEARCH_LEAST_SSE2(NAME, FALLING)                                                    \
+  SSE2 static void NAME(const dm_sim *s, probe *pr, const cell_set *cs) {                  \
+    const cellgrid *g = &s->cells;                                                          \
+    least_halves m;                                                                         \
+    m.t[0] = m.t[1] = _mm_set1_pd(pr->bound);                                               \
+    m.id[0] = m.id[1] = _mm_set1_pd(pr->best);                                              \
+    for (int k = 0; k < cs->n; k++)                                                         \
+      for (int32_t h = cs->cell[k]; h >= 0; h = g->chunks[h].next)                          \
+        chunk_least_sse2(&g->chunks[h], pr, cs->sx[k], cs->sy[k], &m, FALLING);             \
+    least_reduce_sse2(pr, m);                                                               \
+  }
+
+SEARCH_LEAST_SSE2(flat_least_sse2, 0)
+SEARCH_LEAST_SSE2(falling_least_sse2, 1)
+
 /* ** AVX-512: the same on 256-bit registers, with mask registers ********
 ** A chunk is four lanes, so the wider registers would be half empty; what
 ** AVX-512 brings is its masks: the comparisons give bits directly and the
@@ -371,6 +451,7 @@ static const search_path paths[] = {
 #if SEARCH_X86
   {"avx512", flat_avx512, falling_avx512, flat_least_avx512, falling_least_avx512},
   {"avx2", flat_avx2, falling_avx2, flat_least_avx2, falling_least_avx2},
+  {"sse2", flat_scalar, falling_scalar, flat_least_sse2, falling_least_sse2},
 #endif
   {"scalar", flat_scalar, falling_scalar, flat_least_scalar, falling_least_scalar},
 };
@@ -382,6 +463,7 @@ static int path_runs_here(int k) {
     return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
            __builtin_cpu_supports("avx512dq");
   if (!strcmp(paths[k].name, "avx2")) return __builtin_cpu_supports("avx2");
+  if (!strcmp(paths[k].name, "sse2")) return __builtin_cpu_supports("sse2");
 #endif
   (void)k;
   return 1;

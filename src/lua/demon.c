@@ -31,7 +31,7 @@ static int asymmetry_of(lua_State *L) {
 }
 
 /* demon.search_path(): the instruction set of the collision search
-   ("avx512", "avx2" or "scalar"; every one gives the same run), for a
+   ("avx512", "avx2", "sse2" or "scalar"; every one gives the same run), for a
    data file's header. */
 static int search_path(lua_State *L) {
   lua_pushstring(L, dm_simd_name());

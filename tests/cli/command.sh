@@ -8,7 +8,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.bash"
 expect() { expect_run out 20 "$@"; }
 
 expect "--version" 0 "^demon [0-9]+\.[0-9]+\.[0-9]+ \(commit ([0-9a-f]+(-dirty)?|unknown), Lua 5\.4" --version
-expect "--version names the search path" 0 ", search (avx512|avx2|scalar) of [a-z0-9 ]*scalar\)$" --version
+expect "--version names the search path" 0 ", search (avx512|avx2|sse2|scalar) of [a-z0-9 ]*scalar\)$" --version
 DEMON_SIMD=scalar expect "DEMON_SIMD forces the portable path" 0 "search scalar of" --version
 DEMON_SIMD=scalar expect "DEMON_SIMD forces it for scripts too" 0 "^scalar$" -e 'print(demon.search_path())'
 DEMON_SIMD=sse9 expect "DEMON_SIMD naming nothing is refused" 2 "" --version
