@@ -14,6 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "bounds.h"
+#include "util/budget.h"
 
 const char *bnd_scale(double x, int zero_ok, char why[DM_ERR_MAX]) {
   if (zero_ok && x == 0) return NULL;
@@ -51,7 +52,7 @@ static dm_status check_names(dm_sim *s) {
     if (!s->species[k].name[0] || memchr(s->species[k].name, 0, DM_NAME_MAX) == NULL)
       return sim_fail(s, DM_EINVAL, "species[%d].name: expected a name of 1 to %d bytes", k + 1,
                       DM_NAME_MAX - 1);
-  const dm_species **by = malloc((size_t)ns * sizeof *by);
+  const dm_species **by = util_alloc((size_t)ns, sizeof *by);
   if (!by) return sim_fail(s, DM_ENOMEM, "out of memory");
   for (int k = 0; k < ns; k++) by[k] = &s->species[k];
   qsort(by, (size_t)ns, sizeof *by, by_name);
@@ -63,7 +64,7 @@ static dm_status check_names(dm_sim *s) {
       st = sim_fail(s, DM_EINVAL, "species[%ld].name: '%s' is already the name of species[%ld]",
                     b + 1, s->species[b].name, a + 1);
     }
-  free(by);
+  util_free(by);
   return st;
 }
 

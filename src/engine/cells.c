@@ -240,7 +240,7 @@ int cell_better_grid(const dm_sim *s, int *nx, int *ny) {
 /* The n + 1 edges of n cells of width w along a side of `length`
    (see cellgrid). */
 static double *edges_along(int n, double w, double length, int periodic) {
-  double *e = malloc((size_t)(n + 1) * sizeof *e);
+  double *e = util_alloc((size_t)n + 1, sizeof *e);
   if (!e) return NULL;
   for (int k = 0; k < n; k++) e[k] = k * w;
   e[n] = length;
@@ -263,13 +263,13 @@ static long pool_size_for(long ncell, long beyond) { return ncell + beyond + bey
    the cells of the plans.  -1 out of memory (for the count). */
 static long pool_needed(const dm_sim *s, const cellgrid *g, int by_plan) {
   long ncell = (long)g->nx * g->ny, beyond = 0;
-  int32_t *count = calloc((size_t)ncell, sizeof *count);
+  int32_t *count = util_alloc((size_t)ncell, sizeof *count);
   if (!count) return -1;
   for (long i = 0; i < s->n; i++)
     count[by_plan ? plan_cell(g, &s->p[i]) : cell_of(g, s->b[i].x, s->b[i].y)]++;
   for (long c = 0; c < ncell; c++)
     if (count[c] > LANES) beyond += (count[c] + LANES - 1) / LANES - 1;
-  free(count);
+  util_free(count);
   return pool_size_for(ncell, beyond);
 }
 
@@ -332,8 +332,8 @@ static int grid_install(dm_sim *s, int nx, int ny, double wx, double wy, long nc
   double *yedge = edges_along(ny, wy, s->height, g->periodic_y);
   if (!chunks || !xedge || !yedge) {
     if (chunks && !keep) grid_block_free(chunks, (size_t)ncap * sizeof *chunks);
-    free(xedge);
-    free(yedge);
+    util_free(xedge);
+    util_free(yedge);
     return -1;
   }
   if (keep) {
@@ -403,8 +403,8 @@ static int32_t pool_take(cellgrid *g) {
 
 void cell_free(cellgrid *g) {
   grid_block_free(g->chunks, (size_t)g->ncap * sizeof(chunk));
-  free(g->xedge);
-  free(g->yedge);
+  util_free(g->xedge);
+  util_free(g->yedge);
   g->chunks = NULL;
   g->ncap = 0;
   g->nhome = 0;

@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "sim.h"
+#include "util/budget.h"
 
 static dm_status apply(dm_sim *s, unsigned what, const dm_change *c) {
   switch (what) {
@@ -92,6 +93,6 @@ dm_status dm_set(dm_sim *s, const dm_change *c, unsigned *refused) {
     *refused = 0;
     st = sim_fail(s, DM_ENOMEM, "out of memory (putting back the state after: %s)", why);
   }
-  free(image);
+  util_free(image);
   return st;
 }

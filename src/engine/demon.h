@@ -477,12 +477,10 @@ dm_sim *dm_load(const char *path, char *err, size_t errlen);
 const char *dm_status_string(dm_status st);
 const char *dm_version(void);   /* "0.1.0": CMake's project() version */
 size_t dm_bytes_per_particle(const dm_sim *s);
-/* The memory budget (util/budget.h): every table and particle array of
-   the engine is taken from it before it is allocated (an allocation
-   that does not fit fails as DM_ENOMEM), the calendar's buckets too, but
-   the cell grid's edges, whose bytes this says (for the caller to
-   charge). */
-size_t dm_bytes_outside_budget(const dm_sim *s);
+/* The memory budget (util/budget.h): every block the engine allocates —
+   its tables, particle arrays, cells, calendar, generator, scratch and
+   state images — is taken from it before it is made (an allocation that
+   does not fit fails as DM_ENOMEM). */
 
 /* ** The instruction set of the candidate search (search.c) *************
 ** The search tests a cell's candidates several at a time, with the widest

@@ -22,6 +22,7 @@
 */
 #include <stdlib.h>
 #include "sim.h"
+#include "util/budget.h"
 
 /* Is the contact of a and b, dt after a's clock, through a separator? */
 int ev_blocked(const dm_sim *s, const body *a, const body *b, double sx, double sy, double dt) {
@@ -435,10 +436,10 @@ static void regrid_if_it_pays(dm_sim *s) {
   unsigned char *col = gates_columns_for(s, nx);
   if (!col) return;
   if (cell_resize(s, nx, ny)) {
-    free(col);
+    util_free(col);
     return;
   }
-  free(s->gate_col);
+  util_free(s->gate_col);
   s->gate_col = col;
   for (long i = 0; i < s->n; i++) predict_plan(s, (int32_t)i);
 }

@@ -226,7 +226,7 @@ static void mark_gate_columns(const dm_sim *s, unsigned char *col, int nx, doubl
 /* The gate columns of another grid, nx columns across (NULL if out of
    memory), for the caller to install with the grid. */
 unsigned char *gates_columns_for(const dm_sim *s, int nx) {
-  unsigned char *col = calloc((size_t)nx, 1);
+  unsigned char *col = util_alloc((size_t)nx, 1);
   if (col) mark_gate_columns(s, col, nx, s->width / nx);
   return col;
 }
@@ -239,7 +239,7 @@ unsigned char *gates_columns_for(const dm_sim *s, int nx) {
 int gates_rebuild(dm_sim *s, int keep_comps) {
   int nc = dm_ncompartments(s), ns = s->nspecies;
   gates_release(s);
-  s->gate_col = calloc((size_t)s->cells.nx, 1);
+  s->gate_col = util_alloc((size_t)s->cells.nx, 1);
   s->gate_x = util_alloc((size_t)(s->nsep + 1), sizeof *s->gate_x);
   s->comp_count = util_alloc((size_t)nc * ns, sizeof *s->comp_count);
   s->comp_total = util_alloc((size_t)nc, sizeof *s->comp_total);
@@ -270,7 +270,7 @@ int gates_rebuild(dm_sim *s, int keep_comps) {
 
 /* Everything a rebuild makes anew (the shares are kept: shares_fit). */
 static void gates_release(dm_sim *s) {
-  free(s->gate_col);
+  util_free(s->gate_col);
   util_free(s->gate_x);
   util_free(s->comp_count);
   util_free(s->comp_total);

@@ -15,6 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "sim.h"
+#include "util/budget.h"
 
 #define PLACE_TRIES 2000        /* random tries per disk before giving up */
 #define RANDOM_UP_TO 0.40       /* packing beyond which we go to the lattice */
@@ -111,8 +112,8 @@ static dm_status lattice(dm_sim *s, long first, long count, int compartment) {
     if (nx * ny < count) continue;
     if (nx * ny > cap) {
       cap = nx * ny;
-      double *grown = realloc(site, (size_t)cap * 2 * sizeof *site);
-      if (!grown) { free(site); return sim_fail(s, DM_ENOMEM, "out of memory"); }
+      double *grown = util_realloc(site, (size_t)cap * 2, sizeof *site);
+      if (!grown) { util_free(site); return sim_fail(s, DM_ENOMEM, "out of memory"); }
       site = grown;
     }
     nsite = 0;
@@ -133,7 +134,7 @@ static dm_status lattice(dm_sim *s, long first, long count, int compartment) {
     if (nsite >= count) break;
   }
   if (nsite < count) {
-    free(site);
+    util_free(site);
     return sim_fail(s, DM_EPLACE,
                     "cannot place %ld disks without overlap: the box is too small or too full",
                     count);
@@ -148,7 +149,7 @@ static dm_status lattice(dm_sim *s, long first, long count, int compartment) {
     site[2 * pick + 1] = ty;
     put(s, first + k, site[2 * k], site[2 * k + 1]);
   }
-  free(site);
+  util_free(site);
   return DM_OK;
 }
 

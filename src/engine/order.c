@@ -25,6 +25,7 @@
 */
 #include <stdlib.h>
 #include "sim.h"
+#include "util/budget.h"
 
 /* The bits of v spread to the even places: b15 ... b1 b0 becomes
    0 b15 ... 0 b1 0 b0. */
@@ -85,13 +86,13 @@ static void permute_records(dm_sim *s, int32_t *old_of) {
 int order_particles(dm_sim *s) {
   long n = s->n;
   if (n < 2) return 0;
-  uint64_t *key = malloc((size_t)n * sizeof *key);
-  int32_t *old_of = malloc((size_t)n * sizeof *old_of);
-  int32_t *new_of = malloc((size_t)n * sizeof *new_of);
+  uint64_t *key = util_alloc((size_t)n, sizeof *key);
+  int32_t *old_of = util_alloc((size_t)n, sizeof *old_of);
+  int32_t *new_of = util_alloc((size_t)n, sizeof *new_of);
   if (!key || !old_of || !new_of) {
-    free(key);
-    free(old_of);
-    free(new_of);
+    util_free(key);
+    util_free(old_of);
+    util_free(new_of);
     return -1;
   }
   for (long i = 0; i < n; i++)
@@ -101,10 +102,10 @@ int order_particles(dm_sim *s) {
     old_of[k] = (int32_t)(key[k] & 0xffffffffu);
     new_of[old_of[k]] = (int32_t)k;
   }
-  free(key);
+  util_free(key);
   rename_references(s, new_of);
   permute_records(s, old_of);
-  free(old_of);
-  free(new_of);
+  util_free(old_of);
+  util_free(new_of);
   return 0;
 }

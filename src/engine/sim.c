@@ -141,7 +141,7 @@ static dm_status build(dm_sim *s, const dm_config *cfg) {
   if (cfg->nseparators < 0 || (cfg->nseparators > 0 && !cfg->separators))
     return sim_fail(s, DM_EINVAL, "separators: bad list");
   if ((st = geo_set_separators(s, cfg->nseparators, cfg->separators))) return st;
-  if (!(s->rng = gsl_rng_alloc(gsl_rng_mt19937))) return sim_fail(s, DM_ENOMEM, "out of memory");
+  if (!(s->rng = sim_rng_new())) return sim_fail(s, DM_ENOMEM, "out of memory");
   gsl_rng_set(s->rng, cfg->seed);
 
   long n = 0;
@@ -171,7 +171,7 @@ static dm_status build(dm_sim *s, const dm_config *cfg) {
 }
 
 dm_sim *dm_new(const dm_config *cfg, char *err, size_t errlen) {
-  dm_sim *s = calloc(1, sizeof *s);
+  dm_sim *s = util_alloc(1, sizeof *s);
   if (!s) {
     if (errlen) snprintf(err, errlen, "out of memory");
     return NULL;
@@ -185,6 +185,24 @@ dm_sim *dm_new(const dm_config *cfg, char *err, size_t errlen) {
   return s;
 }
 
+/* The generator is GSL's own allocation: its bytes (the handle and the
+   Mersenne twister's state) are taken from the budget around it, as
+   util_alloc would. */
+static size_t rng_bytes(void) { return sizeof(gsl_rng) + gsl_rng_mt19937->size; }
+
+gsl_rng *sim_rng_new(void) {
+  if (!util_budget_take(rng_bytes())) return NULL;
+  gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+  if (!r) util_budget_give(rng_bytes());
+  return r;
+}
+
+void sim_rng_free(gsl_rng *r) {
+  if (!r) return;
+  gsl_rng_free(r);
+  util_budget_give(rng_bytes());
+}
+
 void dm_free(dm_sim *s) {
   if (!s) return;
   util_free(s->species);
@@ -196,8 +214,8 @@ void dm_free(dm_sim *s) {
   cal_free(&s->cal);
   cell_free(&s->cells);
   gates_free(s);
-  if (s->rng) gsl_rng_free(s->rng);
-  free(s);
+  sim_rng_free(s->rng);
+  util_free(s);
 }
 
 /* ** Changes between runs ************************************************ */
@@ -243,7 +261,7 @@ dm_status dm_remove(dm_sim *s, int species, int compartment, long count, long *r
     return sim_fail(s, DM_EINVAL, "remove: no compartment %d (there are %d)", compartment + 1,
                     dm_ncompartments(s));
   ev_sync_all(s);
-  long *match = malloc((size_t)(s->n > 0 ? s->n : 1) * sizeof *match);
+  long *match = util_alloc((size_t)(s->n > 0 ? s->n : 1), sizeof *match);
   if (!match) return sim_fail(s, DM_ENOMEM, "out of memory");
   long nm = 0;
   for (long i = 0; i < s->n; i++)
@@ -259,7 +277,7 @@ dm_status dm_remove(dm_sim *s, int species, int compartment, long count, long *r
     match[pick] = t;
   }
   for (long k = 0; k < take; k++) s->b[match[k]].mark = 1;
-  free(match);
+  util_free(match);
   long w = 0;
   for (long i = 0; i < s->n; i++) {
     if (s->b[i].mark) {
@@ -383,11 +401,4 @@ size_t dm_bytes_per_particle(const dm_sim *s) {
   return s->n ? per * (size_t)s->cap / (size_t)s->n + grid / (size_t)s->n : per;
 }
 
-/* cells.c allocates the edges with plain malloc (its heads and chunks,
-   and the calendar's buckets, are taken from the budget). */
-size_t dm_bytes_outside_budget(const dm_sim *s) {
-  const cellgrid *g = &s->cells;
-  size_t bytes = 0;
-  if (g->xedge) bytes += ((size_t)g->nx + (size_t)g->ny + 2) * sizeof(double);
-  return bytes;
-}
+

@@ -325,6 +325,10 @@ double flight_up_to(double y, double vy, double g, double Y);
 void *state_image(const dm_sim *s, size_t *len);
 dm_sim *state_from_image(const void *image, size_t len);
 
+/* the generator, its bytes taken from the memory budget (sim.c) */
+gsl_rng *sim_rng_new(void);
+void sim_rng_free(gsl_rng *r);
+
 /* errors (sim.c) */
 dm_status sim_fail(dm_sim *s, dm_status st, const char *fmt, ...)
 #if defined(__GNUC__)

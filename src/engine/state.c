@@ -63,7 +63,7 @@ static void put(writer *w, const void *p, size_t n) {
   if (w->len + n > w->cap) {
     size_t cap = w->cap ? w->cap : 4096;
     while (cap < w->len + n) cap *= 2;
-    unsigned char *d = realloc(w->data, cap);
+    unsigned char *d = util_realloc(w->data, cap, 1);
     if (!d) {
       w->failed = 1;
       return;
@@ -282,14 +282,14 @@ static void put_particles(writer *w, const dm_sim *s) {
     put_body(w, &s->b[i]);
     put_plan(w, &s->cells, &s->p[i]);
   }
-  int32_t *order = malloc((size_t)(s->n > 0 ? s->n : 1) * sizeof *order);
+  int32_t *order = util_alloc((size_t)(s->n > 0 ? s->n : 1), sizeof *order);
   if (!order) {
     w->failed = 1;
     return;
   }
   cell_order(s, order);
   put(w, order, (size_t)s->n * sizeof *order);
-  free(order);
+  util_free(order);
 }
 
 /* A name's bytes past its end are written as zeros: they are whatever the
@@ -408,13 +408,13 @@ dm_status dm_save(const dm_sim *s, const char *path, char *err, size_t errlen) {
   writer w = {0};
   put_state(&w, s);
   if (w.failed) {
-    free(w.data);
+    util_free(w.data);
     return fail(err, errlen, DM_ENOMEM, "%s: %s", path, "out of memory");
   }
   unsigned char head[HEADER_SIZE];
   put_header(head, w.len, checksum(w.data, w.len));
   dm_status st = write_atomically(path, head, w.data, w.len, err, errlen);
-  free(w.data);
+  util_free(w.data);
   return st;
 }
 
@@ -427,14 +427,14 @@ static unsigned char *slurp(const char *path, size_t *len, char *err, size_t err
     return NULL;
   }
   size_t cap = 1 << 16, n = 0;
-  unsigned char *buf = malloc(cap);
+  unsigned char *buf = util_alloc(cap, 1);
   for (;;) {
     if (!buf) break;
     n += fread(buf + n, 1, cap - n, f);
     if (n < cap) break;
-    unsigned char *grown = cap < ((size_t)1 << 40) ? realloc(buf, cap * 2) : NULL;
+    unsigned char *grown = cap < ((size_t)1 << 40) ? util_realloc(buf, cap * 2, 1) : NULL;
     if (!grown) {
-      free(buf);
+      util_free(buf);
       buf = NULL;
       break;
     }
@@ -444,7 +444,7 @@ static unsigned char *slurp(const char *path, size_t *len, char *err, size_t err
   int bad = ferror(f);
   fclose(f);
   if (!buf || bad) {
-    free(buf);
+    util_free(buf);
     fail(err, errlen, DM_EIO, "cannot read %s: %s", path, bad ? "read error (is it a folder?)"
                                                              : "out of memory");
     return NULL;
@@ -552,7 +552,7 @@ static double add_terms(const dm_sim *s, long i, double q[TERMS]) {
 static const char *shares_invalid(const dm_sim *s, double tol_kin, double tol_mom, double tol_mass) {
   if (!s->flux_on || s->nshares == 0) return NULL;
   size_t nq = (size_t)s->nshares * (size_t)s->nspecies;
-  double *sum = calloc(nq * TERMS, sizeof *sum);
+  double *sum = util_alloc(nq * TERMS, sizeof *sum);
   if (!sum) return "out of memory";
   for (long i = 0; i < s->n; i++)
     if (s->p[i].comp >= 0 && s->p[i].comp < s->nshares)           /* checked elsewhere */
@@ -568,7 +568,7 @@ static const char *shares_invalid(const dm_sim *s, double tol_kin, double tol_mo
       why = "a compartment's running sums (kinetic tensor, momentum, mass) are not those of its "
             "particles";
   }
-  free(sum);
+  util_free(sum);
   return why;
 }
 
@@ -669,7 +669,7 @@ static const char *check_state(dm_sim *s) {
 /* File the particles in their cells in the saved order, once it is known
    to list each particle exactly once, cell by cell. */
 static const char *restore_cells(dm_sim *s, const int32_t *order) {
-  unsigned char *seen = calloc((size_t)(s->n > 0 ? s->n : 1), 1);
+  unsigned char *seen = util_alloc((size_t)(s->n > 0 ? s->n : 1), 1);
   if (!seen) return "out of memory";
   const char *why = NULL;
   for (long k = 0; k < s->n && !why; k++) {
@@ -679,7 +679,7 @@ static const char *restore_cells(dm_sim *s, const int32_t *order) {
       why = "a cell list is broken";
     else seen[j] = 1;
   }
-  free(seen);
+  util_free(seen);
   if (!why && cell_restore(s, order)) why = "out of memory";
   return why;
 }
@@ -713,11 +713,11 @@ static const char *get_particles(reader *r, dm_sim *s, size_t ncell) {
     if (cell < 0 || (size_t)cell >= ncell) return "a particle's plan is invalid";
     plan_set_cell(&s->cells, p, cell);
   }
-  int32_t *order = malloc((size_t)(n > 0 ? n : 1) * sizeof *order);
+  int32_t *order = util_alloc((size_t)(n > 0 ? n : 1), sizeof *order);
   if (!order) return "out of memory";
   get(r, order, (size_t)n * sizeof *order);
   const char *why = r->failed ? "truncated" : restore_cells(s, order);
-  free(order);
+  util_free(order);
   return why;
 }
 
@@ -743,7 +743,7 @@ _Static_assert(sizeof(body_v1) == 64 && sizeof(plan_v1) == 48,
 
 static const char *get_particles_v1(reader *r, dm_sim *s, size_t ncell) {
   if (ncell * sizeof(int32_t) > r->len - r->pos) return "truncated";
-  int32_t *head = malloc(ncell * sizeof *head);
+  int32_t *head = util_alloc(ncell, sizeof *head);
   if (!head) return "out of memory";
   get(r, head, ncell * sizeof *head);
   long n = (long)get_i64(r);
@@ -756,9 +756,9 @@ static const char *get_particles_v1(reader *r, dm_sim *s, size_t ncell) {
   else if ((why = grid_within_cap(s, n)) != NULL) {}
   else if (body_reserve(s, n > 0 ? n : 1) ||
            cell_alloc(s) ||
-           !(b = malloc((size_t)(n > 0 ? n : 1) * sizeof *b)) ||
-           !(p = malloc((size_t)(n > 0 ? n : 1) * sizeof *p)) ||
-           !(order = malloc((size_t)(n > 0 ? n : 1) * sizeof *order)))
+           !(b = util_alloc((size_t)(n > 0 ? n : 1), sizeof *b)) ||
+           !(p = util_alloc((size_t)(n > 0 ? n : 1), sizeof *p)) ||
+           !(order = util_alloc((size_t)(n > 0 ? n : 1), sizeof *order)))
     why = "out of memory";
   if (!why) {
     s->n = n;
@@ -784,10 +784,10 @@ static const char *get_particles_v1(reader *r, dm_sim *s, size_t ncell) {
     if (!why && k != n) why = "a cell list is broken";
     if (!why) why = restore_cells(s, order);
   }
-  free(head);
-  free(b);
-  free(p);
-  free(order);
+  util_free(head);
+  util_free(b);
+  util_free(p);
+  util_free(order);
   return why;
 }
 
@@ -830,7 +830,7 @@ static void get_guard(reader *r, collapse_guard *o, uint32_t version, const dm_t
 
 /* The count of each species is that of its particles. */
 static const char *species_counts_ok(const dm_sim *s) {
-  long *n = calloc((size_t)s->nspecies, sizeof *n);
+  long *n = util_alloc((size_t)s->nspecies, sizeof *n);
   if (!n) return "out of memory";
   const char *why = NULL;
   for (long i = 0; i < s->n && !why; i++)
@@ -838,7 +838,7 @@ static const char *species_counts_ok(const dm_sim *s) {
     else n[s->b[i].species]++;
   for (int k = 0; k < s->nspecies && !why; k++)
     if (s->species[k].count != n[k]) why = "a species count does not match its particles";
-  free(n);
+  util_free(n);
   return why;
 }
 
@@ -976,7 +976,7 @@ static const char *get_state(reader *r, dm_sim *s, uint32_t version) {
   if (why) return why;
   uint64_t rng_size = get_u64(r);
   if (r->failed) return "truncated";
-  if (!(s->rng = gsl_rng_alloc(gsl_rng_mt19937))) return "out of memory";
+  if (!(s->rng = sim_rng_new())) return "out of memory";
   if (rng_size != gsl_rng_size(s->rng)) return "bad random generator state";
   get(r, gsl_rng_state(s->rng), rng_size);
   if (r->failed) return "truncated";
@@ -1004,7 +1004,7 @@ static void derive(dm_sim *s) {
    written into the sim, is copied to buf[DM_ERR_MAX] before it is freed). */
 static dm_sim *from_payload(const unsigned char *data, size_t len, uint32_t format,
                             const char **why, char *buf) {
-  dm_sim *s = calloc(1, sizeof *s);
+  dm_sim *s = util_alloc(1, sizeof *s);
   *why = s ? NULL : "out of memory";
   if (s && cal_init(&s->cal, 0)) *why = "out of memory";
   if (!*why) {
@@ -1033,13 +1033,13 @@ dm_sim *dm_load(const char *path, char *err, size_t errlen) {
   if (!data) return NULL;
   uint32_t format;
   if (check_header(data, len, path, &format, err, errlen) != DM_OK) {
-    free(data);
+    util_free(data);
     return NULL;
   }
   const char *why;
   char buf[DM_ERR_MAX];
   dm_sim *s = from_payload(data + HEADER_SIZE, len - HEADER_SIZE, format, &why, buf);
-  free(data);
+  util_free(data);
   if (!s) fail(err, errlen, DM_EFORMAT, "%s: %s", path, why);
   return s;
 }
@@ -1053,11 +1053,11 @@ void *state_image(const dm_sim *s, size_t *len) {
   writer w = {0};
   put_state(&w, s);
   if (w.failed) {
-    free(w.data);
+    util_free(w.data);
     return NULL;
   }
   *len = w.len;
-  return w.data ? w.data : malloc(1);
+  return w.data ? w.data : util_alloc(1, 1);
 }
 
 dm_sim *state_from_image(const void *image, size_t len) {

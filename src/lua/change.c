@@ -37,7 +37,6 @@ int dl_add(lua_State *L) {
     dl_memory_check(L, &p, count);
     dm_status st = dm_add(s, species, count, compartment, T);
     if (st != DM_OK) return dl_engine_error(L, &p, dm_error(s), st);
-    dl_memory_charge(L, luaL_checkudata(L, 1, DEMON_SIM), &p);
   }
   lua_pushinteger(L, count);
   return 1;

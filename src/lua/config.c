@@ -298,14 +298,12 @@ int dl_new(lua_State *L) {
     const char *why = dl_memory_why(L);
     return dl_error(L, &p, "%s", why ? why : err[0] ? err : "the engine refused");
   }
-  dl_memory_charge(L, box, &p);
   dl_account(L, box->sim);
   if (dl_field(L, 1, "flux") != LUA_TNIL) {
     dl_place q = dl_key(&p, "flux");
     if (!lua_isboolean(L, -1)) return dl_expected(L, &q, -1, "true or false");
     if (lua_toboolean(L, -1) && dm_flux_enable(box->sim, 1) != DM_OK)
       return dl_engine_error(L, &q, dm_error(box->sim), DM_ENOMEM);
-    dl_memory_charge(L, box, &q);                /* the tallies */
   }
   lua_pop(L, 1);
   if (tc > 0) {

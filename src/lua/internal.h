@@ -105,7 +105,6 @@ int dl_optcompartment(lua_State *L, int t, const char *key, const dl_place *p,
 
 typedef struct {
   dm_sim *sim;               /* NULL once closed */
-  size_t charged;            /* the engine's bytes counted against --max-memory */
 } dl_box;
 
 dl_box *dl_newbox(lua_State *L);          /* push a closed box */
@@ -119,13 +118,9 @@ int dl_engine_error(lua_State *L, const dl_place *p, const char *msg, dm_status 
 
 /* ** The memory cap (limits.c) ******************************************
 ** No-ops without one.  dl_memory_check raises, in p's words, if
-** `particles` more would not fit; dl_memory_charge counts the engine's
-** memory behind box->sim now (after it grew or shrank) and, if that is
-** over the cap, frees the sim and raises; dl_memory_release uncounts it
-** (the sim is being freed). */
+** `particles` more would not fit.  Every block the engine allocates is
+** taken from the same budget before it is made (util/budget.h). */
 void dl_memory_check(lua_State *L, const dl_place *p, long particles);
-void dl_memory_charge(lua_State *L, dl_box *box, const dl_place *p);
-void dl_memory_release(lua_State *L, dl_box *box);
 /* The reason the budget (util/budget.h) last refused an allocation, if
    not yet reported (then NULL until the next refusal). */
 const char *dl_memory_why(lua_State *L);

@@ -14,12 +14,9 @@
 **     (util/budget.h), which this file installs: each is taken from the
 **     budget before it is allocated, and an allocation that does not fit
 **     fails as out of memory, which the binding reports with the reason
-**     (dl_memory_why) and exit status 3;
-**   - the one table of a sim that src/engine/cells.c still allocates
-**     with plain malloc (the cell grid's edges, two doubles a row and a
-**     column): charged after the engine made it (dm_bytes_outside_budget),
-**     until that file uses util_alloc too (its cells' chunks and the
-**     calendar's buckets are taken from the budget first).
+**     (dl_memory_why) and exit status 3 — the engine's cells, calendar,
+**     generator, scratch and state images included (the engine calls no
+**     other allocator: tests/cli/one_budget.sh).
 ** Before the engine places particles, demon.new and sim:add refuse a
 ** count that cannot fit at the per-particle estimate of
 ** docs/performance.md, with a message that says how many particles.
@@ -141,8 +138,6 @@ const char *demon_memory_size(char buf[32], double bytes) {
   return buf;
 }
 
-static size_t engine_bytes(const dm_sim *s) { return s ? dm_bytes_outside_budget(s) : 0; }
-
 /* Refuse, in p's words: the message is also what demon_memory_refusal
    looks for. */
 static int refuse(lua_State *L, memory_cap *c, const dl_place *p, long particles, double need) {
@@ -165,29 +160,3 @@ void dl_memory_check(lua_State *L, const dl_place *p, long particles) {
   if (need > room) refuse(L, c, p, particles, need);
 }
 
-void dl_memory_charge(lua_State *L, dl_box *box, const dl_place *p) {
-  memory_cap *c = cap_of(L);
-  size_t now = engine_bytes(box->sim);
-  if (c == NULL) {
-    box->charged = now;
-    return;
-  }
-  c->used -= box->charged;
-  box->charged = 0;
-  if (now <= c->limit && c->used <= c->limit - now) {
-    c->used += now;
-    box->charged = now;
-    return;
-  }
-  long n = dm_count(box->sim);
-  dm_fields_attach(box->sim, NULL);
-  dm_free(box->sim);                             /* a sim over the budget is no sim */
-  box->sim = NULL;
-  refuse(L, c, p, n, (double)now);
-}
-
-void dl_memory_release(lua_State *L, dl_box *box) {
-  memory_cap *c = cap_of(L);
-  if (c) c->used -= box->charged;
-  box->charged = 0;
-}

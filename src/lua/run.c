@@ -136,8 +136,6 @@ static void resumed(void *ud) {
   lua_State *L = ud;
   dl_box *box = luaL_checkudata(L, SIM, DEMON_SIM);
   dl_account(L, box->sim);
-  dl_place p = dl_place_of("sim:run");
-  dl_memory_charge(L, box, &p);
 }
 
 /* A signal's grace waits for the files of a checkpoint. */

@@ -14,7 +14,6 @@
 dl_box *dl_newbox(lua_State *L) {
   dl_box *box = lua_newuserdatauv(L, sizeof *box, 0);
   box->sim = NULL;
-  box->charged = 0;
   luaL_setmetatable(L, DEMON_SIM);
   return box;
 }
@@ -82,7 +81,6 @@ static int sim_close(lua_State *L) {
     dm_fields_attach(box->sim, NULL);   /* the fields live on, detached */
     dm_free(box->sim);
     box->sim = NULL;
-    dl_memory_release(L, box);
   }
   return 0;
 }

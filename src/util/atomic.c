@@ -4,6 +4,7 @@
 */
 #define _POSIX_C_SOURCE 200809L  /* mkstemp, fdopen, fsync, fchmod */
 #include "atomic.h"
+#include "budget.h"
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
@@ -31,8 +32,8 @@ static void give_new_file_mode(int fd) {
 }
 
 static void forget(util_atomic *a) {
-  free(a->path);
-  free(a->tmp);
+  util_free(a->path);
+  util_free(a->tmp);
   a->path = a->tmp = NULL;
   a->f = NULL;
 }
@@ -41,8 +42,8 @@ int util_atomic_open(util_atomic *a, const char *path, char *err, size_t errlen)
   size_t n = strlen(path);
   a->f = NULL;
   a->error = 0;
-  a->path = malloc(n + 1);
-  a->tmp = malloc(n + sizeof ".tmp.XXXXXX");
+  a->path = util_alloc(n + 1, 1);
+  a->tmp = util_alloc(n + sizeof ".tmp.XXXXXX", 1);
   if (!a->path || !a->tmp) {
     forget(a);
     return say(err, errlen, ENOMEM, path);

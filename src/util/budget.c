@@ -47,3 +47,19 @@ void util_free(void *p) {
   util_budget_give(h->bytes);
   free(h);
 }
+
+void *util_realloc(void *p, size_t n, size_t size) {
+  if (p == NULL) return util_alloc(n, size);
+  if (size && n > (SIZE_MAX - sizeof(header)) / size) return NULL;
+  header *h = (header *)p - 1;
+  size_t old = h->bytes, bytes = n * size + sizeof(header);
+  if (bytes > old && !util_budget_take(bytes - old)) return NULL;
+  header *grown = realloc(h, bytes);
+  if (grown == NULL) {
+    if (bytes > old) util_budget_give(bytes - old);
+    return NULL;
+  }
+  if (bytes < old) util_budget_give(old - bytes);
+  grown->bytes = bytes;
+  return grown + 1;
+}

@@ -3,8 +3,10 @@
 ** budget.h — the one memory budget of the process (demon --max-memory).
 **
 ** Every block whose size a script decides — the engine's particle
-** arrays and tables, the analysis' matrices, the binding's histograms —
-** is taken from the budget before it is allocated, and given back when
+** arrays and tables, its cells, scratch and state images, the analysis'
+** matrices, the binding's histograms — is taken from the budget before
+** it is allocated (tests/cli/one_budget.sh: the engine calls no other
+** allocator), and given back when
 ** it is freed.  Whoever sets the cap (src/lua/limits.c) installs the
 ** two functions; without them every request is granted.  The Lua state's
 ** own blocks are counted by the same cap, through Lua's allocator.
@@ -33,5 +35,9 @@ void util_budget_give(size_t bytes);
    overflows, the budget refuses, or the system has no memory. */
 void *util_alloc(size_t n, size_t size);
 void util_free(void *p);
+/* A block from util_alloc grown or shrunk to n * size bytes (what it
+   gains taken from the budget first; the new bytes not zeroed), or a new
+   one for NULL; NULL, the block untouched, when refused. */
+void *util_realloc(void *p, size_t n, size_t size);
 
 #endif

@@ -11,10 +11,13 @@
 ** list's head, 4 bytes each, plus util_alloc's header (at most 64 bytes:
 ** a size and malloc's alignment); freeing it gives every byte back.  Under
 ** a budget with no room left, growing the buckets is refused (-1) and the
-** calendar goes on as it was.  A whole sim holds outside the budget only
-** its cell grid's edges (dm_bytes_outside_budget), and gives back all it
-** took when freed.
+** calendar goes on as it was.  A whole sim takes from the budget at
+** least its struct, particles, cells and their edges, buckets and
+** generator, and gives back all it took when freed; a change whose image
+** of the state (to put back on failure) does not fit is refused as out of
+** memory and leaves the sim as it was (the image was plain malloc before).
 */
+#include <string.h>
 #include "check.h"
 #include "sim.h"
 #include "util/budget.h"
@@ -59,16 +62,34 @@ int main(void) {
   cal_free(&c);
   CHECK(live == 0, "a freed calendar gives back every byte (%zu left)", live);
 
-  /* A whole sim: only the grid's edges (cells.c) are outside the budget. */
+  /* A whole sim takes from the budget all it holds, and gives it back. */
   check_setup u;
   check_setup_gas(&u, 3000, 0.2, 1);
   dm_sim *s = check_make(&u);
   CHECK(s != NULL, "a sim of 3000 disks");
   if (s) {
     size_t edges = ((size_t)s->cells.nx + (size_t)s->cells.ny + 2) * sizeof(double);
-    CHECK(dm_bytes_outside_budget(s) == edges, "outside the budget: %zu bytes, expected the edges' %zu",
-          dm_bytes_outside_budget(s), edges);
-    CHECK(live >= ((size_t)s->cal.nbucket + 1) * sizeof(int32_t), "the buckets are in the budget");
+    size_t least = sizeof *s + (size_t)s->cap * (sizeof(body) + sizeof(plan)) +
+                   (size_t)s->cells.ncap * sizeof(chunk) + ((size_t)s->cal.nbucket + 1) * sizeof(int32_t) +
+                   edges + gsl_rng_mt19937->size;
+    CHECK(live >= least, "its struct, particles, cells, edges, buckets and generator: %zu bytes "
+          "taken, expected at least %zu", live, least);
+
+    /* A change that keeps an image of the state to put back is refused,
+       as out of memory, when the image does not fit; the sim goes on as
+       it was. */
+    dm_change change = {0};
+    change.what = DM_CHANGE_FLUX;                  /* the flux tallies on */
+    change.flux = 1;
+    unsigned refused;
+    double x0 = s->b[0].x, vx0 = s->b[0].vx;
+    cap = live;
+    CHECK(dm_set(s, &change, &refused) == DM_ENOMEM, "the flux tallies with no room for the image: out of memory");
+    CHECK(strstr(dm_error(s), "image") != NULL, "the message says what did not fit: %s", dm_error(s));
+    CHECK(!s->flux_on && live == cap && s->b[0].x == x0 && s->b[0].vx == vx0,
+          "the refused change leaves the sim as it was (%zu bytes)", live);
+    cap = SIZE_MAX;
+    CHECK(dm_set(s, &change, &refused) == DM_OK && s->flux_on, "with room, the tallies are on: %s", dm_error(s));
     dm_free(s);
   }
   CHECK(live == 0, "a freed sim gives back every byte it took (%zu left)", live);
