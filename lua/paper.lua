@@ -11,6 +11,7 @@
 
 local demon = require "demon"
 local columns = require "demon.columns"
+local args = require "demon.args"
 local figure = require "demon.figure"
 local sys = require "demon.sys"
 
@@ -84,46 +85,57 @@ end
 
 -- ** The command line of a figure script **********************************
 
--- Parse `[quick|smoke|full] [OUTDIR] [key=value ...]` (any order; the
--- grammar of demon.figure: a word with no '=' that is not a mode is the
--- folder).  Returns a table: mode, out (default out/NAME, NAME the
--- script's name), size (of the figures: paper, the default, or slide; see
--- paper.figure), and every key=value, values as numbers when they are
--- numbers.  defaults[mode] (a table) and defaults (plain keys) fill what
--- is not given.  The folder is made.
-local function options(arg, defaults, fn, level)
-  defaults = defaults or {}
-  local cl = figure.command_line(arg, { fn = fn, level = level + 1,
-                                        expected = "quick, smoke, full, key=value or an output folder" })
-  local o = { mode = cl.mode, name = cl.name, script = cl.script, out = cl.out, given = {} }
-  for _, kv in ipairs(cl.keys) do
-    o[kv[1]] = tonumber(kv[2]) or kv[2]
-    o.given[kv[1]] = true
-  end
-  local function fill(t)
-    for k, v in pairs(t or {}) do if o[k] == nil and type(v) ~= "table" then o[k] = v end end
-  end
-  fill(defaults[o.mode])
-  fill(defaults)
-  o.size = o.size or "paper"
-  if not M.sizes[o.size] then
-    error(string.format("%s: size=%s: expected size=paper (the default) or size=slide",
-                        fn, tostring(o.size)), level + 1)
-  end
-  o.out = o.out or ("out/" .. o.name)
-  figure.folder(o.out, level + 1)
+-- Every figure script declares its command line (demon.args: about, modes
+-- with their cost, its own keys) and reads it here, with the keys all the
+-- paper's scripts share added: `[quick|smoke|full] [KEY=VALUE ...]
+-- [FOLDER]` in any order, --help listing it all.  Returns the values
+-- (demon.args.parse: mode, out — default out/NAME, NAME the script's name —
+-- size, every key, given), the folder made.
+local sizes_kind = { what = "size=paper (the default) or size=slide",
+                     read = function(w) if w == "paper" or w == "slide" then return w end end }
+local common_keys = {
+  { "size", "paper", "the figures' size: on paper, or a slide's (fonts twice as large, 16:9 or 4:3)", sizes_kind },
+}
+
+-- spec with the keys extra appended (a new table: the script's stays as it is).
+local function with_keys(spec, extra)
+  local out = {}
+  for k, v in pairs(spec or {}) do out[k] = v end
+  out.keys = {}
+  for _, e in ipairs((spec or {}).keys or {}) do out.keys[#out.keys + 1] = e end
+  for _, e in ipairs(extra) do out.keys[#out.keys + 1] = e end
+  return out
+end
+
+local function options(arg, spec, extra)
+  local name = ((arg and arg[0]) or "figure"):match("([^/]+)%.lua$") or "figure"
+  local full = with_keys(spec, extra or {})
+  for _, e in ipairs(common_keys) do full.keys[#full.keys + 1] = e end
+  full.folder = "out/" .. name
+  local o = args.parse(arg, full)
+  figure.folder(o.out, 3)
   return o
 end
 
-function M.options(arg, defaults) return options(arg, defaults, "demon.paper.options", 2) end
+function M.options(arg, spec) return options(arg, spec) end
 
--- The command line of a script that reads point.lua's runs (fig2-4, flux,
--- theory): seeds = 4 in full, 1 in quick and smoke, and runs (the folder of
--- the runs, runs=DIR) OUT/runs unless given.
-function M.runs_options(arg)
-  local o = options(arg, { full = { seeds = 4 }, quick = { seeds = 1 }, smoke = { seeds = 1 } },
-                    "demon.paper.runs_options", 2)
-  o.runs = o.runs or (o.out .. "/runs")
+-- The keys of a script that reads point.lua's runs (fig2-4, flux, theory).
+local runs_keys = {
+  { "runs", "FOLDER/runs", "the folder of point.lua's runs, kept and reused (by fig2-4, flux, theory)", args.text },
+  { "seeds", { full = 4, quick = 1, smoke = 1 }, "seeds a point", args.whole(1) },
+  { "cpp", { full = 20000, quick = 2000, smoke = 100 }, "collisions per particle a run measures", args.positive },
+  { "warm", { full = 1000, quick = 300, smoke = 20 }, "collisions per particle before a run measures", args.nonnegative },
+  { "jobs", "every core", "runs at a time", args.whole(1) },
+  { "run", 1, "0: run nothing, draw from the runs there are", args.whole(0) },
+  { "quiet", 0, "1: no line per run", args.whole(0) },
+}
+
+-- The command line of a script that reads point.lua's runs: the keys
+-- above, runs (the folder of the runs) OUT/runs unless given.
+function M.runs_options(arg, spec)
+  local o = options(arg, spec, runs_keys)
+  if not o.given.runs then o.runs = o.out .. "/runs" end
+  if not o.given.jobs then o.jobs = nil end
   return o
 end
 
@@ -431,13 +443,15 @@ end
 -- grids, and { star, h, aligned, flips }.
 -- The command line of a fields figure (fig7, fig8): warm and length in
 -- collisions per particle by mode, nx x ny bins, seed, ratio.
-function M.field_options(arg)
-  return options(arg, {
-    full = { warm = 2000, length = 30000 }, quick = { warm = 1000, length = 3000 },
-    smoke = { warm = 20, length = 20, nx = 6, ny = 6 },
-    nx = 20, ny = 20, seed = 1, ratio = 3,
-  }, "demon.paper.field_options", 2)
-end
+local field_keys = {
+  { "ratio", 3, "the mass ratio m1/m2", args.positive },
+  { "seed", 1, "the seed of each run", args.whole(0) },
+  { "warm", { full = 2000, quick = 1000, smoke = 20 }, "collisions per particle before the average", args.nonnegative },
+  { "length", { full = 30000, quick = 3000, smoke = 20 }, "collisions per particle averaged (a snapshot each)", args.positive },
+  { "nx", { full = 20, quick = 20, smoke = 6 }, "bins across the box", args.whole(1) },
+  { "ny", { full = 20, quick = 20, smoke = 6 }, "bins up the box", args.whole(1) },
+}
+function M.field_options(arg, spec) return options(arg, spec, field_keys) end
 
 -- The system of field_run for N grains, from field_options' opt.
 function M.field_system(opt, N)

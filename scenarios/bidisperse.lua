@@ -31,7 +31,14 @@ local flux = require "demon.gravity_flux"
 local report = require "demon.gravity_report"
 local columns = require "demon.columns"
 
-local opt = report.options(arg, "bidisperse", { equal = true }, { large = 33 })
+local args = require "demon.args"
+local opt = report.options(arg, "bidisperse", {
+  about = "Competitive clustering of a bidisperse gas in two compartments (David vs. Goliath): where the cluster goes, by shaking strength.",
+  modes = { full = "7 floor speeds, 6 seeds: about 5 min of one core", quick = "under a minute",
+            smoke = "a few seconds (for the tests)" },
+  words = { equal = "both species of mass 1 (rather than mass as area)" },
+  keys = { { "large", 33, "the large grains among the 100", args.whole(0, 100) } },
+})
 
 local D = 2                                -- large diameter (small: 1)
 local m_large = opt.equal and 1 or D * D   -- disks of one material: mass as area

@@ -9,20 +9,8 @@
 --
 --   demon scenarios/cascade.lua [quick] [key=value ...]
 --
--- keys (defaults in brackets):
---   N [1000]        grains at the first stage (and after each refill)
---   ratio [3]       mass ratio m1/m2 (heavy/light)
---   x [0.5]         heavy fraction of the first feed
---   stages [5]      number of stages
---   keep [dense]    which compartment's grains are kept: dense (heavy-rich) or
---                   dilute (light-rich)
---   refill [1]      1: refill to N with the kept composition; 0: keep only the
---                   kept grains (N shrinks, in the same box, so the packing falls)
---   warm [2000]     collisions per particle to reach the asymmetric state
---   length [20000]  collisions per particle measured (sampled every one)
---   seed [1], out [out/cascade]
--- Full: about 2.5 min of one core at the defaults; quick (3 stages, warm
--- 1000, length 2000) under 15 s.
+-- Its keys, their defaults and meaning, and its cost are declared once,
+-- below (demon.args), and listed by `demon scenarios/cascade.lua --help`.
 -- Prints and writes (OUT/cascade.dat) one row per stage: N, composition,
 -- eps_i* (of that stage's distribution), the heavy fraction in each
 -- compartment (dense, dilute; time-averaged), the heavy fraction of the
@@ -33,32 +21,27 @@ local paper = require "demon.paper"
 local measure = require "demon.measure"
 local analysis = require "demon.analysis"
 
-local o = { N = 1000, ratio = 3, x = 0.5, stages = 5, keep = "dense", refill = 1, warm = 2000,
-            length = 20000, seed = 1, out = "out/cascade" }
-local quick = false
--- A mistake is refused before anything runs (demon.args: one line, exit
--- status 2): a key it does not take, a word that is not quick.
+-- The command line, checked before anything runs (demon.args: one line,
+-- exit status 2, for a key it does not take or a value of the wrong kind;
+-- --help lists them).
 local args = require "demon.args"
-local keys = {}
-for k in pairs(o) do keys[#keys + 1] = k end
-table.sort(keys)
-for _, a in ipairs(arg) do
-  local k, v = a:match("^([%w_]+)=(.*)$")
-  if k then
-    if o[k] == nil then args.refuse(args.unknown("key", k, keys)) end
-    if type(o[k]) == "number" and not tonumber(v) then args.refuse(k .. "=" .. v .. ": expected a number") end
-    o[k] = tonumber(v) or v
-  elseif a == "quick" then quick = true
-  else args.refuse(args.unknown("mode", a, { "quick" }) .. " (or KEY=VALUE: " .. table.concat(keys, ", ") .. ")") end
-end
-if quick then
-  for k, v in pairs { stages = 3, warm = 1000, length = 2000 } do
-    local given = false
-    for _, a in ipairs(arg) do if a:match("^" .. k .. "=") then given = true end end
-    if not given then o[k] = v end
-  end
-end
-if o.keep ~= "dense" and o.keep ~= "dilute" then args.refuse("keep=" .. tostring(o.keep) .. ": expected dense or dilute") end
+local o = args.parse(arg, {
+  about = "The separation protocol of Barrat & Trizac's conclusion: shake, keep the dense compartment's grains, refill, shake again.",
+  modes = { full = "about 2.5 min of one core at the defaults", quick = "3 stages, warm 1000, length 2000: under 15 s" },
+  keys = {
+    { "N", 1000, "grains at the first stage (and after each refill)", args.whole(2) },
+    { "ratio", 3, "the mass ratio m1/m2 (heavy/light)", args.positive },
+    { "x", 0.5, "the heavy fraction of the first feed", args.fraction },
+    { "stages", { full = 5, quick = 3 }, "the number of stages", args.whole(1) },
+    { "keep", "dense", "which compartment's grains are kept: dense (heavy-rich) or dilute (light-rich)",
+      args.choice { "dense", "dilute" } },
+    { "refill", 1, "1: refill to N with the kept composition; 0: keep only the kept grains (N shrinks, in the same box)", args.whole(0, 1) },
+    { "warm", { full = 2000, quick = 1000 }, "collisions per particle to reach the asymmetric state", args.nonnegative },
+    { "length", { full = 20000, quick = 2000 }, "collisions per particle measured (sampled every one)", args.positive },
+    { "seed", 1, "the seed", args.whole(0) },
+    { "out", "out/cascade", "the output folder", args.text },
+  },
+})
 paper.mkdir(o.out)
 
 -- The box is the one of the first stage (the paper's packing 0.015 for N

@@ -18,8 +18,19 @@
 --   g  add grains (5% of each species at a time) until the symmetry breaks
 --   i  isolate the dense compartment (close the opening) and say which it is
 
-local N    = tonumber(arg[1]) or 260
-local seed = tonumber(arg[2]) or 1
+-- Its two numbers are checked (demon.args): a word that is not one is
+-- refused — under demon watch shown on the screen, with r to run again —
+-- never taken for the default; --help lists them.
+local args = require "demon.args"
+local o = args.parse(arg, {
+  about = "The Maxwell demon for a class, made for demon watch (docs/classroom.md): start symmetric, add grains (g) until one side fills up.",
+  positional = {
+    { "N", 260, "the number of grains (half heavy, mass 3; half light, mass 1)", args.whole(2) },
+    { "seed", 1, "the seed", args.whole(0) },
+  },
+  cost = "none to speak of: it runs as long as the view watches it",
+})
+local N, seed = o.N, o.seed
 
 local sim = demon.new{
   species = {

@@ -39,7 +39,11 @@ local flux = require "demon.gravity_flux"
 local report = require "demon.gravity_report"
 local columns = require "demon.columns"
 
-local opt = report.options(arg, "compartments", { ring = true })
+local opt = report.options(arg, "compartments", {
+  about = "van der Weele's clustering in five compartments under gravity, its hysteresis, and the flux model's prediction of both.",
+  modes = { full = "about 2 min of one core", quick = "under a minute", smoke = "a few seconds (for the tests)" },
+  words = { ring = "the compartments in a ring (periodic sides) rather than a row" },
+})
 
 local k = 5                        -- compartments
 local N = 100                      -- grains: 20 a compartment when uniform

@@ -30,7 +30,11 @@ local flux = require "demon.gravity_flux"
 local report = require "demon.gravity_report"
 local columns = require "demon.columns"
 
-local opt = report.options(arg, "eggers")
+local opt = report.options(arg, "eggers", {
+  about = "Eggers' granular Maxwell demon under gravity: the flux function F(n) measured, Eggers' form fitted, its pitchfork beside the measured asymmetry.",
+  modes = { full = "12 floor speeds: about 2 min of one core", quick = "4 floor speeds: under a minute",
+            smoke = "a few seconds (for the tests)" },
+})
 
 local N = 100                 -- grains in all
 local alpha = 0.7             -- restitution, every pair

@@ -13,14 +13,19 @@
 -- of each compartment and the asymmetries eps = (N - 2 N_left) / (2N).
 
 -- A word that is not the number expected is refused (exit status 2), not
--- taken for the default.
+-- taken for the default; --help lists the four.
 local args = require "demon.args"
-local N, ratio, length, seed = args.positional(arg, {
-  { "N", 1000, "a whole number >= 2 (the number of grains)", args.whole(2) },
-  { "mass_ratio", 3, "a number > 0", args.positive },
-  { "collisions_per_particle", 4000, "a number >= 0", args.nonnegative },
-  { "seed", 1, "a whole number >= 0", args.whole(0) },
+local o = args.parse(arg, {
+  about = "The flagship: the Maxwell demon of Barrat & Trizac (2003), its populations every 100 collisions per particle.",
+  positional = {
+    { "N", 1000, "the number of grains", args.whole(2) },
+    { "mass_ratio", 3, "the mass ratio of heavy to light", args.positive },
+    { "collisions_per_particle", 4000, "the length of the run", args.nonnegative },
+    { "seed", 1, "the seed", args.whole(0) },
+  },
+  cost = "N/2 x collisions_per_particle collisions at about 1e6 a second of one core (the defaults: 2 s)",
 })
+local N, ratio, length, seed = o.N, o.mass_ratio, o.collisions_per_particle, o.seed
 
 local sim = demon.new{
   species = {

@@ -14,7 +14,14 @@
 local paper = require "demon.paper"
 local measure = require "demon.measure"
 local t0 = paper.clock()
-local opt = paper.options(arg, { N = 1000, ratio = 3 })
+local args = require "demon.args"
+local opt = paper.options(arg, {
+  about = "Fig. 1 of Barrat & Trizac (2003): the set-up, drawn from the simulation's own geometry.",
+  modes = { full = "no dynamics: a fraction of a second", quick = "the same as full",
+            smoke = "the same as full" },
+  keys = { { "N", 1000, "the grains drawn", args.whole(2) },
+           { "ratio", 3, "the mass ratio m1/m2", args.positive } },
+})
 local sys = { N = opt.N, ratio = opt.ratio, seed = 1 }
 local sim = paper.system(sys)
 local W, H = sim:box()

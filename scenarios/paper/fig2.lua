@@ -21,7 +21,11 @@
 local paper = require "demon.paper"
 local columns = require "demon.columns"
 local t0 = paper.clock()
-local opt = paper.runs_options(arg)
+local opt = paper.runs_options(arg, {
+  about = "Fig. 2 of Barrat & Trizac (2003): the asymmetry against N for three mass ratios, and against the mass ratio at N = 1000.",
+  modes = { full = "148 runs of point.lua, about 1 h of one core (half that on two; 0 s for the runs there are)",
+            quick = "about 40 s of one core", smoke = "a few seconds (for the tests)" },
+})
 local sets = {
   full  = { Ns = { 200, 400, 600, 700, 750, 800, 900, 1000, 1200, 1400, 1600 }, ratios = { 2, 3, 5 },
             Nb = 1000, ratios_b = { 1, 1.5, 2, 2.5, 3, 4, 5 } },

@@ -26,8 +26,15 @@ local measure = require "demon.measure"
 local analysis = require "demon.analysis"
 local columns = require "demon.columns"
 local t0 = paper.clock()
-local opt = paper.runs_options(arg)
-local ratio = opt.ratio or 3
+local args = require "demon.args"
+local opt = paper.runs_options(arg, {
+  about = "Fig. 3 of Barrat & Trizac (2003): the light grains on the left against time, the pdf of eps, and the flips between the asymmetric states.",
+  modes = { full = "(a, c) about 6 min of one core; (b) the runs of fig2: 0 s if they exist, else about 17 min",
+            quick = "about 25 s of one core", smoke = "a few seconds" },
+  keys = { { "ratio", 3, "the mass ratio m1/m2", args.positive },
+           { "length", { full = 30000, quick = 3000, smoke = 100 }, "collisions per particle of each series (a)", args.positive } },
+})
+local ratio = opt.ratio
 local sets = {
   full  = { series = { 400, 600, 700, 800, 900, 1000 }, length = 30000, every = 2,
             flips = { 750, 800 }, flip_seeds = 4,
@@ -36,7 +43,7 @@ local sets = {
   smoke = { series = { 40, 80 }, length = 100, every = 1, flips = { 80 }, flip_seeds = 2, Ns = { 40, 80 } },
 }
 local S = sets[opt.mode]
-local length = opt.length or S.length
+local length = opt.length
 
 -- (b) first: the pooled pdfs give eps* for the flip thresholds of (a)
 paper.sweep_points(opt, opt.runs, S.Ns, { ratio }, opt.seeds, arg)

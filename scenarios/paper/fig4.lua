@@ -20,18 +20,22 @@
 
 local paper = require "demon.paper"
 local t0 = paper.clock()
-local opt = paper.runs_options(arg)
-local ratio = opt.ratio or 5
+local args = require "demon.args"
+local opt = paper.runs_options(arg, {
+  about = "Fig. 4 of Barrat & Trizac (2003), m1 = 5 m2: <|eps_i|>, |<eps_i>| and eps_i* against N; the transition N*.",
+  modes = { full = "44 runs of point.lua (N = 200..1600, 4 seeds, 2e4 coll./particle): about 17 min of one core (0 s for the runs of fig2 in the same runs=)",
+            quick = "N = 200..1200, 1 seed, 2000 coll./particle: about 15 s of one core",
+            smoke = "a few seconds" },
+  keys = { { "ratio", 5, "the mass ratio m1/m2", args.positive },
+           { "Ns", "the mode's", "the N of the runs instead of the mode's", args.list(args.whole(2)) } },
+})
+local ratio = opt.ratio
 local sets = {
   full  = { 200, 400, 600, 700, 750, 800, 900, 1000, 1200, 1400, 1600 },
   quick = { 200, 400, 600, 800, 1000, 1200 },
   smoke = { 40, 80 },
 }
-local Ns = sets[opt.mode]
-if type(opt.Ns) == "string" or type(opt.Ns) == "number" then
-  Ns = {}
-  for v in tostring(opt.Ns):gmatch("[^,]+") do Ns[#Ns + 1] = math.tointeger(tonumber(v)) end
-end
+local Ns = opt.given.Ns and opt.Ns or sets[opt.mode]
 paper.sweep_points(opt, opt.runs, Ns, { ratio }, opt.seeds, arg)
 local want = {}
 for _, N in ipairs(Ns) do want[N] = true end

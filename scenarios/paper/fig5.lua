@@ -14,14 +14,20 @@
 local paper = require "demon.paper"
 local measure = require "demon.measure"
 local t0 = paper.clock()
-local opt = paper.options(arg, { full = { length = 10000 }, quick = { length = 3000 }, smoke = { length = 50 } })
+local args = require "demon.args"
+local opt = paper.options(arg, {
+  about = "Fig. 5 of Barrat & Trizac (2003): snapshots of four systems (N = 650, 850 at m1 = 3 m2; N = 1000 at 2 and 5).",
+  modes = { full = "about 1 min of one core", quick = "about 15 s", smoke = "a second" },
+  keys = { { "length", { full = 10000, quick = 3000, smoke = 50 }, "collisions per particle before the snapshot", args.nonnegative },
+           { "seed", 1, "the seed of each system", args.whole(0) } },
+})
 local cases = opt.mode == "smoke" and { { 65, 3 }, { 85, 3 }, { 100, 2 }, { 100, 5 } }
               or { { 650, 3 }, { 850, 3 }, { 1000, 2 }, { 1000, 5 } }
 local files, panels = {}, {}
 print(string.format("# Fig. 5 (%s): snapshots after %d collisions per particle", opt.mode, opt.length))
 print("#     N  m1/m2   eps    eps_1   eps_2")
 for _, c in ipairs(cases) do
-  local sys = { N = c[1], ratio = c[2], seed = opt.seed or 1 }
+  local sys = { N = c[1], ratio = c[2], seed = opt.seed }
   local sim = paper.system(sys)
   sim:run { per_particle = opt.length }
   local base = string.format("fig5_N=%d_ratio=%g", c[1], c[2])

@@ -20,16 +20,24 @@
 local paper = require "demon.paper"
 local measure = require "demon.measure"
 local t0 = paper.clock()
+local args = require "demon.args"
 local opt = paper.options(arg, {
-  full = { warm = 5000, length = 50000 }, quick = { warm = 2000, length = 4000 },
-  smoke = { warm = 50, length = 50, N = 100 },
-  N = 1000, ratio = 2, seed = 1, ny = 25, nx = 2,
+  about = "Fig. 6 of Barrat & Trizac (2003): density and temperature profiles of each species in each compartment.",
+  modes = { full = "about 1.5 min of one core", quick = "about 15 s", smoke = "a second" },
+  keys = { { "N", { full = 1000, quick = 1000, smoke = 100 }, "the number of grains", args.whole(2) },
+           { "ratio", 2, "the mass ratio m1/m2", args.positive },
+           { "seed", 1, "the seed", args.whole(0) },
+           { "warm", { full = 5000, quick = 2000, smoke = 50 }, "collisions per particle to reach the asymmetric state", args.nonnegative },
+           { "length", { full = 50000, quick = 4000, smoke = 50 }, "collisions per particle averaged at most (until a flip)", args.positive },
+           { "nx", 2, "bins across the box", args.whole(1) },
+           { "ny", 25, "bins up the box", args.whole(1) },
+           { "h", "|eps|/2 at the start", "the hysteresis of a flip", args.positive } },
 })
 local sys = { N = opt.N, ratio = opt.ratio, seed = opt.seed }
 local sim = paper.system(sys)
 sim:run { per_particle = opt.warm }
 local eps0 = sim:asymmetry()
-local h = opt.h or math.max(math.abs(eps0) / 2, 0.02)
+local h = opt.given.h and opt.h or math.max(math.abs(eps0) / 2, 0.02)
 local acc = measure.fields(sim, { nx = opt.nx, ny = opt.ny, align = true, h = h })
 local state = eps0 > h and 1 or eps0 < -h and -1 or 0
 local flipped, averaged = false, 0

@@ -19,7 +19,10 @@
 local paper = require "demon.paper"
 local measure = require "demon.measure"
 local t0 = paper.clock()
-local opt = paper.field_options(arg)
+local opt = paper.field_options(arg, {
+  about = "Fig. 7 of Barrat & Trizac (2003): the light grains' time-averaged packing fraction for N = 400 and 900.",
+  modes = { full = "about 1 min of one core", quick = "about 10 s", smoke = "a second" },
+})
 local Ns = opt.mode == "smoke" and { 40, 90 } or { 400, 900 }
 local files, info_of = {}, {}
 print(string.format("# Fig. 7 (%s): m1/m2 = %g, fields on %d x %d bins", opt.mode, opt.ratio, opt.nx, opt.ny))

@@ -24,7 +24,10 @@ local paper = require "demon.paper"
 local measure = require "demon.measure"
 local columns = require "demon.columns"
 local t0 = paper.clock()
-local opt = paper.field_options(arg)
+local opt = paper.field_options(arg, {
+  about = "Fig. 8 of Barrat & Trizac (2003): the pressure tensor from the equation of state and measured, for N = 600 and 900.",
+  modes = { full = "about 1.5 min of one core", quick = "about 12 s", smoke = "a second" },
+})
 local Ns = opt.mode == "smoke" and { 60, 90 } or { 600, 900 }
 local wall = { x = 0.5, from = paper.defaults.y0, to = 1 }
 local files, info_of = {}, {}

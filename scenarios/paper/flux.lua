@@ -32,7 +32,11 @@ local paper = require "demon.paper"
 local analysis = require "demon.analysis"
 local columns = require "demon.columns"
 local t0 = paper.clock()
-local opt = paper.runs_options(arg)
+local opt = paper.runs_options(arg, {
+  about = "Beyond the paper: the flux function F(n) of Eggers' picture, measured from the runs of Figs. 2-4.",
+  modes = { full = "the runs of fig2 when runs= is the same folder; else about 50 min of one core",
+            quick = "about 15 s of one core", smoke = "a few seconds" },
+})
 local sets = {
   full  = { Ns = { 200, 400, 600, 700, 750, 800, 900, 1000, 1200, 1400, 1600 }, ratios = { 2, 3, 5 } },
   quick = { Ns = { 200, 400, 600, 800, 1000, 1200 }, ratios = { 3 } },

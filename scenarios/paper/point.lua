@@ -39,61 +39,65 @@
 --   out_right_1, out_right_2  heavy and light grains that left the right
 --                   compartment then.
 -- paper.point_joint(out) and paper.point_series(out) read them back.
--- Cost: N/2 x (warm + cpp) collisions at about 4e5 per second: N = 1000 at
--- the defaults takes about 25 s.
+-- Cost: N/2 x (warm + cpp) collisions at about 8e5 per second: N = 1000 at
+-- the defaults takes about 13 s (its declaration below: --help).
 
 local paper = require "demon.paper"
 local columns = require "demon.columns"
 local analysis = require "demon.analysis"
 
-local P = {}
-for k, v in pairs(demon.params or {}) do P[k] = v end
--- A mistake in the arguments is refused before the run, in one line with
--- exit status 2 (a bad command line: `demon sweep` checks task 1's this
--- way before it makes anything).
-local function refuse(msg)
-  io.stderr:write("demon: point.lua: ", msg, "\n")
-  os.exit(2, true)
-end
-for i = 1, #arg do
-  local k, v = arg[i]:match("^([%w_]+)=(.*)$")
-  if not k then refuse("arguments are key=value, got '" .. arg[i] .. "'") end
-  P[k] = tonumber(v) or v
-end
--- A key it does not take is a mistake (cp=100 for cpp would run the
--- default's 20000 collisions per particle).
-local keys = { "N", "ratio", "seed", "cpp", "warm", "every", "alpha", "y0", "packing", "aspect",
-               "heavy_fraction", "out" }
-local known = {}
-for _, k in ipairs(keys) do known[k] = true end
-local given = {}
-for k in pairs(P) do given[#given + 1] = k end
-table.sort(given)
-for _, k in ipairs(given) do
-  if not known[k] then refuse(require("demon.args").unknown("key", k, keys)) end
+-- The command line, declared once (demon.args): checked before the run,
+-- a mistake refused in one line with exit status 2 (a bad command line:
+-- `demon sweep` checks task 1's this way before it makes anything; cp=100
+-- for cpp would otherwise run the default's 20000 collisions per
+-- particle), listed by --help, and the cost `demon sweep` estimates a
+-- sweep's by.  The values of demon.params count as arguments too.
+local args = require "demon.args"
+local words = { [0] = arg[0] }
+for i = 1, #arg do words[i] = arg[i] end
+local in_arg = {}
+for _, a in ipairs(words) do in_arg[a:match("^([%w_]+)=") or ""] = true end
+local extra = {}
+for k in pairs(demon.params or {}) do if not in_arg[k] then extra[#extra + 1] = k end end
+table.sort(extra)
+for _, k in ipairs(extra) do words[#words + 1] = k .. "=" .. tostring(demon.params[k]) end
+
+-- What a run costs: N/2 (warm + cpp) collisions at about 8e5 a second of
+-- one core (6e5 to 1e6 measured on the development machine, under load);
+-- memory about 6 MB, 72 bytes a state (n1, n2) of the joint flux tallies
+-- and 150 a sample of the series (N = 1000 at the defaults: 11 s, 26 MB
+-- measured; N = 4000: 288 MB).
+local RATE = 8e5
+local function estimate(o)
+  local n1 = math.floor(o.N * (o.heavy_fraction or 0.5) + 0.5)
+  local seconds = o.N / 2 * (o.warm + o.cpp) / RATE
+  local bytes = 6e6 + 72 * (n1 + 1) * (o.N - n1 + 1) + 150 * o.cpp / o.every
+  return seconds, bytes
 end
 
--- P[key] as a number, default if it is not given; a value that is not
--- what it must be is an error that says which value and why.
-local function number(key, default, what, good)
-  local v = P[key]
-  if v == nil then return default end
-  if type(v) ~= "number" or v ~= v or not (good or function() return true end)(v) then
-    refuse(string.format("%s=%s: expected %s", key, tostring(v), what))
-  end
-  return v
-end
-local function whole(lo) return function(x) return x == math.floor(x) and x >= lo end end
-local function positive(x) return x > 0 end
-
-local N = number("N", nil, "a whole number >= 2 (the number of grains)", whole(2))
-if not N then refuse("N=... is missing (the number of grains, a whole number >= 2)") end
-local ratio = number("ratio", 3, "a number > 0 (the mass ratio)", positive)
-local seed = number("seed", 1, "a whole number >= 0", whole(0))
-local cpp = number("cpp", 20000, "a number > 0 (collisions per particle)", positive)
-local warm = number("warm", 1000, "a number >= 0 (collisions per particle)", function(x) return x >= 0 end)
-local every = number("every", 1, "a number > 0 (collisions per particle)", positive)
-for _, k in ipairs { "alpha", "y0", "packing", "aspect", "heavy_fraction" } do number(k, nil, "a number") end
+local opt = args.parse(words, {
+  about = "One run of the Maxwell demon (the paper's system): the unit of work of the sweeps behind Figs. 2, 3b, 4 and flux.lua.",
+  keys = {
+    { "N", 1000, "the number of grains", args.whole(2) },
+    { "ratio", 3, "the mass ratio m1/m2", args.positive },
+    { "seed", 1, "the seed", args.whole(0) },
+    { "cpp", 20000, "collisions per particle measured", args.positive },
+    { "warm", 1000, "collisions per particle before the measurement", args.nonnegative },
+    { "every", 1, "collisions per particle between two samples", args.positive },
+    { "alpha", 0.9, "the restitution of every pair", args.fraction },
+    { "y0", 0.4, "the height of the opening, a fraction of the box's", args.fraction },
+    { "packing", 0.015, "the mean packing fraction", args.positive },
+    { "aspect", 1, "the box's height over its width", args.positive },
+    { "heavy_fraction", 0.5, "the heavy grains' share", args.fraction },
+    { "out", "out/point/N=..._ratio=..._seed=....dat", "the result file", args.text },
+  },
+  cost = "N/2 (warm + cpp) collisions at about 8e5 a second of one core; memory about 6 MB " ..
+         "+ 72 bytes x (N/2)^2 (the joint tallies) + 150 bytes a sample",
+  estimate = estimate,
+})
+local N, ratio, seed, cpp, warm, every = opt.N, opt.ratio, opt.seed, opt.cpp, opt.warm, opt.every
+local P = { alpha = opt.alpha, y0 = opt.y0, packing = opt.packing, aspect = opt.aspect,
+            heavy_fraction = opt.heavy_fraction, out = opt.given.out and opt.out or nil }
 local sys = { N = N, ratio = ratio, seed = seed, alpha = P.alpha, y0 = P.y0, packing = P.packing,
               aspect = P.aspect, heavy_fraction = P.heavy_fraction, flux = true }
 local out = P.out or string.format("out/point/N=%d_ratio=%s_seed=%d.dat", N, tostring(ratio), seed)

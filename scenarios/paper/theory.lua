@@ -38,9 +38,17 @@ local chain = require "demon.chain"
 local sweep = require "demon.sweep"
 
 local t0 = paper.clock()
-local opt = paper.runs_options(arg)
-local ratio = opt.ratio or 3
-local degree = opt.degree or (opt.mode == "smoke" and 1 or 4)
+local args = require "demon.args"
+local opt = paper.runs_options(arg, {
+  about = "Beyond the paper: the demon predicted from its measured two-species flux map (bifurcation, pdf, residence times).",
+  modes = { full = "the runs of fig2 (when runs= is the same folder) and 8 more seeds at N = 750, 800: about 30 min of one core without them",
+            quick = "under two minutes of one core", smoke = "seconds" },
+  keys = { { "ratio", 3, "the mass ratio m1/m2", args.positive },
+           { "degree", { full = 4, quick = 4, smoke = 1 }, "the degree of the fitted flux map", args.whole(0) },
+           { "max_window", "the mode's", "the widest smoothing window, in populations", args.whole(1) } },
+})
+local ratio = opt.ratio
+local degree = opt.degree
 local sets = {
   full  = { Ns = { 200, 400, 600, 700, 750, 800, 900, 1000, 1200, 1400, 1600 }, flips = { 750, 800 },
             flip_seeds = 12, pdfs = { 600, 750, 800, 1000 }, Nstep = 10, window = 301 },
@@ -267,7 +275,7 @@ end
 -- puts more than 1e-6 on their edges, up to windows of MAX_WINDOW states
 -- a layer (the cost grows as its cube).  Returns the chain, the law and
 -- what the law leaves on the windows' edges.
-local MAX_WINDOW = opt.max_window or S.window
+local MAX_WINDOW = opt.given.max_window and opt.max_window or S.window
 local function solve(f, records, N1, N2)
   local pad = math.ceil(2 * math.sqrt(N2))
   while true do

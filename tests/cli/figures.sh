@@ -20,8 +20,10 @@ gnuplot -e 'set terminal pngcairo' >/dev/null 2>&1 && render=1
 start=$(date +%s)
 for fig in fig1 fig2 fig3 fig4 fig5 fig6 fig7 fig8 flux theory; do
   out=$tmp/$fig
+  runs=()                              # the scripts that read point.lua's runs share them
+  case $fig in fig2|fig3|fig4|flux|theory) runs=(runs="$tmp/runs") ;; esac
   for size in paper slide; do
-    if "$demon" "$src/scenarios/paper/$fig.lua" smoke "$out" runs="$tmp/runs" size=$size >"$tmp/$fig.$size.out" 2>&1; then
+    if "$demon" "$src/scenarios/paper/$fig.lua" smoke "$out" "${runs[@]}" size=$size >"$tmp/$fig.$size.out" 2>&1; then
       ok
     else
       fail "$fig.lua smoke size=$size: exit status $?"

@@ -41,7 +41,9 @@ runs=$tmp/runs
 start=$(date +%s)
 for fig in fig1 fig2 fig3 fig4 fig5 fig6 fig7 fig8 flux theory; do
   out=$tmp/$fig
-  if timeout 600 "$demon" "$src/scenarios/paper/$fig.lua" "$mode" "$out" runs="$runs" >"$tmp/$fig.log" 2>&1; then
+  shared=()                            # the scripts that read point.lua's runs share them
+  case $fig in fig2|fig3|fig4|flux|theory) shared=(runs="$runs") ;; esac
+  if timeout 600 "$demon" "$src/scenarios/paper/$fig.lua" "$mode" "$out" "${shared[@]}" >"$tmp/$fig.log" 2>&1; then
     ok
   else
     fail "$fig.lua $mode: exit status $?"
