@@ -5,8 +5,8 @@
 # output folder) and a misspelt word given to any scenario, a word where
 # a scenario expects a number, a range without its step, a key given
 # twice, a key the script does not take (did you mean?), a missing
-# script, more than 1000 tasks without --yes.  Each ends with exit status 2 within a few seconds and makes no
-# folder.
+# script, more than 1000 tasks without --yes.  Each ends with exit status
+# 2 before any run starts and makes no folder.
 # Usage: bash typos.sh path/to/demon
 source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.bash"
 paper=$src/scenarios/paper
@@ -28,16 +28,22 @@ expect_run err 10 "fig4.lua: two output folders" 2 "two output folders, 'a/' and
 absent "two output folders" a b
 expect_run err 10 "fig4.lua --quick" 2 "unknown argument '--quick'" "$paper/fig4.lua" --quick
 
-# Every script of scenarios/: a misspelt word is refused at once, in one
-# line, exit status 2.  (classroom.lua, the lesson demon watch runs, is the
-# live view's branch's to change: it takes its words as numbers or its
-# defaults, still.)
-for f in "$src"/scenarios/*.lua "$src"/scenarios/paper/*.lua; do
-  name=${f#"$src"/scenarios/}
-  [ "$name" = classroom.lua ] && continue
-  expect_run err 10 "$name quik" 2 "^demon: .*'quik'" "$f" quik
-  [ "$(wc -l <"$tmp/err")" -eq 1 ] && ok || fail "$name quik: $(wc -l <"$tmp/err") lines on stderr, expected 1"
-  absent "$name quik" quik
+# Every script of scenarios/ (found, not listed: a new script cannot be
+# left out): a misspelt word and a misspelt key are refused at once, in
+# one line naming the word, exit status 2, and before any compute starts —
+# checked by a condition, not a clock: demon.new (every run starts there)
+# is replaced by a trap that would exit 9, and no sweep's folder is made.
+trap_new='demon.new = function() io.stderr:write("COMPUTE STARTED\n") os.exit(9) end'
+scripts=$(cd "$src/scenarios" && find . -name '*.lua' | sed 's|^\./||' | sort)
+[ "$(echo "$scripts" | wc -l)" -ge 17 ] && ok || fail "only $(echo "$scripts" | wc -l) scripts found in scenarios/"
+for name in $scripts; do
+  f=$src/scenarios/$name
+  for typo in quik zzkey=1; do
+    expect_run err 10 "$name $typo" 2 "^demon: ${name##*/}: .*'${typo%=*}'" -e "$trap_new" "$f" "$typo"
+    [ "$(wc -l <"$tmp/err")" -eq 1 ] && ok || fail "$name $typo: $(wc -l <"$tmp/err") lines on stderr, expected 1"
+    absent "$name $typo" quik
+    [ ! -d out ] && ok || fail "$name $typo: a folder out/ was made"
+  done
 done
 expect_run err 10 "cascade.lua stagse=3" 2 "unknown key 'stagse' \(did you mean 'stages'\?\)" \
   "$src/scenarios/cascade.lua" stagse=3

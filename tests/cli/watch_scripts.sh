@@ -42,6 +42,18 @@ status=$(wait_exit 10)
 check "q after a failed script exits with status 1 (got $status)" '[ "$status" = 1 ]'
 check "the terminal is restored" restored
 
+# A typo on the lesson's command line (demon.args): shown on the screen,
+# naming the argument, never taken for the default; q exits with status 1
+# (watch's own line on the restored terminal repeats it).
+start typo -- "$scenarios/classroom.lua" quik
+wait_for "argument 1 \\(N\\) 'quik': expected a whole number" 20
+check "classroom.lua quik: the refusal is on the screen" "screen | grep -q \"argument 1 (N) 'quik'\""
+check "... and no simulation runs" "! screen | grep -qE '^N=[0-9]'"
+keys q
+status=$(wait_exit 10)
+check "q after the refusal exits with status 1 (got $status)" '[ "$status" = 1 ]'
+stop
+
 cat >"$tmp/notasim.lua" <<'EOF'
 return 42
 EOF
