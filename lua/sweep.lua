@@ -27,13 +27,16 @@
 --   sweep.results(DIR)  --> list of { values = { N =, ..., seed = }, path = }
 --
 -- This file is the public face and the two commands; the work is done in
--- three parts: lua/sweep_plan.lua (the command line, the grid, its tasks
+-- four parts: lua/sweep_plan.lua (the command line, the grid, its tasks
 -- and their commands), lua/sweep_jobs.lua (the folder, one task, the job
--- manager) and lua/sweep_merge.lua (the results and `demon merge`).
+-- manager), lua/sweep_merge.lua (the results and `demon merge`) and
+-- lua/sweep_cost.lua (what the tasks will cost, from the script's own
+-- estimate).
 
 local plan = require "demon.sweep_plan"
 local jobs = require "demon.sweep_jobs"
 local merge = require "demon.sweep_merge"
+local cost = require "demon.sweep_cost"
 
 local M = {}
 
@@ -76,6 +79,7 @@ local function submit_slurm(cfg)
     io.stderr:write(string.format("sweep: %d tasks in %s, %d done already: %d submitted as Slurm job %s; " ..
                                   "logs %s/logs/slurm-%s_I.log; once it has ended: demon merge %s\n",
                                   #tasks, cfg.out, #tasks - #todo, #todo, id, cfg.out, id, cfg.out))
+    for _, line in ipairs(cost.slurm_lines(cfg, todo)) do io.stderr:write(line, "\n") end
   end
   return 0
 end
@@ -99,46 +103,89 @@ end
 -- values in demon.params as a task has them, and the run stopped, as a
 -- success, where the script makes its first system (its arguments are
 -- read by then) or after 10^8 Lua instructions, whichever comes first.
+-- A script that declares its command line (demon.args) with an estimate
+-- of its cost is stopped where it has read it, and first writes the
+-- estimate of every task (the file TASKS, one task's arguments a line)
+-- into the file EST: "SECONDS BYTES" a line, "? ?" for a task it would
+-- refuse.
 local probe_code = [[
 demon.params = {}
 for _, a in ipairs(arg) do
-  local k, v = a:match("^([%w_]+)=(.*)$")
+  local k, v = a:match("^([%%w_]+)=(.*)$")
   if k then demon.params[k] = tonumber(v) or v end
 end
 local function stop() io.stdout:flush() os.exit(0, true) end
 demon.new = stop
 debug.sethook(stop, "", 100000000)
+local args = require "demon.args"
+args.on_parse = function(spec)
+  if not spec.estimate then stop() end
+  local out = io.open(%q, "w")
+  for line in io.lines(%q) do
+    local words = { [0] = arg[0] }
+    for w in line:gmatch("[^\t]+") do words[#words + 1] = w end
+    local o = args.read(words, spec)
+    if o then out:write(string.format("%%.17g %%.17g\n", spec.estimate(o))) else out:write("? ?\n") end
+  end
+  out:close()
+  stop()
+end
 ]]
+
+-- The arguments a task gives its script: the --set values, its grid
+-- values, seed=S and out=FILE.
+local function task_args(cfg, t, out)
+  local list = {}
+  for _, kv in ipairs(cfg.set) do list[#list + 1] = kv[1] .. "=" .. kv[2] end
+  for _, kv in ipairs(t.values) do list[#list + 1] = kv[1] .. "=" .. kv[2] end
+  list[#list + 1] = "seed=" .. t.seed
+  list[#list + 1] = "out=" .. out
+  return list
+end
+
+local function read_estimates(path, n)
+  local f = io.open(path, "r")
+  if not f then return nil end
+  local list = {}
+  for line in f:lines() do
+    local s, b = line:match("^(%S+) (%S+)$")
+    list[#list + 1] = { seconds = tonumber(s), bytes = tonumber(b) }
+  end
+  f:close()
+  if #list == n then return list end
+end
 
 -- Run task 1's command line up to its first system, in a process of its
 -- own: a script that refuses its arguments (a key it does not take, a
 -- value it cannot read: exit status 2, as point.lua and demon.args do)
--- says so here, once, before any folder is made.  Returns true, or false
+-- says so here, once, before any folder is made.  Returns true and the
+-- estimates of every task's cost (nil if the script has none), or false
 -- and the script's message.
 local function probe(cfg)
   local tasks = plan.tasks(cfg)
   if #tasks == 0 then return true end
   local argv = plan.task_argv(cfg, 1)
-  local exe = argv[1]
   local base = os.tmpname()
-  local script_args = { exe, "-e", probe_code, cfg.script }
-  for _, kv in ipairs(cfg.set) do script_args[#script_args + 1] = kv[1] .. "=" .. kv[2] end
-  for _, kv in ipairs(tasks[1].values) do script_args[#script_args + 1] = kv[1] .. "=" .. kv[2] end
-  script_args[#script_args + 1] = "seed=" .. tasks[1].seed
-  script_args[#script_args + 1] = "out=" .. base .. ".dat"
+  local lines = {}
+  for i, t in ipairs(tasks) do lines[i] = table.concat(task_args(cfg, t, base .. ".dat"), "\t") end
+  require("demon.atomic").write(base .. ".tasks", table.concat(lines, "\n") .. "\n")
+  local code_text = string.format(probe_code, base .. ".est", base .. ".tasks")
+  local script_args = { argv[1], "-e", code_text, cfg.script }
+  for _, a in ipairs(task_args(cfg, tasks[1], base .. ".dat")) do script_args[#script_args + 1] = a end
   local sys = require "demon.sys"
   local pid, err = sys.spawn(script_args, { log = base })
-  if not pid then os.remove(base) return false, err end
+  local function clean() for _, ext in ipairs { "", ".dat", ".tasks", ".est" } do os.remove(base .. ext) end end
+  if not pid then clean() return false, err end
   local ok, _, code = pcall(sys.wait, pid)
-  if not ok then sys.kill(pid, "TERM") sys.wait(pid) os.remove(base) error(_, 0) end
+  if not ok then sys.kill(pid, "TERM") sys.wait(pid) clean() error(_, 0) end
   local f = io.open(base, "r")
   local said = f and f:read("a") or ""
   if f then f:close() end
-  os.remove(base)
-  os.remove(base .. ".dat")
+  local estimates = read_estimates(base .. ".est", #tasks)
+  clean()
   -- exit status 2 is a refused command line; any other failure is the
   -- runs' to report (a script may fail for one value and not another)
-  if code ~= 2 then return true end
+  if code ~= 2 then return true, estimates end
   return false, said:match("demon: ([^\n]+)") or said:match("([^\n]+)") or "exit status 2"
 end
 
@@ -151,6 +198,7 @@ local function check_script(cfg)
   end
   jobs.check_folder(cfg)
   local ok, why = probe(cfg)
+  if ok then cfg.estimates = why end
   if not ok then
     local t = plan.tasks(cfg)[1]
     return 2, "demon sweep: " .. cfg.script .. " refuses the arguments of task 1 (" .. t.name .. "): " .. why ..
@@ -215,12 +263,18 @@ local function sweep_main(args)
     return 0
   end
   if not cfg.task and not cfg.yes then
-    local todo = #plan.missing(cfg, plan.tasks(cfg))
-    if todo > plan.ASK_TASKS then
+    local todo = plan.missing(cfg, plan.tasks(cfg))
+    if #todo > plan.ASK_TASKS then
+      local c = cost.of(cfg, todo)
       io.stderr:write(string.format("demon sweep: %d tasks to run, more than %d: give --yes to run them " ..
-                                    "(--tasks lists them; the grid: %s)\n", todo, plan.ASK_TASKS, plan.describe_grid(cfg)))
+                                    "(--tasks lists them; the grid: %s)%s\n", #todo, plan.ASK_TASKS,
+                                    plan.describe_grid(cfg), c and ("; " .. cost.text(cfg, c)) or ""))
       return 2
     end
+  end
+  if not cfg.task and not cfg.slurm and not cfg.list and not cfg.quiet then
+    local line = cost.local_line(cfg, plan.missing(cfg, plan.tasks(cfg)))
+    if line then io.stderr:write(line, "\n") end
   end
   if cfg.slurm then return submit_slurm(cfg) end
   if cfg.task then return one_task(cfg) end

@@ -204,6 +204,9 @@ is task I; sbatch's --partition, --time, --cpus-per-task, --account, --qos,
 --mem and --constraint passed through, and any other option of sbatch as
 --sbatch-arg ARG, ARG the option and its value in one word),
 prints the job id and returns; logs in DIR/logs/slurm-JOB_I.log.
+A sweep (and a submission) first says what it will cost: the tasks,
+core-hours, the longest task and the most memory, from the script's own
+estimate (demon.args), and for --slurm the --time and --mem that would do.
 A sweep of more than 100000 tasks is refused unless --max-tasks N allows it;
 one with more than 1000 tasks to run asks for --yes (not --tasks, --task).
 Ctrl-C stops the runs under way (a resumed sweep runs them again).

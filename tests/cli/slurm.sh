@@ -6,7 +6,9 @@
 # the same sweep run here by `demon sweep`; one array task cancelled mid-run
 # (scancel) leaves no result, and submitting the sweep again runs that task
 # alone and completes it; sbatch's --partition, --time and --cpus-per-task
-# reach the job; each array task's log is named by its task.  Where the
+# reach the job; each array task's log is named by its task; a sweep of
+# point.lua with --account and --mem runs, and its submission states the
+# cost point.lua declares.  Where the
 # cluster cannot start, the test fails and says why: it never passes
 # without having run the sweep on Slurm.
 # Usage: bash slurm.sh path/to/demon
@@ -99,6 +101,25 @@ for f in here/out/*.dat; do cmp -s "$f" "slurm/out/${f#here/out/}" || { same=0; 
 [ $same -eq 1 ] && ok || fail "Slurm's results differ from the sweep run here"
 (cd here && "$demon" merge out >../here.dat) && (cd slurm && "$demon" merge out >../slurm.dat) && ok || fail "demon merge"
 [ "$(grep -vcE '^(#|$)' slurm.dat)" -eq 4 ] && cmp -s here.dat slurm.dat && ok || fail "the merged tables differ: $(diff here.dat slurm.dat)"
+
+# A sweep of point.lua with an account and each task's memory: both reach
+# the job, the node (RealMemory from docs/slurm-one-node.conf) runs it, the
+# submission says what it will cost from point.lua's declared estimate and
+# the --time and --mem that would do, and the job is in the completion log
+# the configuration keeps instead of sacct's database.
+point=(--grid N=40,60 --seeds 2 --set cpp=200 --set warm=10 --out runs)
+(cd slurm && "$demon" sweep "$src/scenarios/paper/point.lua" "${point[@]}" --slurm --account physics --mem 200M \
+   --time 5 >../job5 2>../err5)
+[ $? -eq 0 ] && job5=$(cat job5) && [[ $job5 =~ ^[0-9]+$ ]] && ok || { fail "point.lua --slurm: $(cat job5 err5)"; exit 1; }
+cat err5
+[ "$(job_field "${job5}_1" Account)" = Account=physics ] && ok || fail "--account physics: $(job_field "${job5}_1" Account)"
+[ "$(job_field "${job5}_1" MinMemoryNode)" = MinMemoryNode=200M ] && ok || fail "--mem 200M: $(job_field "${job5}_1" MinMemoryNode)"
+grep -q "^sweep: estimate (point.lua's own, from its declared cost): .* for 4 tasks, the longest about .*; for each task --time 1 --mem 100M would do" err5 &&
+  ok || fail "point.lua --slurm: no estimate: $(cat err5)"
+wait_array "$job5" && ok || failed=$((failed + 1))
+[ "$(ls slurm/runs/*.dat 2>/dev/null | wc -l)" -eq 4 ] && ok || fail "point.lua on Slurm: $(ls slurm/runs 2>&1 | tr '\n' ' ')"
+grep "JobId=${job5}_\?[0-9]* " "$tmp/cluster/log/jobcomp.log" 2>/dev/null | grep -q "JobState=COMPLETED" && ok ||
+  fail "job $job5 is not in the completion log: $(tail -3 "$tmp/cluster/log/jobcomp.log" 2>&1)"
 
 # A complete sweep submits nothing.
 (cd slurm && "$demon" sweep ../work.lua "${grid[@]}" --out out --slurm >../job3 2>../err3) && [ ! -s job3 ] &&

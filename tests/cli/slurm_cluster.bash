@@ -13,6 +13,7 @@
 # Slurm runs as root here (slurmd must; slurmctld with SlurmUser=root), with
 # no accounting database, no cgroups (proctrack/linuxproc) and no system
 # file: a real Slurm install on the machine is neither used nor disturbed.
+# The configuration is docs/slurm-one-node.conf, the one the docs give.
 
 cluster_daemons=()       # the pids of the daemons started, last first
 cluster_dir=
@@ -59,44 +60,24 @@ cluster_munge() {
     { cluster_why "munged did not start"; return 1; }
 }
 
-# cluster_config PORT: slurm.conf with slurmctld on PORT, slurmd on PORT+1.
-# config_overrides: the node is what the file says, whatever slurmd finds.
+# cluster_config PORT: docs/slurm-one-node.conf (the file the docs give to
+# copy) filled in: slurmctld on PORT, slurmd on PORT+1, everything under
+# the cluster's folder, munged's socket, the machine's cores and its memory
+# less 1 GB (at least 1 GB).  config_overrides: the node is what the file
+# says, whatever slurmd finds.
 cluster_config() {
-  local d=$cluster_dir host
+  local d=$cluster_dir host memory
   host=$(hostname -s)
+  memory=$(awk '/MemTotal/ { m = int($2 / 1024) - 1024; print (m < 1024 ? 1024 : m) }' /proc/meminfo)
   : >"$d/plugstack.conf"
-  cat >"$d/slurm.conf" <<EOF
-ClusterName=demontest
-SlurmctldHost=$host(127.0.0.1)
-SlurmUser=root
-SlurmdUser=root
-SlurmctldPort=$1
-SlurmdPort=$(($1 + 1))
-AuthType=auth/munge
-AuthInfo=socket=$cluster_munge_dir/munge.socket
-StateSaveLocation=$d/state
-SlurmdSpoolDir=$d/spool
-SlurmctldPidFile=$d/slurmctld.pid
-SlurmdPidFile=$d/slurmd.pid
-SlurmctldLogFile=$d/log/slurmctld.log
-SlurmdLogFile=$d/log/slurmd.log
-PlugStackConfig=$d/plugstack.conf
-ProctrackType=proctrack/linuxproc
-TaskPlugin=task/none
-SchedulerType=sched/builtin
-SelectType=select/cons_tres
-SelectTypeParameters=CR_CPU
-SlurmdParameters=config_overrides
-ReturnToService=2
-MpiDefault=none
-JobAcctGatherType=jobacct_gather/none
-AccountingStorageType=accounting_storage/none
-JobCompType=jobcomp/none
-MinJobAge=600
-NodeName=$host NodeAddr=127.0.0.1 CPUs=$(nproc) State=UNKNOWN
-PartitionName=main Nodes=$host Default=YES MaxTime=INFINITE State=UP
-PartitionName=other Nodes=$host MaxTime=INFINITE State=UP
-EOF
+  sed -e "s/@HOST@/$host/g" -e "s/@CPUS@/$(nproc)/" -e "s/@MEMORY_MB@/$memory/" \
+      -e "s/@PORT@/$1/" -e "s/@SLURMD_PORT@/$(($1 + 1))/" \
+      -e "s|@DIR@|$d|g" -e "s|@MUNGE_SOCKET@|$cluster_munge_dir/munge.socket|" \
+      "$(dirname "${BASH_SOURCE[0]}")/../../docs/slurm-one-node.conf" >"$d/slurm.conf" || return 1
+  if grep -v '^#' "$d/slurm.conf" | grep -q @; then
+    cluster_why "slurm-one-node.conf: a name left unfilled: $(grep -v '^#' "$d/slurm.conf" | grep -m1 @)"
+    return 1
+  fi
   cluster_node=$host
 }
 
@@ -109,7 +90,7 @@ cluster_slurm() {
   local try port ctld slurmd
   for try in 1 2 3 4 5; do
     port=$((20000 + RANDOM % 20000 * 2))
-    cluster_config "$port"
+    cluster_config "$port" || return 1
     rm -rf "$cluster_dir/state" "$cluster_dir/spool"
     mkdir -p "$cluster_dir/state" "$cluster_dir/spool"
     slurmctld -D -i -f "$SLURM_CONF" </dev/null >>"$cluster_dir/log/slurmctld.out" 2>&1 &
