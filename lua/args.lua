@@ -190,6 +190,10 @@ local function read_key(spec, o, k, v)
   if not e then
     local known = names_of(spec.keys)
     if #known == 0 then return nil, string.format("unknown key '%s' (this script takes no KEY=VALUE)", k) end
+    local hint = M.closest(k, known)
+    if hint then
+      return nil, string.format("unknown key '%s' (did you mean '%s'?); the keys: %s", k, hint, table.concat(known, ", "))
+    end
     return nil, M.unknown("key", k, known)
   end
   if o.given[k] then return nil, string.format("%s=%s: %s is given already (%s=%s)", k, v, k, k, o.given[k]) end
