@@ -9,10 +9,73 @@
 ** image of the whole state first (the payload of a checkpoint, state.c)
 ** and, if a change is refused, restores the simulation from it: the run
 ** then goes on exactly as if dm_set had not been called.
+**
+** This file owns "what a change can touch": the DM_CHANGE_* bits, the
+** names the front ends give them (dm_change_key) and the fingerprint of
+** the set-up they change (dm_setup_fingerprint), so that the binding's
+** sim:set, the view's `r` and its markers of changes list nothing of
+** their own.
 */
 #include <stdlib.h>
 #include <string.h>
 #include "sim.h"
+#include "util/hash.h"
+
+/* In the order of the bits. */
+static const char *const change_keys[DM_NCHANGES + 1] = {
+  "separators", "walls", "restitution", "tc", "gravity", "flux", "collapse_guard", NULL};
+
+const char *const *dm_change_keys(void) { return change_keys; }
+
+const char *dm_change_key(unsigned bit) {
+  for (int i = 0; i < DM_NCHANGES; i++)
+    if (bit == 1u << i) return change_keys[i];
+  return NULL;
+}
+
+/* ** The fingerprint of the set-up ************************************* */
+
+static void mix(uint64_t *h, const void *data, size_t n) { *h = util_fnv1a(*h, data, n); }
+
+static void mix_walls(uint64_t *h, const dm_sim *s) {
+  for (int side = 0; side < DM_NSIDES; side++) {
+    const dm_wall *w = &s->walls[side];   /* field by field: no padding hashed */
+    mix(h, &w->kind, sizeof w->kind);
+    mix(h, &w->v0, sizeof w->v0);
+    mix(h, &w->T, sizeof w->T);
+  }
+}
+
+static void mix_separators(uint64_t *h, const dm_sim *s) {
+  for (int k = 0; k < s->nsep; k++) {
+    dm_separator sp = dm_separator_get(s, k);
+    mix(h, &sp.x, sizeof sp.x);
+    mix(h, &sp.y_from, sizeof sp.y_from);
+    mix(h, &sp.y_to, sizeof sp.y_to);
+  }
+}
+
+/* Every field of dm_change, and the counts that dm_add and dm_remove
+   change: what a change set, a setter or a scenario's key can touch. */
+uint64_t dm_setup_fingerprint(const dm_sim *s) {
+  uint64_t h = UTIL_FNV1A_BASIS;
+  int ns = s->nspecies;
+  mix(&h, &ns, sizeof ns);
+  for (int a = 0; a < ns; a++) mix(&h, &s->species[a].count, sizeof s->species[a].count);
+  mix(&h, s->alpha, (size_t)ns * (size_t)ns * sizeof *s->alpha);
+  mix_walls(&h, s);
+  mix(&h, &s->nsep, sizeof s->nsep);
+  mix_separators(&h, s);
+  mix(&h, &s->tc, sizeof s->tc);
+  mix(&h, &s->gravity, sizeof s->gravity);
+  mix(&h, &s->flux_on, sizeof s->flux_on);
+  mix(&h, &s->guard.window, sizeof s->guard.window);
+  mix(&h, &s->guard.min_fraction, sizeof s->guard.min_fraction);
+  mix(&h, &s->guard.automatic, sizeof s->guard.automatic);
+  return h;
+}
+
+/* ** Applying a change set ********************************************** */
 
 static dm_status apply(dm_sim *s, unsigned what, const dm_change *c) {
   switch (what) {

@@ -256,6 +256,13 @@ dm_status dm_drive(dm_sim **sim, const dm_drive_spec *spec, dm_run_stats *stats,
 /* Two states with the same fingerprint (a hash of the totals and of every
    particle's position, velocity and species, bit for bit) are the same. */
 uint64_t dm_fingerprint(const dm_sim *s);
+/* The fingerprint of the set-up alone (change.c): the species' counts,
+   the restitution, the walls (kind, saw-tooth speed, temperature), the
+   separators, tc, gravity, whether the flux is tallied and the collapse
+   guard, all that dm_set, its setters, dm_add and dm_remove can change,
+   and nothing that a run changes.  Equal before and after some code:
+   that code changed no set-up (the view's markers of changes). */
+uint64_t dm_setup_fingerprint(const dm_sim *s);
 
 /* Inelastic collapse detection: a run fails with DM_ECOLLAPSE when a
    window of `events` events advances the time by less than
@@ -433,6 +440,11 @@ typedef struct {
   double guard_fraction;
 } dm_change;
 dm_status dm_set(dm_sim *s, const dm_change *c, unsigned *refused);
+/* The front ends' name of a DM_CHANGE_* bit ("separators", "walls",
+   "restitution", "tc", "gravity", "flux", "collapse_guard"; NULL for
+   anything else), and all of them in the order of the bits, NULL last. */
+const char *dm_change_key(unsigned bit);
+const char *const *dm_change_keys(void);
 
 /* ** Coarse-grained fields (fields.c) *************************************
 ** An accumulator of time averages on an nx x ny grid of equal bins over

@@ -63,9 +63,8 @@ int dl_remove(lua_State *L) {
 
 /* ** sim:set ************************************************************ */
 
-/* The keys of sim:set, in the order of the engine's DM_CHANGE_* bits. */
-static const char *const set_keys[] = {"separators", "walls", "restitution", "tc", "gravity",
-                                       "flux", "collapse_guard", NULL};
+/* The keys of sim:set are the engine's names of its DM_CHANGE_* bits
+   (dm_change_keys): a change the engine learns is a key here at once. */
 
 /* collapse_guard = false | true | { events = n, fraction = f }: the
    engine's inelastic-collapse guard, off, the default, or tuned. */
@@ -117,27 +116,18 @@ static void read_one(lua_State *L, int i, int v, const dl_place *q, const dm_sim
 static void read_change(lua_State *L, int t, const dl_place *p, const dm_sim *s, dm_change *c) {
   memset(c, 0, sizeof *c);
   for (int side = 0; side < DM_NSIDES; side++) c->walls[side] = dm_wall_get(s, side);
-  for (int i = 0; set_keys[i]; i++) {
-    if (dl_field(L, t, set_keys[i]) == LUA_TNIL) {
+  const char *const *keys = dm_change_keys();
+  for (int i = 0; keys[i]; i++) {
+    if (dl_field(L, t, keys[i]) == LUA_TNIL) {
       lua_pop(L, 1);
       continue;
     }
     int v = lua_gettop(L);
-    dl_place q = dl_key(p, set_keys[i]);
+    dl_place q = dl_key(p, keys[i]);
     c->what |= 1u << i;
     read_one(L, i, v, &q, s, c);
     lua_remove(L, v);         /* keep the scratch arrays, drop the value */
   }
-}
-
-/* The key of a DM_CHANGE_* bit. */
-static const char *key_of(unsigned bit) {
-  int i = 0;
-  while (bit > 1u) {
-    bit >>= 1;
-    i++;
-  }
-  return set_keys[i];
 }
 
 int dl_set(lua_State *L) {
@@ -145,13 +135,13 @@ int dl_set(lua_State *L) {
   dl_place p = dl_place_of("sim:set");
   dl_checktable(L, 2, &p, "a table like { restitution = 0.8 }");
   lua_settop(L, 2);
-  dl_checkkeys(L, 2, &p, set_keys);
+  dl_checkkeys(L, 2, &p, dm_change_keys());
   dm_change c;
   read_change(L, 2, &p, s, &c);
   unsigned refused;
   dm_status st = dm_set(s, &c, &refused);
   if (st != DM_OK) {
-    dl_place q = refused ? dl_key(&p, key_of(refused)) : p;
+    dl_place q = refused ? dl_key(&p, dm_change_key(refused)) : p;
     return dl_engine_error(L, &q, dm_error(s), st);
   }
   return 0;

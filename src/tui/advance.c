@@ -16,7 +16,6 @@
 #include <string.h>
 #include "binding.h"
 #include "tui.h"
-#include "util/hash.h"
 
 const double adv_speeds[] = {1, 2, 5, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000, 10000, HUGE_VAL};
 const int adv_nspeeds = (int)(sizeof adv_speeds / sizeof *adv_speeds);
@@ -71,36 +70,6 @@ static void sample(wt_state *w) {
   free(left);
 }
 
-/* ** Changes ************************************************************ */
-
-/* FNV-1a over what a change can touch: counts, restitution, walls,
-   separators.  Equal before and after a scenario's key: nothing changed. */
-static void mix(uint64_t *h, const void *data, size_t n) { *h = util_fnv1a(*h, data, n); }
-
-uint64_t adv_fingerprint(const dm_sim *s) {
-  uint64_t h = UTIL_FNV1A_BASIS;
-  if (s == NULL) return h;
-  int ns = dm_nspecies(s);
-  for (int a = 0; a < ns; a++) {
-    long n = dm_species_get(s, a)->count;
-    mix(&h, &n, sizeof n);
-    for (int b = 0; b < ns; b++) {
-      double r = dm_restitution(s, a, b);
-      mix(&h, &r, sizeof r);
-    }
-  }
-  for (int side = 0; side < DM_NSIDES; side++) {
-    dm_wall wl = dm_wall_get(s, side);
-    mix(&h, &wl.kind, sizeof wl.kind);
-    mix(&h, &wl.v0, sizeof wl.v0);
-  }
-  for (int k = 0; k < dm_nseparators(s); k++) {
-    dm_separator sp = dm_separator_get(s, k);
-    mix(&h, &sp, sizeof sp);
-  }
-  return h;
-}
-
 /* ** The markers' labels ************************************************
 ** A marker says what its burst of changes did, from the system as the
 ** chart showed it before the burst (w->before) to the system now. */
@@ -120,6 +89,7 @@ void adv_remember(wt_state *w) {
   w->before.alpha = dm_restitution(w->sim, 0, 0);
   w->before.y0 = opening_of(w->sim);
   w->before.v0 = dm_wall_get(w->sim, DM_BOTTOM).v0;
+  w->before.g = dm_gravity(w->sim);
 }
 
 static void append_part(char *buf, size_t len, const char *fmt, double x) {
@@ -128,9 +98,10 @@ static void append_part(char *buf, size_t len, const char *fmt, double x) {
   snprintf(buf + n, len - n, fmt, x);
 }
 
-/* "+26", "α 0.80", "closed", "open", "y0 0.45", "v0 2", together when a
-   burst did several; "change" when it was none of them (a scenario's
-   key that changed something else). */
+/* "+26", "α 0.80", "closed", "open", "y0 0.45", "v0 2", "g 0.5",
+   together when a burst did several; "change" when it was none of them
+   (a scenario's key that changed something else: dm_setup_fingerprint
+   tells that something did). */
 static void change_label(const wt_state *w, char *buf, size_t len) {
   const dm_sim *s = w->sim;
   double a = dm_restitution(s, 0, 0), y0 = opening_of(s), v0 = dm_wall_get(s, DM_BOTTOM).v0;
@@ -142,6 +113,7 @@ static void change_label(const wt_state *w, char *buf, size_t len) {
   else if (y0 > 0 && w->before.y0 == 0) append_part(buf, len, "open", 0);
   else if (fabs(y0 - w->before.y0) > 1e-9) append_part(buf, len, "y0 %.2f", y0);
   if (fabs(v0 - w->before.v0) > 1e-9) append_part(buf, len, "v0 %g", v0);
+  if (dm_gravity(s) != w->before.g) append_part(buf, len, "g %g", dm_gravity(s));
   if (buf[0] == '\0') snprintf(buf, len, "change");
 }
 

@@ -3,12 +3,13 @@
 ** keep.c — what `r` carries over to its new start.
 **
 ** `r` runs the script again with the next seed: a new random start of
-** the system the class has set up, so the grains (per species), the
-** restitution, the separators (h, [ ], a scenario's key) and the TC
-** model the view turned on are put back on the new sim; the speed is the
-** view's own and stays anyway.  `R` (watch.c) keeps nothing.  Only a
-** scenario with the same species (names, in order) gets them: an edited
-** script starts as written.
+** the system the class has set up, so the grains (per species) and, in
+** the engine's words, the change set (dm_change) of the system — the
+** restitution, the separators (h, [ ], a scenario's key), the walls and
+** gravity (a scenario's key) — and the TC model the view turned on are
+** put back on the new sim; the speed is the view's own and stays anyway.
+** `R` (watch.c) keeps nothing.  Only a scenario with the same species
+** (names, in order) gets them: an edited script starts as written.
 */
 #include <math.h>
 #include <stdlib.h>
@@ -53,6 +54,8 @@ int kp_save(const wt_state *w, wt_kept *k) {
   k->closed = w->closed;
   k->y0 = w->y0;
   k->tc = w->tc_auto;
+  for (int side = 0; side < DM_NSIDES; side++) k->walls[side] = dm_wall_get(s, side);
+  k->gravity = dm_gravity(s);
   return 1;
 }
 
@@ -70,9 +73,16 @@ static void note(char *buf, size_t len, const char *what) {
   if (used < len) snprintf(buf + used, len - used, "%s%s", used ? ", " : "", what);
 }
 
-/* Before the grains: the fewer grains there are, the likelier the way
-   is clear.  Blocked, it waits as a closing by h does. */
-static void put_separators(wt_state *w, const wt_kept *k, char *said, size_t len) {
+/* ** The change set ****************************************************
+** What differs from the new sim's start, as one dm_change: dm_set puts
+** it all back or, refusing one, nothing. */
+
+static int same_walls(const dm_wall *a, const dm_wall *b) {
+  return a->kind == b->kind && a->v0 == b->v0 && a->T == b->T;
+}
+
+/* The separators as asked, in w->target (a closing that waits there). */
+static void want_separators(wt_state *w, const wt_kept *k, dm_change *c, char *said, size_t len) {
   int n = dm_nseparators(w->sim);
   if (n != k->nsep || act_reserve_target(w, n) != 0) return;
   int differs = w->closed != k->closed || fabs(w->y0 - k->y0) > 1e-9;
@@ -85,17 +95,62 @@ static void put_separators(wt_state *w, const wt_kept *k, char *said, size_t len
   w->ntarget = n;
   w->closed = k->closed;
   w->y0 = k->y0;
-  dm_status st = dm_set_separators(w->sim, n, w->target);
-  w->pending = st == DM_EBLOCKED;
-  if (st != DM_OK && st != DM_EBLOCKED) {
-    msg_add(&w->log, MSG_ERROR, "r: cannot put the separators back: %s", dm_error(w->sim));
-    adv_sync_geometry(w);
-    return;
-  }
+  c->what |= DM_CHANGE_SEPARATORS;
+  c->nseparators = n;
+  c->separators = w->target;
   char what[48];
   if (k->closed) snprintf(what, sizeof what, "opening closed");
   else snprintf(what, sizeof what, "y0=%.2f L", k->y0);
   note(said, len, what);
+}
+
+static void want_alpha(const wt_state *w, const wt_kept *k, dm_change *c, char *said, size_t len) {
+  int ns = k->ns, differs = 0;
+  double lo = 1, hi = 0;
+  for (int i = 0; i < ns * ns; i++) {
+    differs |= dm_restitution(w->sim, i / ns, i % ns) != k->alpha[i];
+    lo = fmin(lo, k->alpha[i]);
+    hi = fmax(hi, k->alpha[i]);
+  }
+  if (!differs) return;
+  c->what |= DM_CHANGE_RESTITUTION;
+  c->restitution = k->alpha;
+  char what[48];
+  if (lo == hi) snprintf(what, sizeof what, "α %.2f", lo);
+  else snprintf(what, sizeof what, "α %.2f .. %.2f", lo, hi);
+  note(said, len, what);
+}
+
+static void want_walls_gravity(const wt_state *w, const wt_kept *k, dm_change *c, char *said,
+                               size_t len) {
+  for (int side = 0; side < DM_NSIDES; side++) {
+    c->walls[side] = k->walls[side];
+    dm_wall now = dm_wall_get(w->sim, side);
+    if (!same_walls(&now, &k->walls[side])) c->what |= DM_CHANGE_WALLS;
+  }
+  if (c->what & DM_CHANGE_WALLS) note(said, len, "walls");
+  if (dm_gravity(w->sim) == k->gravity) return;
+  c->what |= DM_CHANGE_GRAVITY;
+  c->gravity = k->gravity;
+  char what[32];
+  snprintf(what, sizeof what, "g %g", k->gravity);
+  note(said, len, what);
+}
+
+/* Separators blocked by grains wait, as a closing by h does: the rest
+   goes in without them. */
+static void put_change(wt_state *w, dm_change *c) {
+  unsigned refused;
+  dm_status st = dm_set(w->sim, c, &refused);
+  if (st == DM_EBLOCKED && refused == DM_CHANGE_SEPARATORS) {
+    w->pending = 1;
+    c->what &= ~(unsigned)DM_CHANGE_SEPARATORS;
+    st = c->what ? dm_set(w->sim, c, &refused) : DM_OK;
+  }
+  if (st == DM_OK) return;
+  const char *key = dm_change_key(refused);
+  msg_add(&w->log, MSG_ERROR, "r: cannot put %s back: %s", key ? key : "the set-up", dm_error(w->sim));
+  if (c->what & DM_CHANGE_SEPARATORS) adv_sync_geometry(w);   /* they did not go in */
 }
 
 static void put_grains(wt_state *w, const wt_kept *k, char *said, size_t len) {
@@ -116,32 +171,17 @@ static void put_grains(wt_state *w, const wt_kept *k, char *said, size_t len) {
   if (changed) note(said, len, what);
 }
 
-static void put_alpha(wt_state *w, const wt_kept *k, char *said, size_t len) {
-  int ns = k->ns, differs = 0;
-  double lo = 1, hi = 0;
-  for (int i = 0; i < ns * ns; i++) {
-    differs |= dm_restitution(w->sim, i / ns, i % ns) != k->alpha[i];
-    lo = fmin(lo, k->alpha[i]);
-    hi = fmax(hi, k->alpha[i]);
-  }
-  if (!differs) return;
-  if (dm_set_restitution(w->sim, k->alpha) != DM_OK) {
-    msg_add(&w->log, MSG_ERROR, "r: cannot put α back: %s", dm_error(w->sim));
-    return;
-  }
-  char what[48];
-  if (lo == hi) snprintf(what, sizeof what, "α %.2f", lo);
-  else snprintf(what, sizeof what, "α %.2f .. %.2f", lo, hi);
-  note(said, len, what);
-}
-
 int kp_apply(wt_state *w, const wt_kept *k, char *said, size_t len) {
   said[0] = '\0';
   if (w->sim == NULL || k->ns == 0) return 0;
   if (!same_species(w->sim, k)) return -1;
-  put_separators(w, k, said, len);
+  dm_change c;
+  memset(&c, 0, sizeof c);
+  want_separators(w, k, &c, said, len);   /* before the grains: the fewer, the likelier the way is clear */
+  want_alpha(w, k, &c, said, len);
+  want_walls_gravity(w, k, &c, said, len);
+  if (c.what) put_change(w, &c);
   put_grains(w, k, said, len);
-  put_alpha(w, k, said, len);
   col_keep_tc(w, k->tc);
   return said[0] != '\0';
 }

@@ -335,7 +335,7 @@ static void read_yield(wt_state *w, lua_State *co, int nres, const wt_key *k) {
 static void resume(wt_state *w, int nargs) {
   lua_State *co = w->task;
   const wt_key *k = find_key(w, w->task_key);
-  uint64_t before = adv_fingerprint(w->sim);
+  uint64_t before = w->sim ? dm_setup_fingerprint(w->sim) : 0;
   int nres = 0;
   term_lua(co);
   demon_watchdog_arm(co, KEY_HOOK_INSTRUCTIONS, KEY_SECONDS, NULL, NULL);
@@ -359,7 +359,7 @@ static void resume(wt_state *w, int nargs) {
   }
   if (!scr_check_sim(w)) return;
   adv_sync_geometry(w);
-  if (adv_fingerprint(w->sim) != before) adv_changed(w);
+  if (dm_setup_fingerprint(w->sim) != before) adv_changed(w);
 }
 
 int scr_key(wt_state *w, int ch) {

@@ -286,7 +286,7 @@ typedef struct wt_state {
   int snapshots;
   /* measurement (advance.c, series.c) */
   ser_ring ring;
-  struct { long n; double alpha, y0, v0; } before;   /* the system before a burst of changes */
+  struct { long n; double alpha, y0, v0, g; } before;   /* the system before a burst of changes */
   ser_hist hist;
   uint64_t next_sample;        /* collisions at the next histogram sample */
   double event_rate;           /* events per second of computing, measured */
@@ -396,9 +396,6 @@ void adv_changed(wt_state *w);
 void adv_remember(wt_state *w);
 /* Read back the opening from the sim (after the script changed it). */
 void adv_sync_geometry(wt_state *w);
-/* A hash of what the keys can change (counts, restitution, walls,
-   separators): equal before and after, nothing changed. */
-uint64_t adv_fingerprint(const dm_sim *s);
 
 /* ** collapse.c ********************************************************* */
 
@@ -431,6 +428,8 @@ typedef struct {
   dm_separator *sep;           /* nsep of them */
   int nsep, closed;
   double y0, tc;               /* tc: the one the view set, 0: none */
+  dm_wall walls[DM_NSIDES];
+  double gravity;
 } wt_kept;
 
 /* What the class changed, from w->sim (1, or 0 if there is none). */

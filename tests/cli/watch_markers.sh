@@ -66,4 +66,25 @@ step
 check "changes while paused share one marker: three in all (got $(markers))" '[ "$(markers)" = 3 ]'
 stop
 
+# A scenario's key that changes only gravity gets a marker too, labelled
+# with it (issue 26: the view's list of what a change can touch left
+# gravity out; it is the engine's now, dm_setup_fingerprint).
+cat >"$tmp/gravity.lua" <<'EOF2'
+local sim = demon.new{ species = { { name = "a", count = 100 } }, width = 50, height = 50,
+  restitution = 0.95, walls = { bottom = { sawtooth = 1 }, top = { sawtooth = 1 } },
+  separators = { { x = 0.5, from = 0.4 } } }
+return { sim = sim, keys = { z = { help = "gravity on", fn = function(s) s:set{ gravity = 0.5 } end } } }
+EOF2
+start gravity -- --ascii gravity.lua
+wait_for 'N=100' 20 || fail "the gravity scenario draws"
+keys Space
+wait_for PAUSED 20 || fail "space pauses"
+step
+check "no marker before the key ($(markers))" '[ "$(markers)" = 0 ]'
+press z 'z: gravity on'
+step
+check "a key that changes gravity alone makes a marker (got $(markers))" '[ "$(markers)" = 1 ]'
+check "labelled with the new gravity" "side | grep -qF 'g 0.5'"
+stop
+
 finish

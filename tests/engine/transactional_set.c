@@ -8,6 +8,11 @@
 ** and walls come before it.  Refused, the set must leave no trace at
 ** all: the two copies then run on to the same totals and the same
 ** particles, compared bit for bit, not to a tolerance.
+**
+** The set-up's fingerprint (dm_setup_fingerprint) is what tells the view
+** that a scenario's key changed the system: a run must leave it as it
+** is, and each kind of change (every DM_CHANGE_* and the counts) must
+** move it.
 */
 #include <math.h>
 #include "check.h"
@@ -34,6 +39,36 @@ static dm_change refused_set(const dm_sim *s, double *alpha, dm_separator *sep) 
   return c;
 }
 
+/* Each change in turn, on a sim whose walls are not periodic (gravity
+   needs a floor and a ceiling). */
+static void fingerprint_moves(dm_sim *s) {
+  uint64_t fp = dm_setup_fingerprint(s);
+  CHECK(check_run_collisions(s, 5000) == DM_OK && dm_setup_fingerprint(s) == fp,
+        "a run leaves the set-up's fingerprint as it is");
+  dm_wall walls[DM_NSIDES];
+  for (int side = 0; side < DM_NSIDES; side++) walls[side] = dm_wall_get(s, side);
+  walls[DM_TOP].T *= 1.5;               /* the thermal ceiling's temperature alone */
+  double alpha[4] = {0.7, 0.7, 0.7, 0.7};
+  dm_separator sep = dm_separator_get(s, 0);
+  sep.y_from *= 0.75;                   /* a wider opening: never blocked */
+  const char *what[] = {"tc", "gravity", "a wall's temperature", "the flux tallies", "the guard",
+                        "the restitution", "the separators", "a grain more"};
+  for (int i = 0; i < 8; i++) {
+    dm_status st = i == 0 ? dm_set_tc(s, 1e-3)
+                   : i == 1 ? dm_set_gravity(s, 0.01)
+                   : i == 2 ? dm_set_walls(s, walls)
+                   : i == 3 ? dm_flux_enable(s, 1)
+                   : i == 4 ? (dm_set_collapse_guard(s, 2 * DM_GUARD_MIN_WINDOW, 0), DM_OK)
+                   : i == 5 ? dm_set_restitution(s, alpha)
+                   : i == 6 ? dm_set_separators(s, 1, &sep)
+                            : dm_add(s, 0, 1, -1, -1);
+    uint64_t now = dm_setup_fingerprint(s);
+    CHECK(st == DM_OK && now != fp, "changing %s moves the set-up's fingerprint (%s: %s)", what[i],
+          dm_status_string(st), dm_error(s));
+    fp = now;
+  }
+}
+
 int main(void) {
   check_setup u;
   check_setup_paper(&u, 400, 3, 0.9, 11);
@@ -45,6 +80,7 @@ int main(void) {
   dm_separator sep;
   dm_change c = refused_set(a, alpha, &sep);
   unsigned refused = 99;
+  uint64_t setup = dm_setup_fingerprint(a);
   dm_status st = dm_set(a, &c, &refused);
   CHECK(st == DM_EBLOCKED && refused == DM_CHANGE_SEPARATORS,
         "the separator through the grains is refused (%s, bit %u): %s", dm_status_string(st),
@@ -52,6 +88,7 @@ int main(void) {
   CHECK(dm_restitution(a, 0, 1) == 0.9 && dm_wall_get(a, DM_TOP).kind == DM_WALL_SAWTOOTH &&
         dm_nseparators(a) == 1, "the restitution and the walls applied before it are put back");
   CHECK(check_same_totals(a, b) && check_same_particles(a, b), "refused: the state is as it was");
+  CHECK(dm_setup_fingerprint(a) == setup, "and so is the set-up's fingerprint");
   CHECK(check_run_collisions(a, 30000) == DM_OK && check_run_collisions(b, 30000) == DM_OK,
         "both run on");
   CHECK(check_same_totals(a, b) && check_same_particles(a, b),
@@ -66,6 +103,7 @@ int main(void) {
   CHECK(check_run_collisions(a, 30000) == DM_OK && check_run_collisions(b, 30000) == DM_OK,
         "both run on after the change");
   CHECK(check_same_totals(a, b) && check_same_particles(a, b), "dm_set is the setters in its order");
+  fingerprint_moves(a);
   dm_free(a);
   dm_free(b);
   return check_done();
