@@ -282,6 +282,29 @@ uint64_t dm_setup_fingerprint(const dm_sim *s);
 #define DM_GUARD_BASE 1000000
 #define DM_GUARD_FRACTION 1e-6
 void dm_set_collapse_guard(dm_sim *s, uint64_t events, double min_fraction);
+/* The yardstick of a stalled clock (events.c), for the guard above and
+   the view's alike: the time a disk at the rms speed, sqrt(sum m v^2 /
+   sum m), takes to cross the largest diameter of the species; 0 when
+   nothing moves.  The largest, not the mean: it belongs to the set-up
+   alone (the cells are sized by it too), not to how many grains of each
+   species there are now, and either is as good a yardstick: they differ
+   at most by the ratio of the diameters, nothing beside the 10^-6 of it
+   that a window must advance (a collapse stalls the clock by many
+   orders of magnitude; docs/model.md). */
+double dm_crossing_time(const dm_sim *s);
+
+/* The TC model's duration, advised (tc.c): the policy of demon watch when
+   α is lowered, for scripts too.  dm_mean_free_time is the mean time
+   between two collisions of one grain over the run so far, N t / (2 C)
+   (the crossing time before any collision; 0 if nothing moves either).
+   dm_tc_advised(tau, tc) is DM_TC_FRACTION tau for a sim whose tc is
+   below that; for one whose tc is at least that already (its grains
+   stuck together all the same), ten times tc, but never more than
+   DM_TC_MAX_FRACTION tau unless tc already is.  0 unless tau > 0. */
+#define DM_TC_FRACTION 0.01
+#define DM_TC_MAX_FRACTION 0.1
+double dm_mean_free_time(const dm_sim *s);
+double dm_tc_advised(double tau, double tc);
 
 /* ** Reading the state (none of these changes the trajectory) ************ */
 

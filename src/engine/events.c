@@ -512,13 +512,12 @@ void dm_set_collapse_guard(dm_sim *s, uint64_t events, double min_fraction) {
   guard_restart(s);
 }
 
-/* The time scale against which a stalled clock is judged: the time a disk
-   at the rms speed takes to cross its own diameter. */
-static double crossing_time(const dm_sim *s) {
+/* The time scale against which a stalled clock is judged (demon.h). */
+double dm_crossing_time(const dm_sim *s) {
   double mass = 0;
   for (long i = 0; i < s->n; i++) mass += body_mass(s, i);
   double e = s->kin[0][0] + s->kin[1][1];
-  return e > 0 ? s->max_diameter / sqrt(e / mass) : NEVER;
+  return e > 0 ? s->max_diameter / sqrt(e / mass) : 0;
 }
 
 /* At the end of each window: has the clock stalled, or (when the run
@@ -527,10 +526,10 @@ static double crossing_time(const dm_sim *s) {
    turned on, say) is judged afresh. */
 static dm_status check_guard(dm_sim *s, const dm_limits *lim) {
   double advanced = s->tot.time - s->guard.start;
-  double scale = crossing_time(s);
+  double scale = dm_crossing_time(s);
   uint64_t window = s->guard.window, coll_at_start = s->guard.collisions;
   guard_restart(s);
-  if (isfinite(scale) && advanced < s->guard.min_fraction * scale)
+  if (scale > 0 && advanced < s->guard.min_fraction * scale)
     return sim_fail(s, DM_ECOLLAPSE,
                     "inelastic collapse: %llu events advanced the time by only %.3g "
                     "(at t = %.6g); raise the restitution, lower the density, or use "

@@ -168,6 +168,8 @@ int dl_walls_get(lua_State *L);
 int dl_separators_get(lua_State *L);
 int dl_restitution_get(lua_State *L);
 int dl_tc(lua_State *L);
+int dl_mean_free_time(lua_State *L);
+int dl_advised_tc(lua_State *L);
 /* fields.c */
 int dl_fields_new(lua_State *L);
 void dl_fields_createmeta(lua_State *L);

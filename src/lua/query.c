@@ -339,6 +339,21 @@ int dl_tc(lua_State *L) {
   return 1;
 }
 
+int dl_mean_free_time(lua_State *L) {
+  lua_pushnumber(L, dm_mean_free_time(check_sim(L, 1)));
+  return 1;
+}
+
+/* sim:advised_tc([tau]): the engine's advice (tc.c), from the run's own
+   mean free time unless the script measured one. */
+int dl_advised_tc(lua_State *L) {
+  dm_sim *s = check_sim(L, 1);
+  dl_place p = dl_place_of("sim:advised_tc");
+  double tau = lua_isnoneornil(L, 2) ? dm_mean_free_time(s) : dl_number(L, 2, &p, DL_POSITIVE);
+  lua_pushnumber(L, dm_tc_advised(tau, dm_tc(s)));
+  return 1;
+}
+
 int dl_gravity(lua_State *L) {
   lua_pushnumber(L, dm_gravity(check_sim(L, 1)));
   return 1;

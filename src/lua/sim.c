@@ -132,6 +132,8 @@ static const luaL_Reg methods[] = {
   {"separators", dl_separators_get},
   {"restitution", dl_restitution_get},
   {"tc", dl_tc},
+  {"mean_free_time", dl_mean_free_time},
+  {"advised_tc", dl_advised_tc},
   {"gravity", dl_gravity},
   {"potential_energy", dl_potential_energy},
   {"fields", dl_fields_new},

@@ -7,9 +7,9 @@
 ** class lowering α with `a` gets there within seconds, so the view
 **   - prevents it: while α is below the scenario's own value the TC model
 **     is on (a collision is elastic when a partner collided less than tc
-**     ago), with tc a small fraction of the mean time between a grain's
-**     collisions, measured on the running simulation; raising α back puts
-**     the scenario's own tc back;
+**     ago), with tc as the engine advises it (dm_tc_advised, tc.c) from
+**     the mean time between a grain's collisions, measured here on the
+**     recent frames; raising α back puts the scenario's own tc back;
 **   - notices it anyway (a stalled clock over WT_STALL seconds of frames,
 **     or DM_ECOLLAPSE from the engine), pauses and says so in plain words;
 **   - recovers: space, `.` or `A` shake the stuck grains loose and turn
@@ -27,8 +27,6 @@
 #include <stdlib.h>
 #include "tui.h"
 
-#define TC_FRACTION 0.01       /* tc, of the mean time between a grain's collisions */
-#define TC_MAX_FRACTION 0.1    /* the most a collapse after collapse may raise it to */
 #define TAU_DECAY 0.98         /* per frame: the measurement forgets in ~5 s */
 #define STALL_SECONDS 2.0      /* of frames with the clock standing still */
 #define STALL_CLOCK 0.01       /* "standing still": less than this of a crossing time */
@@ -38,31 +36,12 @@
 
 /* ** Measuring ********************************************************** */
 
-/* The time a grain at the rms speed takes to cross its (mean) diameter:
-   the engine's own yardstick for a stalled clock.  0 if nothing moves. */
-static double crossing_time(const dm_sim *s) {
-  double mass = 0, diam = 0;
-  long n = 0;
-  for (int k = 0; k < dm_nspecies(s); k++) {
-    const dm_species *sp = dm_species_get(s, k);
-    mass += (double)sp->count * sp->mass;
-    diam += (double)sp->count * sp->diameter;
-    n += sp->count;
-  }
-  double ke = dm_kinetic_energy(s);
-  if (n == 0 || !(ke > 0) || !(mass > 0)) return 0;
-  return diam / (double)n / sqrt(2 * ke / mass);
-}
-
 /* The mean time between two collisions of one grain, N dt / (2 dcoll):
-   over the recent frames in which the clock ran, else over the whole
-   run, else (nothing collided yet) the crossing time. */
+   over the recent frames in which the clock ran, else as the engine
+   has it over the whole run (dm_mean_free_time). */
 static double mean_free_time(const wt_state *w) {
   if (w->tau_den > 0 && w->tau_num > 0) return w->tau_num / w->tau_den;
-  uint64_t c = dm_totals_get(w->sim)->collisions;
-  double t = dm_time(w->sim);
-  if (c > 0 && t > 0) return (double)dm_count(w->sim) * t / (2.0 * (double)c);
-  return crossing_time(w->sim);
+  return dm_mean_free_time(w->sim);
 }
 
 /* ** TC on and off ****************************************************** */
@@ -105,7 +84,7 @@ void col_guard(wt_state *w) {
     return;
   }
   if (!lowered) return;
-  double tc = TC_FRACTION * mean_free_time(w);
+  double tc = dm_tc_advised(mean_free_time(w), 0);      /* the advice with TC off */
   if (!(tc > 0) || dm_tc(w->sim) >= tc) return;        /* nothing measured, or TC on already */
   if (!set_tc(w, tc)) return;
   w->tc_auto = tc;
@@ -113,7 +92,7 @@ void col_guard(wt_state *w) {
   msg_add(&w->log, MSG_INFO,
           "α below the scenario's: TC model on, so the grains cannot stick together\n"
           "  (tc = %s, %g%% of the time between a grain's collisions; A back to the scenario's α turns it off)",
-          num(tb, sizeof tb, tc), 100 * TC_FRACTION);
+          num(tb, sizeof tb, tc), 100 * DM_TC_FRACTION);
 }
 
 void col_keep_tc(wt_state *w, double tc) {
@@ -145,7 +124,7 @@ static void window(wt_state *w, double now, double t, uint64_t events) {
 void col_frame(wt_state *w, double t0, uint64_t c0) {
   const dm_sim *s = w->sim;
   if (s == NULL || w->collapsed) return;
-  double now = term_now(), t = dm_time(s), clock = STALL_CLOCK * crossing_time(s);
+  double now = term_now(), t = dm_time(s), clock = STALL_CLOCK * dm_crossing_time(s);
   const dm_totals *tot = dm_totals_get(s);
   long n = dm_count(s);
   if (n < 2) {                                         /* no collisions: nothing to collapse */
@@ -207,17 +186,9 @@ static long loosen(wt_state *w) {
   return moved;
 }
 
-/* TC on after a collapse: the usual tc if it was off (or weaker), ten
-   times stronger if even that collapsed, up to TC_MAX_FRACTION. */
-static double stronger_tc(const wt_state *w) {
-  double tau = mean_free_time(w), base = TC_FRACTION * tau, tc = dm_tc(w->sim);
-  if (tc < base) return base;
-  return fmin(10 * tc, fmax(tc, TC_MAX_FRACTION * tau));
-}
-
 int col_resume(wt_state *w, int run) {
   if (!w->collapsed || w->sim == NULL) return 0;
-  double tc = stronger_tc(w), tau = mean_free_time(w);
+  double tau = mean_free_time(w), tc = dm_tc_advised(tau, dm_tc(w->sim));   /* stronger if TC was on */
   w->collapsed = 0;
   msg_hint(&w->log, NULL);
   w->stall_wall = 0;

@@ -306,6 +306,32 @@ do
   assert(not ok and err:match("2 compartments"), "asymmetry needs two compartments: " .. tostring(err))
 end
 
+-- ** The TC model, advised (src/engine/tc.c) ******************************
+-- The mean free time is N t / (2 C), the crossing time before any
+-- collision (a grain at the rms speed across the largest diameter); the
+-- advice is 1 % of it with TC off, ten times tc with TC on, never beyond
+-- 10 % unless tc already is (docs/lua-api.md).
+do
+  local g <close> = demon.new { species = { { name = "a", count = 30, diameter = 0.5 },
+                                            { name = "b", count = 30, diameter = 1, mass = 2 } },
+                                packing = 0.05, restitution = 0.9, seed = 3 }
+  local mass = 30 * 1 + 30 * 2
+  test.near_relative(g:mean_free_time(), 1 / math.sqrt(2 * g:energy() / mass), 1e-12,
+                     "before any collision: the crossing time of the largest diameter")
+  g:run { collisions = 300 }
+  local tau = g:count() * g:time() / (2.0 * g:collisions())
+  eq(g:mean_free_time(), tau, "mean_free_time is N t / (2 C)")
+  eq(g:advised_tc(), 0.01 * tau, "with TC off: 1 % of the mean free time")
+  eq(g:advised_tc(2 * tau), 0.02 * tau, "or of the tau given")
+  g:set { tc = g:advised_tc() }
+  test.near_relative(g:advised_tc(), 0.1 * tau, 1e-15, "with that on: ten times as much")
+  g:set { tc = 0.1 * tau }
+  eq(g:advised_tc(), 0.1 * tau, "but never beyond 10 % of tau")
+  g:set { tc = 0.3 * tau }
+  eq(g:advised_tc(), 0.3 * tau, "unless tc already is")
+  test.fails("sim:advised_tc: expected a number > 0, got %-1", g.advised_tc, g, -1)
+end
+
 sim:close()
 eq(tostring(sim), "demon.sim (closed)", "tostring of a closed sim")
 local ok, err = pcall(sim.count, sim)
