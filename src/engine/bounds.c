@@ -23,16 +23,22 @@ const char *bnd_scale(double x, int zero_ok, char why[DM_ERR_MAX]) {
   return why;
 }
 
+/* Messages in the front ends' words: "restitution: ..." for a matrix of
+   one value (the form `restitution = 0.8` gives), the entry otherwise. */
 dm_status bnd_check_restitution(dm_sim *s, int ns, const double *a) {
+  int uniform = 1;
+  for (int i = 1; i < ns * ns; i++) uniform &= a[i] == a[0];
+  if (uniform && ns > 0 && !(a[0] >= 0 && a[0] <= 1))
+    return sim_fail(s, DM_EINVAL, "restitution: expected a number in [0, 1], got %.14g", a[0]);
   for (int i = 0; i < ns; i++)
     for (int j = 0; j < ns; j++) {
       double v = a[i * ns + j];
       if (!(v >= 0 && v <= 1))
-        return sim_fail(s, DM_EINVAL, "restitution[%d][%d] = %g: expected a number in [0, 1]",
+        return sim_fail(s, DM_EINVAL, "restitution[%d][%d]: expected a number in [0, 1], got %.14g",
                         i + 1, j + 1, v);
       if (v != a[j * ns + i])
-        return sim_fail(s, DM_EINVAL, "restitution must be symmetric: [%d][%d] = %g but "
-                        "[%d][%d] = %g", i + 1, j + 1, v, j + 1, i + 1, a[j * ns + i]);
+        return sim_fail(s, DM_EINVAL, "restitution: expected a symmetric matrix, but [%d][%d] = %.14g "
+                        "and [%d][%d] = %.14g", i + 1, j + 1, v, j + 1, i + 1, a[j * ns + i]);
     }
   return DM_OK;
 }

@@ -216,7 +216,9 @@ static int in_range(double x, dl_range r) {
 /* "a number > 0", "a number in [0, 1]" */
 static const char *push_range(lua_State *L, dl_range r) {
   char buf[96];
-  if (r.hi == HUGE_VAL)
+  if (r.lo == -HUGE_VAL && r.hi == HUGE_VAL)
+    snprintf(buf, sizeof buf, "a finite number");
+  else if (r.hi == HUGE_VAL)
     snprintf(buf, sizeof buf, "a number %s %.14g", r.lo_open ? ">" : ">=", r.lo);
   else
     snprintf(buf, sizeof buf, "a number in %c%.14g, %.14g%c", r.lo_open ? '(' : '[', r.lo,

@@ -4,8 +4,10 @@
 **
 ** Also the parts of a configuration that sim:set changes later
 ** (restitution, walls, separators), so that both read them the same way.
-** Everything is checked here, before the engine sees it; the engine's own
-** checks (placement, geometry against the particles) come after.
+** The shapes are checked here, before the engine sees them; the values
+** are the engine's (src/engine/bounds.c: the restitution in [0, 1] and
+** symmetric, the scales; geometry.c: separators against the box and the
+** particles), whose messages name the key as these do (internal.h).
 */
 #include <limits.h>
 #include <math.h>
@@ -108,7 +110,7 @@ static void read_row(lua_State *L, int row, const dl_place *p, int n, double *ou
   for (int b = 0; b < n; b++) {
     dl_place q = dl_item(p, b + 1);
     lua_rawgeti(L, row, b + 1);
-    out[b] = dl_number(L, -1, &q, DL_UNIT);
+    out[b] = dl_number(L, -1, &q, DL_FINITE);    /* the engine checks [0, 1] */
     lua_pop(L, 1);
   }
 }
@@ -116,7 +118,7 @@ static void read_row(lua_State *L, int row, const dl_place *p, int n, double *ou
 void dl_restitution(lua_State *L, int idx, const dl_place *p, int n, double *matrix) {
   idx = lua_absindex(L, idx);
   if (lua_type(L, idx) == LUA_TNUMBER) {
-    double a = dl_number(L, idx, p, DL_UNIT);
+    double a = dl_number(L, idx, p, DL_FINITE);
     for (int i = 0; i < n * n; i++) matrix[i] = a;
     return;
   }
@@ -132,11 +134,6 @@ void dl_restitution(lua_State *L, int idx, const dl_place *p, int n, double *mat
     read_row(L, lua_gettop(L), &q, n, matrix + a * n);
     lua_pop(L, 1);
   }
-  for (int a = 0; a < n; a++)
-    for (int b = a + 1; b < n; b++)
-      if (matrix[a * n + b] != matrix[b * n + a])
-        dl_error(L, p, "expected a symmetric matrix, but [%d][%d] = %f and [%d][%d] = %f",
-                 a + 1, b + 1, matrix[a * n + b], b + 1, a + 1, matrix[b * n + a]);
 }
 
 /* ** Walls ************************************************************** */

@@ -5,22 +5,37 @@
 ** Files:  check.c  argument checking and error messages
 **         config.c demon.new, and the parts of a configuration that
 **                  sim:set can change too (restitution, walls, separators)
-**         sim.c    the demon.sim userdata: metatable, life cycle, tostring
+**         sim.c    the demon.sim userdata: metatable, life cycle, tostring;
+**                  dl_newclass, the one way every metatable here is made
 **         query.c  the methods that read a sim
+**         tallies.c the tallies per compartment and species, gravity
 **         change.c sim:add, sim:remove, sim:set
 **         run.c    sim:run (the engine's dm_drive)
 **         checkpoint.c  sim:save, demon.load
 **         safe.c   the sandbox of demon --safe
+**         limits.c the memory cap of --max-memory
 **         demon.c  the module table and demon_openlibs
 **         embedded.c  the Lua modules of lua/, built into the binary
 **         interrupt.c SIGINT and SIGTERM, the flag, the hook, the watchdog
 **         fields.c coarse-grained fields (demon.fields) and the flux function
 **         stats.c  demon.stats: GSL histograms, means, kernel densities
 **         chain.c  demon.chain: birth-death chains on a 2-D lattice
+**         atomic.c demon.atomic: files written whole (src/util/atomic.c)
+**         sys.c    demon.sys: folders, processes, cores
 **         report.c how an error that no pcall caught is shown
 **
-** Argument checking is done here and only here: the engine trusts its
-** caller to have said what was wrong in the words of the Lua API.
+** The binding checks the shape of what a script gives — types, tables
+** and their keys, lists and their lengths, names of species and
+** compartments, numbers finite and integers integral — and says what was
+** wrong in the words of the Lua API (dl_place: "fn: key: expected ...,
+** got ...").  The values themselves are the engine's to check, once for
+** demon.new, its setters and the checkpoint reader (src/engine/bounds.c,
+** geometry.c): its messages name the key in the same words, and
+** dl_engine_error puts them in place.  A sign or an interval that a
+** value's meaning gives (a mass > 0, a count >= 0, a fraction of the box
+** in [0, 1]) is also said here, where the message can say what was
+** expected rather than the range the engine's arithmetic carries; the
+** engine's check behind it is the one that holds for every caller.
 */
 #ifndef DEMON_LUA_INTERNAL_H
 #define DEMON_LUA_INTERNAL_H
@@ -80,6 +95,8 @@ typedef struct {
 #define DL_POSITIVE   ((dl_range){0, HUGE_VAL, 1, 1})
 #define DL_NONNEG     ((dl_range){0, HUGE_VAL, 0, 1})
 #define DL_UNIT       ((dl_range){0, 1, 0, 0})
+/* Any finite number: the shape alone, for a value the engine checks. */
+#define DL_FINITE     ((dl_range){-HUGE_VAL, HUGE_VAL, 1, 1})
 
 double dl_number(lua_State *L, int idx, const dl_place *p, dl_range r);
 lua_Integer dl_integer(lua_State *L, int idx, const dl_place *p,

@@ -154,22 +154,27 @@ int dl_counts(lua_State *L) {
 }
 
 /* eps = (N - 2 N_left) / (2 N), all and by species (dm_asymmetry). */
+/* The engine says when there is no asymmetry to give (DM_EINVAL: not two
+   compartments); the binding only puts that in words. */
+static int no_asymmetry(lua_State *L, const dm_sim *s) {
+  int nc = dm_ncompartments(s);
+  dl_place p = dl_place_of("sim:asymmetry");
+  return dl_error(L, &p, "needs exactly 2 compartments (one separator, or one wall with "
+                         "windows), but there %s %d", nc == 1 ? "is" : "are", nc);
+}
+
 int dl_asymmetry(lua_State *L) {
   dm_sim *s = check_sim(L, 1);
-  int nc = dm_ncompartments(s), ns = dm_nspecies(s);
-  if (nc != 2)
-    return luaL_error(L, "sim:asymmetry: needs exactly 2 compartments (one separator, or one "
-                         "wall with windows), but there %s %d", nc == 1 ? "is" : "are", nc);
+  int ns = dm_nspecies(s);
   double eps;
+  if (dm_asymmetry(s, -1, &eps) != DM_OK) return no_asymmetry(L, s);
+  lua_pushnumber(L, eps);
   lua_createtable(L, 0, ns);
   for (int k = 0; k < ns; k++) {
-    dm_asymmetry(s, k, &eps);
+    if (dm_asymmetry(s, k, &eps) != DM_OK) return no_asymmetry(L, s);
     lua_pushnumber(L, eps);
     lua_setfield(L, -2, dm_species_get(s, k)->name);
   }
-  dm_asymmetry(s, -1, &eps);
-  lua_pushnumber(L, eps);
-  lua_insert(L, -2);
   return 2;
 }
 

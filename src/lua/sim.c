@@ -53,9 +53,10 @@ void dl_account(lua_State *L, const dm_sim *s) {
   lua_gc(L, LUA_GCSTEP, kb > 0x7fffffff ? 0x7fffffff : (int)kb);
 }
 
-/* Does msg start with "word:"?  Then the engine has named the thing. */
+/* Does msg start with "word:" (or "word[", "word.": a part of it)?  Then
+   the engine has named the thing. */
 static int starts_with(const char *msg, const char *word, size_t n) {
-  return n > 0 && strncmp(msg, word, n) == 0 && msg[n] == ':';
+  return n > 0 && strncmp(msg, word, n) == 0 && (msg[n] == ':' || msg[n] == '[' || msg[n] == '.');
 }
 
 int dl_engine_error(lua_State *L, const dl_place *p, const char *msg, dm_status st) {

@@ -89,7 +89,7 @@ refused("a saw-tooth of 1e154", forge(walls_at + 2 * 20 + 4, d("<d", 1e154)),
 refused("a saw-tooth wall turned thermal at 1e308",
         forge(walls_at + 3 * 20, d("<i4", 3) .. d("<d", 0) .. d("<d", 1e308)), "a wall is invalid")
 refused("an asymmetric restitution", forge(alpha_at + 8, d("<d", 0.5)),
-        "restitution must be symmetric: [1][2] = 0.5 but [2][1] = 1")
+        "restitution: expected a symmetric matrix, but [1][2] = 0.5 and [2][1] = 1")
 refused("gravity 1e300", forge(clock_at + 40, d("<d", 1e300)), "gravity: 1e+300 is outside [1e-30, 1e+30] (or 0)")
 -- a disk's m v^2 of 10^200: more than 2^64 events of a run could give it
 refused("a disk at 1e100", forge(particles_at + 8 + 16, d("<d", 1e100)),
