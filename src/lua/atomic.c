@@ -128,19 +128,11 @@ static const luaL_Reg file_methods[] = {
 
 static const luaL_Reg functions[] = {{"write", atomic_write}, {"open", atomic_open}, {NULL, NULL}};
 
+static const luaL_Reg file_metamethods[] = {
+  {"__gc", file_abandon}, {"__close", file_leave}, {"__tostring", file_tostring}, {NULL, NULL}};
+
 int dl_open_atomic(lua_State *L) {
-  if (luaL_newmetatable(L, DEMON_ATOMIC_FILE)) {
-    lua_pushcfunction(L, file_abandon);
-    lua_setfield(L, -2, "__gc");
-    lua_pushcfunction(L, file_leave);
-    lua_setfield(L, -2, "__close");
-    lua_pushcfunction(L, file_tostring);
-    lua_setfield(L, -2, "__tostring");
-    luaL_newlibtable(L, file_methods);
-    luaL_setfuncs(L, file_methods, 0);
-    lua_setfield(L, -2, "__index");
-  }
-  lua_pop(L, 1);
+  dl_newclass(L, DEMON_ATOMIC_FILE, file_methods, file_metamethods);
   luaL_newlib(L, functions);
   lua_newtable(L);                        /* callable, as it was a function */
   lua_pushcfunction(L, atomic_call);

@@ -428,9 +428,8 @@ static int chain_index(lua_State *L) {
   mc_chain *c = check_chain(L, 1);
   int n1, n2;
   mc_shape(c, &n1, &n2);
-  lua_Integer i = luaL_checkinteger(L, 2), j = luaL_checkinteger(L, 3);
-  luaL_argcheck(L, i >= 0 && i <= n1, 2, "i out of 0..n1");
-  luaL_argcheck(L, j >= 0 && j <= n2, 3, "j out of 0..n2");
+  dl_place fn = dl_place_of("chain:index"), pi = dl_key(&fn, "i"), pj = dl_key(&fn, "j");
+  lua_Integer i = dl_integer(L, 2, &pi, 0, n1), j = dl_integer(L, 3, &pj, 0, n2);
   lua_pushinteger(L, i * (n2 + 1) + j + 1);
   return 1;
 }
@@ -474,19 +473,11 @@ static const luaL_Reg chain_methods[] = {
 
 static const luaL_Reg functions[] = {{"new", chain_new}, {NULL, NULL}};
 
+static const luaL_Reg chain_metamethods[] = {
+  {"__gc", chain_close}, {"__close", chain_close}, {"__tostring", chain_tostring}, {NULL, NULL}};
+
 int dl_open_chain(lua_State *L) {
-  if (luaL_newmetatable(L, DEMON_CHAIN)) {
-    lua_pushcfunction(L, chain_close);
-    lua_setfield(L, -2, "__gc");
-    lua_pushcfunction(L, chain_close);
-    lua_setfield(L, -2, "__close");
-    lua_pushcfunction(L, chain_tostring);
-    lua_setfield(L, -2, "__tostring");
-    luaL_newlibtable(L, chain_methods);
-    luaL_setfuncs(L, chain_methods, 0);
-    lua_setfield(L, -2, "__index");
-  }
-  lua_pop(L, 1);
+  dl_newclass(L, DEMON_CHAIN, chain_methods, chain_metamethods);
   luaL_newlib(L, functions);
   return 1;
 }

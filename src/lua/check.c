@@ -233,6 +233,16 @@ double dl_number(lua_State *L, int idx, const dl_place *p, dl_range r) {
   return lua_tonumber(L, idx);
 }
 
+const char *dl_string(lua_State *L, int idx, const dl_place *p, const char *what, size_t *len) {
+  if (lua_type(L, idx) != LUA_TSTRING) dl_expected(L, p, idx, what);
+  return lua_tolstring(L, idx, len);
+}
+
+double dl_anynumber(lua_State *L, int idx, const dl_place *p) {
+  if (lua_type(L, idx) != LUA_TNUMBER) dl_expected(L, p, idx, "a number");
+  return lua_tonumber(L, idx);
+}
+
 lua_Integer dl_integer(lua_State *L, int idx, const dl_place *p,
                        lua_Integer lo, lua_Integer hi) {
   int ok = 0;

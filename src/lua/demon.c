@@ -22,10 +22,9 @@ static void push_executable(lua_State *L) {
 /* demon.asymmetry_of(N, N_left): eps of a population counted elsewhere
    (a histogram of N_left), by the engine's one formula. */
 static int asymmetry_of(lua_State *L) {
-  lua_Integer n = luaL_checkinteger(L, 1), left = luaL_checkinteger(L, 2);
-  if (n < 0 || n > LONG_MAX) return luaL_argerror(L, 1, "expected a number of particles N >= 0");
-  if (left < 0 || left > n)
-    return luaL_argerror(L, 2, lua_pushfstring(L, "expected 0 <= N_left <= N = %I, got %I", n, left));
+  dl_place fn = dl_place_of("demon.asymmetry_of"), pn = dl_key(&fn, "N"), pl = dl_key(&fn, "N_left");
+  lua_Integer n = dl_integer(L, 1, &pn, 0, LONG_MAX);
+  lua_Integer left = dl_integer(L, 2, &pl, 0, n);
   lua_pushnumber(L, dm_asymmetry_of((long)n, (long)left));
   return 1;
 }

@@ -182,17 +182,11 @@ static const luaL_Reg fields_methods[] = {
   {"detach", fields_detach}, {"reset", fields_reset},   {"size", fields_size},
   {"grid", fields_grid},     {"close", fields_close},   {NULL, NULL}};
 
+static const luaL_Reg fields_metamethods[] = {
+  {"__gc", fields_close}, {"__close", fields_close}, {NULL, NULL}};
+
 void dl_fields_createmeta(lua_State *L) {
-  if (luaL_newmetatable(L, DEMON_FIELDS)) {
-    lua_pushcfunction(L, fields_close);
-    lua_setfield(L, -2, "__gc");
-    lua_pushcfunction(L, fields_close);
-    lua_setfield(L, -2, "__close");
-    luaL_newlibtable(L, fields_methods);
-    luaL_setfuncs(L, fields_methods, 0);
-    lua_setfield(L, -2, "__index");
-  }
-  lua_pop(L, 1);
+  dl_newclass(L, DEMON_FIELDS, fields_methods, fields_metamethods);
 }
 
 /* ** The flux function ***************************************************** */

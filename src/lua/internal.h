@@ -99,6 +99,10 @@ typedef struct {
 #define DL_FINITE     ((dl_range){-HUGE_VAL, HUGE_VAL, 1, 1})
 
 double dl_number(lua_State *L, int idx, const dl_place *p, dl_range r);
+/* Any number, infinities and NaN too (a histogram's x: outside it). */
+double dl_anynumber(lua_State *L, int idx, const dl_place *p);
+/* A string (not a number), or raise "expected WHAT"; *len if not NULL. */
+const char *dl_string(lua_State *L, int idx, const dl_place *p, const char *what, size_t *len);
 lua_Integer dl_integer(lua_State *L, int idx, const dl_place *p,
                        lua_Integer lo, lua_Integer hi);
 /* t[key] checked as above, or def when absent (nil). */
@@ -128,6 +132,11 @@ typedef struct {
 dl_box *dl_newbox(lua_State *L);          /* push a closed box */
 dm_sim *check_sim(lua_State *L, int i);   /* an open sim, or raise */
 void dl_createmeta(lua_State *L);         /* the metatable, made once */
+/* The metatable `name` (if the state has none yet): the metamethods, and
+   the methods (NULL: none) as its __index.  Every class of the binding is
+   made so. */
+void dl_newclass(lua_State *L, const char *name, const luaL_Reg *methods,
+                 const luaL_Reg *metamethods);
 /* Tell the collector about the engine's memory behind a new sim. */
 void dl_account(lua_State *L, const dm_sim *s);
 /* Raise the engine's message msg (or, if empty, st's name), prefixed by

@@ -156,11 +156,9 @@ static int undefer(lua_State *L) {
 static void defer_interrupts(lua_State *L) {
   int *was = lua_newuserdatauv(L, sizeof *was, 0);
   *was = 0;
-  if (luaL_newmetatable(L, "demon.run.defer")) {
-    lua_pushcfunction(L, undefer);
-    lua_setfield(L, -2, "__close");
-  }
-  lua_setmetatable(L, -2);
+  static const luaL_Reg metamethods[] = {{"__close", undefer}, {NULL, NULL}};
+  dl_newclass(L, "demon.run.defer", NULL, metamethods);
+  luaL_setmetatable(L, "demon.run.defer");
   lua_toclose(L, -1);
   *was = demon_defer_interrupts(1);
 }

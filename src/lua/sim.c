@@ -111,7 +111,7 @@ static int sim_tostring(lua_State *L) {
   return 1;
 }
 
-static const luaL_Reg methods[] = {
+static const luaL_Reg sim_methods[] = {
   {"run", dl_run},
   {"count", dl_count},
   {"box", dl_box_size},
@@ -152,20 +152,26 @@ static const luaL_Reg methods[] = {
   {NULL, NULL}
 };
 
-static const luaL_Reg metamethods[] = {
-  {"__index", NULL},         /* the method table, set below */
+static const luaL_Reg sim_metamethods[] = {
   {"__gc", sim_close},
   {"__close", sim_close},
   {"__tostring", sim_tostring},
   {NULL, NULL}
 };
 
-void dl_createmeta(lua_State *L) {
-  if (luaL_newmetatable(L, DEMON_SIM)) {
+/* As Lua's own io library makes its files' (liolib's createmeta): the
+   metamethods, and the methods as __index.  Made once per state. */
+void dl_newclass(lua_State *L, const char *name, const luaL_Reg *methods,
+                 const luaL_Reg *metamethods) {
+  if (luaL_newmetatable(L, name)) {
     luaL_setfuncs(L, metamethods, 0);
-    luaL_newlibtable(L, methods);
-    luaL_setfuncs(L, methods, 0);
-    lua_setfield(L, -2, "__index");
+    if (methods) {
+      lua_newtable(L);
+      luaL_setfuncs(L, methods, 0);
+      lua_setfield(L, -2, "__index");
+    }
   }
   lua_pop(L, 1);
 }
+
+void dl_createmeta(lua_State *L) { dl_newclass(L, DEMON_SIM, sim_methods, sim_metamethods); }

@@ -40,7 +40,10 @@ static void hist_alloc(lua_State *L, const dl_place *p, hist_box *b, size_t n) {
 }
 
 static gsl_histogram *check_hist(lua_State *L, int i) {
-  hist_box *b = luaL_checkudata(L, i, DEMON_HISTOGRAM);
+  hist_box *b = luaL_testudata(L, i, DEMON_HISTOGRAM);
+  if (b == NULL)
+    luaL_error(L, "histogram: expected a demon.histogram as self, got %s (call methods with a "
+                  "colon: h:add(x))", luaL_typename(L, i));
   if (!b->h) luaL_error(L, "attempt to use a closed demon.histogram");
   return b->h;
 }
@@ -118,27 +121,28 @@ static int hist_new(lua_State *L) {
 /* h:add(x [, weight]): true if x fell in a bin, false if outside. */
 static int hist_add(lua_State *L) {
   gsl_histogram *h = check_hist(L, 1);
-  double x = luaL_checknumber(L, 2), w = luaL_optnumber(L, 3, 1.0);
+  dl_place fn = dl_place_of("histogram:add"), px = dl_key(&fn, "x"), pw = dl_key(&fn, "weight");
+  double x = dl_anynumber(L, 2, &px), w = lua_isnoneornil(L, 3) ? 1.0 : dl_anynumber(L, 3, &pw);
   lua_pushboolean(L, gsl_histogram_accumulate(h, x, w) == GSL_SUCCESS);
   return 1;
 }
 
-static size_t check_bin(lua_State *L, gsl_histogram *h, int i) {
-  lua_Integer k = luaL_checkinteger(L, i);
-  luaL_argcheck(L, k >= 1 && (size_t)k <= gsl_histogram_bins(h), i, "bin out of range");
-  return (size_t)k - 1;
+/* The bin numbered (from 1) at i, for the method fn. */
+static size_t check_bin(lua_State *L, gsl_histogram *h, int i, const char *fn) {
+  dl_place f = dl_place_of(fn), p = dl_key(&f, "bin");
+  return (size_t)dl_integer(L, i, &p, 1, (lua_Integer)gsl_histogram_bins(h)) - 1;
 }
 
 static int hist_get(lua_State *L) {
   gsl_histogram *h = check_hist(L, 1);
-  lua_pushnumber(L, gsl_histogram_get(h, check_bin(L, h, 2)));
+  lua_pushnumber(L, gsl_histogram_get(h, check_bin(L, h, 2, "histogram:get")));
   return 1;
 }
 
 static int hist_range(lua_State *L) {
   gsl_histogram *h = check_hist(L, 1);
   double lo, hi;
-  gsl_histogram_get_range(h, check_bin(L, h, 2), &lo, &hi);
+  gsl_histogram_get_range(h, check_bin(L, h, 2, "histogram:range"), &lo, &hi);
   lua_pushnumber(L, lo);
   lua_pushnumber(L, hi);
   return 2;
@@ -147,7 +151,8 @@ static int hist_range(lua_State *L) {
 /* h:find(x): the bin holding x, or nil. */
 static int hist_find(lua_State *L) {
   gsl_histogram *h = check_hist(L, 1);
-  double x = luaL_checknumber(L, 2);
+  dl_place fn = dl_place_of("histogram:find"), px = dl_key(&fn, "x");
+  double x = dl_anynumber(L, 2, &px);
   size_t i;
   /* gsl_histogram_find calls the GSL error handler (abort) when x is out
      of range: look first */
@@ -274,8 +279,8 @@ static int stats_kde(lua_State *L) {
   size_t n, m;
   lua_settop(L, 4);
   double *x = numbers(L, 1, "stats.kde", "a list of data points", &n);
-  double h = luaL_checknumber(L, 2);
-  luaL_argcheck(L, h > 0 && isfinite(h), 2, "the bandwidth must be > 0");
+  dl_place fn = dl_place_of("stats.kde"), ph = dl_key(&fn, "bandwidth");
+  double h = dl_number(L, 2, &ph, DL_POSITIVE);
   double *g = numbers(L, 3, "stats.kde", "a list of points to evaluate at", &m);
   double *w = weights(L, 4, "stats.kde", n);
   double total = 0;
@@ -411,19 +416,11 @@ static const luaL_Reg functions[] = {
   {"linfit", stats_linfit},
   {NULL, NULL}};
 
+static const luaL_Reg hist_metamethods[] = {
+  {"__gc", hist_close}, {"__close", hist_close}, {"__tostring", hist_tostring}, {NULL, NULL}};
+
 int dl_open_stats(lua_State *L) {
-  if (luaL_newmetatable(L, DEMON_HISTOGRAM)) {
-    lua_pushcfunction(L, hist_close);
-    lua_setfield(L, -2, "__gc");
-    lua_pushcfunction(L, hist_close);
-    lua_setfield(L, -2, "__close");
-    lua_pushcfunction(L, hist_tostring);
-    lua_setfield(L, -2, "__tostring");
-    luaL_newlibtable(L, hist_methods);
-    luaL_setfuncs(L, hist_methods, 0);
-    lua_setfield(L, -2, "__index");
-  }
-  lua_pop(L, 1);
+  dl_newclass(L, DEMON_HISTOGRAM, hist_methods, hist_metamethods);
   luaL_newlib(L, functions);
   return 1;
 }

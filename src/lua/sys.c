@@ -65,8 +65,9 @@ static int make_one(const char *path) {
 static int sys_mkdir(lua_State *L) {
   dl_refuse_in_sandbox(L, "demon.sys.mkdir");
   size_t len;
-  const char *path = luaL_checklstring(L, 1, &len);
-  if (len == 0) return luaL_argerror(L, 1, "expected a folder name, got an empty string");
+  dl_place fn = dl_place_of("demon.sys.mkdir"), p = dl_key(&fn, "path");
+  const char *path = dl_string(L, 1, &p, "a folder name", &len);
+  if (len == 0) return dl_error(L, &p, "expected a folder name, got an empty string");
   char *prefix = lua_newuserdatauv(L, len + 1, 0);
   memcpy(prefix, path, len + 1);
   for (size_t i = 1; i <= len; i++) {         /* each folder on the way, then the last */
@@ -89,7 +90,8 @@ static int by_name(const void *a, const void *b) {
 /* The names, sorted byte by byte (the same order everywhere). */
 static int sys_list(lua_State *L) {
   dl_refuse_in_sandbox(L, "demon.sys.list");
-  const char *path = luaL_checkstring(L, 1);
+  dl_place fn = dl_place_of("demon.sys.list"), p = dl_key(&fn, "path");
+  const char *path = dl_string(L, 1, &p, "a folder name", NULL);
   DIR *d = opendir(path);
   if (!d) return fail_errno(L, "cannot list", path, errno);
   lua_newtable(L);
@@ -138,8 +140,10 @@ static int sys_cores(lua_State *L) {
    library draws a progress line in place there, and writes whole lines
    to a log. */
 static int sys_isatty(lua_State *L) {
-  luaL_Stream *stream = luaL_checkudata(L, 1, LUA_FILEHANDLE);
-  if (stream->closef == NULL) return luaL_argerror(L, 1, "expected an open file, got a closed one");
+  dl_place fn = dl_place_of("demon.sys.isatty"), p = dl_key(&fn, "file");
+  luaL_Stream *stream = luaL_testudata(L, 1, LUA_FILEHANDLE);
+  if (stream == NULL) return dl_expected(L, &p, 1, "a Lua file (io.stdout, io.stderr, ...)");
+  if (stream->closef == NULL) return dl_error(L, &p, "expected an open file, got a closed one");
   lua_pushboolean(L, isatty(fileno(stream->f)));
   return 1;
 }
@@ -172,18 +176,20 @@ static void push_signal_name(lua_State *L, int sig) {
   lua_pushfstring(L, "signal %d", sig);
 }
 
-static int check_signal(lua_State *L, int idx) {
-  const char *name = luaL_optstring(L, idx, "TERM");
-  if (strncmp(name, "SIG", 3) == 0) name += 3;
+static int check_signal(lua_State *L, int idx, const dl_place *fn) {
+  dl_place p = dl_key(fn, "signal");
+  const char *given = lua_isnoneornil(L, idx) ? "TERM" : dl_string(L, idx, &p, "a signal name", NULL);
+  const char *name = strncmp(given, "SIG", 3) == 0 ? given + 3 : given;
   for (size_t i = 0; i < NSIGNALS; i++)
     if (strcmp(signals[i].name, name) == 0) return signals[i].sig;
-  return luaL_argerror(L, idx, lua_pushfstring(L, "unknown signal '%s' (TERM, INT, KILL, HUP, ...)",
-                                               lua_tostring(L, idx)));
+  return dl_error(L, &p, "unknown signal '%s' (TERM, INT, KILL, HUP, ...)", given);
 }
 
-static pid_t check_pid(lua_State *L, int idx) {
-  lua_Integer pid = luaL_checkinteger(L, idx);
-  if (pid < 1 || (lua_Integer)(pid_t)pid != pid) luaL_argerror(L, idx, "expected a process id (> 0)");
+/* A process id at idx, named by p in messages. */
+static pid_t check_pid(lua_State *L, int idx, const dl_place *p) {
+  int ok = 0;
+  lua_Integer pid = lua_type(L, idx) == LUA_TNUMBER ? lua_tointegerx(L, idx, &ok) : 0;
+  if (!ok || pid < 1 || (lua_Integer)(pid_t)pid != pid) dl_expected(L, p, idx, "a process id (> 0)");
   return (pid_t)pid;
 }
 
@@ -238,17 +244,19 @@ static void become(char *const argv[], spawn_options o, int report) {
 
 /* The list at idx as argv: its strings stay on the stack (above it, n
    of them, then the array) so that nothing collects them meanwhile. */
-static char **check_argv(lua_State *L, int idx) {
-  luaL_checktype(L, idx, LUA_TTABLE);
-  lua_Integer n = luaL_len(L, idx);
-  if (n < 1) luaL_argerror(L, idx, "expected a list { program, arguments... }, got an empty list");
-  if (n > 100000) luaL_argerror(L, idx, "too many arguments");
-  luaL_checkstack(L, (int)n + 2, "too many arguments to spawn");
+static char **check_argv(lua_State *L, int idx, const dl_place *fn) {
+  dl_place p = dl_key(fn, "argv");
+  dl_checktable(L, idx, &p, "a list { program, arguments... }");
+  lua_Integer n = (lua_Integer)lua_rawlen(L, idx);
+  if (n < 1) dl_error(L, &p, "expected a list { program, arguments... }, got an empty list");
+  if (n > 100000) dl_error(L, &p, "too many arguments (%I, at most 100000)", n);
+  if (!lua_checkstack(L, (int)n + 2)) dl_error(L, &p, "too many arguments to spawn");
   for (lua_Integer i = 1; i <= n; i++) {
     int t = lua_rawgeti(L, idx, i);
-    if (t != LUA_TSTRING && t != LUA_TNUMBER)
-      luaL_argerror(L, idx, lua_pushfstring(L, "item %d: expected a string, got %s", (int)i,
-                                            luaL_typename(L, -1)));
+    if (t != LUA_TSTRING && t != LUA_TNUMBER) {
+      dl_place q = dl_item(&p, i);
+      dl_expected(L, &q, -1, "a string");
+    }
     lua_tostring(L, -1);                       /* a number becomes its text, in place */
   }
   char **argv = lua_newuserdatauv(L, (size_t)(n + 1) * sizeof *argv, 0);
@@ -258,29 +266,31 @@ static char **check_argv(lua_State *L, int idx) {
 }
 
 /* A file or folder name of the options table at idx, or NULL. */
-static const char *optional_name(lua_State *L, int idx, const char *key, const char *expected) {
+static const char *optional_name(lua_State *L, int idx, const char *key, const dl_place *p,
+                                 const char *expected) {
+  dl_place q = dl_key(p, key);
   lua_getfield(L, idx, key);
   const char *name = lua_tostring(L, -1);
   if (!lua_isnil(L, -1) && (lua_type(L, -1) != LUA_TSTRING || *name == '\0'))
-    luaL_argerror(L, idx, lua_pushfstring(L, "%s: expected %s", key, expected));
+    dl_expected(L, &q, -1, expected);
   lua_pop(L, 1);                               /* still in the table */
   return name;
 }
 
-static spawn_options check_spawn_options(lua_State *L, int idx) {
+static spawn_options check_spawn_options(lua_State *L, int idx, const dl_place *fn) {
   spawn_options o = {NULL, NULL};
   if (lua_isnoneornil(L, idx)) return o;
-  luaL_checktype(L, idx, LUA_TTABLE);
+  dl_place p = dl_key(fn, "options");
+  dl_checktable(L, idx, &p, "a table like { log = 'file', dir = 'folder' }");
   lua_pushnil(L);
   while (lua_next(L, idx)) {
     lua_pop(L, 1);
     const char *k = lua_type(L, -1) == LUA_TSTRING ? lua_tostring(L, -1) : "";
     if (strcmp(k, "log") != 0 && strcmp(k, "dir") != 0)
-      luaL_argerror(L, idx, lua_pushfstring(L, "unknown option '%s' (the options are log, dir)",
-                                            luaL_tolstring(L, -1, NULL)));
+      dl_error(L, &p, "unknown option '%s' (the options are log, dir)", luaL_tolstring(L, -1, NULL));
   }
-  o.log = optional_name(L, idx, "log", "a file name");
-  o.dir = optional_name(L, idx, "dir", "a folder name");
+  o.log = optional_name(L, idx, "log", &p, "a file name");
+  o.dir = optional_name(L, idx, "dir", &p, "a folder name");
   return o;
 }
 
@@ -298,8 +308,9 @@ static void allow_waiting(void) {
 
 static int sys_spawn(lua_State *L) {
   dl_refuse_in_sandbox(L, "demon.sys.spawn");
-  spawn_options o = check_spawn_options(L, 2);
-  char **argv = check_argv(L, 1);
+  dl_place fn = dl_place_of("demon.sys.spawn");
+  spawn_options o = check_spawn_options(L, 2, &fn);
+  char **argv = check_argv(L, 1, &fn);
   allow_waiting();
   int report[2];
   if (pipe(report) != 0) return fail_errno(L, "cannot run", argv[0], errno);
@@ -329,23 +340,23 @@ static int sys_spawn(lua_State *L) {
 }
 
 /* The processes to wait for, from a pid or a list of them. */
-static pid_t *check_pids(lua_State *L, int idx, int *n) {
+static pid_t *check_pids(lua_State *L, int idx, int *n, const dl_place *fn) {
+  dl_place p = dl_key(fn, "pids");
   if (lua_type(L, idx) != LUA_TTABLE) {
     pid_t *one = lua_newuserdatauv(L, sizeof *one, 0);
-    *one = check_pid(L, idx);
+    *one = check_pid(L, idx, &p);
     *n = 1;
     return one;
   }
-  lua_Integer len = luaL_len(L, idx);
-  if (len < 1 || len > 1000000) luaL_argerror(L, idx, "expected a process id or a list of them, got an empty list");
+  lua_Integer len = (lua_Integer)lua_rawlen(L, idx);
+  if (len < 1 || len > 1000000)
+    dl_error(L, &p, "expected a process id or a list of 1 to 1000000 of them, got a list of %I", len);
   pid_t *pids = lua_newuserdatauv(L, (size_t)len * sizeof *pids, 0);
   for (lua_Integer i = 1; i <= len; i++) {
+    dl_place q = dl_item(&p, i);
     lua_rawgeti(L, idx, i);
-    lua_Integer pid = lua_tointeger(L, -1);
-    if (!lua_isinteger(L, -1) || pid < 1 || (lua_Integer)(pid_t)pid != pid)
-      luaL_argerror(L, idx, lua_pushfstring(L, "item %d: expected a process id (> 0)", (int)i));
+    pids[i - 1] = check_pid(L, -1, &q);
     lua_pop(L, 1);
-    pids[i - 1] = (pid_t)pid;
   }
   *n = (int)len;
   return pids;
@@ -382,11 +393,12 @@ static int push_ended(lua_State *L, pid_t pid, int status) {
    pselect: one that comes between the look and the sleep is not lost. */
 static int sys_wait(lua_State *L) {
   dl_refuse_in_sandbox(L, "demon.sys.wait");
-  double seconds = luaL_optnumber(L, 2, -1);
-  if (!lua_isnoneornil(L, 2) && !(seconds >= 0)) luaL_argerror(L, 2, "expected seconds >= 0");
+  dl_place fn = dl_place_of("demon.sys.wait"), ps = dl_key(&fn, "seconds");
+  double seconds = lua_isnoneornil(L, 2) ? -1 : dl_anynumber(L, 2, &ps);   /* math.huge: no limit */
+  if (!lua_isnoneornil(L, 2) && !(seconds >= 0)) dl_expected(L, &ps, 2, "a number of seconds >= 0");
   lua_settop(L, 2);
   int n;
-  const pid_t *pids = check_pids(L, 1, &n);
+  const pid_t *pids = check_pids(L, 1, &n, &fn);
   struct sigaction child, old_child;
   memset(&child, 0, sizeof child);
   child.sa_handler = on_child;
@@ -431,8 +443,9 @@ static int sys_wait(lua_State *L) {
    the process alone if it leads none. */
 static int sys_kill(lua_State *L) {
   dl_refuse_in_sandbox(L, "demon.sys.kill");
-  pid_t pid = check_pid(L, 1);
-  int sig = check_signal(L, 2);
+  dl_place fn = dl_place_of("demon.sys.kill"), pp = dl_key(&fn, "pid");
+  pid_t pid = check_pid(L, 1, &pp);
+  int sig = check_signal(L, 2, &fn);
   if (kill(-pid, sig) == 0 || (errno == ESRCH && kill(pid, sig) == 0)) {
     lua_pushboolean(L, 1);
     return 1;

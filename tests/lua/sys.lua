@@ -126,7 +126,7 @@ local pipe = io.popen("true")
 assert(sys.isatty(pipe) == false, "a pipe is not a terminal")
 pipe:close()
 expect_error("expected an open file", sys.isatty, pipe)
-expect_error("FILE%* expected", sys.isatty, "stderr")
+expect_error("demon.sys.isatty: file: expected a Lua file %(io.stdout, io.stderr, ...%), got string 'stderr'", sys.isatty, "stderr")
 local tty = io.open("/dev/tty", "r")       -- only where there is a terminal
 if tty then assert(sys.isatty(tty) == true, "/dev/tty is a terminal") tty:close() end
 
@@ -143,11 +143,11 @@ expect_fail("^cannot run /no/such/program: No such file or directory$", sys.spaw
 expect_fail("^cannot write /no/such/dir/log: No such file or directory$",
             sys.spawn({ "true" }, { log = "/no/such/dir/log" }))
 expect_error("empty list", sys.spawn, {})
-expect_error("item 2: expected a string, got table", sys.spawn, { "true", {} })
+expect_error("demon.sys.spawn: argv%[2%]: expected a string, got table", sys.spawn, { "true", {} })
 expect_error("unknown option 'logs' %(the options are log, dir%)", sys.spawn, { "true" }, { logs = "x" })
 expect_error("unknown signal 'NOPE'", sys.kill, 12345, "NOPE")
 expect_error("expected a process id", sys.kill, 0)
-expect_error("expected a process id", sys.wait, { 1, "x" })
+expect_error("demon.sys.wait: pids%[2%]: expected a process id %(> 0%), got string 'x'", sys.wait, { 1, "x" })
 
 -- under --safe
 local demon_cmd = "'" .. demon.executable .. "' --safe -e "
