@@ -256,6 +256,13 @@ dm_status dm_drive(dm_sim **sim, const dm_drive_spec *spec, dm_run_stats *stats,
 /* Two states with the same fingerprint (a hash of the totals and of every
    particle's position, velocity and species, bit for bit) are the same. */
 uint64_t dm_fingerprint(const dm_sim *s);
+/* The fingerprint of the set-up alone (change.c): the species' counts,
+   the restitution, the walls (kind, saw-tooth speed, temperature), the
+   separators, tc, gravity, whether the flux is tallied and the collapse
+   guard, all that dm_set, its setters, dm_add and dm_remove can change,
+   and nothing that a run changes.  Equal before and after some code:
+   that code changed no set-up (the view's markers of changes). */
+uint64_t dm_setup_fingerprint(const dm_sim *s);
 
 /* Inelastic collapse detection: a run fails with DM_ECOLLAPSE when a
    window of `events` events advances the time by less than
@@ -275,6 +282,29 @@ uint64_t dm_fingerprint(const dm_sim *s);
 #define DM_GUARD_BASE 1000000
 #define DM_GUARD_FRACTION 1e-6
 void dm_set_collapse_guard(dm_sim *s, uint64_t events, double min_fraction);
+/* The yardstick of a stalled clock (events.c), for the guard above and
+   the view's alike: the time a disk at the rms speed, sqrt(sum m v^2 /
+   sum m), takes to cross the largest diameter of the species; 0 when
+   nothing moves.  The largest, not the mean: it belongs to the set-up
+   alone (the cells are sized by it too), not to how many grains of each
+   species there are now, and either is as good a yardstick: they differ
+   at most by the ratio of the diameters, nothing beside the 10^-6 of it
+   that a window must advance (a collapse stalls the clock by many
+   orders of magnitude; docs/model.md). */
+double dm_crossing_time(const dm_sim *s);
+
+/* The TC model's duration, advised (tc.c): the policy of demon watch when
+   α is lowered, for scripts too.  dm_mean_free_time is the mean time
+   between two collisions of one grain over the run so far, N t / (2 C)
+   (the crossing time before any collision; 0 if nothing moves either).
+   dm_tc_advised(tau, tc) is DM_TC_FRACTION tau for a sim whose tc is
+   below that; for one whose tc is at least that already (its grains
+   stuck together all the same), ten times tc, but never more than
+   DM_TC_MAX_FRACTION tau unless tc already is.  0 unless tau > 0. */
+#define DM_TC_FRACTION 0.01
+#define DM_TC_MAX_FRACTION 0.1
+double dm_mean_free_time(const dm_sim *s);
+double dm_tc_advised(double tau, double tc);
 
 /* ** Reading the state (none of these changes the trajectory) ************ */
 
@@ -433,6 +463,11 @@ typedef struct {
   double guard_fraction;
 } dm_change;
 dm_status dm_set(dm_sim *s, const dm_change *c, unsigned *refused);
+/* The front ends' name of a DM_CHANGE_* bit ("separators", "walls",
+   "restitution", "tc", "gravity", "flux", "collapse_guard"; NULL for
+   anything else), and all of them in the order of the bits, NULL last. */
+const char *dm_change_key(unsigned bit);
+const char *const *dm_change_keys(void);
 
 /* ** Coarse-grained fields (fields.c) *************************************
 ** An accumulator of time averages on an nx x ny grid of equal bins over

@@ -216,7 +216,9 @@ static int in_range(double x, dl_range r) {
 /* "a number > 0", "a number in [0, 1]" */
 static const char *push_range(lua_State *L, dl_range r) {
   char buf[96];
-  if (r.hi == HUGE_VAL)
+  if (r.lo == -HUGE_VAL && r.hi == HUGE_VAL)
+    snprintf(buf, sizeof buf, "a finite number");
+  else if (r.hi == HUGE_VAL)
     snprintf(buf, sizeof buf, "a number %s %.14g", r.lo_open ? ">" : ">=", r.lo);
   else
     snprintf(buf, sizeof buf, "a number in %c%.14g, %.14g%c", r.lo_open ? '(' : '[', r.lo,
@@ -228,6 +230,16 @@ double dl_number(lua_State *L, int idx, const dl_place *p, dl_range r) {
   idx = lua_absindex(L, idx);
   if (lua_type(L, idx) != LUA_TNUMBER || !in_range(lua_tonumber(L, idx), r))
     dl_expected(L, p, idx, push_range(L, r));
+  return lua_tonumber(L, idx);
+}
+
+const char *dl_string(lua_State *L, int idx, const dl_place *p, const char *what, size_t *len) {
+  if (lua_type(L, idx) != LUA_TSTRING) dl_expected(L, p, idx, what);
+  return lua_tolstring(L, idx, len);
+}
+
+double dl_anynumber(lua_State *L, int idx, const dl_place *p) {
+  if (lua_type(L, idx) != LUA_TNUMBER) dl_expected(L, p, idx, "a number");
   return lua_tonumber(L, idx);
 }
 

@@ -5,22 +5,37 @@
 ** Files:  check.c  argument checking and error messages
 **         config.c demon.new, and the parts of a configuration that
 **                  sim:set can change too (restitution, walls, separators)
-**         sim.c    the demon.sim userdata: metatable, life cycle, tostring
+**         sim.c    the demon.sim userdata: metatable, life cycle, tostring;
+**                  dl_newclass, the one way every metatable here is made
 **         query.c  the methods that read a sim
+**         tallies.c the tallies per compartment and species, gravity
 **         change.c sim:add, sim:remove, sim:set
 **         run.c    sim:run (the engine's dm_drive)
 **         checkpoint.c  sim:save, demon.load
 **         safe.c   the sandbox of demon --safe
+**         limits.c the memory cap of --max-memory
 **         demon.c  the module table and demon_openlibs
 **         embedded.c  the Lua modules of lua/, built into the binary
 **         interrupt.c SIGINT and SIGTERM, the flag, the hook, the watchdog
 **         fields.c coarse-grained fields (demon.fields) and the flux function
 **         stats.c  demon.stats: GSL histograms, means, kernel densities
 **         chain.c  demon.chain: birth-death chains on a 2-D lattice
+**         atomic.c demon.atomic: files written whole (src/util/atomic.c)
+**         sys.c    demon.sys: folders, processes, cores
 **         report.c how an error that no pcall caught is shown
 **
-** Argument checking is done here and only here: the engine trusts its
-** caller to have said what was wrong in the words of the Lua API.
+** The binding checks the shape of what a script gives — types, tables
+** and their keys, lists and their lengths, names of species and
+** compartments, numbers finite and integers integral — and says what was
+** wrong in the words of the Lua API (dl_place: "fn: key: expected ...,
+** got ...").  The values themselves are the engine's to check, once for
+** demon.new, its setters and the checkpoint reader (src/engine/bounds.c,
+** geometry.c): its messages name the key in the same words, and
+** dl_engine_error puts them in place.  A sign or an interval that a
+** value's meaning gives (a mass > 0, a count >= 0, a fraction of the box
+** in [0, 1]) is also said here, where the message can say what was
+** expected rather than the range the engine's arithmetic carries; the
+** engine's check behind it is the one that holds for every caller.
 */
 #ifndef DEMON_LUA_INTERNAL_H
 #define DEMON_LUA_INTERNAL_H
@@ -80,8 +95,14 @@ typedef struct {
 #define DL_POSITIVE   ((dl_range){0, HUGE_VAL, 1, 1})
 #define DL_NONNEG     ((dl_range){0, HUGE_VAL, 0, 1})
 #define DL_UNIT       ((dl_range){0, 1, 0, 0})
+/* Any finite number: the shape alone, for a value the engine checks. */
+#define DL_FINITE     ((dl_range){-HUGE_VAL, HUGE_VAL, 1, 1})
 
 double dl_number(lua_State *L, int idx, const dl_place *p, dl_range r);
+/* Any number, infinities and NaN too (a histogram's x: outside it). */
+double dl_anynumber(lua_State *L, int idx, const dl_place *p);
+/* A string (not a number), or raise "expected WHAT"; *len if not NULL. */
+const char *dl_string(lua_State *L, int idx, const dl_place *p, const char *what, size_t *len);
 lua_Integer dl_integer(lua_State *L, int idx, const dl_place *p,
                        lua_Integer lo, lua_Integer hi);
 /* t[key] checked as above, or def when absent (nil). */
@@ -110,6 +131,11 @@ typedef struct {
 dl_box *dl_newbox(lua_State *L);          /* push a closed box */
 dm_sim *check_sim(lua_State *L, int i);   /* an open sim, or raise */
 void dl_createmeta(lua_State *L);         /* the metatable, made once */
+/* The metatable `name` (if the state has none yet): the metamethods, and
+   the methods (NULL: none) as its __index.  Every class of the binding is
+   made so. */
+void dl_newclass(lua_State *L, const char *name, const luaL_Reg *methods,
+                 const luaL_Reg *metamethods);
 /* Tell the collector about the engine's memory behind a new sim. */
 void dl_account(lua_State *L, const dm_sim *s);
 /* Raise the engine's message msg (or, if empty, st's name), prefixed by
@@ -163,6 +189,8 @@ int dl_walls_get(lua_State *L);
 int dl_separators_get(lua_State *L);
 int dl_restitution_get(lua_State *L);
 int dl_tc(lua_State *L);
+int dl_mean_free_time(lua_State *L);
+int dl_advised_tc(lua_State *L);
 /* fields.c */
 int dl_fields_new(lua_State *L);
 void dl_fields_createmeta(lua_State *L);

@@ -52,9 +52,10 @@ void dl_account(lua_State *L, const dm_sim *s) {
   lua_gc(L, LUA_GCSTEP, kb > 0x7fffffff ? 0x7fffffff : (int)kb);
 }
 
-/* Does msg start with "word:"?  Then the engine has named the thing. */
+/* Does msg start with "word:" (or "word[", "word.": a part of it)?  Then
+   the engine has named the thing. */
 static int starts_with(const char *msg, const char *word, size_t n) {
-  return n > 0 && strncmp(msg, word, n) == 0 && msg[n] == ':';
+  return n > 0 && strncmp(msg, word, n) == 0 && (msg[n] == ':' || msg[n] == '[' || msg[n] == '.');
 }
 
 int dl_engine_error(lua_State *L, const dl_place *p, const char *msg, dm_status st) {
@@ -108,7 +109,7 @@ static int sim_tostring(lua_State *L) {
   return 1;
 }
 
-static const luaL_Reg methods[] = {
+static const luaL_Reg sim_methods[] = {
   {"run", dl_run},
   {"count", dl_count},
   {"box", dl_box_size},
@@ -130,6 +131,8 @@ static const luaL_Reg methods[] = {
   {"separators", dl_separators_get},
   {"restitution", dl_restitution_get},
   {"tc", dl_tc},
+  {"mean_free_time", dl_mean_free_time},
+  {"advised_tc", dl_advised_tc},
   {"gravity", dl_gravity},
   {"potential_energy", dl_potential_energy},
   {"fields", dl_fields_new},
@@ -147,20 +150,26 @@ static const luaL_Reg methods[] = {
   {NULL, NULL}
 };
 
-static const luaL_Reg metamethods[] = {
-  {"__index", NULL},         /* the method table, set below */
+static const luaL_Reg sim_metamethods[] = {
   {"__gc", sim_close},
   {"__close", sim_close},
   {"__tostring", sim_tostring},
   {NULL, NULL}
 };
 
-void dl_createmeta(lua_State *L) {
-  if (luaL_newmetatable(L, DEMON_SIM)) {
+/* As Lua's own io library makes its files' (liolib's createmeta): the
+   metamethods, and the methods as __index.  Made once per state. */
+void dl_newclass(lua_State *L, const char *name, const luaL_Reg *methods,
+                 const luaL_Reg *metamethods) {
+  if (luaL_newmetatable(L, name)) {
     luaL_setfuncs(L, metamethods, 0);
-    luaL_newlibtable(L, methods);
-    luaL_setfuncs(L, methods, 0);
-    lua_setfield(L, -2, "__index");
+    if (methods) {
+      lua_newtable(L);
+      luaL_setfuncs(L, methods, 0);
+      lua_setfield(L, -2, "__index");
+    }
   }
   lua_pop(L, 1);
 }
+
+void dl_createmeta(lua_State *L) { dl_newclass(L, DEMON_SIM, sim_methods, sim_metamethods); }
