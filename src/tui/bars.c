@@ -88,6 +88,30 @@ static int draw_fields(const field *f, int n, int y, int x, int width) {
   return used;
 }
 
+/* The speed asked for, and what the computer gives when that is less:
+   the class should not wait for a symmetry breaking the screen promised
+   at 2000/s while it runs at 490/s.  Below LAG_SHOWN of the speed only,
+   so that frame-to-frame jitter says nothing. */
+#define LAG_SHOWN 0.85
+
+/* Collisions per particle per second as computed (0 while unknown). */
+static double speed_got(const wt_state *w) {
+  long n = w->sim ? dm_count(w->sim) : 0;
+  return n >= 2 && w->coll_rate > 0 && !w->paused ? 2 * w->coll_rate / (double)n : 0;
+}
+
+/* Whether the computer, not the speed asked for, sets the rate: at speed
+   max, or when it gives less than LAG_SHOWN of the speed. */
+static int compute_bound(const wt_state *w) {
+  double got = speed_got(w);
+  return got > 0 && (w->speed == ADV_MAX || got < LAG_SHOWN * adv_speeds[w->speed]);
+}
+
+static const char *per_second(char *buf, size_t len, double x) {
+  snprintf(buf, len, x < 10 ? "%.2g" : "%.0f", x);
+  return buf;
+}
+
 /* ** The title bar ******************************************************
 ** Left the scenario's title, right the state: REC and paused / running
 ** always, the key that runs, the seed and the rate as room allows.  The
@@ -103,7 +127,11 @@ static int title_fields(const wt_state *w, field *f) {
   if (w->sim && !w->paused && w->coll_rate > 0) {
     char rate[32];
     human(rate, sizeof rate, w->coll_rate);
-    add_field(f, &n, 3, st_title(), "%s coll/s", rate);
+    /* collisions per second of the wall clock: when the computer sets
+       them, the share of a CPU it gave says why they are fewer than
+       `demon bench`'s (the help says what both are) */
+    if (compute_bound(w)) add_field(f, &n, 3, st_title(), "%s coll/s, CPU %.0f%%", rate, 100 * w->cpu_share);
+    else add_field(f, &n, 3, st_title(), "%s coll/s", rate);
   }
   if (w->sim && w->seed_known) add_field(f, &n, 2, st_title(), "seed %lu", w->seed);
   if (w->sim) add_field(f, &n, 0, st_title(), "%s", w->paused ? "paused" : "running");
@@ -135,20 +163,9 @@ void draw_title(const wt_state *w) {
 ** time always (short forms at 80 columns); each species' ε and the rate
 ** as room allows, the rate first to go. */
 
-/* The speed asked for, and what the computer gives when that is less:
-   the class should not wait for a symmetry breaking the screen promised
-   at 2000/s while it runs at 490/s.  Below LAG_SHOWN of the speed only,
-   so that frame-to-frame jitter says nothing. */
-#define LAG_SHOWN 0.85
-
-static const char *per_second(char *buf, size_t len, double x) {
-  snprintf(buf, len, x < 10 ? "%.2g" : "%.0f", x);
-  return buf;
-}
-
-static void speed_field(const wt_state *w, const ser_point *p, field *f, int *n) {
+static void speed_field(const wt_state *w, field *f, int *n) {
   char buf[32];
-  double got = p->n >= 2 && w->coll_rate > 0 && !w->paused ? 2 * w->coll_rate / (double)p->n : 0;
+  double got = speed_got(w);
   if (w->speed == ADV_MAX) {
     if (got > 0) {
       field *x = add_field(f, n, 0, plain, "speed max (%s/s)", per_second(buf, sizeof buf, got));
@@ -193,7 +210,7 @@ static int status_fields(const wt_state *w, const ser_point *p, int has_eps, fie
   char full[24], brief[24];
   counter(full, brief, p->cpp, 100);
   set_brief(add_field(f, &n, 0, plain, "coll/part=%s", full), "c/p=%s", brief);
-  speed_field(w, p, f, &n);
+  speed_field(w, f, &n);
   counter(full, brief, p->time, 1000);
   set_brief(add_field(f, &n, 0, plain, "t=%s", full), "t=%s", brief);
   char rate[32];

@@ -188,12 +188,22 @@ void draw_box(const wt_state *w, rect b) {
   }
 }
 
-/* Without a choice (v), the picture the class reads best at this size:
-   one character a grain while the box has two cells a grain or more (few
-   cells then hold two), else the density, which shows the dense side
-   however many grains there are. */
+/* Without a choice (v), the picture the class reads best at this size
+   and N: one character a grain while the box has between GRAINS_CROWDED
+   and GRAINS_SPARSE cells a grain; the density where they would crowd
+   (many cells holding two) or be specks in an empty box (at 200 x 60,
+   260 grains ink one cell in 18: the eye finds no dense side).  The
+   density averages over about GR_KERNEL_GRAINS grains around a cell, so
+   with fewer than DENSITY_LEAST grains it would be noise: one character
+   a grain then, however sparse. */
+#define GRAINS_CROWDED 2
+#define GRAINS_SPARSE 8
+#define DENSITY_LEAST (4 * GR_KERNEL_GRAINS)
+
 int default_view(const wt_state *w, rect b) {
-  return dm_count(w->sim) * 2 <= (long)b.w * b.h ? WT_GRAINS : WT_DENSITY;
+  long n = dm_count(w->sim), cells = (long)b.w * b.h;
+  if (n < DENSITY_LEAST) return WT_GRAINS;
+  return n * GRAINS_CROWDED <= cells && n * GRAINS_SPARSE >= cells ? WT_GRAINS : WT_DENSITY;
 }
 
 /* ** What it shows ***************************************************** */

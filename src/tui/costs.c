@@ -14,7 +14,7 @@
 #include <sys/resource.h>
 #include "tui.h"
 
-static double cpu_seconds(void) {
+double cost_cpu_seconds(void) {
   struct rusage ru;
   if (getrusage(RUSAGE_SELF, &ru) != 0) return 0;
   return (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec + (double)ru.ru_stime.tv_sec +
@@ -36,7 +36,7 @@ void cost_begin(wt_state *w) {
   c->compute = c->draw = c->keys = c->sample = 0;
   c->runs = 0;
   c->wall0 = term_now();
-  c->cpu0 = cpu_seconds();
+  c->cpu0 = cost_cpu_seconds();
   c->runq0 = runqueue_seconds();
   c->frame0 = w->frame;
   c->coll0 = w->sim ? dm_totals_get(w->sim)->collisions : 0;
@@ -55,7 +55,7 @@ int cost_write(wt_state *w) {
   w->stats = NULL;
   const wt_costs *c = &w->cost;
   double wall = term_now() - c->wall0;
-  double runq = runqueue_seconds() - c->runq0, cpu = cpu_seconds() - c->cpu0;
+  double runq = runqueue_seconds() - c->runq0, cpu = cost_cpu_seconds() - c->cpu0;
   uint64_t coll = w->sim && w->sim == c->sim0 ? dm_totals_get(w->sim)->collisions - c->coll0 : 0;
   fprintf(f, "# demon watch --stats: where the frame loop's time went (seconds of wall time)\n");
   fprintf(f, "frames %ld\nn %ld\ncollisions %llu\nwall %.6f\n", w->frame - c->frame0,

@@ -15,10 +15,6 @@
 #include <string.h>
 #include "tui.h"
 
-/* The local packing is averaged over a rectangle holding about this many
-   grains at the mean density: fewer and the shading flickers with every
-   grain, more and a dense layer near a wall is smeared out. */
-#define GR_KERNEL_GRAINS 12.0
 #define GR_PI 3.14159265358979323846
 
 int gr_resize(gr_grid *g, int w, int h, int ns) {

@@ -176,6 +176,10 @@ int cv_colour(const cv_canvas *c, int cx, int cy);
 
 /* ** The box in character cells (grid.c) ******************************* */
 
+/* The local packing is averaged over a rectangle holding about this many
+   grains at the mean density: fewer and the shading flickers with every
+   grain, more and a dense layer near a wall is smeared out. */
+#define GR_KERNEL_GRAINS 12
 #define GR_MAXCOMP 16            /* compartments with a mean packing of their own */
 
 typedef struct {
@@ -291,6 +295,7 @@ typedef struct wt_state {
   uint64_t next_sample;        /* collisions at the next histogram sample */
   double event_rate;           /* events per second of computing, measured */
   double coll_rate;            /* collisions per second of wall time, smoothed */
+  double cpu_share;            /* of one CPU, what the view got over coll_rate's window */
   FILE *record;
   long frame, wall_phase;
   wt_costs cost;
@@ -469,6 +474,7 @@ double cast_stop(wt_state *w);         /* seconds recorded, -1 if not written wh
 int cost_open(wt_state *w);            /* --stats FILE: 0, or -1 if it cannot be written */
 void cost_begin(wt_state *w);          /* the frame loop starts */
 int cost_write(wt_state *w);           /* into it, closing it (0 if none was asked) */
+double cost_cpu_seconds(void);         /* the process's CPU time (user and system) */
 
 /* ** draw.c (and the files of draw.h) ************************************ */
 

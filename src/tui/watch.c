@@ -235,9 +235,12 @@ static void drain_output(wt_state *w) {
 /* Collisions per second of wall time, over about half a second of
    running at one speed: a window that spans a pause, a too-small
    terminal or a change of speed would say the computer is slower than it
-   is (and the status line would show a lag that is not there). */
+   is (and the status line would show a lag that is not there).  With it
+   the share of a CPU the view got meanwhile: on a busy machine the rate
+   is what that share computes, a third of `demon bench`'s with a third
+   of a CPU, and the title says so. */
 static void measure_rate(wt_state *w, int running) {
-  static double t_last;
+  static double t_last, cpu_last;
   static uint64_t c_last;
   static const dm_sim *s_last;
   static int speed_last = -1;
@@ -246,11 +249,14 @@ static void measure_rate(wt_state *w, int running) {
   if (!running || w->sim != s_last || c < c_last || w->speed != speed_last) {
     if (!running || w->speed != speed_last) w->coll_rate = 0;
     s_last = w->sim, c_last = c, t_last = now, speed_last = w->speed;
+    cpu_last = cost_cpu_seconds();
     return;
   }
   if (now - t_last < 0.5) return;
+  double cpu = cost_cpu_seconds();
   w->coll_rate = (double)(c - c_last) / (now - t_last);
-  c_last = c, t_last = now;
+  w->cpu_share = (cpu - cpu_last) / (now - t_last);
+  c_last = c, t_last = now, cpu_last = cpu;
 }
 
 /* One frame's worth of simulation (computing until `until` at most), and

@@ -136,6 +136,24 @@ side() {
   cut -c"${col:-1}"- <<<"$s"
 }
 
+# The box: the rows between the ┌ and └ rows, the columns between the
+# walls (the width read off the top wall).  Printed one row a line.  In
+# UTF-8 only, with LC_ALL a UTF-8 locale in the test (bash then counts
+# characters, not bytes).  box_size: its width and height in cells.
+box() {
+  local width=-1 line
+  while IFS= read -r line; do
+    if [ "$width" -lt 0 ]; then
+      [ "${line:0:1}" = "┌" ] || continue
+      local left=${line%%┐*}
+      width=$((${#left} - 1))
+      continue
+    fi
+    [ "${line:0:1}" = "└" ] && break
+    printf '%s\n' "${line:1:$width}"
+  done < <(screen)
+}
+box_size() { local b; b=$(box); echo "$(printf '%s\n' "$b" | head -1 | { IFS= read -r l; echo ${#l}; }) $(printf '%s\n' "$b" | wc -l)"; }
 # The number after a label on the screen, e.g. value 'left +n=' -> 130.
 value() { screen | grep -oE -- "$1[+-]?[0-9.]+" | head -1 | sed "s/^$1//"; }
 # The same on the status line (the one that starts with N=): stat t= -> 431.5

@@ -11,22 +11,6 @@ source "$(dirname "${BASH_SOURCE[0]}")/watch_lib.bash"
 [ -n "$utf8" ] || { echo "FAIL: this test needs a UTF-8 locale"; exit 1; }
 export LC_ALL=$utf8                 # bash counts characters, not bytes
 
-# The box: the rows between the ┌ and └ rows, the columns between the
-# walls (the width read off the top wall).  Printed one row a line.
-box() {
-  local width=-1 line
-  while IFS= read -r line; do
-    if [ "$width" -lt 0 ]; then
-      [ "${line:0:1}" = "┌" ] || continue
-      local left=${line%%┐*}
-      width=$((${#left} - 1))
-      continue
-    fi
-    [ "${line:0:1}" = "└" ] && break
-    printf '%s\n' "${line:1:$width}"
-  done < <(screen)
-}
-box_size() { local b; b=$(box); echo "$(printf '%s\n' "$b" | head -1 | { IFS= read -r l; echo ${#l}; }) $(printf '%s\n' "$b" | wc -l)"; }
 # Glyphs of the large-grains view in the box, and braille / shades.
 grains_in_box() { local b t; b=$(box); t=${b//[^●○◐]/}; echo ${#t}; }
 braille_in_box() { box | LC_ALL=C grep -c $'\xe2[\xa0-\xa3]'; }
