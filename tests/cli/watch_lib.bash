@@ -44,7 +44,8 @@ fail() {
 check() { if eval "$2"; then ok "$1"; else fail "$1"; fi; }
 
 # start NAME [VAR=VALUE...] -- ARGS...: run `demon watch ARGS` in a new
-# 100x30 session.  When it ends, the shell writes its exit status to
+# 100x30 session (SIZE=WxH before start: that size from the first frame,
+# no resize).  When it ends, the shell writes its exit status to
 # $tmp/NAME.status and the terminal's modes (stty -a) to $tmp/NAME.stty.
 start() {
   session=$1
@@ -57,7 +58,8 @@ start() {
   cmd="cd $(printf '%q' "$tmp") && env $(printf '%q ' "${envs[@]}") $(printf '%q' "$demon") watch $(printf '%q ' "$@")"
   cmd="$cmd; echo EXIT=\$? > $tmp/$session.status; stty -a > $tmp/$session.stty 2>&1; exec sleep 600"
   rm -f "$tmp/$session.status" "$tmp/$session.stty"
-  T new-session -d -s "$session" -x 100 -y 30 "$cmd"
+  local size=${SIZE:-100x30}
+  T new-session -d -s "$session" -x "${size%x*}" -y "${size#*x}" "$cmd"
 }
 
 screen() { T capture-pane -p -t "$session"; }

@@ -6,10 +6,13 @@
 # of the tests' robustness, not a test: not part of CTest (a round takes
 # one to two minutes on 2 cores).  Prints one line per round and a
 # summary; exits 1 if any test failed (its log is kept and named).
-# Usage: bash tests/perf/watch_load.sh path/to/demon [ROUNDS]
+# ONLY, a regular expression, takes the tests whose names match it (a
+# test fixed after a flake, its 20 rounds again).
+# Usage: bash tests/perf/watch_load.sh path/to/demon [ROUNDS [ONLY]]
 set -uo pipefail
-demon=${1:?usage: bash watch_load.sh path/to/demon [ROUNDS]}
+demon=${1:?usage: bash watch_load.sh path/to/demon [ROUNDS [ONLY]]}
 rounds=${2:-20}
+only=${3:-.}
 demon="$(cd "$(dirname "$demon")" && pwd)/$(basename "$demon")"
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/../cli" && pwd)"
 logs=$(mktemp -d)
@@ -23,7 +26,7 @@ runs=0 failures=0
 for round in $(seq 1 "$rounds"); do
   for _ in 1 2; do timeout 900 sh -c 'while :; do :; done' & hogs+=($!); done
   start=$SECONDS
-  results=$(ls "$here"/watch_*.sh | xargs -P2 -I{} bash -c \
+  results=$(ls "$here"/watch_*.sh | grep -E -- "$only" | xargs -P2 -I{} bash -c \
     'n=$(basename {} .sh); bash {} "$1" > "$2/r$3_$n.log" 2>&1; echo "$n $?"' _ "$demon" "$logs" "$round")
   stop_hogs
   bad=$(awk '$2 != 0 { printf "%s ", $1 }' <<<"$results")
