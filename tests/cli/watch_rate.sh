@@ -20,21 +20,24 @@ check "at speed max: '$(head -1 <<<"$s" | grep -oE '[0-9.]+[kMG]? coll/s, CPU [0
 check "... and the status line says the speed is max" "grep -E '^N=' <<<\"\$s\" | grep -qE 'speed max|max [0-9]'"
 keys '?'
 wait_for 'demon watch: keys' 20 || fail "? opens the help"
-check "the help says what the title's coll/s is" "screen | grep -q 'coll/s (title): collisions per second of the wall clock'"
-check "... and what its CPU share is" "screen | grep -q 'CPU n% beside it: the share of a processor'"
+check "the help says what the title's coll/s is" "wait_for 'coll/s \\(title\\): collisions per second of the wall clock' 20"
+check "... and what its CPU share is" "wait_for 'CPU n% beside it: the share of a processor' 20"
 stop
 
 # At 100/s (13k collisions a second for 260 grains) the speed sets the
 # rate, unless the machine cannot give even that: the title gives the
-# CPU share exactly when the status line shows the lag (one screen).
+# CPU share only when the status line shows the lag.  Waited for on one
+# screen that has both (a capture in the middle of a frame can hold the
+# title of one frame and the status of the one before).
 start paced -- "$scenarios/classroom.lua"
-wait_until 'title | grep -qE "[0-9][kMG]? coll/s"' 30 || fail "at 100/s the title gives the rate"
-s=$(screen)
-lag=no
-grep -E '^N=' <<<"$s" | grep -qE 'getting|[0-9] of 100/s' && lag=yes
-cpu=no
-head -1 <<<"$s" | grep -qE 'coll/s, CPU' && cpu=yes
-check "at 100/s: the CPU share in the title ($cpu) when the status shows a lag ($lag)" '[ "$cpu" = "$lag" ]'
+lagging() { grep -E '^N=' <<<"$1" | grep -qE 'getting|[0-9] of 100/s'; }
+with_cpu() { head -1 <<<"$1" | grep -qE 'coll/s, CPU'; }
+consistent() {
+  local s
+  s=$(screen)
+  head -1 <<<"$s" | grep -qE '[0-9][kMG]? coll/s' && { lagging "$s" || ! with_cpu "$s"; }
+}
+check "at 100/s: the rate in the title, with a CPU share only if the status shows a lag" 'wait_until consistent 30'
 stop
 
 finish
