@@ -18,9 +18,10 @@ cpp() { screen | grep -E '^N=[0-9]' | grep -oE '(coll/part|c/p)=[0-9.]+' | head 
 # (The labels are on the chart's top or bottom row, whichever hides less
 # of the curves, right of their column or, near the right edge, left.)
 eps_rows() { side | awk '/^N\(t\)/ { exit } on { print } /^eps\(t\)/ { on = 1 }'; }
-eps_bottom() { side | grep -E '^-\.5 ' | head -1; }
+# (eps_bottom and pop_bottom read the side panel given, or a new one.)
+eps_bottom() { grep -E '^-\.5 ' <<<"${1:-$(side)}" | head -1; }
 pop_top() { side | awk '/^N\(t\)/ { getline; print; exit }'; }
-pop_bottom() { side | awk '/^N\(t\)/ { getline; while ($0 !~ /^  0( |$)/ && (getline) > 0) {}; print; exit }'; }
+pop_bottom() { awk '/^N\(t\)/ { getline; while ($0 !~ /^  0( |$)/ && (getline) > 0) {}; print; exit }' <<<"${1:-$(side)}"; }
 # The time axis: its first number (the left edge, collisions per particle).
 axis_first() { side | grep -E 'coll/part *$' | grep -oE '^ *[0-9]+' | tr -d ' '; }
 # Columns of '|' in a row of the charts, right of its axis label.
@@ -48,8 +49,18 @@ check "90 frames later the change is still on the chart, labelled" "eps_rows | g
 first=$(axis_first)
 check "the time axis starts where the run did ($first < $at_plus)" \
   "[ -n '$first' ] && awk -v a='$first' -v b='$at_plus' 'BEGIN { exit !(a < b) }'"
-eb=$(eps_bottom | bars_at) pb=$(pop_bottom | bars_at)
-check "the marker is a column through both charts (eps: $eb; N: $pb)" "[ -n '$eb' ] && [ '$eb' = '$pb' ]"
+# Both rows from one screen, and a screen whose frame is whole: the
+# history compresses as it fills (a column moves one to the left), and a
+# capture in the middle of a frame can hold the ε chart of one frame and
+# the N chart of the last.
+same_column() {
+  local s
+  s=$(side)
+  eb=$(eps_bottom "$s" | bars_at) pb=$(pop_bottom "$s" | bars_at)
+  [ -n "$eb" ] && [ "$eb" = "$pb" ]
+}
+check "the marker is a column through both charts" 'wait_until same_column 20'
+echo "  (eps: $eb; N: $pb)"
 
 # Lowering alpha twice in a burst: one marker, labelled with where it went.
 keys a
