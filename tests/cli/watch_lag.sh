@@ -34,11 +34,15 @@ wait_for 'N=260' 20 || fail "the slow one draws"
 # what it gets is: once it shows a rate, the view has judged the speed.
 wait_until '[ "$(rate)" -gt 0 ] 2>/dev/null' 30 || fail "at 1/s the status line shows a rate"
 check "at a speed it reaches (1/s) there is no 'getting' ($(rate) coll/s)" "! screen | grep -q getting"
+# The rate at 1/s, read before the speed changes: read after, it could
+# already be the first one at 10/s (a loaded machine answers the wait
+# for "speed 10/s" later than the view measures half a second), and no
+# later rate is three times that.
+r1=$(rate)
 keys '>' '>' '>'
 wait_for 'speed 10/s' 10 || fail "> > > raise the speed to 10/s"
 # A change of speed starts the measurement afresh (coll/s back to 0):
 # wait for the first rate measured at 10/s, well above the 1/s one's.
-r1=$(rate)
 wait_until '[ "$(rate)" -gt $((r1 * 3)) ] 2>/dev/null' 30 || fail "at 10/s a rate is measured ($(rate) coll/s)"
 check "... nor after raising it to 10/s ($(rate) coll/s)" "screen | grep -q 'speed 10/s' && ! screen | grep -q getting"
 stop

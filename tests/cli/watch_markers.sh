@@ -18,13 +18,17 @@ source "$(dirname "${BASH_SOURCE[0]}")/watch_lib.bash"
 markers() {
   side | awk '/^-\.5/ { sub(/^-\.5/, ""); gsub(/[^|]/, ""); print length($0); exit }'
 }
-cpp() { screen | grep -E '^N=[0-9]' | grep -oE '(coll/part|c/p)=[0-9.]+' | head -1 | cut -d= -f2; }
-# step: one `.`, and wait until the view has computed it (coll/part moves on).
+# step: one `.`, and wait until the view has computed it and drawn the
+# frame: the status line's time moves on.  (Not coll/part, which + moves
+# too: a capture in the middle of +'s frame, its message drawn but not
+# yet the status line, took +'s new coll/part for the step's, and the
+# markers were counted before the step drew its point.)  The status line
+# is drawn after the charts, so they are whole when it shows the time.
 step() {
-  local c0
-  c0=$(cpp)
+  local t0
+  t0=$(stat t=)
   keys .
-  wait_until "[ \"\$(cpp)\" != '$c0' ]" 20 || { fail "a step (.) moves coll/part on (stuck at $c0)"; return 1; }
+  wait_until "[ \"\$(stat t=)\" != '$t0' ]" 20 || { fail "a step (.) moves the time on (stuck at $t0)"; return 1; }
 }
 # press KEY PATTERN: the key, and wait until the screen shows its effect.
 press() { keys "$1"; wait_for "$2" 20 || fail "$1 shows $2"; }
