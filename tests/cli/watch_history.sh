@@ -62,11 +62,12 @@ same_column() {
 check "the marker is a column through both charts" 'wait_until same_column 20'
 echo "  (eps: $eb; N: $pb)"
 
-# Lowering alpha twice in a burst: one marker, labelled with where it went.
-keys a
-wait_for 'alpha=0\.89 ' 20 || fail "a lowers alpha"
-keys a
-wait_for 'alpha=0\.88 ' 20 || fail "a again"
+# Lowering alpha twice in a burst: one marker, labelled with where it
+# went.  The two a's in one write, so that they reach the view within a
+# frame or two: a wait between them is of frames the running view goes
+# on drawing, ten of them (a new burst) on a loaded machine.
+keys a a
+wait_for 'alpha=0\.88 ' 20 || fail "a twice lowers alpha by 0.02"
 check "a burst of two a's: one marker 'alpha 0.88'" "wait_until \"eps_rows | grep -qF 'alpha 0.88'\" 20"
 check "... and no marker for the first alone" "! eps_rows | grep -qF 'alpha 0.89'"
 stop
