@@ -13,10 +13,14 @@
 # Usage: bash watch_markers.sh path/to/demon
 source "$(dirname "${BASH_SOURCE[0]}")/watch_lib.bash"
 
-# The markers: the columns of '|' in the chart's bottom row (ε = -½,
-# where the curves seldom go), right of its "-.5" label.
+# The markers: the columns holding a '|' in any row of the ε chart (from
+# its +.5 row to its -.5 row), right of the axis labels.  Not one row's:
+# a curve that runs along it (ε of a species near -0.3 on the bottom
+# row) hides the marker there, and the count depended on where the run
+# had got to when it was paused.
 markers() {
-  side | awk '/^-\.5/ { sub(/^-\.5/, ""); gsub(/[^|]/, ""); print length($0); exit }'
+  side | awk '/^\+\.5/ { on = 1 } on { for (i = 6; i <= length($0); i++) if (substr($0, i, 1) == "|") col[i] = 1 }
+    on && /^-\.5/ { n = 0; for (c in col) n++; print n; exit }'
 }
 # step: one `.`, and wait until the view has computed it and drawn the
 # frame: the status line's time moves on.  (Not coll/part, which + moves
