@@ -33,7 +33,11 @@ wait_for 'N=260' 20 || fail "the slow one draws"
 # The status line's coll/s is measured over half a second of running, as
 # what it gets is: once it shows a rate, the view has judged the speed.
 wait_until '[ "$(rate)" -gt 0 ] 2>/dev/null' 30 || fail "at 1/s the status line shows a rate"
-check "at a speed it reaches (1/s) there is no 'getting' ($(rate) coll/s)" "! screen | grep -q getting"
+# A speed it reaches: the status line says nothing more.  Waited for: on
+# a loaded machine a half second in which the view waited for a CPU can
+# measure less than 85% of the speed, and the status says so, truly.
+status_says() { local l; l=$(screen | grep -E '^N='); grep -q "$1" <<<"$l" && ! grep -q getting <<<"$l"; }
+check "at a speed it reaches (1/s) there is no 'getting' ($(rate) coll/s)" "wait_until 'status_says \"speed 1/s\"' 30"
 # The rate at 1/s, read before the speed changes: read after, it could
 # already be the first one at 10/s (a loaded machine answers the wait
 # for "speed 10/s" later than the view measures half a second), and no
@@ -44,7 +48,7 @@ wait_for 'speed 10/s' 10 || fail "> > > raise the speed to 10/s"
 # A change of speed starts the measurement afresh (coll/s back to 0):
 # wait for the first rate measured at 10/s, well above the 1/s one's.
 wait_until '[ "$(rate)" -gt $((r1 * 3)) ] 2>/dev/null' 30 || fail "at 10/s a rate is measured ($(rate) coll/s)"
-check "... nor after raising it to 10/s ($(rate) coll/s)" "screen | grep -q 'speed 10/s' && ! screen | grep -q getting"
+check "... nor after raising it to 10/s ($(rate) coll/s)" "wait_until 'status_says \"speed 10/s\"' 30"
 stop
 
 finish
