@@ -44,7 +44,8 @@ fail() {
 check() { if eval "$2"; then ok "$1"; else fail "$1"; fi; }
 
 # start NAME [VAR=VALUE...] -- ARGS...: run `demon watch ARGS` in a new
-# 100x30 session.  When it ends, the shell writes its exit status to
+# 100x30 session (SIZE=WxH before start: that size from the first frame,
+# no resize).  When it ends, the shell writes its exit status to
 # $tmp/NAME.status and the terminal's modes (stty -a) to $tmp/NAME.stty.
 start() {
   session=$1
@@ -57,7 +58,8 @@ start() {
   cmd="cd $(printf '%q' "$tmp") && env $(printf '%q ' "${envs[@]}") $(printf '%q' "$demon") watch $(printf '%q ' "$@")"
   cmd="$cmd; echo EXIT=\$? > $tmp/$session.status; stty -a > $tmp/$session.stty 2>&1; exec sleep 600"
   rm -f "$tmp/$session.status" "$tmp/$session.stty"
-  T new-session -d -s "$session" -x 100 -y 30 "$cmd"
+  local size=${SIZE:-100x30}
+  T new-session -d -s "$session" -x "${size%x*}" -y "${size#*x}" "$cmd"
 }
 
 screen() { T capture-pane -p -t "$session"; }
@@ -136,6 +138,24 @@ side() {
   cut -c"${col:-1}"- <<<"$s"
 }
 
+# The box: the rows between the ┌ and └ rows, the columns between the
+# walls (the width read off the top wall).  Printed one row a line.  In
+# UTF-8 only, with LC_ALL a UTF-8 locale in the test (bash then counts
+# characters, not bytes).  box_size: its width and height in cells.
+box() {
+  local width=-1 line
+  while IFS= read -r line; do
+    if [ "$width" -lt 0 ]; then
+      [ "${line:0:1}" = "┌" ] || continue
+      local left=${line%%┐*}
+      width=$((${#left} - 1))
+      continue
+    fi
+    [ "${line:0:1}" = "└" ] && break
+    printf '%s\n' "${line:1:$width}"
+  done < <(screen)
+}
+box_size() { local b; b=$(box); echo "$(printf '%s\n' "$b" | head -1 | { IFS= read -r l; echo ${#l}; }) $(printf '%s\n' "$b" | wc -l)"; }
 # The number after a label on the screen, e.g. value 'left +n=' -> 130.
 value() { screen | grep -oE -- "$1[+-]?[0-9.]+" | head -1 | sed "s/^$1//"; }
 # The same on the status line (the one that starts with N=): stat t= -> 431.5
