@@ -435,6 +435,13 @@ double dm_gravity(const dm_sim *s);
 /* Multiply every velocity by factor (> 0). */
 dm_status dm_scale_velocities(dm_sim *s, double factor);
 
+/* Rotate every velocity by angle (>= 0, radians) times a standard
+   Gaussian, one per disk, drawn from a generator of its own seeded with
+   seed (the sim's generator untouched): every speed is kept to round-off.
+   What makes exact copies of a state diverge under the deterministic
+   saw-tooth walls (rare-event sampling, lua/flips.lua). */
+dm_status dm_perturb(dm_sim *s, unsigned long seed, double angle);
+
 /* Several changes at once, all or nothing (change.c).  A change set names
    in `what` the fields it gives (DM_CHANGE_* bits); the others are not
    read.  dm_set applies them in an order that works (separators and
@@ -506,6 +513,11 @@ void dm_fields_bin(const dm_fields *f, const dm_sim *s, int ix, int iy, int k, d
 ** wrong — an empty, truncated, corrupt, foreign or future-version file. */
 dm_status dm_save(const dm_sim *s, const char *path, char *err, size_t errlen);
 dm_sim *dm_load(const char *path, char *err, size_t errlen);
+/* An exact copy of the state in memory (state.c): the copy continues bit
+   for bit as s does, as a checkpoint saved and loaded would, without the
+   file.  Attached fields are not part of it.  NULL, with why in err, when
+   the memory budget has no room for the image or the copy. */
+dm_sim *dm_copy(const dm_sim *s, char *err, size_t errlen);
 
 /* ** Helpers ************************************************************ */
 

@@ -355,6 +355,34 @@ dm_status dm_scale_velocities(dm_sim *s, double factor) {
   return refresh(s);
 }
 
+/* Rotate every velocity by its own small angle, angle x a standard
+   Gaussian drawn from a generator of its own seeded with seed: the
+   speeds, and so every disk's energy, are unchanged to round-off.  The
+   sim's own generator is not touched (a thermal wall draws from it as
+   before), so that two copies perturbed with different seeds differ by
+   the rotations alone; the saw-tooth walls being deterministic, these
+   are what makes copies of one state diverge (docs/model.md). */
+dm_status dm_perturb(dm_sim *s, unsigned long seed, double angle) {
+  if (!(angle >= 0 && isfinite(angle)))
+    return sim_fail(s, DM_EINVAL, "perturb: angle: expected a finite number >= 0, got %g", angle);
+  gsl_rng *r = sim_rng_new();
+  if (!r) return sim_fail(s, DM_ENOMEM, "out of memory (for the generator of the perturbation)");
+  gsl_rng_set(r, seed);
+  ev_sync_all(s);
+  for (long i = 0; i < s->n; i++) {
+    double a = angle * gsl_ran_ugaussian(r), c = cos(a), sn = sin(a);
+    body *b = &s->b[i];
+    double vx = b->vx, vy = b->vy;
+    b->vx = c * vx - sn * vy;
+    b->vy = sn * vx + c * vy;
+    b->ncoll++;
+  }
+  sim_rng_free(r);
+  kin_recompute(s);
+  if (ev_predict_all(s)) return sim_fail(s, DM_ENOMEM, "out of memory");
+  return DM_OK;
+}
+
 /* ** Plain accessors ***************************************************** */
 
 long dm_count(const dm_sim *s) { return s->n; }

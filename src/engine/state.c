@@ -1065,3 +1065,23 @@ dm_sim *state_from_image(const void *image, size_t len) {
   char buf[DM_ERR_MAX];
   return from_payload(image, len, FORMAT_VERSION, &why, buf);
 }
+
+/* An exact copy: the state through its image, as a checkpoint would take
+   it, so that the copy continues bit for bit as the original does (the
+   image and the copy are taken from the memory budget like every block).
+   What is not part of the state is not copied: attached fields, the error
+   message. */
+dm_sim *dm_copy(const dm_sim *s, char *err, size_t errlen) {
+  size_t len;
+  void *image = state_image(s, &len);
+  if (!image) {
+    fail(err, errlen, DM_ENOMEM, "%s: %s", "copy", "out of memory (for the image of the state)");
+    return NULL;
+  }
+  const char *why;
+  char buf[DM_ERR_MAX];
+  dm_sim *c = from_payload(image, len, FORMAT_VERSION, &why, buf);
+  util_free(image);
+  if (!c) fail(err, errlen, DM_ENOMEM, "%s: %s", "copy", why);
+  return c;
+}

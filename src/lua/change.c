@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
 ** change.c — the methods that change a sim between runs: sim:add,
-** sim:remove and sim:set.
+** sim:remove, sim:set and sim:perturb.
 **
 ** sim:set may change several things at once; it checks every key first,
 ** then hands them to the engine as one change set (dm_set), which applies
@@ -58,6 +58,24 @@ int dl_remove(lua_State *L) {
   }
   lua_pushinteger(L, removed);
   return 1;
+}
+
+/* sim:perturb{ seed =, angle = }: every velocity rotated by angle x a
+   standard Gaussian of a generator seeded with seed (dm_perturb). */
+int dl_perturb(lua_State *L) {
+  static const char *const keys[] = {"seed", "angle", NULL};
+  dm_sim *s = check_sim(L, 1);
+  dl_place p = dl_place_of("sim:perturb");
+  dl_checktable(L, 2, &p, "a table like { seed = 1, angle = 1e-9 }");
+  dl_checkkeys(L, 2, &p, keys);
+  if (dl_field(L, 2, "seed") == LUA_TNIL) dl_error(L, &p, "seed is missing (the perturbation's generator)");
+  if (dl_field(L, 2, "angle") == LUA_TNIL) dl_error(L, &p, "angle is missing (the rotations' scale, radians)");
+  lua_pop(L, 2);
+  lua_Integer seed = dl_optinteger(L, 2, "seed", &p, 0, LUA_MAXINTEGER, 0);
+  double angle = dl_optnumber(L, 2, "angle", &p, DL_NONNEG, 0);
+  dm_status st = dm_perturb(s, (unsigned long)seed, angle);
+  if (st != DM_OK) return dl_engine_error(L, &p, dm_error(s), st);
+  return 0;
 }
 
 /* ** sim:set ************************************************************ */

@@ -46,3 +46,17 @@ int dl_load(lua_State *L) {
   dl_account(L, box->sim);
   return 1;
 }
+
+/* sim:copy(): a new sim in the same state, continuing bit for bit as
+   this one does; allowed under --safe (no file is touched). */
+int dl_copy(lua_State *L) {
+  dm_sim *s = check_sim(L, 1);
+  dl_place p = dl_place_of("sim:copy");
+  if (lua_gettop(L) > 1) dl_error(L, &p, "expected no argument (sim:copy())");
+  dl_box *box = dl_newbox(L);
+  char err[DM_ERR_MAX] = "";
+  box->sim = dm_copy(s, err, sizeof err);
+  if (box->sim == NULL) return dl_engine_error(L, &p, err, DM_ENOMEM);
+  dl_account(L, box->sim);
+  return 1;
+}

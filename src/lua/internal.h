@@ -212,6 +212,7 @@ void dl_settensor(lua_State *L, const char *key, const double t[2][2]);   /* { x
 int dl_add(lua_State *L);
 int dl_remove(lua_State *L);
 int dl_set(lua_State *L);
+int dl_perturb(lua_State *L);
 
 /* run.c */
 int dl_run(lua_State *L);
@@ -219,6 +220,7 @@ int dl_run(lua_State *L);
 /* checkpoint.c */
 int dl_save(lua_State *L);
 int dl_load(lua_State *L);
+int dl_copy(lua_State *L);
 /* Raise "fn: not allowed under demon --safe ..." in a sandboxed state. */
 void dl_refuse_in_sandbox(lua_State *L, const char *fn);
 /* The file name at idx: a non-empty string without zero bytes. */

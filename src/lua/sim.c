@@ -145,7 +145,9 @@ static const luaL_Reg sim_methods[] = {
   {"add", dl_add},
   {"remove", dl_remove},
   {"set", dl_set},
+  {"perturb", dl_perturb},
   {"save", dl_save},
+  {"copy", dl_copy},
   {"close", sim_close},
   {NULL, NULL}
 };

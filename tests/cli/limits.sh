@@ -5,7 +5,7 @@
 #     demon.new of 10^9 disks both end with the memory message and exit
 #     status 3, the first with its peak memory near the cap (not the
 #     16 GB it asks for); a sim that fits is made, one that does not is
-#     refused, and so is a sim:add past the cap; every allocation outside
+#     refused, and so is a sim:add past the cap, and a sim:copy; every allocation outside
 #     Lua (joint flux tables, species matrices, a field's grid, a
 #     histogram's bins, a chain's matrices) is refused by the same budget
 #     before it is made;
@@ -57,6 +57,11 @@ expect "sims closed free their share" 0 - --safe --max-memory 32M \
   -e "for i = 1, 6 do $(disks 100000); s:close() end"
 expect "sims left open keep theirs" 3 "demon.new: 100000 particles need about 22.89 MiB" \
   --safe --max-memory 32M -e "local all = {} for i = 1, 6 do $(disks 100000); all[i] = s end"
+# an exact copy of a state (sim:copy) is charged like the sim it copies
+expect "copies kept past the cap" 3 "sim:copy: out of memory: about .* more is needed, more than the memory limit leaves" \
+  --safe --max-memory 64M -e "$(disks 50000); local all = {} for i = 1, 20 do all[i] = s:copy() end"
+expect "copies closed free their share" 0 - --safe --max-memory 64M \
+  -e "$(disks 50000); for i = 1, 20 do local c <close> = s:copy() end"
 expect "a string of 32 MiB in 16 MiB" 3 "out of memory" --safe --max-memory 16M -e 'local s = string.rep("x", 2^25)'
 expect "no cap: 0" 0 - --safe --max-memory 0 -e 'local s = string.rep("x", 2^25)'
 

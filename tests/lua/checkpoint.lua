@@ -29,26 +29,7 @@ local function tmpname()
   return f
 end
 
--- The whole visible state as text, doubles in %a.
-local function dump(v, out)
-  local t = type(v)
-  if t == "number" then
-    out[#out + 1] = math.type(v) == "integer" and string.format("%d", v) or string.format("%a", v)
-  elseif t == "table" then
-    local keys = {}
-    for k in pairs(v) do keys[#keys + 1] = k end
-    table.sort(keys, function(a, b) return tostring(a) < tostring(b) end)
-    out[#out + 1] = "{"
-    for _, k in ipairs(keys) do
-      out[#out + 1] = tostring(k) .. "="
-      dump(v[k], out)
-    end
-    out[#out + 1] = "}"
-  else
-    out[#out + 1] = tostring(v)
-  end
-  return out
-end
+local T = require "testlib"
 
 -- The tallies per compartment and species: crossings each way, partial
 -- pressures, and the joint flux tallies when kept.
@@ -68,7 +49,7 @@ end
 local function state(sim)
   local s = { sim:particles(), sim:totals(), sim:species(), sim:walls(), sim:separators(),
               sim:restitution(), sim:tc(), sim:gravity(), sim:counts(), tallies(sim) }
-  return table.concat(dump(s, {}), " ")
+  return T.text(s)
 end
 
 local function same(a, b, what)

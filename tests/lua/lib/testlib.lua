@@ -18,6 +18,10 @@
 --   test.reseal(bytes)                  a checkpoint's bytes with the length and
 --                                       checksum of its header made right again
 --                                       (for forging its data)
+--   test.text(value)                    a value (tables nested, keys sorted) as
+--                                       text, every double in %a: two states
+--                                       are the same bit for bit when their
+--                                       texts are equal
 --
 -- A failed check does not stop the script: it prints one line
 -- "FAIL: file:line: message" and the script goes on, so one run shows every
@@ -147,6 +151,28 @@ function M.reseal(d)
   local HEADER = 64
   return d:sub(1, 32) .. string.pack("<I8i8", #d - HEADER, fnv1a(d, nil, HEADER + 1)) .. d:sub(49)
 end
+
+local function dump(v, out)
+  local t = type(v)
+  if t == "number" then
+    out[#out + 1] = math.type(v) == "integer" and string.format("%d", v) or string.format("%a", v)
+  elseif t == "table" then
+    local keys = {}
+    for k in pairs(v) do keys[#keys + 1] = k end
+    table.sort(keys, function(a, b) return tostring(a) < tostring(b) end)
+    out[#out + 1] = "{"
+    for _, k in ipairs(keys) do
+      out[#out + 1] = tostring(k) .. "="
+      dump(v[k], out)
+    end
+    out[#out + 1] = "}"
+  else
+    out[#out + 1] = tostring(v)
+  end
+  return out
+end
+
+function M.text(v) return table.concat(dump(v, {}), " ") end
 
 function M.done()
   if failures > 0 then error(string.format("%d of %d checks failed", failures, checks), 0) end
