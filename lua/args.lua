@@ -373,6 +373,24 @@ function M.help(spec, o)
   return table.concat(lines, "\n") .. "\n"
 end
 
+-- The words of a task of demon sweep: the script's own (arg), then, for
+-- each value of demon.params (the task's grid values and --set) that the
+-- words do not give, KEY=VALUE, in the order of the keys.  What a script
+-- that declares its keys parses, so that a value given both ways is taken
+-- from its own words.
+function M.task_words(arg)
+  local words = { [0] = arg[0] }
+  for i = 1, #arg do words[i] = arg[i] end
+  local given = {}
+  for _, a in ipairs(words) do given[a:match("^([%w_]+)=") or ""] = true end
+  local extra = {}
+  local params = require("demon").params or {}
+  for k in pairs(params) do if not given[k] then extra[#extra + 1] = k end end
+  table.sort(extra)
+  for _, k in ipairs(extra) do words[#words + 1] = k .. "=" .. tostring(params[k]) end
+  return words
+end
+
 -- For demon sweep's probe (lua/sweep.lua): called with the declaration
 -- and the values once a command line has been read.
 M.on_parse = nil
