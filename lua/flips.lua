@@ -9,7 +9,7 @@
 --   print(r.tau, r.tau_err)            -- collisions per particle
 --
 -- The flip is the one of demon.analysis.flips (scenarios/paper/fig3.lua):
--- the system is in well A while eps <= -h, in well B while eps >= +h, and a
+-- the system enters well A when eps < -h, well B when eps > +h, and a
 -- flip is leaving one well and reaching the other, eps sampled every
 -- `every` collisions per particle.  By the left-right symmetry both wells
 -- are one: the coordinate is lambda = -w eps, w = -1 or +1 the sign of the
@@ -47,6 +47,13 @@
 -- trial of every stage by the number of times its ancestor was drawn.
 -- tau_err is the bootstrap's standard deviation of tau (log_err that of
 -- ln tau), err_formula the propagation's.
+--
+-- With a core deeper than h (the wells of large N, which the system hardly
+-- ever leaves as far as -h), the trials fall back to, and the flux leaves,
+-- lambda <= -core; a flip of h that returns to -h before it has visited
+-- the new well's core is then not counted, and M trials from the last
+-- stage's states (at +h) measure how often that happens, r: tau = (1 - r)
+-- x 1/(flux P) (tau_core is 1/(flux P); the error of r is added).
 --
 -- Resumable: with `folder`, each stage is saved there when it ends (its
 -- numbers in stage_I.lua, its crossing states with sim:save), with the
@@ -123,6 +130,10 @@ local function options(given)
     fail(fn, "first: expected the first interface between -core and +h (%g, %g), got %s", -o.core, o.h,
          tostring(o.first))
   end
+  -- The wells are entered strictly beyond h, as demon.analysis.flips has
+  -- it (eps > h, eps < -h): on the lattice of eps (steps of 1/N > 1e-6)
+  -- lambda >= h + 1e-9 is lambda > h.  The core alike.
+  o.edge, o.core_edge = o.h + 1e-9, o.core + 1e-9
   o.step = o.step or o.h / 2
   positive(fn, o, "step")
   if o.progress == true then
@@ -260,6 +271,8 @@ local function load_stage(o, index)
   return st
 end
 
+local returns                                     -- below
+
 -- ** The flux stage ******************************************************************
 
 -- Run the sim until it has crossed lambda_0 out of its well's core
@@ -269,12 +282,12 @@ end
 -- start at each crossing), waits (since the crossing before), time,
 -- flips (seen on the way), collisions.
 local function flux_stage(o)
-  local sim, h, lam0 = o.sim, o.h, o.first
+  local sim, h, lam0 = o.sim, o.edge, o.first
   local c0 = sim:collisions()
-  local w = well_of(sim:asymmetry(), o.core)
+  local w = well_of(sim:asymmetry(), o.core_edge)
   while not w do
     step(sim, o.every)
-    w = well_of(sim:asymmetry(), o.core)
+    w = well_of(sim:asymmetry(), o.core_edge)
   end
   local t0 = sim:per_particle()
   local st = { lambda = lam0, states = {}, times = {}, waits = {}, flips = 0 }
@@ -286,7 +299,7 @@ local function flux_stage(o)
     if v and v ~= w then                       -- the other well reached: a flip
       st.flips, w = st.flips + 1, v
     end
-    if -w * eps <= -o.core then armed = true end
+    if -w * eps <= -o.core_edge then armed = true end
     if armed and -w * eps >= lam0 then
       local t = sim:per_particle() - t0
       local k = #st.states + 1
@@ -315,7 +328,7 @@ local function trial(o, start, seed, hi)
   local c0 = s:collisions()
   local lam = -start.w * s:asymmetry()
   local top = lam
-  while lam > -o.core and lam < hi do
+  while lam > -o.core_edge and lam < hi do
     step(s, o.every)
     lam = -start.w * s:asymmetry()
     if lam > top then top = lam end
@@ -352,7 +365,7 @@ end
 -- trial), states, collisions.
 local function trial_stage(o, i, prev)
   local M, lam = o.trials, prev.lambda
-  local cap = math.min(o.h, lam + o.step)
+  local cap = math.min(o.edge, lam + o.step)
   local tops, cost, parents = {}, 0, {}
   for j = 1, M do
     local k = (j - 1) % #prev.states + 1
@@ -390,6 +403,44 @@ local function trial_stage(o, i, prev)
     o.progress(string.format("flips N=%d: stage %d: lambda %.4f -> %.4f, p = %d/%d", o.N, i, lam, level, ok, M))
   end
   return st
+end
+
+-- ** Quick returns, with a core ********************************************************
+
+-- With a core deeper than h, a flip counted from the core (the trials fall
+-- back to it) is a flip of h; but a system that has just reached +h may
+-- go back to -h before it visits the new well's core: a flip of h that the
+-- core does not count.  From the states of the last stage (just at +h),
+-- `trials` trials run until they reach the new well's core (lambda >= core:
+-- settled) or fall back to the old well (lambda <= -h: a quick return).
+-- Returns { trials =, returns =, collisions = } (no trials when core = h:
+-- then +h is the new well's core).  Saved as return.lua.
+returns = function(o, last)
+  local none = { trials = 0, returns = 0, collisions = 0 }
+  if o.core <= o.h or #last.states == 0 or last.lambda < o.edge then return none end
+  local path = o.folder and o.folder .. "/return.lua"
+  local saved = path and read_table(path)
+  if saved then return saved end
+  local back = { trials = o.trials, returns = 0, collisions = 0 }
+  for j = 1, o.trials do
+    local start = last.states[(j - 1) % #last.states + 1]
+    local s = sim_of(start):copy()
+    s:perturb { seed = trial_seed(o, 999, j), angle = o.angle }
+    local c0 = s:collisions()
+    local x = -start.w * s:asymmetry()         -- lambda: >= core in the new well's core
+    while x < o.core_edge and x > -o.edge do
+      step(s, o.every)
+      x = -start.w * s:asymmetry()
+    end
+    if x <= -o.edge then back.returns = back.returns + 1 end
+    back.collisions = back.collisions + s:collisions() - c0
+    s:close()
+  end
+  if o.progress then
+    o.progress(string.format("flips N=%d: quick returns from +h: %d/%d", o.N, back.returns, back.trials))
+  end
+  if path then write_table(path, back) end
+  return back
 end
 
 -- ** The estimate and its errors *****************************************************
@@ -465,7 +516,7 @@ function M.sample(given)
     save_stage(o, 0, stages[0])
   end
   local i = 0
-  while stages[i].lambda < o.h do
+  while stages[i].lambda < o.edge do
     if i >= o.max_stages then
       fail("sample", "no passage after %d stages (lambda %.4f of %.4f): raise target or step", i, stages[i].lambda, o.h)
     end
@@ -483,8 +534,21 @@ function M.sample(given)
     if st.successes == 0 then break end             -- nothing goes on: P = 0 at this depth
   end
   local r = estimate(o, stages)
+  local back = returns(o, stages[i])
   close_states(stages[i])
   remove_states(o, i, stages[i])
+  -- each flip from a core is followed by 0, 1, 2, ... quick returns (a
+  -- geometric number, of mean r / (1 - r)): the flips of h are 1 / (1 - r)
+  -- times as many, and their mean time 1 - r times as long
+  local q = back.trials > 0 and back.returns / back.trials or 0
+  r.tau_core, r.return_p, r.return_trials = r.tau, q, back.trials
+  if q > 0 then
+    local rel_q2 = q / ((1 - q) * back.trials)          -- var(1 - q) / (1 - q)^2
+    r.tau = r.tau_core * (1 - q)
+    r.tau_err = r.tau * math.sqrt((r.tau_err / r.tau_core) ^ 2 + rel_q2)
+    r.err_formula = r.tau * math.sqrt((r.err_formula / r.tau_core) ^ 2 + rel_q2)
+    r.log_err = math.sqrt(r.log_err ^ 2 + rel_q2)
+  end
   r.h, r.core, r.first, r.every, r.angle, r.N = o.h, o.core, o.first, o.every, o.angle, o.N
   r.stages = {}
   local cost = stages[0].collisions or 0
@@ -495,9 +559,10 @@ function M.sample(given)
     cost = cost + st.collisions
   end
   r.flux_flips, r.flux_collisions = stages[0].flips, stages[0].collisions
+  cost = cost + back.collisions
   r.collisions = cost
   r.per_particle = 2 * cost / o.N
-  r.complete = stages[i].lambda >= o.h and stages[i].successes > 0
+  r.complete = stages[i].lambda >= o.edge and stages[i].successes > 0
   return r
 end
 

@@ -24,7 +24,8 @@
 -- error.
 -- Writes `out` (default out/ffs/N=..._seed=....dat): a header with every
 -- parameter and the estimate (tau = 1 / (flux x P) in collisions per
--- particle, tau_err its bootstrap error over the first crossings,
+-- particle, times 1 - return_p with a core: see demon.flips; tau_err its
+-- bootstrap error over the first crossings,
 -- tau_err_formula the standard propagation, log_err the bootstrap's error of
 -- ln tau, the cost in collisions), one row per interface: stage, from (lambda_i),
 -- lambda (lambda_{i+1}), trials, successes, p, collisions.
@@ -119,7 +120,8 @@ columns.write(out, {
     { "h", h }, { "eps_star_measured", star or 0 }, { "angle", opt.angle }, { "crossings", opt.crossings },
     { "trials", opt.trials }, { "target", opt.target }, { "warm", opt.warm }, { "every", opt.every },
     { "core", r.core }, { "first", r.first }, { "tau", r.tau }, { "tau_err", r.tau_err }, { "tau_err_formula", r.err_formula },
-    { "log_err", r.log_err }, { "flux", r.flux }, { "probability", r.probability },
+    { "log_err", r.log_err }, { "tau_core", r.tau_core }, { "return_p", r.return_p },
+    { "return_trials", r.return_trials }, { "flux", r.flux }, { "probability", r.probability },
     { "flux_time", r.flux_time }, { "flux_flips", r.flux_flips }, { "complete", r.complete and 1 or 0 },
     { "collisions", r.collisions }, { "per_particle", r.per_particle }, { "stages", #r.stages },
     { "cpu_seconds", os.clock() - t0 },
