@@ -97,6 +97,37 @@ function M.map(records)
   return m
 end
 
+-- The balance of one record's tallies, an identity of any run: every
+-- departure from a compartment is an arrival in the other, so along the
+-- run every entry into a state of the left compartment is followed by an
+-- exit from it, but at the run's first state (an exit without an entry)
+-- and its last (an entry without an exit).  Arrivals at (a, b) are the
+-- heavy departures from the left at (a + 1, b) and from the right at
+-- (a - 1, b), and the light ones likewise; exits are the four departures
+-- at (a, b).  Returns the sum over the states of |arrivals - exits| (2,
+-- or 0 when the run ends where it began) and the number of states where
+-- they differ.  Whatever the dynamics, Markov or not: so the time a run
+-- spends in each state is the stationary law of the chain with the run's
+-- own rates (departures / time), and that chain's pdf tests nothing.
+function M.tally_balance(r)
+  local index = {}
+  for i = 1, #r.n1 do index[key(r.n1[i], r.n2[i])] = i end
+  local function at(list, a, b)
+    local i = index[key(a, b)]
+    return i and list[i] or 0
+  end
+  local sum, states = 0, 0
+  for i = 1, #r.n1 do
+    local a, b = r.n1[i], r.n2[i]
+    local exits = r.out_left_1[i] + r.out_left_2[i] + r.out_right_1[i] + r.out_right_2[i]
+    local arrivals = at(r.out_left_1, a + 1, b) + at(r.out_left_2, a, b + 1) +
+                     at(r.out_right_1, a - 1, b) + at(r.out_right_2, a, b - 1)
+    local d = math.abs(arrivals - exits)
+    if d > 0 then sum, states = sum + d, states + 1 end
+  end
+  return sum, states
+end
+
 -- Is (a, b) a state the map has data for (time > 0)?
 function M.visited(map, a, b)
   local i = map.index[key(a, b)]

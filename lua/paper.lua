@@ -32,23 +32,41 @@ function M.split(N, x1)
   return n1, N - n1
 end
 
+-- The gap left between the two separators of a closed opening (a fraction
+-- of the height): far narrower than a disk, so none passes.
+local CLOSED_GAP = 1e-6
+
 -- A new sim of the paper's system.  p: N, ratio (m1/m2, m2 = 1), seed, and
 -- optionally packing, aspect, alpha, y0, v0, heavy_fraction (or counts =
 -- { heavy =, light = }), flux (the flux tallies), temperature.
+-- box_of = N: the box of N grains at the packing (for counts that are not
+-- N, none at all say, filled by sim:add).  closed = true: the opening is
+-- shut by a second separator from the floor to y0 (M.closing_separator),
+-- so that each compartment keeps its grains and a grain that reaches the
+-- opening is reflected: its outflow re-injected on its own side.
 function M.system(p)
   local n1, n2
   if p.counts then n1, n2 = p.counts.heavy, p.counts.light
   else n1, n2 = M.split(p.N, get(p, "heavy_fraction")) end
   local v0 = get(p, "v0")
+  local y0 = get(p, "y0")
+  local packing, aspect, width, height = get(p, "packing"), get(p, "aspect"), nil, nil
+  if p.box_of then
+    width = math.sqrt(p.box_of * math.pi / 4 / packing / aspect)
+    height = aspect * width
+    packing, aspect = nil, nil
+  end
+  local separators = { { x = 0.5, from = y0, to = 1.0 } }
+  if p.closed then separators = { { x = 0.5, from = 0, to = y0 }, { x = 0.5, from = y0 + CLOSED_GAP, to = 1.0 } } end
   local ok, sim = pcall(demon.new, {
     species = {
       { name = "heavy", mass = p.ratio or 3, diameter = 1, count = n1 },
       { name = "light", mass = 1, diameter = 1, count = n2 },
     },
-    packing = get(p, "packing"), aspect = get(p, "aspect"),
+    packing = packing, aspect = aspect, width = width, height = height,
     restitution = get(p, "alpha"),
     walls = { bottom = { sawtooth = v0 }, top = { sawtooth = v0 } },
-    separators = { { x = 0.5, from = get(p, "y0"), to = 1.0 } },
+    separators = separators,
     seed = p.seed or 1, flux = p.flux or false,
     temperature = p.temperature or v0 * v0,
   })
@@ -56,6 +74,13 @@ function M.system(p)
   -- a value the caller gave that demon.new refuses: the caller's mistake
   if type(sim) == "string" and sim:match("^demon%.new: ") then error("demon.paper.system: " .. sim, 2) end
   error(sim, 0)
+end
+
+-- The index (in sim:separators(), as in sim:totals().separators) of the
+-- separator that closes the opening of a system made with closed = true.
+function M.closing_separator(sim)
+  for i, sep in ipairs(sim:separators()) do if sep.from == 0 then return i end end
+  error("demon.paper.closing_separator: this sim's opening is not closed (made without closed = true)", 2)
 end
 
 -- The parameters of a system, in order, for a file header.
@@ -327,6 +352,28 @@ function M.sweep_points(opt, dir, Ns, ratios, seeds, arg)
 end
 
 -- Read every point.lua result in dir, grouped by (N, ratio):
+-- The points where flips are counted (fig3, theory) have more seeds of
+-- point.lua's runs than the others, and eps* there is that of all of
+-- them, whichever script quotes it: one run set, one estimator
+-- (M.point_summary), one number.  At N = 750, right at the threshold, the
+-- pdf is flat-topped and eps* of 4 seeds ranges over 0 - 0.09 (5 - 95%).
+M.flip_points = { full = { Ns = { 750, 800 }, seeds = 12 }, quick = { Ns = { 800 }, seeds = 2 },
+                  smoke = { Ns = { 80 }, seeds = 2 } }
+
+-- The seeds of point.lua's runs that make the point N of a script with
+-- these options (opt.mode, opt.seeds).
+function M.seeds_at(opt, N)
+  local f = M.flip_points[opt.mode]
+  for _, M_ in ipairs(f.Ns) do if M_ == N then return math.max(opt.seeds, f.seeds) end end
+  return opt.seeds
+end
+
+-- Sweep the flip points' extra seeds (after M.sweep_points of the others).
+function M.sweep_flip_points(opt, dir, ratios, arg)
+  local f = M.flip_points[opt.mode]
+  M.sweep_points(opt, dir, f.Ns, ratios, math.max(opt.seeds, f.seeds), arg)
+end
+
 -- { { N =, ratio =, runs = { columns tables } }, ... } sorted by ratio, N.
 -- filter(values) may drop runs (values: N, ratio, seed).
 function M.point_runs(dir, filter)

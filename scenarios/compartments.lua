@@ -182,8 +182,10 @@ for i, st in ipairs(protocol) do
   for j = 1, k do fullest = math.max(fullest, pops[j] / N) end
   stages[i] = { i, st.dir, st.v0, mean, sd, fullest, s_slope, s_err,
                 guard.kicks - kicks0, sim:collisions(), os.clock() - c0, table.unpack(pops) }
-  print(string.format("%6d %+3d %6.2f %10.3f %8.3f %7.2f %5.2f   %-20s %6d %6.1f", i, st.dir, st.v0,
-    mean, sd, s_slope, s_err, table.concat(pops, " "), guard.kicks - kicks0, os.clock() - c0))
+  -- "-" where a stage has no slope (not uniform): never "nan" in the table
+  local function cell(fmt, v) return v == v and string.format(fmt, v) or "-" end
+  print(string.format("%6d %+3d %6.2f %10.3f %8.3f %7s %5s   %-20s %6d %6.1f", i, st.dir, st.v0,
+    mean, sd, cell("%.2f", s_slope), cell("%.2f", s_err), table.concat(pops, " "), guard.kicks - kicks0, os.clock() - c0))
 end
 series:close()
 
@@ -197,7 +199,8 @@ columns.write(opt.outdir .. "/compartments_stages.dat", {
   title = "one line per stage: dir +1 shaking raised, -1 lowered; max_fraction: mean over the second half\n"
     .. "of the stage of the fraction in the fullest compartment (sd its spread in time), end_max_fraction\n"
     .. "the same at the stage's end; uniform stages only: slope = d ln F / d ln n of the flux near N/k\n"
-    .. "(all compartments pooled, n >= 2): the uniform state is stable in the flux model when it is > 0",
+    .. "(all compartments pooled, n >= 2): the uniform state is stable in the flux model when it is > 0\n"
+    .. "nan: no slope (a stage that is not uniform, or whose flux could not be fitted)",
   params = params, names = stage_names, rows = stages,
 })
 

@@ -211,7 +211,8 @@ for i = 0, 200 do
   pitch[#pitch + 1] = { B, eps, B > 4 and 0 or 0 / 0 }
 end
 columns.write(opt.outdir .. "/eggers_pitchfork.dat", {
-  title = "Eggers' model (p = 2): the stable asymmetry |eps| against B; eps_unstable: the symmetric state past B = 4",
+  title = "Eggers' model (p = 2): the stable asymmetry |eps| against B; eps_unstable: the symmetric state past B = 4\n" ..
+          "nan: no unstable symmetric state (B <= 4)",
   params = params, names = { "B", "eps_stable", "eps_unstable" }, rows = pitch,
 })
 

@@ -67,7 +67,8 @@ end
 -- (a) in blocks by mass ratio (gnuplot: index 0, 1, 2)
 local wa = columns.open(opt.out .. "/fig2a.dat", {
   title = "Fig. 2a: asymmetry for a given simulation time vs N (blocks: one per mass ratio)\n" ..
-          "abs_mean = mean over runs of |<eps>| of each run (+- standard error); mean_abs = <|eps|>; star = eps*",
+          "abs_mean = mean over runs of |<eps>| of each run (+- standard error); mean_abs = <|eps|>; star = eps*\n" ..
+          "nan: no error (a single run)",
   params = params, names = names })
 local last
 for _, r in ipairs(a) do
@@ -77,7 +78,7 @@ for _, r in ipairs(a) do
 end
 wa:close()
 paper.write(opt.out .. "/fig2b.dat", {
-  title = "Fig. 2b: asymmetry for a given simulation time vs mass ratio, N = " .. S.Nb,
+  title = "Fig. 2b: asymmetry for a given simulation time vs mass ratio, N = " .. S.Nb .. "\nnan: no error (a single run)",
   params = params, names = names, rows = b })
 
 -- print the table

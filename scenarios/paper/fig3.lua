@@ -19,7 +19,8 @@
 --          2000 coll./particle: about 25 s of one core.
 --   smoke: a few seconds.
 -- Writes fig3a_N=*.dat (the series), fig3b.dat (pdfs), fig3c.dat (survival of
--- the residence times), fig3_flips.dat (a table per N), fig3.gp, fig3.png.
+-- the residence times, when a run has a complete one), fig3_flips.dat (a
+-- table per N), fig3.gp, fig3.png.
 
 local paper = require "demon.paper"
 local measure = require "demon.measure"
@@ -47,7 +48,8 @@ local length = opt.length
 
 -- (b) first: the pooled pdfs give eps* for the flip thresholds of (a)
 paper.sweep_points(opt, opt.runs, S.Ns, { ratio }, opt.seeds, arg)
-local groups = paper.point_runs(opt.runs, function(v) return v.ratio == ratio and v.seed <= opt.seeds end)
+paper.sweep_flip_points(opt, opt.runs, { ratio }, arg)
+local groups = paper.point_runs(opt.runs, function(v) return v.ratio == ratio and v.seed <= paper.seeds_at(opt, v.N) end)
 local star_of = {}
 local pdf = columns.open(opt.out .. "/fig3b.dat", {
   title = "Fig. 3b: pdf of eps pooled over the runs and seeds, m1/m2 = " .. ratio ..
@@ -97,12 +99,18 @@ table.sort(order)
 local in_a = {}
 for _, N in ipairs(S.series) do in_a[N] = true end
 local flips = {}
-local surv = columns.open(opt.out .. "/fig3c.dat", {
-  title = "Fig. 3c (beyond the paper): residence times between flips, m1/m2 = " .. ratio ..
-          " (one block per N, pooled over its runs)\nS = fraction of residences >= tau (tau in collisions per particle)",
-  params = paper.common_params { { "mass_ratio", ratio }, { "length", length } },
-  names = { "N", "tau", "S" } })
+-- fig3c.dat is written only when some run has a complete residence (a
+-- file with no data row would be an empty block)
+local surv
+local function open_survival()
+  surv = columns.open(opt.out .. "/fig3c.dat", {
+    title = "Fig. 3c (beyond the paper): residence times between flips, m1/m2 = " .. ratio ..
+            " (one block per N, pooled over its runs)\nS = fraction of residences >= tau (tau in collisions per particle)",
+    params = paper.common_params { { "mass_ratio", ratio }, { "length", length } },
+    names = { "N", "tau", "S" } })
+end
 local series_files = {}
+local fig3c_index, fig3c_blocks = {}, 0
 for _, N in ipairs(order) do
   local recs = {}
   for _, seed in ipairs(runs_of[N]) do
@@ -139,23 +147,30 @@ for _, N in ipairs(order) do
   end
   local pooled = analysis.pool_flips(list)
   if star == 0 then pooled.time = #recs * length end
-  flips[#flips + 1] = { N, star, star / 2, pooled.nflips, #pooled.residences, pooled.mean, #recs * length, #recs }
+  -- no flip: no mean residence (nan, not inf: it is longer than the runs)
+  local mean = pooled.nflips > 0 and pooled.mean or 0 / 0
+  flips[#flips + 1] = { N, star, star / 2, pooled.nflips, #pooled.residences, mean, #recs * length, #recs }
+  -- a block only for an N with residences (an empty block would still
+  -- count as an index): fig3c_index[N] is its index
   local tau, Sv = analysis.survival(pooled.residences)
-  for i = 1, #tau do surv:row { N, tau[i], Sv[i] } end
-  surv:row { N, 0 / 0, 0 / 0 }
-  surv:blank(); surv:blank()
+  if #tau > 0 then
+    if fig3c_blocks > 0 then surv:blank(); surv:blank() else open_survival() end
+    fig3c_index[N], fig3c_blocks = fig3c_blocks, fig3c_blocks + 1
+    for i = 1, #tau do surv:row { N, tau[i], Sv[i] } end
+  end
 end
-surv:close()
+if surv then surv:close() end
 paper.write(opt.out .. "/fig3_flips.dat", {
   title = "flips between the asymmetric states in the series (hysteresis +-h, h = eps*/2; no flips counted when eps* = 0)\n" ..
-          "mean_residence = total length / flips (collisions per particle; inf: no flip), runs = seeds pooled",
+          "mean_residence = total length / flips (collisions per particle), runs = seeds pooled\n" ..
+          "nan: no flip seen (the mean residence is longer than the runs)",
   params = paper.common_params { { "mass_ratio", ratio }, { "length", length } },
   names = { "N", "eps_star", "h", "flips", "residences", "mean_residence", "total_length", "runs" }, rows = flips })
 print(string.format("# Fig. 3 (%s): m1/m2 = %g; flips in runs of %g collisions per particle", opt.mode, ratio, length))
 print("#    N    eps*      h  runs  flips  mean residence (coll./particle)")
 for _, f in ipairs(flips) do
   print(string.format("%6d %7.4f %6.4f %5d %6d  %s", f[1], f[2], f[3], f[8], f[4],
-                      f[6] == math.huge and "-" or string.format("%.0f", f[6])))
+                      f[4] == 0 and "-" or string.format("%.0f", f[6])))
 end
 
 local pa, pb, pc = {}, {}, {}
@@ -170,10 +185,10 @@ for _, sf in ipairs(series_files) do
   pa[#pa + 1] = string.format("'%s' u 1:($5 - %g) w l lw 1 lc rgb '%s' t 'N = %d'", file,
                               (N - math.floor(N / 2 + 0.5)) / 2, colour(N), N)
 end
-for i, f in ipairs(flips) do
-  if f[5] > 0 then
+for _, f in ipairs(flips) do
+  if fig3c_index[f[1]] then
     pc[#pc + 1] = string.format("'fig3c.dat' index %d u 2:3 w lp pt 7 ps 0.6 lc rgb '%s' t 'N = %d (mean %.0f)'",
-                                i - 1, colour(f[1]), f[1], f[6])
+                                fig3c_index[f[1]], colour(f[1]), f[1], f[6])
   end
 end
 -- no flips (a short run, or below the transition): an empty panel that
@@ -205,6 +220,7 @@ unset multiplot
     fig:title("residence times between flips", "residence times"),
     no_flips and "set xrange [0:1]; set yrange [0.01:1]; set label 1 'no flips in these runs' at graph 0.5, 0.5 center\n" or "",
     table.concat(pc, ", \\\n     ")))
-local files = { "fig3b.dat", "fig3c.dat", "fig3_flips.dat", fig:name("fig3.gp"), fig:name("fig3.png") }
+local files = { "fig3b.dat", "fig3_flips.dat", fig:name("fig3.gp"), fig:name("fig3.png") }
+if surv then table.insert(files, 2, "fig3c.dat") end
 for _, f in ipairs(series_files) do files[#files + 1] = f[2] end
 paper.finish(opt, t0, files)

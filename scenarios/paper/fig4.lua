@@ -62,7 +62,7 @@ end
 paper.write(opt.out .. "/fig4.dat", {
   title = "Fig. 4: order parameters against N, m1/m2 = " .. ratio .. "\n" ..
           "abs_mean = |<eps>| per run (mean over runs +- error), mean_abs = <|eps|>, star = eps* of the pooled pdf " ..
-          "(+- jackknife over runs), dip = 1 - f(0)/f(eps*) of its kernel estimate",
+          "(+- jackknife over runs), dip = 1 - f(0)/f(eps*) of its kernel estimate\nnan: no error (a single run)",
   params = paper.common_params { { "mass_ratio", ratio }, { "seeds", opt.seeds }, { "runs", opt.runs },
                                  { "cpp", opt.cpp or paper.run_length[opt.mode].cpp } },
   names = names, rows = rows })

@@ -155,7 +155,8 @@ paper.write(opt.out .. "/fig8_divergence.dat", {
 paper.write(opt.out .. "/fig8_balance.dat", {
   title = "Fig. 8 (beyond): hydrostatic balance without derivatives, interior rows\n" ..
           "Pyy = mean of the x-averaged P_yy(y) over the rows of the region, rel_sd = its spread over the rows / mean " ..
-          "(0 when the balance holds); xx_jump = (P_xx left - right)/left below y0 (0 when it holds)",
+          "(0 when the balance holds); xx_jump = (P_xx left - right)/left below y0 (0 when it holds)\n" ..
+          "nan: not this row's quantity (xx_jump is given on the rows below y0 only)",
   params = paper.common_params { { "mass_ratio", opt.ratio }, { "nx", opt.nx }, { "ny", opt.ny } },
   names = { "N", "tensor", "region", "Pyy", "rel_sd", "xx_jump" }, rows = balance })
 print("#     N tensor region        P_yy     rel. spread  P_xx jump below y0")

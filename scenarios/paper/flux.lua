@@ -126,7 +126,8 @@ local out = columns.open(opt.out .. "/flux_F.dat", {
   title = "The flux function: rate at which grains leave a compartment holding n (pooled over both\n" ..
           "compartments and the seeds), one block per (mass ratio, N); F in units of v0/sigma.\n" ..
           "F_smooth: smoothed over populations (Gaussian of width sqrt(N)/4); D = F(N-n) - F(n) (smoothed): the drift of n;\n" ..
-          "pdf_sym: the pdf of eps from the samples, symmetrised; pdf_smooth: from the exact times, smoothed like F",
+          "pdf_sym: the pdf of eps from the samples, symmetrised; pdf_smooth: from the exact times, smoothed like F\n" ..
+          "nan: no value (F at a population never held)",
   params = paper.common_params { { "seeds", opt.seeds }, { "runs", opt.runs } },
   names = { "ratio", "N", "n", "eps", "time_share", "F", "F_smooth", "F_heavy", "F_light", "D", "pdf_sym", "pdf_smooth" } })
 local bif = {}
@@ -182,7 +183,8 @@ out:close()
 paper.write(opt.out .. "/flux_bifurcation.dat", {
   title = "The bifurcation from the flux balance next to the pdf\n" ..
           "rel_slope = (N/F) dF/dn at n = N/2 (the symmetric state is unstable when < 0, Eggers' criterion); " ..
-          "eps_flux = the most visited stable zero of D = F(N-n) - F(n) with eps > 0 (0: none); eps_star = eps* of the pooled pdf",
+          "eps_flux = the most visited stable zero of D = F(N-n) - F(n) with eps > 0 (0: none); eps_star = eps* of the pooled pdf\n" ..
+          "nan: no value (an error from a single run; a slope at a state never held)",
   params = paper.common_params { { "seeds", opt.seeds }, { "runs", opt.runs } },
   names = { "ratio", "N", "rel_slope", "rel_slope_err", "eps_flux", "eps_star", "eps_star_err", "eps_star_heavy" },
   rows = bif })

@@ -38,6 +38,10 @@ local chain = require "demon.chain"
 local sweep = require "demon.sweep"
 
 local t0 = paper.clock()
+local function finite(v) return type(v) == "number" and v == v and v ~= math.huge and v ~= -math.huge end
+-- A value of a table, or "-" where there is none (a map not fitted, a
+-- chain that found no state): never "nan" or "inf" for a reader to decode.
+local function cell(fmt, v) return finite(v) and string.format(fmt, v) or "-" end
 local args = require "demon.args"
 local opt = paper.runs_options(arg, {
   about = "Beyond the paper: the demon predicted from its measured two-species flux map (bifurcation, pdf, residence times).",
@@ -45,40 +49,43 @@ local opt = paper.runs_options(arg, {
             quick = "under two minutes of one core", smoke = "seconds" },
   keys = { { "ratio", 3, "the mass ratio m1/m2", args.positive },
            { "degree", { full = 4, quick = 4, smoke = 1 }, "the degree of the fitted flux map", args.whole(0) },
-           { "max_window", "the mode's", "the widest smoothing window, in populations", args.whole(1) } },
+           { "max_window", "the mode's", "the widest smoothing window, in populations", args.whole(1) },
+           { "chains", "the mode's", "the N whose birth-death chains are solved (the slowest part: a cube of the window)",
+             args.list(args.whole(2)) },
+           { "boot", { full = 10, quick = 2, smoke = 2 }, "bootstrap resamples of the runs for the errors of the predictions",
+             args.whole(2) } },
 })
 local ratio = opt.ratio
 local degree = opt.degree
 local sets = {
-  full  = { Ns = { 200, 400, 600, 700, 750, 800, 900, 1000, 1200, 1400, 1600 }, flips = { 750, 800 },
-            flip_seeds = 12, pdfs = { 600, 750, 800, 1000 }, Nstep = 10, window = 301 },
-  quick = { Ns = { 200, 400, 600, 800, 1000, 1200 }, flips = { 800 }, flip_seeds = 2, pdfs = { 600, 800, 1000 },
+  full  = { Ns = { 200, 400, 600, 700, 750, 800, 900, 1000, 1200, 1400, 1600 }, pdfs = { 600, 750, 800, 1000 }, Nstep = 10, window = 301 },
+  quick = { Ns = { 200, 400, 600, 800, 1000, 1200 }, pdfs = { 600, 800, 1000 },
             chains = { 400, 600, 800, 1000 }, Nstep = 40, window = 151 },
-  smoke = { Ns = { 40, 80 }, flips = { 80 }, flip_seeds = 2, pdfs = { 40, 80 }, Nstep = 40, window = 41 },
+  smoke = { Ns = { 40, 80 }, pdfs = { 40, 80 }, Nstep = 40, window = 41 },
 }
 local S = sets[opt.mode]
+if opt.given.chains then S.chains = opt.chains end
+S.flips = paper.flip_points[opt.mode].Ns          -- with more seeds (paper.seeds_at)
 paper.sweep_points(opt, opt.runs, S.Ns, { ratio }, opt.seeds, arg)
-paper.sweep_points(opt, opt.runs, S.flips, { ratio }, math.max(opt.seeds, S.flip_seeds), arg)
+paper.sweep_flip_points(opt, opt.runs, { ratio }, arg)
 
 -- ** The runs: joint tallies, samples, series ********************************
 
 local wanted = {}
 for _, N in ipairs(S.Ns) do wanted[N] = true end
 for _, N in ipairs(S.flips) do wanted[N] = true end
-local byN = {}          -- N -> { records = {}, results = {}, series = {} }
+local byN = {}          -- N -> { records = {}, results = {}, series = {}, seeds = {} }, one entry a run
 for _, r in ipairs(sweep.results(opt.runs)) do
   local v = r.values
-  local seeds = math.max(opt.seeds, 0)
-  for _, N in ipairs(S.flips) do if v.N == N then seeds = math.max(opt.seeds, S.flip_seeds) end end
-  if v.ratio == ratio and wanted[v.N] and v.seed <= seeds then
+  if v.ratio == ratio and wanted[v.N] and v.seed <= paper.seeds_at(opt, v.N) then
     local ok, jt = pcall(paper.point_joint, r.path)
     if not ok then error("theory.lua: " .. tostring(jt), 0) end
     local g = byN[v.N]
-    if not g then g = { N = v.N, records = {}, results = {}, series = {}, runs = {} }; byN[v.N] = g end
+    if not g then g = { N = v.N, records = {}, results = {}, series = {}, seeds = {} }; byN[v.N] = g end
     local res = columns.read(r.path)
     g.records[#g.records + 1] = flux.record(jt)
     g.results[#g.results + 1] = res
-    if v.seed <= opt.seeds then g.runs[#g.runs + 1] = res end
+    g.seeds[#g.seeds + 1] = v.seed
     g.series[#g.series + 1] = paper.point_series(r.path)
   end
 end
@@ -129,7 +136,7 @@ paper.write(opt.out .. "/theory_fits.dat", {
           "N = 0: the pooled map (every N); chi2_dof: Pearson chi-square of the departures per degree of freedom\n" ..
           "(1 if departures were Poisson about the fit; over the states expecting >= 5 departures);\n" ..
           "chi2_pooled: that N's departures against the pooled fit, per state (1 if the rates depended on the\n" ..
-          "compartment's own state only)",
+          "compartment's own state only); nan: no value (the pooled map's row has no chi2_pooled)",
   params = paper.common_params { { "mass_ratio", ratio }, { "degree", degree }, { "runs", opt.runs } },
   names = { "N", "states_heavy", "chi2_dof_heavy", "states_light", "chi2_dof_light",
             "chi2_pooled_heavy", "chi2_pooled_light" }, rows = fit_rows })
@@ -142,10 +149,31 @@ end
 
 -- ** The deterministic prediction: the bifurcation diagram *********************
 
+-- The first N where the symmetric state's growth rate turns >= 0 (linear
+-- between the N of the scan), from a list of { N, growth }; nan: none.
+local function first_crossing(list)
+  for q = 2, #list do
+    local a, b = list[q - 1], list[q]
+    if a[2] < 0 and b[2] >= 0 then return a[1] + (b[1] - a[1]) * (-a[2]) / (b[2] - a[2]) end
+  end
+  return 0 / 0
+end
+
+-- N* of a fitted map's flux balance: the symmetric state's growth on the
+-- scan N = 100 .. 2000.
+local function Nstar_of(f)
+  local list = {}
+  for N = 100, 2000, S.Nstep do
+    local N1, N2 = paper.split(N)
+    list[#list + 1] = { N, flux.balance(f.F1, f.F2, N1, N2).symmetric().growth }
+  end
+  return first_crossing(list)
+end
+
 local bif = {}
 local Nstar_pooled = 0 / 0
 if not pooled.error then
-  local last
+  local growths = {}
   for N = 100, 2000, S.Nstep do
     local N1, N2 = paper.split(N)
     local bal = flux.balance(pooled.F1, pooled.F2, N1, N2, { inside = inside_of(pooled.map) })
@@ -153,17 +181,15 @@ if not pooled.error then
     local best = bal.stable_branch()
     bif[#bif + 1] = { N, sym.growth, best and best.eps1 or 0 / 0, best and best.eps2 or 0 / 0,
                       best and best.eps or 0 / 0 }
-    if last and last.growth < 0 and sym.growth >= 0 and Nstar_pooled ~= Nstar_pooled then
-      Nstar_pooled = last.N + S.Nstep * (-last.growth) / (sym.growth - last.growth)
-    end
-    last = { N = N, growth = sym.growth }
+    growths[#growths + 1] = { N, sym.growth }
   end
+  Nstar_pooled = first_crossing(growths)
 end
 paper.write(opt.out .. "/theory_bifurcation.dat", {
   title = "The flux balance of the pooled map, m1/m2 = " .. ratio .. ": growth rate of the symmetric state\n" ..
           "(largest real part of the Jacobian's eigenvalues; > 0: unstable) and the stable asymmetric fixed point\n" ..
           "(eps_i = (N_i - 2 n_i^L)/(2 N_i); nan: none where the map has data). N* = " ..
-          string.format("%.0f", Nstar_pooled),
+          (Nstar_pooled == Nstar_pooled and string.format("%.0f", Nstar_pooled) or "none in reach"),
   params = paper.common_params { { "mass_ratio", ratio }, { "degree", degree }, { "N_star", Nstar_pooled } },
   names = { "N", "growth_sym", "eps1", "eps2", "eps" }, rows = bif })
 
@@ -293,12 +319,13 @@ end
 local point_rows, pdf_blocks = {}, {}
 local pdf_wanted = {}
 for _, N in ipairs(S.pdfs) do pdf_wanted[N] = true end
-local laws = {}
+local laws, star_of = {}, {}
 for _, N in ipairs(Ns) do
   local g = byN[N]
   local N1, N2 = g.records[1].N1, g.records[1].N2
   local meas = marginals(measured_law(g.records, N1, N2), N1, N2)
   local s = paper.point_summary({ N = N, ratio = ratio, runs = g.results })
+  star_of[N] = s.total.star           -- eps*, as fig3 has it: the same runs, the same estimator
   local row = { N, s.heavy.star, s.heavy.star_err, s.light.star, s.light.star_err, s.total.star }
   -- the opening against the mean free path 1/(2 sqrt 2 n sigma) in the
   -- dense and the dilute compartment at eps*
@@ -345,7 +372,8 @@ paper.write(opt.out .. "/theory_points.dat", {
           "pooled one; tv_*: total variation distance between the chain's pdf of eps and the measured one;\n" ..
           "edge_*: the chain's probability on the edges of its windows (what the windows may cut off);\n" ..
           "opening: its height y0 L (sigma); mfp_*: the mean free path 1/(2 sqrt(2) n sigma) in the dense and dilute\n" ..
-          "compartment at eps* (sigma)",
+          "compartment at eps* (sigma)\n" ..
+          "nan: no value (an error from a single run; a chain this mode does not solve; a map not fitted)",
   params = paper.common_params { { "mass_ratio", ratio }, { "degree", degree }, { "runs", opt.runs } },
   names = { "N", "meas_eps1", "meas_eps1_err", "meas_eps2", "meas_eps2_err", "meas_eps",
             "det_local_growth", "det_local_eps1", "det_local_eps2",
@@ -393,31 +421,44 @@ local function cpp_per_time(g)
   return 2 * c / (g.N * t)
 end
 
+-- The measured mean residence of a list of series (point.lua's .series)
+-- with hysteresis h: total length / flips (nan: no flip), and the flips.
+local function measured_residence(series, N, h)
+  local list = {}
+  for i, sr in ipairs(series) do
+    local eps = {}
+    for q = 1, #sr.columns.cpp do eps[q] = analysis.asymmetry_of(N, sr.columns.n1[q] + sr.columns.n2[q]) end
+    list[i] = analysis.flips(sr.columns.cpp, eps, { h = h })
+  end
+  local fl = analysis.pool_flips(list)
+  return fl.nflips > 0 and fl.mean or 0 / 0, fl
+end
+
+-- The chain's mean residence (collisions per particle at `rate`) from its
+-- entrances into eps >= h to eps <= -h.
+local function chain_residence(c, N, h, rate)
+  local target = function(i, j) return analysis.asymmetry_of(N, i + j) <= -h end
+  local inA = function(i, j) return analysis.asymmetry_of(N, i + j) >= h end
+  return c:residence(inA, target).a * rate
+end
+
 local flip_rows = {}
 for _, N in ipairs(S.flips) do
   local g = byN[N]
   if g then
     local N1, N2 = g.records[1].N1, g.records[1].N2
-    local star = analysis.most_probable(laws[N].measured.total)
+    local star = star_of[N]
     local h = star / 2
-    local list = {}
     if star == 0 then g.series = {} end        -- no asymmetric state: no flips to count
-    for i, sr in ipairs(g.series) do
-      local eps = {}
-      for q = 1, #sr.columns.cpp do eps[q] = analysis.asymmetry_of(N, sr.columns.n1[q] + sr.columns.n2[q]) end
-      list[i] = analysis.flips(sr.columns.cpp, eps, { h = h })
-    end
-    local fl = analysis.pool_flips(list)
+    local _, fl = measured_residence(g.series, N, h)
     local rate = cpp_per_time(g)
-    local row = { N, star, h, fl.nflips, fl.time, fl.mean, fl.nflips > 0 and fl.mean / math.sqrt(fl.nflips) or 0 / 0 }
+    local seen = fl.nflips > 0              -- no flip: no mean (nan, not inf)
+    local row = { N, star, h, fl.nflips, fl.time, seen and fl.mean or 0 / 0,
+                  seen and fl.mean / math.sqrt(fl.nflips) or 0 / 0 }
     for _, which in ipairs { "local", "pooled" } do
       local law = laws[N][which]
       local tau = 0 / 0
-      if law and h > 0 then
-        local target = function(i, j) return analysis.asymmetry_of(N, i + j) <= -h end
-        local inA = function(i, j) return analysis.asymmetry_of(N, i + j) >= h end
-        tau = law.chain:residence(inA, target).a * rate
-      end
+      if law and h > 0 then tau = chain_residence(law.chain, N, h, rate) end
       row[#row + 1] = tau
     end
     flip_rows[#flip_rows + 1] = row
@@ -427,10 +468,178 @@ paper.write(opt.out .. "/theory_flips.dat", {
   title = "Mean residence in an asymmetric state (collisions per particle), m1/m2 = " .. ratio .. "\n" ..
           "measured: flips of eps in the runs' series with hysteresis +-h, h = eps*/2, mean = total length / flips\n" ..
           "(error: mean / sqrt(flips), exponential residences); chain_local / chain_pooled: mean first passage of the\n" ..
-          "chain from its entrances into eps >= h to eps <= -h, in collisions per particle at the runs' collision rate",
+          "chain from its entrances into eps >= h to eps <= -h, in collisions per particle at the runs' collision rate\n" ..
+          "nan: no value (no flip seen: no measured mean; no asymmetric state: no chain's)",
   params = paper.common_params { { "mass_ratio", ratio }, { "degree", degree } },
   names = { "N", "eps_star", "h", "flips", "length", "meas_mean", "meas_err", "chain_local", "chain_pooled" },
   rows = flip_rows })
+
+-- ** Identities and predictions, out of sample *********************************
+--
+-- What the runs' tallies give exactly, whatever the dynamics (identities),
+-- and what a map predicts of runs it was not fitted on (predictions).
+--   identity: every state a run enters it leaves, but its first and last
+--     (flux.tally_balance); so the time spent in each state is the
+--     stationary law of the chain of the run's own rates, Markov or not,
+--     and the own map's chain reproduces the pdf up to the fit's smoothing
+--     (tv_local); its flux balance's fixed points and the sign of its
+--     symmetric growth rate are readings of the same pdf (its maxima, its
+--     curvature at 0): they locate N* as a measurement, with errors here.
+--   predictions: the runs of each N in two halves, odd and even seeds; a
+--     map fitted on one half predicts what the other half measures, both
+--     ways.  Errors are bootstraps over runs (opt.boot resamples): of the
+--     fitting half, refitted, for a prediction; of the tested half for a
+--     measurement.  z = (predicted - measured) / both errors combined.
+math.randomseed(20261224)       -- the bootstrap's draws: the same every run
+local tests = {}
+local function sd_of(list)
+  local n, m, v = 0, 0, 0
+  for _, x in ipairs(list) do if x == x then n, m = n + 1, m + x end end
+  if n < 2 then return 0 / 0 end
+  m = m / n
+  for _, x in ipairs(list) do if x == x then v = v + (x - m) ^ 2 end end
+  return math.sqrt(v / (n - 1))
+end
+local function resample(list)
+  local out = {}
+  for i = 1, #list do out[i] = list[math.random(#list)] end
+  return out
+end
+-- The bootstrap error of value(runs): the spread of value over
+-- (times or 1) x opt.boot resamples of the list of runs; nan for a single
+-- run, which has no error.
+local function boot_err(list, value, times)
+  if #list < 2 then return 0 / 0 end
+  local v = {}
+  for b = 1, (times or 1) * opt.boot do v[b] = value(resample(list)) end
+  return sd_of(v)
+end
+-- The runs of a group whose seeds pass keep(seed), as indices.
+local function half(g, keep)
+  local out = {}
+  for i, seed in ipairs(g.seeds) do if keep(seed) then out[#out + 1] = i end end
+  return out
+end
+local function pick(list, idx)
+  local out = {}
+  for q, i in ipairs(idx) do out[q] = list[i] end
+  return out
+end
+local halves = { { "odd", function(seed) return seed % 2 == 1 end }, { "even", function(seed) return seed % 2 == 0 end } }
+local function test_row(kind, what, N, fitted, tested, meas, meas_err, pred, pred_err)
+  if pred ~= pred then tests[#tests + 1] = { kind, what, N, fitted, tested, meas, meas_err, pred, pred_err, 0 / 0 }; return end
+  local both = math.sqrt((meas_err == meas_err and meas_err ^ 2 or 0) + (pred_err == pred_err and pred_err ^ 2 or 0))
+  tests[#tests + 1] = { kind, what, N, fitted, tested, meas, meas_err, pred, pred_err,
+                        both > 0 and (pred - meas) / both or 0 / 0 }
+end
+
+-- identity: the tallies' balance, every run
+do
+  local worst, runs = 0, 0
+  for _, N in ipairs(Ns) do
+    for _, rec in ipairs(byN[N].records) do worst, runs = math.max(worst, (flux.tally_balance(rec))), runs + 1 end
+  end
+  test_row("identity", "tally_unbalance_max", 0, "-", "all", worst, 0, 2, 0)
+  paper.note("# identity: arrivals - exits of the joint tallies: at most %d states off by one in each of %d runs (2: the first and last)",
+             worst, runs)
+end
+
+-- The own map of a list of records: its flux balance at N (stable eps_1,
+-- symmetric growth).
+local function own_balance(records, N1, N2)
+  local f = fit_both(flux.map(records))
+  if f.error then return 0 / 0, 0 / 0, f end
+  local bal = flux.balance(f.F1, f.F2, N1, N2, { inside = inside_of(f.map) })
+  local best = bal.stable_branch()
+  return best and best.eps1 or 0, bal.symmetric().growth, f
+end
+
+for _, N in ipairs(Ns) do
+  local g = byN[N]
+  local N1, N2 = g.records[1].N1, g.records[1].N2
+  -- the symmetric growth rate of the own map, all runs, +- bootstrap
+  local _, growth = own_balance(g.records, N1, N2)
+  local growth_err = boot_err(g.records, function(rs) local _, gr = own_balance(rs, N1, N2) return gr end)
+  test_row("identity", "growth_sym_own", N, "all", "all", growth, growth_err, 0 / 0, 0 / 0)
+  -- eps_1* of one half's own map against the other half's pdf
+  for _, hv in ipairs(halves) do
+    local fit_idx = half(g, hv[2])
+    local test_idx = half(g, function(seed) return not hv[2](seed) end)
+    if #fit_idx >= 1 and #test_idx >= 1 then
+      local recs, test_runs = pick(g.records, fit_idx), pick(g.results, test_idx)
+      local function predict(rs) return (own_balance(rs, N1, N2)) end
+      local function measure(rs) return paper.point_summary({ N = N, ratio = ratio, runs = rs }).heavy.star end
+      test_row("prediction", "eps1_star_own_map", N, hv[1], hv[1] == "odd" and "even" or "odd",
+               measure(test_runs), boot_err(test_runs, measure), predict(recs), boot_err(recs, predict))
+    end
+  end
+end
+
+-- the residence times: one half's own map's chain against the other
+-- half's flips (the same h = eps*/2 of all the runs)
+for _, N in ipairs(S.flips) do
+  local g = byN[N]
+  local h = g and star_of[N] / 2 or 0
+  if g and h > 0 then
+    local N1, N2 = g.records[1].N1, g.records[1].N2
+    local rate = cpp_per_time(g)
+    local function predict(records)
+      local f = fit_both(flux.map(records))
+      if f.error then return 0 / 0 end
+      return chain_residence((solve(f, records, N1, N2)), N, h, rate)
+    end
+    for _, hv in ipairs(halves) do
+      local fit_idx = half(g, hv[2])
+      local test_idx = half(g, function(seed) return not hv[2](seed) end)
+      if #fit_idx >= 1 and #test_idx >= 1 then
+        local recs, series = pick(g.records, fit_idx), pick(g.series, test_idx)
+        local function measure(ss) return (measured_residence(ss, N, h)) end
+        test_row("prediction", "residence_own_map", N, hv[1], hv[1] == "odd" and "even" or "odd",
+                 measure(series), boot_err(series, measure, 4), predict(recs), boot_err(recs, predict))
+      end
+    end
+  end
+end
+
+-- N* of the pooled map of one half (every N) against the measured
+-- 725 +- 25 (the first N where eps_1* leaves 0, Figs. 2-4)
+for _, hv in ipairs(halves) do
+  local recs = {}
+  local per = {}
+  for _, N in ipairs(Ns) do
+    local list = pick(byN[N].records, half(byN[N], hv[2]))
+    per[#per + 1] = list
+    for _, r in ipairs(list) do recs[#recs + 1] = r end
+  end
+  if #recs > 0 then
+    local f = fit_both(flux.map(recs))
+    if not f.error then
+      -- its error: the runs resampled within each N
+      local pb = {}
+      for b = 1, opt.boot do
+        local rs = {}
+        for _, list in ipairs(per) do for _, r in ipairs(resample(list)) do rs[#rs + 1] = r end end
+        local fb = fit_both(flux.map(rs))
+        pb[b] = fb.error and 0 / 0 or Nstar_of(fb)
+      end
+      test_row("prediction", "N_star_pooled_map", 0, hv[1], "Figs_2-4", 725, 25, Nstar_of(f), #recs > #per and sd_of(pb) or 0 / 0)
+    end
+  end
+end
+
+paper.write(opt.out .. "/theory_tests.dat", {
+  title = "Identities of the measured tallies and predictions out of sample, m1/m2 = " .. ratio .. "\n" ..
+          "kind: identity (true of the runs' own tallies, whatever the dynamics: a reading, not a test) or prediction\n" ..
+          "(a map fitted on the runs of one half, odd or even seeds, against what the other half measures);\n" ..
+          "errors: bootstrap over runs (" .. opt.boot .. " resamples; the measured residence " .. 4 * opt.boot .. "), of the " ..
+          "fitting half for a prediction, of the tested half for a measurement;\n" ..
+          "z = (predicted - measured) / the errors combined. N = 0: every N\n" ..
+          "tally_unbalance_max: the largest sum over the states of |arrivals - exits| in a run (2 at most: its first and last state)\n" ..
+          "growth_sym_own: the own map's symmetric growth rate (> 0: unstable), all runs, +- bootstrap\n" ..
+          "nan: no value (no flip in the tested half; no error from a single run)",
+  params = paper.common_params { { "mass_ratio", ratio }, { "degree", degree }, { "boot", opt.boot } },
+  names = { "kind", "quantity", "N", "fitted_on", "tested_on", "measured", "measured_err", "predicted", "predicted_err", "z" },
+  rows = tests })
 
 -- ** The figure ********************************************************************
 
@@ -448,7 +657,6 @@ for bi, N in ipairs(pdf_blocks) do
     bi - 1, c, N, bi - 1, c, N, bi - 1, c, N)
 end
 local function col(rows, k) return paper.column(rows, k) end
-local function finite(v) return type(v) == "number" and v == v and v ~= math.huge and v ~= -math.huge end
 -- Panel (c): what has a value.  A run without a flip has no measured
 -- residence (its mean is inf, its error nan): the point is left out and
 -- the panel says so; the chains' predictions are drawn when they have a
@@ -533,11 +741,8 @@ unset multiplot
 
 -- ** Summary on standard output ******************************************************
 
-paper.note("# theory (%s): m1/m2 = %g, map degree %d; N* of the pooled map's flux balance = %.0f",
-           opt.mode, ratio, degree, Nstar_pooled)
--- A value of the table, or "-" where there is none (a map not fitted, a
--- chain that found no state): never "nan" or "inf" for a reader to decode.
-local function cell(fmt, v) return finite(v) and string.format(fmt, v) or "-" end
+paper.note("# theory (%s): m1/m2 = %g, map degree %d; N* of the pooled map's flux balance = %s",
+           opt.mode, ratio, degree, cell("%.0f", Nstar_pooled))
 paper.note("#    N   eps1* meas  det(own)  chain(own) chain(pooled) | eps2* meas  det(own)  chain(own) chain(pooled)")
 for _, r in ipairs(point_rows) do
   paper.note("%6d   %8s  %8s  %8s  %8s      | %8s  %8s  %8s  %8s", r[1], cell("%.3f", r[2]), cell("%.3f", r[8]),
@@ -555,5 +760,12 @@ for _, r in ipairs(flip_rows) do
                r[1], r[5], r[2], chains)
   end
 end
+paper.note("# identities (readings of the runs' own tallies) and predictions (fitted on one half of the seeds, tested on the other):")
+paper.note("#  kind        quantity               N  fitted->tested   measured            predicted           z")
+for _, r in ipairs(tests) do
+  paper.note("#  %-10s  %-20s %5s  %-5s -> %-8s %-19s %-19s %s", r[1], r[2], r[3] > 0 and tostring(r[3]) or "all", r[4], r[5],
+             cell("%.4g", r[6]) .. " +- " .. cell("%.2g", r[7]), cell("%.4g", r[8]) .. " +- " .. cell("%.2g", r[9]),
+             cell("%+.1f", r[10]))
+end
 paper.finish(opt, t0, { "theory_fits.dat", "theory_bifurcation.dat", "theory_points.dat", "theory_pdf.dat",
-                        "theory_flips.dat", fig:name("theory.gp"), fig:name("theory.png") })
+                        "theory_flips.dat", "theory_tests.dat", fig:name("theory.gp"), fig:name("theory.png") })

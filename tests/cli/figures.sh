@@ -18,7 +18,7 @@ gnuplot -e 'set terminal pngcairo' >/dev/null 2>&1 && render=1
 [ $render -eq 1 ] || { echo "note: no gnuplot with pngcairo here: the scripts are checked, not rendered"; export DEMON_NO_GNUPLOT=1; }
 
 start=$(date +%s)
-for fig in fig1 fig2 fig3 fig4 fig5 fig6 fig7 fig8 flux theory; do
+for fig in fig1 fig2 fig3 fig4 fig5 fig6 fig7 fig8 flux theory isolated; do
   out=$tmp/$fig
   runs=()                              # the scripts that read point.lua's runs share them
   case $fig in fig2|fig3|fig4|flux|theory) runs=(runs="$tmp/runs") ;; esac

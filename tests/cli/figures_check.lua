@@ -22,7 +22,17 @@
 --   * one plot gives two curves the same title;
 --   * curves titled "N = n..." for the same n are drawn in different
 --     colours, or in gnuplot's own cycle (no `lc`), which gives an N a
---     different colour in each panel of a multiplot.
+--     different colour in each panel of a multiplot;
+--   * a curve, titled or not, reads an `index` its file does not have;
+-- and it reads every .dat of each DIR, failing when
+--   * a value is inf, -inf or -nan (a mean over nothing, a division by
+--     zero: never a number to plot or to quote);
+--   * a value is nan in a file whose header does not say what nan means
+--     there (a comment line with "nan:", e.g. "# nan: no error, one seed"):
+--     a missing value must be declared, not met by surprise;
+--   * a data block is empty (more than two blank lines in a row, or a
+--     block of comments only): gnuplot's `index` counts it, and whatever
+--     draws it draws nothing.
 
 local faults = 0
 local function fault(fmt, ...)
@@ -86,30 +96,44 @@ local function script_lines(path)
   return list
 end
 
--- The values of column k of a data file, from block `index` (every block
--- when nil); blocks are separated by two blank lines, as gnuplot counts.
-local function column_values(path, index, k)
+-- Call fn(block, line) for every data row of a file, block being its
+-- gnuplot index (blocks are separated by two blank lines, as gnuplot
+-- counts); returns the number of blocks, or nil when there is no file.
+local function each_row(path, fn)
   local f = io.open(path, "r")
   if not f then return nil end
-  local values, block, blanks, seen = {}, 0, 0, false
+  local block, blanks, seen = 0, 0, false
   for line in f:lines() do
     if line:match("^%s*$") then
       blanks = blanks + 1
     elseif not line:match("^%s*#") then
       if seen and blanks >= 2 then block = block + 1 end
       blanks, seen = 0, true
-      if index == nil or block == index then
-        local i = 0
-        for word in line:gmatch("%S+") do
-          i = i + 1
-          if i == k then values[#values + 1] = tonumber(word) or 0 / 0 end
-        end
-      end
+      fn(block, line)
     end
   end
   f:close()
-  return values
+  return seen and block + 1 or 0
 end
+
+-- The values of column k of a data file, from block `index` (every block
+-- when nil).
+local function column_values(path, index, k)
+  local values = {}
+  local blocks = each_row(path, function(block, line)
+    if index == nil or block == index then
+      local i = 0
+      for word in line:gmatch("%S+") do
+        i = i + 1
+        if i == k then values[#values + 1] = tonumber(word) or 0 / 0 end
+      end
+    end
+  end)
+  return blocks and values
+end
+
+-- How many blocks (gnuplot's index 0, 1, ...) a data file holds.
+local function block_count(path) return each_row(path, function() end) end
 
 -- The rule paper.errors_using follows when it draws bars: the same one.
 local any_finite = require("demon.paper").any_finite
@@ -188,6 +212,13 @@ local function check_script(dir, name)
         for _, part in ipairs(split_top(args, ",")) do
           local e = element(part)
           if e.file == "" then e.file = previous_file elseif e.file then previous_file = e.file end
+          if e.file and e.file ~= "-" and e.index then
+            local blocks = block_count(dir .. "/" .. e.file)
+            if blocks and e.index >= blocks then
+              fault("%s line %d: %s index %d, but the file has %d block%s", where, l.line, e.file, e.index, blocks,
+                    blocks == 1 and "" or "s")
+            end
+          end
           if e.title and e.title ~= "" then
             if titles[e.title] then fault("%s line %d: two curves titled '%s'", where, l.line, e.title) end
             titles[e.title] = true
@@ -238,6 +269,49 @@ local function check_script(dir, name)
   end
 end
 
+-- ** The data files ******************************************************
+
+local function is_bad_number(word)
+  local w = word:lower()
+  return w == "inf" or w == "-inf" or w == "+inf" or w == "infinity" or w == "-infinity" or w == "-nan"
+end
+
+local function check_data(dir, name)
+  local where = dir .. "/" .. name
+  local declared, in_header = false, true
+  local block_lines, blanks, n, block = 0, 0, 0, 0
+  local nan_line, bad_seen = nil, false
+  for line in io.lines(where) do
+    n = n + 1
+    if line:match("^%s*$") then
+      blanks = blanks + 1
+      if blanks == 3 then fault("%s line %d: an empty data block (three blank lines in a row)", where, n) end
+    elseif line:match("^%s*#") then
+      if in_header and line:lower():match("nan:") then declared = true end
+    else
+      in_header = false
+      if blanks >= 2 and block_lines == 0 and block > 0 then
+        fault("%s line %d: block %d has no data row", where, n, block - 1)
+      end
+      if blanks >= 2 then block, block_lines = block + 1, 0 end
+      if block == 0 then block = 1 end
+      blanks = 0
+      block_lines = block_lines + 1
+      for word in line:gmatch("%S+") do
+        if is_bad_number(word) and not bad_seen then
+          bad_seen = true
+          fault("%s line %d: the value %s", where, n, word)
+        elseif word:lower() == "nan" and not nan_line then
+          nan_line = n
+        end
+      end
+    end
+  end
+  if nan_line and not declared then
+    fault("%s line %d: nan, and the header does not say what nan means here (a line '# nan: ...')", where, nan_line)
+  end
+end
+
 local checked = 0
 for _, dir in ipairs(arg) do
   local p = io.popen("ls " .. "'" .. dir:gsub("'", "'\\''") .. "'")
@@ -245,6 +319,8 @@ for _, dir in ipairs(arg) do
     if name:match("%.gp$") then
       check_script(dir, name)
       checked = checked + 1
+    elseif name:match("%.dat$") then
+      check_data(dir, name)
     end
   end
   p:close()

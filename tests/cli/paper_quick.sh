@@ -39,7 +39,7 @@ check_dir() {     # check_dir NAME DIR FILE...: every FILE exists in DIR, .dat w
 
 runs=$tmp/runs
 start=$(date +%s)
-for fig in fig1 fig2 fig3 fig4 fig5 fig6 fig7 fig8 flux theory; do
+for fig in fig1 fig2 fig3 fig4 fig5 fig6 fig7 fig8 flux theory isolated; do
   out=$tmp/$fig
   shared=()                            # the scripts that read point.lua's runs share them
   case $fig in fig2|fig3|fig4|flux|theory) shared=(runs="$runs") ;; esac

@@ -4,7 +4,9 @@
 --    with known rates F_k(a, b) = n_k exp(c0 + c1 a/s + c2 b/s): the map
 --    pools both compartments exactly, the fitted coefficients fall within
 --    4 standard errors of the true ones, and the departures are Poisson
---    about the fit (Pearson chi-square within 4 sigma of its dof);
+--    about the fit (Pearson chi-square within 4 sigma of its dof); its
+--    tallies balance (flux.tally_balance: every state entered is left,
+--    but the first and the last), and one departure more does not;
 --  * the flux balance of two identical species with Eggers' flux
 --    F(n) = n exp(-n/n0): the symmetric state loses its stability at
 --    N* = 2 n0 exactly, and past it the stable fixed point solves the
@@ -63,6 +65,20 @@ while events < 300000 do
   departures[which <= 2 and which or which - 2] = departures[which <= 2 and which or which - 2] + 1
   events = events + 1
 end
+
+row_of(i, j)                 -- the last state, entered and never left (time 0)
+
+-- the tallies balance, as any run's do: every state entered is left, but
+-- the first (left, never entered) and the last (entered, never left)
+local start_row = row_of(N1 // 2, N2 // 2)
+local unbalanced, states = flux.tally_balance(rec)
+local moved = (i ~= N1 // 2 or j ~= N2 // 2)
+check(unbalanced == (moved and 2 or 0) and states == (moved and 2 or 0),
+      "tally balance: sum |arrivals - exits| = %d over %d states, expected %d", unbalanced, states, moved and 2 or 0)
+-- and a tally that lost one departure does not
+rec.out_left_1[start_row] = rec.out_left_1[start_row] + 1
+check(flux.tally_balance(rec) > 2, "tally balance: a departure added from nowhere was not seen")
+rec.out_left_1[start_row] = rec.out_left_1[start_row] - 1
 
 local map = flux.map { rec }
 -- pooling is exact: both compartments' times and every departure
