@@ -55,6 +55,9 @@ local opt = args.parse(words, {
     { "ratio", 3, "the mass ratio m1/m2", args.positive },
     { "seed", 1, "the seed of the system and of the perturbations", args.whole(0) },
     { "h", 0, "the wells: eps <= -h, eps >= +h (0: eps*/2, measured)", args.nonnegative },
+    { "wells", "half", "with h = 0: half (h = eps*/2, the core at m) or well (h = core = m - s, " ..
+      "first at -h + first_s s; m, s the mean and spread of |eps| in the well)", args.choice { "half", "well" } },
+    { "first_s", 0.5, "with wells=well, the first interface this many s above -h", args.positive },
     { "core", 0, "the well the trials fall back to: lambda <= -core (0: h)", args.nonnegative },
     { "first", "auto", "the first interface lambda_0 (auto: demon.flips' default)",
       { what = "a number or auto", read = function(w) if w == "auto" then return w end return tonumber(w) end } },
@@ -97,8 +100,14 @@ if h == 0 then
   for _, e in ipairs(rec.eps) do m, m2 = m + math.abs(e), m2 + e * e end
   m, m2 = m / #rec.eps, m2 / #rec.eps
   local sd = math.sqrt(math.max(0, m2 - m * m))
-  if core == 0 then core = math.max(h, m) end
-  if not first then first = -math.max(h, m - sd) end
+  if opt.wells == "well" then                 -- the wells the system visits: within 1 s of m
+    h = math.max(h, m - sd)
+    core = h
+    if not first then first = -h + opt.first_s * sd end
+  else
+    if core == 0 then core = math.max(h, m) end
+    if not first then first = -math.max(h, m - sd) end
+  end
   if first <= -core then first = nil end
 end
 if core == 0 then core = h end
