@@ -26,7 +26,7 @@ gnuplot -e 'set terminal pngcairo' >/dev/null 2>&1 && render=1
 
 scripts=()
 for f in "$src"/scenarios/paper/*.lua; do
-  [ "$(basename "$f")" = point.lua ] || scripts+=("$f")
+  case $(basename "$f") in point.lua | ffs.lua) ;; *) scripts+=("$f") ;; esac   # the workers
 done
 for f in "$src"/scenarios/*.lua; do
   grep -q "gnuplot" "$f" && scripts+=("$f")
