@@ -46,6 +46,13 @@ static void mix_walls(uint64_t *h, const dm_sim *s) {
     mix(h, &w->v0, sizeof w->v0);
     mix(h, &w->T, sizeof w->T);
     mix(h, &w->grip, sizeof w->grip);
+    if (w->kind == DM_WALL_VIBRATING) {   /* (the other kinds hash as they did) */
+      mix(h, &w->amplitude, sizeof w->amplitude);
+      mix(h, &w->frequency, sizeof w->frequency);
+      mix(h, &w->phase, sizeof w->phase);
+      mix(h, &w->loss, sizeof w->loss);
+      mix(h, &w->waveform, sizeof w->waveform);
+    }
   }
 }
 

@@ -69,10 +69,18 @@ typedef enum {
   DM_WALL_PERIODIC,     /* wraps to the opposite side (both must be so) */
   DM_WALL_SAWTOOTH,     /* vibrating at zero amplitude with speed v0:
                            bottom v_y' = 2 v0 - v_y, top v_y' = -2 v0 - v_y */
-  DM_WALL_THERMAL       /* at temperature T: a disk of mass m leaves with a
+  DM_WALL_THERMAL,      /* at temperature T: a disk of mass m leaves with a
                            fresh velocity, normal speed Rayleigh and
                            tangential Gaussian of scale sqrt(T/m) */
+  DM_WALL_VIBRATING     /* bottom or top only: a plate that moves at finite
+                           amplitude (plate.c; docs/model.md, "A plate that
+                           really shakes") */
 } dm_wall_kind;
+
+/* How a vibrating plate moves in its period: as a sine, or as a saw-tooth
+   that rises at the constant speed 2 A f and drops back at once (the
+   paper's wall at finite amplitude). */
+typedef enum { DM_WAVE_SINE = 0, DM_WAVE_SAWTOOTH } dm_waveform;
 
 typedef struct {
   dm_wall_kind kind;
@@ -81,6 +89,17 @@ typedef struct {
   double grip;          /* a rough saw-tooth side: 1 + beta, its tangential
                            restitution with the disks' contact points
                            (0: smooth, the default; 2: perfectly rough) */
+  /* A vibrating plate (bottom or top).  The bottom's surface is at
+     y(t) = A (1 + w(2 pi f t + phase)), w = sin or the saw-tooth, so that
+     it sweeps [0, 2 A] about its mean height A; the top is its mirror
+     image, L - A (1 + w(...)), so that the same parameters on both drive
+     the gas symmetrically, as the paper's two saw-tooth walls do. */
+  double amplitude;     /* A > 0 */
+  double frequency;     /* f > 0 */
+  double phase;         /* phase at t = 0, radians */
+  double loss;          /* 1 - e, e the restitution of a disk on the plate
+                           (0: elastic, the default) */
+  dm_waveform waveform;
 } dm_wall;
 
 /* A vertical wall of zero thickness at x, spanning [y_from, y_to]
@@ -372,6 +391,9 @@ double dm_rotational_energy(const dm_sim *s);
 long dm_rotational_temperature(const dm_sim *s, int species, int compartment, double *T_rot);
 dm_law dm_restitution_law(const dm_sim *s, int a, int b);
 dm_wall dm_wall_get(const dm_sim *s, int side);
+/* Where the surface of side `side` (bottom or top) is now, and how fast it
+   moves along y: a vibrating plate's, else 0 or L and 0. */
+void dm_plate_now(const dm_sim *s, int side, double *y, double *vy);
 int dm_nseparators(const dm_sim *s);
 dm_separator dm_separator_get(const dm_sim *s, int k);
 /* Separator k's counters since it was installed: hits on its left and

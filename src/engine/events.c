@@ -520,6 +520,7 @@ static void restart_clock(dm_sim *s) {
     p->t_cross = (p->t_cross - shift) / f;
     b->t_last -= s->clock;
   }
+  plate_shift_phases(s, s->clock);
   s->base += s->clock;
   s->now = 0;
   s->clock = 0;

@@ -75,15 +75,16 @@ DM_INLINE void sides_time(const dm_sim *s, const body *b, double r, double *best
     if (b->vx < 0) keep_sooner(to_plane(b->x, r, b->vx), DM_LEFT, best, wall);
     else if (b->vx > 0) keep_sooner(to_plane(b->x, s->width - r, b->vx), DM_RIGHT, best, wall);
   }
-  if (s->walls[DM_BOTTOM].kind != DM_WALL_PERIODIC) {
-    if (s->gravity == 0) {
-      if (b->vy < 0) keep_sooner(to_plane(b->y, r, b->vy), DM_BOTTOM, best, wall);
-      else if (b->vy > 0) keep_sooner(to_plane(b->y, s->height - r, b->vy), DM_TOP, best, wall);
-    } else {                                 /* the ceiling if it gets there, else the floor */
-      double up = flight_up_to(b->y, b->vy, s->gravity, s->height - r);
-      if (isfinite(up)) keep_sooner(up, DM_TOP, best, wall);
-      else keep_sooner(flight_down_to(b->y, b->vy, s->gravity, r), DM_BOTTOM, best, wall);
-    }
+  if (s->walls[DM_BOTTOM].kind == DM_WALL_PERIODIC) return;
+  int low = s->walls[DM_BOTTOM].kind != DM_WALL_VIBRATING;   /* a plane floor, a plane ceiling */
+  int high = s->walls[DM_TOP].kind != DM_WALL_VIBRATING;     /* (plates: plate_time) */
+  if (s->gravity == 0) {
+    if (b->vy < 0 && low) keep_sooner(to_plane(b->y, r, b->vy), DM_BOTTOM, best, wall);
+    else if (b->vy > 0 && high) keep_sooner(to_plane(b->y, s->height - r, b->vy), DM_TOP, best, wall);
+  } else {                                   /* the ceiling if it gets there, else the floor */
+    double up = high ? flight_up_to(b->y, b->vy, s->gravity, s->height - r) : NEVER;
+    if (isfinite(up)) keep_sooner(up, DM_TOP, best, wall);
+    else if (low) keep_sooner(flight_down_to(b->y, b->vy, s->gravity, r), DM_BOTTOM, best, wall);
   }
 }
 
@@ -303,6 +304,9 @@ double geo_wall_time(const dm_sim *s, const body *b, int *wall) {
     if (sp->tip_from) tip_time(s, b, sp->x, sp->y_from, r, tip_id(s, k, 0), &best, wall);
     if (sp->tip_to) tip_time(s, b, sp->x, sp->y_to, r, tip_id(s, k, 1), &best, wall);
   }
+  for (int side = DM_BOTTOM; side <= DM_TOP; side++)   /* last: the others bound the search */
+    if (s->walls[side].kind == DM_WALL_VIBRATING)
+      keep_sooner(plate_time(s, b, side, best), side, &best, wall);
   return b->t + best;
 }
 
@@ -348,6 +352,10 @@ static void rough_side(dm_sim *s, int side, body *b, double m, double normal, in
 
 static void hit_side(dm_sim *s, int side, body *b, double m) {
   const dm_wall *w = &s->walls[side];
+  if (w->kind == DM_WALL_VIBRATING) {
+    plate_hit(s, b, side, m);
+    return;
+  }
   double normal = (side == DM_LEFT || side == DM_BOTTOM) ? 1 : -1;
   int axis = side == DM_LEFT || side == DM_RIGHT ? 0 : 1;
   double *vn = axis == 0 ? &b->vx : &b->vy, *vt = axis == 0 ? &b->vy : &b->vx;
@@ -485,8 +493,11 @@ double geo_wall_overlap(const dm_sim *s, double x, double y, double r) {
     worst = fmax(worst, x - (s->width - r));
   }
   if (s->walls[DM_BOTTOM].kind != DM_WALL_PERIODIC) {
-    worst = fmax(worst, r - y);
-    worst = fmax(worst, y - (s->height - r));
+    double low, high, v;                     /* where the plates are now */
+    plate_at(s, DM_BOTTOM, s->clock, &low, &v);
+    plate_at(s, DM_TOP, s->clock, &high, &v);
+    worst = fmax(worst, low + r - y);
+    worst = fmax(worst, y - (high - r));
   }
   for (int k = 0; k < s->nsep; k++) {
     const separator *sp = &s->sep[k];
@@ -517,6 +528,8 @@ static int by_x(const void *a, const void *b) {
 const char *geo_separators_invalid(const dm_sim *s, const separator *sep, int n, int *which) {
   if (n > 0 && s->walls[DM_BOTTOM].kind == DM_WALL_PERIODIC)
     return "they need a bottom and a top that are not periodic";
+  const char *plates = plate_clear_of_tips(s, s->walls, sep, n);
+  if (plates) return plates;
   for (int k = 0; k < n; k++) {
     const separator *p = &sep[k], *before = k > 0 ? &sep[k - 1] : NULL;
     const char *why = NULL;
@@ -590,7 +603,11 @@ dm_status geo_set_separators(dm_sim *s, int n, const dm_separator *seps) {
 /* What is wrong with one wall on its own, or NULL (also the checkpoint
    reader's test). */
 const char *geo_wall_invalid(const dm_wall *w) {
-  if (w->kind < DM_WALL_ELASTIC || w->kind > DM_WALL_THERMAL) return "unknown kind of wall";
+  if (w->kind < DM_WALL_ELASTIC || w->kind > DM_WALL_VIBRATING) return "unknown kind of wall";
+  if (w->kind == DM_WALL_VIBRATING) {
+    const char *why = plate_invalid(w);
+    if (why) return why;
+  }
   if (w->kind == DM_WALL_SAWTOOTH && !(w->v0 >= 0 && w->v0 <= DM_SCALE_MAX))
     return "saw-tooth speed must be a number in [0, 1e+30] (DM_SCALE_MAX: the range the "
            "engine's arithmetic carries)";
@@ -624,16 +641,23 @@ dm_status geo_check_walls(dm_sim *s, const dm_wall w[DM_NSIDES]) {
     return sim_fail(s, DM_EINVAL, "walls: a periodic height must be at least 3 diameters");
   if (w[DM_BOTTOM].kind == DM_WALL_PERIODIC && s->nsep > 0)
     return sim_fail(s, DM_EINVAL, "walls: bottom and top cannot be periodic with separators");
+  if (w[DM_LEFT].kind == DM_WALL_VIBRATING || w[DM_RIGHT].kind == DM_WALL_VIBRATING)
+    return sim_fail(s, DM_EINVAL, "walls.%s: only the bottom and the top can vibrate",
+                    names[w[DM_LEFT].kind == DM_WALL_VIBRATING ? DM_LEFT : DM_RIGHT]);
+  const char *why = plate_clear_of_tips(s, w, s->sep, s->nsep);
+  if (why) return sim_fail(s, DM_EINVAL, "walls: %s", why);
   /* A side that stops being periodic must not cut a disk (by more than
      round-off: 10^-12 of a diameter, whatever the unit of length). */
   long blocked = 0;
   for (long i = 0; i < s->n; i++) {
     const body *b = &s->b[i];
-    double r = s->half_diameter[b->species], e = 2e-12 * r;
+    double r = s->half_diameter[b->species], e = 2e-12 * r, t = drag_time_of(s, b->t);
+    double low = plate_surface(s, &w[DM_BOTTOM], DM_BOTTOM, t);   /* the new plates, at */
+    double high = plate_surface(s, &w[DM_TOP], DM_TOP, t);        /* the disk's clock */
     if (w[DM_LEFT].kind != DM_WALL_PERIODIC && (b->x < r - e || b->x > s->width - r + e))
       blocked++;
     else if (w[DM_BOTTOM].kind != DM_WALL_PERIODIC &&
-             (b->y < r - e || b->y > s->height - r + e))
+             (b->y < low + r - e || b->y > high - r + e))
       blocked++;
   }
   if (blocked)

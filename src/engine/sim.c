@@ -176,6 +176,7 @@ static dm_status build(dm_sim *s, const dm_config *cfg) {
   s->cell_size_request = cfg->cell_size;
   if ((st = bnd_check_species_box(s)) || (st = geo_check_walls(s, cfg->walls))) return st;
   memcpy(s->walls, cfg->walls, sizeof s->walls);
+  plate_set_phases(s);
   s->cells.periodic_x = s->walls[DM_LEFT].kind == DM_WALL_PERIODIC;
   s->cells.periodic_y = s->walls[DM_BOTTOM].kind == DM_WALL_PERIODIC;
   if (cfg->nseparators < 0 || (cfg->nseparators > 0 && !cfg->separators))
@@ -368,6 +369,7 @@ dm_status dm_set_walls(dm_sim *s, const dm_wall walls[DM_NSIDES]) {
   if (s->gravity > 0 && walls[DM_BOTTOM].kind == DM_WALL_PERIODIC)
     return sim_fail(s, DM_EINVAL, "gravity needs a floor: bottom and top cannot be periodic");
   memcpy(s->walls, walls, sizeof s->walls);
+  plate_set_phases(s);
   return refresh(s);
 }
 

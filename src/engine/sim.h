@@ -16,7 +16,7 @@
 ** Prefixes: dm_ public (demon.h), and one per file for internals (the
 ** inline helpers of this header carry the prefix of the file they belong to):
 **   body_/big_/kin_/flight_/fly_ particles.c   geo_ geometry.c   cal_ calendar.c
-**   cell_/plan_ cells.c   search_ search.c   coll_ collide.c   ev_/guard_ events.c   init_ init.c
+**   plate_ plate.c   cell_/plan_ cells.c   search_ search.c   coll_ collide.c   ev_/guard_ events.c   init_ init.c
 **   gate_/gates_/share_/shares_ gates.c   fields_ fields.c   sim_ sim.c
 **   order_ order.c   state_ state.c   (config.c, change.c and observe.c: dm_ only)
 */
@@ -260,6 +260,8 @@ struct dm_sim {
   /* geometry */
   double width, height;
   dm_wall walls[DM_NSIDES];
+  double plate_cycles[DM_NSIDES]; /* a vibrating plate's phase at local time 0,
+                               in cycles, in [0, 1) (plate.c) */
   int nsep;
   separator *sep;           /* sorted by x */
 
@@ -608,6 +610,18 @@ double geo_wall_overlap(const dm_sim *s, double x, double y, double r);
 dm_status geo_set_separators(dm_sim *s, int n, const dm_separator *seps);
 dm_status geo_check_walls(dm_sim *s, const dm_wall w[DM_NSIDES]);
 const char *geo_wall_invalid(const dm_wall *w);
+
+/* plate.c: the vibrating plates */
+double plate_time(const dm_sim *s, const body *b, int side, double bound);
+void plate_hit(dm_sim *s, body *b, int side, double m);
+void plate_at(const dm_sim *s, int side, double t, double *y, double *vy);
+void plate_set_phases(dm_sim *s);
+void plate_shift_phases(dm_sim *s, double t);
+const char *plate_invalid(const dm_wall *w);
+double plate_surface(const dm_sim *s, const dm_wall *w, int side, double t);
+const char *plate_clear_of_tips(const dm_sim *s, const dm_wall w[DM_NSIDES], const separator *sep,
+                                int n);
+double plate_reach(const dm_wall w[DM_NSIDES], int side);
 void geo_min_image(const dm_sim *s, double *dx, double *dy);
 
 /* collide.c */

@@ -55,7 +55,7 @@
 #include "util/hash.h"
 
 #define MAGIC "DEMONSIM"
-#define FORMAT_VERSION 5u
+#define FORMAT_VERSION 6u
 #define BYTE_ORDER_MARK 0x01020304u
 #define HEADER_SIZE 64
 
@@ -222,12 +222,18 @@ LIST_BYTES(SEPARATOR_SAVED, 80);
 
 /* A side from format 3 on (get_walls reads formats 1 and 2). */
 #define WALL_SAVED(F, A) F(i32, kind) F(f64, v0) F(f64, T)
+/* A vibrating plate's own, from format 6 on, after the four walls. */
+#define WALL_SAVED_SINCE_V6(F, A)                                              \
+  F(f64, amplitude) F(f64, frequency) F(f64, phase) F(f64, loss) F(i32, waveform)
+#define WALL_ALL_SAVED(F, A) WALL_SAVED(F, A) WALL_SAVED_SINCE_V6(F, A)
 /* the grip: from format 5 on, after the clock (put_state) */
 #define WALL_UNSAVED(U) U(grip)
 #define LIST_T dm_wall
-LIST_COVERS(WALL_SAVED, WALL_UNSAVED, sizeof(double) - sizeof(dm_wall_kind));   /* after kind */
+LIST_COVERS(WALL_ALL_SAVED, WALL_UNSAVED,
+            2 * (sizeof(double) - sizeof(dm_wall_kind)));   /* after kind and waveform */
 #undef LIST_T
 LIST_BYTES(WALL_SAVED, 20);
+LIST_BYTES(WALL_SAVED_SINCE_V6, 36);
 
 /* The totals; formats 1 and 2 stop before wall_energy. */
 #define TOTALS_SAVED_SINCE_V1(F, A)                                            \
@@ -330,6 +336,7 @@ static void put_species(writer *w, const dm_species *sp) {
 }
 static void put_separator(writer *w, const separator *o) { SEPARATOR_SAVED(PUT_F, PUT_A) }
 static void put_wall(writer *w, const dm_wall *o) { WALL_SAVED(PUT_F, PUT_A) }
+static void put_plate(writer *w, const dm_wall *o) { WALL_SAVED_SINCE_V6(PUT_F, PUT_A) }
 static void put_totals(writer *w, const dm_totals *o) { TOTALS_SAVED(PUT_F, PUT_A) }
 static void put_guard(writer *w, const collapse_guard *o) { GUARD_SAVED(PUT_F, PUT_A) }
 static void put_share(writer *w, const share *o) { SHARE_SAVED(PUT_F, PUT_A) }
@@ -346,6 +353,7 @@ static void put_setup(writer *w, const dm_sim *s) {
   put_f64s(w, s->beta, (size_t)s->nspecies * s->nspecies);
   BOX_SAVED(PUT_F, PUT_A)
   for (int k = 0; k < DM_NSIDES; k++) put_wall(w, &s->walls[k]);
+  for (int k = 0; k < DM_NSIDES; k++) put_plate(w, &s->walls[k]);   /* format 6 */
   put_i32(w, s->nsep);
   for (int k = 0; k < s->nsep; k++) put_separator(w, &s->sep[k]);
   GRID_SAVED(PUT_F, PUT_A)
@@ -395,6 +403,7 @@ static void put_state(writer *w, const dm_sim *s) {
   CLOCK_SAVED(PUT_F, PUT_A)
   CLOCK_SAVED_SINCE_V5(PUT_F, PUT_A)
   for (int k = 0; k < DM_NSIDES; k++) put_f64(w, s->walls[k].grip);   /* format 5 */
+  put_f64s(w, s->plate_cycles, DM_NSIDES);                            /* format 6 */
   put_totals(w, &s->tot);
   put_guard(w, &s->guard);
   put_tallies(w, s);
@@ -841,6 +850,7 @@ static const char *get_particles_v1(reader *r, dm_sim *s, size_t ncell) {
 }
 
 static void get_wall(reader *r, dm_wall *o) { WALL_SAVED(GET_F, GET_A) }
+static void get_plate(reader *r, dm_wall *o) { WALL_SAVED_SINCE_V6(GET_F, GET_A) }
 
 /* Formats 1 and 2 saved the struct of their day: a 4-byte kind, 4 bytes
    of padding, the saw-tooth speed. */
@@ -855,6 +865,12 @@ static void get_walls(reader *r, dm_sim *s, uint32_t version) {
       w->v0 = get_f64(r);
       w->T = 0;
     }
+  }
+  for (int k = 0; k < DM_NSIDES; k++) {          /* no plates before format 6 */
+    dm_wall *w = &s->walls[k];
+    w->amplitude = w->frequency = w->phase = w->loss = 0;
+    w->waveform = DM_WAVE_SINE;
+    if (version >= 6) get_plate(r, w);
   }
 }
 
@@ -988,7 +1004,9 @@ static const char *get_setup(reader *r, dm_sim *s, uint32_t version) {
   get_walls(r, s, version);
   if (r->failed) return "truncated";     /* not a field read from the zeros after the end */
   for (int k = 0; k < DM_NSIDES; k++)
-    if (geo_wall_invalid(&s->walls[k])) return "a wall is invalid";
+    if (geo_wall_invalid(&s->walls[k]) ||
+        (s->walls[k].kind == DM_WALL_VIBRATING && k != DM_BOTTOM && k != DM_TOP))
+      return "a wall is invalid";
   s->nsep = get_i32(r);
   if (r->failed || s->nsep < 0 || s->nsep > 1 << 16) return "bad separator count";
   if (s->nsep && !(s->sep = util_alloc((size_t)s->nsep, sizeof *s->sep))) return "out of memory";
@@ -1059,6 +1077,13 @@ static const char *get_state(reader *r, dm_sim *s, uint32_t version) {
     for (int k = 0; k < DM_NSIDES; k++) s->walls[k].grip = get_f64(r);
     for (int k = 0; k < DM_NSIDES; k++)
       if (geo_wall_invalid(&s->walls[k])) return "a wall is invalid";
+    if (version >= 6) {
+      get_f64s(r, s->plate_cycles, DM_NSIDES);
+      for (int k = 0; k < DM_NSIDES; k++)
+        if (!(s->plate_cycles[k] >= 0 && s->plate_cycles[k] < 1) ||
+            (s->walls[k].kind != DM_WALL_VIBRATING && s->plate_cycles[k] != 0))
+          return "bad plate phase";
+    }
     char why_drag[DM_ERR_MAX];
     if (bnd_scale(s->drag, 1, why_drag) || (s->drag > 0 && s->gravity > 0)) return "bad drag";
     /* the flight variable stays below 1 / drag; the clock is its time */

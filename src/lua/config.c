@@ -217,17 +217,56 @@ void dl_roughness(lua_State *L, int idx, const dl_place *p, int n, double *matri
 /* ** Walls ************************************************************** */
 
 static const char *const side_keys[] = {"left", "right", "bottom", "top", NULL};
-static const char *const moving_keys[] = {"sawtooth", "thermal", "roughness", NULL};
+static const char *const moving_keys[] = {"sawtooth", "thermal", "roughness", "vibrating", NULL};
+static const char *const vibrating_keys[] = {"amplitude", "frequency", "phase", "restitution",
+                                             "waveform", NULL};
 
-/* { sawtooth = v0 } or { thermal = T }: one of the two. */
+/* { vibrating = { amplitude = A, frequency = f [, phase = phi]
+   [, restitution = e] [, waveform = "sine" | "sawtooth"] } } */
+static dm_wall read_vibrating(lua_State *L, int idx, const dl_place *p) {
+  dm_wall w = {.kind = DM_WALL_VIBRATING};
+  dl_checktable(L, idx, p, "a table like { amplitude = 0.5, frequency = 2 }");
+  dl_checkkeys(L, idx, p, vibrating_keys);
+  static const char *const needed[] = {"amplitude", "frequency"};
+  for (int k = 0; k < 2; k++) {
+    if (dl_field(L, idx, needed[k]) == LUA_TNIL)
+      dl_error(L, p, "%s is missing (the plate's %s)", needed[k],
+               k == 0 ? "amplitude A: its surface sweeps [0, 2 A]" : "frequency f, in cycles per unit time");
+    lua_pop(L, 1);
+  }
+  w.amplitude = dl_optnumber(L, idx, "amplitude", p, DL_POSITIVE, 0);
+  w.frequency = dl_optnumber(L, idx, "frequency", p, DL_POSITIVE, 0);
+  w.phase = dl_optnumber(L, idx, "phase", p, DL_FINITE, 0);
+  w.loss = 1 - dl_optnumber(L, idx, "restitution", p, DL_UNIT, 1);
+  if (dl_field(L, idx, "waveform") != LUA_TNIL) {
+    dl_place q = dl_key(p, "waveform");
+    const char *form = dl_string(L, -1, &q, "\"sine\" or \"sawtooth\"", NULL);
+    if (strcmp(form, "sawtooth") == 0) w.waveform = DM_WAVE_SAWTOOTH;
+    else if (strcmp(form, "sine") != 0) dl_expected(L, &q, -1, "\"sine\" or \"sawtooth\"");
+  }
+  lua_pop(L, 1);
+  return w;
+}
+
+/* { sawtooth = v0 }, { thermal = T } or { vibrating = { ... } }: one of them. */
 static dm_wall read_moving(lua_State *L, int idx, const dl_place *p) {
-  dm_wall w = {DM_WALL_SAWTOOTH, 0, 0, 0};
+  dm_wall w = {.kind = DM_WALL_SAWTOOTH};
   dl_checkkeys(L, idx, p, moving_keys);
+  if (has(L, idx, "vibrating")) {
+    if (has(L, idx, "sawtooth") || has(L, idx, "thermal") || has(L, idx, "roughness"))
+      dl_error(L, p, "a vibrating plate is given alone: { vibrating = { amplitude = A, frequency = f } }");
+    dl_place q = dl_key(p, "vibrating");
+    dl_field(L, idx, "vibrating");
+    w = read_vibrating(L, lua_absindex(L, -1), &q);
+    lua_pop(L, 1);
+    return w;
+  }
   int sawtooth = has(L, idx, "sawtooth"), thermal = has(L, idx, "thermal");
   if (sawtooth && thermal)
     dl_error(L, p, "give either sawtooth = v0 or thermal = T, not both");
   if (!sawtooth && !thermal)
-    dl_error(L, p, "expected { sawtooth = v0 } or { thermal = T }, got an empty table");
+    dl_error(L, p, "expected { sawtooth = v0 }, { thermal = T } or "
+                   "{ vibrating = { amplitude = A, frequency = f } }, got an empty table");
   const char *key = thermal ? "thermal" : "sawtooth";
   dl_place q = dl_key(p, key);
   dl_field(L, idx, key);
@@ -250,8 +289,8 @@ static dm_wall read_moving(lua_State *L, int idx, const dl_place *p) {
 
 static dm_wall read_side(lua_State *L, int idx, const dl_place *p) {
   static const char *const what =
-    "\"elastic\", \"periodic\", { sawtooth = v0 } or { thermal = T }";
-  dm_wall w = {DM_WALL_ELASTIC, 0, 0, 0};
+    "\"elastic\", \"periodic\", { sawtooth = v0 }, { thermal = T } or { vibrating = { ... } }";
+  dm_wall w = {.kind = DM_WALL_ELASTIC};
   if (lua_type(L, idx) == LUA_TSTRING) {
     const char *kind = lua_tostring(L, idx);
     if (strcmp(kind, "elastic") == 0) return w;
@@ -346,7 +385,7 @@ static void read_rest(lua_State *L, int t, const dl_place *p, dm_config *cfg, dm
     cfg->roughness = beta;
   }
   lua_pop(L, 1);
-  for (int side = 0; side < DM_NSIDES; side++) cfg->walls[side] = (dm_wall){DM_WALL_ELASTIC, 0, 0, 0};
+  for (int side = 0; side < DM_NSIDES; side++) cfg->walls[side] = (dm_wall){.kind = DM_WALL_ELASTIC};
   if (dl_field(L, t, "walls") != LUA_TNIL) {
     dl_place q = dl_key(p, "walls");
     dl_walls(L, -1, &q, cfg->walls);

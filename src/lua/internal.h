@@ -187,6 +187,7 @@ int dl_particles(lua_State *L);
 int dl_totals(lua_State *L);
 int dl_species_list(lua_State *L);
 int dl_walls_get(lua_State *L);
+int dl_plate(lua_State *L);
 int dl_separators_get(lua_State *L);
 int dl_restitution_get(lua_State *L);
 int dl_roughness_get(lua_State *L);

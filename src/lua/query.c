@@ -323,7 +323,17 @@ int dl_walls_get(lua_State *L) {
   lua_createtable(L, 0, DM_NSIDES);
   for (int side = 0; side < DM_NSIDES; side++) {
     dm_wall w = dm_wall_get(s, side);
-    if (w.kind == DM_WALL_SAWTOOTH || w.kind == DM_WALL_THERMAL) {
+    if (w.kind == DM_WALL_VIBRATING) {
+      lua_createtable(L, 0, 1);
+      lua_createtable(L, 0, 5);
+      dl_setnumber(L, "amplitude", w.amplitude);
+      dl_setnumber(L, "frequency", w.frequency);
+      dl_setnumber(L, "phase", w.phase);
+      dl_setnumber(L, "restitution", 1 - w.loss);
+      lua_pushstring(L, w.waveform == DM_WAVE_SAWTOOTH ? "sawtooth" : "sine");
+      lua_setfield(L, -2, "waveform");
+      lua_setfield(L, -2, "vibrating");
+    } else if (w.kind == DM_WALL_SAWTOOTH || w.kind == DM_WALL_THERMAL) {
       lua_createtable(L, 0, 2);
       if (w.kind == DM_WALL_SAWTOOTH) dl_setnumber(L, "sawtooth", w.v0);
       else dl_setnumber(L, "thermal", w.T);
@@ -334,6 +344,22 @@ int dl_walls_get(lua_State *L) {
     lua_setfield(L, -2, dl_side_names[side]);
   }
   return 1;
+}
+
+/* sim:plate(side): where the bottom's or top's surface is now, and its
+   velocity (a still side: 0 or L, and 0). */
+int dl_plate(lua_State *L) {
+  dm_sim *s = check_sim(L, 1);
+  dl_place p = dl_place_of("sim:plate");
+  const char *name = lua_type(L, 2) == LUA_TSTRING ? lua_tostring(L, 2) : NULL;
+  if (!name || (strcmp(name, "bottom") != 0 && strcmp(name, "top") != 0))
+    dl_expected(L, &p, 2, "\"bottom\" or \"top\"");
+  int side = strcmp(name, "bottom") == 0 ? DM_BOTTOM : DM_TOP;
+  double y, vy;
+  dm_plate_now(s, side, &y, &vy);
+  lua_pushnumber(L, y);
+  lua_pushnumber(L, vy);
+  return 2;
 }
 
 int dl_separators_get(lua_State *L) {

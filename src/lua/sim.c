@@ -128,6 +128,7 @@ static const luaL_Reg sim_methods[] = {
   {"totals", dl_totals},
   {"species", dl_species_list},
   {"walls", dl_walls_get},
+  {"plate", dl_plate},
   {"separators", dl_separators_get},
   {"restitution", dl_restitution_get},
   {"roughness", dl_roughness_get},

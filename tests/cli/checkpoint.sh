@@ -119,10 +119,10 @@ cp run.lua foreign.demon
 refused "a foreign file" foreign.demon "not a demon checkpoint \(wrong magic number\)"
 make magic.demon "'DEMONSIX' .. d:sub(9)"
 refused "wrong magic" magic.demon "wrong magic number"
-make future.demon "u32(d, 9, 6)"
-refused "a future version" future.demon "format version 6, but this demon reads versions 1 to 5 \(written by a newer demon\)"
+make future.demon "u32(d, 9, 7)"
+refused "a future version" future.demon "format version 7, but this demon reads versions 1 to 6 \(written by a newer demon\)"
 make ancient.demon "u32(d, 9, 0)"
-refused "version 0" ancient.demon "format version 0, but this demon reads versions 1 to 5\$"
+refused "version 0" ancient.demon "format version 0, but this demon reads versions 1 to 6\$"
 make endian.demon "u32(d, 13, 0x04030201)"
 refused "the other byte order" endian.demon "other byte order"
 for n in 64 65 100 $((size / 2)) $((size - 9)) $((size - 1)); do
@@ -150,8 +150,8 @@ refused "a flipped byte in the length" fliplen.demon "truncated|trailing bytes"
 # exactly the state it held.  Format 1 was the engine's structs as they
 # were; format 2 writes each field by name, format 3 adds the thermal walls,
 # format 4 the joint flux tallies and the shares per compartment and species,
-# format 5 the drag, the spins and the restitution laws, and the reader
-# keeps reading formats 1 to 4 (state.c: get_particles_v1, get_walls,
+# format 5 the drag, the spins and the restitution laws, format 6 the
+# vibrating plates, and the reader keeps reading formats 1 to 5 (state.c: get_particles_v1, get_walls,
 # get_totals), so these files must always load.
 cat >golden.lua <<'EOF2'
 local s = demon.load(arg[1])
@@ -218,6 +218,13 @@ EOF2
 "$demon" golden2.lua "$data/checkpoint-format4-alpha.demon" >golden4a.txt 2>golden4a.err &&
   cmp -s golden4a.txt "$data/checkpoint-format4-alpha.state" && ok ||
   fail "the format-4 checkpoint with a matrix of alpha does not load to its state: $(cat golden4a.err)"
+# And format 5 (before the vibrating plates), written by main 64228df with
+# two species, drag, a matrix of roughness, a rough floor, a viscoelastic
+# and a threshold law, flux on and a separator: it loads with still plates
+# and runs 2000 collisions on exactly as it did there.
+"$demon" golden2.lua "$data/checkpoint-format5.demon" >golden5.txt 2>golden5.err &&
+  cmp -s golden5.txt "$data/checkpoint-format5.state" && ok ||
+  fail "the format-5 checkpoint of tests/data does not load to its state: $(cat golden5.err)"
 
 # ** 3. The same through resume ***********************************************
 

@@ -149,7 +149,7 @@ lua "periodic on one side" "walls: left is periodic, so right must be too" \
   'demon.new(ok { walls = { left = "periodic" } })'
 lua "periodic on the other side" "walls: top is periodic, so bottom must be too" \
   'demon.new(ok { walls = { top = "periodic" } })'
-lua "unknown wall kind" "walls.top: expected \"elastic\", \"periodic\", \{ sawtooth = v0 \} or \{ thermal = T \}, got string 'sticky'" \
+lua "unknown wall kind" "walls.top: expected \"elastic\", \"periodic\", \{ sawtooth = v0 \}, \{ thermal = T \} or \{ vibrating = \{ ... \} \}, got string 'sticky'" \
   'demon.new(ok { walls = { top = "sticky" } })'
 lua "negative saw-tooth" "walls.bottom.sawtooth: expected a number >= 0, got -1" \
   'demon.new(ok { walls = { bottom = { sawtooth = -1 } } })'
@@ -163,7 +163,7 @@ lua "thermal wall not finite" "walls.right.thermal: expected a number > 0, got i
   'demon.new(ok { walls = { right = { thermal = math.huge } } })'
 lua "thermal and saw-tooth" "walls.bottom: give either sawtooth = v0 or thermal = T, not both" \
   'demon.new(ok { walls = { bottom = { thermal = 1, sawtooth = 1 } } })'
-lua "empty wall table" "walls.bottom: expected \{ sawtooth = v0 \} or \{ thermal = T \}, got an empty table" \
+lua "empty wall table" "walls.bottom: expected \{ sawtooth = v0 \}, \{ thermal = T \} or \{ vibrating = \{ amplitude = A, frequency = f \} \}, got an empty table" \
   'demon.new(ok { walls = { bottom = {} } })'
 lua "unknown key beside thermal" "walls.top: unknown key 'temperature'" \
   'demon.new(ok { walls = { top = { temperature = 1 } } })'

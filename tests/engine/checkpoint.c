@@ -44,13 +44,13 @@ static void separators(dm_sim *s) {
 /* Thermal walls draw from the generator at every hit, so a restart is
    exact only if their temperatures and the generator's state are saved. */
 static void thermal_walls(dm_sim *s) {
-  dm_wall w[DM_NSIDES] = {{DM_WALL_THERMAL, 0, 0.7, 0}, {DM_WALL_ELASTIC, 0, 0, 0},
-                          {DM_WALL_THERMAL, 0, 2.3, 0}, {DM_WALL_THERMAL, 0, 0.45, 0}};
+  dm_wall w[DM_NSIDES] = {{.kind = DM_WALL_THERMAL, .T = 0.7}, {.kind = DM_WALL_ELASTIC},
+                          {.kind = DM_WALL_THERMAL, .T = 2.3}, {.kind = DM_WALL_THERMAL, .T = 0.45}};
   CHECK(dm_set_walls(s, w) == DM_OK, "thermal walls: %s", dm_error(s));
 }
 static void thermal_floor_gravity(dm_sim *s) {
-  dm_wall w[DM_NSIDES] = {{DM_WALL_ELASTIC, 0, 0, 0}, {DM_WALL_ELASTIC, 0, 0, 0},
-                          {DM_WALL_THERMAL, 0, 1.3, 0}, {DM_WALL_ELASTIC, 0, 0, 0}};
+  dm_wall w[DM_NSIDES] = {{.kind = DM_WALL_ELASTIC}, {.kind = DM_WALL_ELASTIC},
+                          {.kind = DM_WALL_THERMAL, .T = 1.3}, {.kind = DM_WALL_ELASTIC}};
   CHECK(dm_set_walls(s, w) == DM_OK, "thermal floor: %s", dm_error(s));
   CHECK(dm_set_gravity(s, 0.01) == DM_OK, "gravity: %s", dm_error(s));
 }
@@ -195,7 +195,10 @@ static void damaged_files(void) {
    species count, two species of 56 bytes, the 2 x 2 restitution, the box,
    four sides of 20 bytes and the separator count; its tip_from is 24
    bytes in (after x, y_from, y_to). */
-enum { PAPER_SEPARATOR = 4 + 2 * 56 + 4 * 8 + 2 * 8 + 4 * 8 + 16 + 4 * 20 + 4, SEPARATOR_TIP_FROM = 24 };
+/* species count, 2 species, restitution, inertias, roughness, box, the
+   walls, their plates' fields (format 6), the separator count */
+enum { PAPER_SEPARATOR = 4 + 2 * 56 + 4 * 8 + 2 * 8 + 4 * 8 + 16 + 4 * 20 + 4 * 36 + 4,
+       SEPARATOR_TIP_FROM = 24 };
 
 /* A forged file, its length and checksum made right: the reader's own
    checks must refuse it. */

@@ -264,8 +264,8 @@ static void driven_dense(void) {
   check_setup u;
   check_setup_gas(&u, 400, 0.3, 0);
   for (int k = 0; k < 16; k++) u.alpha[k] = 0.8;
-  u.c.walls[DM_BOTTOM] = (dm_wall){DM_WALL_SAWTOOTH, 1, 0, 0};
-  u.c.walls[DM_TOP] = (dm_wall){DM_WALL_SAWTOOTH, 1, 0, 0};
+  u.c.walls[DM_BOTTOM] = (dm_wall){.kind = DM_WALL_SAWTOOTH, .v0 = 1};
+  u.c.walls[DM_TOP] = (dm_wall){.kind = DM_WALL_SAWTOOTH, .v0 = 1};
   u.c.seed = 11;
   dm_sim *s = check_make(&u);
   CHECK(s != NULL, "make driven dense");
@@ -341,8 +341,8 @@ static dm_sim *mixture(unsigned long seed) {
   u.sp[1].diameter = 0.7;
   u.sp[1].count = 150;
   for (int k = 0; k < 4; k++) u.alpha[k] = 0.9;
-  u.c.walls[DM_BOTTOM] = (dm_wall){DM_WALL_SAWTOOTH, 1, 0, 0};
-  u.c.walls[DM_TOP] = (dm_wall){DM_WALL_SAWTOOTH, 1, 0, 0};
+  u.c.walls[DM_BOTTOM] = (dm_wall){.kind = DM_WALL_SAWTOOTH, .v0 = 1};
+  u.c.walls[DM_TOP] = (dm_wall){.kind = DM_WALL_SAWTOOTH, .v0 = 1};
   u.sep[0] = (dm_separator){0.5 * u.c.width, 0.4 * u.c.height, u.c.height};
   u.c.nseparators = 1;
   u.c.seed = seed;
@@ -483,13 +483,13 @@ static void changes(void) {
   balanced_run(s, 5000, "dm_set_separators");
 
   /* dm_set_walls: faster saw-tooth, then elastic floor and ceiling */
-  dm_wall w[4] = {dm_wall_get(s, 0), dm_wall_get(s, 1), {DM_WALL_SAWTOOTH, 2, 0, 0}, {DM_WALL_SAWTOOTH, 2, 0, 0}};
+  dm_wall w[4] = {dm_wall_get(s, 0), dm_wall_get(s, 1), {.kind = DM_WALL_SAWTOOTH, .v0 = 2}, {.kind = DM_WALL_SAWTOOTH, .v0 = 2}};
   e0 = dm_kinetic_energy(s);
   CHECK(dm_set_walls(s, w) == DM_OK && dm_wall_get(s, DM_BOTTOM).v0 == 2, "set walls: %s",
         dm_error(s));
   CHECK(dm_kinetic_energy(s) == e0, "set walls: no energy change");
   balanced_run(s, 5000, "dm_set_walls (v0 = 2)");
-  w[2] = w[3] = (dm_wall){DM_WALL_ELASTIC, 0, 0, 0};
+  w[2] = w[3] = (dm_wall){.kind = DM_WALL_ELASTIC};
   CHECK(dm_set_walls(s, w) == DM_OK, "set walls elastic: %s", dm_error(s));
   double in0 = t->energy_in;
   balanced_run(s, 3000, "dm_set_walls (elastic)");
@@ -550,7 +550,7 @@ static void failing_changes(void) {
         "DM_EBLOCKED (%d: %s)", st, dm_error(a));
   same_state(a, b, "after the refused separators", 1e-12);
   /* periodic floor with a separator: refused */
-  dm_wall w[4] = {dm_wall_get(a, 0), dm_wall_get(a, 1), {DM_WALL_PERIODIC, 0, 0, 0}, {DM_WALL_PERIODIC, 0, 0, 0}};
+  dm_wall w[4] = {dm_wall_get(a, 0), dm_wall_get(a, 1), {.kind = DM_WALL_PERIODIC}, {.kind = DM_WALL_PERIODIC}};
   st = dm_set_walls(a, w);
   CHECK(st == DM_EINVAL, "periodic floor and ceiling with a separator: refused (%d: %s)", st,
         dm_error(a));
@@ -589,7 +589,7 @@ static void failing_changes(void) {
     }
   }
   CHECK(straddles, "some disk straddles the seam");
-  dm_wall el[4] = {{DM_WALL_ELASTIC, 0, 0, 0}, {DM_WALL_ELASTIC, 0, 0, 0}, {DM_WALL_ELASTIC, 0, 0, 0}, {DM_WALL_ELASTIC, 0, 0, 0}};
+  dm_wall el[4] = {{.kind = DM_WALL_ELASTIC}, {.kind = DM_WALL_ELASTIC}, {.kind = DM_WALL_ELASTIC}, {.kind = DM_WALL_ELASTIC}};
   st = dm_set_walls(a, el);
   CHECK(st == DM_EBLOCKED, "elastic sides through a straddling disk: DM_EBLOCKED (%d: %s)", st,
         dm_error(a));

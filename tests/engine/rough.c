@@ -143,7 +143,7 @@ static void rough_sides(void) {
     u.sp[0].diameter = 0.5 + gsl_rng_uniform(r);
     u.sp[0].inertia = 0.2 + 0.8 * gsl_rng_uniform(r);
     double beta = 2 * gsl_rng_uniform(r) - 1, v0 = gsl_rng_uniform(r);
-    for (int k = 0; k < DM_NSIDES; k++) u.c.walls[k] = (dm_wall){DM_WALL_SAWTOOTH, v0, 0, 1 + beta};
+    for (int k = 0; k < DM_NSIDES; k++) u.c.walls[k] = (dm_wall){.kind = DM_WALL_SAWTOOTH, .v0 = v0, .grip = 1 + beta};
     u.c.width = u.c.height = 20;
     dm_sim *s = check_make(&u);
     if (!s) continue;
@@ -186,7 +186,7 @@ static void rough_box_books(void) {
   double rough[16];
   for (int k = 0; k < 16; k++) rough[k] = 0.3;
   u.c.roughness = rough;
-  u.c.walls[DM_LEFT] = u.c.walls[DM_RIGHT] = (dm_wall){DM_WALL_SAWTOOTH, 0, 0, 0};   /* elastic */
+  u.c.walls[DM_LEFT] = u.c.walls[DM_RIGHT] = (dm_wall){.kind = DM_WALL_SAWTOOTH};   /* elastic */
   for (int k = 0; k < DM_NSIDES; k++) u.c.walls[k].grip = 1.5;   /* beta = 0.5 */
   dm_sim *s = check_make(&u);
   if (!s) return;

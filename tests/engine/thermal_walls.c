@@ -68,8 +68,8 @@
 static gsl_rng *draws;
 static double rnd(void) { return gsl_rng_uniform(draws); }
 
-static dm_wall thermal(double T) { return (dm_wall){DM_WALL_THERMAL, 0, T, 0}; }
-static dm_wall elastic(void) { return (dm_wall){DM_WALL_ELASTIC, 0, 0, 0}; }
+static dm_wall thermal(double T) { return (dm_wall){.kind = DM_WALL_THERMAL, .T = T}; }
+static dm_wall elastic(void) { return (dm_wall){.kind = DM_WALL_ELASTIC}; }
 
 /* ** A chi-square grid of two uniforms ********************************** */
 

@@ -27,7 +27,7 @@ static dm_change refused_set(const dm_sim *s, double *alpha, dm_separator *sep) 
   for (int i = 0; i < 4; i++) alpha[i] = 0.8;
   c.restitution = alpha;
   for (int side = 0; side < DM_NSIDES; side++) c.walls[side] = dm_wall_get(s, side);
-  c.walls[DM_TOP] = (dm_wall){DM_WALL_THERMAL, 0, 2, 0};
+  c.walls[DM_TOP] = (dm_wall){.kind = DM_WALL_THERMAL, .T = 2};
   double x, y, vx, vy;
   int k;
   dm_particle(s, 0, &x, &y, &vx, &vy, &k);

@@ -107,8 +107,8 @@ static void one_hit(dm_sim *s, int side, double v0, int sawtooth) {
 }
 
 static void rules(void) {
-  dm_wall w[4] = {{DM_WALL_ELASTIC, 0, 0, 0}, {DM_WALL_ELASTIC, 0, 0, 0}, {DM_WALL_SAWTOOTH, 0.7, 0, 0},
-                  {DM_WALL_SAWTOOTH, 1.3, 0, 0}};
+  dm_wall w[4] = {{.kind = DM_WALL_ELASTIC}, {.kind = DM_WALL_ELASTIC}, {.kind = DM_WALL_SAWTOOTH, .v0 = 0.7},
+                  {.kind = DM_WALL_SAWTOOTH, .v0 = 1.3}};
   dm_sim *s = lone(2.5, 1, 10, 12, w);
   CHECK(s != NULL, "make");
   if (!s) return;
@@ -120,8 +120,8 @@ static void rules(void) {
   }
   dm_free(s);
   /* saw-tooth on the sides too, and a saw-tooth at rest (v0 = 0) */
-  dm_wall w2[4] = {{DM_WALL_SAWTOOTH, 0.25, 0, 0}, {DM_WALL_SAWTOOTH, 2, 0, 0}, {DM_WALL_SAWTOOTH, 0, 0, 0},
-                   {DM_WALL_ELASTIC, 0, 0, 0}};
+  dm_wall w2[4] = {{.kind = DM_WALL_SAWTOOTH, .v0 = 0.25}, {.kind = DM_WALL_SAWTOOTH, .v0 = 2}, {.kind = DM_WALL_SAWTOOTH},
+                   {.kind = DM_WALL_ELASTIC}};
   s = lone(0.3, 0.5, 7, 9, w2);
   CHECK(s != NULL, "make");
   if (!s) return;
@@ -133,15 +133,15 @@ static void rules(void) {
   }
   dm_free(s);
   /* bad walls are refused */
-  dm_wall w3[4] = {{DM_WALL_ELASTIC, 0, 0, 0}, {DM_WALL_ELASTIC, 0, 0, 0}, {DM_WALL_SAWTOOTH, -1, 0, 0},
-                   {DM_WALL_ELASTIC, 0, 0, 0}};
+  dm_wall w3[4] = {{.kind = DM_WALL_ELASTIC}, {.kind = DM_WALL_ELASTIC}, {.kind = DM_WALL_SAWTOOTH, .v0 = -1},
+                   {.kind = DM_WALL_ELASTIC}};
   char err[DM_ERR_MAX] = "";
   check_setup u;
   check_setup_gas(&u, 1, 0.01, 0);
   memcpy(u.c.walls, w3, sizeof w3);
   CHECK(dm_new(&u.c, err, sizeof err) == NULL && strstr(err, "saw-tooth"),
         "a negative saw-tooth speed is refused: '%s'", err);
-  u.c.walls[DM_BOTTOM] = (dm_wall){DM_WALL_PERIODIC, 0, 0, 0};
+  u.c.walls[DM_BOTTOM] = (dm_wall){.kind = DM_WALL_PERIODIC};
   err[0] = 0;
   CHECK(dm_new(&u.c, err, sizeof err) == NULL && strstr(err, "periodic"),
         "periodic bottom with an elastic top is refused: '%s'", err);
@@ -150,8 +150,8 @@ static void rules(void) {
 /* ** 2. Wall times ******************************************************** */
 
 static void wall_times(void) {
-  dm_wall w[4] = {{DM_WALL_ELASTIC, 0, 0, 0}, {DM_WALL_ELASTIC, 0, 0, 0}, {DM_WALL_SAWTOOTH, 1, 0, 0},
-                  {DM_WALL_SAWTOOTH, 1, 0, 0}};
+  dm_wall w[4] = {{.kind = DM_WALL_ELASTIC}, {.kind = DM_WALL_ELASTIC}, {.kind = DM_WALL_SAWTOOTH, .v0 = 1},
+                  {.kind = DM_WALL_SAWTOOTH, .v0 = 1}};
   const double W = 13, H = 17, d = 1.5, r = d / 2;
   dm_sim *s = lone(1, d, W, H, w);
   CHECK(s != NULL, "make");
@@ -212,8 +212,8 @@ static void wall_times(void) {
    the analytic sequence of an elastic box: x-hits at tx0 + k Tx, y-hits
    at ty0 + k Ty. */
 static void bounce_elastic(double x0, double y0, double vx, double vy, int nhits) {
-  dm_wall w[4] = {{DM_WALL_ELASTIC, 0, 0, 0}, {DM_WALL_ELASTIC, 0, 0, 0}, {DM_WALL_ELASTIC, 0, 0, 0},
-                  {DM_WALL_ELASTIC, 0, 0, 0}};
+  dm_wall w[4] = {{.kind = DM_WALL_ELASTIC}, {.kind = DM_WALL_ELASTIC}, {.kind = DM_WALL_ELASTIC},
+                  {.kind = DM_WALL_ELASTIC}};
   const double W = 9, H = 6, d = 1, r = 0.5;
   dm_sim *s = lone(1, d, W, H, w);
   CHECK(s != NULL, "make");
@@ -264,8 +264,8 @@ static void bounce_elastic(double x0, double y0, double vx, double vy, int nhits
    speed, and 2 m v0 (v0 + |v|) to the energy. */
 static void bounce_sawtooth(void) {
   const double v0 = 0.375, W = 5, H = 40, m = 2, d = 1, r = 0.5;
-  dm_wall w[4] = {{DM_WALL_ELASTIC, 0, 0, 0}, {DM_WALL_ELASTIC, 0, 0, 0}, {DM_WALL_SAWTOOTH, v0, 0, 0},
-                  {DM_WALL_SAWTOOTH, v0, 0, 0}};
+  dm_wall w[4] = {{.kind = DM_WALL_ELASTIC}, {.kind = DM_WALL_ELASTIC}, {.kind = DM_WALL_SAWTOOTH, .v0 = v0},
+                  {.kind = DM_WALL_SAWTOOTH, .v0 = v0}};
   dm_sim *s = lone(m, d, W, H, w);
   CHECK(s != NULL, "make");
   if (!s) return;
@@ -315,8 +315,8 @@ static void bounce_sawtooth(void) {
    turn of the buckets; the calendar once lost it, and a time-limited run
    let the disk fly out of the box. */
 static void soon_then_far(double W, double gap, double t_end) {
-  dm_wall w[4] = {{DM_WALL_ELASTIC, 0, 0, 0}, {DM_WALL_ELASTIC, 0, 0, 0}, {DM_WALL_ELASTIC, 0, 0, 0},
-                  {DM_WALL_ELASTIC, 0, 0, 0}};
+  dm_wall w[4] = {{.kind = DM_WALL_ELASTIC}, {.kind = DM_WALL_ELASTIC}, {.kind = DM_WALL_ELASTIC},
+                  {.kind = DM_WALL_ELASTIC}};
   dm_sim *s = lone(1, 1, W, 3, w);
   CHECK(s != NULL, "make");
   if (!s) return;
@@ -347,8 +347,8 @@ static void soon_then_far(double W, double gap, double t_end) {
 
 static void periodic(double S, double L, double x0, double y0, double vx, double vy, int periods,
                      double ty_periods) {
-  dm_wall w[4] = {{DM_WALL_PERIODIC, 0, 0, 0}, {DM_WALL_PERIODIC, 0, 0, 0}, {DM_WALL_PERIODIC, 0, 0, 0},
-                  {DM_WALL_PERIODIC, 0, 0, 0}};
+  dm_wall w[4] = {{.kind = DM_WALL_PERIODIC}, {.kind = DM_WALL_PERIODIC}, {.kind = DM_WALL_PERIODIC},
+                  {.kind = DM_WALL_PERIODIC}};
   dm_sim *s = lone(1, 1, S, L, w);
   CHECK(s != NULL, "make periodic");
   if (!s) return;

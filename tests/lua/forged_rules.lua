@@ -14,11 +14,14 @@
 -- the species count (i32), the species (56 bytes each: a 32-byte name,
 -- mass, diameter, count), the restitution (ns^2 doubles), from format 5
 -- the inertias (ns doubles) and the roughness (ns^2 doubles), width and
--- height, the four walls (kind i32, v0, T), the separators (a count, 80
+-- height, the four walls (kind i32, v0, T), from format 6 their plates'
+-- fields (amplitude, frequency, phase, loss, waveform i32: 36 bytes
+-- each), the separators (a count, 80
 -- bytes each), the grid (32 bytes), the particles (a count, 99 bytes
 -- each with its cell order, then from format 5 their spins), the clock (base, now,
 -- rebase_every, events since, tc, gravity, kin, mom, mass; then, from
--- format 5, the drag, the clock's local time and the sides' grips), the
+-- format 5, the drag, the clock's local time and the sides' grips, and
+-- from format 6 the plates' phases, 4 doubles), the
 -- totals (280 bytes),
 -- the guard (window, fraction, automatic, ...).
 
@@ -42,13 +45,13 @@ local species_at = P + 4
 local alpha_at = species_at + 56 * ns
 local box_at = alpha_at + 8 * ns * ns + 8 * ns + 8 * ns * ns   -- restitution, inertias, roughness
 local walls_at = box_at + 16
-local seps_at = walls_at + 4 * 20 + 4
+local seps_at = walls_at + 4 * 20 + 4 * 36 + 4  -- the walls, their plates, the count
 local grid_at = seps_at + 80 * nsep
 local particles_at = grid_at + 32
 local clock_at = particles_at + 8 + 99 * n + 8 * n              -- and the spins
 local drag_at = clock_at + 104
 local grips_at = drag_at + 16                 -- the sides' grips (format 5)
-local totals_at = grips_at + 32
+local totals_at = grips_at + 32 + 32          -- and the plates' phases (format 6)
 local guard_at = totals_at + 280
 
 -- The layout above is the file's: its fields hold what the sim says.
@@ -134,7 +137,7 @@ refused("a compartment's kinetic sum", forge(last_share, d("<d", 1e3), fg), sums
 -- when each compartment's population last changed, after the flux flag
 -- (the guard's 44 bytes after the totals): a time to come tallied a
 -- negative time held, which the next load refused (3 of forged.lua's files)
-local flux_at = P + 4 + 56 * 2 + 8 * 4 + 8 * 2 + 8 * 4 + 16 + 80 + 4 + 80 + 32 + 8 + 99 * 20 + 8 * 20 + 104 + 16 + 32 + 280 + 44
+local flux_at = P + 4 + 56 * 2 + 8 * 4 + 8 * 2 + 8 * 4 + 16 + 80 + 4 * 36 + 4 + 80 + 32 + 8 + 99 * 20 + 8 * 20 + 104 + 16 + 32 + 32 + 280 + 44
 test.eq(string.unpack("<i4", fg, flux_at + 1), 1, "the flux flag")
 local since = string.unpack("<d", fg, flux_at + 4 + 1)
 test.check(since >= 0 and since <= flux:time(), "compartment 1 changed at %g, in the run so far", since)
