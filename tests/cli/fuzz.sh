@@ -59,6 +59,10 @@ mkdir -p "$tmp/seeds/checkpoint" "$tmp/seeds/config"
   save("drag", { species = two, packing = 0.1, drag = 0.01, flux = true,
                  walls = { bottom = { sawtooth = 1 }, top = { sawtooth = 1 } },
                  separators = { { x = 0.5, from = 0.4 } } })
+  save("plate", { species = two, packing = 0.1, gravity = 0.3,
+                  walls = { bottom = { vibrating = { amplitude = 0.3, frequency = 0.5, restitution = 0.9 } },
+                            top = { vibrating = { amplitude = 0.1, frequency = 2, waveform = "sawtooth" } } },
+                  separators = { { x = 0.5, from = 0.4 } } })
 ') || { echo "FAIL: cannot make the seeds"; exit 1; }
 for f in "$tmp"/seed-*; do
   { printf '\000'; cat "$f"; } >"$tmp/seeds/checkpoint/raw-$(basename "$f")"

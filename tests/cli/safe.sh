@@ -137,6 +137,14 @@ expect "demon.atomic" 1 "demon.output: not allowed under demon --safe" \
 [ -e x.demon ] || [ -e x.txt ] && { failed=$((failed + 1)); echo "FAIL: a file was written"; }
 expect "the rest works" 0 "^ok	10	[0-9]" --safe -e "$sim; s:run { collisions = 100 }
   print('ok', s:count(), os.clock(), string.format('%d', os.time()), math.pi, coroutine.running())"
+# every model of the engine runs in the sandbox: drag, rough disks and sides,
+# impact-speed laws, vibrating plates
+models='local s = demon.new { species = { { name = "a", count = 20 }, { name = "b", mass = 2, count = 20 } },
+  packing = 0.05, roughness = 0.3, restitution = { { 0.9, { viscoelastic = 0.05 } },
+  { { viscoelastic = 0.05 }, { threshold = 0.01, alpha = 0.8 } } }, drag = 0.001,
+  walls = { bottom = { vibrating = { amplitude = 0.2, frequency = 1 } }, top = { sawtooth = 1, roughness = 0.5 } } }
+s:run { collisions = 2000 }; print("models", s:overlaps(), s:walls().bottom.vibrating.amplitude)'
+expect "the new models" 0 "^models	0	0.2$" --safe -e "$models"
 
 # Ctrl-C stops a sandboxed script that loops
 "$demon" --safe -e 'while true do end' >out 2>err &

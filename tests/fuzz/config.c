@@ -39,11 +39,12 @@ static const char *const keys[] = {
   "species", "packing", "aspect", "width", "height", "restitution", "walls", "separators",
   "temperature", "seed", "tc", "cell_size", "gravity", "drag", "flux", "name", "mass", "diameter",
   "count", "left", "right", "bottom", "top", "sawtooth", "x", "from", "to", "bogus", "pakcing",
-  "threshold", "alpha", "viscoelastic", "roughness", "inertia"};
+  "threshold", "alpha", "viscoelastic", "roughness", "inertia", "vibrating", "amplitude",
+  "frequency", "phase", "waveform"};
 #define NKEYS (sizeof keys / sizeof *keys)
 
 static const char *const strings[] = {
-  "a", "b", "elastic", "periodic", "sawtooth", "total", "", "heavy", "light",
+  "a", "b", "elastic", "periodic", "sawtooth", "total", "", "heavy", "light", "sine",
   "a name far longer than the thirty-one bytes allowed", "3", "0x10", "nan"};
 #define NSTRINGS (sizeof strings / sizeof *strings)
 
