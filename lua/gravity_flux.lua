@@ -163,7 +163,12 @@ end
 -- weight out[n] (a count of k departures gives ln F to about 1/sqrt(k)).
 -- fit{ p = 2 } holds Eggers' exponent; without it p is fitted too;
 -- fit{ a = 0 } fits a power law alone, ln F = c + p ln n, whose p is then
--- the local slope d ln F / d ln n over the populations seen.
+-- the local slope d ln F / d ln n over the populations seen.  fit{ q = 1 }
+-- fits ln F = c + p ln n - a n instead (the barometric factor of a scale
+-- height falling as 1/n, a sine plate's: scenarios/shaken.lua); then
+-- B = a N^q, and the symmetric state of two compartments loses stability
+-- where F'(N/2) = 0, at B = p 2^q / q (4 for Eggers' p = q = 2, 3 for
+-- p = 3/2, q = 1).
 
 -- Solve the small symmetric system A x = b (Gauss-Jordan with partial
 -- pivoting); returns x and the inverse of A (for the errors).
@@ -199,21 +204,21 @@ local function solve(A, b)
   return x, inv
 end
 
--- fit(time, out, { N =, p =, a =, nmin =, nmax =, min_out = }) ->
---   { A =, a =, p =, a_err =, p_err =, B = a N^2, B_err =, F = function(n), points =, chi2 =, dof = }
+-- fit(time, out, { N =, p =, a =, q = 2, nmin =, nmax =, min_out = }) ->
+--   { A =, a =, p =, q =, a_err =, p_err =, B = a N^q, B_err =, F = function(n), points =, chi2 =, dof = }
 -- or nil and a message when too few populations have departures.
 function M.fit(time, out, opts)
   opts = opts or {}
   local min_out, nmin = opts.min_out or 5, opts.nmin or 1
   local nmax = opts.nmax or (#time - 1)
-  local fixed_p, fixed_a = opts.p, opts.a
+  local fixed_p, fixed_a, q = opts.p, opts.a, opts.q or 2
   local rows = {}
   for n = math.max(1, nmin), nmax do
     local t, o = time[n + 1] or 0, out[n + 1] or 0
     if t > 0 and o >= min_out then
       local x, y = { 1 }, math.log(o / t)
       if fixed_p then y = y - fixed_p * math.log(n) else x[#x + 1] = math.log(n) end
-      if fixed_a then y = y + fixed_a * n * n else x[#x + 1] = -n * n end
+      if fixed_a then y = y + fixed_a * n ^ q else x[#x + 1] = -n ^ q end
       rows[#rows + 1] = { w = o, x = x, y = y }
     end
   end
@@ -243,11 +248,11 @@ function M.fit(time, out, opts)
   local ia = not fixed_a and k or nil
   local p = fixed_p or coef[ip]
   local a = fixed_a or coef[ia]
-  local res = { A = math.exp(coef[1]), p = p, a = a, points = #rows, chi2 = chi2, dof = #rows - k,
+  local res = { A = math.exp(coef[1]), p = p, a = a, q = q, points = #rows, chi2 = chi2, dof = #rows - k,
                 a_err = ia and math.sqrt(inv[ia][ia] * scale) or 0,
                 p_err = ip and math.sqrt(inv[ip][ip] * scale) or 0 }
-  if opts.N then res.B = a * opts.N ^ 2; res.B_err = res.a_err * opts.N ^ 2 end
-  res.F = function(n) return res.A * n ^ p * math.exp(-a * n * n) end
+  if opts.N then res.B = a * opts.N ^ q; res.B_err = res.a_err * opts.N ^ q end
+  res.F = function(n) return res.A * n ^ p * math.exp(-a * n ^ q) end
   return res
 end
 

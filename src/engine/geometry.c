@@ -346,7 +346,7 @@ static void rough_side(dm_sim *s, int side, body *b, double m, double normal, in
   double J = w->grip * gt / K;
   *vt -= J / m;
   s->spin[i] -= c * R * J / I;
-  s->tot.wall_impulse[side][1 - axis] -= J;    /* the momentum the disk gains: -J along t */
+  s->tot.wall_impulse[side][1 - axis] += J;    /* the side gains J along t (the disk -J) */
   s->tot.energy_lost += 0.5 * (1 - beta * beta) * gt * gt / K;
 }
 

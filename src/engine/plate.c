@@ -274,7 +274,7 @@ void plate_hit(dm_sim *s, body *b, int side, double m) {
   double sign = side == DM_BOTTOM ? 1 : -1, dp = m * (vq_after - g.vq);
   double given = U * dp, lost = 0.5 * m * (g.hv * g.hv - (vq_after - U) * (vq_after - U));
   b->vy = sign * vq_after;
-  s->tot.wall_impulse[side][1] += sign * dp;             /* the momentum the disk gains */
+  s->tot.wall_impulse[side][1] -= sign * dp;             /* the side gains what the disk loses */
   s->tot.energy_in += given;
   s->tot.wall_energy[side] += given;
   s->tot.energy_lost += lost;

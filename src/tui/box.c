@@ -65,12 +65,24 @@ static void draw_dots(const wt_state *w, rect b) {
 
 /* A saw-tooth wall rises (the floor) or falls (the ceiling) through the
    four dot rows of its cell, then jumps back: the wall's motion, slowed
-   down so that the eye can follow it. */
-static wchar_t wall_glyph(dm_wall wl, int floor_side, long phase) {
+   down so that the eye can follow it.  A vibrating plate stands in the
+   dot row of where it really is in its sweep (plate_row). */
+static int plate_row(const dm_sim *s, dm_wall wl, int side) {
+  double y, vy, L, width;
+  dm_box(s, &width, &L);
+  dm_plate_now(s, side, &y, &vy);
+  double through = (side == DM_BOTTOM ? y : L - y) / (2 * wl.amplitude);   /* 0 .. 1 */
+  int p = (int)(4 * through);
+  return p < 0 ? 0 : p > 3 ? 3 : p;
+}
+
+static wchar_t wall_glyph(const dm_sim *s, dm_wall wl, int floor_side, long phase) {
   static const wchar_t rows[4] = {0x2809, 0x2812, 0x2824, 0x28c0};  /* dot row 0 .. 3 */
   if (wl.kind == DM_WALL_PERIODIC) return glyph_of(G_PERIODIC_H);
-  if (wl.kind != DM_WALL_SAWTOOTH) return glyph_of(G_HLINE);
-  int p = wl.v0 > 0 ? (int)(phase % 4) : 0;
+  if (wl.kind != DM_WALL_SAWTOOTH && wl.kind != DM_WALL_VIBRATING) return glyph_of(G_HLINE);
+  int p = wl.kind == DM_WALL_VIBRATING ? plate_row(s, wl, floor_side ? DM_BOTTOM : DM_TOP)
+          : wl.v0 > 0                  ? (int)(phase % 4)
+                                       : 0;
   if (!dr_caps.utf8) return (floor_side ? L"_-~^" : L"^~-_")[p];
   return rows[floor_side ? 3 - p : p];
 }
@@ -79,8 +91,8 @@ static void draw_walls(const wt_state *w, rect b) {
   dm_wall side[DM_NSIDES];
   for (int k = 0; k < DM_NSIDES; k++) side[k] = dm_wall_get(w->sim, k);
   style ws = st_bold();
-  wchar_t top = wall_glyph(side[DM_TOP], 0, w->wall_phase);
-  wchar_t bottom = wall_glyph(side[DM_BOTTOM], 1, w->wall_phase);
+  wchar_t top = wall_glyph(w->sim, side[DM_TOP], 0, w->wall_phase);
+  wchar_t bottom = wall_glyph(w->sim, side[DM_BOTTOM], 1, w->wall_phase);
   for (int x = 0; x < b.w; x++) {
     cell(b.y - 1, b.x + x, top, ws);
     cell(b.y + b.h, b.x + x, bottom, ws);

@@ -78,7 +78,9 @@ static void note(char *buf, size_t len, const char *what) {
 ** it all back or, refusing one, nothing. */
 
 static int same_walls(const dm_wall *a, const dm_wall *b) {
-  return a->kind == b->kind && a->v0 == b->v0 && a->T == b->T;
+  return a->kind == b->kind && a->v0 == b->v0 && a->T == b->T && a->grip == b->grip &&
+         a->amplitude == b->amplitude && a->frequency == b->frequency && a->phase == b->phase &&
+         a->loss == b->loss && a->waveform == b->waveform;
 }
 
 /* The separators as asked, in w->target (a closing that waits there). */

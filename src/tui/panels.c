@@ -90,7 +90,12 @@ void draw_geometry(const wt_state *w, int y, int x, int width) {
   int uniform = 1, ns = dm_nspecies(s);
   for (int i = 0; i < ns; i++)
     for (int j = 0; j < ns; j++) uniform &= dm_restitution(s, i, j) == a;
-  int used = put(y, x, width, plain, uniform ? "%s=%.2f" : "%s=%.2f..", U("α", "alpha"), a);
+  /* a law that depends on the impact speed says so, not its alpha of 1 */
+  int speed_laws = 0;
+  for (int i = 0; i < ns; i++)
+    for (int j = 0; j < ns; j++) speed_laws |= dm_restitution_law(s, i, j).kind != DM_LAW_CONSTANT;
+  int used = speed_laws ? put(y, x, width, plain, "%s", U("α(v)", "alpha(v)"))
+                        : put(y, x, width, plain, uniform ? "%s=%.2f" : "%s=%.2f..", U("α", "alpha"), a);
   if (dm_tc(s) > 0) used += put(y, x + used, width - used, st_bold(), " TC");   /* the TC model is on */
   used += put(y, x + used, width - used, plain, "  ");
   const char *state;
@@ -103,6 +108,11 @@ void draw_geometry(const wt_state *w, int y, int x, int width) {
   dm_wall bottom = dm_wall_get(s, DM_BOTTOM);
   char vb[16];
   if (bottom.kind == DM_WALL_SAWTOOTH) put(y, x + used, width - used, st_dim(), "  v0=%s", num(vb, sizeof vb, bottom.v0));
+  if (bottom.kind == DM_WALL_VIBRATING) {
+    char fb[16];
+    put(y, x + used, width - used, st_dim(), "  plate A=%s f=%s", num(vb, sizeof vb, bottom.amplitude),
+        num(fb, sizeof fb, bottom.frequency));
+  }
 }
 
 /* ** The time axis of the charts ****************************************

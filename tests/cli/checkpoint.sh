@@ -219,7 +219,8 @@ EOF2
   cmp -s golden4a.txt "$data/checkpoint-format4-alpha.state" && ok ||
   fail "the format-4 checkpoint with a matrix of alpha does not load to its state: $(cat golden4a.err)"
 # And format 5 (before the vibrating plates), written by main 64228df with
-# two species, drag, a matrix of roughness, a rough floor, a viscoelastic
+# two species, drag, a matrix of roughness (smooth sides: the rough
+# sides' tangential impulse had the wrong sign there), a viscoelastic
 # and a threshold law, flux on and a separator: it loads with still plates
 # and runs 2000 collisions on exactly as it did there.
 "$demon" golden2.lua "$data/checkpoint-format5.demon" >golden5.txt 2>golden5.err &&

@@ -161,7 +161,14 @@ static double deepest(const dm_sim *s) {
 static void never_below(const char *what, check_setup *u, long hits_wanted) {
   dm_sim *s = check_make(u);
   if (!s) return;
-  double e0 = dm_kinetic_energy(s) + dm_potential_energy(s), worst = -HUGE_VAL;
+  double e0 = dm_kinetic_energy(s) + dm_potential_energy(s), worst = -HUGE_VAL, px0, py0, mass = 0;
+  dm_momentum(s, &px0, &py0);
+  for (long i = 0; i < dm_count(s); i++) {
+    double x, y, vx, vy;
+    int k;
+    dm_particle(s, i, &x, &y, &vx, &vy, &k);
+    mass += dm_species_get(s, k)->mass;
+  }
   long hits = 0;
   dm_status st = DM_OK;
   for (long ev = 0; hits < hits_wanted && ev < 40 * hits_wanted && st == DM_OK; ev++)
@@ -181,6 +188,21 @@ static void never_below(const char *what, check_setup *u, long hits_wanted) {
   CHECK(fabs(books) < 1e-12 * through, "%s: energy books off by %.3g of %.3g", what, books,
         through);
   CHECK(dm_overlaps(s) == 0, "%s: overlaps", what);
+  /* the momentum the gas gains is what the sides lose, less the weight's
+     M g t along y (no drag in this check: it takes momentum too) */
+  if (u->c.drag == 0) {
+    double px, py, wx = 0, wy = 0, scale = mass * u->c.gravity * dm_time(s);
+    dm_momentum(s, &px, &py);
+    for (int k = 0; k < DM_NSIDES; k++) {
+      wx += t->wall_impulse[k][0];
+      wy += t->wall_impulse[k][1];
+      scale += fabs(t->wall_impulse[k][0]) + fabs(t->wall_impulse[k][1]);
+    }
+    double gy = py - py0 + wy + mass * u->c.gravity * dm_time(s);
+    CHECK(fabs(px - px0 + wx) < 1e-12 * scale && fabs(gy) < 1e-12 * scale,
+          "%s: the gas gains the momentum the sides lose (%.3g, %.3g of %.3g)", what, px - px0 + wx, gy,
+          scale);
+  }
   dm_free(s);
 }
 

@@ -190,13 +190,35 @@ static void rough_box_books(void) {
   for (int k = 0; k < DM_NSIDES; k++) u.c.walls[k].grip = 1.5;   /* beta = 0.5 */
   dm_sim *s = check_make(&u);
   if (!s) return;
-  double e0 = dm_kinetic_energy(s) + dm_rotational_energy(s);
+  double e0 = dm_kinetic_energy(s) + dm_rotational_energy(s), px0, py0;
+  dm_momentum(s, &px0, &py0);
   CHECK(check_run_collisions(s, 50000) == DM_OK, "rough box: %s", dm_error(s));
   const dm_totals *t = dm_totals_get(s);
   double e = dm_kinetic_energy(s) + dm_rotational_energy(s);
   double gap = (e - e0) - (t->energy_in - t->energy_lost);
   CHECK(fabs(gap) < 1e-12 * (e0 + t->energy_in + t->energy_lost),
         "rough box: E_tr + E_rot changes by in - lost, gap %.3g", gap);
+  /* and the momentum: what the gas gained, the sides lost, along the
+     normals and (the rubbing) along the sides; round-off of the sum of
+     |impulses| */
+  double px, py, wx = 0, wy = 0, scale = 0;
+  dm_momentum(s, &px, &py);
+  for (int k = 0; k < DM_NSIDES; k++) {
+    wx += t->wall_impulse[k][0];
+    wy += t->wall_impulse[k][1];
+    scale += fabs(t->wall_impulse[k][0]) + fabs(t->wall_impulse[k][1]);
+  }
+  for (int k = 0; k < dm_nseparators(s); k++) {   /* and the separator */
+    uint64_t faces[2], tips[2];
+    double imp[2];
+    dm_separator_stats(s, k, faces, tips, imp);
+    wx += imp[0];
+    wy += imp[1];
+    scale += fabs(imp[0]) + fabs(imp[1]);
+  }
+  CHECK(fabs(px - px0 + wx) < 1e-12 * scale && fabs(py - py0 + wy) < 1e-12 * scale,
+        "rough box: the gas gains the momentum the sides and the separator lose (%.3g, %.3g of %.3g)", px - px0 + wx,
+        py - py0 + wy, scale);
   CHECK(dm_overlaps(s) == 0, "rough box: no overlap");
   printf("rough box: in %.4g, lost %.4g, books %.2e\n", t->energy_in, t->energy_lost,
          fabs(gap) / (e0 + t->energy_in + t->energy_lost));
