@@ -27,7 +27,9 @@
 **          it: bounces then differ from T by more than 1 %;
 **        - below it, Gamma = 0.9 < 1 (the plate never falls faster than g),
 **          the ball cannot leave the plate once it has landed: it ends
-**          riding it, its hops far shorter than a period;
+**          riding it, its hops far shorter than a period; with the TC
+**          model (tc = 1e-3 T) those hops stay between tc / 40 and 20 tc
+**          (0.075 tc measured), not round-off;
 **   2. no disk ever below the plate: at each of 10^6 hits of a vibrated
 **      inelastic gas under gravity, and of gases driven by a saw-tooth
 **      plate and by two plates with drag, every disk is above both plates,
@@ -74,8 +76,8 @@ typedef struct {
 
 /* One disk of diameter 1 dropped on the plate; the times of its first
    `want` bounces. */
-static void bounce(double Gamma, double e, double start_phase, double lift, double v_up,
-                   int want, bounces *out) {
+static void bounce_tc(double Gamma, double e, double start_phase, double lift, double v_up,
+                      int want, bounces *out, double tc) {
   const double g = 1, f = 1, omega = 2 * DM_PI * f, A = Gamma * g / (omega * omega);
   check_setup u;
   check_setup_gas(&u, 1, 0.01, 0);
@@ -86,6 +88,7 @@ static void bounce(double Gamma, double e, double start_phase, double lift, doub
   dm_sim *s = check_make(&u);
   out->n = 0;
   if (!s) return;
+  CHECK(dm_set_tc(s, tc) == DM_OK, "tc");
   double yp, vp;
   dm_plate_now(s, DM_BOTTOM, &yp, &vp);
   check_put(s, 0, 2, yp + 0.5 + lift, 0, v_up);
@@ -95,6 +98,11 @@ static void bounce(double Gamma, double e, double start_phase, double lift, doub
     if (one_event(s, &st)) out->times[out->n++] = dm_time(s);
   CHECK(st == DM_OK, "bouncing ball: %s", dm_error(s));
   dm_free(s);
+}
+
+static void bounce(double Gamma, double e, double start_phase, double lift, double v_up,
+                   int want, bounces *out) {
+  bounce_tc(Gamma, e, start_phase, lift, v_up, want, out, 0);
 }
 
 static void bouncing_ball(void) {
@@ -140,6 +148,23 @@ static void bouncing_ball(void) {
   printf("below the window, Gamma = %.2f: it rides the plate, hops of at most %.3g T\n", Gamma,
          longest / T);
   CHECK(longest < 1e-3 * T, "below: riding the plate (a hop of %.3g T)", longest / T);
+  /* With the TC model a hit within tc of the last is elastic: the hops
+     shrink until one is shorter than tc, and from then on keep their
+     relative speed; their length then changes only with the pressing
+     acceleration g + Y'', within [g (1 - Gamma), g (1 + Gamma)], a factor
+     of 19 at Gamma = 0.9: they stay above tc / 19 (asserted: tc / 40),
+     not shrinking to round-off. */
+  const double tc = 1e-3 * T;
+  bounce_tc(Gamma, e, 0, 0.05, 0, 4000, &b, tc);
+  double shortest = HUGE_VAL;
+  longest = 0;
+  for (int k = b.n - 1000; k < b.n; k++) {
+    shortest = fmin(shortest, b.times[k] - b.times[k - 1]);
+    longest = fmax(longest, b.times[k] - b.times[k - 1]);
+  }
+  printf("below the window with tc = %g T: hops of %.3g to %.3g tc\n", tc / T, shortest / tc, longest / tc);
+  CHECK(b.n == 4000 && shortest > tc / 40 && longest < 20 * tc,
+        "with tc: hops between tc / 40 and 20 tc (%.3g to %.3g tc)", shortest / tc, longest / tc);
 }
 
 /* ** 2. Never below the plate ********************************************* */
