@@ -249,7 +249,7 @@ double plate_time(const dm_sim *s, const body *b, int side, double bound) {
     t += d;
     if (!(t < t_end)) return NEVER;
   }
-  return drag_s_of(s, t) - b->t;
+  return fmax(drag_s_of(s, t) - b->t, 0);   /* (under drag s(t(s)) may round below s) */
 }
 
 /* A disk meets the plate, standing at the point of impact (velocities

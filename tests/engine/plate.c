@@ -313,18 +313,21 @@ static void sawtooth_limit(void) {
 
 /* ** 4. Checkpoints and chunks ******************************************** */
 
-static dm_sim *vibrated_gas(void) {
+/* The paper's mixture on a sine floor under gravity, or between two sine
+   plates with drag. */
+static dm_sim *vibrated_gas(int drag) {
   check_setup u;
   check_setup_paper(&u, 60, 4, 0.9, 5);
-  u.c.gravity = 0.2;
+  u.c.gravity = drag ? 0 : 0.2;
+  u.c.drag = drag ? 0.004 : 0;
   u.c.walls[DM_BOTTOM] = plate(0.3, 0.4, 0.5, 0.95, DM_WAVE_SINE);
-  u.c.walls[DM_TOP] = (dm_wall){.kind = DM_WALL_ELASTIC};
+  u.c.walls[DM_TOP] = drag ? plate(0.2, 0.9, 2, 1, DM_WAVE_SINE) : (dm_wall){.kind = DM_WALL_ELASTIC};
   u.sep[0].y_from = 0.5 * u.c.height;
   return check_make(&u);
 }
 
-static void restarts(void) {
-  dm_sim *a = vibrated_gas(), *b = vibrated_gas();
+static void restarts(int drag) {
+  dm_sim *a = vibrated_gas(drag), *b = vibrated_gas(drag);
   if (!a || !b) return;
   CHECK(check_run_collisions(a, 30000) == DM_OK, "straight run");
   CHECK(check_run_collisions(b, 11111) == DM_OK, "first part");
@@ -338,7 +341,7 @@ static void restarts(void) {
     for (int k = 0; k < 7; k++) CHECK(check_run_collisions(c, 18889 / 7 + (k < 18889 % 7)) == DM_OK, "chunk");
     CHECK(dm_totals_get(c)->collisions == dm_totals_get(a)->collisions, "same collisions");
     CHECK(check_same_particles(a, c) && check_same_totals(a, c),
-          "a vibrated run saved, loaded and run in chunks is the same run, bit for bit");
+          "a vibrated run (drag %d) saved, loaded and run in chunks is the same run, bit for bit", drag);
     dm_wall w = dm_wall_get(c, DM_BOTTOM);
     CHECK(w.kind == DM_WALL_VIBRATING && w.amplitude == 0.3 && w.frequency == 0.4 &&
           w.phase == 0.5 && w.loss == 1 - 0.95, "the plate read back");
@@ -399,7 +402,8 @@ static void refused(void) {
 int main(void) {
   bouncing_ball();
   sawtooth_limit();
-  restarts();
+  restarts(0);
+  restarts(1);
   refused();
   below_the_plate();
   return check_done();
