@@ -42,11 +42,14 @@ local walls = require "demon.gravity_walls"
 local flux = require "demon.gravity_flux"
 local report = require "demon.gravity_report"
 local columns = require "demon.columns"
+local args = require "demon.args"
 
 local opt = report.options(arg, "shaken", {
   about = "Eggers' demon on a sine plate at finite amplitude beside the saw-tooth floor: <|eps|> against the shaking strength, and the flux function's form.",
-  modes = { full = "2 floors x 9 strengths: about 5 min of one core", quick = "2 floors x 4 strengths: about a minute",
-            smoke = "a few seconds (for the tests)" },
+  modes = { full = "2 floors x 9 strengths x 3 pairs of runs: about 4 min of one core",
+            quick = "2 floors x 4 strengths, one pair: under 10 s", smoke = "a few seconds (for the tests)" },
+  keys = { { "pairs", { full = 3, quick = 1, smoke = 1 }, "pairs of runs (one started left, one mixed) at each point",
+             args.whole(1) } },
 })
 
 local N = 100                 -- grains in all
@@ -67,7 +70,7 @@ local params = {
   { "scenario", "shaken" }, { "N", N }, { "alpha", alpha }, { "gravity", 1 },
   { "width", width }, { "height", height }, { "window_at", window_at },
   { "window_width", window_width }, { "tc", tc }, { "sine_frequency", f }, { "run_time", run_time },
-  { "skip", skip }, { "runs_per_point", 2 }, { "seed", opt.seed }, { "mode", mode },
+  { "skip", skip }, { "pairs", opt.pairs }, { "seed", opt.seed }, { "mode", mode },
   { "demon", demon.version },
 }
 
@@ -144,39 +147,70 @@ local flux_file = columns.open(opt.outdir .. "/shaken_flux.dat", {
 local rows, t_start = {}, os.clock()
 print(string.format("# shaken: N = %d, alpha = %g, box %g x %g, window %g..%g, sine at f = %g, %s, seed %d, demon %s",
   N, alpha, width, height, window_at, window_at + window_width, f, mode, opt.seed, demon.version))
-print("#  floor       U   <|eps|>   v_eff   p(q=2) chi2/dof   p(q=1) chi2/dof   B(q=1)   B(q=2)  eps_peak  pred(q=2) pred(q=1)  kicks   cpu_s")
+print("# floor      U <|eps|>    err  v_eff p(q=2) chi2/dof p(q=1) chi2/dof B(q=1) tests  meas. pred2  pred1 err(p2-m) kicks  cpu_s")
+-- mean and standard error of a list (nan for fewer than two)
+local function mean_err(list)
+  local m, v = 0, 0
+  for _, x in ipairs(list) do m = m + x end
+  m = m / #list
+  for _, x in ipairs(list) do v = v + (x - m) ^ 2 end
+  return m, #list > 1 and math.sqrt(v / (#list - 1) / #list) or 0 / 0
+end
+
 for fi, floor in ipairs(floors) do
   for iu, U in ipairs(Us) do
     local c0 = os.clock()
-    local seed = opt.seed * 1000 + 100 * fi + 2 * iu
-    local a, b = one_run(floor, U, "left", seed), one_run(floor, U, "mixed", seed + 1)
-    local time, out, pdf, total, mean_abs = {}, {}, {}, 0, 0
-    for i = 1, N + 1 do
-      time[i] = (a.time[i] or 0) + (b.time[i] or 0)
-      out[i] = (a.out[i] or 0) + (b.out[i] or 0)
-      pdf[i] = a.pdf[i] + b.pdf[i]
-      total = total + pdf[i]
+    local time, out, runs, tests = {}, {}, {}, {}
+    local given, pushed, kicks, events, balance = 0, 0, 0, 0, 0
+    for i = 1, N + 1 do time[i], out[i] = 0, 0 end
+    for k = 1, opt.pairs do
+      local seed = opt.seed * 100000 + 1000 * k + 100 * fi + 2 * iu
+      local a, b = one_run(floor, U, "left", seed), one_run(floor, U, "mixed", seed + 1)
+      for _, r in ipairs { a, b } do
+        local total, mean_abs = 0, 0
+        for i = 1, N + 1 do
+          time[i] = time[i] + (r.time[i] or 0)
+          out[i] = out[i] + (r.out[i] or 0)
+          total = total + r.pdf[i]
+        end
+        for n = 0, N do mean_abs = mean_abs + math.abs(demon.asymmetry_of(N, n)) * r.pdf[n + 1] / total end
+        runs[#runs + 1] = mean_abs
+        given, pushed, kicks, events = given + r.given, pushed + r.pushed, kicks + r.kicks, events + r.events
+        balance = math.max(balance, math.abs(r.balance))
+      end
+      -- The test of the flux model: fitted on the "left" run alone, its
+      -- stable asymmetry predicted, against the "mixed" run's, measured
+      -- (n = 1 left out of every fit, as in eggers.lua: a lone grain's
+      -- energy is the guard's).
+      local held2 = flux.fit(a.time, a.out, { N = N, nmin = 2, q = 2 })
+      local held1 = flux.fit(a.time, a.out, { N = N, nmin = 2, q = 1 })
+      tests[#tests + 1] = { predicted_eps(held2), predicted_eps(held1), measured_eps(b.pdf) }
     end
-    for n = 0, N do mean_abs = mean_abs + math.abs(demon.asymmetry_of(N, n)) * pdf[n + 1] / total end
-    -- n = 1 left out, as in eggers.lua: a lone grain's energy is the guard's
     local f2 = flux.fit(time, out, { N = N, nmin = 2, q = 2 })
     local f1 = flux.fit(time, out, { N = N, nmin = 2, q = 1 })
-    -- The test of the flux model: fitted on the "left" run alone, its
-    -- stable asymmetry predicted, against the "mixed" run's, measured.
-    local held = { flux.fit(a.time, a.out, { N = N, nmin = 2, q = 2 }),
-                   flux.fit(a.time, a.out, { N = N, nmin = 2, q = 1 }) }
-    local predicted = { predicted_eps(held[1]), predicted_eps(held[2]) }
-    local measured = measured_eps(b.pdf)
-    local v_eff = (a.given + b.given) / (a.pushed + b.pushed)
+    local mean_abs, mean_abs_err = mean_err(runs)
+    -- the tests that could be made (a left run that stayed clustered has no fit)
+    local pred2, pred1, measured, miss = {}, {}, {}, {}
+    for _, t in ipairs(tests) do
+      if t[1] == t[1] then
+        pred2[#pred2 + 1], pred1[#pred1 + 1], measured[#measured + 1] = t[1], t[2], t[3]
+        miss[#miss + 1] = t[1] - t[3]
+      end
+    end
+    local nan = 0 / 0
+    local p2, p1, meas = #pred2 > 0 and mean_err(pred2) or nan, #pred1 > 0 and mean_err(pred1) or nan,
+                         #measured > 0 and mean_err(measured) or nan
+    local miss_mean, miss_err = nan, nan
+    if #miss > 0 then miss_mean, miss_err = mean_err(miss) end
+    local v_eff = given / pushed
     local cpu = os.clock() - c0
-    rows[#rows + 1] = { fi - 1, U, mean_abs, value(f2, "p"), value(f2, "p_err"), reduced(f2), value(f2, "B"),
-                        value(f1, "p"), value(f1, "p_err"), reduced(f1), value(f1, "B"), measured,
-                        predicted[1], predicted[2], v_eff, a.kicks + b.kicks,
-                        a.events + b.events, math.max(math.abs(a.balance), math.abs(b.balance)), cpu }
+    rows[#rows + 1] = { fi - 1, U, mean_abs, mean_abs_err, v_eff, value(f2, "p"), value(f2, "p_err"), reduced(f2),
+                        value(f2, "B"), value(f1, "p"), value(f1, "p_err"), reduced(f1), value(f1, "B"), #miss,
+                        meas, p2, p1, miss_mean, miss_err, kicks, events, balance, cpu }
     local r = rows[#rows]
-    print(string.format("%8s %7.2f %9.3f %7.3f %8s %8s %8s %8s %8s %8s %9.3f %9s %9s %6d %7.1f", floor.name, U,
-                        mean_abs, v_eff, num(r[4]), num(r[6]), num(r[8]), num(r[10]), num(r[11]), num(r[7]),
-                        measured, num(r[13]), num(r[14]), r[16], cpu))
+    print(string.format("%8s %5.2f %6.3f %6s %6.3f %6s %7s %6s %7s %6s %2d %6s %6s %6s %7s %5d %6.1f", floor.name, U,
+                        mean_abs, num(mean_abs_err), v_eff, num(r[6]), num(r[8]), num(r[10]), num(r[12]), num(r[13]),
+                        #miss, num(meas), num(p2), num(p1), num(miss_err), kicks, cpu))
     for n = 1, N do
       if time[n + 1] > 0 and out[n + 1] > 0 then
         flux_file:row { fi - 1, U, n, time[n + 1], out[n + 1], out[n + 1] / time[n + 1],
@@ -189,19 +223,22 @@ end
 flux_file:close()
 
 columns.write(opt.outdir .. "/shaken_fits.dat", {
-  title = "per floor (0: sine plate at frequency f, peak speed U; 1: saw-tooth floor at v0 = U) and strength U:\n"
-    .. "mean_abs_eps = <|eps|> over the time after the transients (both runs); fits of ln F = c + p ln n - a n^q\n"
-    .. "(n >= 2, weights = departures; p_err scaled by the reduced chi^2 when above 1), q = 2 (Eggers) and q = 1\n"
-    .. "(the sine plate's form); B = a N^q (the symmetric state is unstable from B = p 2^q / q on);\n"
-    .. "the test of the model: eps_peak_mixed = the most probable |eps| of the run started mixed, against\n"
-    .. "eps_pred_q2, eps_pred_q1 = the largest stable |eps| of the flux model fitted on the run started left alone;\n"
+  title = "per floor (0: sine plate at frequency f, peak speed U; 1: saw-tooth floor at v0 = U) and strength U, over\n"
+    .. "`pairs` pairs of runs (one started with every grain on the left, one mixed, each its own seed):\n"
+    .. "mean_abs_eps = <|eps|> after the transients, the mean over the runs, and its standard error;\n"
     .. "v_eff = the floor's energy given / momentum given (its speed as its force sees it: v0 for the saw-tooth);\n"
+    .. "fits of ln F = c + p ln n - a n^q to the pooled flux function (n >= 2, weights = departures; p_err scaled\n"
+    .. "by the reduced chi^2 when above 1), q = 2 (Eggers) and q = 1 (the sine plate's hot-gas form); B = a N^q\n"
+    .. "(the symmetric state is unstable from B = p 2^q / q on);\n"
+    .. "the test of the model, on the `tests` pairs whose left run could be fitted: eps_measured = the most\n"
+    .. "probable |eps| of the mixed run, eps_pred_q2, eps_pred_q1 = the largest stable |eps| of the flux model\n"
+    .. "fitted on the left run alone (means over the pairs); miss = pred_q2 - measured, its mean and standard error;\n"
     .. "kicks: lone runaways re-drawn (gravity_flux guard); balance: worst relative energy residual\n"
-    .. "nan: no fit (too few populations with 5 departures or more: a run that stayed clustered)",
+    .. "nan: no fit (too few populations with 5 departures or more: runs that stayed clustered), or no error (one run or pair)",
   params = params,
-  names = { "floor", "U", "mean_abs_eps", "p_q2", "p_err_q2", "chi2dof_q2", "B_q2", "p_q1", "p_err_q1",
-            "chi2dof_q1", "B_q1", "eps_peak_mixed", "eps_pred_q2", "eps_pred_q1", "v_eff", "kicks", "events",
-            "balance", "cpu_s" },
+  names = { "floor", "U", "mean_abs_eps", "mean_abs_err", "v_eff", "p_q2", "p_err_q2", "chi2dof_q2", "B_q2",
+            "p_q1", "p_err_q1", "chi2dof_q1", "B_q1", "tests", "eps_measured", "eps_pred_q2", "eps_pred_q1",
+            "miss", "miss_err", "kicks", "events", "balance", "cpu_s" },
   rows = rows,
 })
 
@@ -211,7 +248,7 @@ columns.write(opt.outdir .. "/shaken_fits.dat", {
 local nU = #Us
 local flux_plots = {}
 for iu, U in ipairs(Us) do
-  if rows[iu][8] == rows[iu][8] then
+  if rows[iu][10] == rows[iu][10] then   -- p_q1: the sine's fit exists
     flux_plots[#flux_plots + 1] = string.format(
       "'shaken_flux.dat' index %d u 3:($5 >= 5 ? $6/$3**1.5 : 1/0) w p ls %d t 'U = %g', '' index %d u 3:($8/$3**1.5) w l ls %d notitle",
       iu - 1, iu, U, iu - 1, iu)
@@ -233,7 +270,7 @@ local script = table.concat({
   "set xlabel 'floor speed (sine: peak U, or v_{eff}; saw-tooth: v_0)'", "set ylabel '<|{/Symbol e}|>'",
   "set yrange [0:0.6]", "set key top right font ',9'",
   "plot 'shaken_fits.dat' u ($1 == 0 ? $2 : 1/0):3 w lp pt 7 lc rgb '#3b528b' t 'sine plate, f = " .. f .. ", against U', \\",
-  "     '' u ($1 == 0 ? $15 : 1/0):3 w lp pt 6 dt 2 lc rgb '#3b528b' t 'sine plate, against v_{eff} = power / force', \\",
+  "     '' u ($1 == 0 ? $5 : 1/0):3 w lp pt 6 dt 2 lc rgb '#3b528b' t 'sine plate, against v_{eff} = power / force', \\",
   "     '' u ($1 == 1 ? $2 : 1/0):3 w lp pt 5 lc rgb '#e8590c' t 'saw-tooth floor (v_{eff} = v_0 = U)'",
   "set title 'sine plate: F(n) / n^{3/2} (points) and the fit A n^p e^{-a n} (lines)'",
   "set xlabel 'n'", "set ylabel 'F(n) / n^{3/2}'", "set yrange [*:*]", "set logscale y", "set format y '10^{%L}'",
