@@ -24,8 +24,9 @@
 -- (w >> U).  Both forms are fitted (free exponent p each) to the flux
 -- function the engine tallies, and their chi^2 per degree of freedom says
 -- which the data follow (Eggers': the dense compartment is cold).  The
--- floor's power over its force, v_eff (v0 for the saw-tooth, at most
--- U / sqrt 2 for the sine), is measured too: if the power per unit weight
+-- floor's power over its force, v_eff (v0 for the saw-tooth; for the sine
+-- at most U / sqrt 2 from the grains faster than the plate, U from the
+-- slow ones), is measured too: if the power per unit weight
 -- is what unmixes the compartments, the sine unmixes where its v_eff
 -- reaches the saw-tooth's v0*.  And a
 -- test, not a fit: each model fitted on the run started with every grain

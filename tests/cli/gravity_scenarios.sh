@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-# gravity_scenarios.sh — the three gravity scenarios run (in their smoke
+# gravity_scenarios.sh — the gravity scenarios run (in their smoke
 # mode, a few seconds each) and write what they say: data files under a
 # `#` header naming the seed and demon's version, rows as wide as the
 # column names, the gnuplot script, and the figures when gnuplot is there.
@@ -58,6 +58,18 @@ fi
 if run bidisperse; then
   for f in bidisperse_runs bidisperse_summary bidisperse_series; do check_data "$tmp/bidisperse/$f.dat"; done
   [ $have_gnuplot = 1 ] && { [ -s "$tmp/bidisperse/bidisperse.png" ] && ok || fail "no bidisperse.png"; }
+fi
+
+if run shaken; then
+  for f in shaken_fits shaken_flux; do check_data "$tmp/shaken/$f.dat"; done
+  [ $have_gnuplot = 1 ] && { [ -s "$tmp/shaken/shaken.png" ] && ok || fail "no shaken.png"; }
+  # the saw-tooth floor's speed as its force sees it is its v0, exactly
+  # (floor 1, v_eff in column 5 equal to U in column 2, to the file's 6 digits)
+  awk '!/^#/ && NF && $1 == 1 { n++; if ($5 - $2 > 1e-5 * $2 || $2 - $5 > 1e-5 * $2) bad = 1 } END { exit !(n == 2 && !bad) }' \
+    "$tmp/shaken/shaken_fits.dat" && ok || fail "shaken_fits.dat: the saw-tooth's v_eff is not its v0"
+  # the sine plate's is below its peak speed U (every hit pushes, at u <= U)
+  awk '!/^#/ && NF && $1 == 0 { n++; if (!($5 > 0 && $5 < $2)) bad = 1 } END { exit !(n == 2 && !bad) }' \
+    "$tmp/shaken/shaken_fits.dat" && ok || fail "shaken_fits.dat: the sine's v_eff is not in (0, U)"
 fi
 
 # the ring variant of the compartments
