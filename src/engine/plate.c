@@ -125,24 +125,16 @@ void dm_plate_now(const dm_sim *s, int side, double *y, double *vy) {
   plate_at(s, side, s->clock, y, vy);
 }
 
-/* The disk at local time t (true time; under drag its flight variable is
-   formed from it, except at the body's own clock, where it is the clock
-   itself, so that the search's first look and plate_hit see the same
-   numbers): its height and true vertical velocity, as body_move_to would
-   place it. */
-static void disk_at(const dm_sim *s, const body *b, double t, double *y, double *vy) {
-  if (s->drag > 0) {
-    double sv = t == drag_time_of(s, b->t) ? b->t : drag_s_of(s, t);
-    *y = b->y + b->vy * (sv - b->t);
-    *vy = b->vy * (1 - s->drag * sv);
-  } else if (s->gravity == 0) {
-    *y = b->y + b->vy * (t - b->t);
-    *vy = b->vy;
-  } else {
-    double dt = t - b->t, g = s->gravity;
-    *y = b->y + (b->vy - 0.5 * g * dt) * dt;
-    *vy = b->vy - g * dt;
-  }
+/* The disk at local time t (true time), t0 being the body's own clock in
+   true time: its height and true vertical velocity, as body_move_to would
+   place it (fly_y, in the flight variable under drag).  At t0 the flight
+   variable is the clock itself, not s(t(clock)), so that the search's
+   first look and plate_hit see the same numbers. */
+static void disk_at(const dm_sim *s, const body *b, double t0, double t, double *y, double *vy) {
+  double sv = t;                             /* the flight variable at t: t without drag */
+  if (s->drag > 0) sv = t == t0 ? b->t : drag_s_of(s, t);
+  *y = fly_y(b, sv - b->t, s->gravity);
+  *vy = s->drag > 0 ? b->vy * (1 - s->drag * sv) : fly_vy(b, sv - b->t, s->gravity);
 }
 
 /* Everything the search needs at local time t, the disk at height y with
@@ -172,9 +164,10 @@ static void gap_of(const dm_sim *s, int side, double r, double t, double y, doub
   g->tol = 16 * PLATE_EPS * (fabs(y) + L + r + Y) + 4 * PLATE_EPS * fabs(t) * (fabs(g->vq) + fabs(U));
 }
 
-static void gap_at(const dm_sim *s, const body *b, int side, double r, double t, gap_state *g) {
+static void gap_at(const dm_sim *s, const body *b, double t0, int side, double r, double t,
+                   gap_state *g) {
   double y, vy;
-  disk_at(s, b, t, &y, &vy);
+  disk_at(s, b, t0, t, &y, &vy);
   gap_of(s, side, r, t, y, vy, g);
 }
 
@@ -193,9 +186,10 @@ static inline int in_contact(const gap_state *g) {
 /* From local true time t on, when does the disk's flight first come
    down to q = reach, the top of the plate's sweep?  t itself if it is
    within it, NEVER if it never comes. */
-static double reach_time(const dm_sim *s, const body *b, int side, double reach, double t) {
+static double reach_time(const dm_sim *s, const body *b, double t0, int side, double reach,
+                         double t) {
   double y, vy;
-  disk_at(s, b, t, &y, &vy);
+  disk_at(s, b, t0, t, &y, &vy);
   double q = side == DM_BOTTOM ? y : s->height - y;
   if (q <= reach) return t;
   double g = s->gravity;
@@ -225,11 +219,11 @@ double plate_time(const dm_sim *s, const body *b, int side, double bound) {
   double r = s->half_diameter[b->species], reach = r + 2 * w->amplitude;
   double t0 = drag_time_of(s, b->t);                      /* the body's clock, true time */
   double t_end = isfinite(bound) ? drag_time_of(s, b->t + bound) : NEVER;
-  double t = reach_time(s, b, side, reach, t0);
+  double t = reach_time(s, b, t0, side, reach, t0);
   if (!(t < t_end)) return NEVER;
   gap_state g;
   for (int step = 0; step < PLATE_STEPS; step++) {
-    gap_at(s, b, side, r, t, &g);
+    gap_at(s, b, t0, side, r, t, &g);
     double d;
     if (g.h <= g.tol) {
       if (in_contact(&g)) break;                         /* now */
@@ -239,7 +233,7 @@ double plate_time(const dm_sim *s, const body *b, int side, double bound) {
       d = fmax(2 * c / (g.hv + root), nextafter(t, NEVER) - t);   /* at least one tick */
     } else if (g.q > reach + g.tol && g.vq >= 0) {       /* out of its reach, moving away */
       if (side == DM_TOP || s->gravity == 0) return NEVER;
-      double back = reach_time(s, b, side, reach, t);    /* gravity brings it down again */
+      double back = reach_time(s, b, t0, side, reach, t);   /* gravity brings it down again */
       if (!(back > t)) return NEVER;                     /* (cannot happen) */
       d = back - t;
     } else {
