@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include "demon.h"
 
 static int check_passed, check_failed;
@@ -87,6 +88,41 @@ static inline int check_same_particles(const dm_sim *a, const dm_sim *b) {
 /* Every total the same, bit for bit. */
 static inline int check_same_totals(const dm_sim *a, const dm_sim *b) {
   return memcmp(dm_totals_get(a), dm_totals_get(b), sizeof(dm_totals)) == 0;
+}
+
+/* s saved to a checkpoint of its own (NAME-PID.demon, removed after) and
+   loaded back: NULL, with the failure counted, if either step fails. */
+static inline dm_sim *check_reload(const dm_sim *s, const char *name) {
+  char path[96], err[DM_ERR_MAX] = "";
+  snprintf(path, sizeof path, "%s-%ld.demon", name, (long)getpid());
+  dm_sim *c = dm_save(s, path, err, sizeof err) == DM_OK ? dm_load(path, err, sizeof err) : NULL;
+  remove(path);
+  CHECK(c != NULL, "%s: save and load: %s", name, err);
+  return c;
+}
+
+/* The momentum the gas gave the walls so far, the sides' and the
+   separators' impulses added up into sum[2]; returns the sum of their
+   sizes, the scale of that sum's round-off. */
+static inline double check_walls_took(const dm_sim *s, double sum[2]) {
+  const dm_totals *t = dm_totals_get(s);
+  double scale = 0;
+  sum[0] = sum[1] = 0;
+  for (int k = 0; k < DM_NSIDES; k++)
+    for (int a = 0; a < 2; a++) {
+      sum[a] += t->wall_impulse[k][a];
+      scale += fabs(t->wall_impulse[k][a]);
+    }
+  for (int k = 0; k < dm_nseparators(s); k++) {
+    uint64_t faces[2], tips[2];
+    double imp[2];
+    dm_separator_stats(s, k, faces, tips, imp);
+    for (int a = 0; a < 2; a++) {
+      sum[a] += imp[a];
+      scale += fabs(imp[a]);
+    }
+  }
+  return scale;
 }
 
 /* ** Statistics helpers ***************************************************** */

@@ -196,13 +196,7 @@ static void resumed(void) {
   dm_sim *a = check_make(&u), *b = check_make(&u);
   if (!a || !b) return;
   CHECK(check_run_collisions(a, 30000) == DM_OK && check_run_collisions(b, 30000) == DM_OK, "runs");
-  char path[64];
-  snprintf(path, sizeof path, "drag-test-%ld.demon", (long)getpid());
-  char err[DM_ERR_MAX];
-  CHECK(dm_save(a, path, err, sizeof err) == DM_OK, "save: %s", err);
-  dm_sim *c = dm_load(path, err, sizeof err);
-  CHECK(c != NULL, "load: %s", err);
-  remove(path);
+  dm_sim *c = check_reload(a, "drag-test");
   if (!c) return;
   CHECK(dm_drag(c) == 0.003, "the drag is kept (%g)", dm_drag(c));
   for (int k = 0; k < 3; k++) {

@@ -216,17 +216,13 @@ static void never_below(const char *what, check_setup *u, long hits_wanted) {
   /* the momentum the gas gains is what the sides lose, less the weight's
      M g t along y (no drag in this check: it takes momentum too) */
   if (u->c.drag == 0) {
-    double px, py, wx = 0, wy = 0, scale = mass * u->c.gravity * dm_time(s);
+    double px, py, took[2], weight = mass * u->c.gravity * dm_time(s);
+    double scale = check_walls_took(s, took) + weight;
     dm_momentum(s, &px, &py);
-    for (int k = 0; k < DM_NSIDES; k++) {
-      wx += t->wall_impulse[k][0];
-      wy += t->wall_impulse[k][1];
-      scale += fabs(t->wall_impulse[k][0]) + fabs(t->wall_impulse[k][1]);
-    }
-    double gy = py - py0 + wy + mass * u->c.gravity * dm_time(s);
-    CHECK(fabs(px - px0 + wx) < 1e-12 * scale && fabs(gy) < 1e-12 * scale,
-          "%s: the gas gains the momentum the sides lose (%.3g, %.3g of %.3g)", what, px - px0 + wx, gy,
-          scale);
+    double gy = py - py0 + took[1] + weight;
+    CHECK(fabs(px - px0 + took[0]) < 1e-12 * scale && fabs(gy) < 1e-12 * scale,
+          "%s: the gas gains the momentum the sides lose (%.3g, %.3g of %.3g)", what, px - px0 + took[0],
+          gy, scale);
   }
   dm_free(s);
 }
@@ -331,12 +327,7 @@ static void restarts(int drag) {
   if (!a || !b) return;
   CHECK(check_run_collisions(a, 30000) == DM_OK, "straight run");
   CHECK(check_run_collisions(b, 11111) == DM_OK, "first part");
-  char path[64], err[DM_ERR_MAX];
-  snprintf(path, sizeof path, "plate-test-%ld.demon", (long)getpid());
-  CHECK(dm_save(b, path, err, sizeof err) == DM_OK, "save: %s", err);
-  dm_sim *c = dm_load(path, err, sizeof err);
-  remove(path);
-  CHECK(c != NULL, "load: %s", err);
+  dm_sim *c = check_reload(b, "plate-test");
   if (c) {
     for (int k = 0; k < 7; k++) CHECK(check_run_collisions(c, 18889 / 7 + (k < 18889 % 7)) == DM_OK, "chunk");
     CHECK(dm_totals_get(c)->collisions == dm_totals_get(a)->collisions, "same collisions");

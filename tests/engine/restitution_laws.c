@@ -259,18 +259,10 @@ static void checkpoint(void) {
   const dm_totals *t = dm_totals_get(a);
   double books = fabs(E0 + t->energy_in - dm_kinetic_energy(a) - t->energy_lost);
   CHECK(books <= 1e-12 * (E0 + t->energy_in), "energy books with laws: off by %.3g", books);
-  char path[] = "/tmp/demon_laws_XXXXXX";
-  int fd = mkstemp(path);
-  CHECK(fd >= 0, "temporary file");
-  if (fd < 0) return;
-  close(fd);
+  dm_sim *b = check_reload(a, "laws-test");
   char err[DM_ERR_MAX];
-  CHECK(dm_save(a, path, err, sizeof err) == DM_OK, "save: %s", err);
-  dm_sim *b = dm_load(path, err, sizeof err);
-  CHECK(b != NULL, "load: %s", err);
   dm_sim *c = dm_copy(a, err, sizeof err);
   CHECK(c != NULL, "copy: %s", err);
-  remove(path);
   if (!b || !c) return;
   int same = 1;
   for (int i = 0; i < 2; i++)

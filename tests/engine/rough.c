@@ -201,24 +201,11 @@ static void rough_box_books(void) {
   /* and the momentum: what the gas gained, the sides lost, along the
      normals and (the rubbing) along the sides; round-off of the sum of
      |impulses| */
-  double px, py, wx = 0, wy = 0, scale = 0;
+  double px, py, took[2], scale = check_walls_took(s, took);
   dm_momentum(s, &px, &py);
-  for (int k = 0; k < DM_NSIDES; k++) {
-    wx += t->wall_impulse[k][0];
-    wy += t->wall_impulse[k][1];
-    scale += fabs(t->wall_impulse[k][0]) + fabs(t->wall_impulse[k][1]);
-  }
-  for (int k = 0; k < dm_nseparators(s); k++) {   /* and the separator */
-    uint64_t faces[2], tips[2];
-    double imp[2];
-    dm_separator_stats(s, k, faces, tips, imp);
-    wx += imp[0];
-    wy += imp[1];
-    scale += fabs(imp[0]) + fabs(imp[1]);
-  }
-  CHECK(fabs(px - px0 + wx) < 1e-12 * scale && fabs(py - py0 + wy) < 1e-12 * scale,
-        "rough box: the gas gains the momentum the sides and the separator lose (%.3g, %.3g of %.3g)", px - px0 + wx,
-        py - py0 + wy, scale);
+  CHECK(fabs(px - px0 + took[0]) < 1e-12 * scale && fabs(py - py0 + took[1]) < 1e-12 * scale,
+        "rough box: the gas gains the momentum the sides and the separator lose (%.3g, %.3g of %.3g)",
+        px - px0 + took[0], py - py0 + took[1], scale);
   CHECK(dm_overlaps(s) == 0, "rough box: no overlap");
   printf("rough box: in %.4g, lost %.4g, books %.2e\n", t->energy_in, t->energy_lost,
          fabs(gap) / (e0 + t->energy_in + t->energy_lost));
@@ -316,12 +303,7 @@ static void resumed(void) {
   dm_sim *a = check_make(&u);
   if (!a) return;
   CHECK(check_run_collisions(a, 20000) == DM_OK, "run");
-  char path[64], err[DM_ERR_MAX];
-  snprintf(path, sizeof path, "rough-test-%ld.demon", (long)getpid());
-  CHECK(dm_save(a, path, err, sizeof err) == DM_OK, "save: %s", err);
-  dm_sim *c = dm_load(path, err, sizeof err);
-  remove(path);
-  CHECK(c != NULL, "load: %s", err);
+  dm_sim *c = check_reload(a, "rough-test");
   if (!c) return;
   CHECK(dm_roughness(c, 0, 0) == 0.4 && dm_inertia(c, 0) == 0.4, "roughness and inertia kept");
   CHECK(check_run_collisions(a, 20000) == DM_OK && check_run_collisions(c, 20000) == DM_OK, "runs on");
