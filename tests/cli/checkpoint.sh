@@ -191,17 +191,20 @@ state()
 assert(s:run { collisions = 2000 }.collisions == 2000 and s:overlaps() == 0)
 state()
 EOF2
-"$demon" golden2.lua "$data/checkpoint-format2.demon" >golden2.txt 2>golden2.err &&
-  cmp -s golden2.txt "$data/checkpoint-format2.state" && ok ||
-  fail "the format-2 checkpoint of tests/data does not load to its state: $(cat golden2.err)"
+# golden NAME WHAT: tests/data/checkpoint-NAME.demon loaded and run on by
+# golden2.lua prints exactly its .state (a build of its day's output).
+golden() {
+  "$demon" golden2.lua "$data/checkpoint-$1.demon" >"golden-$1.txt" 2>"golden-$1.err" &&
+    cmp -s "golden-$1.txt" "$data/checkpoint-$1.state" && ok ||
+    fail "$2: $(cat "golden-$1.err")"
+}
+golden format2 "the format-2 checkpoint of tests/data does not load to its state"
 
 # And format 3 (before the joint flux tallies and the shares per
 # compartment and species), written by demon 0.1.0 with two species, flux
 # on, a separator, saw-tooth floor and ceiling and gravity: it loads with
 # its shares counted afresh from its particles and runs on as it did.
-"$demon" golden2.lua "$data/checkpoint-format3.demon" >golden3.txt 2>golden3.err &&
-  cmp -s golden3.txt "$data/checkpoint-format3.state" && ok ||
-  fail "the format-3 checkpoint of tests/data does not load to its state: $(cat golden3.err)"
+golden format3 "the format-3 checkpoint of tests/data does not load to its state"
 
 # And format 4 (before the plates' friction, the spins and the
 # restitution laws: no drag, no clock of its own, no energy_drag, smooth
@@ -209,23 +212,17 @@ EOF2
 # species, flux on, a separator, saw-tooth floor and ceiling and gravity;
 # its .state is that build's golden2.lua output: the file loads, and runs
 # 2000 collisions on, exactly as it did there.
-"$demon" golden2.lua "$data/checkpoint-format4.demon" >golden4.txt 2>golden4.err &&
-  cmp -s golden4.txt "$data/checkpoint-format4.state" && ok ||
-  fail "the format-4 checkpoint of tests/data does not load to its state: $(cat golden4.err)"
+golden format4 "the format-4 checkpoint of tests/data does not load to its state"
 # A second one, from main 22ac06d, with two species, a matrix of alpha and
 # tc, saw-tooth floor and ceiling: every pair loads as the constant law of
 # its alpha, and the run goes on as it did.
-"$demon" golden2.lua "$data/checkpoint-format4-alpha.demon" >golden4a.txt 2>golden4a.err &&
-  cmp -s golden4a.txt "$data/checkpoint-format4-alpha.state" && ok ||
-  fail "the format-4 checkpoint with a matrix of alpha does not load to its state: $(cat golden4a.err)"
+golden format4-alpha "the format-4 checkpoint with a matrix of alpha does not load to its state"
 # And format 5 (before the vibrating plates), written by main 64228df with
 # two species, drag, a matrix of roughness (smooth sides: the rough
 # sides' tangential impulse had the wrong sign there), a viscoelastic
 # and a threshold law, flux on and a separator: it loads with still plates
 # and runs 2000 collisions on exactly as it did there.
-"$demon" golden2.lua "$data/checkpoint-format5.demon" >golden5.txt 2>golden5.err &&
-  cmp -s golden5.txt "$data/checkpoint-format5.state" && ok ||
-  fail "the format-5 checkpoint of tests/data does not load to its state: $(cat golden5.err)"
+golden format5 "the format-5 checkpoint of tests/data does not load to its state"
 
 # ** 3. The same through resume ***********************************************
 
