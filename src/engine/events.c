@@ -41,6 +41,7 @@ static inline void cells_add(cell_set *c, const cellgrid *g, int cx, int cy, int
   c->sx[c->n] = sx;
   c->sy[c->n] = sy;
   c->n++;
+  c->shifted |= sx != 0 || sy != 0;
 }
 
 /* Is cell (cx, cy) away from the sides of the box (no neighbour wraps)? */
@@ -52,14 +53,11 @@ static inline int interior(const cellgrid *g, int cx, int cy) {
    the sides of the box they are a plain 3 x 3 block with no shifts. */
 static void neighbourhood(const cellgrid *g, int cx, int cy, cell_set *cs) {
   cs->n = 0;
+  cs->shifted = 0;
   if (interior(g, cx, cy)) {
     int nx = g->nx, centre = cy * nx + cx;
     for (int dy = -1; dy <= 1; dy++)
-      for (int dx = -1; dx <= 1; dx++) {
-        cs->cell[cs->n] = centre + dy * nx + dx;
-        cs->sx[cs->n] = cs->sy[cs->n] = 0;
-        cs->n++;
-      }
+      for (int dx = -1; dx <= 1; dx++) cs->cell[cs->n++] = centre + dy * nx + dx;
     return;
   }
   for (int dy = -1; dy <= 1; dy++)
@@ -71,6 +69,12 @@ static void neighbourhood(const cellgrid *g, int cx, int cy, cell_set *cs) {
    further the way it went. */
 static void new_neighbours(const cellgrid *g, int cx, int cy, int ddx, int ddy, cell_set *cs) {
   cs->n = 0;
+  cs->shifted = 0;
+  if (interior(g, cx, cy)) {
+    int nx = g->nx, far = (cy + ddy) * nx + cx + ddx, step = ddx ? nx : 1;
+    for (int k = -1; k <= 1; k++) cs->cell[cs->n++] = far + k * step;
+    return;
+  }
   for (int k = -1; k <= 1; k++) {
     if (ddx) cells_add(cs, g, cx, cy, ddx, k);
     else cells_add(cs, g, cx, cy, k, ddy);
@@ -103,7 +107,8 @@ static int found_blocked(const dm_sim *s, const probe *pr, const cell_set *cs) {
   int cell = plan_cell(&s->cells, &s->p[pr->best]);
   for (int k = 0; k < cs->n; k++)
     if (cs->cell[k] == cell)
-      return ev_blocked(s, &s->b[pr->self], &s->b[pr->best], cs->sx[k], cs->sy[k], pr->bound);
+      return ev_blocked(s, &s->b[pr->self], &s->b[pr->best], cell_set_sx(cs, k),
+                        cell_set_sy(cs, k), pr->bound);
   return 0;
 }
 

@@ -129,6 +129,22 @@ static inline void take(const dm_sim *s, probe *pr, const chunk *c, unsigned mas
   }
 }
 
+/* Every chunk of a set of cells tested by KERNEL(chunk, pr, sx, sy, ...):
+   with no shift to subtract where none of the cells is shifted (the
+   constant zeros then vanish from the arithmetic: x - 0 is x exactly). */
+#define EACH_CHUNK(g, cs, KERNEL, ...)                                                      \
+  do {                                                                                      \
+    if (!(cs)->shifted) {                                                                   \
+      for (int k = 0; k < (cs)->n; k++)                                                     \
+        for (int32_t h = (cs)->cell[k]; h >= 0; h = (g)->chunks[h].next)                    \
+          KERNEL(&(g)->chunks[h], pr, 0.0, 0.0, __VA_ARGS__);                               \
+    } else {                                                                                \
+      for (int k = 0; k < (cs)->n; k++)                                                     \
+        for (int32_t h = (cs)->cell[k]; h >= 0; h = (g)->chunks[h].next)                    \
+          KERNEL(&(g)->chunks[h], pr, (cs)->sx[k], (cs)->sy[k], __VA_ARGS__);               \
+    }                                                                                       \
+  } while (0)
+
 /* The search over a set of cells, chunk by chunk, written once for every
    path: KERNEL is the path's chunk test. */
 #define SEARCH_LOOP(ATTR, NAME, KERNEL, FALLING)                                            \
@@ -138,8 +154,9 @@ static inline void take(const dm_sim *s, probe *pr, const chunk *c, unsigned mas
       for (int32_t h = cs->cell[k]; h >= 0; h = g->chunks[h].next) {                        \
         double dt[LANES];                                                                   \
         const chunk *c = &g->chunks[h];                                                     \
-        unsigned mask = KERNEL(c, pr, cs->sx[k], cs->sy[k], dt, FALLING);                   \
-        if (mask) take(s, pr, c, mask, dt, cs->sx[k], cs->sy[k]);                           \
+        double sx = cell_set_sx(cs, k), sy = cell_set_sy(cs, k);                            \
+        unsigned mask = KERNEL(c, pr, sx, sy, dt, FALLING);                                 \
+        if (mask) take(s, pr, c, mask, dt, sx, sy);                                         \
       }                                                                                     \
   }
 
@@ -189,9 +206,7 @@ static inline void chunk_least_scalar(const chunk *c, const probe *pr, double sx
     const cellgrid *g = &s->cells;                                                          \
     double bt[LANES], bid[LANES];                                                           \
     for (int l = 0; l < LANES; l++) bt[l] = pr->bound, bid[l] = pr->best;                   \
-    for (int k = 0; k < cs->n; k++)                                                         \
-      for (int32_t h = cs->cell[k]; h >= 0; h = g->chunks[h].next)                          \
-        chunk_least_scalar(&g->chunks[h], pr, cs->sx[k], cs->sy[k], bt, bid, FALLING);      \
+    EACH_CHUNK(g, cs, chunk_least_scalar, bt, bid, FALLING);                                \
     take_least(pr, bt, bid);                                                                \
   }
 
@@ -325,9 +340,7 @@ AVX2 static ALWAYS_INLINE void least_reduce(probe *pr, least m) {
   ATTR static void NAME(const dm_sim *s, probe *pr, const cell_set *cs) {                  \
     const cellgrid *g = &s->cells;                                                          \
     least m = {_mm256_set1_pd(pr->bound), _mm256_set1_pd(pr->best)};                       \
-    for (int k = 0; k < cs->n; k++)                                                         \
-      for (int32_t h = cs->cell[k]; h >= 0; h = g->chunks[h].next)                          \
-        KERNEL(&g->chunks[h], pr, cs->sx[k], cs->sy[k], &m, FALLING);                       \
+    EACH_CHUNK(g, cs, KERNEL, &m, FALLING);                                                 \
     least_reduce(pr, m);                                                                    \
   }
 
@@ -404,9 +417,7 @@ SSE2 static ALWAYS_INLINE void least_reduce_sse2(probe *pr, least_halves m) {
     least_halves m;                                                                         \
     m.t[0] = m.t[1] = _mm_set1_pd(pr->bound);                                               \
     m.id[0] = m.id[1] = _mm_set1_pd(pr->best);                                              \
-    for (int k = 0; k < cs->n; k++)                                                         \
-      for (int32_t h = cs->cell[k]; h >= 0; h = g->chunks[h].next)                          \
-        chunk_least_sse2(&g->chunks[h], pr, cs->sx[k], cs->sy[k], &m, FALLING);             \
+    EACH_CHUNK(g, cs, chunk_least_sse2, &m, FALLING);                                       \
     least_reduce_sse2(pr, m);                                                               \
   }
 

@@ -173,11 +173,16 @@ typedef struct {
    its own version, all with the same arithmetic in the same order, so
    that every path gives the same times to the last bit. */
 /* The cells a search visits, each with the shift that brings its
-   particles next to the prober across a periodic side. */
+   particles next to the prober across a periodic side.  Away from the
+   sides no cell is shifted (shifted = 0): the shifts are then not written,
+   and the searches take a loop of their own with no shift to subtract. */
 typedef struct {
   int n, cell[9];
+  int shifted;
   double sx[9], sy[9];
 } cell_set;
+static inline double cell_set_sx(const cell_set *cs, int k) { return cs->shifted ? cs->sx[k] : 0; }
+static inline double cell_set_sy(const cell_set *cs, int k) { return cs->shifted ? cs->sy[k] : 0; }
 
 /* A search over a set of cells, each chunk's lanes tested at once.  The
    _least searches compute every lane's time and keep a running minimum
