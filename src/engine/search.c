@@ -130,18 +130,29 @@ static inline void take(const dm_sim *s, probe *pr, const chunk *c, unsigned mas
 }
 
 /* Every chunk of a set of cells tested by KERNEL(chunk, pr, sx, sy, ...):
-   with no shift to subtract where none of the cells is shifted (the
-   constant zeros then vanish from the arithmetic: x - 0 is x exactly). */
+   each cell's home first (there always is one), then the chunks linked
+   after it; with no shift to subtract where none of the cells is shifted
+   (the constant zeros then vanish from the arithmetic: x - 0 is x
+   exactly). */
 #define EACH_CHUNK(g, cs, KERNEL, ...)                                                      \
   do {                                                                                      \
+    const chunk *pool_ = (g)->chunks;                                                       \
     if (!(cs)->shifted) {                                                                   \
-      for (int k = 0; k < (cs)->n; k++)                                                     \
-        for (int32_t h = (cs)->cell[k]; h >= 0; h = (g)->chunks[h].next)                    \
-          KERNEL(&(g)->chunks[h], pr, 0.0, 0.0, __VA_ARGS__);                               \
+      for (int k = 0; k < (cs)->n; k++) {                                                   \
+        int32_t h = (cs)->cell[k];                                                          \
+        do {                                                                                \
+          KERNEL(&pool_[h], pr, 0.0, 0.0, __VA_ARGS__);                                     \
+          h = pool_[h].next;                                                                \
+        } while (h >= 0);                                                                   \
+      }                                                                                     \
     } else {                                                                                \
-      for (int k = 0; k < (cs)->n; k++)                                                     \
-        for (int32_t h = (cs)->cell[k]; h >= 0; h = (g)->chunks[h].next)                    \
-          KERNEL(&(g)->chunks[h], pr, (cs)->sx[k], (cs)->sy[k], __VA_ARGS__);               \
+      for (int k = 0; k < (cs)->n; k++) {                                                   \
+        int32_t h = (cs)->cell[k];                                                          \
+        do {                                                                                \
+          KERNEL(&pool_[h], pr, (cs)->sx[k], (cs)->sy[k], __VA_ARGS__);                     \
+          h = pool_[h].next;                                                                \
+        } while (h >= 0);                                                                   \
+      }                                                                                     \
     }                                                                                       \
   } while (0)
 
