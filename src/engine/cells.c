@@ -488,7 +488,7 @@ int cell_room(dm_sim *s, int cx, int cy) {
 void cell_move(dm_sim *s, int32_t i, int cx, int cy) {
   cellgrid *g = &s->cells;
   int32_t slot = s->b[i].slot;
-  double r = g->chunks[slot / LANES].r[slot % LANES];
+  double r = g->chunks[slot_chunk(slot)].r[slot_lane(slot)];
   cell_unlink(s, i);
   (void)link_first(s, i, cx, cy, r);       /* room was made: no failure */
 }
@@ -500,8 +500,8 @@ void cell_unlink(dm_sim *s, int32_t i) {
   cellgrid *g = &s->cells;
   int cell = plan_cell(g, &s->p[i]);
   int32_t h = open_chunk(g, cell), slot = s->b[i].slot;
-  chunk *open = &g->chunks[h], *c = &g->chunks[slot / LANES];
-  int last = open->n - 1, l = slot % LANES;
+  chunk *open = &g->chunks[h], *c = &g->chunks[slot_chunk(slot)];
+  int last = open->n - 1, l = slot_lane(slot);
   if (open != c || l != last) {
     int32_t j = open->id[last];
     c->x[l] = open->x[last];
@@ -527,7 +527,7 @@ void cell_sync_all(dm_sim *s) {
   for (long i = 0; i < s->n; i++) {
     const body *b = &s->b[i];
     cell_sync(s, (int32_t)i);
-    s->cells.chunks[b->slot / LANES].r[b->slot % LANES] = s->half_diameter[b->species];
+    s->cells.chunks[slot_chunk(b->slot)].r[slot_lane(b->slot)] = s->half_diameter[b->species];
   }
 }
 

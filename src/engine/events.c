@@ -46,7 +46,7 @@ static inline void cells_add(cell_set *c, const cellgrid *g, int cx, int cy, int
 
 /* Is cell (cx, cy) away from the sides of the box (no neighbour wraps)? */
 static inline int interior(const cellgrid *g, int cx, int cy) {
-  return cx > 0 && cx < g->nx - 1 && cy > 0 && cy < g->ny - 1;
+  return (unsigned)(cx - 1) < (unsigned)(g->nx - 2) && (unsigned)(cy - 1) < (unsigned)(g->ny - 2);
 }
 
 /* The nine cells around (cx, cy), itself included, row by row.  Away from
@@ -90,8 +90,8 @@ static void new_neighbours(const cellgrid *g, int cx, int cy, int ddx, int ddy, 
 static inline probe probe_start(const dm_sim *s, int32_t i) {
   const body *bi = &s->b[i];
   const plan *pi = &s->p[i];
-  const chunk *c = &s->cells.chunks[bi->slot / LANES];
-  int l = bi->slot % LANES;
+  const chunk *c = &s->cells.chunks[slot_chunk(bi->slot)];
+  int l = slot_lane(bi->slot);
   double t0 = bi->t, g = s->gravity, half_gt = 0.5 * g * t0, gt = g * t0;
   double ay = g == 0 ? c->y[l] + c->vy[l] * t0 : c->y[l] + (c->vy[l] - half_gt) * t0;
   double avy = g == 0 ? c->vy[l] : c->vy[l] - gt;

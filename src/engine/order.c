@@ -54,7 +54,7 @@ static int ascending(const void *a, const void *b) {
 static void rename_references(dm_sim *s, const int32_t *new_of) {
   for (long i = 0; i < s->n; i++) {
     const body *b = &s->b[i];
-    s->cells.chunks[b->slot / LANES].id[b->slot % LANES] = new_of[i];
+    s->cells.chunks[slot_chunk(b->slot)].id[slot_lane(b->slot)] = new_of[i];
     if (s->p[i].partner >= 0) s->p[i].partner = new_of[s->p[i].partner];
   }
 }

@@ -289,6 +289,14 @@ AVX2 static ALWAYS_INLINE unsigned chunk_avx2(const chunk *c, const probe *pr, d
 SEARCH_LOOP(AVX2, flat_avx2, chunk_avx2, 0)
 SEARCH_LOOP(AVX2, falling_avx2, chunk_avx2, 1)
 
+/* Touching.  A pair touching or overlapping by round-off (cc <= 0) meets at once,
+   dt = 0 (lane_meets).  Where the lane meets (rv < 0, disc >= 0) the
+   divisor sqrt(disc) - rv is at least -rv > 0, so the quotient has the
+   sign of cc: max(quotient, +0) is the quotient where cc > 0 and +0
+   where cc <= 0 (x86's max gives its second operand for -0 and +0), the
+   same number as lane_meets in one instruction.  Where the lane does not
+   meet the quotient may be anything, NaN included; the mask discards it. */
+
 /* The dense gas's running minimum (above), four lanes at once: the lanes'
    best times and numbers in two registers, the numbers as doubles (exact
    below 2^53) so that one comparison orders them. */
@@ -303,7 +311,7 @@ AVX2 static ALWAYS_INLINE void chunk_least_avx2(const chunk *c, const probe *pr,
   __m256d meets = _mm256_and_pd(_mm256_cmp_pd(w.rv, zero, _CMP_LT_OQ),
                                 _mm256_cmp_pd(w.disc, zero, _CMP_GE_OQ));
   __m256d root = _mm256_div_pd(w.cc, _mm256_sub_pd(_mm256_sqrt_pd(w.disc), w.rv));
-  root = _mm256_blendv_pd(root, zero, _mm256_cmp_pd(w.cc, zero, _CMP_LE_OQ));   /* touching */
+  root = _mm256_max_pd(root, zero);                /* touching (above) */
   __m256d t = _mm256_blendv_pd(_mm256_set1_pd(NAN), root, meets);
   __m256d id = _mm256_cvtepi32_pd(_mm_load_si128((const __m128i *)c->id));
   __m256d better = _mm256_or_pd(
@@ -320,7 +328,7 @@ AVX512 static ALWAYS_INLINE void chunk_least_avx512(const chunk *c, const probe 
   __mmask8 meets = _mm256_cmp_pd_mask(w.rv, zero, _CMP_LT_OQ) &
                    _mm256_cmp_pd_mask(w.disc, zero, _CMP_GE_OQ);
   __m256d root = _mm256_div_pd(w.cc, _mm256_sub_pd(_mm256_sqrt_pd(w.disc), w.rv));
-  root = _mm256_mask_mov_pd(root, _mm256_cmp_pd_mask(w.cc, zero, _CMP_LE_OQ), zero);
+  root = _mm256_max_pd(root, zero);                /* touching (above) */
   __m256d id = _mm256_cvtepi32_pd(_mm_load_si128((const __m128i *)c->id));
   __mmask8 better = meets & (_mm256_cmp_pd_mask(root, m->t, _CMP_LT_OQ) |
                              (_mm256_cmp_pd_mask(root, m->t, _CMP_EQ_OQ) &
@@ -399,7 +407,7 @@ SSE2 static ALWAYS_INLINE void chunk_least_sse2(const chunk *c, const probe *pr,
     __m128d disc = _mm_sub_pd(_mm_mul_pd(rv, rv), _mm_mul_pd(v2, cc));
     __m128d meets = _mm_and_pd(_mm_cmplt_pd(rv, zero), _mm_cmpge_pd(disc, zero));
     __m128d root = _mm_div_pd(cc, _mm_sub_pd(_mm_sqrt_pd(disc), rv));
-    root = pick_sse2(_mm_cmple_pd(cc, zero), zero, root);                  /* touching */
+    root = _mm_max_pd(root, zero);                 /* touching (above) */
     __m128d t = pick_sse2(meets, root, _mm_set1_pd(NAN));
     __m128d id = _mm_cvtepi32_pd(_mm_loadl_epi64((const __m128i *)(c->id + 2 * h)));
     __m128d better = _mm_or_pd(_mm_cmplt_pd(t, m->t[h]),

@@ -116,6 +116,11 @@ typedef struct {
   int32_t n;                     /* lanes in use */
 } __attribute__((aligned(32))) chunk;
 
+/* A filed particle's slot (body.slot, never negative) as its chunk and
+   its lane, in unsigned arithmetic: a shift and a mask. */
+static inline int32_t slot_chunk(int32_t slot) { return (int32_t)((uint32_t)slot / LANES); }
+static inline int slot_lane(int32_t slot) { return (int)((uint32_t)slot % LANES); }
+
 typedef struct {
   int nx, ny;           /* cells per side */
   double wx, wy;        /* cell size */
@@ -553,8 +558,8 @@ void cell_sync_all(dm_sim *s);
 long cell_count(const cellgrid *g, int cell);
 static inline void cell_sync(dm_sim *s, int32_t i) {
   const body *b = &s->b[i];
-  chunk *c = &s->cells.chunks[b->slot / LANES];
-  int l = b->slot % LANES;
+  chunk *c = &s->cells.chunks[slot_chunk(b->slot)];
+  int l = slot_lane(b->slot);
   double t = b->t, g = s->gravity;
   c->x[l] = b->x - b->vx * t;                    /* the flight back to local time 0 */
   c->y[l] = b->y - (b->vy + 0.5 * g * t) * t;

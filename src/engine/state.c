@@ -691,7 +691,7 @@ static const char *check_state(dm_sim *s) {
     const body *b = &s->b[i];
     const plan *p = &s->p[i];
     if (b->species >= s->nspecies || b->slot < 0 || b->slot >= s->cells.ncap * LANES ||
-        s->cells.chunks[b->slot / LANES].id[b->slot % LANES] != i)
+        s->cells.chunks[slot_chunk(b->slot)].id[slot_lane(b->slot)] != i)
       return "a particle is invalid";
     if (p->cx >= s->cells.nx || p->cy >= s->cells.ny || p->partner < -1 || p->partner >= s->n ||
         p->wall < WALL_NONE || p->wall >= geo_nwalls(s) || p->cross < 0 || p->cross > CROSS_GATE)
