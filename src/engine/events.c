@@ -52,14 +52,16 @@ static inline int interior(const cellgrid *g, int cx, int cy) {
 /* The nine cells around (cx, cy), itself included, row by row.  Away from
    the sides of the box they are a plain 3 x 3 block with no shifts. */
 static void neighbourhood(const cellgrid *g, int cx, int cy, cell_set *cs) {
-  cs->n = 0;
   cs->shifted = 0;
   if (interior(g, cx, cy)) {
-    int nx = g->nx, centre = cy * nx + cx;
-    for (int dy = -1; dy <= 1; dy++)
-      for (int dx = -1; dx <= 1; dx++) cs->cell[cs->n++] = centre + dy * nx + dx;
+    cs->form = CELLS_BLOCK;
+    cs->n = 9;
+    cs->cell[0] = (cy - 1) * g->nx + cx - 1;
+    cs->stride = g->nx;
     return;
   }
+  cs->form = CELLS_LISTED;
+  cs->n = 0;
   for (int dy = -1; dy <= 1; dy++)
     for (int dx = -1; dx <= 1; dx++) cells_add(cs, g, cx, cy, dx, dy);
 }
@@ -68,13 +70,17 @@ static void neighbourhood(const cellgrid *g, int cx, int cy, cell_set *cs) {
    cell into (cx, cy) one step along (ddx, ddy): the row or column one step
    further the way it went. */
 static void new_neighbours(const cellgrid *g, int cx, int cy, int ddx, int ddy, cell_set *cs) {
-  cs->n = 0;
   cs->shifted = 0;
   if (interior(g, cx, cy)) {
-    int nx = g->nx, far = (cy + ddy) * nx + cx + ddx, step = ddx ? nx : 1;
-    for (int k = -1; k <= 1; k++) cs->cell[cs->n++] = far + k * step;
+    int nx = g->nx, far = (cy + ddy) * nx + cx + ddx;
+    cs->form = CELLS_LINE;
+    cs->n = 3;
+    cs->stride = ddx ? nx : 1;
+    cs->cell[0] = far - cs->stride;
     return;
   }
+  cs->form = CELLS_LISTED;
+  cs->n = 0;
   for (int k = -1; k <= 1; k++) {
     if (ddx) cells_add(cs, g, cx, cy, ddx, k);
     else cells_add(cs, g, cx, cy, k, ddy);
@@ -106,7 +112,7 @@ static inline probe probe_start(const dm_sim *s, int32_t i) {
 static int found_blocked(const dm_sim *s, const probe *pr, const cell_set *cs) {
   int cell = plan_cell(&s->cells, &s->p[pr->best]);
   for (int k = 0; k < cs->n; k++)
-    if (cs->cell[k] == cell)
+    if (cell_set_cell(cs, k) == cell)
       return ev_blocked(s, &s->b[pr->self], &s->b[pr->best], cell_set_sx(cs, k),
                         cell_set_sy(cs, k), pr->bound);
   return 0;

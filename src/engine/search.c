@@ -131,28 +131,36 @@ static inline void take(const dm_sim *s, probe *pr, const chunk *c, unsigned mas
 
 /* Every chunk of a set of cells tested by KERNEL(chunk, pr, sx, sy, ...):
    each cell's home first (there always is one), then the chunks linked
-   after it; with no shift to subtract where none of the cells is shifted
-   (the constant zeros then vanish from the arithmetic: x - 0 is x
-   exactly). */
+   after it.  The regular sets away from the sides are walked by loops of
+   fixed length, with no shift to subtract (the constant zeros vanish
+   from the arithmetic: x - 0 is x exactly); a listed set with shifts
+   subtracts each cell's. */
+#define CELL_CHUNKS(pool, first, SX, SY, KERNEL, ...)                                       \
+  do {                                                                                      \
+    int32_t h_ = (first);                                                                   \
+    do {                                                                                    \
+      KERNEL(&(pool)[h_], pr, SX, SY, __VA_ARGS__);                                         \
+      h_ = (pool)[h_].next;                                                                 \
+    } while (h_ >= 0);                                                                      \
+  } while (0)
+
 #define EACH_CHUNK(g, cs, KERNEL, ...)                                                      \
   do {                                                                                      \
     const chunk *pool_ = (g)->chunks;                                                       \
-    if (!(cs)->shifted) {                                                                   \
-      for (int k = 0; k < (cs)->n; k++) {                                                   \
-        int32_t h = (cs)->cell[k];                                                          \
-        do {                                                                                \
-          KERNEL(&pool_[h], pr, 0.0, 0.0, __VA_ARGS__);                                     \
-          h = pool_[h].next;                                                                \
-        } while (h >= 0);                                                                   \
-      }                                                                                     \
+    if ((cs)->form == CELLS_BLOCK) {                                                        \
+      for (int r = 0; r < 3; r++)                                                           \
+        for (int c = 0; c < 3; c++)                                                         \
+          CELL_CHUNKS(pool_, (cs)->cell[0] + r * (cs)->stride + c, 0.0, 0.0, KERNEL,        \
+                      __VA_ARGS__);                                                         \
+    } else if ((cs)->form == CELLS_LINE) {                                                  \
+      for (int r = 0; r < 3; r++)                                                           \
+        CELL_CHUNKS(pool_, (cs)->cell[0] + r * (cs)->stride, 0.0, 0.0, KERNEL, __VA_ARGS__);\
+    } else if (!(cs)->shifted) {                                                            \
+      for (int k = 0; k < (cs)->n; k++)                                                     \
+        CELL_CHUNKS(pool_, (cs)->cell[k], 0.0, 0.0, KERNEL, __VA_ARGS__);                   \
     } else {                                                                                \
-      for (int k = 0; k < (cs)->n; k++) {                                                   \
-        int32_t h = (cs)->cell[k];                                                          \
-        do {                                                                                \
-          KERNEL(&pool_[h], pr, (cs)->sx[k], (cs)->sy[k], __VA_ARGS__);                     \
-          h = pool_[h].next;                                                                \
-        } while (h >= 0);                                                                   \
-      }                                                                                     \
+      for (int k = 0; k < (cs)->n; k++)                                                     \
+        CELL_CHUNKS(pool_, (cs)->cell[k], (cs)->sx[k], (cs)->sy[k], KERNEL, __VA_ARGS__);   \
     }                                                                                       \
   } while (0)
 
@@ -162,7 +170,7 @@ static inline void take(const dm_sim *s, probe *pr, const chunk *c, unsigned mas
   ATTR static void NAME(const dm_sim *s, probe *pr, const cell_set *cs) {                  \
     const cellgrid *g = &s->cells;                                                          \
     for (int k = 0; k < cs->n; k++)                                                         \
-      for (int32_t h = cs->cell[k]; h >= 0; h = g->chunks[h].next) {                        \
+      for (int32_t h = cell_set_cell(cs, k); h >= 0; h = g->chunks[h].next) {               \
         double dt[LANES];                                                                   \
         const chunk *c = &g->chunks[h];                                                     \
         double sx = cell_set_sx(cs, k), sy = cell_set_sy(cs, k);                            \

@@ -179,13 +179,26 @@ typedef struct {
    that every path gives the same times to the last bit. */
 /* The cells a search visits, each with the shift that brings its
    particles next to the prober across a periodic side.  Away from the
-   sides no cell is shifted (shifted = 0): the shifts are then not written,
-   and the searches take a loop of their own with no shift to subtract. */
+   sides no cell is shifted and the cells are a regular pattern of the
+   grid, which the searches walk with loops of fixed length and nothing to
+   subtract: the 3 x 3 block of rows `stride` (nx) apart from cell[0], its
+   lower left (CELLS_BLOCK), or a line of three from cell[0], `stride` (1
+   or nx) apart (CELLS_LINE); only a set near a side lists its cells, and
+   its shifts if any (CELLS_LISTED; shifted = 0 when all are zero). */
+enum { CELLS_LISTED, CELLS_BLOCK, CELLS_LINE };
 typedef struct {
-  int n, cell[9];
+  int form, n, cell[9];
+  int stride;
   int shifted;
   double sx[9], sy[9];
 } cell_set;
+static inline int cell_set_cell(const cell_set *cs, int k) {
+  switch (cs->form) {
+  case CELLS_BLOCK: return cs->cell[0] + k / 3 * cs->stride + k % 3;
+  case CELLS_LINE: return cs->cell[0] + k * cs->stride;
+  default: return cs->cell[k];
+  }
+}
 static inline double cell_set_sx(const cell_set *cs, int k) { return cs->shifted ? cs->sx[k] : 0; }
 static inline double cell_set_sy(const cell_set *cs, int k) { return cs->shifted ? cs->sy[k] : 0; }
 
