@@ -44,6 +44,30 @@ static int open_at(const dm_sim *s, double x, double y) {
   return 1;
 }
 
+/* Round the ring, how far a disk of compartment comp has to go to the
+   boundary it heads for, `dist` along its way as the plain difference of
+   the two x.  Compartment c runs to the right from its left boundary
+   (gate c - 1, or the last for c = 0) to gate c, a width w: along the ring
+   the boundary ahead is about 0 to w away (a round-off more, for a disk
+   that has just come in through the other end).  A distance round the
+   ring nearer W, a round-off short of a full turn, is a disk a round-off
+   past the boundary it heads for: it crosses now (0, as in a box, where
+   such a distance is negative); the two are told apart halfway between
+   w and W.  With one gate the ring is one compartment, whose two ends are
+   the one boundary: a disk on it, to 1e-9 of the ring, has just crossed it
+   and goes round (never a distance of 0 or of a round-off, which would
+   cross it again at once, for ever). */
+static double ring_distance(const dm_sim *s, int comp, double dist) {
+  double W = s->width;
+  int nb = s->ngates;
+  double d = fmod(dist, W);
+  if (nb == 1) return d > 1e-9 * W ? d : d + W;
+  if (d < 0) d += W;
+  double left = s->gate_x[comp > 0 ? comp - 1 : nb - 1];
+  double w = fmod(s->gate_x[comp] - left + W, W);
+  return d <= 0.5 * (w + W) ? d : 0;
+}
+
 /* The next gate of body b, in compartment comp: its (local, absolute)
    time, and the compartment it leads to (*to). */
 double gate_time(const dm_sim *s, const body *b, int comp, int *to) {
@@ -63,7 +87,7 @@ double gate_time(const dm_sim *s, const body *b, int comp, int *to) {
   }
   double xb = s->gate_x[bi];
   double dist = right ? xb - b->x : b->x - xb;
-  if (ring(s) && dist < -0.5 * s->width) dist += s->width;   /* round the ring */
+  if (ring(s)) dist = ring_distance(s, comp, dist);
   double dt = dist / fabs(b->vx);
   if (dt < 0) dt = 0;
   if (!open_at(s, xb, fly_y(b, dt, s->gravity))) return NEVER; /* a face comes first */

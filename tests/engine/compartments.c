@@ -11,7 +11,9 @@
 **    populations is the elapsed time; the departures tallied are the gate
 **    crossings; and with two compartments, departures from the left minus
 **    departures from the right equal the loss of the left compartment;
-**  - in a ring of three compartments (periodic sides), the same counts.
+**  - in a ring (periodic sides) of three compartments, of two of which one
+**    holds the seam by three quarters of the ring, and of one separator
+**    alone (one compartment), the same counts, and a clock that goes on.
 */
 #include <math.h>
 #include <stdlib.h>
@@ -84,32 +86,51 @@ static void two_compartments(void) {
   dm_free(s);
 }
 
-static void ring(void) {
+/* A ring (periodic sides) of separators at fractions xs of its width,
+   each from 0.3 of the height to the ceiling (an opening below). */
+static void ring(const char *name, int nsep, const double *xs) {
   check_setup u;
   check_setup_gas(&u, 600, 0.03, 1);
   u.c.walls[DM_BOTTOM].kind = u.c.walls[DM_TOP].kind = DM_WALL_ELASTIC;
-  for (int k = 0; k < 3; k++) {
-    u.sep[k].x = (0.2 + 0.3 * k) * u.c.width;
+  for (int k = 0; k < nsep; k++) {
+    u.sep[k].x = xs[k] * u.c.width;
     u.sep[k].y_from = 0.3 * u.c.height;
     u.sep[k].y_to = u.c.height;
   }
-  u.c.nseparators = 3;
+  u.c.nseparators = nsep;
   dm_sim *s = check_make(&u);
-  CHECK(dm_ncompartments(s) == 3, "three separators in a ring make three compartments");
-  long bad = 0;
+  CHECK(dm_ncompartments(s) == nsep, "%s: %d separators in a ring make as many compartments", name,
+        nsep);
+  long bad = 0, still = 0;
   for (int k = 0; k < 500; k++) {
     dm_limits lim = {0};
     lim.events = dm_totals_get(s)->events + 1013;
-    CHECK(dm_run(s, &lim) == DM_OK, "run");
+    double t = dm_time(s);
+    CHECK(dm_run(s, &lim) == DM_OK, "%s: run (%s)", name, dm_error(s));
     bad += count_mismatches(s) > 0;
+    still += !(dm_time(s) > t);   /* 1013 events of a gas, all at one instant: a loop */
   }
-  CHECK(bad == 0, "ring: kept counts agree with positions (%ld samples disagree)", bad);
-  CHECK(dm_totals_get(s)->gate_crossings > 1000, "ring: particles pass");
+  CHECK(bad == 0, "%s: kept counts agree with positions (%ld samples disagree)", name, bad);
+  CHECK(dm_totals_get(s)->gate_crossings > 1000, "%s: particles pass", name);
+  CHECK(still == 0, "%s: the clock goes on (%ld stretches of 1013 events at one instant)", name,
+        still);
   dm_free(s);
+}
+
+/* Three compartments of which none holds the seam by more than half the
+   ring; one that holds it by three quarters (a disk in it left of the
+   first separator, going left, heads for the last one round the seam);
+   and one separator alone: the ring is one compartment, whose two ends
+   are the one boundary (a disk that has just crossed it goes round). */
+static void rings(void) {
+  const double three[] = {0.2, 0.5, 0.8}, wide[] = {0.05, 0.3}, one[] = {0.3};
+  ring("ring of three", 3, three);
+  ring("ring with a wide compartment across the seam", 2, wide);
+  ring("ring of one gate", 1, one);
 }
 
 int main(void) {
   two_compartments();
-  ring();
+  rings();
   return check_done();
 }
