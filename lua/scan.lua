@@ -121,7 +121,7 @@ set arrow 1 from graph 0, first %g to graph 1, first %g nohead dt 2
 plot %s
 unset arrow 1
 set title "(b) where the symmetry breaks"
-set xlabel "%s"; set ylabel "N^*"; set yrange [*:*]; set key top right
+set xlabel "%s"; set ylabel "N^*"; set yrange [0:*]; set key top right
 plot %s
 unset multiplot
 ]], fig:title(string.format("%s (demon, %s)", spec.title, opt.mode), spec.title), spec.symbol,

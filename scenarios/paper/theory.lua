@@ -305,20 +305,34 @@ end
 -- The chain of a map at N1, N2 and its stationary law, on windows wide
 -- enough: from the runs' own (padded by 2 sqrt(N2)), doubled while the law
 -- puts more than 1e-6 on their edges, up to windows of MAX_WINDOW states
--- a layer (the cost grows as its cube).  Returns the chain, the law and
--- what the law leaves on the windows' edges.
+-- a layer (the cost grows as its cube).  A window can also grow so wide
+-- that the law across it spans more than a double's range (a map fitted
+-- on few runs, whose rates fall steeply away from the states they saw):
+-- the chain then says so, and the widest window that worked is the
+-- answer, or, if the first fails, the pad is halved until one works.
+-- Returns the chain, the law and what the law leaves on the windows'
+-- edges.
 local MAX_WINDOW = opt.given.max_window and opt.max_window or S.window
 local function solve(f, records, N1, N2)
   local pad = math.ceil(2 * math.sqrt(N2))
+  local best
   while true do
     local jlo, jhi = windows(records, N1, N2, pad)
     local c = chain.new(flux.rates(f.F1, f.F2, N1, N2, jlo, jhi))
-    local P = c:stationary()
-    local edge = edge_mass(P, N2, jlo, jhi)
-    local widest = 0
-    for i = 1, #jlo do widest = math.max(widest, jhi[i] - jlo[i] + 1) end
-    if edge <= 1e-6 or widest >= math.min(N2 + 1, MAX_WINDOW) then return c, P, edge end
-    pad = 2 * pad
+    local ok, P = pcall(c.stationary, c)
+    if not ok then
+      if not tostring(P):match("range of a double") then error(P, 0) end
+      if best then return table.unpack(best) end
+      if pad <= 1 then error(P, 0) end
+      pad = math.max(1, pad // 2)
+    else
+      local edge = edge_mass(P, N2, jlo, jhi)
+      local widest = 0
+      for i = 1, #jlo do widest = math.max(widest, jhi[i] - jlo[i] + 1) end
+      best = { c, P, edge }
+      if edge <= 1e-6 or widest >= math.min(N2 + 1, MAX_WINDOW) then return c, P, edge end
+      pad = 2 * pad
+    end
   end
 end
 

@@ -50,7 +50,7 @@ static void fingerprint_moves(dm_sim *s) {
   walls[DM_TOP].T *= 1.5;               /* the thermal ceiling's temperature alone */
   double alpha[4] = {0.7, 0.7, 0.7, 0.7};
   dm_separator sep = dm_separator_get(s, 0);
-  sep.y_from *= 0.75;                   /* a wider opening: never blocked */
+  sep.y_from += 0.25 * (sep.y_to - sep.y_from);   /* a shorter wall: it cuts through no grain */
   const char *what[] = {"tc", "gravity", "a wall's temperature", "the flux tallies", "the guard",
                         "the restitution", "the separators", "a grain more"};
   for (int i = 0; i < 8; i++) {
