@@ -251,6 +251,27 @@ static double *edges_along(int n, double w, double length, int periodic) {
   return e;
 }
 
+/* The walled columns, then rows, of a grid of nx x ny cells of wx x wy
+   (cellgrid.walled).  A grid is installed anew whenever the walls or the
+   separators change (sim.c's refresh), so the marks follow them. */
+static void mark_walled(const dm_sim *s, unsigned char *m, int nx, int ny, double wx, double wy) {
+  for (int k = 0; k < nx; k++) m[k] = (unsigned char)geo_column_walled(s, k * wx, (k + 1) * wx);
+  for (int k = 0; k < ny; k++) m[nx + k] = (unsigned char)geo_row_walled(s, k * wy, (k + 1) * wy);
+}
+
+static unsigned char *walled_marks(const dm_sim *s, int nx, int ny, double wx, double wy) {
+  unsigned char *m = util_alloc((size_t)nx + (size_t)ny, 1);
+  if (m) mark_walled(s, m, nx, ny, wx, wy);
+  return m;
+}
+
+/* The marks again, for the present diameters (a loaded state knows them
+   only after its grid is made). */
+void cell_mark_walled(dm_sim *s) {
+  cellgrid *g = &s->cells;
+  mark_walled(s, g->walled, g->nx, g->ny, g->wx, g->wy);
+}
+
 /* The pool is sized exactly for a filing: before the particles are filed,
    each cell's particles are counted (by position, or by the plans'
    cells), and a cell of k particles needs ceil(k / LANES) - 1 chunks
@@ -330,10 +351,12 @@ static int grid_install(dm_sim *s, int nx, int ny, double wx, double wy, long nc
                       ? grid_block((size_t)ncap * sizeof *chunks) : NULL;
   double *xedge = edges_along(nx, wx, s->width, g->periodic_x);
   double *yedge = edges_along(ny, wy, s->height, g->periodic_y);
-  if (!chunks || !xedge || !yedge) {
+  unsigned char *walled = walled_marks(s, nx, ny, wx, wy);
+  if (!chunks || !xedge || !yedge || !walled) {
     if (chunks && !keep) grid_block_free(chunks, (size_t)ncap * sizeof *chunks);
     util_free(xedge);
     util_free(yedge);
+    util_free(walled);
     return -1;
   }
   if (keep) {
@@ -350,6 +373,7 @@ static int grid_install(dm_sim *s, int nx, int ny, double wx, double wy, long nc
   g->nhome = nhome;
   g->xedge = xedge;
   g->yedge = yedge;
+  g->walled = walled;
   chunks_reset(g);
   return 0;
 }
@@ -405,11 +429,13 @@ void cell_free(cellgrid *g) {
   grid_block_free(g->chunks, (size_t)g->ncap * sizeof(chunk));
   util_free(g->xedge);
   util_free(g->yedge);
+  util_free(g->walled);
   g->chunks = NULL;
   g->ncap = 0;
   g->nhome = 0;
   g->free_chunk = -1;
   g->xedge = g->yedge = NULL;
+  g->walled = NULL;
 }
 
 size_t cell_bytes(const cellgrid *g) {

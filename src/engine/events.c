@@ -177,13 +177,21 @@ static void next_crossing(dm_sim *s, int32_t i) {
   }
 }
 
+/* Particle i's wall, searched only where it can meet one before it
+   leaves its cell: in a cell that is not walled (cellgrid.walled) it has
+   none yet, and finds it on entering a walled one (do_crossing). */
+static void plan_wall(dm_sim *s, int32_t i) {
+  plan *pi = &s->p[i];
+  int wall = WALL_NONE;
+  pi->t_wall = cell_walled(&s->cells, pi->cx, pi->cy) ? geo_wall_time(s, &s->b[i], &wall) : NEVER;
+  pi->wall = (int16_t)wall;
+}
+
 /* Particle i's events that involve no other particle, from scratch: its
    wall and its crossing; no collision yet. */
 static void plan_alone(dm_sim *s, int32_t i) {
   plan *pi = &s->p[i];
-  int wall;
-  pi->t_wall = geo_wall_time(s, &s->b[i], &wall);
-  pi->wall = (int16_t)wall;
+  plan_wall(s, i);
   next_crossing(s, i);
   pi->t_coll = NEVER;
   pi->partner = -1;
@@ -223,13 +231,30 @@ void ev_predict(dm_sim *s, int32_t i) {
 
 static inline double full_of(const plan *p) { return p->t_coll < p->t_wall ? p->t_coll : p->t_wall; }
 
-static int same_time(double saved, double fresh, double now) {
-  if (!isfinite(fresh) || !isfinite(saved)) return saved == fresh;
-  return fabs(saved - fresh) <= SLACK * (fabs(fresh) + fabs(fresh - now));
+/* How far apart a saved and a fresh time of one path may be: SLACK of the
+   time ahead, or the time in which the disk moves SLACK of the box: a
+   slow disk's times carry the round-off of its position divided by its
+   speed, which can be far more than SLACK of the time ahead.  The disk
+   moves by at most v dt + g dt^2 / 2 in dt, so by e = SLACK (L_x + L_y)
+   in dt = 2 e / (v + sqrt(v^2 + 2 g e)). */
+typedef struct {
+  double speed, g, reach;   /* the disk's speed now, gravity, SLACK (L_x + L_y) */
+} path_slack;
+
+static double slack_of(const path_slack *ps, double fresh, double now) {
+  double by_time = SLACK * (fabs(fresh) + fabs(fresh - now));
+  double v = ps->speed, e = ps->reach, q = v + sqrt(v * v + 2 * ps->g * e);
+  double by_place = q > 0 ? 2 * e / q : INFINITY;
+  return by_time > by_place ? by_time : by_place;
 }
 
-static int later_than(double saved, double fresh, double now) {
-  return isfinite(fresh) && saved > fresh + SLACK * (fabs(fresh) + fabs(fresh - now));
+static int same_time(double saved, double fresh, double now, const path_slack *ps) {
+  if (!isfinite(fresh) || !isfinite(saved)) return saved == fresh;
+  return fabs(saved - fresh) <= slack_of(ps, fresh, now);
+}
+
+static int later_than(double saved, double fresh, double now, const path_slack *ps) {
+  return isfinite(fresh) && saved > fresh + slack_of(ps, fresh, now);
 }
 
 /* Where q stands from a at (local) time t, the minimum image, and the
@@ -276,18 +301,29 @@ static int plan_holds(dm_sim *s, long i) {
   body_move_to(&s->b[i], s->now, s->gravity);     /* on a copy: put back below */
   predict_plan(s, (int32_t)i);
   plan fresh = s->p[i];
+  /* Away from the walls (a cell not walled) a plan has no wall, or the
+     one it found before it left a walled cell (do_crossing keeps it), or,
+     from a build that searched every wall everywhere, its wall: the true
+     one, searched here. */
+  if (!cell_walled(&s->cells, fresh.cx, fresh.cy) && isfinite(saved.t_wall)) {
+    int wall;
+    fresh.t_wall = geo_wall_time(s, &s->b[i], &wall);
+    fresh.wall = (int16_t)wall;
+  }
+  const body *m = &s->b[i];
+  path_slack ps = {sqrt(m->vx * m->vx + m->vy * m->vy), s->gravity, SLACK * (s->width + s->height)};
   s->b[i] = held;
   s->p[i] = saved;
   double now = s->now, full = full_of(&saved);
-  if (later_than(full, fresh.t_wall, now)) return 0;
+  if (later_than(full, fresh.t_wall, now, &ps)) return 0;
   if (saved.t_wall <= saved.t_coll && isfinite(saved.t_wall) &&
-      !(same_time(saved.t_wall, fresh.t_wall, now) && saved.wall == fresh.wall))
+      !(same_time(saved.t_wall, fresh.t_wall, now, &ps) && saved.wall == fresh.wall))
     return 0;
   /* (a gate on a cell's side is met at the time of the side, and which of
      the two comes first is round-off: either is carried out, then the
      other at once) */
   if (saved.t_cross <= full &&
-      !(same_time(saved.t_cross, fresh.t_cross, now) &&
+      !(same_time(saved.t_cross, fresh.t_cross, now, &ps) &&
         (saved.cross == fresh.cross || saved.cross == CROSS_GATE || fresh.cross == CROSS_GATE)))
     return 0;
   if (saved.t_coll < saved.t_wall && isfinite(saved.t_coll) && !collision_holds(s, i, &saved))
@@ -361,9 +397,14 @@ static void do_crossing(dm_sim *s, int32_t i) {
   if (wrap_x != 0) b->x += wrap_x;
   if (wrap_y != 0) b->y += wrap_y;
   cell_move(s, i, cx, cy);
-  /* Round a periodic side, the separators are met anew: their images were
-     reckoned from where it stood. */
-  if (s->nsep > 0 && ddx != 0 && (cx == 0 || cx == g->nx - 1) && g->periodic_x) {
+  /* A disk with no wall ahead entering a walled cell looks for one: in a
+     cell that is not walled its wall was not searched (plan_wall).  One
+     that has a wall ahead keeps it: it was searched on this path. */
+  if (p->t_wall == NEVER && cell_walled(g, cx, cy)) {
+    plan_wall(s, i);
+  } else if (s->nsep > 0 && ddx != 0 && (cx == 0 || cx == g->nx - 1) && g->periodic_x) {
+    /* Round a periodic side, the separators are met anew: their images
+       were reckoned from where it stood. */
     int wall;
     double tw = geo_wall_time(s, b, &wall);
     if (tw < p->t_wall) {

@@ -292,6 +292,37 @@ DM_INLINE void tip_time(const dm_sim *s, const body *b, double x, double y, doub
   }
 }
 
+/* Can a disk whose centre stays between x0 and x1 (or y0 and y1) touch a
+   wall?  Its centre comes to within its radius of a side, a separator's
+   face or tip, or of the highest point of a plate's sweep.  The reach is
+   the largest radius with a margin of 1e-9 of the box, far above the
+   round-off of a centre's position against its cell's edges.  A
+   separator's column is walled whatever its rows: its faces and tips
+   reach only some of them, but the test stays simple and errs on the safe
+   side. */
+static double wall_reach(const dm_sim *s) {
+  return 0.5 * s->max_diameter + 1e-9 * (s->width + s->height);
+}
+
+int geo_column_walled(const dm_sim *s, double x0, double x1) {
+  double reach = wall_reach(s);
+  int periodic = s->walls[DM_LEFT].kind == DM_WALL_PERIODIC;
+  if (!periodic && (x0 <= reach || x1 >= s->width - reach)) return 1;
+  for (int k = 0; k < s->nsep; k++)        /* round a periodic side, its images too */
+    for (int image = periodic ? -1 : 0; image <= (periodic ? 1 : 0); image++) {
+      double x = s->sep[k].x + image * s->width;
+      if (x0 <= x + reach && x1 >= x - reach) return 1;
+    }
+  return 0;
+}
+
+int geo_row_walled(const dm_sim *s, double y0, double y1) {
+  if (s->walls[DM_BOTTOM].kind == DM_WALL_PERIODIC) return 0;
+  double reach = wall_reach(s);
+  return y0 <= reach + plate_reach(s->walls, DM_BOTTOM) ||
+         y1 >= s->height - reach - plate_reach(s->walls, DM_TOP);
+}
+
 /* The soonest wall event of a body, as an absolute (local) time. */
 double geo_wall_time(const dm_sim *s, const body *b, int *wall) {
   *wall = WALL_NONE;

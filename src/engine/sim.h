@@ -136,7 +136,17 @@ typedef struct {
      never leaves through it: the exit time needs no test of where its
      cell is.  (nx + 1 and ny + 1 entries.) */
   double *xedge, *yedge;
+  /* Can a disk meet a wall in the cell?  nx flags of the columns (a side,
+     a separator's face or tip within reach), then ny of the rows (a floor
+     or a ceiling, and the sweep of a plate, within reach): a cell is
+     walled if its column or its row is (cell_walled).  In a cell that is
+     not, a disk leaves the cell before it can touch any wall, so its
+     wall is not searched until it enters a walled cell (events.c). */
+  unsigned char *walled;
 } cellgrid;
+static inline int cell_walled(const cellgrid *g, int cx, int cy) {
+  return g->walled[cx] | g->walled[g->nx + cy];
+}
 
 /* The particles of a cell one by one, outside the hot loop:
      for (cell_iter it = cell_begin(g, c); cell_more(&it); cell_step(&it))
@@ -568,6 +578,7 @@ static inline void plan_set_cell(const cellgrid *g, plan *p, int cell) {
 int cell_rebuild(dm_sim *s);
 void cell_refile(dm_sim *s);
 void cell_sync_all(dm_sim *s);
+void cell_mark_walled(dm_sim *s);
 long cell_count(const cellgrid *g, int cell);
 static inline void cell_sync(dm_sim *s, int32_t i) {
   const body *b = &s->b[i];
@@ -626,6 +637,8 @@ int geo_boundaries(const dm_sim *s, double *x);
 const char *geo_separators_invalid(const dm_sim *s, const separator *sep, int n, int *which);
 int geo_nwalls(const dm_sim *s);
 double geo_wall_time(const dm_sim *s, const body *b, int *wall);
+int geo_column_walled(const dm_sim *s, double x0, double x1);
+int geo_row_walled(const dm_sim *s, double y0, double y1);
 void geo_wall_hit(dm_sim *s, int32_t i, int wall);
 int geo_compartment(const dm_sim *s, double x);
 int geo_blocks_contact(const dm_sim *s, double xa, double ya, double xb, double yb);

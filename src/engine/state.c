@@ -1139,6 +1139,7 @@ static dm_sim *from_payload(const unsigned char *data, size_t len, uint32_t form
   }
   if (!*why) {
     derive(s);
+    cell_mark_walled(s);         /* the walls' reach: known once derived */
     *why = check_state(s);
   }
   if (!*why) cell_sync_all(s);   /* the lanes' radii: known once derived */

@@ -171,7 +171,7 @@ data=$(cd "$(dirname "$0")/../data" && pwd)
 # kind, padding, v0, and no energy per side), written with saw-tooth floor
 # and right side, gravity and a separator.  Its state holds the walls and
 # their impulses too, and the state after 2000 more collisions: the walls
-# must be read back as they were for the run to go on as it did.
+# must be read back as they were for the run to go on (golden, below).
 cat >golden2.lua <<'EOF2'
 local s = demon.load(arg[1])
 local function state()
@@ -192,7 +192,13 @@ assert(s:run { collisions = 2000 }.collisions == 2000 and s:overlaps() == 0)
 state()
 EOF2
 # golden NAME WHAT: tests/data/checkpoint-NAME.demon loaded and run on by
-# golden2.lua prints exactly its .state (a build of its day's output).
+# golden2.lua prints exactly its .state.  Its first line, the state as
+# loaded, is what the build that wrote the file had: it never changes.  Its
+# second, the state 2000 collisions on, is the engine's of the day the
+# file was last remade: a change that moves the round-off of every run
+# (the grid that follows the gas, 831c436; the walls searched only in
+# the cells they can reach, 2026-12-24) remakes it, the first line checked
+# to be unchanged.
 golden() {
   "$demon" golden2.lua "$data/checkpoint-$1.demon" >"golden-$1.txt" 2>"golden-$1.err" &&
     cmp -s "golden-$1.txt" "$data/checkpoint-$1.state" && ok ||
@@ -203,25 +209,25 @@ golden format2 "the format-2 checkpoint of tests/data does not load to its state
 # And format 3 (before the joint flux tallies and the shares per
 # compartment and species), written by demon 0.1.0 with two species, flux
 # on, a separator, saw-tooth floor and ceiling and gravity: it loads with
-# its shares counted afresh from its particles and runs on as it did.
+# its shares counted afresh from its particles and runs on.
 golden format3 "the format-3 checkpoint of tests/data does not load to its state"
 
 # And format 4 (before the plates' friction, the spins and the
 # restitution laws: no drag, no clock of its own, no energy_drag, smooth
 # disks, constant laws), written by the build before it (15443fc) with two
 # species, flux on, a separator, saw-tooth floor and ceiling and gravity;
-# its .state is that build's golden2.lua output: the file loads, and runs
-# 2000 collisions on, exactly as it did there.
+# the file loads to that build's state, and runs 2000 collisions on.
 golden format4 "the format-4 checkpoint of tests/data does not load to its state"
 # A second one, from main 22ac06d, with two species, a matrix of alpha and
 # tc, saw-tooth floor and ceiling: every pair loads as the constant law of
-# its alpha, and the run goes on as it did.
+# its alpha, and the run goes on.
 golden format4-alpha "the format-4 checkpoint with a matrix of alpha does not load to its state"
 # And format 5 (before the vibrating plates), written by main 64228df with
 # two species, drag, a matrix of roughness (smooth sides: the rough
 # sides' tangential impulse had the wrong sign there), a viscoelastic
 # and a threshold law, flux on and a separator: it loads with still plates
-# and runs 2000 collisions on exactly as it did there.
+# and runs 2000 collisions on (as it did there: the run-on written by
+# 64228df still holds).
 golden format5 "the format-5 checkpoint of tests/data does not load to its state"
 
 # ** 3. The same through resume ***********************************************
