@@ -110,6 +110,8 @@ static inline probe probe_start(const dm_sim *s, int32_t i) {
    separator?  (Each cell appears once in a set: the grid has at least
    three cells along a periodic side.) */
 static int found_blocked(const dm_sim *s, const probe *pr, const cell_set *cs) {
+  if (!cs->shifted)                          /* no cell of the set is shifted */
+    return ev_blocked(s, &s->b[pr->self], &s->b[pr->best], 0, 0, pr->bound);
   int cell = plan_cell(&s->cells, &s->p[pr->best]);
   for (int k = 0; k < cs->n; k++)
     if (cell_set_cell(cs, k) == cell)
