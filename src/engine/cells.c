@@ -254,22 +254,12 @@ static double *edges_along(int n, double w, double length, int periodic) {
 /* The walled columns, then rows, of a grid of nx x ny cells of wx x wy
    (cellgrid.walled).  A grid is installed anew whenever the walls or the
    separators change (sim.c's refresh), so the marks follow them. */
-static void mark_walled(const dm_sim *s, unsigned char *m, int nx, int ny, double wx, double wy) {
-  for (int k = 0; k < nx; k++) m[k] = (unsigned char)geo_column_walled(s, k * wx, (k + 1) * wx);
-  for (int k = 0; k < ny; k++) m[nx + k] = (unsigned char)geo_row_walled(s, k * wy, (k + 1) * wy);
-}
-
 static unsigned char *walled_marks(const dm_sim *s, int nx, int ny, double wx, double wy) {
   unsigned char *m = util_alloc((size_t)nx + (size_t)ny, 1);
-  if (m) mark_walled(s, m, nx, ny, wx, wy);
+  if (!m) return NULL;
+  for (int k = 0; k < nx; k++) m[k] = (unsigned char)geo_column_walled(s, k * wx, (k + 1) * wx);
+  for (int k = 0; k < ny; k++) m[nx + k] = (unsigned char)geo_row_walled(s, k * wy, (k + 1) * wy);
   return m;
-}
-
-/* The marks again, for the present diameters (a loaded state knows them
-   only after its grid is made). */
-void cell_mark_walled(dm_sim *s) {
-  cellgrid *g = &s->cells;
-  mark_walled(s, g->walled, g->nx, g->ny, g->wx, g->wy);
 }
 
 /* The pool is sized exactly for a filing: before the particles are filed,

@@ -112,11 +112,10 @@ static inline probe probe_start(const dm_sim *s, int32_t i) {
 static int found_blocked(const dm_sim *s, const probe *pr, const cell_set *cs) {
   if (!cs->shifted)                          /* no cell of the set is shifted */
     return ev_blocked(s, &s->b[pr->self], &s->b[pr->best], 0, 0, pr->bound);
-  int cell = plan_cell(&s->cells, &s->p[pr->best]);
+  int cell = plan_cell(&s->cells, &s->p[pr->best]);   /* a shifted set is a listed one */
   for (int k = 0; k < cs->n; k++)
-    if (cell_set_cell(cs, k) == cell)
-      return ev_blocked(s, &s->b[pr->self], &s->b[pr->best], cell_set_sx(cs, k),
-                        cell_set_sy(cs, k), pr->bound);
+    if (cs->cell[k] == cell)
+      return ev_blocked(s, &s->b[pr->self], &s->b[pr->best], cs->sx[k], cs->sy[k], pr->bound);
   return 0;
 }
 

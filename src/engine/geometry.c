@@ -325,15 +325,9 @@ int geo_row_walled(const dm_sim *s, double y0, double y1) {
 
 /* The soonest wall event of a body, as an absolute (local) time. */
 double geo_wall_time(const dm_sim *s, const body *b, int *wall) {
-  *wall = WALL_NONE;
-  /* A box periodic both ways with no separator has nothing to hit (each
-     pair of opposite sides is periodic together, and plates are only
-     floors and ceilings). */
-  if (s->nsep == 0 && s->walls[DM_LEFT].kind == DM_WALL_PERIODIC &&
-      s->walls[DM_BOTTOM].kind == DM_WALL_PERIODIC)
-    return NEVER;
   double r = s->half_diameter[b->species];
   double best = NEVER;
+  *wall = WALL_NONE;
   sides_time(s, b, r, &best, wall);
   for (int k = 0; k < s->nsep; k++) {
     const separator *sp = &s->sep[k];

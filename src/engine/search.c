@@ -166,17 +166,16 @@ static inline void take(const dm_sim *s, probe *pr, const chunk *c, unsigned mas
 
 /* The search over a set of cells, chunk by chunk, written once for every
    path: KERNEL is the path's chunk test. */
+#define TAKE_CHUNK(c, pr, sx, sy, KERNEL, FALLING)                                          \
+  do {                                                                                      \
+    double dt[LANES];                                                                       \
+    unsigned mask = KERNEL(c, pr, sx, sy, dt, FALLING);                                     \
+    if (mask) take(s, pr, c, mask, dt, sx, sy);                                             \
+  } while (0)
 #define SEARCH_LOOP(ATTR, NAME, KERNEL, FALLING)                                            \
   ATTR static void NAME(const dm_sim *s, probe *pr, const cell_set *cs) {                  \
     const cellgrid *g = &s->cells;                                                          \
-    for (int k = 0; k < cs->n; k++)                                                         \
-      for (int32_t h = cell_set_cell(cs, k); h >= 0; h = g->chunks[h].next) {               \
-        double dt[LANES];                                                                   \
-        const chunk *c = &g->chunks[h];                                                     \
-        double sx = cell_set_sx(cs, k), sy = cell_set_sy(cs, k);                            \
-        unsigned mask = KERNEL(c, pr, sx, sy, dt, FALLING);                                 \
-        if (mask) take(s, pr, c, mask, dt, sx, sy);                                         \
-      }                                                                                     \
+    EACH_CHUNK(g, cs, TAKE_CHUNK, KERNEL, FALLING);                                         \
   }
 
 SEARCH_LOOP(, flat_scalar, chunk_scalar, 0)

@@ -93,6 +93,23 @@ static dm_status install_laws(dm_sim *s, const dm_law *laws) {
   return DM_OK;
 }
 
+/* What the species' diameters give: each radius, the largest diameter and
+   each pair's squared contact distance (recomputed, never stored in a
+   checkpoint). */
+void sim_derive_diameters(dm_sim *s) {
+  int ns = s->nspecies;
+  s->max_diameter = 0;
+  for (int k = 0; k < ns; k++) {
+    s->half_diameter[k] = 0.5 * s->species[k].diameter;
+    s->max_diameter = fmax(s->max_diameter, s->species[k].diameter);
+  }
+  for (int a = 0; a < ns; a++)
+    for (int b = 0; b < ns; b++) {
+      double d = s->half_diameter[a] + s->half_diameter[b];
+      s->contact2[a * ns + b] = d * d;
+    }
+}
+
 static dm_status install_species(dm_sim *s, const dm_config *cfg) {
   int ns = cfg->nspecies;
   s->nspecies = ns;
@@ -112,17 +129,8 @@ static dm_status install_species(dm_sim *s, const dm_config *cfg) {
     if (s->species[k].inertia == 0) s->species[k].inertia = 0.5;   /* a uniform disk */
   for (int k = 0; k < ns * ns; k++) s->beta[k] = cfg->roughness ? cfg->roughness[k] : -1;
   sim_roughness_changed(s);
-  s->max_diameter = 0;
-  for (int k = 0; k < ns; k++) {
-    s->half_diameter[k] = 0.5 * s->species[k].diameter;
-    s->max_diameter = fmax(s->max_diameter, s->species[k].diameter);
-    s->species[k].count = 0;              /* counted as placed */
-  }
-  for (int i = 0; i < ns; i++)
-    for (int j = 0; j < ns; j++) {
-      double d = s->half_diameter[i] + s->half_diameter[j];
-      s->contact2[i * ns + j] = d * d;
-    }
+  for (int k = 0; k < ns; k++) s->species[k].count = 0;   /* counted as placed */
+  sim_derive_diameters(s);
   return DM_OK;
 }
 

@@ -202,15 +202,6 @@ typedef struct {
   int shifted;
   double sx[9], sy[9];
 } cell_set;
-static inline int cell_set_cell(const cell_set *cs, int k) {
-  switch (cs->form) {
-  case CELLS_BLOCK: return cs->cell[0] + k / 3 * cs->stride + k % 3;
-  case CELLS_LINE: return cs->cell[0] + k * cs->stride;
-  default: return cs->cell[k];
-  }
-}
-static inline double cell_set_sx(const cell_set *cs, int k) { return cs->shifted ? cs->sx[k] : 0; }
-static inline double cell_set_sy(const cell_set *cs, int k) { return cs->shifted ? cs->sy[k] : 0; }
 
 /* A search over a set of cells, each chunk's lanes tested at once.  The
    _least searches compute every lane's time and keep a running minimum
@@ -436,6 +427,7 @@ void sim_rng_free(gsl_rng *r);
 
 /* sim.c: s->rough from the roughness matrix */
 void sim_roughness_changed(dm_sim *s);
+void sim_derive_diameters(dm_sim *s);
 
 /* errors (sim.c) */
 dm_status sim_fail(dm_sim *s, dm_status st, const char *fmt, ...)
@@ -578,7 +570,6 @@ static inline void plan_set_cell(const cellgrid *g, plan *p, int cell) {
 int cell_rebuild(dm_sim *s);
 void cell_refile(dm_sim *s);
 void cell_sync_all(dm_sim *s);
-void cell_mark_walled(dm_sim *s);
 long cell_count(const cellgrid *g, int cell);
 static inline void cell_sync(dm_sim *s, int32_t i) {
   const body *b = &s->b[i];

@@ -992,6 +992,7 @@ static const char *get_setup(reader *r, dm_sim *s, uint32_t version) {
   if (!s->species || !s->alpha || !s->beta || !s->contact2 || !s->half_diameter)
     return "out of memory";
   for (size_t k = 0; k < ns; k++) get_species(r, &s->species[k]);
+  sim_derive_diameters(s);   /* now: the grid made for the particles (its walled cells) needs them */
   get_f64s(r, s->alpha, ns * ns);
   for (size_t k = 0; k < ns; k++) s->species[k].inertia = 0.5;   /* smooth before format 5 */
   for (size_t k = 0; k < ns * ns; k++) s->beta[k] = -1;
@@ -1110,20 +1111,6 @@ static const char *get_state(reader *r, dm_sim *s, uint32_t version) {
   return NULL;
 }
 
-/* Derived quantities, recomputed rather than stored. */
-static void derive(dm_sim *s) {
-  int ns = s->nspecies;
-  s->max_diameter = 0;
-  for (int k = 0; k < ns; k++) {
-    s->half_diameter[k] = 0.5 * s->species[k].diameter;
-    s->max_diameter = fmax(s->max_diameter, s->species[k].diameter);
-  }
-  for (int a = 0; a < ns; a++)
-    for (int b = 0; b < ns; b++) {
-      double d = s->half_diameter[a] + s->half_diameter[b];
-      s->contact2[a * ns + b] = d * d;
-    }
-}
 
 /* A simulation from a payload of the given format, every field checked;
    NULL and *why when it cannot be (a message of the set-up's checks,
@@ -1137,11 +1124,7 @@ static dm_sim *from_payload(const unsigned char *data, size_t len, uint32_t form
     reader r = {data, len, 0, 0};
     *why = get_state(&r, s, format);
   }
-  if (!*why) {
-    derive(s);
-    cell_mark_walled(s);         /* the walls' reach: known once derived */
-    *why = check_state(s);
-  }
+  if (!*why) *why = check_state(s);
   if (!*why) cell_sync_all(s);   /* the lanes' radii: known once derived */
   if (!*why && ev_first_bad_plan(s) >= 0)
     *why = "a particle's predicted events are not those of its path (a forged plan)";
