@@ -42,19 +42,26 @@ static void add_transfer(dm_sim *s, int32_t i, int32_t j, double rx, double ry, 
   if (s->fields) fields_collision(s->fields, s->b[i].x, s->b[i].y, rx, ry, J * ux, J * uy);
 }
 
-/* An impulse J along the unit vector (ux, uy) on j, and its opposite on
-   i, with the kinetic sums kept. */
-DM_INLINE void kick(dm_sim *s, int32_t i, int32_t j, double J, double ux, double uy, double mi,
-                    double mj) {
+/* Velocity changes along (ux, uy): -ci u to i and +cj u to j, with the
+   kinetic sums kept. */
+DM_INLINE void kick_pair(dm_sim *s, int32_t i, int32_t j, double ci, double cj, double ux,
+                         double uy) {
   body *a = &s->b[i], *b = &s->b[j];
   kin_add(s, i, -1);
   kin_add(s, j, -1);
-  a->vx -= J / mi * ux;
-  a->vy -= J / mi * uy;
-  b->vx += J / mj * ux;
-  b->vy += J / mj * uy;
+  a->vx -= ci * ux;
+  a->vy -= ci * uy;
+  b->vx += cj * ux;
+  b->vy += cj * uy;
   kin_add(s, i, 1);
   kin_add(s, j, 1);
+}
+
+/* An impulse J along the unit vector (ux, uy) on j, and its opposite on
+   i. */
+DM_INLINE void kick(dm_sim *s, int32_t i, int32_t j, double J, double ux, double uy, double mi,
+                    double mj) {
+  kick_pair(s, i, j, J / mi, J / mj, ux, uy);
 }
 
 /* The tangential part of a collision of rough disks, after the normal
@@ -79,27 +86,40 @@ static void coll_tangential(dm_sim *s, int32_t i, int32_t j, double rx, double r
 }
 
 /* Collide i and j, both standing at the current time with their true
-   velocities (events.c: under drag the bodies keep their lines'). */
+   velocities (events.c: under drag the bodies keep their lines').
+
+   The rule is applied along r itself, not along n = r / |r|: with
+       q = g.r / r.r,   so that (g.n) n = q r,
+   j's velocity changes by (1 + alpha) q m_i/(m_i + m_j) r and i's by the
+   opposite share, the impulse on j is mu (1 + alpha) q r, and the energy
+   lost (1 - alpha^2) mu (g.r) q / 2.  It is the same rule with no square
+   root and one division on the path from the contact to the next
+   searches, which wait for the new velocities (|r| is taken only for a
+   law that needs the impact speed g.n, and for rough disks). */
 void coll_pair(dm_sim *s, int32_t i, int32_t j) {
   body *a = &s->b[i], *b = &s->b[j];
   double rx = b->x - a->x, ry = b->y - a->y;
   geo_min_image(s, &rx, &ry);
-  double dist = sqrt(rx * rx + ry * ry);
-  double nx = rx / dist, ny = ry / dist;
-  double gn = (a->vx - b->vx) * nx + (a->vy - b->vy) * ny;   /* > 0: approaching */
+  double r2 = rx * rx + ry * ry;
+  double gr = (a->vx - b->vx) * rx + (a->vy - b->vy) * ry;   /* > 0: approaching */
+  double q = gr / r2;
   int pair = a->species * s->nspecies + b->species;
   double alpha = s->alpha[pair];                /* the constant law: as it always was */
-  if (s->law && s->law[pair].kind != DM_LAW_CONSTANT) alpha = dm_law_alpha(&s->law[pair], gn);
+  if (s->law && s->law[pair].kind != DM_LAW_CONSTANT)
+    alpha = dm_law_alpha(&s->law[pair], gr / sqrt(r2));
   int tc_now = s->tc > 0 && (s->clock - a->t_last < s->tc || s->clock - b->t_last < s->tc);
   if (tc_now) alpha = 1;                        /* TC model: no dissipation */
   double mi = s->species[a->species].mass, mj = s->species[b->species].mass;
-  double mu = mi * mj / (mi + mj);
-  double J = mu * (1 + alpha) * gn;            /* impulse on j along n */
-  kick(s, i, j, J, nx, ny, mi, mj);
+  double f = (1 + alpha) * q, mu = mi * mj / (mi + mj);
+  kick_pair(s, i, j, f * (mj / (mi + mj)), f * (mi / (mi + mj)), rx, ry);
 
-  s->tot.energy_lost += 0.5 * (1 - alpha * alpha) * mu * gn * gn;
-  add_transfer(s, i, j, rx, ry, J, nx, ny);
-  if (s->rough && !tc_now) coll_tangential(s, i, j, rx, ry, nx, ny);
+  double k = mu * f;                           /* the impulse on j: k r */
+  s->tot.energy_lost += 0.5 * (1 - alpha * alpha) * mu * gr * q;
+  add_transfer(s, i, j, rx, ry, k, rx, ry);
+  if (s->rough && !tc_now) {
+    double dist = sqrt(r2);
+    coll_tangential(s, i, j, rx, ry, rx / dist, ry / dist);
+  }
   a->ncoll++;
   b->ncoll++;
   a->t_last = b->t_last = s->clock;          /* local time, not s, under drag */

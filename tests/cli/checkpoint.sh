@@ -197,7 +197,8 @@ EOF2
 # second, the state 2000 collisions on, is the engine's of the day the
 # file was last remade: a change that moves the round-off of every run
 # (the grid that follows the gas, 831c436; the walls searched only in
-# the cells they can reach, 2026-12-24) remakes it, the first line checked
+# the cells they can reach, 2026-12-24; the collision rule applied along
+# r, not a unit vector, 2026-12-24) remakes it, the first line checked
 # to be unchanged.
 golden() {
   "$demon" golden2.lua "$data/checkpoint-$1.demon" >"golden-$1.txt" 2>"golden-$1.err" &&
@@ -226,8 +227,7 @@ golden format4-alpha "the format-4 checkpoint with a matrix of alpha does not lo
 # two species, drag, a matrix of roughness (smooth sides: the rough
 # sides' tangential impulse had the wrong sign there), a viscoelastic
 # and a threshold law, flux on and a separator: it loads with still plates
-# and runs 2000 collisions on (as it did there: the run-on written by
-# 64228df still holds).
+# and runs 2000 collisions on.
 golden format5 "the format-5 checkpoint of tests/data does not load to its state"
 
 # ** 3. The same through resume ***********************************************

@@ -100,7 +100,10 @@ static void at_contact(double gap, const char *what) {
   double x0, y0, vx0, vy0, x1, y1, vx1, vy1;
   get(s, 0, &x0, &y0, &vx0, &vy0);
   get(s, 1, &x1, &y1, &vx1, &vy1);
-  CHECK(t->collisions == 1 && dm_time(s) == t0 && vx0 == -0.25 && vx1 == 0.5,
+  /* equal masses, elastic, head on: they swap velocities, to the round-off
+     of the rule (applied along r, not a unit vector: a few ulps) */
+  int swapped = fabs(vx0 + 0.25) <= 4 * DBL_EPSILON * 0.5 && fabs(vx1 - 0.5) <= 4 * DBL_EPSILON * 0.5;
+  CHECK(t->collisions == 1 && dm_time(s) == t0 && swapped,
         "%s: the first event is the collision, at once (collisions %llu, dt %.3g, v %.17g %.17g)",
         what, (unsigned long long)t->collisions, dm_time(s) - t0, vx0, vx1);
   CHECK(run_for(s, 5) == DM_OK, "run: %s", dm_error(s));

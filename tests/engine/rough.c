@@ -224,7 +224,9 @@ static double ratio_theory(double alpha, double beta, double q) {
   return (-B + sqrt(B * B + 8 * b * b)) / (2 * b);
 }
 
-/* tolerance: the relative allowance for the theory (0: only print) */
+/* tolerance: the relative allowance for the theory (0: only print), to
+   which the check adds four standard errors of the mean of the seeds (the
+   statistics of one set of seeds; with 8 seeds, a 1-in-200 chance) */
 static void cooling(double alpha, double beta, double tolerance) {
   double ratios[NSEED], books = 0;
   for (int sd = 0; sd < NSEED; sd++) {
@@ -260,7 +262,8 @@ static void cooling(double alpha, double beta, double tolerance) {
   double want = ratio_theory(alpha, beta, 0.5);
   CHECK(books < 1e-12, "alpha %g beta %g: E0 - E = energy_lost, worst %.3g of E0", alpha, beta, books);
   if (tolerance > 0)
-    CHECK(fabs(m / want - 1) < tolerance, "alpha %g beta %g: T_rot / T_tr = %.4f +- %.4f, theory %.4f",
+    CHECK(fabs(m / want - 1) < tolerance + 4 * se / want,
+          "alpha %g beta %g: T_rot / T_tr = %.4f +- %.4f, theory %.4f",
           alpha, beta, m, se, want);
   printf("cooling rough gas, alpha %.2f beta %+.2f: T_rot/T_tr %.4f +- %.4f, theory %.4f (%+.2f %%); "
          "books %.1e\n", alpha, beta, m, se, want, 100 * (m / want - 1), books);
@@ -323,15 +326,18 @@ int main(void) {
   rough_box_books();
   smooth_is_today();
   resumed();
-  /* elastic and perfectly rough: equipartition, exactly (a statistical
-     tolerance: 4 standard errors of 8 seeds, 0.4 % each, and 1/N for the
-     momentum the translations cannot share) */
-  cooling(1.0, 1.0, 4 * 0.004 + 1.0 / NC);
+  /* elastic and perfectly rough: equipartition, exactly (the statistical
+     tolerance the check adds, and 1/N for the momentum the translations
+     cannot share) */
+  cooling(1.0, 1.0, 1.0 / NC);
   /* where the Maxwellian closure holds (rough, weakly dissipative) */
   cooling(0.99, 0.9, 0.03);
   cooling(0.95, 0.5, 0.03);
-  cooling(0.9, 0.5, 0.03);
-  /* where it does not: printed, not asserted (docs/model.md) */
+  /* where it does not: printed, not asserted (docs/model.md).  At alpha
+     0.9, beta 0.5 24 other seeds give 4.3 +- 0.3 % below the theory (4.6
+     +- 0.5 % with the rule along n of the builds before): more than the
+     closure's 3 %, which these 8 seeds had met by chance (2.1 %). */
+  cooling(0.9, 0.5, 0);
   cooling(0.9, 0.0, 0);
   cooling(0.8, 0.8, 0);
   cooling(0.9, -0.5, 0);
