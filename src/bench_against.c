@@ -10,12 +10,21 @@
 ** so that neither inherits the other's heap or caches.  The figure is the
 ** median over rounds of the ratio of the two rates of one round.
 **
+** Both builds run on one core: the one this process starts on, to which
+** it binds itself (and so its children) where the system allows it.  The
+** cores of a virtual machine need not run at one speed (docs/performance.md
+** measured one 40 % slower than the other for an afternoon), and a
+** comparison whose processes landed on either would measure the cores.
+** `taskset -c K demon bench --against ...` chooses the core.
+**
 ** Builds that know `bench --one` print one line per run.  Older ones only
 ** know `bench --json WORKLOAD`, which runs all the workload's repeats and
 ** prints their median; then each round runs that whole, in both builds
 ** alike.  `OTHER bench --help` tells which: only the newer lists --one.
 */
+#define _GNU_SOURCE        /* sched_getcpu, sched_setaffinity */
 #include <errno.h>
+#include <sched.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -233,6 +242,22 @@ static int compare(const pair *b, int k) {
   return 0;
 }
 
+/* Bind this process (and so the builds it starts) to the core it runs
+   on.  The core, or -1 where it cannot (then the system places each run,
+   as it would have). */
+static int pin_to_this_core(void) {
+#if defined(__linux__)
+  int cpu = sched_getcpu();
+  if (cpu < 0) return -1;
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  CPU_SET(cpu, &one);
+  return sched_setaffinity(0, sizeof one, &one) == 0 ? cpu : -1;
+#else
+  return -1;
+#endif
+}
+
 int bench_against(const char *other, const int *chosen, const bench_opts *o) {
   static char self[4096];
   ssize_t len = readlink("/proc/self/exe", self, sizeof self - 1);
@@ -249,9 +274,12 @@ int bench_against(const char *other, const int *chosen, const bench_opts *o) {
   if (b.how == RUN_WHOLE && o->collisions)
     fprintf(stderr, "demon bench: --against %s: it predates --collisions, so neither build "
                     "gets it\n", other);
+  int cpu = pin_to_this_core();
   printf("this:  %s (search: %s)\nother: %s%s\n", self, dm_simd_name(), other,
          b.how == RUN_WHOLE ? " (an older build: each round runs `bench --json WORKLOAD` whole, "
                               "in both)" : "");
+  if (cpu >= 0) printf("core:  %d (both builds)\n", cpu);
+  else printf("core:  any (this system does not bind a process to a core)\n");
   printf("%-8s %12s %12s %10s %9s %9s %6s\n", "workload", "this_coll/s", "other_coll/s",
          "this/other", "min", "max", "rounds");
   fflush(stdout);

@@ -76,6 +76,9 @@ check "--one: one line" "$tmp/out" "^bench-one 1 workload=dense collisions=2000 
 bench --against "$demon" --quick --repeats 3 dense
 status "--against itself" 0 $?
 check "--against: the header" "$tmp/out" "^workload +this_coll/s +other_coll/s +this/other +min +max +rounds$"
+# both builds on the core it started on (or, where the system cannot bind
+# a process, it says so)
+check "--against: the core" "$tmp/out" "^core:  ([0-9]+ \(both builds\)|any \(this system does not bind a process to a core\))$"
 check "--against: the row" "$tmp/out" "^dense +$num +$num +$num +$num +$num +3$"
 check "--against: a line per round" "$tmp/err" "^demon bench: dense: round 3/3: this $num, other $num collisions/s, ratio $num$"
 
