@@ -328,7 +328,7 @@ static void usage(FILE *f) {
           "  --against OTHER  this build and the demon OTHER, interleaved run by run,\n"
           "                   each in a process of its own: both medians and the\n"
           "                   median of the ratios this/other, both on the core it starts\n"
-          "                   on (taskset -c K chooses it).  A demon OTHER older than\n"
+          "                   on (taskset chooses it).  A demon OTHER older than\n"
           "                   --one runs whole (OTHER bench --json WORKLOAD) each round\n"
           "  --one            one repeat of one workload, printed as one line\n"
           "                   \"bench-one 1 workload=... collisions_per_s=...\" (for\n"
