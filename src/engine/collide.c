@@ -110,8 +110,8 @@ void coll_pair(dm_sim *s, int32_t i, int32_t j) {
   int tc_now = s->tc > 0 && (s->clock - a->t_last < s->tc || s->clock - b->t_last < s->tc);
   if (tc_now) alpha = 1;                        /* TC model: no dissipation */
   double mi = s->species[a->species].mass, mj = s->species[b->species].mass;
-  double f = (1 + alpha) * q, mu = mi * mj / (mi + mj);
-  kick_pair(s, i, j, f * (mj / (mi + mj)), f * (mi / (mi + mj)), rx, ry);
+  double M = mi + mj, f = (1 + alpha) * q, mu = mi * mj / M;
+  kick_pair(s, i, j, f * (mj / M), f * (mi / M), rx, ry);
 
   double k = mu * f;                           /* the impulse on j: k r */
   s->tot.energy_lost += 0.5 * (1 - alpha * alpha) * mu * gr * q;

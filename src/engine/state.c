@@ -1111,7 +1111,6 @@ static const char *get_state(reader *r, dm_sim *s, uint32_t version) {
   return NULL;
 }
 
-
 /* A simulation from a payload of the given format, every field checked;
    NULL and *why when it cannot be (a message of the set-up's checks,
    written into the sim, is copied to buf[DM_ERR_MAX] before it is freed). */
